@@ -1,0 +1,115 @@
+# benchtop - a virtual laboratory for mechanics of machines and vibration.
+#
+#   make          build ./benchtop (checks the libraries first: make deps)
+#   make run      build and open the lab
+#   make test     build and run every test; ends with "N passed, N failed"
+#   make bench    speed, start-up and memory figures
+#   make install  PREFIX=/usr/local DESTDIR= : the program and its man pages
+#   SAN=1         build with -fsanitize=address,undefined
+#   TSAN=1        build with -fsanitize=thread
+
+PREFIX  ?= /usr/local
+BINDIR  ?= $(PREFIX)/bin
+MANDIR  ?= $(PREFIX)/share/man
+VERSION := 0.1.0
+
+CC      ?= cc
+PKGS    := ncursesw gsl
+CSTD    := -std=c17 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE
+WARN    := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes
+OPT     ?= -O2 -g
+CFLAGS  ?=
+PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null) \
+              $(shell pkg-config --cflags readline 2>/dev/null)
+PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null) \
+              $(shell pkg-config --libs readline 2>/dev/null || echo -lreadline)
+BUILD   := build
+ifeq ($(SAN),1)
+  OPT   := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined
+  BUILD := build-san
+endif
+ifeq ($(TSAN),1)
+  OPT   := -O1 -g -fsanitize=thread
+  BUILD := build-tsan
+endif
+ALL_CFLAGS = $(CSTD) $(WARN) $(OPT) $(PKG_CFLAGS) -DBENCHTOP_VERSION='"$(VERSION)"' $(CFLAGS)
+LIBS    = $(PKG_LIBS) -lpthread -lm
+
+ENGINE  := $(wildcard engine/*.c)
+LABS    := $(wildcard labs/*.c)
+SAVES   := $(wildcard saves/*.c)
+TUI     := $(wildcard tui/*.c)
+CLI     := $(wildcard cli/*.c)
+CORE    := $(ENGINE) $(LABS) $(SAVES)
+CORE_O  := $(CORE:%.c=$(BUILD)/%.o)
+APP_O   := $(CORE_O) $(TUI:%.c=$(BUILD)/%.o) $(CLI:%.c=$(BUILD)/%.o)
+UNIT    := $(wildcard tests/unit/test_*.c)
+UNIT_BIN := $(UNIT:tests/unit/%.c=$(BUILD)/tests/%)
+
+PROG    := benchtop
+ifneq ($(BUILD),build)
+  PROG  := $(BUILD)/benchtop
+endif
+
+.PHONY: all deps run test bench install uninstall clean lint format units
+
+all: $(BUILD)/.deps-ok $(PROG)
+
+# The libraries and tools benchtop needs, as Debian/Ubuntu packages.
+DEB_BUILD := build-essential pkg-config libncurses-dev libreadline-dev libgsl-dev
+DEB_TEST  := tmux expect
+deps:
+	@sh tests/deps.sh "$(DEB_BUILD)" "$(DEB_TEST)"
+
+$(BUILD)/.deps-ok: tests/deps.sh
+	@sh tests/deps.sh "$(DEB_BUILD)" ""
+	@mkdir -p $(BUILD) && touch $@
+
+$(PROG): $(APP_O)
+	$(CC) $(ALL_CFLAGS) -o $@ $(APP_O) $(LIBS)
+
+$(BUILD)/%.o: %.c $(BUILD)/.deps-ok
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -MMD -MP -c -o $@ $<
+
+$(BUILD)/tests/%: tests/unit/%.c $(CORE_O)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Itests -o $@ $< $(CORE_O) $(LIBS)
+
+units: $(UNIT_BIN)
+
+run: all
+	./$(PROG)
+
+test: deps $(PROG) $(UNIT_BIN)
+	@sh tests/run-tests.sh "$(BUILD)" "$(PROG)"
+
+bench: all $(BUILD)/tests/bench_free
+	@sh tests/bench.sh "$(BUILD)" "$(PROG)"
+
+$(BUILD)/tests/bench_free: tests/bench/bench_free.c $(CORE_O)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Itests -o $@ $< $(CORE_O) $(LIBS)
+
+install: all
+	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5
+	install -m 755 $(PROG) $(DESTDIR)$(BINDIR)/benchtop
+	install -m 644 man/benchtop.1 $(DESTDIR)$(MANDIR)/man1/benchtop.1
+	install -m 644 man/benchtop-session.5 $(DESTDIR)$(MANDIR)/man5/benchtop-session.5
+
+uninstall:
+	rm -f $(DESTDIR)$(BINDIR)/benchtop $(DESTDIR)$(MANDIR)/man1/benchtop.1 \
+	      $(DESTDIR)$(MANDIR)/man5/benchtop-session.5
+
+lint:
+	cppcheck --quiet --enable=warning,performance,portability --std=c11 \
+	  --suppress=missingIncludeSystem --error-exitcode=1 engine labs saves tui cli
+	mandoc -Tlint -W warning man/benchtop.1 man/benchtop-session.5
+
+format:
+	clang-format -i engine/*.[ch] labs/*.[ch] saves/*.[ch] tui/*.[ch] cli/*.[ch] tests/unit/*.[ch]
+
+clean:
+	rm -rf build build-san build-tsan benchtop
+
+-include $(APP_O:.o=.d)

@@ -1,0 +1,154 @@
+/*
+ * cli/run.c - `benchtop run LAB [-e COMMANDS]... [-f SCRIPT]... [-o FILE]
+ * [--seed N]`: the commands on a virtual clock, as fast as the machine goes.
+ * Sources run in the order given. A bad command stops the run with
+ * SOURCE:LINE: message and status 1; with -o the session so far is saved
+ * all the same.
+ */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../engine/bench.h"
+#include "../saves/session_file.h"
+#include "cli.h"
+
+char *cli_slurp(const char *path, size_t *len, char **cause)
+{
+	FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "rb");
+	strbuf b;
+	char buf[65536];
+	size_t n;
+
+	if (!f) {
+		*cause = xasprintf("%s: %s", path, strerror(errno));
+		return NULL;
+	}
+	sb_init(&b);
+	while ((n = fread(buf, 1, sizeof buf, f)) > 0) {
+		if (b.len + n > (size_t)256 << 20) {
+			*cause = xasprintf("%s: larger than 256 MiB", path);
+			sb_free(&b);
+			if (f != stdin)
+				fclose(f);
+			return NULL;
+		}
+		sb_addn(&b, buf, n);
+	}
+	if (ferror(f)) {
+		*cause = xasprintf("%s: %s", path, strerror(errno));
+		sb_free(&b);
+		if (f != stdin)
+			fclose(f);
+		return NULL;
+	}
+	if (f != stdin)
+		fclose(f);
+	if (len)
+		*len = b.len;
+	return sb_take(&b);
+}
+
+static int usage(void)
+{
+	fputs("usage: benchtop run LAB [-e COMMANDS]... [-f SCRIPT]... [-o FILE] [--seed N]\n",
+	      stderr);
+	return EXIT_USAGE;
+}
+
+int cli_run(int argc, char **argv)
+{
+	const lab_ops *lab;
+	const char *outpath = NULL;
+	unsigned long seed = 1;
+	eng_bench *b;
+	char *cause = NULL;
+	int rc = 0;
+	strbuf out;
+
+	if (argc < 1)
+		return usage();
+	lab = lab_find(argv[0]);
+	if (!lab) {
+		fprintf(stderr, "benchtop: no bench called '%s' (benchtop list shows them)\n",
+			argv[0]);
+		return EXIT_USAGE;
+	}
+	/* First pass: options that shape the bench. */
+	for (int i = 1; i < argc; i++) {
+		if (strcmp(argv[i], "-o") == 0 || strcmp(argv[i], "-e") == 0 ||
+		    strcmp(argv[i], "-f") == 0) {
+			if (i + 1 >= argc)
+				return usage();
+			if (argv[i][1] == 'o')
+				outpath = argv[i + 1];
+			i++;
+		} else if (strcmp(argv[i], "--seed") == 0) {
+			long v;
+
+			if (i + 1 >= argc || parse_long(argv[i + 1], &v) || v < 0) {
+				fputs("benchtop: --seed takes a whole number from 0\n", stderr);
+				return EXIT_USAGE;
+			}
+			seed = (unsigned long)v;
+			i++;
+		} else {
+			fprintf(stderr, "benchtop: run: unknown option '%s'\n", argv[i]);
+			return usage();
+		}
+	}
+	b = bench_new(lab, seed, &cause);
+	if (!b) {
+		fprintf(stderr, "benchtop: %s\n", cause);
+		free(cause);
+		return 1;
+	}
+	sb_init(&out);
+	for (int i = 1; i < argc && !rc && !b->quit; i++) {
+		char *text = NULL;
+		const char *source = NULL;
+
+		if (strcmp(argv[i], "-e") == 0) {
+			text = xstrdup(argv[++i]);
+			source = "-e";
+		} else if (strcmp(argv[i], "-f") == 0) {
+			source = argv[++i];
+			text = cli_slurp(source, NULL, &cause);
+			if (strcmp(source, "-") == 0)
+				source = "stdin";
+			if (!text) {
+				fprintf(stderr, "benchtop: %s\n", cause);
+				free(cause);
+				cause = NULL;
+				rc = 1;
+				break;
+			}
+		} else {
+			i++;
+			continue;
+		}
+		rc = bench_run_text(b, source, text, 1, &out, &cause);
+		fputs(out.s, stdout);
+		sb_clear(&out);
+		free(text);
+		if (rc) {
+			fflush(stdout);
+			fprintf(stderr, "%s\n", cause);
+			free(cause);
+			cause = NULL;
+			rc = 1;
+		}
+	}
+	fflush(stdout);
+	if (outpath) {
+		if (session_save(b->sess, outpath, &cause)) {
+			fprintf(stderr, "benchtop: %s\n", cause);
+			free(cause);
+			rc = 1;
+		}
+	}
+	sb_free(&out);
+	bench_free(b);
+	return rc;
+}

@@ -1,0 +1,160 @@
+/*
+ * cli/shell.c - `benchtop shell [LAB]`: the command language one line at a
+ * time, with no curses - for screen readers, dumb terminals and pipes.
+ *
+ * Time moves only when a command asks (wait, at), as in `benchtop run`, so a
+ * shell session reads like a script and replays like one. On a terminal the
+ * line is read with readline (history, Tab completion) and the session is
+ * autosaved after every command that changed it, so a dropped link loses
+ * nothing; from a pipe, lines are read without prompts and errors are
+ * reported as stdin:LINE and skipped.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include <readline/history.h>
+#include <readline/readline.h>
+
+#include "../engine/bench.h"
+#include "../saves/autosave.h"
+#include "../saves/session_file.h"
+#include "cli.h"
+#include "lineedit.h"
+
+static char *read_line(int tty, const char *prompt)
+{
+	char *line = NULL;
+	size_t cap = 0;
+	ssize_t n;
+
+	if (tty)
+		return readline(prompt);
+	n = getline(&line, &cap, stdin);
+	if (n < 0) {
+		free(line);
+		return NULL;
+	}
+	if (n > 0 && line[n - 1] == '\n')
+		line[n - 1] = '\0';
+	return line;
+}
+
+static const lab_ops *ask_lab(int tty)
+{
+	for (;;) {
+		char *id;
+		const lab_ops *lab;
+
+		if (tty) {
+			printf("benches:\n");
+			for (size_t i = 0; i < lab_count; i++)
+				printf("  %-9s %s%s\n", lab_all[i]->id, lab_all[i]->title,
+				       lab_all[i]->ready ? "" : " (coming)");
+		}
+		id = read_line(tty, "bench> ");
+		if (!id)
+			return NULL;
+		id[strcspn(id, " \t\r")] = '\0';
+		lab = lab_find(id);
+		if (lab && lab->ready) {
+			free(id);
+			return lab;
+		}
+		fprintf(stderr, lab ? "the %s bench is coming, not built yet\n"
+				    : "no bench called '%s'\n", id);
+		free(id);
+		if (!tty)
+			return NULL;
+	}
+}
+
+static void autosave(const eng_bench *b)
+{
+	char *cause = NULL, *path = autosave_path(b->lab->id, &cause);
+
+	if (path && session_save(b->sess, path, &cause) == 0) {
+		free(path);
+		return;
+	}
+	fprintf(stderr, "benchtop: autosave failed: %s\n", cause ? cause : "?");
+	free(cause);
+	free(path);
+}
+
+int cli_shell(const lab_ops *lab, int argc, char **argv)
+{
+	int tty = isatty(STDIN_FILENO) && isatty(STDOUT_FILENO);
+	unsigned long seed = 1;
+	eng_bench *b;
+	char *cause = NULL, *prompt, *line;
+	int lineno = 0, failed = 0;
+	strbuf out;
+
+	for (int i = 0; i < argc; i++) {
+		long v;
+
+		if (strcmp(argv[i], "--seed") == 0 && i + 1 < argc && !parse_long(argv[i + 1], &v) &&
+		    v >= 0) {
+			seed = (unsigned long)v;
+			i++;
+		} else {
+			fprintf(stderr, "usage: benchtop shell [LAB] [--seed N]\n");
+			return EXIT_USAGE;
+		}
+	}
+	if (!lab && !(lab = ask_lab(tty)))
+		return 1;
+	b = bench_new(lab, seed, &cause);
+	if (!b) {
+		fprintf(stderr, "benchtop: %s\n", cause);
+		free(cause);
+		return 1;
+	}
+	if (tty) {
+		lineedit_init(lab);
+		lineedit_history_load();
+		printf("benchtop %s: %s\n'help' lists the commands, 'help sheet' shows the lab "
+		       "sheet, 'quit' leaves.\n",
+		       lab->id, lab->title);
+	}
+	prompt = xasprintf("%s> ", lab->id);
+	sb_init(&out);
+	while (!b->quit && (line = read_line(tty, prompt)) != NULL) {
+		size_t before = b->sess->nlog + b->sess->nreadings;
+		int rc;
+
+		lineno++;
+		if (tty && *line)
+			add_history(line);
+		rc = bench_run_text(b, tty ? "shell" : "stdin", line, lineno, &out, &cause);
+		fputs(out.s, stdout);
+		fflush(stdout);
+		sb_clear(&out);
+		if (rc) {
+			/* Interactive: the message alone; from a pipe, where. */
+			const char *msg = cause;
+
+			if (tty && strncmp(msg, "shell:", 6) == 0)
+				msg = strchr(msg + 6, ':') + 2;
+			fprintf(stderr, "%s\n", msg);
+			free(cause);
+			cause = NULL;
+			failed = 1;
+		}
+		if (tty && b->sess->nlog + b->sess->nreadings != before)
+			autosave(b);
+		free(line);
+	}
+	if (tty) {
+		autosave(b);
+		lineedit_history_save();
+		if (!b->quit)
+			putchar('\n');
+	}
+	sb_free(&out);
+	free(prompt);
+	bench_free(b);
+	return failed && !tty ? 1 : 0;
+}

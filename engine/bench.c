@@ -1,0 +1,549 @@
+/*
+ * engine/bench.c - the command language: what each command does to a bench
+ * and its session. See bench.h.
+ *
+ * Every command that changes the bench is logged with the tick it took
+ * effect, in a canonical spelling, so that replaying the log from the
+ * session's initial parameters and seed rebuilds the same bench. Commands
+ * that only look (get, params, readings, analyze, help, save) are not logged.
+ */
+#include "bench.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../saves/session_file.h"
+
+/* An action still running after this much simulated time is reported
+ * rather than waited for forever. */
+#define BUSY_LIMIT_S 3600
+
+const char *const bench_commands[] = { "set", "get", "params", "wait", "at", "record", "readings",
+				       "save", "analyze", "help", "quit", "seed", "pause",
+				       "resume", "speed", NULL };
+
+static const struct {
+	const char *name, *usage, *help;
+} cmd_help[] = {
+	{ "set", "NAME VALUE", "change a parameter (params lists them)" },
+	{ "get", "NAME", "show a parameter's value" },
+	{ "params", "", "list the parameters: name, value, unit, range, help" },
+	{ "wait", "SECONDS", "let simulated time run on" },
+	{ "at", "SECONDS", "wait until simulated time SECONDS" },
+	{ "record", "[LABEL]", "take a reading of every instrument now" },
+	{ "readings", "", "list the readings taken so far" },
+	{ "save", "FILE", "write the whole session to FILE" },
+	{ "analyze", "[--json]", "the analysis of the readings" },
+	{ "help", "[COMMAND|PARAM|sheet]", "this list, or more on one thing" },
+	{ "quit", "", "leave (the TUI autosaves first)" },
+	{ "seed", "N", "seed the random imperfections (before anything else)" },
+	{ "pause", "", "stop the clock (live screen only)" },
+	{ "resume", "", "start the clock again (live screen only)" },
+	{ "speed", "X", "time scale, 0.1 to 10 (live screen only)" },
+};
+
+eng_bench *bench_new(const lab_ops *lab, unsigned long seed, char **cause)
+{
+	eng_bench *b;
+
+	if (!lab->ready) {
+		*cause = xasprintf("the %s bench is not built yet: it is coming", lab->id);
+		return NULL;
+	}
+	b = xcalloc(1, sizeof *b);
+	b->lab = lab;
+	b->sess = session_new(lab, seed);
+	memcpy(b->params, b->sess->initial, sizeof b->params);
+	b->model = lab->create(b->params, seed);
+	if (!b->model) {
+		*cause = xasprintf("the %s bench could not be set up", lab->id);
+		session_free(b->sess);
+		free(b);
+		return NULL;
+	}
+	return b;
+}
+
+void bench_free(eng_bench *b)
+{
+	if (!b)
+		return;
+	b->lab->destroy(b->model);
+	session_free(b->sess);
+	free(b->last_save);
+	free(b);
+}
+
+int bench_advance(eng_bench *b, long ticks, char **cause)
+{
+	if (ticks <= 0)
+		return 0;
+	if (b->lab->advance(b->model, ticks, cause))
+		return -1;
+	b->sess->tick += ticks;
+	return 0;
+}
+
+eng_bench *bench_from_session(const eng_session *s, char **cause)
+{
+	eng_bench *b = bench_new(s->lab, s->seed, cause);
+	strbuf out;
+
+	if (!b)
+		return NULL;
+	/* Rebuild from the initial parameters, then replay the log. */
+	b->lab->destroy(b->model);
+	memcpy(b->sess->initial, s->initial, sizeof s->initial);
+	memcpy(b->params, s->initial, sizeof b->params);
+	b->model = b->lab->create(b->params, s->seed);
+	sb_init(&out);
+	b->replaying = 1;
+	for (size_t i = 0; i < s->nlog; i++) {
+		char *err = NULL;
+
+		if (bench_advance(b, s->log[i].tick - b->sess->tick, &err) ||
+		    bench_exec(b, s->log[i].cmd, &out, &err)) {
+			*cause = xasprintf("log entry %zu (%s): %s", i + 1, s->log[i].cmd, err);
+			free(err);
+			goto fail;
+		}
+		sb_clear(&out);
+	}
+	if (bench_advance(b, s->tick - b->sess->tick, cause))
+		goto fail;
+	b->replaying = 0;
+	sb_free(&out);
+	return b;
+fail:
+	sb_free(&out);
+	bench_free(b);
+	return NULL;
+}
+
+/* A word as the log and the session file spell it: quoted when it must be. */
+static void add_word(strbuf *out, const char *w)
+{
+	if (*w && !strpbrk(w, " \t;#\"\\")) {
+		sb_add(out, w);
+		return;
+	}
+	sb_addc(out, '"');
+	for (; *w; w++) {
+		if (*w == '"' || *w == '\\')
+			sb_addc(out, '\\');
+		sb_addc(out, *w);
+	}
+	sb_addc(out, '"');
+}
+
+static void log_words(eng_bench *b, int n, char **w)
+{
+	strbuf line;
+
+	if (b->replaying)
+		return;
+	sb_init(&line);
+	for (int i = 0; i < n; i++) {
+		if (i)
+			sb_addc(&line, ' ');
+		add_word(&line, w[i]);
+	}
+	session_log(b->sess, b->sess->tick, line.s);
+	sb_free(&line);
+	b->saved = 0;
+}
+
+static int nargs(int n, int lo, int hi, const char *cmd, const char *usage, char **cause)
+{
+	if (n - 1 < lo || n - 1 > hi) {
+		*cause = xasprintf("usage: %s%s%s", cmd, *usage ? " " : "", usage);
+		return -1;
+	}
+	return 0;
+}
+
+static void list_names(const lab_ops *lab, strbuf *out)
+{
+	for (size_t i = 0; i < lab->nparams; i++)
+		sb_printf(out, "%s%s", i ? ", " : "", lab->params[i].name);
+}
+
+static int find_param(eng_bench *b, const char *name, char **cause)
+{
+	int i = lab_param_index(b->lab, name);
+
+	if (i < 0) {
+		strbuf names;
+
+		sb_init(&names);
+		list_names(b->lab, &names);
+		*cause = xasprintf("unknown parameter '%s'; the %s bench has %s", name, b->lab->id,
+				   names.s);
+		sb_free(&names);
+	}
+	return i;
+}
+
+static void show_param(eng_bench *b, int i, strbuf *out)
+{
+	const lab_param *p = &b->lab->params[i];
+
+	sb_printf(out, "%s = ", p->name);
+	lab_param_format(p, b->params[i], out);
+	if (*p->unit)
+		sb_printf(out, " %s", p->unit);
+	sb_addc(out, '\n');
+}
+
+static void show_params(eng_bench *b, strbuf *out)
+{
+	sb_printf(out, "%-8s %10s %-10s %-18s %s\n", "name", "value", "unit", "range", "help");
+	for (size_t i = 0; i < b->lab->nparams; i++) {
+		const lab_param *p = &b->lab->params[i];
+		strbuf v, r;
+
+		sb_init(&v);
+		sb_init(&r);
+		lab_param_format(p, b->params[i], &v);
+		if (p->kind == LAB_CHOICE) {
+			for (size_t k = 0; p->choices[k]; k++)
+				sb_printf(&r, "%s%s", k ? "|" : "", p->choices[k]);
+		} else if (p->kind == LAB_SWITCH) {
+			sb_add(&r, "0|1");
+		} else {
+			sb_printf(&r, "%g..%g", p->min, p->max);
+		}
+		sb_printf(out, "%-8s %10s %-10s %-18s %s\n", p->name, v.s, *p->unit ? p->unit : "-",
+			  r.s, p->help);
+		sb_free(&v);
+		sb_free(&r);
+	}
+}
+
+static int wait_ticks(eng_bench *b, double seconds, const char *what, char **cause)
+{
+	long ticks;
+
+	if (!(seconds >= 0) || seconds > 864000) {
+		*cause = xasprintf("%s takes 0 to 864000 seconds of simulated time", what);
+		return -1;
+	}
+	ticks = lround(seconds * LAB_TICKS_PER_S);
+	if (b->clock == BENCH_REALTIME) {
+		b->hold = b->sess->tick + ticks;
+		return 0;
+	}
+	return bench_advance(b, ticks, cause);
+}
+
+/* Scripts wait for an action that takes time (a trim, a sweep) to end. */
+static int wait_busy(eng_bench *b, char **cause)
+{
+	long waited = 0;
+
+	if (b->clock != BENCH_VIRTUAL || !b->lab->busy)
+		return 0;
+	while (b->lab->busy(b->model)) {
+		if (waited >= BUSY_LIMIT_S * LAB_TICKS_PER_S) {
+			*cause = xasprintf("still under way after %d s of simulated time",
+					   BUSY_LIMIT_S);
+			return -1;
+		}
+		if (bench_advance(b, 10, cause))
+			return -1;
+		waited += 10;
+	}
+	return 0;
+}
+
+static void show_readings(eng_bench *b, strbuf *out)
+{
+	eng_session *s = b->sess;
+
+	if (!s->nreadings) {
+		sb_add(out, "no readings yet: record takes one\n");
+		return;
+	}
+	for (size_t i = 0; i < s->nreadings; i++) {
+		const lab_reading *r = s->readings[i];
+
+		sb_printf(out, "%3zu  t=%.3f s  %-14s", i + 1, (double)r->tick / LAB_TICKS_PER_S,
+			  r->label);
+		for (size_t k = 0; k < r->nfields; k++) {
+			const lab_field *f = &r->fields[k];
+
+			if (f->text)
+				sb_printf(out, " %s=%s", f->name, f->text);
+			else
+				sb_printf(out, " %s=%.6g", f->name, f->value);
+		}
+		for (size_t k = 0; k < r->ntraces; k++)
+			sb_printf(out, " [trace %s: %zu points]", r->traces[k]->name,
+				  r->traces[k]->nrows);
+		sb_addc(out, '\n');
+	}
+}
+
+static int do_record(eng_bench *b, int n, char **w, strbuf *out, char **cause)
+{
+	strbuf label, said;
+	lab_reading *r;
+
+	sb_init(&label);
+	for (int i = 1; i < n; i++)
+		sb_printf(&label, "%s%s", i > 1 ? " " : "", w[i]);
+	r = reading_new(b->sess->tick, label.s);
+	sb_free(&label);
+	sb_init(&said);
+	if (b->lab->record(b->model, r, &said, cause)) {
+		reading_free(r);
+		sb_free(&said);
+		return -1;
+	}
+	session_add_reading(b->sess, r);
+	sb_printf(out, "reading %zu \"%s\" at t=%.3f s: %s\n", b->sess->nreadings, r->label,
+		  (double)r->tick / LAB_TICKS_PER_S, said.s);
+	sb_free(&said);
+	/* The log keeps the label the lab chose, so a replay names it alike. */
+	{
+		char *lw[2] = { "record", r->label };
+
+		log_words(b, 2, lw);
+	}
+	return 0;
+}
+
+static int do_seed(eng_bench *b, int n, char **w, strbuf *out, char **cause)
+{
+	long v;
+
+	if (nargs(n, 1, 1, "seed", "N", cause))
+		return -1;
+	if (parse_long(w[1], &v) || v < 0) {
+		*cause = xasprintf("seed takes a whole number from 0, not '%s'", w[1]);
+		return -1;
+	}
+	if (b->sess->tick || b->sess->nlog || b->sess->nreadings) {
+		*cause = xstrdup("seed must come before anything else happens on the bench");
+		return -1;
+	}
+	b->lab->destroy(b->model);
+	b->sess->seed = (unsigned long)v;
+	b->model = b->lab->create(b->params, b->sess->seed);
+	sb_printf(out, "seed %ld\n", v);
+	return 0;
+}
+
+static int do_set(eng_bench *b, int n, char **w, strbuf *out, char **cause)
+{
+	double v;
+	int i;
+	strbuf canon;
+
+	if (nargs(n, 2, 2, "set", "NAME VALUE", cause) || (i = find_param(b, w[1], cause)) < 0)
+		return -1;
+	if (lab_param_parse(&b->lab->params[i], w[2], &v, cause))
+		return -1;
+	if (b->lab->set(b->model, (size_t)i, v, cause))
+		return -1;
+	b->params[i] = v;
+	sb_init(&canon);
+	lab_param_format(&b->lab->params[i], v, &canon);
+	{
+		char *lw[3] = { "set", w[1], canon.s };
+
+		log_words(b, 3, lw);
+	}
+	sb_free(&canon);
+	show_param(b, i, out);
+	return 0;
+}
+
+static int do_action(eng_bench *b, int a, int n, char **w, strbuf *out, char **cause)
+{
+	const lab_action *act = &b->lab->actions[a];
+	strbuf said;
+
+	if (nargs(n, act->min_args, act->max_args, act->name, act->usage, cause))
+		return -1;
+	sb_init(&said);
+	if (b->lab->act(b->model, (size_t)a, n - 1, w + 1, &said, cause)) {
+		sb_free(&said);
+		return -1;
+	}
+	log_words(b, n, w);
+	if (said.len)
+		sb_printf(out, "%s\n", said.s);
+	sb_free(&said);
+	return wait_busy(b, cause);
+}
+
+int bench_exec(eng_bench *b, const char *stmt, strbuf *out, char **cause)
+{
+	char **w;
+	int n = cmd_words(stmt, &w), rc = 0, a;
+	double v;
+
+	if (n < 0) {
+		*cause = xstrdup("a quote is not closed");
+		return -1;
+	}
+	if (n == 0)
+		return 0;
+	if (strcmp(w[0], "set") == 0) {
+		rc = do_set(b, n, w, out, cause);
+	} else if (strcmp(w[0], "get") == 0) {
+		int i;
+
+		if (nargs(n, 1, 1, "get", "NAME", cause) || (i = find_param(b, w[1], cause)) < 0)
+			rc = -1;
+		else
+			show_param(b, i, out);
+	} else if (strcmp(w[0], "params") == 0) {
+		if (!(rc = nargs(n, 0, 0, "params", "", cause)))
+			show_params(b, out);
+	} else if (strcmp(w[0], "wait") == 0 || strcmp(w[0], "at") == 0) {
+		int at = w[0][0] == 'a';
+
+		if (nargs(n, 1, 1, w[0], "SECONDS", cause)) {
+			rc = -1;
+		} else if (parse_double(w[1], &v)) {
+			*cause = xasprintf("%s takes a number of seconds, not '%s'", w[0], w[1]);
+			rc = -1;
+		} else if (at && lround(v * LAB_TICKS_PER_S) < b->sess->tick) {
+			*cause = xasprintf("it is already t=%.3f s, past %s",
+					   (double)b->sess->tick / LAB_TICKS_PER_S, w[1]);
+			rc = -1;
+		} else {
+			rc = wait_ticks(b, at ? v - (double)b->sess->tick / LAB_TICKS_PER_S : v, w[0],
+					cause);
+		}
+	} else if (strcmp(w[0], "record") == 0) {
+		rc = do_record(b, n, w, out, cause);
+	} else if (strcmp(w[0], "readings") == 0) {
+		if (!(rc = nargs(n, 0, 0, "readings", "", cause)))
+			show_readings(b, out);
+	} else if (strcmp(w[0], "save") == 0) {
+		if (!(rc = nargs(n, 1, 1, "save", "FILE", cause)) &&
+		    !(rc = session_save(b->sess, w[1], cause))) {
+			sb_printf(out, "saved %s\n", w[1]);
+			free(b->last_save);
+			b->last_save = xstrdup(w[1]);
+			b->saved = 1;
+		}
+	} else if (strcmp(w[0], "analyze") == 0 || strcmp(w[0], "analyse") == 0) {
+		int json = n == 2 && strcmp(w[1], "--json") == 0;
+
+		if (n > 2 || (n == 2 && !json)) {
+			*cause = xstrdup("usage: analyze [--json]");
+			rc = -1;
+		} else {
+			rc = b->lab->analyze(b->sess, json, out, cause);
+			if (!rc && json)
+				sb_addc(out, '\n');
+		}
+	} else if (strcmp(w[0], "help") == 0) {
+		if (!(rc = nargs(n, 0, 1, "help", "[TOPIC]", cause)))
+			bench_help(b->lab, n > 1 ? w[1] : NULL, out);
+	} else if (strcmp(w[0], "quit") == 0 || strcmp(w[0], "exit") == 0) {
+		b->quit = 1;
+	} else if (strcmp(w[0], "seed") == 0) {
+		rc = do_seed(b, n, w, out, cause);
+	} else if (strcmp(w[0], "pause") == 0 || strcmp(w[0], "resume") == 0 ||
+		   strcmp(w[0], "speed") == 0) {
+		/* The live screen handles these before they get here; on a
+		 * virtual clock there is nothing to pause. */
+		if (b->clock == BENCH_VIRTUAL && !b->replaying)
+			sb_printf(out, "(%s only matters on the live screen)\n", w[0]);
+	} else if ((a = lab_action_index(b->lab, w[0])) >= 0) {
+		rc = do_action(b, a, n, w, out, cause);
+	} else {
+		*cause = xasprintf("unknown command '%s' (help lists them)", w[0]);
+		rc = -1;
+	}
+	cmd_free_words(n, w);
+	return rc;
+}
+
+int bench_run_text(eng_bench *b, const char *source, const char *text, int line0, strbuf *out,
+		   char **cause)
+{
+	const char *p = text;
+	int line = line0;
+
+	while (*p && !b->quit) {
+		const char *nl = strchr(p, '\n');
+		size_t len = nl ? (size_t)(nl - p) : strlen(p);
+		char *l = xmalloc(len + 1), **st;
+		size_t ns;
+		int rc = 0;
+
+		memcpy(l, p, len);
+		l[len] = '\0';
+		ns = cmd_split(l, &st);
+		for (size_t i = 0; i < ns; i++) {
+			char *err = NULL;
+
+			if (!rc && !b->quit && bench_exec(b, st[i], out, &err)) {
+				*cause = xasprintf("%s:%d: %s", source, line, err);
+				free(err);
+				rc = -1;
+			}
+			free(st[i]);
+		}
+		free(st);
+		free(l);
+		if (rc)
+			return -1;
+		line++;
+		p = nl ? nl + 1 : p + len;
+	}
+	return 0;
+}
+
+void bench_help(const lab_ops *lab, const char *topic, strbuf *out)
+{
+	size_t ncmd = sizeof cmd_help / sizeof cmd_help[0];
+	int i;
+
+	if (!topic) {
+		sb_printf(out, "commands (one a line or separated by ';'; '#' starts a comment):\n");
+		for (size_t k = 0; k < ncmd; k++)
+			sb_printf(out, "  %-9s %-22s %s\n", cmd_help[k].name, cmd_help[k].usage,
+				  cmd_help[k].help);
+		sb_printf(out, "on the %s bench:\n", lab->id);
+		for (size_t k = 0; k < lab->nactions; k++)
+			sb_printf(out, "  %-9s %-22s %s\n", lab->actions[k].name,
+				  lab->actions[k].usage, lab->actions[k].help);
+		sb_add(out, "help NAME tells more of a command or a parameter; help sheet shows the "
+			    "lab sheet\n");
+		return;
+	}
+	if (strcmp(topic, "sheet") == 0) {
+		sb_add(out, lab->sheet ? lab->sheet : "no lab sheet\n");
+		return;
+	}
+	for (size_t k = 0; k < ncmd; k++)
+		if (strcmp(topic, cmd_help[k].name) == 0) {
+			sb_printf(out, "%s %s\n  %s\n", cmd_help[k].name, cmd_help[k].usage,
+				  cmd_help[k].help);
+			return;
+		}
+	if ((i = lab_action_index(lab, topic)) >= 0) {
+		sb_printf(out, "%s %s\n  %s\n", lab->actions[i].name, lab->actions[i].usage,
+			  lab->actions[i].help);
+		return;
+	}
+	if ((i = lab_param_index(lab, topic)) >= 0) {
+		const lab_param *p = &lab->params[i];
+
+		sb_printf(out, "%s [%s]: %s; from %g to %g, default ", p->name,
+			  *p->unit ? p->unit : "-", p->help, p->min, p->max);
+		lab_param_format(p, p->def, out);
+		sb_addc(out, '\n');
+		return;
+	}
+	sb_printf(out, "no help on '%s': help lists the commands, params the parameters\n", topic);
+}

@@ -1,0 +1,60 @@
+/*
+ * engine/thread.h - the real-time engine thread behind the TUI.
+ *
+ * DESIGN
+ * The thread owns the bench. It wakes every few milliseconds, turns the wall
+ * time since its last wake into ticks (times the time scale; none while
+ * paused), advances the model, runs queued statements whose time has come,
+ * and publishes a snapshot. The screen thread never integrates and never
+ * touches the bench: it copies the newest snapshot at its own frame rate and
+ * submits lines. Commands therefore take effect on a tick boundary, and since
+ * the model's results depend only on those ticks, the session's log replays
+ * exactly in a batch run however loaded the machine was.
+ *
+ * Signals are blocked in the thread (pthread_sigmask) so that SIGWINCH,
+ * SIGHUP and SIGTERM reach the screen thread.
+ */
+#ifndef ENG_THREAD_H
+#define ENG_THREAD_H
+
+#include "bench.h"
+
+typedef struct eng_snapshot {
+	unsigned long serial; /* grows with every publication */
+	long tick;
+	int paused;
+	double scale;
+	double params[LAB_MAX_PARAMS];
+	size_t nreadings;
+	size_t pending;  /* statements still queued (held by wait or busy) */
+	int quit;        /* the bench ran `quit` */
+	int failed;      /* the model diverged; the clock stopped */
+	lab_view view;
+} eng_snapshot;
+
+typedef struct eng_thread eng_thread;
+
+/* Starts the clock on b; the thread owns b until eng_thread_stop. */
+eng_thread *eng_thread_start(eng_bench *b, char **cause);
+/* Stops the thread and hands the bench back. */
+eng_bench *eng_thread_stop(eng_thread *t);
+
+/* Queues a line as the user typed it: statements run in order, each when
+ * the ones before it (and any `wait` among them) are done. pause, resume and
+ * speed X act at once. */
+void eng_thread_submit(eng_thread *t, const char *line);
+/* Copies the newest snapshot; returns its serial. */
+unsigned long eng_thread_snapshot(eng_thread *t, eng_snapshot *snap);
+/* What commands printed since the last call, or NULL. *error is set when the
+ * text is an error message. Caller frees. */
+char *eng_thread_output(eng_thread *t, int *error);
+void eng_thread_pause(eng_thread *t, int paused);
+int eng_thread_paused(eng_thread *t);
+/* Time scale, clamped to 0.1 .. 10. */
+void eng_thread_set_scale(eng_thread *t, double scale);
+double eng_thread_scale(eng_thread *t);
+/* Runs fn(bench, ctx) inside the engine thread between ticks and waits for
+ * it: the way to read the session consistently (autosave, analysis). */
+int eng_thread_call(eng_thread *t, int (*fn)(eng_bench *b, void *ctx), void *ctx);
+
+#endif

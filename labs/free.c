@@ -1,0 +1,501 @@
+/*
+ * labs/free.c - the free-vibration bench: a pinned bar on a spring, an added
+ * mass, and a heated stylus writing the motion on a drum of teledeltos paper
+ * (../shared/labs/free.md).
+ *
+ * Model: I th'' + c th' + Tf sgn(th') + K a^2 th = 0, with
+ * I = mbar L^2/3 + M b^2 + mstylus L^2 + mspring a^2/3.
+ * Coulomb friction is stick-slip, not smoothed: the bar slips in a direction
+ * (mode +1 or -1) until its velocity comes to zero - an event located by the
+ * integrator - and there either sticks, if the spring torque is within the
+ * friction torque, or sets off the other way. That is what makes the damping
+ * ratio read from small peaks larger than from large ones.
+ *
+ * Beyond the textbook (ideal 0): quadratic air drag, the spring's geometry
+ * (sin th cos th), a bar not quite uniform (+-1 % in I, fixed per seed), the
+ * drum's start-up lag and 1 % speed ripple, and with noise 1 the hand
+ * release's random velocity, the pen's line width, burn gaps and scatter on
+ * the spring-test scale.
+ */
+#include "free.h"
+
+#include <gsl/gsl_errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../engine/noise.h"
+#include "../engine/ode.h"
+
+#define G_ACC 9.81
+#define DRUM_TAU 0.17        /* s: drum reaches 95 % speed in 0.5 s */
+#define DRUM_RIPPLE 0.01     /* relative speed ripple, once per revolution */
+#define PEN_HALF_WIDTH 0.15  /* mm: half the 0.3 mm burnt line */
+#define PEN_STEP 0.05        /* mm of paper between kept trace points */
+#define GAP_PER_MM (1.0 / 150.0)
+#define AIR_QUADRATIC 0.02   /* N m s^2/rad^2 */
+#define RELEASE_JITTER 0.05  /* of the peak velocity */
+#define SPRING_PRELOAD 1.5   /* N held by coils in contact */
+#define SCALE_STEP 0.5       /* mm */
+#define SCALE_SCATTER 0.25   /* mm, standard deviation */
+#define SWING_TAU 0.15       /* s: how long the eye keeps a swing */
+
+struct lab_model {
+	double p[FREE_NPARAMS];
+	int ideal, noise;
+	/* equation of motion, from p */
+	double I, ka2, c, tf, cq, wn;
+	double i_factor; /* bar non-uniformity, fixed for this rig */
+	int mode;        /* +1/-1 slipping that way, 0 held by friction */
+	eng_system sys;
+	eng_ode *ode;
+	long tick;
+	double th, w; /* state at tick */
+	double tip;   /* mm */
+	double swing;
+	gsl_rng *rng_release, *rng_pen, *rng_scale;
+	/* drum and stylus */
+	double drum_v, drum_pos, drum_phase;
+	int released, burning;
+	double release_mm, paper; /* mm written since the release */
+	double last_kept, gap_left;
+	lab_trace *trace;
+	lab_scope scope;
+	/* spring test */
+	double load, ext;
+};
+
+static const lab_action free_actions[] = {
+	{ "release", "MM", 1, 1,
+	  "pull the bar end down MM mm (negative: up) and let go; starts a new trace" },
+	{ "hang", "KG", 1, 1, "spring test: hang KG on the hanger (0 takes it off)" },
+};
+
+static const lab_readout free_readouts[] = {
+	[FREE_RO_T] = { "t", "s", "%.2f", "simulated time" },
+	[FREE_RO_TIP] = { "tip", "mm", "%+.2f", "stylus displacement, down positive" },
+	[FREE_RO_DRUM] = { "drum", "mm/s", "%.1f", "drum surface speed" },
+	[FREE_RO_PAPER] = { "paper", "mm", "%.0f", "trace written since the release" },
+	[FREE_RO_LOAD] = { "load", "kg", "%.2f", "spring-test hanger" },
+	[FREE_RO_EXT] = { "ext", "mm", "%.1f", "spring-test scale reading" },
+};
+
+static double spring_torque(const lab_model *m, double th)
+{
+	return m->ideal ? m->ka2 * th : m->ka2 * sin(th) * cos(th);
+}
+
+static int free_rhs(double t, const double y[], double f[], void *params)
+{
+	const lab_model *m = params;
+	double w = y[1];
+
+	(void)t;
+	f[0] = w;
+	if (m->mode == 0) {
+		f[0] = f[1] = 0;
+		return GSL_SUCCESS;
+	}
+	f[1] = (-spring_torque(m, y[0]) - m->c * w - m->cq * w * fabs(w) - m->tf * m->mode) / m->I;
+	return GSL_SUCCESS;
+}
+
+/* Positive while slipping the way mode says; the velocity's zero is an event. */
+static double free_guard(double t, const double y[], void *params)
+{
+	const lab_model *m = params;
+
+	(void)t;
+	return m->mode == 0 ? 1.0 : m->mode * y[1];
+}
+
+/* Velocity has come to zero: stick if friction can hold the spring. */
+static void settle_mode(lab_model *m, double th)
+{
+	double tau = -spring_torque(m, th);
+
+	if (fabs(tau) <= m->tf)
+		m->mode = 0;
+	else
+		m->mode = tau > 0 ? 1 : -1;
+}
+
+static void free_event(double t, double y[], void *params)
+{
+	(void)t;
+	y[1] = 0;
+	settle_mode(params, y[0]);
+}
+
+static double free_inertia(const double *p)
+{
+	return p[FREE_MBAR] * p[FREE_L] * p[FREE_L] / 3 + p[FREE_M] * p[FREE_B] * p[FREE_B] +
+	       p[FREE_MSTYLUS] * p[FREE_L] * p[FREE_L] + p[FREE_MSPRING] * p[FREE_A] * p[FREE_A] / 3;
+}
+
+static void derive(lab_model *m)
+{
+	m->ideal = m->p[FREE_IDEAL] != 0;
+	m->noise = m->p[FREE_NOISE] != 0 && !m->ideal;
+	m->I = free_inertia(m->p) * (m->ideal ? 1 : m->i_factor);
+	m->ka2 = m->p[FREE_K] * m->p[FREE_A] * m->p[FREE_A];
+	m->c = m->p[FREE_C];
+	m->tf = m->p[FREE_TF];
+	m->cq = m->ideal ? 0 : AIR_QUADRATIC;
+	m->wn = sqrt(m->ka2 / m->I);
+}
+
+/* 40 steps a period keeps both the Runge-Kutta step and the cubic sample
+ * interpolation well under 1e-5 of the amplitude. */
+static double step_for(const lab_model *m)
+{
+	double h = 2 * M_PI / m->wn / 40;
+
+	return h < 2e-4 ? 2e-4 : h > 0.01 ? 0.01 : h;
+}
+
+static double scale_reading(lab_model *m)
+{
+	double f = m->load * G_ACC, ext;
+
+	if (m->load <= 0)
+		return 0;
+	if (m->ideal)
+		return 1000 * f / m->p[FREE_K];
+	/* Coils pressed together hold the first newtons: the line only
+	 * straightens above about half a kilogram. */
+	ext = 1000 * (f - SPRING_PRELOAD * (1 - exp(-f / SPRING_PRELOAD))) / m->p[FREE_K];
+	if (m->noise)
+		ext += noise_gauss(m->rng_scale, SCALE_SCATTER);
+	return SCALE_STEP * round(ext / SCALE_STEP);
+}
+
+static void scope_clear(lab_scope *s, double ymax)
+{
+	s->title = "drum trace";
+	s->xunit = "mm";
+	s->yunit = "mm";
+	s->xspan = FREE_PAPER_MM;
+	s->nbins = 300;
+	s->ymax = ymax;
+	s->ymin = -ymax;
+	memset(s->used, 0, sizeof s->used);
+	s->head = s->nbins;
+}
+
+static lab_model *free_create(const double *params, unsigned long seed)
+{
+	lab_model *m = xcalloc(1, sizeof *m);
+	gsl_rng *rig = noise_new(seed, 0);
+	double y[2] = { 0, 0 };
+
+	memcpy(m->p, params, sizeof m->p);
+	m->i_factor = 1 + noise_uniform(rig, 0.01);
+	m->drum_phase = 2 * M_PI * gsl_rng_uniform(rig);
+	noise_free(rig);
+	m->rng_release = noise_new(seed, 1);
+	m->rng_pen = noise_new(seed, 2);
+	m->rng_scale = noise_new(seed, 3);
+	derive(m);
+	m->mode = 0;
+	m->sys = (eng_system){ 2, free_rhs, NULL, free_guard, free_event, m };
+	m->ode = eng_ode_new(&m->sys, gsl_odeiv2_step_rkf45, step_for(m), LAB_DT);
+	eng_ode_set(m->ode, 0, y);
+	m->drum_v = m->p[FREE_DRUM];
+	scope_clear(&m->scope, 10);
+	return m;
+}
+
+static void free_destroy(lab_model *m)
+{
+	if (!m)
+		return;
+	eng_ode_free(m->ode);
+	noise_free(m->rng_release);
+	noise_free(m->rng_pen);
+	noise_free(m->rng_scale);
+	trace_free(m->trace);
+	free(m);
+}
+
+/* Makes the current tick a grid point and hands back the state there. */
+static void cut(lab_model *m, double *y)
+{
+	if (eng_ode_cut(m->ode, y) != GSL_SUCCESS) {
+		y[0] = m->th;
+		y[1] = m->w;
+	}
+}
+
+static void restart(lab_model *m, const double *y)
+{
+	eng_ode_set_step(m->ode, step_for(m));
+	eng_ode_set(m->ode, m->tick, y);
+}
+
+static int free_set(lab_model *m, size_t i, double v, char **cause)
+{
+	double p[FREE_NPARAMS], y[2];
+
+	memcpy(p, m->p, sizeof p);
+	p[i] = v;
+	if (p[FREE_A] > p[FREE_L]) {
+		*cause = xasprintf("the spring must sit on the bar: a (%g m) is beyond L (%g m)",
+				   p[FREE_A], p[FREE_L]);
+		return -1;
+	}
+	if (p[FREE_B] > p[FREE_L]) {
+		*cause = xasprintf("the mass must sit on the bar: b (%g m) is beyond L (%g m)",
+				   p[FREE_B], p[FREE_L]);
+		return -1;
+	}
+	cut(m, y);
+	memcpy(m->p, p, sizeof p);
+	derive(m);
+	/* New stiffness or friction may free a bar that friction was holding. */
+	if (m->mode == 0)
+		settle_mode(m, y[0]);
+	restart(m, y);
+	if (i == FREE_K)
+		m->ext = scale_reading(m);
+	return 0;
+}
+
+static int act_release(lab_model *m, double mm, strbuf *out, char **cause)
+{
+	double y[2], limit = 0.06 * m->p[FREE_L] * 1000;
+
+	if (mm == 0 || fabs(mm) > limit) {
+		*cause = xasprintf("release takes a pull-down from -%.0f to %.0f mm, not 0 "
+				   "(the bar end stops there)", limit, limit);
+		return -1;
+	}
+	cut(m, y);
+	y[0] = m->ideal ? mm / 1000 / m->p[FREE_L] : asin(mm / 1000 / m->p[FREE_L]);
+	y[1] = 0;
+	if (m->noise)
+		y[1] = noise_uniform(m->rng_release, RELEASE_JITTER) * m->wn * y[0];
+	if (y[1] != 0)
+		m->mode = y[1] > 0 ? 1 : -1;
+	else
+		settle_mode(m, y[0]);
+	m->th = y[0];
+	m->w = y[1];
+	restart(m, y);
+
+	trace_free(m->trace);
+	m->trace = trace_new("paper", 2, (const char *const[]){ "x_mm", "y_mm" });
+	m->released = m->burning = 1;
+	m->release_mm = mm;
+	m->paper = 0;
+	m->last_kept = -1;
+	m->gap_left = 0;
+	scope_clear(&m->scope, 1.15 * fabs(mm));
+	sb_printf(out, "released the bar end from %+.1f mm", mm);
+	if (m->mode == 0)
+		sb_printf(out, "; friction holds it there (dead band +-%.2f mm)",
+			  1000 * m->p[FREE_L] * m->tf / m->ka2);
+	if (m->p[FREE_DRUM] <= 0)
+		sb_add(out, "; the drum is stopped, so the trace is one line");
+	return 0;
+}
+
+static int free_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, char **cause)
+{
+	double v;
+
+	(void)argc;
+	if (parse_double(argv[0], &v)) {
+		*cause = xasprintf("%s takes a number, not '%s'", free_actions[i].name, argv[0]);
+		return -1;
+	}
+	if (i == 0)
+		return act_release(m, v, out, cause);
+	if (v < 0 || v > 5) {
+		*cause = xasprintf("the hanger takes 0 to 5 kg, not %g", v);
+		return -1;
+	}
+	m->load = v;
+	m->ext = scale_reading(m);
+	if (v == 0)
+		sb_add(out, "hanger empty");
+	else
+		sb_printf(out, "hanger %.2f kg: the scale reads %.1f mm", v, m->ext);
+	return 0;
+}
+
+/* The stylus burns: keep the point, bin it for the screen. */
+static void pen(lab_model *m, double y_mm, double dx)
+{
+	double row[2];
+	size_t bin;
+
+	if (m->noise) {
+		if (m->gap_left > 0) {
+			m->gap_left -= dx;
+			return;
+		}
+		if (gsl_rng_uniform(m->rng_pen) < GAP_PER_MM * dx) {
+			m->gap_left = 0.3 + 1.2 * gsl_rng_uniform(m->rng_pen);
+			return;
+		}
+		y_mm += noise_uniform(m->rng_pen, PEN_HALF_WIDTH);
+	}
+	if (m->last_kept < 0 || m->paper - m->last_kept >= PEN_STEP - 1e-9) {
+		row[0] = m->paper;
+		row[1] = y_mm;
+		trace_push(m->trace, row);
+		m->last_kept = m->paper;
+	}
+	bin = (size_t)(m->paper / m->scope.xspan * (double)m->scope.nbins);
+	if (bin >= m->scope.nbins)
+		bin = m->scope.nbins - 1;
+	if (!m->scope.used[bin]) {
+		m->scope.used[bin] = 1;
+		m->scope.lo[bin] = m->scope.hi[bin] = (float)y_mm;
+	} else if (y_mm < m->scope.lo[bin]) {
+		m->scope.lo[bin] = (float)y_mm;
+	} else if (y_mm > m->scope.hi[bin]) {
+		m->scope.hi[bin] = (float)y_mm;
+	}
+	m->scope.head = bin;
+}
+
+static void free_sample(void *ctx, long tick, const double *y)
+{
+	lab_model *m = ctx;
+	double target = m->p[FREE_DRUM], dx;
+
+	m->tick = tick;
+	m->th = y[0];
+	m->w = y[1];
+	m->tip = 1000 * m->p[FREE_L] * (m->ideal ? y[0] : sin(y[0]));
+	m->swing *= 1 - LAB_DT / SWING_TAU;
+	if (fabs(m->tip) > m->swing)
+		m->swing = fabs(m->tip);
+
+	if (m->ideal) {
+		m->drum_v = target;
+	} else {
+		m->drum_v += (target - m->drum_v) * (LAB_DT / DRUM_TAU);
+	}
+	dx = m->drum_v * LAB_DT;
+	if (!m->ideal)
+		dx *= 1 + DRUM_RIPPLE * sin(2 * M_PI * m->drum_pos / FREE_PAPER_MM + m->drum_phase);
+	m->drum_pos = fmod(m->drum_pos + dx, FREE_PAPER_MM);
+	if (!m->burning)
+		return;
+	pen(m, m->tip, dx);
+	m->paper += dx;
+	if (m->paper >= FREE_PAPER_MM) {
+		/* One revolution written: the stylus lifts rather than burn
+		 * over its own trace. */
+		m->burning = 0;
+		m->scope.head = m->scope.nbins;
+	}
+}
+
+static int free_advance(lab_model *m, long ticks, char **cause)
+{
+	int st = eng_ode_advance(m->ode, ticks, free_sample, m);
+
+	if (st != GSL_SUCCESS) {
+		*cause = xasprintf("the model diverged (%s); check the parameters", gsl_strerror(st));
+		return -1;
+	}
+	return 0;
+}
+
+static int free_record(lab_model *m, lab_reading *r, strbuf *out, char **cause)
+{
+	static const char *const keep[] = { "K", "a", "b", "M", "L", "mbar", "mstylus",
+					    "mspring", "c", "Tf", "drum", "noise", "ideal" };
+
+	(void)cause;
+	reading_num(r, "tip_mm", m->tip);
+	for (size_t i = 0; i < FREE_NPARAMS; i++)
+		reading_num(r, keep[i], m->p[i]);
+	if (m->load > 0) {
+		reading_num(r, "load_kg", m->load);
+		reading_num(r, "ext_mm", m->ext);
+	}
+	if (m->released && m->trace && m->trace->nrows > 1) {
+		reading_num(r, "release_mm", m->release_mm);
+		reading_num(r, "paper_mm", m->paper);
+		reading_add_trace(r, trace_copy(m->trace));
+	}
+	if (!*r->label) {
+		char buf[48];
+
+		if (m->released && m->trace)
+			snprintf(buf, sizeof buf, "M=%g kg", m->p[FREE_M]);
+		else if (m->load > 0)
+			snprintf(buf, sizeof buf, "hang %g kg", m->load);
+		else
+			snprintf(buf, sizeof buf, "t=%.3f", (double)r->tick / LAB_TICKS_PER_S);
+		free(r->label);
+		r->label = xstrdup(buf);
+	}
+	sb_printf(out, "tip %+.2f mm", m->tip);
+	if (m->load > 0)
+		sb_printf(out, ", hanger %.2f kg, scale %.1f mm", m->load, m->ext);
+	if (reading_trace(r, "paper"))
+		sb_printf(out, ", trace of %.0f mm kept", m->paper);
+	return 0;
+}
+
+static void free_view(const lab_model *m, lab_view *v)
+{
+	v->readouts[FREE_RO_T] = (double)m->tick / LAB_TICKS_PER_S;
+	v->readouts[FREE_RO_TIP] = m->tip;
+	v->readouts[FREE_RO_DRUM] = m->drum_v;
+	v->readouts[FREE_RO_PAPER] = m->released ? m->paper : 0;
+	v->readouts[FREE_RO_LOAD] = m->load;
+	v->readouts[FREE_RO_EXT] = m->ext;
+	v->nscopes = 1;
+	v->scopes[0] = m->scope;
+	v->art[FREE_ART_TIP] = m->tip;
+	v->art[FREE_ART_SWING] = m->swing;
+	v->art[FREE_ART_FREQ] = m->wn / (2 * M_PI);
+	v->art[FREE_ART_A] = m->p[FREE_A] / m->p[FREE_L];
+	v->art[FREE_ART_B] = m->p[FREE_B] / m->p[FREE_L];
+	v->art[FREE_ART_M] = m->p[FREE_M];
+	v->art[FREE_ART_DRUM_POS] = m->drum_pos;
+	v->art[FREE_ART_BURNING] = m->burning;
+	v->art[FREE_ART_LOAD] = m->load;
+	v->art[FREE_ART_EXT] = m->ext;
+	v->art[FREE_ART_STUCK] = m->mode == 0;
+	if (!m->released)
+		snprintf(v->status, sizeof v->status, "bar at rest: release MM to set it swinging");
+	else if (m->burning)
+		snprintf(v->status, sizeof v->status, "stylus writing: %.0f of %.0f mm of paper",
+			 m->paper, FREE_PAPER_MM);
+	else
+		snprintf(v->status, sizeof v->status,
+			 "paper full: record keeps this trace, release starts a new one");
+}
+
+int free_analyze(const struct eng_session *s, int json, strbuf *out, char **cause);
+
+const lab_ops lab_free = {
+	.id = "free",
+	.title = "Free vibration of a pinned bar: log decrement, damping ratio",
+	.ready = 1,
+	.params = free_params,
+	.nparams = FREE_NPARAMS,
+	.actions = free_actions,
+	.nactions = sizeof free_actions / sizeof free_actions[0],
+	.readouts = free_readouts,
+	.nreadouts = sizeof free_readouts / sizeof free_readouts[0],
+	.sheet = free_sheet,
+	.create = free_create,
+	.destroy = free_destroy,
+	.set = free_set,
+	.act = free_act,
+	.advance = free_advance,
+	.busy = NULL,
+	.record = free_record,
+	.view = free_view,
+	.analyze = free_analyze,
+};

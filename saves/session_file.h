@@ -1,0 +1,34 @@
+/*
+ * saves/session_file.h - the session file: a versioned, line-oriented text
+ * format (man/benchtop-session.5), written atomically.
+ *
+ * The reader checks the format's major version, reports the first problem as
+ * "SOURCE:LINE: reason" and never half-loads: on any error nothing is
+ * returned. Unknown keys in a known section are skipped, so a newer minor
+ * version still opens.
+ */
+#ifndef SAVE_SESSION_FILE_H
+#define SAVE_SESSION_FILE_H
+
+#include <stddef.h>
+
+#include "../engine/session.h"
+#include "../engine/util.h"
+
+#define SESSION_FORMAT_MAJOR 1
+#define SESSION_FORMAT_MINOR 0
+
+/* The whole session as text. */
+void session_format(const eng_session *s, strbuf *out);
+/* Parses text read from source (a file name, for messages). NULL and
+ * *cause ("source:line: reason") on any error. */
+eng_session *session_parse(const char *text, size_t len, const char *source, char **cause);
+
+/* Writes data to path through a temporary file in the same directory,
+ * fsync and rename, so that path holds either the old or the new content. */
+int save_atomic(const char *path, const char *data, size_t len, char **cause);
+int session_save(const eng_session *s, const char *path, char **cause);
+/* Reads and parses a file; refuses files over 256 MiB. */
+eng_session *session_load(const char *path, char **cause);
+
+#endif

@@ -1,0 +1,53 @@
+#!/bin/sh
+# tests/run-tests.sh BUILD PROG - every test: the C unit programs in
+# BUILD/tests, then the command-line scripts in tests/cli and the screen
+# scripts in tests/tui. Each prints PASS:/FAIL: lines; this counts them,
+# keeps the output of anything that failed in BUILD/test-logs, and ends with
+# "N passed, N failed".
+build=${1:-build}
+prog=${2:-./benchtop}
+case $prog in /*) ;; *) prog=$(pwd)/$prog ;; esac
+logs=$build/test-logs
+rm -rf "$logs"
+mkdir -p "$logs"
+passed=0
+failed=0
+
+run_one() {
+	name=$1
+	shift
+	log=$logs/$name.log
+	"$@" >"$log" 2>&1
+	rc=$?
+	p=$(grep -c '^PASS' "$log")
+	f=$(grep -c '^FAIL' "$log")
+	if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then
+		echo "FAIL: $name exited $rc without saying why" >>"$log"
+		f=1
+	fi
+	if [ "$p" -eq 0 ] && [ "$f" -eq 0 ]; then
+		echo "FAIL: $name checked nothing" >>"$log"
+		f=1
+	fi
+	passed=$((passed + p))
+	failed=$((failed + f))
+	if [ "$f" -gt 0 ]; then
+		printf '%-28s %4d passed %4d FAILED  (log: %s)\n' "$name" "$p" "$f" "$log"
+		grep '^FAIL' "$log" | head -n 20 | sed 's/^/    /'
+	else
+		printf '%-28s %4d passed\n' "$name" "$p"
+		rm -f "$log"
+	fi
+}
+
+for t in "$build"/tests/test_*; do
+	[ -x "$t" ] || continue
+	run_one "$(basename "$t")" "$t"
+done
+export BENCHTOP="$prog"
+for t in tests/cli/*.sh tests/tui/*.sh; do
+	[ -f "$t" ] || continue
+	run_one "$(basename "$t" .sh)" sh "$t"
+done
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ]
