@@ -69,7 +69,6 @@ static int ode_step(eng_ode *o, double h, double *y, double *f)
 	int st;
 
 	memcpy(y, o->y0, o->sys.dim * sizeof *y);
-	gsl_odeiv2_step_reset(o->step);
 	st = gsl_odeiv2_step_apply(o->step, o->t0, h, y, o->err, o->f0, f, &o->gsys);
 	o->nsteps++;
 	if (st == GSL_SUCCESS && !finite_all(y, o->sys.dim))
@@ -84,6 +83,9 @@ static int ode_restart(eng_ode *o, double t, const double *y)
 	o->t0 = t;
 	memcpy(o->y0, y, o->sys.dim * sizeof *y);
 	o->ahead = 0;
+	/* Single-step methods keep nothing between steps but some scratch;
+	 * reset only where the state jumps, not on every step. */
+	gsl_odeiv2_step_reset(o->step);
 	o->h = o->h_next;
 	st = o->sys.rhs(t, o->y0, o->f0, o->sys.params);
 	if (st == GSL_SUCCESS && !finite_all(o->f0, o->sys.dim))

@@ -12,6 +12,9 @@
 
 static int check_failures, check_count;
 
+/* Not every test uses every check. */
+#pragma GCC diagnostic ignored "-Wunused-function"
+
 __attribute__((format(printf, 2, 3))) static int check(int ok, const char *fmt, ...)
 {
 	va_list ap;

@@ -1,0 +1,84 @@
+/*
+ * tests/bench/bench_free.c - how many times faster than real time the free
+ * bench's model runs, with every 1 kHz sample computed and fed to the
+ * instruments (the drum trace is written while the paper lasts).
+ * Prints the median of several runs of each case.
+ */
+#include <gsl/gsl_errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+
+#include "../../labs/free.h"
+
+static double now(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int cmp(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+
+	return (x > y) - (x < y);
+}
+
+/* Simulated seconds per wall second for one release followed by sim_s of
+ * free vibration, re-released every 6 s so the trace is always being
+ * written. */
+static double run(int ideal, double tf, double sim_s)
+{
+	double p[FREE_NPARAMS], t0, t1;
+	lab_model *m;
+	strbuf out;
+	char *cause = NULL, *arg[] = { "15" };
+
+	for (size_t i = 0; i < FREE_NPARAMS; i++)
+		p[i] = free_params[i].def;
+	p[FREE_IDEAL] = ideal;
+	p[FREE_TF] = tf;
+	m = lab_free.create(p, 42);
+	sb_init(&out);
+	t0 = now();
+	for (double t = 0; t < sim_s; t += 6) {
+		lab_free.act(m, 0, 1, arg, &out, &cause);
+		if (lab_free.advance(m, 6000, &cause)) {
+			fprintf(stderr, "bench: %s\n", cause);
+			exit(1);
+		}
+	}
+	t1 = now();
+	sb_free(&out);
+	lab_free.destroy(m);
+	return sim_s / (t1 - t0);
+}
+
+int main(int argc, char **argv)
+{
+	enum { RUNS = 7 };
+	double sim = argc > 1 ? atof(argv[1]) : 600;
+	struct {
+		const char *name;
+		int ideal;
+		double tf;
+	} cases[] = {
+		{ "defaults (friction, noise, drum ripple)", 0, 0.025 },
+		{ "ideal 1, Tf 0", 1, 0 },
+	};
+
+	gsl_set_error_handler_off();
+	for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+		double r[RUNS];
+
+		for (int i = 0; i < RUNS; i++)
+			r[i] = run(cases[c].ideal, cases[c].tf, sim);
+		qsort(r, RUNS, sizeof r[0], cmp);
+		printf("free bench, %s: %.0f x real time (median of %d runs of %.0f s simulated; "
+		       "min %.0f, max %.0f)\n",
+		       cases[c].name, r[RUNS / 2], RUNS, sim, r[0], r[RUNS - 1]);
+	}
+	return 0;
+}
