@@ -1,0 +1,930 @@
+/*
+ * saves/session_file.c - the session file: writer, reader and atomic save.
+ * The format is documented in man/benchtop-session.5; keep the two in step.
+ *
+ * The reader works on a copy of one line at a time, splits it into words in
+ * place and builds the session as it goes. Anything it does not like stops
+ * it with "SOURCE:LINE: reason" and frees everything built so far, so a
+ * caller gets a whole session or nothing.
+ */
+#include "session_file.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#define MAGIC "benchtop-session"
+/* Longest line the reader takes: a trace row is a few hundred bytes, so
+ * anything near this is junk, not a session. */
+#define MAX_LINE (1L << 20)
+#define MAX_FILE (256L << 20)
+/* Times past this (about 31 700 years) would overflow ticks; no run gets
+ * near it. */
+#define MAX_TIME_S 1e12
+/* Widest trace the reader takes; the benches write two or three columns. */
+#define MAX_COLS 256
+
+/* ---------------------------------------------------------------- writer */
+
+/* A word needs quotes when it is empty, would split, or holds a quote,
+ * a backslash or a control character. */
+static int needs_quotes(const char *w)
+{
+	if (!*w)
+		return 1;
+	for (const unsigned char *p = (const unsigned char *)w; *p; p++)
+		if (*p <= ' ' || *p == '"' || *p == '\\' || *p == '#' || *p == 0x7f)
+			return 1;
+	return 0;
+}
+
+static void add_quoted(strbuf *out, const char *w)
+{
+	sb_addc(out, '"');
+	for (const unsigned char *p = (const unsigned char *)w; *p; p++) {
+		if (*p == '"' || *p == '\\')
+			sb_printf(out, "\\%c", *p);
+		else if (*p == '\n')
+			sb_add(out, "\\n");
+		else if (*p == '\t')
+			sb_add(out, "\\t");
+		else if (*p < ' ' || *p == 0x7f)
+			sb_printf(out, "\\x%02x", *p);
+		else
+			sb_addc(out, (char)*p);
+	}
+	sb_addc(out, '"');
+}
+
+static void add_word(strbuf *out, const char *w)
+{
+	if (needs_quotes(w))
+		add_quoted(out, w);
+	else
+		sb_add(out, w);
+}
+
+static void add_time(strbuf *out, long tick)
+{
+	sb_printf(out, "%.3f", (double)tick / LAB_TICKS_PER_S);
+}
+
+/* A log entry runs to the end of its line, so it must be one line with no
+ * blanks at either end. Commands come from split, trimmed statements and
+ * never hold control characters; anything else is flattened to blanks so
+ * the file still reads back. */
+static void add_command(strbuf *out, const char *cmd)
+{
+	const char *end;
+
+	while (*cmd == ' ' || *cmd == '\t')
+		cmd++;
+	end = cmd + strlen(cmd);
+	while (end > cmd && (unsigned char)end[-1] <= ' ')
+		end--;
+	for (const char *p = cmd; p < end; p++)
+		sb_addc(out, (unsigned char)*p < ' ' || *p == 0x7f ? ' ' : *p);
+}
+
+static int row_finite(const lab_trace *t, size_t row)
+{
+	for (size_t c = 0; c < t->ncols; c++)
+		if (!isfinite(trace_at(t, row, c)))
+			return 0;
+	return 1;
+}
+
+/* Rows with a value that is not finite are left out: the reader refuses
+ * such numbers, and a file that cannot be opened again is worse than a
+ * trace with a gap. */
+static void format_trace(const lab_trace *t, strbuf *out)
+{
+	size_t rows = 0;
+
+	for (size_t r = 0; r < t->nrows; r++)
+		rows += row_finite(t, r);
+	sb_add(out, "trace ");
+	add_word(out, t->name);
+	sb_printf(out, " %zu %zu", t->ncols, rows);
+	for (size_t c = 0; c < t->ncols; c++) {
+		sb_addc(out, ' ');
+		add_word(out, t->cols[c]);
+	}
+	sb_addc(out, '\n');
+	for (size_t r = 0; r < t->nrows; r++) {
+		if (!row_finite(t, r))
+			continue;
+		for (size_t c = 0; c < t->ncols; c++)
+			sb_printf(out, c ? " %.10g" : "%.10g", trace_at(t, r, c));
+		sb_addc(out, '\n');
+	}
+}
+
+static void format_reading(const lab_reading *r, size_t n, strbuf *out)
+{
+	sb_printf(out, "reading %zu ", n);
+	add_time(out, r->tick);
+	sb_addc(out, ' ');
+	add_quoted(out, r->label ? r->label : "");
+	sb_addc(out, '\n');
+	for (size_t i = 0; i < r->nfields; i++) {
+		const lab_field *f = &r->fields[i];
+
+		if (f->text) {
+			sb_add(out, "word ");
+			add_word(out, f->name);
+			sb_addc(out, ' ');
+			add_word(out, f->text);
+		} else if (isfinite(f->value)) {
+			sb_add(out, "num ");
+			add_word(out, f->name);
+			sb_printf(out, " %.10g", f->value);
+		} else {
+			/* Same reason as for trace rows: see format_trace. */
+			continue;
+		}
+		sb_addc(out, '\n');
+	}
+	for (size_t i = 0; i < r->ntraces; i++)
+		format_trace(r->traces[i], out);
+	sb_add(out, "end\n");
+}
+
+void session_format(const eng_session *s, strbuf *out)
+{
+	const lab_ops *lab = s->lab;
+
+	sb_printf(out, "# benchtop session: %s, %s\n", lab->id, lab->title);
+	sb_add(out, "# the format is described in benchtop-session(5)\n");
+	sb_printf(out, "%s %d.%d\n", MAGIC, SESSION_FORMAT_MAJOR, SESSION_FORMAT_MINOR);
+	sb_printf(out, "lab %s\n", lab->id);
+	sb_printf(out, "seed %lu\n", s->seed);
+	sb_add(out, "time ");
+	add_time(out, s->tick);
+	sb_addc(out, '\n');
+	for (size_t i = 0; i < lab->nparams && i < LAB_MAX_PARAMS; i++) {
+		strbuf v;
+
+		sb_init(&v);
+		lab_param_format(&lab->params[i], s->initial[i], &v);
+		sb_printf(out, "initial %s ", lab->params[i].name);
+		add_word(out, v.s);
+		sb_addc(out, '\n');
+		sb_free(&v);
+	}
+	for (size_t i = 0; i < s->nlog; i++) {
+		sb_add(out, "log ");
+		add_time(out, s->log[i].tick);
+		sb_addc(out, ' ');
+		add_command(out, s->log[i].cmd);
+		sb_addc(out, '\n');
+	}
+	for (size_t i = 0; i < s->nreadings; i++)
+		format_reading(s->readings[i], i + 1, out);
+}
+
+/* ---------------------------------------------------------------- reader */
+
+typedef struct parser {
+	const char *source;
+	const char *p, *end; /* the text not read yet */
+	long line;           /* number of the line in buf */
+	strbuf buf;          /* the current line, split in place */
+	char *cur;           /* the next word of buf */
+	char *cause;
+	eng_session *s;
+	int seen_seed, seen_time;
+	unsigned char seen_initial[LAB_MAX_PARAMS];
+	lab_reading *r; /* the reading being read, not yet in s */
+	lab_trace *t;   /* the trace being read, not yet in r */
+	size_t rows;    /* rows t still needs */
+} parser;
+
+static int fail(parser *ps, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+
+/* Records the first error as SOURCE:LINE: reason; returns -1 to pass up. */
+static int fail(parser *ps, const char *fmt, ...)
+{
+	strbuf b;
+	va_list ap;
+
+	if (ps->cause)
+		return -1;
+	sb_init(&b);
+	sb_printf(&b, "%s:%ld: ", ps->source, ps->line);
+	va_start(ap, fmt);
+	sb_vprintf(&b, fmt, ap);
+	va_end(ap);
+	ps->cause = sb_take(&b);
+	return -1;
+}
+
+/* Takes the next line into buf. 1: a line, 0: end of text, -1: error.
+ * Every check on raw bytes happens here, so the rest sees only text. */
+static int next_line(parser *ps)
+{
+	const char *nl;
+	size_t n;
+
+	if (ps->p >= ps->end)
+		return 0;
+	ps->line++;
+	nl = memchr(ps->p, '\n', (size_t)(ps->end - ps->p));
+	n = nl ? (size_t)(nl - ps->p) : (size_t)(ps->end - ps->p);
+	if (n > (size_t)MAX_LINE)
+		return fail(ps, "line too long (over %ld bytes): not a benchtop session file",
+			    MAX_LINE);
+	if (memchr(ps->p, '\0', n))
+		return fail(ps, "binary data (a NUL byte): not a benchtop session file");
+	sb_clear(&ps->buf);
+	sb_addn(&ps->buf, ps->p, n);
+	ps->p += n + (nl != NULL);
+	/* Tolerate a file that went through a CRLF editor. */
+	if (ps->buf.len && ps->buf.s[ps->buf.len - 1] == '\r')
+		ps->buf.s[--ps->buf.len] = '\0';
+	for (size_t i = 0; i < ps->buf.len; i++) {
+		unsigned char c = (unsigned char)ps->buf.s[i];
+
+		if ((c < ' ' && c != '\t') || c == 0x7f)
+			return fail(ps, "control character 0x%02x in the text: "
+					"not a benchtop session file", c);
+	}
+	ps->cur = ps->buf.s;
+	return 1;
+}
+
+static void skip_blanks(char **p)
+{
+	while (**p == ' ' || **p == '\t')
+		(*p)++;
+}
+
+/* A blank line or a whole-line comment. */
+static int is_empty(const char *s)
+{
+	while (*s == ' ' || *s == '\t')
+		s++;
+	return *s == '\0' || *s == '#';
+}
+
+static int hexval(int c)
+{
+	if (c >= '0' && c <= '9')
+		return c - '0';
+	c = tolower(c);
+	return c >= 'a' && c <= 'f' ? c - 'a' + 10 : -1;
+}
+
+/* Undoes add_quoted in place, from the opening quote at *p. */
+static int unquote(parser *ps, char **p, char **word)
+{
+	char *in = *p + 1, *out = *p;
+
+	*word = out;
+	for (;;) {
+		char c = *in++;
+
+		if (c == '\0')
+			return fail(ps, "unterminated quoted word");
+		if (c == '"')
+			break;
+		if (c == '\\') {
+			int hi, lo;
+
+			switch (c = *in++) {
+			case '"':
+			case '\\':
+				break;
+			case 'n':
+				c = '\n';
+				break;
+			case 't':
+				c = '\t';
+				break;
+			case 'x':
+				hi = hexval((unsigned char)in[0]);
+				lo = hi < 0 ? -1 : hexval((unsigned char)in[1]);
+				if (lo < 0 || (hi == 0 && lo == 0))
+					return fail(ps, "bad \\x escape in a quoted word");
+				c = (char)(hi * 16 + lo);
+				in += 2;
+				break;
+			default:
+				return fail(ps, "unknown escape '\\%c' in a quoted word", c ? c : '0');
+			}
+		}
+		*out++ = c;
+	}
+	if (*in != '\0' && *in != ' ' && *in != '\t')
+		return fail(ps, "a quoted word must be followed by a blank");
+	*out = '\0';
+	*p = in;
+	return 0;
+}
+
+/* The next word of the line: 1 and *word, 0 at the end, -1 on error. */
+static int next_word(parser *ps, char **word)
+{
+	char *p = ps->cur;
+
+	skip_blanks(&p);
+	if (*p == '\0') {
+		ps->cur = p;
+		return 0;
+	}
+	if (*p == '"') {
+		if (unquote(ps, &p, word))
+			return -1;
+	} else {
+		*word = p;
+		while (*p && *p != ' ' && *p != '\t')
+			p++;
+		if (*p)
+			*p++ = '\0';
+	}
+	ps->cur = p;
+	return 1;
+}
+
+/* Splits the rest of the line into exactly n words, naming what the line
+ * should look like when it does not. */
+static int words(parser *ps, const char *usage, int n, char **w)
+{
+	char *extra;
+
+	for (int i = 0; i < n; i++) {
+		int rc = next_word(ps, &w[i]);
+
+		if (rc < 0)
+			return -1;
+		if (rc == 0)
+			return fail(ps, "too few words: the line is '%s'", usage);
+	}
+	switch (next_word(ps, &extra)) {
+	case -1:
+		return -1;
+	case 1:
+		return fail(ps, "too many words: the line is '%s'", usage);
+	}
+	return 0;
+}
+
+static int number(parser *ps, const char *what, const char *text, double *v)
+{
+	if (parse_double(text, v))
+		return fail(ps, "%s must be a finite number, not '%s'", what, text);
+	return 0;
+}
+
+static int time_ticks(parser *ps, const char *what, const char *text, long *tick)
+{
+	double v;
+
+	if (number(ps, what, text, &v))
+		return -1;
+	if (v < 0 || v > MAX_TIME_S)
+		return fail(ps, "%s must be from 0 to %g s, not %s", what, MAX_TIME_S, text);
+	*tick = lround(v * LAB_TICKS_PER_S);
+	return 0;
+}
+
+static int count(parser *ps, const char *what, const char *text, size_t max, size_t *n)
+{
+	char *end;
+	unsigned long long v;
+
+	errno = 0;
+	if (!isdigit((unsigned char)*text) || (v = strtoull(text, &end, 10), *end) ||
+	    errno == ERANGE || v > max)
+		return fail(ps, "%s must be a whole number up to %zu, not '%s'", what, max, text);
+	*n = (size_t)v;
+	return 0;
+}
+
+/* A key is a lower-case word; anything else on a line is not ours. */
+static int is_key(const char *w)
+{
+	if (!islower((unsigned char)*w))
+		return 0;
+	for (; *w; w++)
+		if (!islower((unsigned char)*w) && !isdigit((unsigned char)*w) && *w != '_' &&
+		    *w != '-')
+			return 0;
+	return 1;
+}
+
+static int read_magic(parser *ps)
+{
+	char *key, *ver, *dot;
+	long major, minor;
+	int rc;
+
+	while ((rc = next_line(ps)) == 1 && is_empty(ps->buf.s))
+		;
+	if (rc < 0)
+		return -1;
+	if (rc == 0)
+		return fail(ps, ps->line ? "only comments: not a benchtop session file"
+					 : "empty file: not a benchtop session file");
+	if (next_word(ps, &key) != 1 || strcmp(key, MAGIC) != 0) {
+		free(ps->cause);
+		ps->cause = NULL;
+		return fail(ps, "not a benchtop session file (it would begin '%s %d.%d')", MAGIC,
+			    SESSION_FORMAT_MAJOR, SESSION_FORMAT_MINOR);
+	}
+	if (words(ps, MAGIC " MAJOR.MINOR", 1, &ver))
+		return -1;
+	dot = strchr(ver, '.');
+	if (dot)
+		*dot = '\0';
+	if (!dot || !isdigit((unsigned char)*ver) || !isdigit((unsigned char)dot[1]) ||
+	    parse_long(ver, &major) || parse_long(dot + 1, &minor))
+		return fail(ps, "the format version must be MAJOR.MINOR, like %d.%d",
+			    SESSION_FORMAT_MAJOR, SESSION_FORMAT_MINOR);
+	if (major != SESSION_FORMAT_MAJOR)
+		return fail(ps, "session format %ld.%ld; this build of benchtop reads format "
+				"%d.x only (%d.0 to %d.%d, and later %d.x)",
+			    major, minor, SESSION_FORMAT_MAJOR, SESSION_FORMAT_MAJOR,
+			    SESSION_FORMAT_MAJOR, SESSION_FORMAT_MINOR, SESSION_FORMAT_MAJOR);
+	return 0;
+}
+
+static int read_lab(parser *ps)
+{
+	const lab_ops *lab;
+	char *id;
+
+	if (ps->s)
+		return fail(ps, "a second 'lab' line");
+	if (words(ps, "lab ID", 1, &id))
+		return -1;
+	lab = lab_find(id);
+	if (!lab)
+		return fail(ps, "no bench called '%s' in this build", id);
+	if (!lab->ready)
+		return fail(ps, "the %s bench is coming, not built yet: this build cannot open "
+				"its sessions",
+			    id);
+	ps->s = session_new(lab, 0);
+	return 0;
+}
+
+static int read_seed(parser *ps)
+{
+	char *w;
+	size_t v;
+
+	if (ps->seen_seed)
+		return fail(ps, "a second 'seed' line");
+	if (words(ps, "seed N", 1, &w) || count(ps, "the seed", w, ULONG_MAX, &v))
+		return -1;
+	ps->s->seed = (unsigned long)v;
+	ps->seen_seed = 1;
+	return 0;
+}
+
+static int read_time(parser *ps)
+{
+	char *w;
+
+	if (ps->seen_time)
+		return fail(ps, "a second 'time' line");
+	if (words(ps, "time SECONDS", 1, &w) || time_ticks(ps, "the time", w, &ps->s->tick))
+		return -1;
+	ps->seen_time = 1;
+	return 0;
+}
+
+static int read_initial(parser *ps)
+{
+	const lab_ops *lab = ps->s->lab;
+	char *w[2], *err = NULL;
+	double v;
+	int i;
+
+	if (words(ps, "initial NAME VALUE", 2, w))
+		return -1;
+	i = lab_param_index(lab, w[0]);
+	if (i < 0 || i >= LAB_MAX_PARAMS)
+		return fail(ps, "the %s bench has no parameter '%s'", lab->id, w[0]);
+	if (ps->seen_initial[i])
+		return fail(ps, "parameter %s given twice", w[0]);
+	if (lab_param_parse(&lab->params[i], w[1], &v, &err)) {
+		fail(ps, "%s", err);
+		free(err);
+		return -1;
+	}
+	ps->s->initial[i] = v;
+	ps->seen_initial[i] = 1;
+	return 0;
+}
+
+static int read_log(parser *ps)
+{
+	eng_session *s = ps->s;
+	char *w, *cmd;
+	long tick;
+
+	if (next_word(ps, &w) != 1)
+		return ps->cause ? -1 : fail(ps, "too few words: the line is 'log SECONDS COMMAND'");
+	if (time_ticks(ps, "a log time", w, &tick))
+		return -1;
+	cmd = ps->cur;
+	skip_blanks(&cmd);
+	/* The writer trims commands; trim here too so a hand-edited line
+	 * reads the same. */
+	for (char *e = cmd + strlen(cmd); e > cmd && (e[-1] == ' ' || e[-1] == '\t');)
+		*--e = '\0';
+	if (!*cmd)
+		return fail(ps, "a log entry with no command");
+	if (s->nlog && tick < s->log[s->nlog - 1].tick)
+		return fail(ps, "log time %s is before the entry above it", w);
+	if (tick > s->tick)
+		return fail(ps, "log time %s is after the session's time", w);
+	session_log(s, tick, cmd);
+	return 0;
+}
+
+static int read_reading(parser *ps)
+{
+	char *w[3];
+	size_t n;
+	long tick;
+
+	if (words(ps, "reading N SECONDS \"LABEL\"", 3, w) ||
+	    count(ps, "the reading number", w[0], (size_t)-1, &n) ||
+	    time_ticks(ps, "a reading time", w[1], &tick))
+		return -1;
+	if (n != ps->s->nreadings + 1)
+		return fail(ps, "reading %zu where reading %zu was due", n, ps->s->nreadings + 1);
+	if (tick > ps->s->tick)
+		return fail(ps, "reading %zu at %s s is after the session's time", n, w[1]);
+	ps->r = reading_new(tick, w[2]);
+	return 0;
+}
+
+static int read_field(parser *ps, int numeric)
+{
+	char *w[2];
+	double v;
+
+	if (words(ps, numeric ? "num NAME NUMBER" : "word NAME TEXT", 2, w))
+		return -1;
+	if (reading_field(ps->r, w[0]))
+		return fail(ps, "field %s given twice in reading %zu", w[0], ps->s->nreadings + 1);
+	if (!numeric) {
+		reading_text(ps->r, w[0], w[1]);
+		return 0;
+	}
+	if (number(ps, w[0], w[1], &v))
+		return -1;
+	reading_num(ps->r, w[0], v);
+	return 0;
+}
+
+static int read_trace_head(parser *ps)
+{
+	char *w[3], *cols[MAX_COLS];
+	size_t ncols, nrows;
+	int rc;
+
+	for (int i = 0; i < 3; i++)
+		if ((rc = next_word(ps, &w[i])) != 1)
+			return rc < 0 ? -1 : fail(ps, "too few words: the line is "
+						      "'trace NAME NCOLS NROWS COLUMN...'");
+	if (count(ps, "the column count", w[1], MAX_COLS, &ncols) ||
+	    count(ps, "the row count", w[2], (size_t)-1 / 2, &nrows))
+		return -1;
+	if (ncols == 0)
+		return fail(ps, "a trace needs at least one column");
+	for (size_t i = 0; i < ncols; i++)
+		if ((rc = next_word(ps, &cols[i])) != 1)
+			return rc < 0 ? -1 : fail(ps, "trace %s promises %zu columns but names %zu",
+						  w[0], ncols, i);
+	if ((rc = next_word(ps, &w[1])) != 0)
+		return rc < 0 ? -1 : fail(ps, "trace %s names more than %zu columns", w[0], ncols);
+	if (reading_trace(ps->r, w[0]))
+		return fail(ps, "trace %s given twice in reading %zu", w[0], ps->s->nreadings + 1);
+	ps->t = trace_new(w[0], ncols, (const char *const *)cols);
+	ps->rows = nrows;
+	return 0;
+}
+
+/* One row of the trace being read. Rows grow the trace as they come, so a
+ * file that promises a billion rows costs nothing until it delivers them. */
+static int read_trace_row(parser *ps)
+{
+	lab_trace *t = ps->t;
+	double row[MAX_COLS];
+	char *w;
+	size_t n = 0;
+	int rc;
+
+	while ((rc = next_word(ps, &w)) == 1) {
+		if (n == t->ncols)
+			return fail(ps, "trace %s row %zu has more than %zu numbers", t->name,
+				    t->nrows + 1, t->ncols);
+		if (parse_double(w, &row[n]))
+			return fail(ps, "trace %s row %zu: '%s' is not a finite number", t->name,
+				    t->nrows + 1, w);
+		n++;
+	}
+	if (rc < 0)
+		return -1;
+	if (n < t->ncols)
+		return fail(ps, "trace %s row %zu has %zu numbers, not %zu", t->name, t->nrows + 1,
+			    n, t->ncols);
+	trace_push(t, row);
+	if (--ps->rows == 0) {
+		reading_add_trace(ps->r, t);
+		ps->t = NULL;
+	}
+	return 0;
+}
+
+static int one_of(const char *key, const char *const *list)
+{
+	for (size_t i = 0; list[i]; i++)
+		if (strcmp(key, list[i]) == 0)
+			return 1;
+	return 0;
+}
+
+static const char *const in_reading_keys[] = { "num", "word", "trace", "end", NULL };
+static const char *const top_keys[] = { "seed", "time", "initial", "log", "reading", NULL };
+
+/* A line outside any reading. */
+static int read_top(parser *ps, const char *key)
+{
+	if (strcmp(key, "lab") == 0)
+		return read_lab(ps);
+	if (strcmp(key, MAGIC) == 0)
+		return fail(ps, "a second '%s' line", MAGIC);
+	if (one_of(key, in_reading_keys))
+		return fail(ps, "'%s' outside a reading", key);
+	if (!one_of(key, top_keys))
+		return 0; /* a newer minor version's: skip it */
+	if (!ps->s)
+		return fail(ps, "'%s' before the 'lab' line", key);
+	if (strcmp(key, "seed") == 0)
+		return read_seed(ps);
+	if (strcmp(key, "time") == 0)
+		return read_time(ps);
+	if (strcmp(key, "initial") == 0)
+		return read_initial(ps);
+	if (!ps->seen_time)
+		return fail(ps, "'%s' before the 'time' line", key);
+	return strcmp(key, "log") == 0 ? read_log(ps) : read_reading(ps);
+}
+
+/* A line inside a reading. Keys that belong outside it mean the reading
+ * was never closed; keys nobody knows are a newer minor version's. */
+static int read_in_reading(parser *ps, const char *key)
+{
+	if (strcmp(key, "num") == 0)
+		return read_field(ps, 1);
+	if (strcmp(key, "word") == 0)
+		return read_field(ps, 0);
+	if (strcmp(key, "trace") == 0) {
+		if (read_trace_head(ps))
+			return -1;
+		if (ps->rows == 0) {
+			reading_add_trace(ps->r, ps->t);
+			ps->t = NULL;
+		}
+		return 0;
+	}
+	if (strcmp(key, "end") == 0) {
+		if (words(ps, "end", 0, NULL))
+			return -1;
+		session_add_reading(ps->s, ps->r);
+		ps->r = NULL;
+		return 0;
+	}
+	if (one_of(key, top_keys) || strcmp(key, "lab") == 0 || strcmp(key, MAGIC) == 0)
+		return fail(ps, "reading %zu has no 'end' before this '%s' line",
+			    ps->s->nreadings + 1, key);
+	return 0;
+}
+
+static int read_line(parser *ps)
+{
+	char *key;
+
+	if (ps->t)
+		return read_trace_row(ps);
+	if (is_empty(ps->buf.s))
+		return 0;
+	if (next_word(ps, &key) < 0)
+		return -1;
+	if (!is_key(key))
+		return fail(ps, "'%s' is not a key word (keys are lower-case words)", key);
+	return ps->r ? read_in_reading(ps, key) : read_top(ps, key);
+}
+
+/* What is missing once the text has run out. */
+static int read_finish(parser *ps)
+{
+	if (ps->t)
+		return fail(ps, "file ends inside reading %zu: trace %s has %zu of %zu rows",
+			    ps->s->nreadings + 1, ps->t->name, ps->t->nrows,
+			    ps->t->nrows + ps->rows);
+	if (ps->r)
+		return fail(ps, "file ends inside reading %zu (no 'end' line)",
+			    ps->s->nreadings + 1);
+	if (!ps->s)
+		return fail(ps, "no 'lab' line");
+	if (!ps->seen_seed)
+		return fail(ps, "no 'seed' line");
+	if (!ps->seen_time)
+		return fail(ps, "no 'time' line");
+	return 0;
+}
+
+eng_session *session_parse(const char *text, size_t len, const char *source, char **cause)
+{
+	parser ps = { .source = source, .p = text, .end = text + len };
+	int rc;
+
+	sb_init(&ps.buf);
+	if (read_magic(&ps) == 0) {
+		while ((rc = next_line(&ps)) == 1 && read_line(&ps) == 0)
+			;
+		if (rc == 0)
+			read_finish(&ps);
+	}
+	sb_free(&ps.buf);
+	trace_free(ps.t);
+	reading_free(ps.r);
+	if (ps.cause) {
+		session_free(ps.s);
+		*cause = ps.cause;
+		return NULL;
+	}
+	return ps.s;
+}
+
+/* ---------------------------------------------------------------- files */
+
+static int fail_errno(char **cause, const char *what, const char *path)
+{
+	*cause = xasprintf("%s%s%s: %s", what, *what ? " " : "", path, strerror(errno));
+	return -1;
+}
+
+/* The umask, for the mode mkstemp cannot give. Linux reports it in
+ * /proc; elsewhere umask() must be set to read it, which another thread
+ * creating a file at that instant would see, so that is the fallback. */
+static mode_t current_umask(void)
+{
+	FILE *f = fopen("/proc/self/status", "r");
+	char line[256];
+	unsigned int m;
+	mode_t old;
+
+	if (f) {
+		while (fgets(line, sizeof line, f))
+			if (sscanf(line, "Umask: %o", &m) == 1) {
+				fclose(f);
+				return (mode_t)m;
+			}
+		fclose(f);
+	}
+	old = umask(022);
+	umask(old);
+	return old;
+}
+
+static int write_all(int fd, const char *data, size_t len)
+{
+	while (len) {
+		ssize_t n = write(fd, data, len);
+
+		if (n < 0 && errno == EINTR)
+			continue;
+		if (n < 0)
+			return -1;
+		data += n;
+		len -= (size_t)n;
+	}
+	return 0;
+}
+
+/* Makes the rename itself durable. Some file systems cannot sync a
+ * directory (EINVAL); the data is already safe on those. */
+static int sync_dir(const char *path, char **cause)
+{
+	const char *slash = strrchr(path, '/');
+	char *dir = slash ? xasprintf("%.*s", (int)(slash - path) + (slash == path), path)
+			  : xstrdup(".");
+	int fd = open(dir, O_RDONLY | O_DIRECTORY), rc = 0;
+
+	if (fd >= 0) {
+		if (fsync(fd) && errno != EINVAL)
+			rc = fail_errno(cause, "cannot sync directory", dir);
+		close(fd);
+	}
+	free(dir);
+	return rc;
+}
+
+int save_atomic(const char *path, const char *data, size_t len, char **cause)
+{
+	char *tmp = xasprintf("%s.XXXXXX", path);
+	int fd = mkstemp(tmp);
+
+	if (fd < 0) {
+		fail_errno(cause, "cannot save", path);
+		free(tmp);
+		return -1;
+	}
+	if (fchmod(fd, 0644 & ~current_umask()) || write_all(fd, data, len) || fsync(fd)) {
+		fail_errno(cause, "cannot save", path);
+		close(fd);
+		goto fail;
+	}
+	if (close(fd)) {
+		fail_errno(cause, "cannot save", path);
+		goto fail;
+	}
+	if (rename(tmp, path)) {
+		fail_errno(cause, "cannot save", path);
+		goto fail;
+	}
+	free(tmp);
+	return sync_dir(path, cause);
+fail:
+	unlink(tmp);
+	free(tmp);
+	return -1;
+}
+
+int session_save(const eng_session *s, const char *path, char **cause)
+{
+	strbuf text;
+	int rc;
+
+	sb_init(&text);
+	session_format(s, &text);
+	rc = save_atomic(path, text.s, text.len, cause);
+	sb_free(&text);
+	return rc;
+}
+
+/* Reads the whole of path into b, refusing more than MAX_FILE bytes. The
+ * size is checked as it is read, not only from stat, so a pipe or a file
+ * still growing cannot get past it. */
+static int read_file(const char *path, strbuf *b, char **cause)
+{
+	int fd = open(path, O_RDONLY);
+	struct stat st;
+	char chunk[65536];
+	ssize_t n;
+
+	if (fd < 0)
+		return fail_errno(cause, "cannot open", path);
+	if (fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
+		close(fd);
+		*cause = xasprintf("cannot open %s: it is a directory", path);
+		return -1;
+	}
+	if (fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > MAX_FILE)
+		goto too_big;
+	while ((n = read(fd, chunk, sizeof chunk)) != 0) {
+		if (n < 0 && errno == EINTR)
+			continue;
+		if (n < 0) {
+			fail_errno(cause, "cannot read", path);
+			close(fd);
+			return -1;
+		}
+		if (b->len + (size_t)n > (size_t)MAX_FILE)
+			goto too_big;
+		sb_addn(b, chunk, (size_t)n);
+	}
+	close(fd);
+	return 0;
+too_big:
+	close(fd);
+	*cause = xasprintf("%s is over %ld MiB: too big for a session file", path, MAX_FILE >> 20);
+	return -1;
+}
+
+eng_session *session_load(const char *path, char **cause)
+{
+	strbuf text;
+	eng_session *s = NULL;
+
+	sb_init(&text);
+	if (read_file(path, &text, cause) == 0)
+		s = session_parse(text.s, text.len, path, cause);
+	sb_free(&text);
+	return s;
+}
