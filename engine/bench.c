@@ -142,8 +142,6 @@ static void log_words(eng_bench *b, int n, char **w)
 {
 	strbuf line;
 
-	if (b->replaying)
-		return;
 	sb_init(&line);
 	for (int i = 0; i < n; i++) {
 		if (i)

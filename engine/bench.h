@@ -28,7 +28,7 @@ typedef struct eng_bench {
 	double params[LAB_MAX_PARAMS]; /* current values */
 	enum bench_clock clock;
 	int quit;       /* `quit` was run */
-	int replaying;  /* rebuilding from a log: do not log again */
+	int replaying;  /* rebuilding from a log (which logs it again) */
 	long hold;      /* realtime: statements wait until this tick */
 	int saved;      /* set by `save`: the session is on disk as it is now */
 	char *last_save; /* path of the last `save` */

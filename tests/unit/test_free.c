@@ -1,0 +1,383 @@
+/*
+ * tests/unit/test_free.c - the free-vibration bench through the command
+ * language, against closed-form solutions:
+ *
+ *  - ideal 1, Tf 0, releases of at most 10 mm: omega_d, zeta and omega_n from
+ *    the analysis of the recorded trace within 0.5 % of
+ *    omega_n = sqrt(K a^2 / I), zeta = c / (2 sqrt(K a^2 I)),
+ *    omega_d = omega_n sqrt(1 - zeta^2), over hand-picked corners and random
+ *    draws across the parameter ranges;
+ *  - noise on: within what a careful student gets from a paper trace;
+ *  - Coulomb friction: the small-amplitude damping ratio above the large;
+ *  - the spring test's least-squares K; refusals that change nothing;
+ *  - determinism and replay of a session's log.
+ */
+#include <gsl/gsl_errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../../engine/bench.h"
+#include "../../labs/free.h"
+#include "../../saves/session_file.h"
+#include "check.h"
+
+static eng_bench *new_bench(unsigned long seed)
+{
+	char *cause = NULL;
+	eng_bench *b = bench_new(&lab_free, seed, &cause);
+
+	if (!b) {
+		printf("FAIL: bench_new: %s\n", cause);
+		exit(1);
+	}
+	return b;
+}
+
+/* Runs a script; returns its output (caller frees) or NULL on error. */
+static char *run(eng_bench *b, const char *script, char **err)
+{
+	strbuf out;
+
+	sb_init(&out);
+	if (bench_run_text(b, "test", script, 1, &out, err)) {
+		sb_free(&out);
+		return NULL;
+	}
+	return sb_take(&out);
+}
+
+/* The number after the n-th (from 0) "key": in a JSON text. */
+static double jnum(const char *json, const char *key, int n)
+{
+	char pat[64];
+	const char *p = json;
+
+	snprintf(pat, sizeof pat, "\"%s\":", key);
+	for (int i = 0; i <= n; i++) {
+		p = strstr(p, pat);
+		if (!p)
+			return NAN;
+		p += strlen(pat);
+	}
+	if (strncmp(p, "null", 4) == 0)
+		return NAN;
+	return strtod(p, NULL);
+}
+
+typedef struct rig {
+	double K, a, b, M, L, mbar, mstylus, mspring, c, drum;
+} rig;
+
+static double rig_inertia(const rig *r)
+{
+	return r->mbar * r->L * r->L / 3 + r->M * r->b * r->b + r->mstylus * r->L * r->L +
+	       r->mspring * r->a * r->a / 3;
+}
+
+static char *rig_script(const rig *r, double release)
+{
+	/* a and b go to the pivot first so that any new L holds them */
+	return xasprintf("set ideal 1; set Tf 0; set a 0.05; set b 0.05\n"
+			 "set L %.10g; set a %.10g; set b %.10g\n"
+			 "set K %.10g; set M %.10g; set mbar %.10g; set mstylus %.10g\n"
+			 "set mspring %.10g; set c %.10g; set drum %.10g\n"
+			 "release %.10g; wait %.10g; record\n",
+			 r->L, r->a, r->b, r->K, r->M, r->mbar, r->mstylus, r->mspring, r->c,
+			 r->drum, release, 300 / r->drum + 0.5);
+}
+
+/* Runs one rig ideal and compares the analysis with the closed form. */
+static int ideal_case(const rig *r, const char *name, double tol)
+{
+	eng_bench *b = new_bench(3);
+	char *err = NULL, *script = rig_script(r, 10), *out = run(b, script, &err), *json;
+	double I = rig_inertia(r), ka2 = r->K * r->a * r->a;
+	double wn = sqrt(ka2 / I), zeta = r->c / (2 * sqrt(ka2 * I)), wd = wn * sqrt(1 - zeta * zeta);
+	int ok = 1;
+
+	if (!check(out != NULL, "%s: script runs (%s)", name, err ? err : "ok")) {
+		free(err);
+		free(script);
+		bench_free(b);
+		return 0;
+	}
+	json = run(b, "analyze --json", &err);
+	ok &= check_rel(jnum(json, "omega_d", 0), wd, tol, "%s: omega_d", name);
+	ok &= check_rel(jnum(json, "zeta", 0), zeta, tol, "%s: zeta (%.4f)", name, zeta);
+	ok &= check_rel(jnum(json, "omega_n", 0), wn, tol, "%s: omega_n", name);
+	ok &= check_rel(jnum(json, "omega_n_theory", 0), wn, 1e-9, "%s: omega_n_theory is sqrt(K a^2/I)",
+			name);
+	free(json);
+	free(out);
+	free(script);
+	bench_free(b);
+	return ok;
+}
+
+static void test_ideal_corners(void)
+{
+	static const struct {
+		const char *name;
+		rig r;
+	} cases[] = {
+		{ "defaults", { 2000, 0.5, 0.6, 0, 0.75, 1.77, 0.05, 0.15, 0.22, 50 } },
+		{ "1 kg at b", { 2000, 0.5, 0.6, 1.0, 0.75, 1.77, 0.05, 0.15, 0.22, 50 } },
+		{ "soft spring K=200", { 200, 0.6, 0.6, 0, 0.75, 1.77, 0.05, 0.15, 0.02, 25 } },
+		{ "stiff spring K=20000, M=5", { 20000, 0.5, 0.6, 5, 0.75, 1.77, 0.05, 0.15, 2, 50 } },
+		{ "long heavy bar", { 5000, 1.0, 1.4, 2, 1.5, 10, 0.1, 0.5, 1, 100 } },
+		{ "short light bar", { 1000, 0.2, 0.25, 0.5, 0.3, 0.2, 0, 0, 0.005, 50 } },
+		{ "zeta 0.1", { 2000, 0.5, 0.6, 0, 0.75, 1.77, 0.05, 0.15, 2.73, 100 } },
+		{ "very light damping", { 2000, 0.5, 0.6, 0, 0.75, 1.77, 0.05, 0.15, 0.005, 50 } },
+	};
+
+	for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++)
+		ideal_case(&cases[i].r, cases[i].name, 0.005);
+	{
+		/* No damping at all: nothing to be relative to, so absolute. */
+		eng_bench *b = new_bench(3);
+		char *err = NULL, *out = run(b, "set ideal 1; set Tf 0; set c 0; release 10; wait 6.5; "
+					       "record; analyze --json", &err);
+
+		check(out && fabs(jnum(out, "zeta", 0)) < 2e-5, "c 0: zeta %.2g is zero to 2e-5",
+		      out ? jnum(out, "zeta", 0) : NAN);
+		free(out);
+		bench_free(b);
+	}
+}
+
+static double draw(double lo, double hi, int logscale)
+{
+	double u = rand() / (RAND_MAX + 1.0);
+
+	return logscale ? lo * pow(hi / lo, u) : lo + (hi - lo) * u;
+}
+
+/* Random rigs across the ranges, kept to what a drum of paper can show:
+ * zeta up to 0.15 and at least 6 cycles on 300 mm of paper. */
+static void test_ideal_random(void)
+{
+	int done = 0, tries = 0;
+
+	srand(2026);
+	while (done < 24 && tries < 10000) {
+		rig r;
+		double I, wn, zeta, fd;
+		char name[64];
+
+		tries++;
+		r.L = draw(0.3, 1.5, 0);
+		r.a = draw(0.05, r.L, 0);
+		r.b = draw(0.05, r.L, 0);
+		r.K = draw(200, 20000, 1);
+		r.M = draw(0, 5, 0);
+		r.mbar = draw(0.2, 10, 1);
+		r.mstylus = draw(0, 0.5, 0);
+		r.mspring = draw(0, 2, 0);
+		I = rig_inertia(&r);
+		wn = sqrt(r.K * r.a * r.a / I);
+		r.c = draw(1e-3, 0.15, 1) * 2 * sqrt(r.K * r.a * r.a * I);
+		zeta = r.c / (2 * sqrt(r.K * r.a * r.a * I));
+		if (r.c > 100)
+			continue;
+		fd = wn * sqrt(1 - zeta * zeta) / (2 * M_PI);
+		/* a drum speed that puts 6 to 60 cycles on the paper */
+		r.drum = fmin(200, fmax(5, 300 * fd / draw(6, 60, 1)));
+		if (300 * fd / r.drum < 6 || 300 * fd / r.drum > 400)
+			continue;
+		snprintf(name, sizeof name, "random rig %d (wn %.1f rad/s)", done + 1, wn);
+		ideal_case(&r, name, 0.005);
+		done++;
+	}
+	check(done == 24, "24 random rigs drawn (%d)", done);
+}
+
+/* Noise and the rig's imperfections on, friction off: what a careful
+ * student reads off the paper, against the textbook formulas. */
+static void test_noisy(void)
+{
+	for (unsigned long seed = 1; seed <= 5; seed++) {
+		eng_bench *b = new_bench(seed);
+		char *err = NULL, *out, *json;
+		rig r = { 2000, 0.5, 0.6, 0.4, 0.75, 1.77, 0.05, 0.15, 0.22, 50 };
+		double I = rig_inertia(&r), ka2 = r.K * r.a * r.a;
+		double wn = sqrt(ka2 / I), zeta = r.c / (2 * sqrt(ka2 * I));
+
+		out = run(b, "set Tf 0; set M 0.4; release 15; wait 7; record", &err);
+		check(out != NULL, "noisy run (seed %lu) %s", seed, err ? err : "");
+		json = run(b, "analyze --json", &err);
+		check_rel(jnum(json, "omega_d", 0), wn * sqrt(1 - zeta * zeta), 0.015,
+			  "noise on, seed %lu: omega_d within 1.5%%", seed);
+		check_rel(jnum(json, "omega_n", 0), wn, 0.015, "noise on, seed %lu: omega_n within 1.5%%",
+			  seed);
+		check_rel(jnum(json, "zeta", 0), zeta, 0.10, "noise on, seed %lu: zeta within 10%%", seed);
+		check(jnum(json, "cycles", 0) >= 20, "noise on, seed %lu: %g cycles measured", seed,
+		      jnum(json, "cycles", 0));
+		free(out);
+		free(json);
+		bench_free(b);
+	}
+}
+
+static void test_coulomb(void)
+{
+	for (int ideal = 0; ideal <= 1; ideal++) {
+		eng_bench *b = new_bench(11);
+		char *err = NULL, *script = xasprintf("set ideal %d; release 15; wait 7; record", ideal);
+		char *out = run(b, script, &err), *json = run(b, "analyze --json", &err);
+		double zl = jnum(json, "zeta_large_amplitude", 0), zs = jnum(json, "zeta_small_amplitude", 0);
+
+		check(out && zl > 0 && zs > 1.3 * zl,
+		      "Tf 0.025 (ideal %d): nu from small swings %.4f is well above nu from large %.4f",
+		      ideal, zs, zl);
+		free(script);
+		free(out);
+		free(json);
+		bench_free(b);
+	}
+}
+
+static void test_dead_band(void)
+{
+	eng_bench *b = new_bench(1);
+	char *err = NULL, *out = run(b, "set noise 0; set Tf 0.5; release 0.5; wait 1", &err);
+
+	check(out && strstr(out, "friction holds it"), "a pull-down inside the dead band stays put");
+	free(out);
+	out = run(b, "record", &err);
+	check(out && strstr(out, "tip +0.50 mm"), "and the stylus is still at +0.50 mm");
+	free(out);
+	bench_free(b);
+}
+
+static void test_spring(void)
+{
+	for (int ideal = 0; ideal <= 1; ideal++) {
+		eng_bench *b = new_bench(5);
+		strbuf s;
+		char *err = NULL, *out, *json;
+
+		sb_init(&s);
+		sb_printf(&s, "set ideal %d; set K 3500\n", ideal);
+		for (int i = 1; i <= 10; i++)
+			sb_printf(&s, "hang %.1f; record\n", 0.5 * i);
+		out = run(b, s.s, &err);
+		json = run(b, "analyze --json", &err);
+		check(out != NULL, "spring test script runs");
+		check_rel(jnum(json, "K", 0), 3500, ideal ? 1e-9 : 0.03,
+			  "spring test (ideal %d): K from the least-squares line", ideal);
+		check(jnum(json, "points", 0) == 10, "spring test: 10 points");
+		free(out);
+		free(json);
+		sb_free(&s);
+		bench_free(b);
+	}
+}
+
+static void refuse(eng_bench *b, const char *stmt, const char *want)
+{
+	strbuf out;
+	char *err = NULL;
+	size_t before = b->sess->nlog;
+	int rc;
+
+	sb_init(&out);
+	rc = bench_exec(b, stmt, &out, &err);
+	check(rc == -1 && err && strstr(err, want) && b->sess->nlog == before,
+	      "'%s' is refused with a message naming '%s' and nothing logged (%s)", stmt, want,
+	      err ? err : "no error");
+	free(err);
+	sb_free(&out);
+}
+
+static void test_refusals(void)
+{
+	eng_bench *b = new_bench(1);
+	char *err = NULL, *out;
+
+	refuse(b, "set K 99999", "200 to 20000");
+	refuse(b, "set K nan", "number");
+	refuse(b, "set K inf", "number");
+	refuse(b, "set K 1e999", "number");
+	refuse(b, "set K abc", "number");
+	refuse(b, "set K", "usage");
+	refuse(b, "set noise 2", "0 or 1");
+	refuse(b, "set a 1.0", "beyond L");
+	refuse(b, "set Q 3", "unknown parameter");
+	refuse(b, "release 0", "release takes");
+	refuse(b, "release 200", "release takes");
+	refuse(b, "release x", "number");
+	refuse(b, "hang 9", "0 to 5");
+	refuse(b, "wait -1", "0 to");
+	refuse(b, "frobnicate", "unknown command");
+	refuse(b, "record \"open", "quote");
+	out = run(b, "get K; get a", &err);
+	check(out && strstr(out, "K = 2000 N/m") && strstr(out, "a = 0.5 m"),
+	      "after the refusals K and a are as before");
+	free(out);
+	/* a script stops at its first bad line and names it */
+	out = run(b, "set M 0.2\nset M 0.4; set M -1\nset M 0.6", &err);
+	check(!out && err && strncmp(err, "test:2: ", 8) == 0, "bad line reported as SOURCE:LINE (%s)",
+	      err);
+	free(err);
+	err = NULL;
+	out = run(b, "get M", &err);
+	check(out && strstr(out, "M = 0.4 kg"), "statements before the bad one took effect");
+	free(out);
+	bench_free(b);
+}
+
+static char *session_text(eng_bench *b)
+{
+	strbuf s;
+
+	sb_init(&s);
+	session_format(b->sess, &s);
+	return sb_take(&s);
+}
+
+static const char demo[] = "hang 1; record; hang 2; record; hang 0\n"
+			   "set M 0.4; release 15; wait 3; record \"first look\"\n"
+			   "wait 4; record; set M 0.8; release 12; wait 7; record\n";
+
+static void test_determinism(void)
+{
+	eng_bench *a = new_bench(77), *b = new_bench(77), *c = new_bench(78), *r;
+	char *err = NULL, *oa = run(a, demo, &err), *ob = run(b, demo, &err), *oc = run(c, demo, &err);
+	char *ta = session_text(a), *tb = session_text(b), *tc = session_text(c), *tr;
+
+	check(oa && ob && strcmp(oa, ob) == 0, "same script and seed: identical output");
+	check(strcmp(ta, tb) == 0, "same script and seed: identical session text");
+	check(strcmp(ta, tc) != 0, "another seed gives another session (noise is seeded)");
+	r = bench_from_session(a->sess, &err);
+	check(r != NULL, "session replays from its log (%s)", r ? "ok" : err);
+	if (r) {
+		tr = session_text(r);
+		check(strcmp(ta, tr) == 0, "the replayed session is identical to the original");
+		free(tr);
+		bench_free(r);
+	}
+	free(oa);
+	free(ob);
+	free(oc);
+	free(ta);
+	free(tb);
+	free(tc);
+	bench_free(a);
+	bench_free(b);
+	bench_free(c);
+}
+
+int main(void)
+{
+	gsl_set_error_handler_off();
+	test_ideal_corners();
+	test_ideal_random();
+	test_noisy();
+	test_coulomb();
+	test_dead_band();
+	test_spring();
+	test_refusals();
+	test_determinism();
+	return check_done();
+}
