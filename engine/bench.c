@@ -177,7 +177,7 @@ static int find_param(eng_bench *b, const char *name, char **cause)
 
 		sb_init(&names);
 		list_names(b->lab, &names);
-		*cause = xasprintf("unknown parameter '%s'; the %s bench has %s", name, b->lab->id,
+		*cause = xasprintf("unknown parameter '%.40s'; the %s bench has %s", name, b->lab->id,
 				   names.s);
 		sb_free(&names);
 	}
@@ -320,7 +320,7 @@ static int do_seed(eng_bench *b, int n, char **w, strbuf *out, char **cause)
 	if (nargs(n, 1, 1, "seed", "N", cause))
 		return -1;
 	if (parse_long(w[1], &v) || v < 0) {
-		*cause = xasprintf("seed takes a whole number from 0, not '%s'", w[1]);
+		*cause = xasprintf("seed takes a whole number from 0, not '%.40s'", w[1]);
 		return -1;
 	}
 	if (b->sess->tick || b->sess->nlog || b->sess->nreadings) {
@@ -408,7 +408,7 @@ int bench_exec(eng_bench *b, const char *stmt, strbuf *out, char **cause)
 		if (nargs(n, 1, 1, w[0], "SECONDS", cause)) {
 			rc = -1;
 		} else if (parse_double(w[1], &v)) {
-			*cause = xasprintf("%s takes a number of seconds, not '%s'", w[0], w[1]);
+			*cause = xasprintf("%s takes a number of seconds, not '%.40s'", w[0], w[1]);
 			rc = -1;
 		} else if (at && lround(v * LAB_TICKS_PER_S) < b->sess->tick) {
 			*cause = xasprintf("it is already t=%.3f s, past %s",
@@ -458,7 +458,7 @@ int bench_exec(eng_bench *b, const char *stmt, strbuf *out, char **cause)
 	} else if ((a = lab_action_index(b->lab, w[0])) >= 0) {
 		rc = do_action(b, a, n, w, out, cause);
 	} else {
-		*cause = xasprintf("unknown command '%s' (help lists them)", w[0]);
+		*cause = xasprintf("unknown command '%.40s' (help lists them)", w[0]);
 		rc = -1;
 	}
 	cmd_free_words(n, w);
@@ -543,5 +543,5 @@ void bench_help(const lab_ops *lab, const char *topic, strbuf *out)
 		sb_addc(out, '\n');
 		return;
 	}
-	sb_printf(out, "no help on '%s': help lists the commands, params the parameters\n", topic);
+	sb_printf(out, "no help on '%.40s': help lists the commands, params the parameters\n", topic);
 }

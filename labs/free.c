@@ -327,7 +327,7 @@ static int free_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, 
 
 	(void)argc;
 	if (parse_double(argv[0], &v)) {
-		*cause = xasprintf("%s takes a number, not '%s'", free_actions[i].name, argv[0]);
+		*cause = xasprintf("%s takes a number, not '%.40s'", free_actions[i].name, argv[0]);
 		return -1;
 	}
 	if (i == 0)

@@ -81,21 +81,21 @@ int lab_param_parse(const lab_param *p, const char *text, double *value, char **
 		sb_init(&names);
 		for (size_t i = 0; p->choices && p->choices[i]; i++)
 			sb_printf(&names, "%s%s", i ? ", " : "", p->choices[i]);
-		*cause = xasprintf("%s is one of %s, not '%s'", p->name, names.s, text);
+		*cause = xasprintf("%s is one of %s, not '%.40s'", p->name, names.s, text);
 		sb_free(&names);
 		return -1;
 	}
 	if (parse_double(text, &v)) {
-		*cause = xasprintf("%s takes a number from %g to %g %s, not '%s'", p->name, p->min,
+		*cause = xasprintf("%s takes a number from %g to %g %s, not '%.40s'", p->name, p->min,
 				   p->max, p->unit, text);
 		return -1;
 	}
 	if (p->kind == LAB_SWITCH && v != 0 && v != 1) {
-		*cause = xasprintf("%s is a switch: 0 or 1, not '%s'", p->name, text);
+		*cause = xasprintf("%s is a switch: 0 or 1, not '%.40s'", p->name, text);
 		return -1;
 	}
 	if (v < p->min || v > p->max) {
-		*cause = xasprintf("%s must be from %g to %g %s; %s is out of range", p->name,
+		*cause = xasprintf("%s must be from %g to %g %s; %.40s is out of range", p->name,
 				   p->min, p->max, p->unit, text);
 		return -1;
 	}
