@@ -32,7 +32,7 @@
 #define DRUM_TAU 0.17        /* s: drum reaches 95 % speed in 0.5 s */
 #define DRUM_RIPPLE 0.01     /* relative speed ripple, once per revolution */
 #define PEN_HALF_WIDTH 0.15  /* mm: half the 0.3 mm burnt line */
-#define PEN_STEP 0.05        /* mm of paper between kept trace points */
+#define PEN_STEP 0.025       /* mm of paper at least between kept trace points */
 #define GAP_PER_MM (1.0 / 150.0)
 #define AIR_QUADRATIC 0.01   /* N m s^2/rad^2 */
 #define RELEASE_JITTER 0.05  /* of the peak velocity */

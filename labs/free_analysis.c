@@ -61,7 +61,9 @@ static spring_fit fit_spring(const eng_session *s)
 		const lab_reading *r = s->readings[i];
 		double load = reading_get(r, "load_kg", NAN), ext = reading_get(r, "ext_mm", NAN);
 
-		if (isfinite(load) && isfinite(ext) && load > 0) {
+		/* A trace recorded with the hanger still loaded is a vibration
+		 * case, not another point of the spring test. */
+		if (isfinite(load) && isfinite(ext) && load > 0 && !reading_trace(r, "paper")) {
 			x[n] = ext / 1000;
 			y[n] = load * G_ACC;
 			n++;

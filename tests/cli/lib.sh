@@ -1,0 +1,19 @@
+# tests/cli/lib.sh - helpers for the command-line tests: pass/fail lines
+# that tests/run-tests.sh counts, and a scratch directory that goes away.
+# Sourced by the scripts in tests/cli and tests/tui.
+: "${BENCHTOP:=$(pwd)/benchtop}"
+T=$(mktemp -d "${TMPDIR:-/tmp}/benchtop-test.XXXXXX")
+export HOME="$T/home" XDG_DATA_HOME="$T/data"
+mkdir -p "$HOME" "$XDG_DATA_HOME"
+trap 'rm -rf "$T"' EXIT
+failures=0
+
+pass() { echo "PASS: $*"; }
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+# ok CONDITION-COMMAND... -- DESCRIPTION: passes when the command succeeds
+ok() {
+	desc=$1
+	shift
+	if "$@"; then pass "$desc"; else fail "$desc"; fi
+}
+finish() { [ "$failures" -eq 0 ]; }
