@@ -1,0 +1,62 @@
+#!/bin/sh
+# tests/bench.sh BUILD PROG - the figures `make bench` prints: the free
+# bench's model speed against real time, a whole experiment in `benchtop
+# run`, and what the screen costs a remote user (start-up to the first
+# frame, peak memory, terminal bytes/s and CPU while the trace animates and
+# while nothing moves), measured with ../shared/tools/ttymeter. Medians of
+# several runs; a shared machine makes any one run noisy.
+build=${1:-build}
+prog=${2:-./benchtop}
+case $prog in /*) ;; *) prog=$(pwd)/$prog ;; esac
+meter=${TTYMETER:-$(pwd)/../shared/tools/ttymeter}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+export HOME=$tmp XDG_DATA_HOME=$tmp
+
+median() { sort -n | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
+
+echo "== engine: the free bench's model (targets: 20000 x real time with 1 kHz output)"
+"$build/tests/bench_free" 600
+
+echo "== benchtop run: spring test, six masses, analysis (one process each)"
+script=$tmp/exp.txt
+{
+	for m in 0.5 1 1.5 2 2.5 3 3.5 4 4.5 5; do echo "hang $m; record"; done
+	echo "hang 0"
+	for m in 0 0.2 0.4 0.6 0.8 1.0; do echo "set M $m; release 15; wait 6.5; record"; done
+	echo "analyze"
+} >"$script"
+for i in 1 2 3 4 5 6 7; do
+	s=$(date +%s%N)
+	"$prog" run free -f "$script" -o "$tmp/exp.bts" >/dev/null
+	e=$(date +%s%N)
+	echo $(((e - s) / 1000000))
+done | median | sed 's/^/  whole experiment (39 s simulated): median ms = /'
+
+if [ ! -x "$meter" ] && [ ! -f "$meter" ]; then
+	echo "== screen: skipped ($meter not found; set TTYMETER)"
+	exit 0
+fi
+echo "== screen at 80x24 over a pseudo-terminal (targets: first frame 50 ms, 10 MB,"
+echo "   animating <= 2500 B/s and 1% CPU, idle <= 100 B/s)"
+for i in 1 2 3 4 5; do
+	python3 "$meter" --seconds 1 --after 0.5 -- "$prog" --new free 2>/dev/null
+done >"$tmp/start.txt"
+printf '  first frame, median s: '
+sed 's/.*first_output_s=\([0-9.]*\).*/\1/' "$tmp/start.txt" | median
+printf '  peak memory, median kB: '
+sed 's/.*peak_rss_kb=\([0-9]*\).*/\1/' "$tmp/start.txt" | median
+for i in 1 2 3; do
+	python3 "$meter" --seconds 5 --after 1.5 --keys ':release 15\r' -- "$prog" --new free 2>/dev/null
+done >"$tmp/anim.txt"
+printf '  trace animating (release 15), median bytes/s: '
+sed 's/.*bytes_per_s=\([0-9]*\).*/\1/' "$tmp/anim.txt" | median
+printf '  trace animating, median CPU %%: '
+sed 's/.*cpu_pct=\([0-9.]*\).*/\1/' "$tmp/anim.txt" | median
+for i in 1 2 3; do
+	python3 "$meter" --seconds 5 --after 1.5 -- "$prog" --new free 2>/dev/null
+done >"$tmp/idle.txt"
+printf '  nothing moving, median bytes/s: '
+sed 's/.*bytes_per_s=\([0-9]*\).*/\1/' "$tmp/idle.txt" | median
+printf '  nothing moving, median CPU %%: '
+sed 's/.*cpu_pct=\([0-9.]*\).*/\1/' "$tmp/idle.txt" | median
