@@ -430,9 +430,12 @@ static int read_magic(parser *ps)
 		;
 	if (rc < 0)
 		return -1;
+	if (rc == 0 && ps->line == 0) {
+		ps->line = 1; /* an empty file still has a first line to point at */
+		return fail(ps, "empty file: not a benchtop session file");
+	}
 	if (rc == 0)
-		return fail(ps, ps->line ? "only comments: not a benchtop session file"
-					 : "empty file: not a benchtop session file");
+		return fail(ps, "only comments: not a benchtop session file");
 	if (next_word(ps, &key) != 1 || strcmp(key, MAGIC) != 0) {
 		free(ps->cause);
 		ps->cause = NULL;
@@ -449,10 +452,10 @@ static int read_magic(parser *ps)
 		return fail(ps, "the format version must be MAJOR.MINOR, like %d.%d",
 			    SESSION_FORMAT_MAJOR, SESSION_FORMAT_MINOR);
 	if (major != SESSION_FORMAT_MAJOR)
-		return fail(ps, "session format %ld.%ld; this build of benchtop reads format "
-				"%d.x only (%d.0 to %d.%d, and later %d.x)",
+		return fail(ps, "session format %ld.%ld: this build of benchtop reads format "
+				"%d.x only (it writes %d.%d)",
 			    major, minor, SESSION_FORMAT_MAJOR, SESSION_FORMAT_MAJOR,
-			    SESSION_FORMAT_MAJOR, SESSION_FORMAT_MINOR, SESSION_FORMAT_MAJOR);
+			    SESSION_FORMAT_MINOR);
 	return 0;
 }
 
@@ -639,8 +642,8 @@ static int read_trace_row(parser *ps)
 	if (rc < 0)
 		return -1;
 	if (n < t->ncols)
-		return fail(ps, "trace %s row %zu has %zu numbers, not %zu", t->name, t->nrows + 1,
-			    n, t->ncols);
+		return fail(ps, "trace %s row %zu is short: %zu numbers are due, %zu given",
+			    t->name, t->nrows + 1, t->ncols, n);
 	trace_push(t, row);
 	if (--ps->rows == 0) {
 		reading_add_trace(ps->r, t);
@@ -724,6 +727,11 @@ static int read_line(parser *ps)
 		return 0;
 	if (next_word(ps, &key) < 0)
 		return -1;
+	/* The likely way to get numbers here is a trace with more rows than
+	 * its 'trace' line promised; say so rather than "not a key". */
+	if (!is_key(key) && ps->r && key[0] && strchr("0123456789+-.", key[0]))
+		return fail(ps, "a row of numbers outside a trace (does a trace above have more "
+				"rows than its 'trace' line says?)");
 	if (!is_key(key))
 		return fail(ps, "'%s' is not a key word (keys are lower-case words)", key);
 	return ps->r ? read_in_reading(ps, key) : read_top(ps, key);
