@@ -348,7 +348,6 @@ static int free_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, 
 /* The stylus burns: keep the point, bin it for the screen. */
 static void pen(lab_model *m, double y_mm, double dx)
 {
-	double row[2];
 	size_t bin;
 
 	if (m->noise) {
@@ -363,8 +362,8 @@ static void pen(lab_model *m, double y_mm, double dx)
 		y_mm += noise_uniform(m->rng_pen, PEN_HALF_WIDTH);
 	}
 	if (m->last_kept < 0 || m->paper - m->last_kept >= PEN_STEP - 1e-9) {
-		row[0] = m->paper;
-		row[1] = y_mm;
+		double row[2] = { m->paper, y_mm };
+
 		trace_push(m->trace, row);
 		m->last_kept = m->paper;
 	}

@@ -83,7 +83,7 @@ static int place_extremum(const double *x, const double *y, size_t lo, size_t hi
 			  extremum *e)
 {
 	size_t best = lo, n = 0;
-	double sx = 0, w, X[4096], Y[4096], c0, c1, c2;
+	double w, X[4096], Y[4096], c0, c1, c2;
 
 	for (size_t i = lo; i < hi; i++)
 		if (sign * y[i] > sign * y[best])
@@ -93,10 +93,8 @@ static int place_extremum(const double *x, const double *y, size_t lo, size_t hi
 		if (fabs(x[i] - x[best]) <= w) {
 			X[n] = x[i] - x[best];
 			Y[n] = y[i];
-			sx += X[n];
 			n++;
 		}
-	(void)sx;
 	if (n < 3 || best == lo || best == hi - 1) {
 		e->x = x[best];
 		e->y = y[best];
