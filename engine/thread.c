@@ -1,0 +1,500 @@
+/*
+ * engine/thread.c - the real-time engine thread. See thread.h.
+ *
+ * DESIGN
+ * One mutex guards everything the two threads share: the statement queue,
+ * the output queue, the published snapshot, the clock controls and the
+ * pending call. The bench itself is touched only by the engine thread (and
+ * by the caller again after eng_thread_stop has joined it), so the model is
+ * advanced and commands run with the mutex released: the screen thread never
+ * waits for an integration step, only for a memcpy.
+ *
+ * Time: every wake turns the monotonic wall time since the last wake into
+ * ticks, carrying the fraction so that 20 fps of 7.3 ms wakes still add up
+ * to real time. A pause or a new scale takes effect from the wake that sees
+ * it; the time before it is counted at the old rate. A stall (a suspended
+ * process, a swapped-out machine) is not caught up beyond CATCHUP_S, so the
+ * bench does not spend seconds integrating while the screen freezes.
+ */
+#include "thread.h"
+
+#include <errno.h>
+#include <math.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#define WAKE_NS 10000000L  /* 10 ms between wakes */
+#define CATCHUP_S 0.5      /* most wall time one wake makes up for */
+#define OUTPUT_KEEP 256    /* unread messages kept; older ones go */
+#define SCALE_MIN 0.1
+#define SCALE_MAX 10.0
+
+struct outmsg {
+	char *text;
+	int error;
+};
+
+struct eng_thread {
+	pthread_t tid;
+	pthread_mutex_t mu;
+	pthread_cond_t wake; /* the engine: a line, a call, a stop */
+	pthread_cond_t done; /* a caller of eng_thread_call */
+	eng_bench *b;
+	enum bench_clock old_clock;
+
+	/* shared, under mu */
+	int stop;
+	int paused;
+	double scale;
+	char **q; /* statements waiting to run, oldest first */
+	size_t nq, capq;
+	struct outmsg *out;
+	size_t nout, capout;
+	eng_snapshot snap;
+	int (*call_fn)(eng_bench *b, void *ctx);
+	void *call_ctx;
+	int call_rc;
+	unsigned long call_seq, call_done; /* calls asked for, answered */
+
+	/* the engine thread's own */
+	struct timespec last;
+	double frac;    /* ticks owed but not yet whole */
+	int failed;     /* the model diverged: the clock stays stopped */
+};
+
+static double clamp_scale(double s)
+{
+	if (!(s >= SCALE_MIN)) /* also NaN */
+		return SCALE_MIN;
+	return s > SCALE_MAX ? SCALE_MAX : s;
+}
+
+static double elapsed_s(const struct timespec *a, const struct timespec *b)
+{
+	return (double)(b->tv_sec - a->tv_sec) + (double)(b->tv_nsec - a->tv_nsec) * 1e-9;
+}
+
+/* Caller holds mu. */
+static void push_output(eng_thread *t, const char *text, int error)
+{
+	size_t len = strlen(text);
+
+	while (len && text[len - 1] == '\n')
+		len--;
+	if (!len)
+		return;
+	if (t->nout == OUTPUT_KEEP) {
+		free(t->out[0].text);
+		memmove(t->out, t->out + 1, (t->nout - 1) * sizeof *t->out);
+		t->nout--;
+	}
+	if (t->nout == t->capout) {
+		t->capout = t->capout ? 2 * t->capout : 8;
+		t->out = xrealloc(t->out, t->capout * sizeof *t->out);
+	}
+	t->out[t->nout].text = xmalloc(len + 1);
+	memcpy(t->out[t->nout].text, text, len);
+	t->out[t->nout].text[len] = '\0';
+	t->out[t->nout].error = error;
+	t->nout++;
+}
+
+/* Caller holds mu. Drops what is queued: after an error the rest of a line
+ * must not run, as in a script. */
+static void clear_queue(eng_thread *t)
+{
+	for (size_t i = 0; i < t->nq; i++)
+		free(t->q[i]);
+	t->nq = 0;
+}
+
+/* Whether the next queued statement may run now; the caller holds mu. */
+static int ready(eng_thread *t)
+{
+	eng_bench *b = t->b;
+
+	if (!t->nq)
+		return 0;
+	if (b->sess->tick < b->hold)
+		return 0;
+	return !b->lab->busy || !b->lab->busy(b->model);
+}
+
+/* Runs the statements whose turn has come. mu is held on entry and exit and
+ * released around bench_exec, which may write a file (save). */
+static void run_ready(eng_thread *t)
+{
+	strbuf out;
+
+	sb_init(&out);
+	while (ready(t)) {
+		char *stmt = t->q[0], *cause = NULL;
+		int rc;
+
+		memmove(t->q, t->q + 1, (t->nq - 1) * sizeof *t->q);
+		t->nq--;
+		pthread_mutex_unlock(&t->mu);
+		rc = bench_exec(t->b, stmt, &out, &cause);
+		pthread_mutex_lock(&t->mu);
+		push_output(t, out.s, 0);
+		sb_clear(&out);
+		if (rc) {
+			push_output(t, cause ? cause : "failed", 1);
+			clear_queue(t);
+		}
+		free(cause);
+		free(stmt);
+		if (t->b->quit)
+			clear_queue(t);
+	}
+	sb_free(&out);
+}
+
+/* Advances n ticks, stopping at each tick where a held statement falls due
+ * so that it takes effect exactly there. mu is held on entry and exit. */
+static void advance(eng_thread *t, long n)
+{
+	eng_bench *b = t->b;
+
+	run_ready(t);
+	while (n > 0 && !t->failed) {
+		long step = n;
+		char *cause = NULL;
+		int rc;
+
+		if (t->nq && b->hold > b->sess->tick && b->hold - b->sess->tick < step)
+			step = b->hold - b->sess->tick;
+		else if (t->nq && b->sess->tick >= b->hold)
+			step = 1; /* held by busy: look again every tick */
+		pthread_mutex_unlock(&t->mu);
+		rc = bench_advance(b, step, &cause);
+		pthread_mutex_lock(&t->mu);
+		if (rc) {
+			t->failed = 1;
+			push_output(t, cause ? cause : "the model diverged", 1);
+			free(cause);
+			clear_queue(t);
+			break;
+		}
+		n -= step;
+		run_ready(t);
+	}
+}
+
+/* Fills the snapshot outside the lock, then swaps it in. mu is held. */
+static void publish(eng_thread *t, eng_snapshot *s)
+{
+	eng_bench *b = t->b;
+
+	pthread_mutex_unlock(&t->mu);
+	memset(&s->view, 0, sizeof s->view);
+	b->lab->view(b->model, &s->view);
+	s->tick = b->sess->tick;
+	memcpy(s->params, b->params, sizeof s->params);
+	s->nreadings = b->sess->nreadings;
+	s->quit = b->quit;
+	s->failed = t->failed;
+	pthread_mutex_lock(&t->mu);
+	s->serial = t->snap.serial + 1;
+	s->paused = t->paused;
+	s->scale = t->scale;
+	s->pending = t->nq;
+	t->snap = *s;
+}
+
+static void *engine_main(void *arg)
+{
+	eng_thread *t = arg;
+	eng_snapshot *s = xmalloc(sizeof *s);
+	int paused, was_paused;
+	double scale;
+
+	pthread_mutex_lock(&t->mu);
+	paused = was_paused = t->paused;
+	scale = t->scale;
+	while (!t->stop) {
+		struct timespec now, until;
+		double dt;
+		long n;
+
+		clock_gettime(CLOCK_MONOTONIC, &now);
+		dt = elapsed_s(&t->last, &now);
+		t->last = now;
+		if (dt > CATCHUP_S)
+			dt = CATCHUP_S;
+		/* The time since the last wake ran at the rate in force then. */
+		if (!paused && !t->failed && dt > 0) {
+			double want = dt * scale * LAB_TICKS_PER_S + t->frac;
+
+			n = (long)floor(want);
+			t->frac = want - (double)n;
+		} else {
+			n = 0;
+		}
+		paused = t->paused;
+		scale = t->scale;
+		if (paused != was_paused)
+			t->frac = 0;
+		was_paused = paused;
+		advance(t, n);
+		if (t->call_seq != t->call_done) {
+			int (*fn)(eng_bench *, void *) = t->call_fn;
+			void *ctx = t->call_ctx;
+			int rc;
+
+			pthread_mutex_unlock(&t->mu);
+			rc = fn(t->b, ctx);
+			pthread_mutex_lock(&t->mu);
+			t->call_rc = rc;
+			t->call_done = t->call_seq;
+			pthread_cond_broadcast(&t->done);
+		}
+		publish(t, s);
+		if (t->stop || t->call_seq != t->call_done)
+			continue;
+		until = now;
+		until.tv_nsec += WAKE_NS;
+		if (until.tv_nsec >= 1000000000L) {
+			until.tv_sec++;
+			until.tv_nsec -= 1000000000L;
+		}
+		while (!t->stop && t->call_seq == t->call_done &&
+		       pthread_cond_timedwait(&t->wake, &t->mu, &until) != ETIMEDOUT)
+			if (t->nq && ready(t))
+				break; /* a line typed: run it now, not in 10 ms */
+	}
+	pthread_mutex_unlock(&t->mu);
+	free(s);
+	return NULL;
+}
+
+eng_thread *eng_thread_start(eng_bench *b, char **cause)
+{
+	eng_thread *t = xcalloc(1, sizeof *t);
+	pthread_condattr_t ca;
+	sigset_t all, old;
+	int rc;
+
+	t->b = b;
+	t->old_clock = b->clock;
+	b->clock = BENCH_REALTIME;
+	t->scale = 1.0;
+	pthread_mutex_init(&t->mu, NULL);
+	pthread_condattr_init(&ca);
+	pthread_condattr_setclock(&ca, CLOCK_MONOTONIC);
+	pthread_cond_init(&t->wake, &ca);
+	pthread_condattr_destroy(&ca);
+	pthread_cond_init(&t->done, NULL);
+	clock_gettime(CLOCK_MONOTONIC, &t->last);
+	/* The first snapshot is there before the thread runs, so a caller
+	 * never sees an empty one. */
+	t->snap.scale = t->scale;
+	t->snap.tick = b->sess->tick;
+	memcpy(t->snap.params, b->params, sizeof t->snap.params);
+	t->snap.nreadings = b->sess->nreadings;
+	b->lab->view(b->model, &t->snap.view);
+
+	/* The thread inherits this mask: no signal is ever run on it. */
+	sigfillset(&all);
+	pthread_sigmask(SIG_SETMASK, &all, &old);
+	rc = pthread_create(&t->tid, NULL, engine_main, t);
+	pthread_sigmask(SIG_SETMASK, &old, NULL);
+	if (rc) {
+		*cause = xasprintf("cannot start the engine thread: %s", strerror(rc));
+		b->clock = t->old_clock;
+		pthread_cond_destroy(&t->wake);
+		pthread_cond_destroy(&t->done);
+		pthread_mutex_destroy(&t->mu);
+		free(t);
+		return NULL;
+	}
+	return t;
+}
+
+eng_bench *eng_thread_stop(eng_thread *t)
+{
+	eng_bench *b;
+
+	if (!t)
+		return NULL;
+	pthread_mutex_lock(&t->mu);
+	t->stop = 1;
+	pthread_cond_signal(&t->wake);
+	pthread_mutex_unlock(&t->mu);
+	pthread_join(t->tid, NULL);
+	b = t->b;
+	b->clock = t->old_clock;
+	b->hold = 0;
+	clear_queue(t);
+	free(t->q);
+	for (size_t i = 0; i < t->nout; i++)
+		free(t->out[i].text);
+	free(t->out);
+	pthread_cond_destroy(&t->wake);
+	pthread_cond_destroy(&t->done);
+	pthread_mutex_destroy(&t->mu);
+	free(t);
+	return b;
+}
+
+/* pause, resume and speed belong to the clock, not the bench: they are not
+ * logged (the log's ticks already say when everything happened) and they
+ * act at once, even while a wait holds the statements before them. Returns
+ * 1 when stmt was one of them. Caller holds mu. */
+static int clock_command(eng_thread *t, const char *stmt)
+{
+	char **w;
+	int n = cmd_words(stmt, &w), handled = 1;
+	double v;
+
+	if (n <= 0) {
+		cmd_free_words(n < 0 ? 0 : n, w);
+		return 0;
+	}
+	if (strcmp(w[0], "pause") == 0 && n == 1) {
+		t->paused = 1;
+		push_output(t, "paused", 0);
+	} else if (strcmp(w[0], "resume") == 0 && n == 1) {
+		t->paused = 0;
+		push_output(t, "running", 0);
+	} else if (strcmp(w[0], "speed") == 0) {
+		if (n != 2 || parse_double(w[1], &v) || !(v > 0)) {
+			push_output(t, "usage: speed X (a time scale from 0.1 to 10)", 1);
+		} else {
+			char msg[64];
+
+			t->scale = clamp_scale(v);
+			snprintf(msg, sizeof msg, "time scale %gx", t->scale);
+			push_output(t, msg, 0);
+		}
+	} else if (strcmp(w[0], "pause") == 0 || strcmp(w[0], "resume") == 0) {
+		push_output(t, "usage: pause or resume, with nothing after it", 1);
+	} else {
+		handled = 0;
+	}
+	cmd_free_words(n, w);
+	return handled;
+}
+
+void eng_thread_submit(eng_thread *t, const char *line)
+{
+	char **st;
+	size_t n = cmd_split(line, &st);
+
+	pthread_mutex_lock(&t->mu);
+	for (size_t i = 0; i < n; i++) {
+		if (clock_command(t, st[i])) {
+			free(st[i]);
+			continue;
+		}
+		if (t->nq == t->capq) {
+			t->capq = t->capq ? 2 * t->capq : 8;
+			t->q = xrealloc(t->q, t->capq * sizeof *t->q);
+		}
+		t->q[t->nq++] = st[i];
+	}
+	/* Counted at once, so a caller that waits for pending to reach 0 does
+	 * not see an old snapshot and think the line already ran. */
+	t->snap.pending = t->nq;
+	pthread_cond_signal(&t->wake);
+	pthread_mutex_unlock(&t->mu);
+	free(st);
+}
+
+unsigned long eng_thread_snapshot(eng_thread *t, eng_snapshot *snap)
+{
+	unsigned long serial;
+
+	pthread_mutex_lock(&t->mu);
+	*snap = t->snap;
+	serial = snap->serial;
+	pthread_mutex_unlock(&t->mu);
+	return serial;
+}
+
+char *eng_thread_output(eng_thread *t, int *error)
+{
+	strbuf all;
+
+	*error = 0;
+	pthread_mutex_lock(&t->mu);
+	if (!t->nout) {
+		pthread_mutex_unlock(&t->mu);
+		return NULL;
+	}
+	sb_init(&all);
+	for (size_t i = 0; i < t->nout; i++) {
+		if (i)
+			sb_addc(&all, '\n');
+		sb_add(&all, t->out[i].text);
+		free(t->out[i].text);
+	}
+	/* An error ends what a line printed (the rest of it was dropped), so
+	 * the text is an error message when its last part is one. */
+	*error = t->out[t->nout - 1].error;
+	t->nout = 0;
+	pthread_mutex_unlock(&t->mu);
+	return sb_take(&all);
+}
+
+void eng_thread_pause(eng_thread *t, int paused)
+{
+	pthread_mutex_lock(&t->mu);
+	t->paused = paused != 0;
+	t->snap.paused = t->paused;
+	pthread_cond_signal(&t->wake);
+	pthread_mutex_unlock(&t->mu);
+}
+
+int eng_thread_paused(eng_thread *t)
+{
+	int p;
+
+	pthread_mutex_lock(&t->mu);
+	p = t->paused;
+	pthread_mutex_unlock(&t->mu);
+	return p;
+}
+
+void eng_thread_set_scale(eng_thread *t, double scale)
+{
+	pthread_mutex_lock(&t->mu);
+	t->scale = clamp_scale(scale);
+	t->snap.scale = t->scale;
+	pthread_cond_signal(&t->wake);
+	pthread_mutex_unlock(&t->mu);
+}
+
+double eng_thread_scale(eng_thread *t)
+{
+	double s;
+
+	pthread_mutex_lock(&t->mu);
+	s = t->scale;
+	pthread_mutex_unlock(&t->mu);
+	return s;
+}
+
+int eng_thread_call(eng_thread *t, int (*fn)(eng_bench *b, void *ctx), void *ctx)
+{
+	unsigned long mine;
+	int rc;
+
+	pthread_mutex_lock(&t->mu);
+	/* One call at a time: wait for any other caller's to be answered. */
+	while (t->call_seq != t->call_done)
+		pthread_cond_wait(&t->done, &t->mu);
+	t->call_fn = fn;
+	t->call_ctx = ctx;
+	mine = ++t->call_seq;
+	pthread_cond_signal(&t->wake);
+	while (t->call_done != mine)
+		pthread_cond_wait(&t->done, &t->mu);
+	rc = t->call_rc;
+	pthread_mutex_unlock(&t->mu);
+	return rc;
+}

@@ -1,0 +1,191 @@
+/*
+ * tests/unit/test_thread.c - the real-time engine thread on a real free
+ * bench: its clock against the wall, pause, statements held by wait, the
+ * clock commands, calls into the thread and handing the bench back.
+ *
+ * Wall-clock bounds are loose on purpose: this runs on shared machines and
+ * under ThreadSanitizer, which slows everything several times.
+ */
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "../engine/thread.h"
+#include "../labs/free.h"
+#include "check.h"
+
+static void sleep_s(double s)
+{
+	struct timespec ts = { (time_t)s, (long)((s - (double)(time_t)s) * 1e9) };
+
+	while (nanosleep(&ts, &ts) != 0)
+		;
+}
+
+static double now_s(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+/* Waits up to limit seconds for the snapshot to satisfy ok. */
+static int wait_for(eng_thread *t, eng_snapshot *s, int (*ok)(const eng_snapshot *), double limit)
+{
+	double end = now_s() + limit;
+
+	do {
+		eng_thread_snapshot(t, s);
+		if (ok(s))
+			return 1;
+		sleep_s(0.01);
+	} while (now_s() < end);
+	return 0;
+}
+
+static int idle(const eng_snapshot *s)
+{
+	return s->pending == 0;
+}
+
+static int one_reading(const eng_snapshot *s)
+{
+	return s->nreadings >= 1 && s->pending == 0;
+}
+
+static int count_log(eng_bench *b, void *ctx)
+{
+	*(size_t *)ctx = b->sess->nlog;
+	return 7;
+}
+
+int main(void)
+{
+	char *cause = NULL, *out;
+	eng_bench *b = bench_new(&lab_free, 1, &cause), *back;
+	eng_thread *t;
+	eng_snapshot s;
+	long t0, t1;
+	double w0, w1;
+	size_t nlog = 0;
+	int err;
+
+	if (!check(b != NULL, "a free bench to run"))
+		return check_done();
+	t = eng_thread_start(b, &cause);
+	if (!check(t != NULL, "the thread starts"))
+		return check_done();
+	check(b->clock == BENCH_REALTIME, "the thread puts the bench on the real-time clock");
+
+	/* Real time, roughly. */
+	eng_thread_snapshot(t, &s);
+	t0 = s.tick;
+	w0 = now_s();
+	sleep_s(0.3);
+	eng_thread_snapshot(t, &s);
+	w1 = now_s();
+	t1 = s.tick;
+	check(t1 - t0 >= 100 && t1 - t0 <= 2000,
+	      "%.2f s of wall moved the clock %ld ticks (want 100..2000)", w1 - w0, t1 - t0);
+	check(!s.paused && s.scale == 1.0, "running at 1x to start with");
+
+	/* Pause holds the clock still. */
+	eng_thread_pause(t, 1);
+	check(eng_thread_paused(t) == 1, "eng_thread_paused says paused");
+	sleep_s(0.05); /* let a wake see it */
+	eng_thread_snapshot(t, &s);
+	t0 = s.tick;
+	sleep_s(0.25);
+	eng_thread_snapshot(t, &s);
+	check(s.tick == t0, "paused: the clock stays at %ld (now %ld)", t0, s.tick);
+	check(s.paused == 1, "the snapshot says paused");
+
+	/* Statements run while paused, but a wait holds the rest. */
+	eng_thread_submit(t, "set M 0.4");
+	check(wait_for(t, &s, idle, 2.0), "set runs while paused");
+	check(s.params[FREE_M] == 0.4, "the snapshot has M = 0.4 (got %g)", s.params[FREE_M]);
+	out = eng_thread_output(t, &err);
+	check(out && strstr(out, "M = 0.4") && !err, "set's output comes back: %s", out ? out : "-");
+	free(out);
+
+	eng_thread_pause(t, 0);
+	eng_thread_submit(t, "release 10; wait 0.2; record");
+	check(wait_for(t, &s, one_reading, 5.0), "release; wait 0.2; record gives a reading");
+	eng_thread_snapshot(t, &s);
+	check(s.nreadings == 1, "one reading (got %zu)", s.nreadings);
+
+	/* A call runs inside the thread and returns its value. */
+	check(eng_thread_call(t, count_log, &nlog) == 7, "eng_thread_call returns fn's value");
+	check(nlog == 3, "the log holds set, release, record (got %zu)", nlog);
+
+	/* An error drops the rest of the line. */
+	out = eng_thread_output(t, &err);
+	free(out);
+	eng_thread_submit(t, "set K 99999; record");
+	check(wait_for(t, &s, idle, 2.0), "the bad line is done with");
+	out = eng_thread_output(t, &err);
+	check(out && err && strstr(out, "out of range"), "set K 99999 is an error: %s",
+	      out ? out : "-");
+	free(out);
+	check(s.nreadings == 1 && s.params[FREE_K] == 2000,
+	      "nothing after the error ran and K is unchanged");
+
+	/* Clock commands act at once and clamp. */
+	eng_thread_submit(t, "speed 50");
+	check(eng_thread_scale(t) == 10.0, "speed 50 clamps to 10 (got %g)", eng_thread_scale(t));
+	eng_thread_set_scale(t, 0.01);
+	check(eng_thread_scale(t) == 0.1, "a scale of 0.01 clamps to 0.1");
+	eng_thread_submit(t, "speed 2");
+	check(eng_thread_scale(t) == 2.0, "speed 2 is taken as it is");
+	free(eng_thread_output(t, &err));
+	eng_thread_submit(t, "speed fast");
+	out = eng_thread_output(t, &err);
+	check(out && err && strstr(out, "usage: speed"), "speed fast is an error: %s",
+	      out ? out : "-");
+	free(out);
+	eng_thread_submit(t, "pause");
+	check(eng_thread_paused(t), "pause typed as a command pauses");
+	eng_thread_submit(t, "wait 100; resume; record");
+	check(!eng_thread_paused(t), "resume acts at once even behind a wait");
+	sleep_s(0.05);
+	eng_thread_snapshot(t, &s);
+	check(s.pending == 1 && s.nreadings == 1, "the record stays queued behind the wait (%zu queued, %zu readings)", s.pending, s.nreadings);
+
+	back = eng_thread_stop(t);
+	check(back == b, "stop hands back the same bench");
+	check(b->clock == BENCH_VIRTUAL, "and puts it back on its own clock");
+	{
+		const lab_reading *r = b->sess->nreadings ? b->sess->readings[0] : NULL;
+		long rel = -1;
+
+		for (size_t i = 0; i < b->sess->nlog; i++)
+			if (strncmp(b->sess->log[i].cmd, "release", 7) == 0)
+				rel = b->sess->log[i].tick;
+		check(r && rel >= 0 && r->tick >= rel + 200,
+		      "the reading is at tick %ld, at least 200 after the release at %ld",
+		      r ? r->tick : -1, rel);
+		check(r && r->tick - rel == 200,
+		      "exactly 200: the wait ends on its tick (%ld)", r ? r->tick - rel : -1);
+	}
+	{
+		/* The bench works on after the thread: a virtual wait. */
+		strbuf o;
+		long before = b->sess->tick;
+
+		sb_init(&o);
+		check(bench_exec(b, "wait 1", &o, &cause) == 0 && b->sess->tick == before + 1000,
+		      "the bench handed back runs on a virtual clock");
+		sb_free(&o);
+	}
+	bench_free(b);
+
+	/* quit ends the line and everything after it. */
+	b = bench_new(&lab_free, 2, &cause);
+	t = eng_thread_start(b, &cause);
+	eng_thread_submit(t, "quit; record");
+	check(wait_for(t, &s, idle, 2.0) && s.quit, "quit shows in the snapshot");
+	check(s.nreadings == 0, "nothing runs after quit");
+	bench_free(eng_thread_stop(t));
+	return check_done();
+}
