@@ -13,7 +13,7 @@ void lineedit_init(const lab_ops *lab);
 /* The NULL-terminated candidates for the word `text` that starts at byte
  * `start` of `line` (malloc'd; free each and the array). */
 char **lineedit_candidates(const lab_ops *lab, const char *line, int start, const char *text);
-/* Loads and saves ~/.local/share/benchtop/history (quietly: a history that
+/* Loads and saves the history in the data directory (saves/autosave.h) (quietly: a history that
  * cannot be kept is no reason to stop). */
 void lineedit_history_load(void);
 void lineedit_history_save(void);

@@ -112,7 +112,7 @@ int main(int argc, char **argv)
 							      "not built yet\n"
 							    : "benchtop: no bench called '%s'\n",
 						argv[2]);
-					return EXIT_USAGE;
+					return lab ? 1 : EXIT_USAGE;
 				}
 				k = 3;
 			}

@@ -113,6 +113,15 @@ int cli_shell(const lab_ops *lab, int argc, char **argv)
 		return 1;
 	}
 	if (tty) {
+		/* The autosave slot is the screen's too: keep what is there. */
+		char *aside = autosave_set_aside(lab->id, &cause);
+
+		if (aside)
+			printf("the last autosaved %s session is kept as %s (benchtop open reopens it)\n",
+			       lab->id, aside);
+		free(aside);
+		free(cause);
+		cause = NULL;
 		lineedit_init(lab);
 		lineedit_history_load();
 		printf("benchtop %s: %s\n'help' lists the commands, 'help sheet' shows the lab "

@@ -443,7 +443,7 @@ int bench_exec(eng_bench *b, const char *stmt, strbuf *out, char **cause)
 				sb_addc(out, '\n');
 		}
 	} else if (strcmp(w[0], "help") == 0) {
-		if (!(rc = nargs(n, 0, 1, "help", "[TOPIC]", cause)))
+		if (!(rc = nargs(n, 0, 1, "help", "[COMMAND|PARAM|sheet]", cause)))
 			bench_help(b->lab, n > 1 ? w[1] : NULL, out);
 	} else if (strcmp(w[0], "quit") == 0 || strcmp(w[0], "exit") == 0) {
 		b->quit = 1;
@@ -452,9 +452,18 @@ int bench_exec(eng_bench *b, const char *stmt, strbuf *out, char **cause)
 	} else if (strcmp(w[0], "pause") == 0 || strcmp(w[0], "resume") == 0 ||
 		   strcmp(w[0], "speed") == 0) {
 		/* The live screen handles these before they get here; on a
-		 * virtual clock there is nothing to pause. */
-		if (b->clock == BENCH_VIRTUAL && !b->replaying)
+		 * virtual clock there is nothing to pause, but the words are
+		 * checked alike so a script fails here as it would there. */
+		int speed = w[0][0] == 's';
+
+		if (nargs(n, speed, speed, w[0], speed ? "X" : "", cause)) {
+			rc = -1;
+		} else if (speed && (parse_double(w[1], &v) || v < 0.1 || v > 10)) {
+			*cause = xasprintf("speed takes a time scale from 0.1 to 10, not '%.40s'", w[1]);
+			rc = -1;
+		} else if (b->clock == BENCH_VIRTUAL && !b->replaying) {
 			sb_printf(out, "(%s only matters on the live screen)\n", w[0]);
+		}
 	} else if ((a = lab_action_index(b->lab, w[0])) >= 0) {
 		rc = do_action(b, a, n, w, out, cause);
 	} else {

@@ -59,6 +59,7 @@ struct lab_model {
 	double drum_v, drum_pos, drum_phase, ripple;
 	int released, burning;
 	double release_mm, paper; /* mm written since the release */
+	long release_tick;
 	double last_kept, gap_left;
 	lab_trace *trace;
 	lab_scope scope;
@@ -308,6 +309,7 @@ static int act_release(lab_model *m, double mm, strbuf *out, char **cause)
 	m->trace = trace_new("paper", 2, (const char *const[]){ "x_mm", "y_mm" });
 	m->released = m->burning = 1;
 	m->release_mm = mm;
+	m->release_tick = m->tick;
 	m->paper = 0;
 	m->last_kept = -1;
 	m->gap_left = 0;
@@ -446,6 +448,7 @@ static int free_record(lab_model *m, lab_reading *r, strbuf *out, char **cause)
 	}
 	if (m->released && m->trace && m->trace->nrows > 1) {
 		reading_num(r, "release_mm", m->release_mm);
+		reading_num(r, "release_t", (double)m->release_tick / LAB_TICKS_PER_S);
 		reading_num(r, "paper_mm", m->paper);
 		reading_add_trace(r, trace_copy(m->trace));
 	}

@@ -282,6 +282,19 @@ static size_t gather(const eng_session *s, const spring_fit *sp, free_case **out
 
 		if (!t)
 			continue;
+		/* Recorded again after the same release: the later reading
+		 * holds the longer trace and stands for the case. */
+		{
+			double rt = reading_get(r, "release_t", NAN);
+			int later = 0;
+
+			for (size_t j = i + 1; j < s->nreadings && isfinite(rt); j++)
+				if (reading_get(s->readings[j], "release_t", NAN) == rt &&
+				    reading_trace(s->readings[j], "paper"))
+					later = 1;
+			if (later)
+				continue;
+		}
 		fc.label = r->label;
 		for (size_t k = 0; k < FREE_NPARAMS; k++)
 			p[k] = reading_get(r, free_params[k].name, free_params[k].def);
