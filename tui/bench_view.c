@@ -1,0 +1,353 @@
+/* tui/bench_view.c - the bench screen's layout and its frames. See bench_view.h. */
+#include "bench_view.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "art.h"
+#include "scope.h"
+#include "screen.h"
+
+#define METER_HZ 4.0   /* readouts, clock and status: like a digital meter */
+#define PANE_MIN_H 11  /* the schematic's height */
+#define VALUE_W 6      /* a parameter's value column */
+#define CTL_GAP 2
+#define MAX_CTL_COLS 4
+#define LINE_MAX 512
+#define TITLE_RIGHT_W 26 /* the clock and run state, right of the title */
+
+/* Text the screen shows in one place, kept to skip redrawing it unchanged. */
+typedef struct shown_text {
+	char s[LINE_MAX];
+	int el;
+	int valid;
+} shown_text;
+
+struct bench_view {
+	const lab_ops *lab;
+	int fps;
+	const tui_art_ops *art_ops;
+	void *art;
+	tui_scope scope;
+	int valid; /* 0: lay out and draw everything */
+	int rows, cols;
+
+	/* layout */
+	int pane_y, pane_h, art_w, ctl_x, ctl_rows, ctl_ncols;
+	int ctl_colx[MAX_CTL_COLS], ctl_namew[MAX_CTL_COLS];
+	int scope_y, scope_h, ro_y, status_y, msg_y, hint_y, cmd_y;
+
+	/* what is on the screen */
+	shown_text title_right, readouts, status, message, hints;
+	shown_text ctl[LAB_MAX_PARAMS];
+	int ro_width[LAB_MAX_READOUTS]; /* widest value seen: the row does not jitter */
+	double next_meter;
+	double meter_t;   /* simulated time the title shows */
+	lab_view meter;   /* readouts and status as last sampled */
+	int have_meter;
+
+	char msg[LINE_MAX];
+	int msg_error;
+	enum bench_hints hint_mode;
+};
+
+bench_view *bench_view_new(const lab_ops *lab, int fps)
+{
+	bench_view *v = xcalloc(1, sizeof *v);
+
+	v->lab = lab;
+	v->fps = fps;
+	v->art_ops = art_for(lab);
+	if (v->art_ops)
+		v->art = v->art_ops->create();
+	return v;
+}
+
+void bench_view_free(bench_view *v)
+{
+	if (!v)
+		return;
+	if (v->art_ops)
+		v->art_ops->destroy(v->art);
+	free(v);
+}
+
+void bench_view_invalidate(bench_view *v)
+{
+	v->valid = 0;
+}
+
+/* Writes t at (y, x, w) if it is not what is there already. */
+static void show(shown_text *st, int y, int x, int w, const char *t, enum screen_el el)
+{
+	if (st->valid && st->el == (int)el && strcmp(st->s, t) == 0)
+		return;
+	screen_put(y, x, w, t, el);
+	snprintf(st->s, sizeof st->s, "%s", t);
+	st->el = (int)el;
+	st->valid = 1;
+}
+
+static void show_marked(shown_text *st, int y, int w, const char *t)
+{
+	if (st->valid && strcmp(st->s, t) == 0)
+		return;
+	screen_put_marked(y, 0, w, t, EL_NORMAL, EL_KEY);
+	snprintf(st->s, sizeof st->s, "%s", t);
+	st->valid = 1;
+}
+
+static int param_width(const lab_param *p, int w)
+{
+	int n = (int)strlen(p->name);
+
+	return n > w ? n : w;
+}
+
+static void layout(bench_view *v)
+{
+	const lab_ops *lab = v->lab;
+	int mid, x, n = (int)lab->nparams, per;
+
+	v->rows = LINES;
+	v->cols = COLS;
+	v->cmd_y = LINES - 1;
+	v->hint_y = LINES - 2;
+	v->msg_y = LINES - 3;
+	v->status_y = LINES - 4;
+	v->ro_y = LINES - 5;
+	mid = LINES - 6; /* rows between the title and the readouts */
+	v->pane_y = 1;
+	v->pane_h = mid / 2;
+	if (v->pane_h > n + 1)
+		v->pane_h = n + 1;
+	if (v->pane_h < PANE_MIN_H)
+		v->pane_h = PANE_MIN_H;
+	v->scope_y = v->pane_y + v->pane_h;
+	v->scope_h = v->ro_y - v->scope_y;
+
+	/* Controls: a heading, then as many columns as the height needs. */
+	v->ctl_rows = v->pane_h - 1;
+	v->ctl_ncols = n ? (n + v->ctl_rows - 1) / v->ctl_rows : 0;
+	if (v->ctl_ncols > MAX_CTL_COLS)
+		v->ctl_ncols = MAX_CTL_COLS;
+	per = v->ctl_ncols ? (n + v->ctl_ncols - 1) / v->ctl_ncols : 0;
+	x = 0;
+	for (int c = 0; c < v->ctl_ncols; c++) {
+		int namew = 0, unitw = 0;
+
+		for (int i = c * per; i < n && i < (c + 1) * per; i++) {
+			namew = param_width(&lab->params[i], namew);
+			if ((int)strlen(lab->params[i].unit) > unitw)
+				unitw = (int)strlen(lab->params[i].unit);
+		}
+		v->ctl_namew[c] = namew;
+		v->ctl_colx[c] = x;
+		x += namew + 1 + VALUE_W + 1 + unitw + CTL_GAP;
+	}
+	x -= CTL_GAP;
+	v->ctl_x = COLS - x - 1;
+	v->ctl_rows = per;
+	v->art_w = v->ctl_x - 2;
+	if (v->art_ops)
+		v->art_ops->place(v->art, v->pane_y, 0, v->pane_h, v->art_w);
+	scope_place(&v->scope, v->scope_y, 0, v->scope_h, COLS);
+}
+
+static void draw_static(bench_view *v)
+{
+	char head[LINE_MAX];
+
+	snprintf(head, sizeof head, " %s: %s", v->lab->id, v->lab->title);
+	screen_put(0, 0, COLS - TITLE_RIGHT_W, head, EL_TITLE);
+	screen_put(v->pane_y, v->ctl_x, COLS - v->ctl_x, "controls (:set NAME VALUE)", EL_HEADING);
+	attrset(screen_attr(EL_FRAME));
+	for (int r = v->pane_y; r < v->pane_y + v->pane_h; r++)
+		mvaddstr(r, v->ctl_x - 2, screen_glyph(GL_VLINE));
+	attrset(A_NORMAL);
+	if (!v->art_ops)
+		screen_put(v->pane_y + v->pane_h / 2, 2, v->art_w - 2, "(no schematic for this bench yet)",
+			   EL_DIM);
+}
+
+static void draw_title_right(bench_view *v, const eng_snapshot *s)
+{
+	char right[96], padded[96];
+	int w;
+
+	snprintf(right, sizeof right, " t %.1f s  %s  %gx ", v->meter_t,
+		 s->failed ? "STOPPED" : s->paused ? "PAUSED" : "running", s->scale);
+	/* Right-aligned in a fixed width, so the clock growing a digit does
+	 * not move the title. */
+	w = (int)strlen(right);
+	if (w > TITLE_RIGHT_W)
+		w = TITLE_RIGHT_W;
+	snprintf(padded, sizeof padded, "%*s", TITLE_RIGHT_W, right + strlen(right) - (size_t)w);
+	show(&v->title_right, 0, COLS - TITLE_RIGHT_W, TITLE_RIGHT_W, padded, EL_NORMAL);
+}
+
+static void draw_controls(bench_view *v, const eng_snapshot *s)
+{
+	const lab_ops *lab = v->lab;
+
+	for (size_t i = 0; i < lab->nparams && i < LAB_MAX_PARAMS; i++) {
+		const lab_param *p = &lab->params[i];
+		int c = (int)i / v->ctl_rows, r = (int)i % v->ctl_rows, namew, w;
+		char line[128];
+		strbuf val;
+
+		if (c >= v->ctl_ncols)
+			break;
+		namew = v->ctl_namew[c];
+		w = (c + 1 < v->ctl_ncols ? v->ctl_colx[c + 1] - CTL_GAP : COLS - v->ctl_x - 1) -
+		    v->ctl_colx[c];
+		sb_init(&val);
+		lab_param_format(p, s->params[i], &val);
+		if (val.len > VALUE_W && p->kind == LAB_REAL) {
+			sb_clear(&val);
+			sb_printf(&val, "%.4g", s->params[i]);
+		}
+		snprintf(line, sizeof line, "%-*s %*s %s", namew, p->name, VALUE_W, val.s, p->unit);
+		sb_free(&val);
+		show(&v->ctl[i], v->pane_y + 1 + r, v->ctl_x + v->ctl_colx[c], w, line, EL_NORMAL);
+	}
+}
+
+/* A readout that only repeats simulated time is left out: the title row
+ * shows the clock already, and a second one ticking would double what the
+ * idle screen costs a remote terminal. */
+static int repeats_clock(const lab_readout *ro)
+{
+	return strcmp(ro->name, "t") == 0 && strcmp(ro->unit, "s") == 0;
+}
+
+static void draw_readouts(bench_view *v)
+{
+	const lab_ops *lab = v->lab;
+	strbuf row;
+
+	sb_init(&row);
+	sb_addc(&row, ' ');
+	for (size_t i = 0; i < lab->nreadouts && i < LAB_MAX_READOUTS; i++) {
+		const lab_readout *ro = &lab->readouts[i];
+		char val[32];
+		int w;
+
+		if (repeats_clock(ro))
+			continue;
+		snprintf(val, sizeof val, ro->format, v->meter.readouts[i]);
+		w = (int)strlen(val);
+		if (w > v->ro_width[i])
+			v->ro_width[i] = w;
+		sb_printf(&row, "%s%s %*s%s%s", row.len > 1 ? "  " : "", ro->name, v->ro_width[i], val,
+			  *ro->unit ? " " : "", ro->unit);
+	}
+	show(&v->readouts, v->ro_y, 0, COLS, row.s, EL_NORMAL);
+	sb_free(&row);
+}
+
+static void draw_status(bench_view *v, const eng_snapshot *s)
+{
+	char line[LINE_MAX];
+
+	if (s->failed)
+		snprintf(line, sizeof line,
+			 " the model diverged and the clock stopped: check the parameters, "
+			 "then quit and start again");
+	else if (s->pending)
+		snprintf(line, sizeof line, " %s; %zu statement%s waiting", v->meter.status,
+			 s->pending, s->pending == 1 ? "" : "s");
+	else
+		snprintf(line, sizeof line, " %s", v->meter.status);
+	show(&v->status, v->status_y, 0, COLS, line, s->failed ? EL_ERROR : EL_NORMAL);
+}
+
+static const char *const hint_text[] = {
+	[HINTS_BENCH] = " \1:\1 command  \1?\1 sheet  \1a\1 analysis  \1r\1 record  "
+			"\1Space\1 pause  \1+\1/\1-\1 speed  \1q\1 quit  \1^L\1 redraw",
+	[HINTS_CMDLINE] = " \1Enter\1 run  \1Esc\1 cancel  \1Tab\1 complete  "
+			  "\1Up\1/\1Down\1 history  (help lists the commands)",
+};
+
+/* The hints for the mode, dropping the last ones that do not fit. */
+static void draw_hints(bench_view *v)
+{
+	char h[LINE_MAX];
+	int w;
+
+	snprintf(h, sizeof h, "%s", hint_text[v->hint_mode]);
+	for (;;) {
+		char *cut;
+
+		w = 0;
+		for (const char *p = h; *p; p++)
+			w += *p != '\1';
+		if (w <= COLS || !(cut = strstr(h, "  ")))
+			break;
+		while (strstr(cut + 2, "  "))
+			cut = strstr(cut + 2, "  ");
+		*cut = '\0';
+	}
+	show_marked(&v->hints, v->hint_y, COLS, h);
+}
+
+void bench_view_draw(bench_view *v, const eng_snapshot *s, double now)
+{
+	art_clock clk = { s->scale, s->paused || s->failed, v->fps };
+	int full = !v->valid || v->rows != LINES || v->cols != COLS;
+
+	if (full) {
+		erase();
+		layout(v);
+		draw_static(v);
+		v->title_right.valid = v->readouts.valid = v->status.valid = 0;
+		v->message.valid = v->hints.valid = 0;
+		for (size_t i = 0; i < LAB_MAX_PARAMS; i++)
+			v->ctl[i].valid = 0;
+		scope_invalidate(&v->scope);
+		v->have_meter = 0;
+		v->valid = 1;
+	}
+	if (!v->have_meter || now >= v->next_meter) {
+		v->meter = s->view;
+		v->meter_t = floor((double)s->tick / (LAB_TICKS_PER_S / 10)) / 10;
+		v->next_meter = (v->have_meter ? v->next_meter : now) + 1 / METER_HZ;
+		if (v->next_meter < now)
+			v->next_meter = now + 1 / METER_HZ;
+		v->have_meter = 1;
+	}
+	draw_title_right(v, s);
+	draw_controls(v, s);
+	if (v->art_ops)
+		v->art_ops->draw(v->art, &s->view, &clk);
+	if (s->view.nscopes)
+		scope_draw(&v->scope, &s->view.scopes[0]);
+	draw_readouts(v);
+	draw_status(v, s);
+	show(&v->message, v->msg_y, 0, COLS, v->msg, v->msg_error ? EL_ERROR : EL_NORMAL);
+	draw_hints(v);
+}
+
+void bench_view_message(bench_view *v, const char *text, int error)
+{
+	size_t len = strcspn(text, "\n");
+
+	if (len > sizeof v->msg - 2)
+		len = sizeof v->msg - 2;
+	v->msg[0] = ' ';
+	memcpy(v->msg + 1, text, len);
+	v->msg[len + 1] = '\0';
+	v->msg_error = error;
+}
+
+void bench_view_hints(bench_view *v, enum bench_hints h)
+{
+	v->hint_mode = h;
+}
+
+int bench_view_cmd_row(const bench_view *v)
+{
+	return v->valid ? v->cmd_y : LINES - 1;
+}

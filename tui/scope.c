@@ -1,0 +1,172 @@
+/* tui/scope.c - a lab_scope as pen bands. See scope.h. */
+#include "scope.h"
+
+#include <math.h>
+#include <stdio.h>
+
+#include "screen.h"
+
+void scope_place(tui_scope *c, int y, int x, int h, int w)
+{
+	c->y = y;
+	c->x = x;
+	c->h = h;
+	c->w = w;
+	c->valid = 0;
+}
+
+void scope_invalidate(tui_scope *c)
+{
+	c->valid = 0;
+}
+
+/* Columns for n bins in w: a whole number of bins a column when that keeps
+ * most of the width (300 bins in 80 columns: 75 of 4 mm), so that every
+ * column holds as much paper as the next. */
+static int trace_cols(size_t n, int w)
+{
+	int best = 0;
+
+	if (n == 0 || w <= 0)
+		return 0;
+	if ((size_t)w >= n)
+		return (int)n;
+	for (int c = w; c > 0; c--)
+		if (n % (size_t)c == 0) {
+			best = c;
+			break;
+		}
+	return best * 4 >= w * 3 ? best : w;
+}
+
+/* The half-row of y; half-row 0 is the top of the band, where ymin is
+ * (down is positive on a drum). */
+static int half_row(const tui_scope *c, double y)
+{
+	int n2 = 2 * (c->h - 1);
+	int r = (int)floor((y - c->ymin) / (c->ymax - c->ymin) * n2);
+
+	return r < 0 ? 0 : r >= n2 ? n2 - 1 : r;
+}
+
+static void column_band(const tui_scope *c, const lab_scope *s, int col, short *lo, short *hi)
+{
+	size_t b0 = (size_t)col * s->nbins / (size_t)c->cols;
+	size_t b1 = (size_t)(col + 1) * s->nbins / (size_t)c->cols;
+	float l = 0, h = 0;
+	int any = 0;
+
+	if (b1 <= b0)
+		b1 = b0 + 1;
+	for (size_t b = b0; b < b1 && b < s->nbins; b++) {
+		if (!s->used[b])
+			continue;
+		if (!any || s->lo[b] < l)
+			l = s->lo[b];
+		if (!any || s->hi[b] > h)
+			h = s->hi[b];
+		any = 1;
+	}
+	if (!any) {
+		*lo = *hi = -1;
+		return;
+	}
+	*lo = (short)half_row(c, l);
+	*hi = (short)half_row(c, h);
+}
+
+static void draw_column(const tui_scope *c, int col, short lo, short hi)
+{
+	int axis = c->ymin < 0 && c->ymax > 0 ? half_row(c, 0) / 2 : -1;
+
+	for (int r = 0; r < c->h - 1; r++) {
+		int top = lo >= 0 && lo <= 2 * r && 2 * r <= hi;
+		int bot = lo >= 0 && lo <= 2 * r + 1 && 2 * r + 1 <= hi;
+		const char *g = " ";
+
+		if (top && bot)
+			g = screen_glyph(GL_BAND);
+		else if (top)
+			g = screen_glyph(GL_BAND_UP);
+		else if (bot)
+			g = screen_glyph(GL_BAND_DOWN);
+		else if (r == axis)
+			g = screen_glyph(GL_AXIS);
+		mvaddstr(c->y + 1 + r, c->x0 + col, g);
+	}
+}
+
+/* The label row: what the scope is and its scale, ruled across, with the
+ * pen marker over the column being written. */
+static void draw_label(const tui_scope *c, const lab_scope *s)
+{
+	char label[160];
+	int len, lx;
+
+	/* At most half the width, so that one end is always clear of the
+	 * marker: the long form where there is room. */
+	snprintf(label, sizeof label, " %s: %g %s across, %+.3g to %+.3g %s, %.3g %s a column ",
+		 s->title, s->xspan, s->xunit, s->ymin, s->ymax, s->yunit, s->xspan / c->cols,
+		 s->xunit);
+	if (screen_width(label) > (c->w - 6) / 2)
+		snprintf(label, sizeof label, " %s, %+.3g..%+.3g %s, %.3g %s/col ", s->title,
+			 s->ymin, s->ymax, s->yunit, s->xspan / c->cols, s->xunit);
+	move(c->y, c->x);
+	attrset(screen_attr(EL_FRAME));
+	for (int i = 0; i < c->w; i++)
+		addstr(screen_glyph(GL_HLINE));
+	len = screen_width(label);
+	if (len > (c->w - 6) / 2)
+		len = (c->w - 6) / 2;
+	/* The label gets out of the pen marker's way: to the other end. */
+	lx = c->x + 2;
+	if (c->head >= 0 && c->x0 + c->head >= lx - 1 && c->x0 + c->head <= lx + len)
+		lx = c->x + c->w - len - 2;
+	screen_put(c->y, lx, len, label, EL_HEADING);
+	if (c->head >= 0) {
+		attrset(screen_attr(EL_PEN));
+		mvaddstr(c->y, c->x0 + c->head, screen_glyph(GL_HEAD));
+		attrset(A_NORMAL);
+	}
+}
+
+void scope_draw(tui_scope *c, const lab_scope *s)
+{
+	int head;
+
+	if (c->h < 2 || c->w < 8)
+		return;
+	if (c->valid && (s->nbins != c->nbins || s->ymin != c->ymin || s->ymax != c->ymax))
+		c->valid = 0;
+	if (!c->valid) {
+		c->nbins = s->nbins;
+		c->ymin = s->ymin;
+		c->ymax = s->ymax > s->ymin ? s->ymax : s->ymin + 1;
+		c->cols = trace_cols(s->nbins, c->w);
+		c->x0 = c->x + (c->w - c->cols) / 2;
+		for (int r = 1; r < c->h; r++) {
+			move(c->y + r, c->x);
+			for (int i = 0; i < c->w; i++)
+				addch(' ');
+		}
+		for (int i = 0; i < c->cols; i++)
+			c->lo[i] = c->hi[i] = -2; /* differs from any band */
+		c->head = -2;
+	}
+	for (int i = 0; i < c->cols; i++) {
+		short lo, hi;
+
+		column_band(c, s, i, &lo, &hi);
+		if (lo != c->lo[i] || hi != c->hi[i]) {
+			draw_column(c, i, lo, hi);
+			c->lo[i] = lo;
+			c->hi[i] = hi;
+		}
+	}
+	head = s->head < s->nbins ? (int)(s->head * (size_t)c->cols / s->nbins) : -1;
+	if (!c->valid || head != c->head) {
+		c->head = head;
+		draw_label(c, s);
+	}
+	c->valid = 1;
+}

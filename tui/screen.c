@@ -1,0 +1,377 @@
+/*
+ * tui/screen.c - terminal setup and teardown, attributes, glyphs and the
+ * signals that end a session. See screen.h.
+ *
+ * The terminal must come back sane on every way out: a normal quit, a
+ * hang-up or kill (the handlers only set a flag; the main loop then leaves
+ * through screen_end), memory exhaustion in either thread (eng_fatal_hook)
+ * and a crash. The last two cannot call curses safely, so they write the
+ * terminal's own reset strings and the saved terminal modes directly, with
+ * nothing but async-signal-safe calls.
+ */
+#include "screen.h"
+
+#include <langinfo.h>
+#include <locale.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <term.h>
+#include <termios.h>
+#include <unistd.h>
+#include <wchar.h>
+
+#include "../engine/util.h"
+
+/* Long enough for a multibyte sequence to arrive whole over a slow link,
+ * short enough that Esc closes a pane without a noticeable wait. */
+#define ESC_DELAY_MS 100
+
+screen_info screen;
+volatile sig_atomic_t screen_signal;
+
+static SCREEN *term;
+static struct termios saved_modes;
+static int have_modes;
+static char reset_seq[256];
+static size_t reset_len;
+
+static const int quit_signals[] = { SIGHUP, SIGTERM, SIGINT };
+static const int crash_signals[] = { SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT };
+
+static const char *const glyph_ascii[GL_N] = {
+	[GL_BAND] = "|",   [GL_BAND_UP] = "'", [GL_BAND_DOWN] = ",", [GL_AXIS] = ".",
+	[GL_HLINE] = "-",  [GL_VLINE] = "|",   [GL_TL] = "+",        [GL_TR] = "+",
+	[GL_BL] = "+",     [GL_BR] = "+",      [GL_HEAD] = "v",      [GL_BAR] = "=",
+	[GL_BLUR] = ":",   [GL_SHAKE] = "~",   [GL_COIL_A] = "\\",   [GL_COIL_B] = "/",
+	[GL_HATCH] = "/",  [GL_ELLIPSIS] = "...",
+};
+
+static const char *const glyph_utf8[GL_N] = {
+	[GL_BAND] = "\u2502",   [GL_BAND_UP] = "\u2575", [GL_BAND_DOWN] = "\u2577",
+	[GL_AXIS] = "\u00b7",   [GL_HLINE] = "\u2500",   [GL_VLINE] = "\u2502",
+	[GL_TL] = "\u256d",     [GL_TR] = "\u256e",      [GL_BL] = "\u2570",
+	[GL_BR] = "\u256f",     [GL_HEAD] = "\u25bc",    [GL_BAR] = "\u2550",
+	[GL_BLUR] = "\u2591",   [GL_SHAKE] = "\u2248",   [GL_COIL_A] = "\u2572",
+	[GL_COIL_B] = "\u2571", [GL_HATCH] = "\u2592",   [GL_ELLIPSIS] = "\u2026",
+};
+
+/* The attribute-only form of each element; colour goes on top. Elements
+ * redrawn often (the frame around moving parts, the trace) have none:
+ * every colour change costs bytes on a remote link. */
+static const attr_t el_attr[EL_N] = {
+	[EL_NORMAL] = A_NORMAL, [EL_TITLE] = A_BOLD, [EL_HEADING] = A_BOLD,
+	[EL_KEY] = A_BOLD,      [EL_ERROR] = A_BOLD, [EL_VALUE] = A_BOLD,
+	[EL_PEN] = A_BOLD,      [EL_FRAME] = A_NORMAL, [EL_SPRING] = A_NORMAL,
+	[EL_MASS] = A_BOLD,     [EL_SELECT] = A_REVERSE, [EL_DIM] = A_DIM,
+};
+
+static const short el_colour[EL_N] = {
+	[EL_TITLE] = COLOR_CYAN,   [EL_HEADING] = COLOR_CYAN, [EL_KEY] = COLOR_YELLOW,
+	[EL_ERROR] = COLOR_RED,    [EL_PEN] = COLOR_YELLOW,   [EL_SPRING] = COLOR_GREEN,
+	[EL_MASS] = COLOR_MAGENTA,
+};
+
+static void restore_raw(void)
+{
+	ssize_t rc;
+
+	if (reset_len)
+		rc = write(STDOUT_FILENO, reset_seq, reset_len);
+	(void)rc;
+	if (have_modes)
+		tcsetattr(STDIN_FILENO, TCSANOW, &saved_modes);
+}
+
+static void on_quit_signal(int sig)
+{
+	screen_signal = sig;
+}
+
+static void on_crash(int sig)
+{
+	restore_raw();
+	/* SA_RESETHAND put the default action back: die of the same cause. */
+	raise(sig);
+}
+
+static void add_reset(const char *cap)
+{
+	char *s = tigetstr((char *)cap);
+	size_t n;
+
+	if (!s || s == (char *)-1)
+		return;
+	n = strlen(s);
+	if (reset_len + n < sizeof reset_seq) {
+		memcpy(reset_seq + reset_len, s, n);
+		reset_len += n;
+	}
+}
+
+static void set_signals(void)
+{
+	struct sigaction sa;
+
+	memset(&sa, 0, sizeof sa);
+	sigemptyset(&sa.sa_mask);
+	/* No SA_RESTART: a signal should cut the input wait short. Set before
+	 * curses starts, so that it keeps its hands off these three. */
+	sa.sa_handler = on_quit_signal;
+	for (size_t i = 0; i < sizeof quit_signals / sizeof *quit_signals; i++)
+		sigaction(quit_signals[i], &sa, NULL);
+	sa.sa_handler = on_crash;
+	sa.sa_flags = SA_RESETHAND | SA_NODEFER;
+	for (size_t i = 0; i < sizeof crash_signals / sizeof *crash_signals; i++)
+		sigaction(crash_signals[i], &sa, NULL);
+}
+
+static void reset_signals(void)
+{
+	for (size_t i = 0; i < sizeof quit_signals / sizeof *quit_signals; i++)
+		signal(quit_signals[i], SIG_DFL);
+	for (size_t i = 0; i < sizeof crash_signals / sizeof *crash_signals; i++)
+		signal(crash_signals[i], SIG_DFL);
+}
+
+static void set_colours(void)
+{
+	const char *no = getenv("NO_COLOR");
+
+	screen.colour = 0;
+	if ((no && *no) || !has_colors() || start_color() != OK)
+		return;
+	use_default_colors();
+	for (int el = 0; el < EL_N; el++)
+		if (el_colour[el] && el < COLOR_PAIRS)
+			init_pair((short)el, el_colour[el], -1);
+	screen.colour = 1;
+}
+
+int screen_init(char **cause)
+{
+	const char *cs;
+
+	setlocale(LC_ALL, "");
+	cs = nl_langinfo(CODESET);
+	screen.utf8 = cs && (strcmp(cs, "UTF-8") == 0 || strcmp(cs, "utf8") == 0);
+	have_modes = tcgetattr(STDIN_FILENO, &saved_modes) == 0;
+	set_signals();
+	term = newterm(NULL, stdout, stdin);
+	if (!term) {
+		reset_signals();
+		*cause = xasprintf("cannot start the screen on TERM=%s",
+				   getenv("TERM") ? getenv("TERM") : "(unset)");
+		return -1;
+	}
+	reset_len = 0;
+	add_reset("sgr0");
+	add_reset("cnorm");
+	add_reset("rmkx");
+	add_reset("rmcup");
+	eng_fatal_hook = restore_raw;
+	cbreak();
+	noecho();
+	nonl();
+	intrflush(stdscr, FALSE);
+	keypad(stdscr, TRUE);
+	set_escdelay(ESC_DELAY_MS);
+	curs_set(0);
+	/* With the cursor hidden, leave it wherever the last change was:
+	 * moving it back each frame would cost bytes for nothing. */
+	leaveok(stdscr, TRUE);
+	set_colours();
+	return 0;
+}
+
+void screen_end(void)
+{
+	if (!term)
+		return;
+	curs_set(1);
+	endwin();
+	delscreen(term);
+	term = NULL;
+	if (have_modes)
+		tcsetattr(STDIN_FILENO, TCSANOW, &saved_modes);
+	eng_fatal_hook = NULL;
+	reset_len = 0;
+	reset_signals();
+}
+
+int screen_probe(const char **why)
+{
+	static char buf[160];
+	const char *name = getenv("TERM"), *cup;
+	int err = 0;
+
+	if (setupterm(NULL, STDOUT_FILENO, &err) != OK) {
+		snprintf(buf, sizeof buf, "no terminal description for TERM=%.100s",
+			 name ? name : "");
+		*why = buf;
+		return 0;
+	}
+	/* A hard-copy or glass terminal has a description but cannot place
+	 * the cursor: no screen on it either. */
+	cup = tigetstr("cup");
+	del_curterm(cur_term);
+	if (!cup || cup == (char *)-1) {
+		snprintf(buf, sizeof buf, "TERM=%.100s cannot move the cursor", name ? name : "");
+		*why = buf;
+		return 0;
+	}
+	return 1;
+}
+
+void screen_timeout(int ms)
+{
+	timeout(ms);
+}
+
+attr_t screen_attr(enum screen_el el)
+{
+	attr_t a = el_attr[el];
+
+	if (screen.colour && el_colour[el])
+		a |= COLOR_PAIR(el);
+	return a;
+}
+
+const char *screen_glyph(enum screen_glyph g)
+{
+	return screen.utf8 ? glyph_utf8[g] : glyph_ascii[g];
+}
+
+/* Bytes and columns of the character at s; a byte that does not decode is
+ * one column. */
+static size_t next_char(const char *s, int *cols)
+{
+	mbstate_t st;
+	wchar_t wc;
+	size_t n;
+
+	if (!screen.utf8 || (unsigned char)*s < 0x80) {
+		*cols = 1;
+		return 1;
+	}
+	memset(&st, 0, sizeof st);
+	n = mbrtowc(&wc, s, strlen(s), &st);
+	if (n == (size_t)-1 || n == (size_t)-2 || n == 0) {
+		*cols = 1;
+		return 1;
+	}
+	*cols = wcwidth(wc);
+	if (*cols < 0)
+		*cols = 1;
+	return n;
+}
+
+int screen_width(const char *s)
+{
+	int w = 0, c;
+
+	while (*s) {
+		s += next_char(s, &c);
+		w += c;
+	}
+	return w;
+}
+
+/* Writes the first characters of s that fit in w columns; returns the
+ * columns used. Control characters are shown as '?'. */
+static int put_cut(const char *s, int w)
+{
+	int used = 0, c;
+
+	while (*s) {
+		size_t n = next_char(s, &c);
+
+		if (used + c > w)
+			break;
+		if ((unsigned char)*s < 0x20 || *s == 0x7f)
+			addch('?');
+		else
+			addnstr(s, (int)n);
+		used += c;
+		s += n;
+	}
+	return used;
+}
+
+void screen_put(int y, int x, int w, const char *s, enum screen_el el)
+{
+	int used, ell;
+
+	if (w <= 0)
+		return;
+	move(y, x);
+	attrset(screen_attr(el));
+	if (screen_width(s) <= w) {
+		used = put_cut(s, w);
+	} else {
+		ell = screen_width(screen_glyph(GL_ELLIPSIS));
+		if (ell > w)
+			ell = 0;
+		used = put_cut(s, w - ell);
+		if (ell) {
+			addstr(screen_glyph(GL_ELLIPSIS));
+			used += ell;
+		}
+	}
+	for (; used < w; used++)
+		addch(' ');
+	attrset(A_NORMAL);
+}
+
+void screen_put_marked(int y, int x, int w, const char *s, enum screen_el el, enum screen_el alt)
+{
+	int used = 0, on = 0;
+
+	move(y, x);
+	attrset(screen_attr(el));
+	while (*s && used < w) {
+		size_t n;
+		int c;
+
+		if (*s == '\1') {
+			on = !on;
+			attrset(screen_attr(on ? alt : el));
+			s++;
+			continue;
+		}
+		n = next_char(s, &c);
+		if (used + c > w)
+			break;
+		addnstr(s, (int)n);
+		used += c;
+		s += n;
+	}
+	attrset(A_NORMAL);
+	for (; used < w; used++)
+		addch(' ');
+}
+
+int screen_too_small(int draw)
+{
+	char msg[96];
+	int len;
+
+	if (COLS >= SCREEN_MIN_COLS && LINES >= SCREEN_MIN_ROWS)
+		return 0;
+	if (!draw)
+		return 1;
+	erase();
+	snprintf(msg, sizeof msg, "benchtop needs %dx%d; this terminal is %dx%d", SCREEN_MIN_COLS,
+		 SCREEN_MIN_ROWS, COLS, LINES);
+	len = (int)strlen(msg);
+	if (len > COLS)
+		len = COLS;
+	screen_put(LINES / 2, (COLS - len) / 2, len, msg, EL_NORMAL);
+	return 1;
+}
+
+void screen_flush(void)
+{
+	wnoutrefresh(stdscr);
+	doupdate();
+}

@@ -1,0 +1,235 @@
+/*
+ * tui/sessions.c - opening a screen session and keeping its autosave. See
+ * sessions.h.
+ *
+ * An autosave is never overwritten by a session that did not come from it:
+ * declining to recover it, or resuming another file, sets it aside under a
+ * dated name first. The session is formatted inside the engine thread (the
+ * one consistent view of it) and written from the screen thread, so a slow
+ * disk delays a frame, never the clock.
+ */
+#include "sessions.h"
+
+#include <fcntl.h>
+#include <limits.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "../saves/autosave.h"
+#include "../saves/session_file.h"
+#include "dialog.h"
+
+static unsigned long fresh_seed(void)
+{
+	unsigned long v = 0;
+	int fd = open("/dev/urandom", O_RDONLY);
+
+	if (fd >= 0) {
+		if (read(fd, &v, sizeof v) != (ssize_t)sizeof v)
+			v = 0;
+		close(fd);
+	}
+	v ^= (unsigned long)time(NULL) ^ ((unsigned long)getpid() << 16);
+	/* Small enough to type back with `seed N` or --seed. */
+	return v & 0x7fffffffUL;
+}
+
+static const char *base_name(const char *path)
+{
+	const char *s = strrchr(path, '/');
+
+	return s ? s + 1 : path;
+}
+
+static void describe(const eng_session *s, strbuf *out)
+{
+	sb_printf(out, "%zu reading%s, t=%.1f s", s->nreadings, s->nreadings == 1 ? "" : "s",
+		  (double)s->tick / LAB_TICKS_PER_S);
+}
+
+static void set_aside(const lab_ops *lab, const char *why, strbuf *note)
+{
+	char *cause = NULL, *to = autosave_set_aside(lab->id, &cause);
+
+	if (note->len)
+		sb_add(note, "; ");
+	if (to)
+		sb_printf(note, "%s: the old autosave is kept as %s", why, to);
+	else
+		sb_printf(note, "%s, but the old autosave could not be set aside: %s", why, cause);
+	free(to);
+	free(cause);
+}
+
+static int same_file(const char *a, const char *b)
+{
+	char ra[PATH_MAX], rb[PATH_MAX];
+
+	return realpath(a, ra) && realpath(b, rb) && strcmp(ra, rb) == 0;
+}
+
+static eng_bench *resume_session(const eng_session *resume, const char *resume_path, strbuf *note,
+				 char **cause)
+{
+	char *err = NULL, *path;
+	eng_bench *b = bench_from_session(resume, &err);
+
+	if (!b) {
+		*cause = xasprintf("%s: %s", resume_path ? resume_path : "session", err);
+		free(err);
+		return NULL;
+	}
+	sb_printf(note, "resumed %s: ", resume_path ? base_name(resume_path) : "the session");
+	describe(resume, note);
+	/* This session autosaves over the lab's autosave: keep that one if
+	 * it is another session. */
+	path = autosave_path(resume->lab->id, &err);
+	if (path && access(path, F_OK) == 0 && !(resume_path && same_file(path, resume_path)))
+		set_aside(resume->lab, "autosaving to it from now on", note);
+	free(path);
+	free(err);
+	return b;
+}
+
+/* What to do with an autosave that has something in it. */
+static int ask_recover(const lab_ops *lab, const eng_session *s, int recover)
+{
+	char stamp[32], *text;
+	strbuf what;
+	time_t now = time(NULL);
+	struct tm tm;
+	int ans;
+
+	if (recover)
+		return recover > 0 ? 'r' : 'n';
+	localtime_r(&now, &tm);
+	strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
+	sb_init(&what);
+	describe(s, &what);
+	text = xasprintf("An autosaved %s session (%s) exists: r recover, n start new (the old one "
+			 "is kept as autosave-%s-%s.bts), q leave.",
+			 lab->id, what.s, lab->id, stamp);
+	sb_free(&what);
+	ans = dialog_ask(text, "rnqRNQ");
+	free(text);
+	return ans >= 'A' && ans <= 'Z' ? ans - 'A' + 'a' : ans;
+}
+
+eng_bench *sessions_open(const lab_ops *lab, const eng_session *resume, const char *resume_path,
+			 const tui_options *opt, strbuf *note, char **cause)
+{
+	char *err = NULL, *path;
+	eng_bench *b = NULL;
+
+	*cause = NULL;
+	if (resume)
+		return resume_session(resume, resume_path, note, cause);
+	path = autosave_path(lab->id, &err);
+	free(err);
+	err = NULL;
+	if (path && access(path, F_OK) == 0) {
+		eng_session *s = session_load(path, &err);
+
+		if (!s) {
+			char *why = xasprintf("the autosave could not be read (%s)", err);
+
+			set_aside(lab, why, note);
+			free(why);
+		} else if (s->lab != lab) {
+			set_aside(lab, "the autosave is of another bench", note);
+		} else if (s->nlog || s->nreadings) {
+			int ans = ask_recover(lab, s, opt->recover);
+
+			if (ans == 'r') {
+				b = bench_from_session(s, &err);
+				if (b) {
+					sb_add(note, "recovered the autosaved session: ");
+					describe(s, note);
+				} else {
+					char *why = xasprintf("the autosave could not be replayed (%s)",
+							      err);
+
+					set_aside(lab, why, note);
+					free(why);
+				}
+			} else if (ans == 'n') {
+				set_aside(lab, "started a new session", note);
+			} else {
+				session_free(s);
+				free(path);
+				free(err);
+				return NULL; /* q, or a signal */
+			}
+		}
+		session_free(s);
+	}
+	free(path);
+	free(err);
+	if (!b)
+		b = bench_new(lab, opt->seed_set ? opt->seed : fresh_seed(), cause);
+	return b;
+}
+
+void saver_init(tui_saver *s, const char *lab_id, strbuf *note)
+{
+	char *cause = NULL;
+
+	memset(s, 0, sizeof *s);
+	s->path = autosave_path(lab_id, &cause);
+	if (!s->path) {
+		if (note->len)
+			sb_add(note, "; ");
+		sb_printf(note, "no autosave: %s", cause);
+	}
+	free(cause);
+}
+
+void saver_free(tui_saver *s)
+{
+	free(s->path);
+	s->path = NULL;
+}
+
+struct format_job {
+	strbuf text;
+	size_t nlog, nreadings; /* in: as last saved; out: as formatted */
+	int force, wrote;
+};
+
+/* In the engine thread: the session as it is between two ticks. */
+static int format_session(eng_bench *b, void *ctx)
+{
+	struct format_job *j = ctx;
+
+	if (!j->force && b->sess->nlog == j->nlog && b->sess->nreadings == j->nreadings)
+		return 0;
+	session_format(b->sess, &j->text);
+	j->nlog = b->sess->nlog;
+	j->nreadings = b->sess->nreadings;
+	j->wrote = 1;
+	return 0;
+}
+
+int saver_save(tui_saver *s, eng_thread *t, int force, char **cause)
+{
+	struct format_job j = { .nlog = s->nlog, .nreadings = s->nreadings, .force = force };
+	int rc = 0;
+
+	if (!s->path)
+		return 0;
+	sb_init(&j.text);
+	eng_thread_call(t, format_session, &j);
+	if (j.wrote) {
+		rc = save_atomic(s->path, j.text.s, j.text.len, cause);
+		if (rc == 0) {
+			s->nlog = j.nlog;
+			s->nreadings = j.nreadings;
+			s->saved = 1;
+		}
+	}
+	sb_free(&j.text);
+	return rc;
+}

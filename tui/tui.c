@@ -1,0 +1,386 @@
+/*
+ * tui/tui.c - the screen front end's entry points and the bench screen's
+ * main loop. See tui.h.
+ *
+ * DESIGN
+ * The loop waits in getch for at most the time to the next frame, so keys
+ * are handled the moment they come and a signal (whose handler only sets a
+ * flag) is seen within one frame. A frame copies the engine's newest
+ * snapshot and draws what changed; the screen thread never integrates and
+ * never touches the bench except through eng_thread_call.
+ */
+#include "tui.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "../engine/thread.h"
+#include "bench_view.h"
+#include "chooser.h"
+#include "cmdline.h"
+#include "screen.h"
+#include "sessions.h"
+#include "sheet.h"
+
+#define AUTOSAVE_S 10.0 /* wall seconds between autosaves while things change */
+#define DEFAULT_FPS 20
+#define PANE_LINES 3    /* more lines of output than this open a pane */
+
+static const double speed_steps[] = { 0.1, 0.2, 0.5, 1, 2, 5, 10 };
+#define NSTEPS (sizeof speed_steps / sizeof *speed_steps)
+
+int tui_usable(const char **why)
+{
+	const char *term = getenv("TERM");
+
+	if (!term || !*term) {
+		*why = "TERM is not set";
+		return 0;
+	}
+	if (strcmp(term, "dumb") == 0) {
+		*why = "TERM is dumb";
+		return 0;
+	}
+	if (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO)) {
+		*why = isatty(STDIN_FILENO) ? "standard output is not a terminal"
+					    : "standard input is not a terminal";
+		return 0;
+	}
+	return screen_probe(why);
+}
+
+static double now_s(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static double step_speed(double cur, int dir)
+{
+	if (dir > 0) {
+		for (size_t i = 0; i < NSTEPS; i++)
+			if (speed_steps[i] > cur * 1.0001)
+				return speed_steps[i];
+		return speed_steps[NSTEPS - 1];
+	}
+	for (size_t i = NSTEPS; i-- > 0;)
+		if (speed_steps[i] < cur * 0.9999)
+			return speed_steps[i];
+	return speed_steps[0];
+}
+
+struct analysis_job {
+	strbuf text;
+	char *cause;
+	int rc;
+};
+
+static int run_analysis(eng_bench *b, void *ctx)
+{
+	struct analysis_job *j = ctx;
+
+	j->rc = b->lab->analyze(b->sess, 0, &j->text, &j->cause);
+	return j->rc;
+}
+
+static sheet *analysis_pane(eng_thread *t)
+{
+	struct analysis_job j = { .cause = NULL };
+	sheet *p;
+
+	sb_init(&j.text);
+	eng_thread_call(t, run_analysis, &j);
+	if (j.rc) {
+		sb_clear(&j.text);
+		sb_printf(&j.text, "No analysis yet: %s\n", j.cause ? j.cause : "it failed");
+	}
+	p = sheet_new("analysis", j.text.s);
+	sb_free(&j.text);
+	free(j.cause);
+	return p;
+}
+
+/* Everything one bench screen session holds. */
+typedef struct session_ui {
+	const lab_ops *lab;
+	eng_thread *t;
+	bench_view *v;
+	sheet *pane;
+	tui_saver saver;
+	eng_snapshot snap;
+	int quit;
+	int full; /* clear and draw everything at the next frame */
+} session_ui;
+
+static void bench_key(session_ui *u, int ch)
+{
+	switch (ch) {
+	case ':':
+		bench_view_hints(u->v, HINTS_CMDLINE);
+		cmdline_open(bench_view_cmd_row(u->v), COLS);
+		break;
+	case '?':
+	case KEY_F(1):
+		u->pane = sheet_new("lab sheet", u->lab->sheet ? u->lab->sheet : "No lab sheet.\n");
+		u->full = 1;
+		break;
+	case 'a':
+		u->pane = analysis_pane(u->t);
+		u->full = 1;
+		break;
+	case 'r':
+		eng_thread_submit(u->t, "record");
+		break;
+	case ' ':
+		eng_thread_pause(u->t, !eng_thread_paused(u->t));
+		break;
+	case '+':
+	case '=':
+		eng_thread_set_scale(u->t, step_speed(eng_thread_scale(u->t), 1));
+		break;
+	case '-':
+	case '_':
+		eng_thread_set_scale(u->t, step_speed(eng_thread_scale(u->t), -1));
+		break;
+	case 'q':
+		u->quit = 1;
+		break;
+	default:
+		break;
+	}
+}
+
+static void handle_key(session_ui *u, int ch)
+{
+	if (ch == KEY_RESIZE) {
+		u->full = 1;
+		return;
+	}
+	if (ch == 12) { /* Ctrl-L: the terminal may hold anything now */
+		clearok(curscr, TRUE);
+		u->full = 1;
+		return;
+	}
+	if (screen_too_small(0))
+		return; /* nothing shows; keys would act unseen */
+	if (u->pane) {
+		if (ch == '?' || ch == KEY_F(1) || ch == 'a' || sheet_key(u->pane, ch)) {
+			sheet_free(u->pane);
+			u->pane = NULL;
+			u->full = 1;
+		}
+		return;
+	}
+	if (cmdline_active()) {
+		char *line = cmdline_key(ch);
+
+		if (line) {
+			eng_thread_submit(u->t, line);
+			free(line);
+		}
+		if (!cmdline_active()) {
+			bench_view_hints(u->v, HINTS_BENCH);
+			cmdline_redraw(bench_view_cmd_row(u->v), COLS);
+		}
+		return;
+	}
+	bench_key(u, ch);
+}
+
+/* What the commands said: a few lines (a statement or three typed on one
+ * line) go on the message line, a table or a help text to a pane. An error
+ * is shown alone: it is what the user has to act on. */
+static void take_output(session_ui *u)
+{
+	int error, lines = 1;
+	char *out = eng_thread_output(u->t, &error), *m;
+
+	if (out) {
+		for (const char *p = out; (p = strchr(p, '\n')); p++)
+			lines++;
+		if (!error && lines > PANE_LINES && !u->pane) {
+			u->pane = sheet_new("output", out);
+			u->full = 1;
+			bench_view_message(u->v, "", 0);
+		} else if (error) {
+			bench_view_message(u->v, strrchr(out, '\n') ? strrchr(out, '\n') + 1 : out, 1);
+		} else {
+			strbuf one;
+
+			sb_init(&one);
+			for (const char *p = out; *p; p++)
+				if (*p == '\n')
+					sb_add(&one, "; ");
+				else
+					sb_addc(&one, *p);
+			bench_view_message(u->v, one.s, 0);
+			sb_free(&one);
+		}
+		free(out);
+	}
+	if ((m = cmdline_message())) {
+		bench_view_message(u->v, m, 0);
+		free(m);
+	}
+}
+
+static void frame(session_ui *u, double now)
+{
+	eng_thread_snapshot(u->t, &u->snap);
+	take_output(u);
+	if (u->snap.quit)
+		u->quit = 1;
+	if (screen_too_small(0)) {
+		if (u->full)
+			screen_too_small(1);
+		u->full = 0;
+		screen_flush();
+		return;
+	}
+	if (u->full) {
+		bench_view_invalidate(u->v);
+		if (u->pane)
+			sheet_invalidate(u->pane);
+	}
+	if (u->pane) {
+		if (u->full)
+			erase();
+		sheet_draw(u->pane, 0, LINES, COLS);
+	} else {
+		bench_view_draw(u->v, &u->snap, now);
+		if (u->full)
+			cmdline_redraw(bench_view_cmd_row(u->v), COLS);
+	}
+	u->full = 0;
+	cmdline_cursor();
+	screen_flush();
+}
+
+static void autosave(session_ui *u, int force)
+{
+	char *cause = NULL;
+
+	if (saver_save(&u->saver, u->t, force, &cause)) {
+		char *msg = xasprintf("autosave failed: %s", cause);
+
+		bench_view_message(u->v, msg, 1);
+		free(msg);
+		free(cause);
+	}
+}
+
+static int run_bench(session_ui *u, int fps)
+{
+	double interval = 1.0 / fps, next = now_s(), next_save = next + AUTOSAVE_S;
+	int rc = 0;
+
+	u->full = 1;
+	while (!u->quit && !screen_signal) {
+		double t = now_s();
+		int ms = (int)ceil((next - t) * 1000), ch;
+
+		screen_timeout(ms < 0 ? 0 : ms);
+		ch = getch();
+		if (screen_signal)
+			break;
+		if (ch != ERR) {
+			handle_key(u, ch);
+			if (cmdline_active() || u->pane) {
+				/* Echo typing now, not at the next frame. */
+				if (!u->full) {
+					if (u->pane)
+						sheet_draw(u->pane, 0, LINES, COLS);
+					cmdline_cursor();
+					screen_flush();
+				}
+			}
+		}
+		t = now_s();
+		if (t >= next || u->full) {
+			frame(u, t);
+			next += interval;
+			if (next < t)
+				next = t + interval;
+		}
+		if (t >= next_save) {
+			autosave(u, 0);
+			next_save = t + AUTOSAVE_S;
+		}
+	}
+	autosave(u, 1);
+	if (screen_signal)
+		rc = 128 + (int)screen_signal;
+	return rc;
+}
+
+static int bench_session(const lab_ops *lab, const eng_session *resume, const char *resume_path,
+			 const tui_options *opt, char **cause)
+{
+	session_ui u;
+	strbuf note;
+	eng_bench *b;
+	int rc, fps = opt->fps >= 1 && opt->fps <= 60 ? opt->fps : DEFAULT_FPS;
+
+	memset(&u, 0, sizeof u);
+	u.lab = lab;
+	sb_init(&note);
+	b = sessions_open(lab, resume, resume_path, opt, &note, cause);
+	if (!b) {
+		sb_free(&note);
+		return *cause ? 1 : screen_signal ? 128 + (int)screen_signal : 0;
+	}
+	saver_init(&u.saver, lab->id, &note);
+	u.t = eng_thread_start(b, cause);
+	if (!u.t) {
+		bench_free(b);
+		saver_free(&u.saver);
+		sb_free(&note);
+		return 1;
+	}
+	cmdline_start(lab);
+	u.v = bench_view_new(lab, fps);
+	bench_view_message(u.v, note.len ? note.s : "", 0);
+	sb_free(&note);
+	rc = run_bench(&u, fps);
+	bench_free(eng_thread_stop(u.t));
+	cmdline_end();
+	sheet_free(u.pane);
+	bench_view_free(u.v);
+	saver_free(&u.saver);
+	return rc;
+}
+
+int tui_main(const lab_ops *lab, const eng_session *resume, const char *resume_path,
+	     const tui_options *opt)
+{
+	char *cause = NULL;
+	int rc;
+
+	cmdline_setup();
+	if (screen_init(&cause)) {
+		fprintf(stderr, "benchtop: %s\n", cause);
+		free(cause);
+		return 1;
+	}
+	if (resume)
+		lab = resume->lab;
+	if (!lab)
+		lab = chooser_run();
+	if (!lab) {
+		screen_end();
+		return screen_signal ? 128 + (int)screen_signal : 0;
+	}
+	rc = bench_session(lab, resume, resume_path, opt, &cause);
+	screen_end();
+	if (cause) {
+		fprintf(stderr, "benchtop: %s\n", cause);
+		free(cause);
+	}
+	return rc;
+}
