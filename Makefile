@@ -65,16 +65,22 @@ $(BUILD)/.deps-ok: tests/deps.sh
 	@sh tests/deps.sh "$(DEB_BUILD)" ""
 	@mkdir -p $(BUILD) && touch $@
 
+# V=1 shows the whole command lines.
+Q := $(if $(V),,@)
+
 $(PROG): $(APP_O)
-	$(CC) $(ALL_CFLAGS) -o $@ $(APP_O) $(LIBS)
+	@echo "  LD      $@"
+	$(Q)$(CC) $(ALL_CFLAGS) -o $@ $(APP_O) $(LIBS)
 
 $(BUILD)/%.o: %.c $(BUILD)/.deps-ok
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -MMD -MP -c -o $@ $<
+	@echo "  CC      $<"
+	$(Q)$(CC) $(ALL_CFLAGS) -MMD -MP -c -o $@ $<
 
 $(BUILD)/tests/%: tests/unit/%.c $(CORE_O)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -Itests -o $@ $< $(CORE_O) $(LIBS)
+	@echo "  CC/LD   $@"
+	$(Q)$(CC) $(ALL_CFLAGS) -Itests -o $@ $< $(CORE_O) $(LIBS)
 
 units: $(UNIT_BIN)
 
@@ -89,7 +95,7 @@ bench: all $(BUILD)/tests/bench_free
 
 $(BUILD)/tests/bench_free: tests/bench/bench_free.c $(CORE_O)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CFLAGS) -Itests -o $@ $< $(CORE_O) $(LIBS)
+	$(Q)$(CC) $(ALL_CFLAGS) -Itests -o $@ $< $(CORE_O) $(LIBS)
 
 install: all
 	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5

@@ -47,6 +47,7 @@ done
 export BENCHTOP="$prog"
 for t in tests/cli/*.sh tests/tui/*.sh; do
 	[ -f "$t" ] || continue
+	case $t in */lib.sh) continue ;; esac # helpers, not tests
 	run_one "$(basename "$t" .sh)" sh "$t"
 done
 echo "$passed passed, $failed failed"
