@@ -162,7 +162,8 @@ static void draw_static(bench_view *v)
 
 	snprintf(head, sizeof head, " %s: %s", v->lab->id, v->lab->title);
 	screen_put(0, 0, COLS - TITLE_RIGHT_W, head, EL_TITLE);
-	screen_put(v->pane_y, v->ctl_x, COLS - v->ctl_x, "controls (:set NAME VALUE)", EL_HEADING);
+	screen_put(v->pane_y, v->ctl_x, COLS - v->ctl_x,
+		   COLS - v->ctl_x >= 27 ? "controls (:set NAME VALUE)" : "controls", EL_HEADING);
 	attrset(screen_attr(EL_FRAME));
 	for (int r = v->pane_y; r < v->pane_y + v->pane_h; r++)
 		mvaddstr(r, v->ctl_x - 2, screen_glyph(GL_VLINE));

@@ -29,8 +29,10 @@ static void draw(const chooser *c)
 		const lab_ops *lab = lab_all[i];
 		enum screen_el el = i == c->sel ? EL_SELECT : lab->ready ? EL_NORMAL : EL_DIM;
 
-		snprintf(line, sizeof line, " %s %-9s %s%s", i == c->sel ? ">" : " ", lab->id,
-			 lab->title, lab->ready ? "" : "  (coming)");
+		/* "coming" before the title, where a long title cannot push it
+		 * off the screen. */
+		snprintf(line, sizeof line, " %s %-9s %-8s %s", i == c->sel ? ">" : " ", lab->id,
+			 lab->ready ? "" : "(coming)", lab->title);
 		screen_put(y, 1, COLS - 2, line, el);
 	}
 	screen_put(y + 1, 1, COLS - 2, c->msg, EL_ERROR);

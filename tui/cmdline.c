@@ -151,6 +151,8 @@ void cmdline_setup(void)
 		rl_outstream = cl.sink;
 	rl_initialize();
 	rl_variable_bind("bell-style", "none");
+	/* One Tab lists the choices in the message line: no bell to decode. */
+	rl_variable_bind("show-all-if-ambiguous", "on");
 	rl_variable_bind("enable-bracketed-paste", "off");
 }
 

@@ -9,14 +9,14 @@
 #define MAX_LINES 12
 #define BOX_W 64
 
-/* Breaks text at spaces into lines of at most w bytes (the text is ours:
- * ASCII but for file names). */
+/* Breaks text at newlines, and at spaces into lines of at most w bytes
+ * (the text is ours: ASCII but for file names). */
 static int wrap(const char *text, int w, char lines[][BOX_W + 1])
 {
 	int n = 0;
 
 	while (*text && n < MAX_LINES) {
-		int len = (int)strlen(text), cut = len;
+		int len = (int)strcspn(text, "\n"), cut = len;
 
 		if (len > w) {
 			cut = w;
@@ -29,8 +29,11 @@ static int wrap(const char *text, int w, char lines[][BOX_W + 1])
 		lines[n][cut] = '\0';
 		n++;
 		text += cut;
-		while (*text == ' ')
+		if (*text == '\n')
 			text++;
+		else
+			while (*text == ' ')
+				text++;
 	}
 	return n;
 }

@@ -143,7 +143,7 @@ static void set_colours(void)
 		return;
 	use_default_colors();
 	for (int el = 0; el < EL_N; el++)
-		if (el_colour[el] && el < COLOR_PAIRS)
+		if (el < COLOR_PAIRS && el_colour[el])
 			init_pair((short)el, el_colour[el], -1);
 	screen.colour = 1;
 }

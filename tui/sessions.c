@@ -50,16 +50,18 @@ static void describe(const eng_session *s, strbuf *out)
 		  (double)s->tick / LAB_TICKS_PER_S);
 }
 
-static void set_aside(const lab_ops *lab, const char *why, strbuf *note)
+/* Moves the autosave out of the way and says where to, after what led to
+ * it (file names without their directory: the message line is short). */
+static void set_aside(const lab_ops *lab, const char *what, strbuf *note)
 {
 	char *cause = NULL, *to = autosave_set_aside(lab->id, &cause);
 
 	if (note->len)
 		sb_add(note, "; ");
 	if (to)
-		sb_printf(note, "%s: the old autosave is kept as %s", why, to);
+		sb_printf(note, "%s; old autosave kept as %s", what, base_name(to));
 	else
-		sb_printf(note, "%s, but the old autosave could not be set aside: %s", why, cause);
+		sb_printf(note, "%s, but the old autosave could not be set aside: %s", what, cause);
 	free(to);
 	free(cause);
 }
@@ -82,13 +84,18 @@ static eng_bench *resume_session(const eng_session *resume, const char *resume_p
 		free(err);
 		return NULL;
 	}
-	sb_printf(note, "resumed %s: ", resume_path ? base_name(resume_path) : "the session");
-	describe(resume, note);
 	/* This session autosaves over the lab's autosave: keep that one if
 	 * it is another session. */
 	path = autosave_path(resume->lab->id, &err);
-	if (path && access(path, F_OK) == 0 && !(resume_path && same_file(path, resume_path)))
-		set_aside(resume->lab, "autosaving to it from now on", note);
+	if (path && access(path, F_OK) == 0 && !(resume_path && same_file(path, resume_path))) {
+		char *what = xasprintf("resumed %s", resume_path ? base_name(resume_path) : "it");
+
+		set_aside(resume->lab, what, note);
+		free(what);
+	} else {
+		sb_printf(note, "resumed %s: ", resume_path ? base_name(resume_path) : "the session");
+		describe(resume, note);
+	}
 	free(path);
 	free(err);
 	return b;
@@ -109,8 +116,9 @@ static int ask_recover(const lab_ops *lab, const eng_session *s, int recover)
 	strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
 	sb_init(&what);
 	describe(s, &what);
-	text = xasprintf("An autosaved %s session (%s) exists: r recover, n start new (the old one "
-			 "is kept as autosave-%s-%s.bts), q leave.",
+	text = xasprintf("An autosaved %s session (%s) exists:\n\n"
+			 "r recover, n start new\n(the old one is kept as autosave-%s-%s.bts)\n\n"
+			 "q leaves it as it is",
 			 lab->id, what.s, lab->id, stamp);
 	sb_free(&what);
 	ans = dialog_ask(text, "rnqRNQ");
@@ -134,12 +142,12 @@ eng_bench *sessions_open(const lab_ops *lab, const eng_session *resume, const ch
 		eng_session *s = session_load(path, &err);
 
 		if (!s) {
-			char *why = xasprintf("the autosave could not be read (%s)", err);
+			char *why = xasprintf("unreadable autosave (%s)", err);
 
 			set_aside(lab, why, note);
 			free(why);
 		} else if (s->lab != lab) {
-			set_aside(lab, "the autosave is of another bench", note);
+			set_aside(lab, "the autosave was of another bench", note);
 		} else if (s->nlog || s->nreadings) {
 			int ans = ask_recover(lab, s, opt->recover);
 
@@ -149,14 +157,13 @@ eng_bench *sessions_open(const lab_ops *lab, const eng_session *resume, const ch
 					sb_add(note, "recovered the autosaved session: ");
 					describe(s, note);
 				} else {
-					char *why = xasprintf("the autosave could not be replayed (%s)",
-							      err);
+					char *why = xasprintf("autosave would not replay (%s)", err);
 
 					set_aside(lab, why, note);
 					free(why);
 				}
 			} else if (ans == 'n') {
-				set_aside(lab, "started a new session", note);
+				set_aside(lab, "new session", note);
 			} else {
 				session_free(s);
 				free(path);

@@ -1,0 +1,119 @@
+# tests/tui/lib.sh - helpers for the screen tests: benchtop in a detached
+# tmux of its own (a private -L socket, no config), keys sent with
+# send-keys, the screen read back with capture-pane, and polling for what
+# should appear instead of fixed sleeps. The tmux server goes at exit, even
+# when a test fails.
+# Sourced by the scripts here; the runner does not run it on its own.
+. "$(dirname "$0")/../cli/lib.sh"
+SOCK=bt$$
+# Killing the server hangs up on benchtop, which autosaves as it goes: wait
+# for it before the data directory is removed under it.
+cleanup() {
+	[ -s "$T/sh.pid" ] && p=$(pgrep -P "$(cat "$T/sh.pid")" | head -n 1)
+	tmux -L "$SOCK" kill-server >/dev/null 2>&1
+	n=60
+	while [ -n "${p:-}" ] && kill -0 "$p" 2>/dev/null && [ "$n" -gt 0 ]; do
+		sleep 0.05
+		n=$((n - 1))
+	done
+	rm -rf "$T"
+}
+trap cleanup EXIT
+BT_ENV="HOME=$HOME XDG_DATA_HOME=$XDG_DATA_HOME TERM=screen LANG=C.UTF-8 LC_ALL="
+AUTOSAVE=$XDG_DATA_HOME/benchtop/autosave-free.bts
+
+tmx() { tmux -L "$SOCK" -f /dev/null "$@"; }
+
+# start COMMAND: runs COMMAND in a new 80x24 session, the only one. A
+# server just killed may still hold the socket for a moment: try again.
+start() {
+	tmx kill-server >/dev/null 2>&1
+	for i in 1 2 3 4 5; do
+		tmx new-session -d -x 80 -y 24 "$1" 2>/dev/null && return 0
+		sleep 0.2
+	done
+	fail "tmux would not start a session"
+	return 1
+}
+
+# bench [ARGS]: benchtop ARGS on the screen, in the test's own data
+# directory. The shell around it writes its status to $T/status when it
+# ends (tmux itself is not relied on for that), so bench_pid and exited
+# work.
+bench() {
+	rm -f "$T/status" "$T/sh.pid"
+	start "sh -c 'echo \$\$ >$T/sh.pid; env $BT_ENV $BENCHTOP $*; echo \$? >$T/status; sleep 60'"
+}
+
+# bench_pid: the benchtop process bench started.
+bench_pid() {
+	n=100
+	while [ "$n" -gt 0 ]; do
+		if [ -s "$T/sh.pid" ]; then
+			p=$(pgrep -P "$(cat "$T/sh.pid")" | head -n 1)
+			[ -n "$p" ] && echo "$p" && return 0
+		fi
+		sleep 0.05
+		n=$((n - 1))
+	done
+	return 1
+}
+
+screen() { tmx capture-pane -p; }
+# row N: line N (1 is the top) of the screen
+row() { screen | sed -n "${1}p"; }
+
+# wait_for TEXT [SECONDS]: 0 when TEXT is on the screen within SECONDS (5).
+wait_for() {
+	n=$((${2:-5} * 20))
+	while [ "$n" -gt 0 ]; do
+		screen | grep -qF -- "$1" && return 0
+		sleep 0.05
+		n=$((n - 1))
+	done
+	return 1
+}
+
+# wait_gone TEXT [SECONDS]
+wait_gone() {
+	n=$((${2:-5} * 20))
+	while [ "$n" -gt 0 ]; do
+		screen | grep -qF -- "$1" || return 0
+		sleep 0.05
+		n=$((n - 1))
+	done
+	return 1
+}
+
+# wait_file PATH [SECONDS]
+wait_file() {
+	n=$((${2:-5} * 20))
+	while [ "$n" -gt 0 ]; do
+		[ -s "$1" ] && return 0
+		sleep 0.05
+		n=$((n - 1))
+	done
+	return 1
+}
+
+# gone: 0 when the benchtop started by bench has ended (within 5 s).
+gone() {
+	wait_file "$T/status"
+}
+
+# exited STATUS: 0 when it ended with STATUS (within 5 s).
+exited() {
+	gone && [ "$(cat "$T/status")" = "$1" ]
+}
+
+# check DESCRIPTION COMMAND...: PASS or FAIL, and on failure the screen.
+check() {
+	desc=$1
+	shift
+	if "$@"; then
+		pass "$desc"
+	else
+		fail "$desc"
+		screen | sed 's/^/    | /'
+	fi
+}
