@@ -30,6 +30,8 @@
 #define ART_H 11     /* rows the drawing needs */
 #define ART_MAX_W 120
 #define DRUM_W 6
+#define HOLD_S 0.4   /* the eye's persistence for the blur's width */
+#define HOLD_MAX 64  /* frames of it kept */
 
 /* A cell: an ASCII character or 128 + a glyph, and an element. */
 typedef unsigned short cell;
@@ -42,7 +44,31 @@ typedef struct free_pic {
 	int oy, ox, dw; /* the drawing's origin and width in the region */
 	int valid;
 	cell now[ART_H][ART_MAX_W], shown[ART_H][ART_MAX_W];
+	/* The lab's swing sags between the peaks it is refreshed by; sampled
+	 * at the frame rate that would make the blur pulse. The screen keeps
+	 * the largest of the last HOLD_S of frames instead. */
+	double held[HOLD_MAX];
+	int nheld, next;
 } free_pic;
+
+static double hold_swing(free_pic *a, double swing, int fps)
+{
+	int n = (int)(fps * HOLD_S + 0.5);
+	double m = swing;
+
+	if (n < 1)
+		n = 1;
+	if (n > HOLD_MAX)
+		n = HOLD_MAX;
+	a->held[a->next] = swing;
+	a->next = (a->next + 1) % n;
+	if (a->nheld < n)
+		a->nheld++;
+	for (int i = 0; i < a->nheld && i < n; i++)
+		if (a->held[i] > m)
+			m = a->held[i];
+	return m;
+}
 
 static void put(free_pic *a, int r, int c, enum screen_el el, int code)
 {
@@ -193,7 +219,7 @@ static void compose(free_pic *a, const lab_view *v, const art_clock *clk)
 	g.xt = g.xd - 2;
 	g.blur = !clk->paused && art[FREE_ART_FREQ] * clk->scale > clk->fps / 4.0;
 	g.tip_rows = art[FREE_ART_TIP] * ROWS_PER_MM;
-	g.swing_mm = art[FREE_ART_SWING];
+	g.swing_mm = hold_swing(a, art[FREE_ART_SWING], clk->fps);
 	draw_frame(a, &g);
 	draw_drum(a, &g, art[FREE_ART_DRUM_POS]);
 	draw_spring(a, &g, art[FREE_ART_A]);

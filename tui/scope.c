@@ -123,11 +123,10 @@ static void draw_label(const tui_scope *c, const lab_scope *s)
 	if (c->head >= 0 && c->x0 + c->head >= lx - 1 && c->x0 + c->head <= lx + len)
 		lx = c->x + c->w - len - 2;
 	screen_put(c->y, lx, len, label, EL_HEADING);
-	if (c->head >= 0) {
-		attrset(screen_attr(EL_PEN));
+	/* The marker moves a dozen times a second: a glyph of its own, but
+	 * no attribute, whose on and off would cost more than the move. */
+	if (c->head >= 0)
 		mvaddstr(c->y, c->x0 + c->head, screen_glyph(GL_HEAD));
-		attrset(A_NORMAL);
-	}
 }
 
 void scope_draw(tui_scope *c, const lab_scope *s)
