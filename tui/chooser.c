@@ -87,7 +87,6 @@ const lab_ops *chooser_run(void)
 			c.sel = i;
 			break;
 		}
-	screen_timeout(WAKE_MS);
 	for (;;) {
 		size_t n = strlen(c.typed);
 		int ch;
@@ -98,7 +97,7 @@ const lab_ops *chooser_run(void)
 			screen_flush();
 			dirty = 0;
 		}
-		ch = getch();
+		ch = screen_getch(WAKE_MS);
 		if (screen_signal)
 			return NULL;
 		if (ch == ERR)

@@ -47,8 +47,7 @@ static int cl_getc(FILE *f)
 	while (!cl.nin) {
 		if (screen_signal)
 			return EOF;
-		timeout(1000);
-		c = getch();
+		c = screen_getch(1000);
 		if (c != ERR && c <= 0xff)
 			return c;
 	}
@@ -243,8 +242,7 @@ char *cmdline_key(int ch)
 		for (int k = utf8_len(ch); k > 1 && cl.nin < sizeof cl.in; k--) {
 			int c;
 
-			timeout(UTF8_WAIT_MS);
-			c = getch();
+			c = screen_getch(UTF8_WAIT_MS);
 			if (c == ERR || c > 0xff)
 				break;
 			cl.in[cl.nin++] = (unsigned char)c;

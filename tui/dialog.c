@@ -67,7 +67,6 @@ int dialog_ask(const char *text, const char *keys)
 {
 	int dirty = 1;
 
-	screen_timeout(WAKE_MS);
 	for (;;) {
 		int ch;
 
@@ -77,7 +76,7 @@ int dialog_ask(const char *text, const char *keys)
 			screen_flush();
 			dirty = 0;
 		}
-		ch = getch();
+		ch = screen_getch(WAKE_MS);
 		if (screen_signal)
 			return 0;
 		if (ch == KEY_RESIZE || ch == 12)

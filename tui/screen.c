@@ -13,11 +13,13 @@
 
 #include <langinfo.h>
 #include <locale.h>
+#include <poll.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <term.h>
 #include <termios.h>
+#include <time.h>
 #include <unistd.h>
 #include <wchar.h>
 
@@ -118,8 +120,14 @@ static void set_signals(void)
 	/* No SA_RESTART: a signal should cut the input wait short. Set before
 	 * curses starts, so that it keeps its hands off these three. */
 	sa.sa_handler = on_quit_signal;
-	for (size_t i = 0; i < sizeof quit_signals / sizeof *quit_signals; i++)
+	for (size_t i = 0; i < sizeof quit_signals / sizeof *quit_signals; i++) {
+		struct sigaction old;
+
+		/* A signal ignored from the start (nohup) stays ignored. */
+		if (sigaction(quit_signals[i], NULL, &old) == 0 && old.sa_handler == SIG_IGN)
+			continue;
 		sigaction(quit_signals[i], &sa, NULL);
+	}
 	sa.sa_handler = on_crash;
 	sa.sa_flags = SA_RESETHAND | SA_NODEFER;
 	for (size_t i = 0; i < sizeof crash_signals / sizeof *crash_signals; i++)
@@ -128,8 +136,12 @@ static void set_signals(void)
 
 static void reset_signals(void)
 {
-	for (size_t i = 0; i < sizeof quit_signals / sizeof *quit_signals; i++)
-		signal(quit_signals[i], SIG_DFL);
+	for (size_t i = 0; i < sizeof quit_signals / sizeof *quit_signals; i++) {
+		struct sigaction cur;
+
+		if (sigaction(quit_signals[i], NULL, &cur) == 0 && cur.sa_handler == on_quit_signal)
+			signal(quit_signals[i], SIG_DFL);
+	}
 	for (size_t i = 0; i < sizeof crash_signals / sizeof *crash_signals; i++)
 		signal(crash_signals[i], SIG_DFL);
 }
@@ -223,9 +235,30 @@ int screen_probe(const char **why)
 	return 1;
 }
 
-void screen_timeout(int ms)
+static double mono_ms(void)
 {
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec * 1e3 + (double)ts.tv_nsec * 1e-6;
+}
+
+int screen_getch(int ms)
+{
+	double t0 = mono_ms();
+	int ch;
+
 	timeout(ms);
+	ch = getch();
+	/* A terminal that went away (a dropped link while SIGHUP is ignored)
+	 * returns at once, every time: that would spin. Say it hung up. */
+	if (ch == ERR && ms > 4 && !screen_signal && mono_ms() - t0 < ms / 4.0) {
+		struct pollfd p = { STDIN_FILENO, POLLIN, 0 };
+
+		if (poll(&p, 1, 0) > 0 && (p.revents & (POLLHUP | POLLERR | POLLNVAL)))
+			screen_signal = SIGHUP;
+	}
+	return ch;
 }
 
 attr_t screen_attr(enum screen_el el)

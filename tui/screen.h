@@ -69,8 +69,10 @@ void screen_end(void);
 /* 1 when TERM has a terminal description that can place the cursor;
  * otherwise 0 and *why says what is missing. Before screen_init. */
 int screen_probe(const char **why);
-/* Sets the input timeout in milliseconds (-1 blocks). */
-void screen_timeout(int ms);
+/* The next key, waiting at most ms milliseconds (-1: for one); ERR when
+ * none came. When the terminal has gone away it sets screen_signal to
+ * SIGHUP, as if the hang-up had been signalled. */
+int screen_getch(int ms);
 
 attr_t screen_attr(enum screen_el el);
 const char *screen_glyph(enum screen_glyph g);

@@ -285,8 +285,7 @@ static int run_bench(session_ui *u, int fps)
 		double t = now_s();
 		int ms = (int)ceil((next - t) * 1000), ch;
 
-		screen_timeout(ms < 0 ? 0 : ms);
-		ch = getch();
+		ch = screen_getch(ms < 0 ? 0 : ms);
 		if (screen_signal)
 			break;
 		if (ch != ERR) {

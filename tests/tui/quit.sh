@@ -6,7 +6,9 @@
 # run_and_report ARGS: benchtop, then the terminal modes and status it left.
 run_and_report() {
 	rm -f "$T/status" "$T/stty.txt"
-	start "sh -c 'stty -a >$T/stty-before.txt; env $BT_ENV $BENCHTOP $*; echo \$? >$T/status; stty -a >$T/stty.txt; echo EXITED; sleep 30'"
+	# trap: Ctrl-C goes to the whole foreground group; the shell must
+	# outlive it to report (a caught signal is default again in benchtop).
+	start "sh -c 'trap : INT; stty -a >$T/stty-before.txt; env $BT_ENV $BENCHTOP $*; echo \$? >$T/status; stty -a >$T/stty.txt; echo EXITED; sleep 30'"
 }
 
 run_and_report --new free
@@ -30,4 +32,14 @@ check "the quit command leaves like q" wait_for "EXITED"
 check "with status 0 too" grep -qx 0 "$T/status"
 check "and the terminal restored" sh -c "grep -Eq '(^| )icanon( |$)' $T/stty.txt"
 check "an autosave after quit" [ -s "$AUTOSAVE" ]
+
+run_and_report --new free
+check "and once more" wait_for "controls (:set NAME VALUE)"
+tmx send-keys ':hang 1' Enter
+wait_for "hanger 1.00 kg" >/dev/null
+tmx send-keys C-c
+check "Ctrl-C leaves too" wait_for "EXITED"
+check "with status 130 (SIGINT)" grep -qx 130 "$T/status"
+check "the terminal restored after it" sh -c "diff -q $T/stty-before.txt $T/stty.txt >/dev/null"
+check "and the session autosaved first" grep -q '^log .* hang 1$' "$AUTOSAVE"
 finish
