@@ -60,8 +60,6 @@ bench_pid() {
 }
 
 screen() { tmx capture-pane -p; }
-# row N: line N (1 is the top) of the screen
-row() { screen | sed -n "${1}p"; }
 
 # wait_for TEXT [SECONDS]: 0 when TEXT is on the screen within SECONDS (5).
 wait_for() {
