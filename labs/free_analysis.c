@@ -406,8 +406,8 @@ static void write_text(const eng_session *s, const spring_fit *sp, const free_ca
 			sb_printf(out, "   (%s)", c->why);
 		sb_addc(out, '\n');
 	}
-	sb_add(out, "\nwn calc = sqrt(K a^2 / I); wn meas = wd / sqrt(1 - nu^2); "
-		    "nu = delta / sqrt(4 pi^2 + delta^2).\n");
+	sb_add(out, "\nwn calc = sqrt(K a^2 / I); wn meas = wd / sqrt(1 - nu^2);\n"
+		    "nu = delta / sqrt(4 pi^2 + delta^2); delta from peak-to-peak amplitudes.\n");
 }
 
 int free_analyze(const struct eng_session *s, int json, strbuf *out, char **cause)
