@@ -153,6 +153,14 @@ static void log_words(eng_bench *b, int n, char **w)
 	b->saved = 0;
 }
 
+/* A lab may move parameters itself (an oil sets c): read them back. */
+static void refresh_params(eng_bench *b)
+{
+	if (b->lab->get)
+		for (size_t i = 0; i < b->lab->nparams; i++)
+			b->params[i] = b->lab->get(b->model, i);
+}
+
 static int nargs(int n, int lo, int hi, const char *cmd, const char *usage, char **cause)
 {
 	if (n - 1 < lo || n - 1 > hi) {
@@ -347,6 +355,7 @@ static int do_set(eng_bench *b, int n, char **w, strbuf *out, char **cause)
 	if (b->lab->set(b->model, (size_t)i, v, cause))
 		return -1;
 	b->params[i] = v;
+	refresh_params(b);
 	sb_init(&canon);
 	lab_param_format(&b->lab->params[i], v, &canon);
 	{
@@ -372,6 +381,7 @@ static int do_action(eng_bench *b, int a, int n, char **w, strbuf *out, char **c
 		return -1;
 	}
 	log_words(b, n, w);
+	refresh_params(b);
 	if (said.len)
 		sb_printf(out, "%s\n", said.s);
 	sb_free(&said);

@@ -113,6 +113,9 @@ typedef struct lab_ops {
 	int (*act)(lab_model *m, size_t i, int argc, char **argv, strbuf *out, char **cause);
 	/* Integrates the model by ticks. -1 with *cause if the model diverged. */
 	int (*advance)(lab_model *m, long ticks, char **cause);
+	/* The value of parameter i now, where the lab itself changes one (an
+	 * oil sets the damper's coefficient). May be NULL. */
+	double (*get)(const lab_model *m, size_t i);
 	/* Nonzero while an action is still under way (a trim, a sweep); scripts
 	 * wait for it before their next command. May be NULL. */
 	int (*busy)(const lab_model *m);

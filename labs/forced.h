@@ -1,0 +1,91 @@
+/*
+ * labs/forced.h - what the forced-vibration bench shares with the rest of
+ * the program: its ops table, the order of its parameter table, the names of
+ * the fields its readings keep, and the numbers its schematic is drawn from.
+ */
+#ifndef LAB_FORCED_H
+#define LAB_FORCED_H
+
+#include "lab.h"
+
+extern const lab_ops lab_forced;
+
+/* Order of forced_params[] (labs/forced_params.c). */
+enum forced_param {
+	FORCED_K,
+	FORCED_A,
+	FORCED_L,
+	FORCED_MBAR,
+	FORCED_MEX,
+	FORCED_DEX,
+	FORCED_MUE,
+	FORCED_C,
+	FORCED_DC,
+	FORCED_DP,
+	FORCED_OIL,
+	FORCED_TEMP,
+	FORCED_SPEED,
+	FORCED_MODE,
+	FORCED_GAIN,
+	FORCED_RANGE,
+	FORCED_TIMEBASE,
+	FORCED_NOISE,
+	FORCED_IDEAL,
+	FORCED_NPARAMS
+};
+extern const lab_param forced_params[FORCED_NPARAMS];
+extern const char forced_sheet[];
+
+/* Oils, in the order of the `oil` choice. */
+enum forced_oil { FORCED_OIL_NONE, FORCED_OIL_TELLUS, FORCED_OIL_VITREA };
+/* Voltmeter input: the pickup's velocity signal or its integral. */
+enum forced_mode { FORCED_MODE_VEL, FORCED_MODE_DISP };
+
+/* The rig's constants (../shared/labs/forced.md section 5). */
+#define FORCED_PICKUP_V_PER_MM_S 0.044 /* velocity pickup, V per mm/s */
+#define FORCED_DISP_V_PER_MM 0.100     /* DISP integrator, V per mm */
+#define FORCED_DASHPOT_KAPPA 236.0     /* m: c_d = kappa * viscosity */
+#define FORCED_C_BASE 4.75             /* N s/m at dc: air and pivot, nu = 0.015 */
+#define FORCED_MU_TELLUS 0.060         /* Pa s at 20 degC */
+#define FORCED_MU_VITREA 0.25          /* Pa s at 20 degC */
+
+/*
+ * A reading keeps these fields (numbers unless marked word):
+ *   running      1 when the motor turns
+ *   speed_rpm    motor speed as the display shows it
+ *   meter_V      the voltmeter's reading, the average of where the pointer
+ *                dwells; absent when the meter is damaged
+ *   range_V, gain, mode (word: vel or disp)
+ *   amplitude_mm the peak displacement at the pickup that the reading stands
+ *                for (from meter_V, gain, mode and the disc speed)
+ *   phase_deg    displacement lag behind the exciting force, 0 to 180, when
+ *                the stroboscope is on
+ *   oil (word: none, tellus, vitrea or custom), c, temp
+ *   meter (word: ok or damaged), damages (how many times so far)
+ *   and the rig: K, a, L, mbar, Mex, dex, mue, dc, dp, noise, ideal
+ */
+
+/* Readouts, in the order of forced_readouts[]. */
+enum forced_readout { FORCED_RO_SPEED, FORCED_RO_METER, FORCED_RO_RANGE, FORCED_RO_PHASE };
+
+/* lab_view.art for the schematic. */
+enum forced_art {
+	FORCED_ART_TIP,        /* displacement at the pickup now, mm */
+	FORCED_ART_SWING,      /* recent peak of it, mm */
+	FORCED_ART_FREQ,       /* excitation (disc) frequency, Hz */
+	FORCED_ART_DISC,       /* disc angle, rad */
+	FORCED_ART_RUNNING,    /* 1 while the motor turns */
+	FORCED_ART_SPEED,      /* motor speed display, rev/min */
+	FORCED_ART_NEEDLE,     /* pointer, fraction of full scale (0 .. 1.2) */
+	FORCED_ART_DAMAGED,    /* 1 when the pointer is bent */
+	FORCED_ART_STROBE,     /* 1 when the stroboscope flashes */
+	FORCED_ART_PHASE,      /* strobe phase, deg */
+	FORCED_ART_OIL,        /* enum forced_oil, or 3 for a custom damper */
+	FORCED_ART_RANGE,      /* full scale, V */
+	FORCED_ART_DEX,        /* exciter position / L */
+	FORCED_ART_A,          /* spring position / L */
+	FORCED_ART_DC,         /* dashpot position / L */
+	FORCED_ART_N
+};
+
+#endif
