@@ -238,7 +238,12 @@ static void draw_readouts(bench_view *v)
 
 		if (repeats_clock(ro))
 			continue;
-		snprintf(val, sizeof val, ro->format, v->meter.readouts[i]);
+		/* A lab says "nothing to read" (a damaged meter, a strobe that
+		 * is off) with a value that is not finite. */
+		if (isfinite(v->meter.readouts[i]))
+			snprintf(val, sizeof val, ro->format, v->meter.readouts[i]);
+		else
+			snprintf(val, sizeof val, "-");
 		w = (int)strlen(val);
 		if (w > v->ro_width[i])
 			v->ro_width[i] = w;
