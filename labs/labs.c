@@ -7,13 +7,13 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "forced.h"
 #include "free.h"
 #include "lab.h"
 
 #define COMING(ident, name) \
 	static const lab_ops lab_##ident = { .id = #ident, .title = name, .ready = 0 }
 
-COMING(forced, "Forced vibration: out-of-balance exciter, oil dashpot, resonance");
 COMING(gear, "Gear train efficiency on a power-circulating rig");
 COMING(servo, "Geared servomechanism: backlash, gear elasticity, friction");
 COMING(modal, "Nonlinear modal identification of a 3-DOF cubic-stiffness system");

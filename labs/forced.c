@@ -1,0 +1,634 @@
+/*
+ * labs/forced.c - the forced-vibration bench: the pinned bar and spring of
+ * the free bench, shaken by an out-of-balance disc that a motor on the bar
+ * turns at half its own speed, damped by an oil dashpot, and read through a
+ * velocity pickup, an amplifier and a voltmeter (../shared/labs/forced.md).
+ *
+ * Model: I th'' + C th' + K a^2 th = mue dex W^2 cos(phi), phi' = W,
+ * I = mbar L^2/3 + Mex dex^2, C = c dc^2, W the disc's angular speed.
+ * The motor does not change speed at once: W follows the knob with a lag,
+ * so the bar goes through a real transient after every step - a reading
+ * taken too soon is wrong, as the manual warns.
+ *
+ * Instruments run on the model's signal at every tick: the pickup
+ * (44 mV per mm/s, or integrated with a 1 Hz roll-off in DISP mode), the
+ * amplifier, and an average-responding voltmeter scaled in rms whose
+ * pointer lags 0.5 s. More than 110 % of full scale for a second bends the
+ * pointer; it reads nothing until `repair`. A reading is the average of
+ * where the pointer dwells over whole turns of the disc (what a student
+ * reads off an unsteady pointer), and the stroboscope's phase comes from
+ * the same window.
+ *
+ * Beyond the textbook (ideal 0): the motor's lag and +-0.5 % speed ripple,
+ * its own residual unbalance at twice the disc frequency, the DISP
+ * integrator's roll-off, a display that shows the speed to 5 rev/min; with
+ * noise 1 also 50 Hz hum, pickup noise, pointer jitter, reading scatter and
+ * an oil level that is never quite 30 mm.
+ */
+#include "forced.h"
+
+#include <gsl/gsl_errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../engine/noise.h"
+#include "../engine/ode.h"
+
+#define MOTOR_TAU 0.8         /* s: the motor settles on a new speed */
+#define RIPPLE 0.005          /* relative speed ripple */
+#define RIPPLE_HZ 0.4
+#define MOTOR_UNBALANCE 0.02  /* the motor's own, as a fraction of the disc's */
+#define METER_TAU 0.5         /* s: pointer movement */
+#define FORM_FACTOR 1.1107207345 /* pi / (2 sqrt 2): average to rms of a sine */
+#define OVERLOAD 1.10         /* of full scale ... */
+#define OVERLOAD_S 1.0        /* ... for this long bends the pointer */
+#define HUM_V 30e-6           /* at the amplifier input */
+#define PICKUP_NOISE_V 20e-6  /* rms */
+#define DISP_CORNER_HZ 1.0
+#define READ_MIN_S 2.0        /* a reading watches the pointer this long at least */
+#define RING 12000            /* ticks of pointer history kept: 12 s */
+#define SCATTER 0.005         /* reading scatter, of full scale */
+#define STROBE_SD 1.0         /* deg */
+#define OIL_LEVEL 0.05        /* oil level: c_d within +-5 % */
+#define VISC_PER_DEG 0.045    /* viscosity falls exp(-0.045 dT) */
+
+static const double ranges[] = { 0.003, 0.01, 0.03, 0.1, 0.3, 1, 3, 10 };
+
+/* What one tick leaves for the reading window. */
+typedef struct tick_rec {
+	float needle;   /* V, rms-scaled */
+	float xc, xs;   /* displacement times cos and sin of the disc angle */
+} tick_rec;
+
+struct lab_model {
+	double p[FORCED_NPARAMS];
+	int ideal, noise;
+	double I, C, ka2, p0; /* p0: undamped natural frequency, rad/s */
+	int custom;           /* c set by hand, not by the oil */
+	double oil_level;     /* this filling's factor on c_d */
+	eng_system sys;
+	eng_ode *ode;
+	long tick;
+	double y[4]; /* theta, omega, disc angle, disc speed W */
+	int running;
+	double ripple_phase, hum_phase;
+	gsl_rng *rng_sig, *rng_read, *rng_oil;
+	/* instruments */
+	double x_hp, x_last;   /* DISP integrator's high-pass state */
+	double signal;         /* amplifier output, V */
+	double needle;         /* V, rms-scaled */
+	double jitter;         /* pointer wander, fraction */
+	long over_ticks;
+	int damaged, damages;
+	int strobe;
+	double swing;
+	tick_rec ring[RING];
+	long nring;
+	/* CRO */
+	lab_scope cro;
+	long sweep_start;
+	double sweep_peak;
+};
+
+static const lab_action forced_actions[] = {
+	{ "start", "", 0, 0, "start the exciter motor at the speed knob's setting" },
+	{ "stop", "", 0, 0, "stop the motor" },
+	{ "strobe", "on|off", 1, 1, "the stroboscope: with it on, readings keep the phase" },
+	{ "repair", "", 0, 0, "the instructor straightens a bent voltmeter pointer" },
+};
+
+static const lab_readout forced_readouts[] = {
+	[FORCED_RO_SPEED] = { "speed", "rev/min", "%.0f", "motor speed display" },
+	[FORCED_RO_METER] = { "meter", "V", "%.4g", "voltmeter pointer" },
+	[FORCED_RO_RANGE] = { "range", "V", "%g", "voltmeter full scale" },
+	[FORCED_RO_PHASE] = { "phase", "deg", "%.0f", "stroboscope: displacement lag" },
+};
+
+static double disc_target(const lab_model *m)
+{
+	return m->running ? 2 * M_PI * (m->p[FORCED_SPEED] / 2) / 60 : 0;
+}
+
+static int forced_rhs(double t, const double y[], double f[], void *params)
+{
+	const lab_model *m = params;
+	double W = y[3], we = W, torque;
+
+	if (!m->ideal)
+		we = W * (1 + RIPPLE * sin(2 * M_PI * RIPPLE_HZ * t + m->ripple_phase));
+	torque = m->p[FORCED_MUE] * m->p[FORCED_DEX] * we * we * cos(y[2]);
+	if (!m->ideal)
+		torque += MOTOR_UNBALANCE * m->p[FORCED_MUE] * m->p[FORCED_DEX] * 4 * W * W *
+			  cos(2 * y[2] + 1.0);
+	f[0] = y[1];
+	f[1] = (torque - m->C * y[1] - m->ka2 * y[0]) / m->I;
+	f[2] = we;
+	f[3] = m->ideal ? 0 : (disc_target(m) - W) / MOTOR_TAU;
+	return GSL_SUCCESS;
+}
+
+static double viscosity(const lab_model *m)
+{
+	double mu20 = m->p[FORCED_OIL] == FORCED_OIL_TELLUS   ? FORCED_MU_TELLUS
+		      : m->p[FORCED_OIL] == FORCED_OIL_VITREA ? FORCED_MU_VITREA
+							      : 0;
+
+	return mu20 * exp(-VISC_PER_DEG * (m->p[FORCED_TEMP] - 20));
+}
+
+static void derive(lab_model *m)
+{
+	const double *p = m->p;
+
+	m->ideal = p[FORCED_IDEAL] != 0;
+	m->noise = p[FORCED_NOISE] != 0 && !m->ideal;
+	if (!m->custom)
+		m->p[FORCED_C] = FORCED_C_BASE +
+				 FORCED_DASHPOT_KAPPA * viscosity(m) * (m->noise ? m->oil_level : 1);
+	m->I = p[FORCED_MBAR] * p[FORCED_L] * p[FORCED_L] / 3 +
+	       p[FORCED_MEX] * p[FORCED_DEX] * p[FORCED_DEX];
+	m->C = m->p[FORCED_C] * p[FORCED_DC] * p[FORCED_DC];
+	m->ka2 = p[FORCED_K] * p[FORCED_A] * p[FORCED_A];
+	m->p0 = sqrt(m->ka2 / m->I);
+}
+
+/* 32 steps a period of the fastest thing moving: the bar's own mode, the
+ * disc, or the motor's unbalance at twice the disc. */
+static double step_for(const lab_model *m)
+{
+	double w = fmax(m->p0, 2 * fmax(disc_target(m), m->y[3])), h = 2 * M_PI / w / 32;
+
+	return h < 2e-4 ? 2e-4 : h > 0.005 ? 0.005 : h;
+}
+
+/* The smallest of 1, 2, 5 times a power of ten that is at least x (and at
+ * least 0.1 mV): the CRO's volts-per-division steps. */
+static double step_125(double x)
+{
+	double e = 1e-4;
+
+	for (;;) {
+		if (e >= x)
+			return e;
+		if (2 * e >= x)
+			return 2 * e;
+		if (5 * e >= x)
+			return 5 * e;
+		e *= 10;
+	}
+}
+
+static void cro_clear(lab_model *m, double ymax)
+{
+	lab_scope *s = &m->cro;
+
+	s->title = "CRO";
+	s->xunit = "s";
+	s->yunit = "V";
+	s->xspan = m->p[FORCED_TIMEBASE];
+	s->nbins = LAB_SCOPE_BINS;
+	s->ymax = ymax;
+	s->ymin = -ymax;
+	memset(s->used, 0, sizeof s->used);
+	s->head = 0;
+	m->sweep_start = m->tick;
+	m->sweep_peak = 0;
+}
+
+static lab_model *forced_create(const double *params, unsigned long seed)
+{
+	lab_model *m = xcalloc(1, sizeof *m);
+	gsl_rng *rig = noise_new(seed, 0);
+
+	memcpy(m->p, params, sizeof m->p);
+	m->ripple_phase = 2 * M_PI * gsl_rng_uniform(rig);
+	m->hum_phase = 2 * M_PI * gsl_rng_uniform(rig);
+	noise_free(rig);
+	m->rng_sig = noise_new(seed, 1);
+	m->rng_read = noise_new(seed, 2);
+	m->rng_oil = noise_new(seed, 3);
+	m->oil_level = 1;
+	/* The default c is the empty dashpot's; any other is a custom damper. */
+	m->custom = params[FORCED_OIL] == FORCED_OIL_NONE && params[FORCED_C] != FORCED_C_BASE;
+	derive(m);
+	m->sys = (eng_system){ 4, forced_rhs, NULL, NULL, NULL, m };
+	m->ode = eng_ode_new(&m->sys, gsl_odeiv2_step_rkf45, step_for(m), LAB_DT);
+	eng_ode_set(m->ode, 0, m->y);
+	cro_clear(m, 0.001);
+	return m;
+}
+
+static void forced_destroy(lab_model *m)
+{
+	if (!m)
+		return;
+	eng_ode_free(m->ode);
+	noise_free(m->rng_sig);
+	noise_free(m->rng_read);
+	noise_free(m->rng_oil);
+	free(m);
+}
+
+/* Around a change: the exact state now, then the change, then on. */
+static void cut(lab_model *m)
+{
+	double y[4];
+
+	if (eng_ode_cut(m->ode, y) == GSL_SUCCESS)
+		memcpy(m->y, y, sizeof y);
+}
+
+static void restart(lab_model *m)
+{
+	/* With ideal 1 the motor is at its speed at once. */
+	if (m->ideal)
+		m->y[3] = disc_target(m);
+	eng_ode_set_step(m->ode, step_for(m));
+	eng_ode_set(m->ode, m->tick, m->y);
+}
+
+static int one_of(double v, const double *set, size_t n)
+{
+	for (size_t i = 0; i < n; i++)
+		if (fabs(v - set[i]) <= 1e-9 * set[i])
+			return 1;
+	return 0;
+}
+
+static int check_place(const double *p, size_t i, const char *what, char **cause)
+{
+	if (p[i] > p[FORCED_L]) {
+		*cause = xasprintf("the %s must sit on the bar: %s (%g m) is beyond L (%g m)", what,
+				   forced_params[i].name, p[i], p[FORCED_L]);
+		return -1;
+	}
+	return 0;
+}
+
+static int forced_set(lab_model *m, size_t i, double v, char **cause)
+{
+	double p[FORCED_NPARAMS];
+	static const double gains[] = { 1, 10, 100 };
+
+	memcpy(p, m->p, sizeof p);
+	p[i] = v;
+	if (check_place(p, FORCED_A, "spring", cause) || check_place(p, FORCED_DEX, "exciter", cause) ||
+	    check_place(p, FORCED_DC, "dashpot", cause) || check_place(p, FORCED_DP, "pickup", cause))
+		return -1;
+	if (i == FORCED_GAIN && !one_of(v, gains, 3)) {
+		*cause = xasprintf("the amplifier's gain is 1, 10 or 100, not %g", v);
+		return -1;
+	}
+	if (i == FORCED_RANGE && !one_of(v, ranges, sizeof ranges / sizeof ranges[0])) {
+		*cause = xasprintf("the voltmeter's ranges are 0.003 0.01 0.03 0.1 0.3 1 3 10 V, "
+				   "not %g", v);
+		return -1;
+	}
+	cut(m);
+	m->p[i] = v;
+	if (i == FORCED_C)
+		m->custom = 1;
+	if (i == FORCED_OIL) {
+		/* A new filling: the level is never quite the 30 mm mark. */
+		m->custom = 0;
+		m->oil_level = 1 + noise_uniform(m->rng_oil, OIL_LEVEL);
+	}
+	derive(m);
+	if (i == FORCED_TIMEBASE)
+		cro_clear(m, m->cro.ymax);
+	restart(m);
+	return 0;
+}
+
+static double forced_get(const lab_model *m, size_t i)
+{
+	return m->p[i];
+}
+
+static double shown_speed(const lab_model *m)
+{
+	double rpm = 2 * m->y[3] * 60 / (2 * M_PI);
+
+	return m->ideal ? rpm : 5 * round(rpm / 5);
+}
+
+static int forced_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, char **cause)
+{
+	(void)argc;
+	switch (i) {
+	case 0: /* start */
+	case 1: /* stop */
+		if (m->running == (i == 0)) {
+			sb_add(out, i == 0 ? "the motor is already running" : "the motor is already stopped");
+			return 0;
+		}
+		cut(m);
+		m->running = i == 0;
+		restart(m);
+		if (i == 0)
+			sb_printf(out, "motor started: the knob is at %g rev/min (the disc turns at half)",
+				  m->p[FORCED_SPEED]);
+		else
+			sb_add(out, "motor stopped");
+		return 0;
+	case 2: /* strobe */
+		if (strcmp(argv[0], "on") && strcmp(argv[0], "off")) {
+			*cause = xasprintf("strobe takes on or off, not '%.40s'", argv[0]);
+			return -1;
+		}
+		if (m->strobe == (argv[0][1] == 'n')) {
+			sb_printf(out, "the stroboscope is already %s", argv[0]);
+			return 0;
+		}
+		m->strobe = argv[0][1] == 'n';
+		sb_printf(out, "stroboscope %s", argv[0]);
+		return 0;
+	default: /* repair */
+		if (!m->damaged) {
+			sb_add(out, "the voltmeter is not damaged");
+			return 0;
+		}
+		m->damaged = 0;
+		m->needle = 0;
+		m->over_ticks = 0;
+		sb_add(out, "the voltmeter's pointer is straightened; choose a safe range");
+		return 0;
+	}
+}
+
+static void cro_sample(lab_model *m, double v)
+{
+	lab_scope *s = &m->cro;
+	double t = (double)(m->tick - m->sweep_start) * LAB_DT;
+	size_t bin;
+
+	if (t >= s->xspan) {
+		/* A new sweep, scaled to what the last one showed: the CRO's
+		 * auto-set, so a signal of any size stays on the screen. */
+		cro_clear(m, step_125(1.2 * m->sweep_peak));
+		t = 0;
+	}
+	if (fabs(v) > m->sweep_peak)
+		m->sweep_peak = fabs(v);
+	bin = (size_t)(t / s->xspan * (double)s->nbins);
+	if (bin >= s->nbins)
+		bin = s->nbins - 1;
+	if (!s->used[bin]) {
+		s->used[bin] = 1;
+		s->lo[bin] = s->hi[bin] = (float)v;
+	} else if (v < s->lo[bin]) {
+		s->lo[bin] = (float)v;
+	} else if (v > s->hi[bin]) {
+		s->hi[bin] = (float)v;
+	}
+	s->head = bin;
+}
+
+static void forced_sample(void *ctx, long tick, const double *y)
+{
+	lab_model *m = ctx;
+	double t = (double)tick * LAB_DT, x = m->p[FORCED_DP] * y[0], v = m->p[FORCED_DP] * y[1];
+	double in, target, range = m->p[FORCED_RANGE];
+	tick_rec *r;
+
+	m->tick = tick;
+	memcpy(m->y, y, sizeof m->y);
+	m->swing *= 1 - LAB_DT / 0.15;
+	if (fabs(1000 * x) > m->swing)
+		m->swing = fabs(1000 * x);
+	/* pickup and amplifier */
+	if (m->p[FORCED_MODE] == FORCED_MODE_VEL) {
+		in = FORCED_PICKUP_V_PER_MM_S * 1000 * v;
+	} else if (m->ideal) {
+		in = FORCED_DISP_V_PER_MM * 1000 * x;
+	} else {
+		/* first-order high-pass: the integrator cannot hold DC */
+		double a = 1 / (1 + 2 * M_PI * DISP_CORNER_HZ * LAB_DT);
+
+		m->x_hp = a * (m->x_hp + x - m->x_last);
+		in = FORCED_DISP_V_PER_MM * 1000 * m->x_hp;
+	}
+	m->x_last = x;
+	if (m->noise)
+		in += HUM_V * sin(2 * M_PI * 50 * t + m->hum_phase) +
+		      noise_gauss(m->rng_sig, PICKUP_NOISE_V);
+	m->signal = m->p[FORCED_GAIN] * in;
+	/* the pointer: average-responding, scaled in rms, with a lag */
+	target = FORM_FACTOR * fabs(m->signal);
+	if (!m->damaged) {
+		m->needle += (target - m->needle) * (LAB_DT / METER_TAU);
+		m->over_ticks = m->needle > OVERLOAD * range ? m->over_ticks + 1 : 0;
+		if (m->over_ticks >= (long)(OVERLOAD_S * LAB_TICKS_PER_S)) {
+			m->damaged = 1;
+			m->damages++;
+		}
+	}
+	if (m->noise && (tick & 63) == 0)
+		m->jitter = 0.9 * m->jitter + noise_gauss(m->rng_sig, 0.004);
+	r = &m->ring[tick % RING];
+	r->needle = (float)m->needle;
+	r->xc = (float)(x * cos(y[2]));
+	r->xs = (float)(x * sin(y[2]));
+	m->nring++;
+	cro_sample(m, m->signal);
+}
+
+static int forced_advance(lab_model *m, long ticks, char **cause)
+{
+	int st = eng_ode_advance(m->ode, ticks, forced_sample, m);
+
+	if (st != GSL_SUCCESS) {
+		*cause = xasprintf("the model diverged (%s); check the parameters", gsl_strerror(st));
+		return -1;
+	}
+	return 0;
+}
+
+/* The reading window: whole turns of the disc covering READ_MIN_S at least,
+ * as much of it as the pointer's history holds. Returns its length in ticks. */
+static long window(const lab_model *m)
+{
+	long n = (long)(READ_MIN_S * LAB_TICKS_PER_S), have = m->nring < RING ? m->nring : RING;
+	double W = m->y[3];
+
+	if (W > 0.05) {
+		double period = 2 * M_PI / W * LAB_TICKS_PER_S;
+		long turns = (long)ceil(READ_MIN_S * LAB_TICKS_PER_S / period);
+
+		while (turns > 1 && (long)lround(turns * period) > have)
+			turns--;
+		n = lround(turns * period);
+	}
+	return n > have ? have : n;
+}
+
+static void averages(const lab_model *m, double *needle, double *phase)
+{
+	long n = window(m);
+	double sn = 0, sc = 0, ss = 0;
+
+	for (long k = 0; k < n; k++) {
+		const tick_rec *r = &m->ring[(m->tick - k) % RING];
+
+		sn += r->needle;
+		sc += r->xc;
+		ss += r->xs;
+	}
+	*needle = n ? sn / (double)n : 0;
+	/* x = A cos(phi - lag): its products with cos and sin of phi average to
+	 * A/2 cos(lag) and A/2 sin(lag). */
+	*phase = 180 / M_PI * atan2(ss, sc);
+}
+
+/* What the reading stands for at the pickup, as the student works it out. */
+static double amplitude_of(const lab_model *m, double meter_v, double speed_rpm)
+{
+	double peak = M_SQRT2 * meter_v / m->p[FORCED_GAIN];
+
+	if (m->p[FORCED_MODE] == FORCED_MODE_DISP)
+		return peak / FORCED_DISP_V_PER_MM;
+	if (speed_rpm <= 0)
+		return NAN;
+	return peak / FORCED_PICKUP_V_PER_MM_S / (2 * M_PI * (speed_rpm / 2) / 60);
+}
+
+static const char *oil_word(const lab_model *m)
+{
+	static const char *const words[] = { "none", "tellus", "vitrea" };
+
+	return m->custom ? "custom" : words[(int)m->p[FORCED_OIL]];
+}
+
+static int forced_record(lab_model *m, lab_reading *r, strbuf *out, char **cause)
+{
+	static const size_t rig[] = { FORCED_K, FORCED_A, FORCED_L, FORCED_MBAR, FORCED_MEX, FORCED_DEX,
+				     FORCED_MUE, FORCED_DC, FORCED_DP, FORCED_NOISE, FORCED_IDEAL };
+	double needle, phase, speed = shown_speed(m), range = m->p[FORCED_RANGE];
+
+	(void)cause;
+	averages(m, &needle, &phase);
+	reading_num(r, "running", m->running);
+	reading_num(r, "speed_rpm", speed);
+	reading_num(r, "range_V", range);
+	reading_num(r, "gain", m->p[FORCED_GAIN]);
+	reading_text(r, "mode", m->p[FORCED_MODE] == FORCED_MODE_VEL ? "vel" : "disp");
+	reading_text(r, "oil", oil_word(m));
+	reading_num(r, "c", m->p[FORCED_C]);
+	reading_num(r, "temp", m->p[FORCED_TEMP]);
+	reading_text(r, "meter", m->damaged ? "damaged" : "ok");
+	reading_num(r, "damages", m->damages);
+	for (size_t k = 0; k < sizeof rig / sizeof rig[0]; k++)
+		reading_num(r, forced_params[rig[k]].name, m->p[rig[k]]);
+	if (!*r->label) {
+		char buf[48];
+
+		snprintf(buf, sizeof buf, "%s %.0f", oil_word(m), speed);
+		free(r->label);
+		r->label = xstrdup(buf);
+	}
+	sb_printf(out, "speed %.0f rev/min", speed);
+	if (m->damaged) {
+		sb_add(out, ", the voltmeter is damaged: no reading (repair)");
+	} else {
+		if (!m->ideal) {
+			if (m->noise)
+				needle += noise_gauss(m->rng_read, SCATTER * range);
+			/* the scale has 50 divisions */
+			needle = range / 50 * round(needle / (range / 50));
+			if (needle < 0)
+				needle = 0;
+		}
+		reading_num(r, "meter_V", needle);
+		reading_num(r, "amplitude_mm", amplitude_of(m, needle, speed));
+		sb_printf(out, ", meter %.4g V on the %g V range (%.4g mm at the pickup)", needle, range,
+			  amplitude_of(m, needle, speed));
+		if (needle > range)
+			sb_add(out, " - off the scale!");
+	}
+	if (m->strobe) {
+		if (m->noise)
+			phase += noise_gauss(m->rng_read, STROBE_SD);
+		if (!m->ideal)
+			phase = round(phase);
+		reading_num(r, "phase_deg", phase);
+		sb_printf(out, ", phase %.0f deg", phase);
+	}
+	return 0;
+}
+
+static void forced_view(const lab_model *m, lab_view *v)
+{
+	double frac = m->damaged ? 1.2 : m->needle * (1 + m->jitter) / m->p[FORCED_RANGE];
+	double needle_v, phase;
+
+	averages(m, &needle_v, &phase);
+	v->readouts[FORCED_RO_SPEED] = shown_speed(m);
+	v->readouts[FORCED_RO_METER] = m->damaged ? NAN : m->needle * (1 + m->jitter);
+	v->readouts[FORCED_RO_RANGE] = m->p[FORCED_RANGE];
+	v->readouts[FORCED_RO_PHASE] = m->strobe && m->running ? phase : NAN;
+	v->nscopes = 1;
+	v->scopes[0] = m->cro;
+	v->art[FORCED_ART_TIP] = 1000 * m->p[FORCED_DP] * m->y[0];
+	v->art[FORCED_ART_SWING] = m->swing;
+	v->art[FORCED_ART_FREQ] = m->y[3] / (2 * M_PI);
+	v->art[FORCED_ART_DISC] = fmod(m->y[2], 2 * M_PI);
+	v->art[FORCED_ART_RUNNING] = m->running;
+	v->art[FORCED_ART_SPEED] = shown_speed(m);
+	v->art[FORCED_ART_NEEDLE] = frac > 1.2 ? 1.2 : frac < 0 ? 0 : frac;
+	v->art[FORCED_ART_DAMAGED] = m->damaged;
+	v->art[FORCED_ART_STROBE] = m->strobe;
+	v->art[FORCED_ART_PHASE] = phase;
+	v->art[FORCED_ART_OIL] = m->custom ? 3 : m->p[FORCED_OIL];
+	v->art[FORCED_ART_RANGE] = m->p[FORCED_RANGE];
+	v->art[FORCED_ART_DEX] = m->p[FORCED_DEX] / m->p[FORCED_L];
+	v->art[FORCED_ART_A] = m->p[FORCED_A] / m->p[FORCED_L];
+	v->art[FORCED_ART_DC] = m->p[FORCED_DC] / m->p[FORCED_L];
+	if (m->damaged)
+		snprintf(v->status, sizeof v->status,
+			 "VOLTMETER DAMAGED: the pointer is bent (repair, then a safer range)");
+	else if (!m->running)
+		snprintf(v->status, sizeof v->status, "motor stopped: start runs it at the knob's speed");
+	else if (m->needle > m->p[FORCED_RANGE])
+		snprintf(v->status, sizeof v->status, "pointer past full scale: choose a higher range!");
+	else
+		snprintf(v->status, sizeof v->status, "motor %.0f rev/min, disc %.2f Hz, %s in the dashpot",
+			 shown_speed(m), m->y[3] / (2 * M_PI), oil_word(m));
+}
+
+int forced_analyze(const struct eng_session *s, int json, strbuf *out, char **cause);
+
+/* TRANSITIONAL: stands in until labs/forced_analysis.c lands; remove then. */
+__attribute__((weak)) int forced_analyze(const struct eng_session *s, int json, strbuf *out,
+					 char **cause)
+{
+	(void)s;
+	(void)json;
+	(void)out;
+	*cause = xstrdup("the forced bench's analysis is not built yet");
+	return -1;
+}
+
+const lab_ops lab_forced = {
+	.id = "forced",
+	.title = "Forced vibration: out-of-balance exciter, oil dashpot, resonance",
+	.ready = 1,
+	.params = forced_params,
+	.nparams = FORCED_NPARAMS,
+	.actions = forced_actions,
+	.nactions = sizeof forced_actions / sizeof forced_actions[0],
+	.readouts = forced_readouts,
+	.nreadouts = sizeof forced_readouts / sizeof forced_readouts[0],
+	.sheet = forced_sheet,
+	.create = forced_create,
+	.destroy = forced_destroy,
+	.set = forced_set,
+	.act = forced_act,
+	.advance = forced_advance,
+	.get = forced_get,
+	.busy = NULL,
+	.record = forced_record,
+	.view = forced_view,
+	.analyze = forced_analyze,
+};
