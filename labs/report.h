@@ -38,4 +38,59 @@ void rp_cell(strbuf *out, double v, int width, int prec);
  * fewer than two distinct x. r2 may be NULL. */
 int rp_line_fit(const double *x, const double *y, size_t n, double *a, double *b, double *r2);
 
+/*
+ * ASCII graphs: y against x for a few series, plain text that fits a
+ * terminal or a printed page. Series are told apart by their marker
+ * character alone (no colour); where markers of two series fall on one cell
+ * the cell shows '*' and the legend says so.
+ *
+ * Layers, lowest first: rules (':' or '-' lines at a given x or y), traces
+ * and joins ('.' between the points of a joined series), markers. A point
+ * whose x or y is not finite is skipped, and a join does not cross it.
+ */
+typedef enum rp_style {
+	RP_MARKS,  /* a marker at each point */
+	RP_JOINED, /* markers, with '.' along straight lines between them */
+	RP_TRACE   /* a line drawn with the series' mark, beneath all markers */
+} rp_style;
+
+typedef struct rp_series {
+	const double *x, *y; /* borrowed */
+	size_t n;
+	char mark;         /* 'o', '+', 'x'; '.' suits a trace */
+	const char *label; /* in the legend; NULL leaves the series out */
+	rp_style style;
+} rp_series;
+
+/* A straight line across the whole graph: the half-power level, w = wn. */
+typedef struct rp_rule {
+	int vertical; /* 1: the line x = at; 0: the line y = at */
+	double at;
+	char mark; /* ':' or '-' */
+	const char *label; /* in the legend; NULL leaves it out */
+} rp_rule;
+
+typedef struct rp_plot_spec {
+	const char *title;  /* first line; NULL for none */
+	const char *xlabel; /* centred under the x axis */
+	const char *ylabel; /* above the y axis */
+	int width;  /* no line of the graph is longer; 0: 78 */
+	int height; /* rows of the plotting area, axes and legend apart; 0: 16 */
+	/* Axis ranges: given when min < max; otherwise from the data (and the
+	 * rules), widened to whole tick steps. */
+	double xmin, xmax, ymin, ymax;
+	double xstep, ystep; /* tick spacing; 0: a nice one is chosen */
+	const rp_series *series;
+	size_t nseries;
+	const rp_rule *rules;
+	size_t nrules;
+} rp_plot_spec;
+
+/* Appends the graph to out, every line ending in '\n'. With no finite
+ * point to show it writes one line that says so. */
+void rp_plot(strbuf *out, const rp_plot_spec *spec);
+/* A tick step of 1, 2 or 5 times a power of ten that cuts span into about
+ * n parts. */
+double rp_nice_step(double span, int n);
+
 #endif
