@@ -33,6 +33,30 @@ for i in 1 2 3 4 5 6 7; do
 	echo $(((e - s) / 1000000))
 done | median | sed 's/^/  whole experiment (39 s simulated): median ms = /'
 
+echo "== benchtop run: the forced bench's full sweep, three dampings to steady state"
+fscript=$tmp/forced.txt
+{
+	echo "strobe on; set gain 10; set range 10; start"
+	for oil in none tellus vitrea; do
+		echo "set oil $oil"
+		for rpm in 100 200 300 400 500 600 650 680 700 710 720 750 800 900 1000 1100 1200 1300 1400 1500; do
+			echo "set speed $rpm; wait 15; record"
+		done
+	done
+	echo "analyze"
+} >"$fscript"
+sim=$(awk '/wait/ {n++} END {print n * 15}' "$fscript")
+for i in 1 2 3 4 5 6 7; do
+	s=$(date +%s%N)
+	"$prog" run forced -f "$fscript" -o "$tmp/forced.bts" >/dev/null
+	e=$(date +%s%N)
+	echo $(((e - s) / 1000000))
+done | median >"$tmp/forced.ms"
+fms=$(cat "$tmp/forced.ms")
+echo "  60 readings, $sim s simulated: median ms = $fms" \
+	"($(awk -v s="$sim" -v m="$fms" 'BEGIN { printf "%.0f", s / (m / 1000) }') x real time," \
+	"process start and analysis included)"
+
 if [ ! -x "$meter" ] && [ ! -f "$meter" ]; then
 	echo "== screen: skipped ($meter not found; set TTYMETER)"
 	exit 0
