@@ -129,10 +129,43 @@ void jw_kstr(json_writer *w, const char *key, const char *s)
 
 void rp_cell(strbuf *out, double v, int width, int prec)
 {
+	if (isfinite(v) && fabs(v) < 0.5 * pow(10, -prec))
+		v = 0; /* a reading of -0.4 deg is "0", not "-0" */
 	if (isfinite(v))
 		sb_printf(out, "%*.*f", width, prec, v);
 	else
 		sb_printf(out, "%*s", width, "-");
+}
+
+void rp_wrap(strbuf *out, const char *text, int width, int indent)
+{
+	int col = 0, words = 0; /* words already on this line */
+
+	if (indent < 0 || indent >= width)
+		indent = 0;
+	text += strspn(text, " ");
+	while (*text) {
+		size_t len = strcspn(text, " ");
+		int n = (int)len;
+
+		if (words && col + 1 + n > width) {
+			sb_printf(out, "\n%*s", indent, "");
+			col = indent;
+			words = 0;
+		}
+		if (words) {
+			sb_addc(out, ' ');
+			col++;
+		}
+		if (n > width - col)
+			n = width - col;
+		sb_addn(out, text, (size_t)n);
+		col += n;
+		words++;
+		text += len;
+		text += strspn(text, " ");
+	}
+	sb_addc(out, '\n');
 }
 
 int rp_line_fit(const double *x, const double *y, size_t n, double *a, double *b, double *r2)
@@ -345,7 +378,8 @@ static void rp_lines(rp_grid *g, const rp_plot_spec *sp, const rp_axis *ax, cons
 			if (!isfinite(s->x[k]) || !isfinite(s->y[k]))
 				continue;
 			if (k + 1 < s->n && isfinite(s->x[k + 1]) && isfinite(s->y[k + 1]))
-				rp_segment(g, ax, ay, s->x[k], s->y[k], s->x[k + 1], s->y[k + 1], ch);
+				rp_segment(g, ax, ay, s->x[k], s->y[k], s->x[k + 1], s->y[k + 1],
+					   ch);
 			else
 				rp_segment(g, ax, ay, s->x[k], s->y[k], s->x[k], s->y[k], ch);
 		}

@@ -31,8 +31,12 @@ void jw_knum(json_writer *w, const char *key, double v);
 void jw_kint(json_writer *w, const char *key, long v);
 void jw_kstr(json_writer *w, const char *key, const char *s);
 
-/* "%.*f" of v, or "-" when not finite, right-aligned in width. */
+/* "%.*f" of v, or "-" when not finite, right-aligned in width; never "-0". */
 void rp_cell(strbuf *out, double v, int width, int prec);
+
+/* text as lines of at most width columns, broken at spaces, the lines after
+ * the first indented by indent; a word longer than a line is cut. */
+void rp_wrap(strbuf *out, const char *text, int width, int indent);
 
 /* Least-squares line y = a + b x through n points. Returns 0, or -1 when
  * fewer than two distinct x. r2 may be NULL. */

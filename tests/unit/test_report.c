@@ -75,8 +75,8 @@ static void test_nice_step(void)
 {
 	check(rp_nice_step(10, 5) == 2, "nice step of 10 in 5 parts is 2 (got %g)",
 	      rp_nice_step(10, 5));
-	check(fabs(rp_nice_step(1.9, 4) - 0.5) < 1e-12, "nice step of 1.9 in 4 parts is 0.5 (got %g)",
-	      rp_nice_step(1.9, 4));
+	check(fabs(rp_nice_step(1.9, 4) - 0.5) < 1e-12,
+	      "nice step of 1.9 in 4 parts is 0.5 (got %g)", rp_nice_step(1.9, 4));
 	check(fabs(rp_nice_step(0.37, 5) - 0.1) < 1e-12,
 	      "nice step of 0.37 in 5 parts is 0.1 (got %g)", rp_nice_step(0.37, 5));
 	check(rp_nice_step(180, 4) == 50, "nice step of 180 in 4 parts is 50 (got %g)",
@@ -95,9 +95,11 @@ static void test_markers_land(void)
 {
 	double x[] = { 0, 3, 10, 7 }, y[] = { 0, 7, 10, 2 };
 	double x2[] = { 5 }, y2[] = { 5 };
-	rp_series s[] = { { x, y, 4, 'o', "first", RP_MARKS }, { x2, y2, 1, '+', "second", RP_MARKS } };
-	rp_plot_spec sp = { .ylabel = "y", .width = 15, .height = 11, .xmin = 0, .xmax = 10,
-			    .ymin = 0, .ymax = 10, .xstep = 5, .ystep = 5, .series = s, .nseries = 2 };
+	rp_series s[] = { { x, y, 4, 'o', "first", RP_MARKS },
+			  { x2, y2, 1, '+', "second", RP_MARKS } };
+	rp_plot_spec sp = { .ylabel = "y", .width = 15, .height = 11,
+			    .xmin = 0, .xmax = 10, .ymin = 0, .ymax = 10, .xstep = 5, .ystep = 5,
+			    .series = s, .nseries = 2 };
 	char *text = plot_text(&sp), **l;
 	size_t n = split_lines(text, &l);
 	char *legend;
@@ -109,14 +111,14 @@ static void test_markers_land(void)
 
 		if (at(l, n, row, col) != 'o') {
 			ok = 0;
-			printf("  point (%g, %g): line %zu col %zu holds '%c'\n", x[k], y[k], row, col,
-			       at(l, n, row, col));
+			printf("  point (%g, %g): line %zu col %zu holds '%c'\n", x[k], y[k], row,
+			       col, at(l, n, row, col));
 		}
 	}
 	check(ok, "every 'o' lands in its cell: col = 4 + x, line = 11 - y");
 	check(at(l, n, 6, 9) == '+', "the second series' '+' at (5, 5)");
 	check(strncmp(l[1], "10 +", 4) == 0 && strncmp(l[6], " 5 +", 4) == 0 &&
-		      strncmp(l[11], " 0 +", 4) == 0,
+		  strncmp(l[11], " 0 +", 4) == 0,
 	      "y ticks 10, 5, 0 on the rows of 10, 5 and 0, with '+' on the axis");
 	check(strncmp(l[2], "   |", 4) == 0, "rows between ticks show '|'");
 	check(n > 13 && strstr(l[12], "+----+----+") && strstr(l[13], "0    5   10"),
@@ -136,9 +138,9 @@ static void test_overlap_rules_joins(void)
 	double xa[] = { 2, 8 }, ya[] = { 2, 8 }, xb[] = { 2 }, yb[] = { 2 };
 	rp_series s[] = { { xa, ya, 2, 'o', "a", RP_JOINED }, { xb, yb, 1, 'x', "b", RP_MARKS } };
 	rp_rule r[] = { { 1, 5, ':', "x = 5" }, { 0, 9, '-', NULL } };
-	rp_plot_spec sp = { .width = 15, .height = 11, .xmin = 0, .xmax = 10, .ymin = 0,
-			    .ymax = 10, .xstep = 5, .ystep = 5, .series = s, .nseries = 2,
-			    .rules = r, .nrules = 2 };
+	rp_plot_spec sp = { .width = 15, .height = 11,
+			    .xmin = 0, .xmax = 10, .ymin = 0, .ymax = 10, .xstep = 5, .ystep = 5,
+			    .series = s, .nseries = 2, .rules = r, .nrules = 2 };
 	char *text = plot_text(&sp), **l;
 	size_t n = split_lines(text, &l);
 	char *legend;
@@ -168,8 +170,8 @@ static void test_auto_and_nan(void)
 	double x[] = { 5.2, 20, NAN, 37.1, 60, 78.5 };
 	double y[] = { 0.0011, 0.08, 5.0, 1.93, NAN, 0.056 };
 	rp_series s[] = { { x, y, 6, 'o', "curve", RP_JOINED } };
-	rp_plot_spec sp = { .title = "A graph", .xlabel = "rad/s", .ylabel = "mm", .series = s,
-			    .nseries = 1 };
+	rp_plot_spec sp = { .title = "A graph", .xlabel = "rad/s", .ylabel = "mm",
+			    .series = s, .nseries = 1 };
 	char *text = plot_text(&sp), **l;
 	size_t n = split_lines(text, &l), marks = 0, rows = 0, axis = 0;
 
@@ -191,7 +193,7 @@ static void test_auto_and_nan(void)
 	      "y from 0.0 to 2.0, rounded out to the 0.5 step (\"%s\" .. \"%s\")", l[2],
 	      l[axis - 1]);
 	check(axis + 1 < n && strstr(l[axis + 1], "0") == l[axis + 1] + 5 &&
-		      strstr(l[axis + 1], "80") != NULL,
+		  strstr(l[axis + 1], "80") != NULL,
 	      "x ticks from 0 to 80 (\"%s\")", axis + 1 < n ? l[axis + 1] : "");
 	check(strstr(text, "5.0") == NULL, "the point with a NaN x does not stretch the y axis");
 	free(l);
@@ -266,6 +268,29 @@ static void test_json(void)
 	sb_free(&b);
 }
 
+static void test_wrap_and_cell(void)
+{
+	strbuf b;
+
+	sb_init(&b);
+	rp_wrap(&b, "Note, none: too few points for a curve", 16, 2);
+	check(strcmp(b.s, "Note, none: too\n  few points for\n  a curve\n") == 0,
+	      "wrap at spaces, later lines indented");
+	sb_clear(&b);
+	rp_wrap(&b, "  short  ", 16, 2);
+	check(strcmp(b.s, "short\n") == 0, "a short text is one line, blanks trimmed");
+	sb_clear(&b);
+	rp_wrap(&b, "abcdefghijklmnopqrstuvwxyz end", 10, 0);
+	check(strcmp(b.s, "abcdefghij\nend\n") == 0, "a word longer than the line is cut");
+	sb_clear(&b);
+	rp_cell(&b, -0.4, 4, 0);
+	rp_cell(&b, -0.04, 5, 1);
+	rp_cell(&b, -0.6, 4, 0);
+	rp_cell(&b, NAN, 3, 2);
+	check(strcmp(b.s, "   0  0.0  -1  -") == 0, "rp_cell: no \"-0\", NaN as \"-\" (\"%s\")", b.s);
+	sb_free(&b);
+}
+
 int main(void)
 {
 	test_nice_step();
@@ -275,5 +300,6 @@ int main(void)
 	test_widths();
 	test_empty();
 	test_json();
+	test_wrap_and_cell();
 	return check_done();
 }
