@@ -1,6 +1,7 @@
 /*
  * cli/main.c - benchtop's entry point: which front end to start.
  */
+#include <gsl/gsl_errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -74,6 +75,8 @@ int main(int argc, char **argv)
 	tui_options opt = { .fps = 20 };
 	int i = 1;
 
+	/* GSL's default handler aborts; every caller checks the status. */
+	gsl_set_error_handler_off();
 	if (argc > 1) {
 		const char *cmd = argv[1];
 

@@ -529,7 +529,9 @@ static int forced_record(lab_model *m, lab_reading *r, strbuf *out, char **cause
 		r->label = xstrdup(buf);
 	}
 	sb_printf(out, "speed %.0f rev/min", speed);
-	if (m->damaged) {
+	if (!m->running) {
+		sb_add(out, ", the motor is stopped: nothing to read");
+	} else if (m->damaged) {
 		sb_add(out, ", the voltmeter is damaged: no reading (repair)");
 	} else {
 		if (!m->ideal) {
@@ -595,19 +597,6 @@ static void forced_view(const lab_model *m, lab_view *v)
 	else
 		snprintf(v->status, sizeof v->status, "motor %.0f rev/min, disc %.2f Hz, %s in the dashpot",
 			 shown_speed(m), m->y[3] / (2 * M_PI), oil_word(m));
-}
-
-int forced_analyze(const struct eng_session *s, int json, strbuf *out, char **cause);
-
-/* TRANSITIONAL: stands in until labs/forced_analysis.c lands; remove then. */
-__attribute__((weak)) int forced_analyze(const struct eng_session *s, int json, strbuf *out,
-					 char **cause)
-{
-	(void)s;
-	(void)json;
-	(void)out;
-	*cause = xstrdup("the forced bench's analysis is not built yet");
-	return -1;
 }
 
 const lab_ops lab_forced = {

@@ -10,6 +10,10 @@
 
 extern const lab_ops lab_forced;
 
+struct eng_session;
+/* labs/forced_analysis.c */
+int forced_analyze(const struct eng_session *s, int json, strbuf *out, char **cause);
+
 /* Order of forced_params[] (labs/forced_params.c). */
 enum forced_param {
 	FORCED_K,
