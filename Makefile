@@ -112,8 +112,11 @@ lint:
 	  --suppress=missingIncludeSystem --error-exitcode=1 engine labs saves tui cli
 	mandoc -Tlint -W warning man/benchtop.1 man/benchtop-session.5
 
+# The tree is close to .clang-format, not formatted by it: format what you
+# write, not everyone's files.   make format FILES="labs/gear.c labs/gear.h"
 format:
-	clang-format -i engine/*.[ch] labs/*.[ch] saves/*.[ch] tui/*.[ch] cli/*.[ch] tests/unit/*.[ch]
+	@if [ -z "$(FILES)" ]; then echo 'make format FILES="..." (the files you wrote)'; \
+	else clang-format -i $(FILES); fi
 
 clean:
 	rm -rf build build-san build-tsan benchtop
