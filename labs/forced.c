@@ -49,7 +49,8 @@
 #define DISP_CORNER_HZ 1.0
 #define READ_MIN_S 2.0        /* a reading watches the pointer this long at least */
 #define RING 12000            /* ticks of pointer history kept: 12 s */
-#define SCATTER 0.005         /* reading scatter, of full scale */
+#define SCATTER 0.003         /* reading scatter, of full scale */
+#define READ_STEP 0.004       /* a careful eye reads a fifth of a division (of 50) */
 #define STROBE_SD 1.0         /* deg */
 #define OIL_LEVEL 0.05        /* oil level: c_d within +-5 % */
 #define VISC_PER_DEG 0.045    /* viscosity falls exp(-0.045 dT) */
@@ -353,6 +354,9 @@ static int forced_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out
 		m->damaged = 0;
 		m->needle = 0;
 		m->over_ticks = 0;
+		/* A reading looks back over the pointer's history: not past the
+		 * repair, to the bent pointer. */
+		m->nring = 0;
 		sb_add(out, "the voltmeter's pointer is straightened; choose a safe range");
 		return 0;
 	}
@@ -537,8 +541,7 @@ static int forced_record(lab_model *m, lab_reading *r, strbuf *out, char **cause
 		if (!m->ideal) {
 			if (m->noise)
 				needle += noise_gauss(m->rng_read, SCATTER * range);
-			/* the scale has 50 divisions */
-			needle = range / 50 * round(needle / (range / 50));
+			needle = range * READ_STEP * round(needle / (range * READ_STEP));
 			if (needle < 0)
 				needle = 0;
 		}
@@ -549,11 +552,14 @@ static int forced_record(lab_model *m, lab_reading *r, strbuf *out, char **cause
 		if (needle > range)
 			sb_add(out, " - off the scale!");
 	}
-	if (m->strobe) {
+	if (m->strobe && m->running) {
 		if (m->noise)
 			phase += noise_gauss(m->rng_read, STROBE_SD);
 		if (!m->ideal)
 			phase = round(phase);
+		/* The strobe's scale reads a lag from 0 to 180 degrees; + 0.0
+		 * turns a rounded -0 into 0. */
+		phase = fmin(180, fmax(0, phase)) + 0.0;
 		reading_num(r, "phase_deg", phase);
 		sb_printf(out, ", phase %.0f deg", phase);
 	}

@@ -99,14 +99,13 @@ if [ -f "$MAN" ]; then
 	     g { print }' "$MAN" >man-sweep.txt
 	ok "the script is the man page's example" cmp -s sweep.txt man-sweep.txt
 	ok "the man page runs it as this test does" \
-		grep -q '^\$ benchtop run forced --seed 2 -f sweep.txt -o forced.bts$' "$MAN"
+		grep -q '^\$ benchtop run forced -f sweep.txt -o forced.bts$' "$MAN"
 fi
 
 # The experiment, as the man page runs it. The half-power damping ratio is
 # only as good as the meter it is read from: over seeds 1 to 20 Tellus's
-# comes out 5 % low to 12 % high, and seed 1, the default, is the 12 %.
-# Seed 2 is a typical one.
-$B run forced --seed 2 -f sweep.txt -o forced.bts >run.out 2>run.err; rc=$?
+# comes out within 6 % (a careful eye reads a fifth of a division).
+$B run forced -f sweep.txt -o forced.bts >run.out 2>run.err; rc=$?
 ok "the sweep runs (0) and says nothing on stderr" eval '[ $rc -eq 0 ] && [ ! -s run.err ]'
 ok "the sweep takes 71 readings" [ "$(grep -c '^reading ' forced.bts)" -eq 71 ]
 ok "the pointer is never bent" sh -c "! grep -q 'word meter damaged' forced.bts"

@@ -11,13 +11,13 @@ ok "list lines are id<TAB>title" grep -q "$(printf '^free\t')" list.txt
 ok "list names the coming benches" grep -q "^gear.*(coming)" list.txt
 
 $B --help >help.txt; rc=$?
-ok "--help exits 0 and shows run" [ $rc -eq 0 ] && grep -q "benchtop run LAB" help.txt
+ok "--help exits 0 and shows run" eval '[ $rc -eq 0 ] && grep -q "benchtop run LAB" help.txt'
 ok "--version prints the version" sh -c "$B --version | grep -q '^benchtop [0-9]'"
 $B frobnicate 2>/dev/null; ok "an unknown bench is a usage error (2)" [ $? -eq 2 ]
 $B run 2>/dev/null; ok "run without a bench is a usage error (2)" [ $? -eq 2 ]
 $B run free --bogus 2>/dev/null; ok "run with an unknown option is a usage error (2)" [ $? -eq 2 ]
 $B run gear -e quit 2>err.txt; rc=$?
-ok "run on a coming bench fails (1) and says it is coming" [ $rc -eq 1 ] && grep -q coming err.txt
+ok "run on a coming bench fails (1) and says it is coming" eval '[ $rc -eq 1 ] && grep -q coming err.txt'
 
 # A whole experiment, twice with one seed and once with another
 cat >exp.txt <<'X'
@@ -35,7 +35,7 @@ $B run free -f exp.txt -o c.bts --seed 6 >c.out
 ok "same script and seed: identical output" cmp -s a.out b.out
 ok "same script and seed: identical session file" cmp -s a.bts b.bts
 ok "another seed: another session file" sh -c "! cmp -s a.bts c.bts"
-ok "the analysis table names both cases" grep -q "no mass" a.out && grep -q "M=0.4 kg" a.out
+ok "the analysis table names both cases" eval 'grep -q "no mass" a.out && grep -q "M=0.4 kg" a.out'
 
 # a bad command stops the run, names SOURCE:LINE, exits 1 and still saves
 printf 'release 10\nwait 1\nset K banana\nrecord\n' >bad.txt
@@ -45,7 +45,7 @@ ok "the message is SOURCE:LINE: message" grep -q "^bad.txt:3: K takes a number" 
 ok "the session so far is saved" grep -q "^log 0.000 release 10" bad.bts
 ok "nothing after the bad line ran" sh -c "! grep -q '^reading' bad.bts"
 $B run free -e 'wait 1' -e 'frob' 2>e.err; rc=$?
-ok "-e sources are named -e" [ $rc -eq 1 ] && grep -q "^-e:1: unknown command 'frob'" e.err
+ok "-e sources are named -e" eval '[ $rc -eq 1 ] && grep -q "^-e:1: unknown command '\''frob'\''" e.err'
 
 # stdin scripts and the line-mode shell read the same language
 $B run free -f - --seed 5 <exp.txt >stdin.out
@@ -54,11 +54,11 @@ $B shell free --seed 5 <exp.txt >shell.out 2>shell.err
 ok "shell from a pipe prints no prompts and matches run" cmp -s a.out shell.out
 printf 'set K 1\nget K\n' | $B shell free >sh2.out 2>sh2.err; rc=$?
 ok "shell from a pipe goes on after an error, names stdin:LINE, exits 1" \
-	[ $rc -eq 1 ] && grep -q "^stdin:1:" sh2.err && grep -q "K = 2000" sh2.out
+	eval '[ $rc -eq 1 ] && grep -q "^stdin:1:" sh2.err && grep -q "K = 2000" sh2.out'
 
 # analyze, --json, export, script
 $B analyze a.bts >an.txt; rc=$?
-ok "analyze FILE prints the table" [ $rc -eq 0 ] && grep -q "Spring test: K = " an.txt
+ok "analyze FILE prints the table" eval '[ $rc -eq 0 ] && grep -q "Spring test: K = " an.txt'
 $B analyze a.bts --json >an.json
 if command -v python3 >/dev/null; then
 	ok "analyze --json is one valid JSON object" python3 -c "
@@ -73,7 +73,7 @@ else
 	ok "analyze --json has the contract's keys" grep -q '"cases":\[{"label":' an.json
 fi
 $B export a.bts -d csv >exp.out; rc=$?
-ok "export writes readings.csv with a header row" [ $rc -eq 0 ] && head -n 1 csv/readings.csv | grep -q "^n,t_s,label"
+ok "export writes readings.csv with a header row" eval '[ $rc -eq 0 ] && head -n 1 csv/readings.csv | grep -q "^n,t_s,label"'
 ok "readings.csv has one row a reading" [ "$(wc -l <csv/readings.csv)" -eq 6 ]
 tr=$(ls csv/reading-*-paper.csv 2>/dev/null | wc -l)
 ok "export writes each trace as CSV ($tr files)" [ "$tr" -eq 2 ]
@@ -92,14 +92,14 @@ ok "the replay gives the same readings" cmp -s r1.txt r2.txt
 # bad files: a message with FILE:LINE, exit 1
 head -c 3000 a.bts >trunc.bts
 $B analyze trunc.bts 2>tr.err; rc=$?
-ok "a truncated session: exit 1 with FILE:LINE" [ $rc -eq 1 ] && grep -q "trunc.bts:[0-9]*:" tr.err
+ok "a truncated session: exit 1 with FILE:LINE" eval '[ $rc -eq 1 ] && grep -q "trunc.bts:[0-9]*:" tr.err'
 head -c 4096 /dev/urandom >junk.bts
 $B analyze junk.bts 2>junk.err; rc=$?
-ok "binary junk: exit 1 with a message" [ $rc -eq 1 ] && [ -s junk.err ]
+ok "binary junk: exit 1 with a message" eval '[ $rc -eq 1 ] && [ -s junk.err ]'
 sed 's/^benchtop-session 1.0/benchtop-session 9.0/' a.bts >v9.bts
 $B analyze v9.bts 2>v9.err; rc=$?
-ok "a newer major version is refused by name" [ $rc -eq 1 ] && grep -q "v9.bts:[0-9]*:.*version" v9.err
+ok "a newer major version is refused by name" eval '[ $rc -eq 1 ] && grep -q "v9.bts:[0-9]*:.*format 9" v9.err'
 $B analyze nosuch.bts 2>ns.err; rc=$?
-ok "a missing file: exit 1 naming it" [ $rc -eq 1 ] && grep -q "nosuch.bts" ns.err
+ok "a missing file: exit 1 naming it" eval '[ $rc -eq 1 ] && grep -q "nosuch.bts" ns.err'
 $B analyze 2>/dev/null; ok "analyze without a file is a usage error" [ $? -eq 2 ]
 finish
