@@ -29,5 +29,6 @@ typedef struct tui_art_ops {
 const tui_art_ops *art_for(const lab_ops *lab);
 
 extern const tui_art_ops free_art_ops;
+extern const tui_art_ops forced_art_ops;
 
 #endif

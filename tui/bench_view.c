@@ -328,8 +328,10 @@ void bench_view_draw(bench_view *v, const eng_snapshot *s, double now)
 	draw_controls(v, s);
 	if (v->art_ops)
 		v->art_ops->draw(v->art, &s->view, &clk);
-	if (s->view.nscopes)
+	if (s->view.nscopes) {
+		scope_clock(&v->scope, clk.paused ? 0 : clk.scale / v->fps);
 		scope_draw(&v->scope, &s->view.scopes[0]);
+	}
 	draw_readouts(v);
 	draw_status(v, s);
 	show(&v->message, v->msg_y, 0, COLS, v->msg, v->msg_error ? EL_ERROR : EL_NORMAL);

@@ -3,8 +3,13 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "screen.h"
+
+/* A sweep too fast to follow is drawn every this many frames (5 times a
+ * second at 20). */
+#define HOLD_FRAMES 4
 
 void scope_place(tui_scope *c, int y, int x, int h, int w)
 {
@@ -129,16 +134,90 @@ static void draw_label(const tui_scope *c, const lab_scope *s)
 		mvaddstr(c->y, c->x0 + c->head, screen_glyph(GL_HEAD));
 }
 
+void scope_clock(tui_scope *c, double frame_s)
+{
+	c->frame_s = frame_s;
+}
+
+/* 1 when the scope's x is time: its sweep can only run forward, and a
+ * frame covers a known part of it. */
+static int time_axis(const lab_scope *s)
+{
+	return s->xunit && strcmp(s->xunit, "s") == 0 && s->xspan > 0;
+}
+
+/* Follows the head from frame to frame: how fast it moves, and whether a
+ * jump back to the start is the sweep restarting (the old trace is kept
+ * ahead of it) or a new trace begun part-way. Time only runs forward, so
+ * on a time axis every jump back is a new sweep; elsewhere it is one when
+ * the head was about to run off the end at the pace it was going. */
+static void follow_head(tui_scope *c, const lab_scope *s, int head)
+{
+	int last = c->last;
+
+	c->last = head;
+	if (head < 0 || last < 0) {
+		c->sweep = 0;
+		return;
+	}
+	if (head > last) {
+		double step = head - last;
+
+		c->pace = c->pace > 0 ? 0.75 * c->pace + 0.25 * step : step;
+	} else if (head < last) {
+		double reach = last + 1.5 * c->pace + 2;
+
+		c->sweep = time_axis(s) || reach >= c->cols + head;
+	}
+}
+
+/* 1 when the sweep restarts more often than a quarter of the frame rate
+ * (the rule the schematics blur by): too fast to follow, so there is no
+ * spot to mark, and the trace is redrawn only as often as the eye could
+ * follow it. */
+static int too_fast(const tui_scope *c, const lab_scope *s)
+{
+	if (!c->sweep)
+		return 0;
+	if (time_axis(s))
+		return c->frame_s > 0 ? s->xspan <= 4 * c->frame_s : c->fast;
+	return c->pace * 4 >= c->cols;
+}
+
+/* A column left empty between two written ones is where the samples were
+ * further apart than the columns (a fast time base): the spot went
+ * straight across it, from one neighbour to the other. */
+static void fill_holes(const tui_scope *c, short *lo, short *hi)
+{
+	for (int i = 1; i + 1 < c->cols; i++)
+		if (lo[i] < 0 && lo[i - 1] >= 0 && lo[i + 1] >= 0) {
+			short a = (short)((lo[i - 1] + hi[i - 1]) / 2);
+			short b = (short)((lo[i + 1] + hi[i + 1]) / 2);
+
+			lo[i] = a < b ? a : b;
+			hi[i] = a < b ? b : a;
+		}
+}
+
 void scope_draw(tui_scope *c, const lab_scope *s)
 {
+	short lo[LAB_SCOPE_BINS], hi[LAB_SCOPE_BINS];
 	int head;
 
 	if (c->h < 2 || c->w < 8)
 		return;
-	if (c->valid && (s->nbins != c->nbins || s->ymin != c->ymin || s->ymax != c->ymax))
+	if (c->valid && c->fast && ++c->held % HOLD_FRAMES != 0)
+		return;
+	/* A new scale (or time base) draws everything again; how the head
+	 * moves is the same as it was. */
+	if (c->valid && (s->nbins != c->nbins || s->ymin != c->ymin || s->ymax != c->ymax ||
+			 s->xspan != c->xspan)) {
 		c->valid = 0;
+		c->rescaled = 1;
+	}
 	if (!c->valid) {
 		c->nbins = s->nbins;
+		c->xspan = s->xspan;
 		c->ymin = s->ymin;
 		c->ymax = s->ymax > s->ymin ? s->ymax : s->ymin + 1;
 		c->cols = trace_cols(s->nbins, c->w);
@@ -151,18 +230,34 @@ void scope_draw(tui_scope *c, const lab_scope *s)
 		for (int i = 0; i < c->cols; i++)
 			c->lo[i] = c->hi[i] = -2; /* differs from any band */
 		c->head = -2;
-	}
-	for (int i = 0; i < c->cols; i++) {
-		short lo, hi;
-
-		column_band(c, s, i, &lo, &hi);
-		if (lo != c->lo[i] || hi != c->hi[i]) {
-			draw_column(c, i, lo, hi);
-			c->lo[i] = lo;
-			c->hi[i] = hi;
+		if (!c->rescaled) {
+			c->sweep = c->fast = 0;
+			c->pace = 0;
+			c->last = -1;
 		}
 	}
 	head = s->head < s->nbins ? (int)(s->head * (size_t)c->cols / s->nbins) : -1;
+	if (c->valid || c->rescaled)
+		follow_head(c, s, head);
+	else
+		c->last = head;
+	c->rescaled = 0;
+	c->fast = too_fast(c, s);
+	for (int i = 0; i < c->cols; i++)
+		column_band(c, s, i, &lo[i], &hi[i]);
+	fill_holes(c, lo, hi);
+	for (int i = 0; i < c->cols; i++) {
+		/* nothing written here yet this sweep: the last one shows */
+		if (c->sweep && lo[i] < 0 && c->lo[i] != -2 && (c->fast || i > head))
+			continue;
+		if (lo[i] != c->lo[i] || hi[i] != c->hi[i]) {
+			draw_column(c, i, lo[i], hi[i]);
+			c->lo[i] = lo[i];
+			c->hi[i] = hi[i];
+		}
+	}
+	if (c->fast)
+		head = -1;
 	if (!c->valid || head != c->head) {
 		c->head = head;
 		draw_label(c, s);

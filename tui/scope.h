@@ -7,6 +7,14 @@
  * their highest point, like a pen on paper, to half a row. Only the columns
  * whose band changed are drawn again, so a trace being written costs the
  * terminal a few cells a frame however long it is.
+ *
+ * A sweep that restarts (a CRO's time base running off the end and starting
+ * again at the left) writes over the last one: what the old sweep left ahead
+ * of the spot stays until the new one gets there, as on the tube, rather
+ * than the whole trace going blank at every restart. A trace started afresh
+ * part-way (a new release on a drum) still clears what is ahead. A sweep
+ * restarting faster than the eye could follow has no spot to mark, and its
+ * trace is drawn again a few times a second rather than at every frame.
  */
 #ifndef TUI_SCOPE_H
 #define TUI_SCOPE_H
@@ -16,16 +24,26 @@
 typedef struct tui_scope {
 	int y, x, h, w; /* the region: a label row, then the band rows */
 	int valid;      /* 0: draw everything next time */
+	int rescaled;   /* ... because the scale changed */
 	int cols, x0;   /* trace columns in use and where they start */
 	size_t nbins;
-	double ymin, ymax;
+	double xspan, ymin, ymax;
 	int head;       /* column of the pen marker drawn, -1 none */
+	int last;       /* column the head was in at the last frame, -1 none */
+	int sweep;      /* 1: the head wrapped round; the old sweep stays ahead */
+	double pace;    /* columns the head moves a frame, smoothed */
+	int fast;       /* 1: the sweep restarts too fast to follow */
+	double frame_s; /* simulated seconds a frame covers; 0 paused */
+	unsigned held;  /* frames since a fast sweep was last drawn */
 	short lo[LAB_SCOPE_BINS], hi[LAB_SCOPE_BINS]; /* half-rows drawn; lo -1: none */
 } tui_scope;
 
 /* Puts the scope in a region; everything is drawn at the next scope_draw. */
 void scope_place(tui_scope *c, int y, int x, int h, int w);
 void scope_invalidate(tui_scope *c);
+/* How much simulated time the next frames cover (0 while paused): a scope
+ * whose x is time ("s") tells from it when its sweep is too fast to follow. */
+void scope_clock(tui_scope *c, double frame_s);
 void scope_draw(tui_scope *c, const lab_scope *s);
 
 #endif

@@ -1,0 +1,622 @@
+/*
+ * tui/forced_art.c - the forced-vibration bench drawn from lab_view.art
+ * (labs/forced.h). Above: the bar pinned at the left, the spring from the
+ * frame at a, the exciter box at dex with its out-of-balance disc (a mark
+ * going round), the dashpot at dc (a cylinder whose oil shows by a level
+ * mark, a fill and a letter: T tellus, V vitrea, C a custom damper, none
+ * when empty) and the velocity pickup. Below: the speed-control unit's
+ * display, the stroboscope's phase, and the voltmeter's face with its
+ * pointer, range and stop.
+ *
+ * At 80x24, near resonance with Tellus in the dashpot and the strobe on:
+ *
+ *   ▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒
+ *                  ╭───╮       ╲
+ *                  │  o│       ╱░░░░
+ *     o══≈≈≈≈≈≈≈≈≈≈≈≈≈≈≈≈≈≈≈≈≈≈≈≈≈≈≈
+ *    /_\              │~│~│    ░[P]░
+ *   ▒▒▒▒▒             │░┴░│     ▒▒▒
+ *                     ╰─T─╯
+ *   speed control    ╭─ range 1 V ───╮
+ *   [  700]rev/min   │0├┴┴┴┴┼┴┴┴┴┤ 10│
+ *   strobe  74 deg   │      │      ┃ │
+ *                    ╰──────o────────╯
+ *
+ * Bent by over-range, the pointer lies over to the stop (╱~~~~~┃) and
+ * "DAMAGED: repair" takes the bottom-left corner.
+ *
+ * Motion is drawn as the eye sees it, as on the free bench: a disc or a bar
+ * moving faster than a quarter of the frame rate would strobe, so the disc
+ * is drawn as a blur and the bar still with a blur band as wide as its
+ * recent swing. Slowed down (or paused) both are drawn where they are. The
+ * bar's motion is exaggerated: 1 mm at the pickup is more than a row, or
+ * the 2 mm of a resonance would hardly move a character. Under the
+ * stroboscope's flash the disc's mark stands still at the phase.
+ *
+ * The pointer and the digits change a few times a second, like the
+ * instruments they are; the picture is composed into a grid of cells and
+ * only cells that differ from the last frame are written.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../engine/util.h"
+#include "../labs/forced.h"
+#include "art.h"
+#include "screen.h"
+
+#define ART_H       11 /* rows the drawing needs */
+#define ART_MAX_W   120
+#define ART_MIN_W   30
+#define REST        3 /* the bar's row at rest */
+#define INSTR       7 /* the instruments' first row */
+#define ROWS_PER_MM 1.2
+#define MAX_ROWS    2    /* the blur reaches this far from rest ... */
+#define MOVE_ROWS   1    /* ... and the bar drawn where it is, this far */
+#define SHAKE_MM    0.05 /* smaller vibrations look still */
+#define HOLD_S      0.4  /* the eye's persistence for the blur's width */
+#define HOLD_MAX    64   /* frames of it kept */
+#define METER_HZ    5.0  /* the pointer and the digits */
+#define LEFT_W      16   /* the speed display's and strobe's column */
+#define FACE_MAX_W  31
+/* The pickup's place along the bar: lab_view.art does not say, so it is
+ * drawn where the rig has it (dp 0.75 m of an 0.80 m bar). */
+#define PICKUP_FRAC (0.75 / 0.80)
+#define OIL_CUSTOM  3 /* FORCED_ART_OIL for a damper whose c was set by hand */
+
+/* Glyphs of this drawing's own, beyond screen.h's: the meter's scale (a
+ * ruler with its ticks, middle and ends), the stop peg, the oils' fills
+ * and the piston. */
+enum local_glyph {
+	LG_RULE,
+	LG_RULE_TICK,
+	LG_RULE_MID,
+	LG_RULE_L,
+	LG_RULE_R,
+	LG_STOP,
+	LG_OIL_LIGHT,
+	LG_OIL_HEAVY,
+	LG_PISTON,
+	LG_N
+};
+
+static const char *const lg_utf8[LG_N] = {
+	[LG_RULE] = "\u2500",      [LG_RULE_TICK] = "\u2534", [LG_RULE_MID] = "\u253c",
+	[LG_RULE_L] = "\u251c",    [LG_RULE_R] = "\u2524",    [LG_STOP] = "\u2503",
+	[LG_OIL_LIGHT] = "\u2591", [LG_OIL_HEAVY] = "\u2593", [LG_PISTON] = "\u2534",
+};
+static const char *const lg_ascii[LG_N] = {
+	[LG_RULE] = "-",      [LG_RULE_TICK] = "'", [LG_RULE_MID] = "+",
+	[LG_RULE_L] = "|",    [LG_RULE_R] = "|",    [LG_STOP] = "]",
+	[LG_OIL_LIGHT] = ":", [LG_OIL_HEAVY] = "#", [LG_PISTON] = "=",
+};
+
+/* A cell: an ASCII character, 128 + a screen glyph or 192 + a local one,
+ * and an element. A part's own blank (EL_FRAME ' ') is not BLANK: the blur
+ * does not fill the inside of a box or a cylinder. */
+typedef unsigned short cell;
+#define CELL(el, code) ((cell)(((unsigned)(el) << 8) | (unsigned)(code)))
+#define GLYPH(g)       (128 + (g))
+#define LOCAL(g)       (192 + (g))
+#define BLANK          CELL(EL_NORMAL, ' ')
+
+typedef struct forced_pic {
+	int y, x, h, w;
+	int oy, ox, dw; /* the drawing's origin and width in the region */
+	int valid;
+	cell now[ART_H][ART_MAX_W], shown[ART_H][ART_MAX_W];
+	/* The swing the blur is drawn from: the largest of the last HOLD_S. */
+	double held[HOLD_MAX];
+	int nheld, next;
+	/* The bar's recent signs, to tell fast motion the disc does not
+	 * account for (ringing on after the motor stops). */
+	signed char sign[HOLD_MAX];
+	int nsign, nextsign;
+	int blurred;
+	double blur_scale;
+	/* The instruments as last sampled. */
+	long frame;
+	int have_meter;
+	double needle, speed, phase, range;
+	int running, damaged, strobe;
+} forced_pic;
+
+static double hold_swing(forced_pic *a, double swing, int fps)
+{
+	int n = (int)(fps * HOLD_S + 0.5);
+	double m = swing;
+
+	if (n < 1)
+		n = 1;
+	if (n > HOLD_MAX)
+		n = HOLD_MAX;
+	a->held[a->next] = swing;
+	a->next = (a->next + 1) % n;
+	if (a->nheld < n)
+		a->nheld++;
+	for (int i = 0; i < a->nheld && i < n; i++)
+		if (a->held[i] > m)
+			m = a->held[i];
+	return m;
+}
+
+/* 1 when the bar's displacement changed sign more often in the last half
+ * second than a motion the eye can follow at this frame rate would. */
+static int crosses_fast(forced_pic *a, double tip, double swing, int fps)
+{
+	int n = fps / 2, changes = 0, last = 0;
+	signed char s = tip > 0.2 * swing ? 1 : tip < -0.2 * swing ? -1 : 0;
+
+	if (n < 4)
+		n = 4;
+	if (n > HOLD_MAX)
+		n = HOLD_MAX;
+	a->sign[a->nextsign] = s;
+	a->nextsign = (a->nextsign + 1) % n;
+	if (a->nsign < n)
+		a->nsign++;
+	for (int k = 0; k < a->nsign; k++) {
+		int v = a->sign[(a->nextsign + n - a->nsign + k) % n];
+
+		if (v && last && v != last)
+			changes++;
+		if (v)
+			last = v;
+	}
+	return a->nsign >= n && changes > n / 2;
+}
+
+static void put(forced_pic *a, int r, int c, enum screen_el el, int code)
+{
+	if (r >= 0 && r < ART_H && c >= 0 && c < a->dw)
+		a->now[r][c] = CELL(el, code);
+}
+
+/* 1 when nothing is drawn at (r, c) yet. */
+static int empty(const forced_pic *a, int r, int c)
+{
+	return r >= 0 && r < ART_H && c >= 0 && c < a->dw && a->now[r][c] == BLANK;
+}
+
+static void text(forced_pic *a, int r, int c, enum screen_el el, const char *s)
+{
+	for (; *s; s++, c++)
+		put(a, r, c, el, (unsigned char)*s & 0x7f);
+}
+
+/* Geometry along the bar, in drawing columns. */
+typedef struct bar_geom {
+	int xp, xt;     /* pivot, free end */
+	int blur;       /* drawn still with a blur band */
+	double rows_fp; /* rows up at the pickup now */
+	double swing_mm;
+} bar_geom;
+
+static int col_at(const bar_geom *g, double f)
+{
+	if (f < 0)
+		f = 0;
+	if (f > 1)
+		f = 1;
+	return g->xp + (int)lround(f * (g->xt - g->xp));
+}
+
+static double frac_at(const bar_geom *g, int c)
+{
+	return (double)(c - g->xp) / (double)(g->xt - g->xp);
+}
+
+/* The bar's row at column c. */
+static int row_at(const bar_geom *g, int c)
+{
+	int d;
+
+	if (g->blur)
+		return REST;
+	d = (int)lround(g->rows_fp * frac_at(g, c) / PICKUP_FRAC);
+	if (d > MOVE_ROWS)
+		d = MOVE_ROWS;
+	if (d < -MOVE_ROWS)
+		d = -MOVE_ROWS;
+	return REST - d;
+}
+
+/* The frame overhead, in front of the exciter when the bar lifts it. */
+static void draw_frame(forced_pic *a, const bar_geom *g)
+{
+	for (int c = 0; c <= g->xt + 1; c++)
+		put(a, 0, c, EL_FRAME, GLYPH(GL_HATCH));
+}
+
+static void draw_pivot(forced_pic *a, const bar_geom *g)
+{
+	put(a, REST + 1, g->xp - 1, EL_FRAME, '/');
+	put(a, REST + 1, g->xp, EL_FRAME, '_');
+	put(a, REST + 1, g->xp + 1, EL_FRAME, '\\');
+	for (int c = g->xp - 2; c <= g->xp + 2; c++)
+		put(a, REST + 2, c, EL_FRAME, GLYPH(GL_HATCH));
+}
+
+static void draw_spring(forced_pic *a, const bar_geom *g, double af)
+{
+	int xa = col_at(g, af), bottom = row_at(g, xa);
+
+	for (int r = 1; r < bottom; r++)
+		put(a, r, xa, EL_SPRING, GLYPH(r % 2 ? GL_COIL_A : GL_COIL_B));
+}
+
+/* The cylinder stands on the floor; the rod comes down from the bar to the
+ * piston. Oil shows as a level mark over the piston, a fill beside it
+ * (light for tellus, heavy for vitrea) and a letter on the base. */
+static void draw_dashpot(forced_pic *a, const bar_geom *g, double cf, int oil)
+{
+	int xc = col_at(g, cf), top = row_at(g, xc) + 1;
+	int piston = top + 1 > REST + 2 ? REST + 2 : top + 1 < REST + 1 ? REST + 1 : top + 1;
+	int fill = oil == FORCED_OIL_TELLUS   ? LOCAL(LG_OIL_LIGHT)
+		   : oil == FORCED_OIL_VITREA ? LOCAL(LG_OIL_HEAVY)
+					      : 0;
+	const char *letter = oil == FORCED_OIL_TELLUS   ? "T"
+			     : oil == FORCED_OIL_VITREA ? "V"
+			     : oil == OIL_CUSTOM        ? "C"
+							: NULL;
+
+	for (int r = REST + 1; r <= REST + 2; r++) {
+		put(a, r, xc - 2, EL_FRAME, GLYPH(GL_VLINE));
+		put(a, r, xc + 2, EL_FRAME, GLYPH(GL_VLINE));
+		for (int c = xc - 1; c <= xc + 1; c++)
+			put(a, r, c, EL_FRAME, ' ');
+	}
+	if (fill) {
+		put(a, REST + 1, xc - 1, EL_NORMAL, '~');
+		put(a, REST + 1, xc + 1, EL_NORMAL, '~');
+		put(a, REST + 2, xc - 1, EL_NORMAL, fill);
+		put(a, REST + 2, xc + 1, EL_NORMAL, fill);
+	}
+	for (int r = top; r < piston; r++)
+		put(a, r, xc, EL_NORMAL, GLYPH(GL_VLINE));
+	put(a, piston, xc, EL_NORMAL, LOCAL(LG_PISTON));
+	put(a, REST + 3, xc - 2, EL_FRAME, GLYPH(GL_BL));
+	put(a, REST + 3, xc + 2, EL_FRAME, GLYPH(GL_BR));
+	for (int c = xc - 1; c <= xc + 1; c++)
+		put(a, REST + 3, c, EL_FRAME, GLYPH(GL_HLINE));
+	if (letter)
+		text(a, REST + 3, xc, EL_MASS, letter);
+}
+
+static void draw_pickup(forced_pic *a, const bar_geom *g)
+{
+	int xq = col_at(g, PICKUP_FRAC);
+
+	text(a, REST + 1, xq - 1, EL_FRAME, "[P]");
+	for (int c = xq - 1; c <= xq + 1; c++)
+		put(a, REST + 2, c, EL_FRAME, GLYPH(GL_HATCH));
+}
+
+/* The exciter rides on the bar: a box whose floor is the bar, and in it
+ * the disc's mark at one of eight places round the axle. */
+static void draw_exciter(forced_pic *a, const bar_geom *g, double ef, double th, int blur)
+{
+	int xe = col_at(g, ef), r = row_at(g, xe), box = r - 2;
+
+	put(a, box, xe - 2, EL_MASS, GLYPH(GL_TL));
+	put(a, box, xe + 2, EL_MASS, GLYPH(GL_TR));
+	for (int c = xe - 1; c <= xe + 1; c++) {
+		put(a, box, c, EL_MASS, GLYPH(GL_HLINE));
+		if (blur)
+			put(a, box + 1, c, EL_NORMAL, GLYPH(GL_BLUR));
+		else
+			put(a, box + 1, c, EL_FRAME, ' ');
+	}
+	put(a, box + 1, xe - 2, EL_MASS, GLYPH(GL_VLINE));
+	put(a, box + 1, xe + 2, EL_MASS, GLYPH(GL_VLINE));
+	if (!blur) {
+		/* Up is the top of the disc; it turns clockwise as th grows. */
+		int k = (int)lround(th / (M_PI / 4));
+		static const int dc[8] = { 0, 1, 1, 1, 0, -1, -1, -1 };
+		static const char mk[8] = { '\'', '\'', 'o', '.', '.', '.', 'o', '\'' };
+
+		k = ((k % 8) + 8) % 8;
+		put(a, box + 1, xe + dc[k], EL_NORMAL, mk[k]);
+	}
+}
+
+/* The bar; when blurred, a band as wide as its swing in what is empty. */
+static void draw_bar(forced_pic *a, const bar_geom *g)
+{
+	put(a, REST, g->xp, EL_FRAME, 'o');
+	for (int c = g->xp + 1; c <= g->xt; c++) {
+		double f = frac_at(g, c) / PICKUP_FRAC, mm = g->swing_mm * f;
+		int r = row_at(g, c), code = GLYPH(GL_BAR);
+
+		if (g->blur) {
+			int n = (int)floor(mm * ROWS_PER_MM + 0.5);
+
+			if (n > MAX_ROWS)
+				n = MAX_ROWS;
+			for (int k = 1; k <= n; k++) {
+				if (empty(a, r - k, c))
+					put(a, r - k, c, EL_NORMAL, GLYPH(GL_BLUR));
+				if (empty(a, r + k, c))
+					put(a, r + k, c, EL_NORMAL, GLYPH(GL_BLUR));
+			}
+			if (mm >= SHAKE_MM)
+				code = GLYPH(GL_SHAKE);
+		}
+		put(a, r, c, EL_NORMAL, code);
+	}
+}
+
+/* The speed-control unit's display, the stroboscope, and the warning. */
+static void draw_left(forced_pic *a)
+{
+	char buf[32];
+
+	text(a, INSTR, 0, EL_NORMAL, "speed control");
+	if (a->running)
+		snprintf(buf, sizeof buf, "%5.0f", a->speed);
+	else
+		snprintf(buf, sizeof buf, "  OFF");
+	text(a, INSTR + 1, 0, EL_FRAME, "[");
+	text(a, INSTR + 1, 1, EL_VALUE, buf);
+	text(a, INSTR + 1, 6, EL_FRAME, "]rev/min");
+	if (a->strobe) {
+		/* no flashes while the disc stands still */
+		if (a->running)
+			snprintf(buf, sizeof buf, "strobe %3.0f deg", a->phase);
+		else
+			snprintf(buf, sizeof buf, "strobe   - deg");
+		text(a, INSTR + 2, 0, EL_NORMAL, buf);
+	}
+	if (a->damaged)
+		text(a, INSTR + 3, 0, EL_ERROR, "DAMAGED: repair");
+}
+
+static void range_text(double v, char *buf, size_t n)
+{
+	if (v < 1)
+		snprintf(buf, n, "%.3g mV", v * 1000);
+	else
+		snprintf(buf, n, "%.3g V", v);
+}
+
+/* The scale's right-hand figure: 1-3-10 ranges read on a 0-10 or 0-3
+ * scale. */
+static void scale_text(double v, char *buf, size_t n)
+{
+	double m = v > 0 ? v / pow(10, floor(log10(v) + 1e-9)) : 1;
+
+	if (fabs(m - 1) < 1e-6)
+		snprintf(buf, n, "10");
+	else
+		snprintf(buf, n, "%.2g", m);
+}
+
+/* The voltmeter: range on the rim, a scale from 0 to full scale, the
+ * pointer's tip under it, its pivot at the bottom and the stop peg just
+ * past full scale. Beyond full scale it pins against the peg; bent, it
+ * lies over to the peg with a kink. */
+static void draw_meter(forced_pic *a)
+{
+	int mw = a->dw - LEFT_W, mx, iw, s0, s1, stop, pc, tc, span, per;
+	char buf[48], lab[24];
+
+	if (mw > FACE_MAX_W)
+		mw = FACE_MAX_W;
+	/* Inside the rim: "0", a scale of ten divisions, the column the
+	 * pointer pins in, and the figure over the peg. */
+	per = (mw - 7) / 10;
+	if (per < 1)
+		per = 1;
+	span = 10 * per;
+	mw = span + 7;
+	mx = a->dw - mw;
+	iw = mw - 2;
+	s0 = mx + 2;
+	s1 = s0 + span;
+	stop = s1 + 1;
+	pc = s0 + span / 2;
+
+	/* the rim */
+	put(a, INSTR, mx, EL_FRAME, GLYPH(GL_TL));
+	put(a, INSTR, mx + mw - 1, EL_FRAME, GLYPH(GL_TR));
+	put(a, INSTR + 3, mx, EL_FRAME, GLYPH(GL_BL));
+	put(a, INSTR + 3, mx + mw - 1, EL_FRAME, GLYPH(GL_BR));
+	for (int c = mx + 1; c < mx + mw - 1; c++) {
+		put(a, INSTR, c, EL_FRAME, GLYPH(GL_HLINE));
+		put(a, INSTR + 3, c, EL_FRAME, GLYPH(GL_HLINE));
+	}
+	for (int r = INSTR + 1; r < INSTR + 3; r++) {
+		put(a, r, mx, EL_FRAME, GLYPH(GL_VLINE));
+		put(a, r, mx + mw - 1, EL_FRAME, GLYPH(GL_VLINE));
+	}
+	range_text(a->range, lab, sizeof lab);
+	snprintf(buf, sizeof buf, " range %s ", lab);
+	if ((int)strlen(buf) > iw - 2)
+		snprintf(buf, sizeof buf, " %s ", lab);
+	text(a, INSTR, mx + 2, EL_NORMAL, buf);
+
+	/* the scale: a ruler */
+	put(a, INSTR + 1, mx + 1, EL_NORMAL, '0');
+	for (int c = s0; c <= s1; c++) {
+		int i = c - s0, g = LG_RULE;
+
+		if (i == 0)
+			g = LG_RULE_L;
+		else if (i == span)
+			g = LG_RULE_R;
+		else if (2 * i == span)
+			g = LG_RULE_MID;
+		else if (i % per == 0)
+			g = LG_RULE_TICK;
+		put(a, INSTR + 1, c, EL_NORMAL, LOCAL(g));
+	}
+	scale_text(a->range, lab, sizeof lab);
+	text(a, INSTR + 1, s1 + 2, EL_NORMAL, lab);
+
+	/* the pointer, its pivot and the stop */
+	put(a, INSTR + 3, pc, EL_FRAME, 'o');
+	put(a, INSTR + 2, stop + 1, EL_FRAME, LOCAL(LG_STOP));
+	if (a->damaged) {
+		put(a, INSTR + 2, pc + 1, EL_VALUE, GLYPH(GL_COIL_B));
+		for (int c = pc + 2; c <= stop; c++)
+			put(a, INSTR + 2, c, EL_VALUE, '~');
+		return;
+	}
+	{
+		double f = a->needle;
+
+		if (f < 0)
+			f = 0;
+		tc = s0 + (int)lround(f * span);
+		if (tc > stop)
+			tc = stop;
+	}
+	put(a, INSTR + 2, tc, EL_VALUE,
+	    tc < pc - 1   ? GLYPH(GL_COIL_A)
+	    : tc > pc + 1 ? GLYPH(GL_COIL_B)
+			  : GLYPH(GL_VLINE));
+}
+
+/* Takes the instruments' readings a few times a second. */
+static void sample_meter(forced_pic *a, const double *art, int fps)
+{
+	long every = lround(fps / METER_HZ);
+
+	if (every < 1)
+		every = 1;
+	if (a->have_meter && a->frame % every != 0)
+		return;
+	a->needle = art[FORCED_ART_NEEDLE];
+	a->speed = art[FORCED_ART_SPEED];
+	a->phase = art[FORCED_ART_PHASE];
+	a->range = art[FORCED_ART_RANGE];
+	a->running = art[FORCED_ART_RUNNING] != 0;
+	a->damaged = art[FORCED_ART_DAMAGED] != 0;
+	a->strobe = art[FORCED_ART_STROBE] != 0;
+	a->have_meter = 1;
+}
+
+/* 1 when the bar is to be drawn as a blur: its motion (at the disc's
+ * frequency, or at its own when it rings on after the motor stops) is too
+ * fast for single positions. */
+static int bar_blurred(forced_pic *a, const double *art, const art_clock *clk, double swing)
+{
+	int fast;
+
+	if (clk->paused) {
+		a->blurred = 0;
+		return 0;
+	}
+	fast = art[FORCED_ART_FREQ] * clk->scale > clk->fps / 4.0 ||
+	       crosses_fast(a, art[FORCED_ART_TIP], swing, clk->fps);
+	if (!fast && a->blurred && art[FORCED_ART_RUNNING] == 0 && clk->scale >= a->blur_scale &&
+	    swing >= SHAKE_MM)
+		fast = 1;
+	if (fast && !a->blurred)
+		a->blur_scale = clk->scale;
+	a->blurred = fast;
+	return fast;
+}
+
+static void compose(forced_pic *a, const lab_view *v, const art_clock *clk)
+{
+	const double *art = v->art;
+	int disc_blur, strobe_still;
+	double th;
+	bar_geom g;
+
+	for (int r = 0; r < ART_H; r++)
+		for (int c = 0; c < a->dw; c++)
+			a->now[r][c] = BLANK;
+	sample_meter(a, art, clk->fps);
+	g.xp = 2;
+	g.xt = a->dw - 3;
+	g.swing_mm = hold_swing(a, art[FORCED_ART_SWING], clk->fps);
+	g.blur = bar_blurred(a, art, clk, g.swing_mm);
+	g.rows_fp = art[FORCED_ART_TIP] * ROWS_PER_MM;
+	disc_blur = !clk->paused && art[FORCED_ART_FREQ] * clk->scale > clk->fps / 4.0;
+	/* Under the flash the mark is seen where it is at the flash, each
+	 * time: still, at the phase. */
+	strobe_still = disc_blur && art[FORCED_ART_STROBE] != 0;
+	th = strobe_still ? art[FORCED_ART_PHASE] * M_PI / 180 : art[FORCED_ART_DISC];
+
+	draw_pivot(a, &g);
+	draw_spring(a, &g, art[FORCED_ART_A]);
+	draw_dashpot(a, &g, art[FORCED_ART_DC], (int)lround(art[FORCED_ART_OIL]));
+	draw_pickup(a, &g);
+	draw_exciter(a, &g, art[FORCED_ART_DEX], th, disc_blur && !strobe_still);
+	draw_frame(a, &g);
+	draw_bar(a, &g);
+	draw_left(a);
+	draw_meter(a);
+}
+
+static void *art_create(void)
+{
+	return xcalloc(1, sizeof(forced_pic));
+}
+
+static void art_destroy(void *p)
+{
+	free(p);
+}
+
+static void art_place(void *p, int y, int x, int h, int w)
+{
+	forced_pic *a = p;
+
+	a->y = y;
+	a->x = x;
+	a->h = h;
+	a->w = w;
+	/* a column clear of the controls' rule */
+	a->dw = w - 1 > ART_MAX_W ? ART_MAX_W : w - 1;
+	a->ox = (w - 1 - a->dw) / 2;
+	a->oy = h > ART_H ? (h - ART_H) / 2 : 0;
+	a->valid = 0;
+}
+
+static const char *code_text(unsigned code, char ch[2])
+{
+	if (code >= 192)
+		return (screen.utf8 ? lg_utf8 : lg_ascii)[code - 192];
+	if (code >= 128)
+		return screen_glyph((enum screen_glyph)(code - 128));
+	ch[0] = (char)code;
+	ch[1] = '\0';
+	return ch;
+}
+
+static void art_draw(void *p, const lab_view *v, const art_clock *clk)
+{
+	forced_pic *a = p;
+	int rows = a->h < ART_H ? a->h : ART_H;
+
+	if (a->dw < ART_MIN_W || a->h < ART_H)
+		return;
+	compose(a, v, clk);
+	a->frame++;
+	for (int r = 0; r < rows; r++)
+		for (int c = 0; c < a->dw; c++) {
+			cell k = a->now[r][c];
+			char ch[2];
+
+			if (a->valid && k == a->shown[r][c])
+				continue;
+			attrset(screen_attr((enum screen_el)(k >> 8)));
+			mvaddstr(a->y + a->oy + r, a->x + a->ox + c, code_text(k & 0xff, ch));
+			a->shown[r][c] = k;
+		}
+	attrset(A_NORMAL);
+	a->valid = 1;
+}
+
+const tui_art_ops forced_art_ops = {
+	.lab_id = "forced",
+	.create = art_create,
+	.destroy = art_destroy,
+	.place = art_place,
+	.draw = art_draw,
+};
