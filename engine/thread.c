@@ -416,11 +416,13 @@ unsigned long eng_thread_snapshot(eng_thread *t, eng_snapshot *snap)
 	return serial;
 }
 
-char *eng_thread_output(eng_thread *t, int *error)
+char *eng_thread_output(eng_thread *t, int *error, int *longest)
 {
 	strbuf all;
 
 	*error = 0;
+	if (longest)
+		*longest = 0;
 	pthread_mutex_lock(&t->mu);
 	if (!t->nout) {
 		pthread_mutex_unlock(&t->mu);
@@ -431,6 +433,14 @@ char *eng_thread_output(eng_thread *t, int *error)
 		if (i)
 			sb_addc(&all, '\n');
 		sb_add(&all, t->out[i].text);
+		if (longest) {
+			int n = 1;
+
+			for (const char *p = t->out[i].text; (p = strchr(p, '\n')) && p[1]; p++)
+				n++;
+			if (n > *longest)
+				*longest = n;
+		}
 		free(t->out[i].text);
 	}
 	/* An error ends what a line printed (the rest of it was dropped), so

@@ -46,8 +46,10 @@ void eng_thread_submit(eng_thread *t, const char *line);
 /* Copies the newest snapshot; returns its serial. */
 unsigned long eng_thread_snapshot(eng_thread *t, eng_snapshot *snap);
 /* What commands printed since the last call, or NULL. *error is set when the
- * text is an error message. Caller frees. */
-char *eng_thread_output(eng_thread *t, int *error);
+ * text is an error message; *longest (may be NULL) to the most lines any one
+ * statement printed, so that a table is told from a few acknowledgements.
+ * Caller frees. */
+char *eng_thread_output(eng_thread *t, int *error, int *longest);
 void eng_thread_pause(eng_thread *t, int paused);
 int eng_thread_paused(eng_thread *t);
 /* Time scale, clamped to 0.1 .. 10. */

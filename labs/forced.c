@@ -90,7 +90,8 @@ struct lab_model {
 	/* CRO */
 	lab_scope cro;
 	long sweep_start;
-	double sweep_peak;
+	double sweep_peak, cro_prev;
+	int cro_shrink; /* sweeps in a row that wanted a smaller scale */
 };
 
 static const lab_action forced_actions[] = {
@@ -186,6 +187,7 @@ static void cro_clear(lab_model *m, double ymax)
 	lab_scope *s = &m->cro;
 
 	s->title = "CRO";
+	s->y_up = 1;
 	s->xunit = "s";
 	s->yunit = "V";
 	s->xspan = m->p[FORCED_TIMEBASE];
@@ -369,11 +371,27 @@ static void cro_sample(lab_model *m, double v)
 	size_t bin;
 
 	if (t >= s->xspan) {
-		/* A new sweep, scaled to what the last one showed: the CRO's
-		 * auto-set, so a signal of any size stays on the screen. */
-		cro_clear(m, step_125(1.2 * m->sweep_peak));
+		/* The sweep is over: hold the trace until the signal rises
+		 * through zero (the trigger), or a sweep's time has passed
+		 * (auto), so a steady signal draws the same trace every time.
+		 * The auto-set follows a growing signal at once and a shrinking
+		 * one only after three sweeps, so the scale does not hunt. */
+		double want = step_125(1.2 * m->sweep_peak);
+		int rising = m->cro_prev < 0 && v >= 0;
+
+		m->cro_prev = v;
+		if (!rising && t < 2 * s->xspan)
+			return;
+		if (want > s->ymax)
+			m->cro_shrink = 0;
+		else if (want < s->ymax && ++m->cro_shrink < 3)
+			want = s->ymax;
+		else
+			m->cro_shrink = 0;
+		cro_clear(m, want);
 		t = 0;
 	}
+	m->cro_prev = v;
 	if (fabs(v) > m->sweep_peak)
 		m->sweep_peak = fabs(v);
 	bin = (size_t)(t / s->xspan * (double)s->nbins);
@@ -593,6 +611,7 @@ static void forced_view(const lab_model *m, lab_view *v)
 	v->art[FORCED_ART_DEX] = m->p[FORCED_DEX] / m->p[FORCED_L];
 	v->art[FORCED_ART_A] = m->p[FORCED_A] / m->p[FORCED_L];
 	v->art[FORCED_ART_DC] = m->p[FORCED_DC] / m->p[FORCED_L];
+	v->art[FORCED_ART_DP] = m->p[FORCED_DP] / m->p[FORCED_L];
 	if (m->damaged)
 		snprintf(v->status, sizeof v->status,
 			 "VOLTMETER DAMAGED: the pointer is bent (repair, then a safer range)");

@@ -89,6 +89,7 @@ enum forced_art {
 	FORCED_ART_DEX,        /* exciter position / L */
 	FORCED_ART_A,          /* spring position / L */
 	FORCED_ART_DC,         /* dashpot position / L */
+	FORCED_ART_DP,         /* pickup position / L */
 	FORCED_ART_N
 };
 

@@ -68,6 +68,8 @@ typedef struct lab_scope {
 	const char *xunit, *yunit;
 	double xspan;      /* x covered by all the bins */
 	double ymin, ymax; /* full-scale of the display */
+	int y_up;          /* 1: larger y higher on the screen (a CRO); 0: lower (a
+			    * drum, where a pull-down is positive) */
 	size_t nbins;      /* <= LAB_SCOPE_BINS */
 	size_t head;       /* bin being written now; nbins when the pen is up */
 	unsigned char used[LAB_SCOPE_BINS];

@@ -48,7 +48,8 @@ export BENCHTOP="$prog"
 for t in tests/cli/*.sh tests/tui/*.sh; do
 	[ -f "$t" ] || continue
 	case $t in */lib.sh) continue ;; esac # helpers, not tests
-	run_one "$(basename "$t" .sh)" sh "$t"
+	# cli/forced and tui/forced keep separate logs
+	run_one "$(basename "$(dirname "$t")")-$(basename "$t" .sh)" sh "$t"
 done
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

@@ -61,9 +61,6 @@
 #define METER_HZ    5.0  /* the pointer and the digits */
 #define LEFT_W      16   /* the speed display's and strobe's column */
 #define FACE_MAX_W  31
-/* The pickup's place along the bar: lab_view.art does not say, so it is
- * drawn where the rig has it (dp 0.75 m of an 0.80 m bar). */
-#define PICKUP_FRAC (0.75 / 0.80)
 #define OIL_CUSTOM  3 /* FORCED_ART_OIL for a damper whose c was set by hand */
 
 /* Glyphs of this drawing's own, beyond screen.h's: the meter's scale (a
@@ -192,6 +189,7 @@ typedef struct bar_geom {
 	int blur;       /* drawn still with a blur band */
 	double rows_fp; /* rows up at the pickup now */
 	double swing_mm;
+	double pickup; /* the pickup's place along the bar, dp / L */
 } bar_geom;
 
 static int col_at(const bar_geom *g, double f)
@@ -215,7 +213,7 @@ static int row_at(const bar_geom *g, int c)
 
 	if (g->blur)
 		return REST;
-	d = (int)lround(g->rows_fp * frac_at(g, c) / PICKUP_FRAC);
+	d = (int)lround(g->rows_fp * frac_at(g, c) / g->pickup);
 	if (d > MOVE_ROWS)
 		d = MOVE_ROWS;
 	if (d < -MOVE_ROWS)
@@ -287,7 +285,7 @@ static void draw_dashpot(forced_pic *a, const bar_geom *g, double cf, int oil)
 
 static void draw_pickup(forced_pic *a, const bar_geom *g)
 {
-	int xq = col_at(g, PICKUP_FRAC);
+	int xq = col_at(g, g->pickup);
 
 	text(a, REST + 1, xq - 1, EL_FRAME, "[P]");
 	for (int c = xq - 1; c <= xq + 1; c++)
@@ -327,7 +325,7 @@ static void draw_bar(forced_pic *a, const bar_geom *g)
 {
 	put(a, REST, g->xp, EL_FRAME, 'o');
 	for (int c = g->xp + 1; c <= g->xt; c++) {
-		double f = frac_at(g, c) / PICKUP_FRAC, mm = g->swing_mm * f;
+		double f = frac_at(g, c) / g->pickup, mm = g->swing_mm * f;
 		int r = row_at(g, c), code = GLYPH(GL_BAR);
 
 		if (g->blur) {
@@ -536,6 +534,7 @@ static void compose(forced_pic *a, const lab_view *v, const art_clock *clk)
 	g.swing_mm = hold_swing(a, art[FORCED_ART_SWING], clk->fps);
 	g.blur = bar_blurred(a, art, clk, g.swing_mm);
 	g.rows_fp = art[FORCED_ART_TIP] * ROWS_PER_MM;
+	g.pickup = art[FORCED_ART_DP] > 0.05 ? art[FORCED_ART_DP] : 0.05;
 	disc_blur = !clk->paused && art[FORCED_ART_FREQ] * clk->scale > clk->fps / 4.0;
 	/* Under the flash the mark is seen where it is at the flash, each
 	 * time: still, at the phase. */

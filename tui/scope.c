@@ -45,7 +45,7 @@ static int trace_cols(size_t n, int w)
 }
 
 /* The half-row of y; half-row 0 is the top of the band, where ymin is
- * (down is positive on a drum). */
+ * (down is positive on a drum; column_band mirrors a scope whose y is up). */
 static int half_row(const tui_scope *c, double y)
 {
 	int n2 = 2 * (c->h - 1);
@@ -74,6 +74,14 @@ static void column_band(const tui_scope *c, const lab_scope *s, int col, short *
 	}
 	if (!any) {
 		*lo = *hi = -1;
+		return;
+	}
+	if (s->y_up) {
+		/* mirror about the middle of the scale */
+		float m = (float)(c->ymin + c->ymax);
+
+		*lo = (short)half_row(c, m - h);
+		*hi = (short)half_row(c, m - l);
 		return;
 	}
 	*lo = (short)half_row(c, l);

@@ -28,7 +28,7 @@
 
 #define AUTOSAVE_S 10.0 /* wall seconds between autosaves while things change */
 #define DEFAULT_FPS 20
-#define PANE_LINES 3    /* more lines of output than this open a pane */
+#define PANE_LINES 3    /* a statement printing more lines than this opens a pane */
 
 static const double speed_steps[] = { 0.1, 0.2, 0.5, 1, 2, 5, 10 };
 #define NSTEPS (sizeof speed_steps / sizeof *speed_steps)
@@ -193,18 +193,17 @@ static void handle_key(session_ui *u, int ch)
 	bench_key(u, ch);
 }
 
-/* What the commands said: a few lines (a statement or three typed on one
- * line) go on the message line, a table or a help text to a pane. An error
- * is shown alone: it is what the user has to act on. */
+/* What the commands said: the one-line answers of a few statements typed
+ * on one line go on the message line; a table or a help text (one
+ * statement printing many lines) to a pane. An error is shown alone: it is
+ * what the user has to act on. */
 static void take_output(session_ui *u)
 {
-	int error, lines = 1;
-	char *out = eng_thread_output(u->t, &error), *m;
+	int error, longest;
+	char *out = eng_thread_output(u->t, &error, &longest), *m;
 
 	if (out) {
-		for (const char *p = out; (p = strchr(p, '\n')); p++)
-			lines++;
-		if (!error && lines > PANE_LINES && !u->pane) {
+		if (!error && longest > PANE_LINES && !u->pane) {
 			u->pane = sheet_new("output", out);
 			u->full = 1;
 			bench_view_message(u->v, "", 0);

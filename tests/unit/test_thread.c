@@ -105,7 +105,7 @@ int main(void)
 	eng_thread_submit(t, "set M 0.4");
 	check(wait_for(t, &s, idle, 2.0), "set runs while paused");
 	check(s.params[FREE_M] == 0.4, "the snapshot has M = 0.4 (got %g)", s.params[FREE_M]);
-	out = eng_thread_output(t, &err);
+	out = eng_thread_output(t, &err, NULL);
 	check(out && strstr(out, "M = 0.4") && !err, "set's output comes back: %s", out ? out : "-");
 	free(out);
 
@@ -120,11 +120,11 @@ int main(void)
 	check(nlog == 3, "the log holds set, release, record (got %zu)", nlog);
 
 	/* An error drops the rest of the line. */
-	out = eng_thread_output(t, &err);
+	out = eng_thread_output(t, &err, NULL);
 	free(out);
 	eng_thread_submit(t, "set K 99999; record");
 	check(wait_for(t, &s, idle, 2.0), "the bad line is done with");
-	out = eng_thread_output(t, &err);
+	out = eng_thread_output(t, &err, NULL);
 	check(out && err && strstr(out, "out of range"), "set K 99999 is an error: %s",
 	      out ? out : "-");
 	free(out);
@@ -138,9 +138,9 @@ int main(void)
 	check(eng_thread_scale(t) == 0.1, "a scale of 0.01 clamps to 0.1");
 	eng_thread_submit(t, "speed 2");
 	check(eng_thread_scale(t) == 2.0, "speed 2 is taken as it is");
-	free(eng_thread_output(t, &err));
+	free(eng_thread_output(t, &err, NULL));
 	eng_thread_submit(t, "speed fast");
-	out = eng_thread_output(t, &err);
+	out = eng_thread_output(t, &err, NULL);
 	check(out && err && strstr(out, "usage: speed"), "speed fast is an error: %s",
 	      out ? out : "-");
 	free(out);
