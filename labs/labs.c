@@ -9,12 +9,12 @@
 
 #include "forced.h"
 #include "free.h"
+#include "gear.h"
 #include "lab.h"
 
 #define COMING(ident, name) \
 	static const lab_ops lab_##ident = { .id = #ident, .title = name, .ready = 0 }
 
-COMING(gear, "Gear train efficiency on a power-circulating rig");
 COMING(servo, "Geared servomechanism: backlash, gear elasticity, friction");
 COMING(modal, "Nonlinear modal identification of a 3-DOF cubic-stiffness system");
 COMING(forklift, "Fork-lift mast: rigid bodies, elastic beam, parameter identification");

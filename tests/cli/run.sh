@@ -8,7 +8,7 @@ cd "$T"
 $B list >list.txt
 ok "list prints six benches" [ "$(wc -l <list.txt)" -eq 6 ]
 ok "list lines are id<TAB>title" grep -q "$(printf '^free\t')" list.txt
-ok "list names the coming benches" grep -q "^gear.*(coming)" list.txt
+ok "list names the coming benches" grep -q "^servo.*(coming)" list.txt
 
 $B --help >help.txt; rc=$?
 ok "--help exits 0 and shows run" eval '[ $rc -eq 0 ] && grep -q "benchtop run LAB" help.txt'
@@ -16,7 +16,7 @@ ok "--version prints the version" sh -c "$B --version | grep -q '^benchtop [0-9]
 $B frobnicate 2>/dev/null; ok "an unknown bench is a usage error (2)" [ $? -eq 2 ]
 $B run 2>/dev/null; ok "run without a bench is a usage error (2)" [ $? -eq 2 ]
 $B run free --bogus 2>/dev/null; ok "run with an unknown option is a usage error (2)" [ $? -eq 2 ]
-$B run gear -e quit 2>err.txt; rc=$?
+$B run servo -e quit 2>err.txt; rc=$?
 ok "run on a coming bench fails (1) and says it is coming" eval '[ $rc -eq 1 ] && grep -q coming err.txt'
 
 # A whole experiment, twice with one seed and once with another

@@ -5,12 +5,12 @@
 bench
 check "with no bench named, the chooser comes up" wait_for "choose a bench"
 check "it lists the free bench" wait_for "free               Free vibration"
-check "and the ones not built yet as coming" sh -c "tmux -L $SOCK capture-pane -p | grep 'gear' | grep -q '(coming)'"
+check "and the ones not built yet as coming" sh -c "tmux -L $SOCK capture-pane -p | grep 'servo' | grep -q '(coming)'"
 check "every bench of benchtop list is there" \
 	sh -c "$BENCHTOP list | cut -f1 | while read -r id; do tmux -L $SOCK capture-pane -p | grep -q \" \$id \" || exit 1; done"
-tmx send-keys j j Enter
-check "Enter on a coming bench says so and stays" wait_for "the gear bench is coming"
-tmx send-keys k k
+tmx send-keys j j j Enter
+check "Enter on a coming bench says so and stays" wait_for "the servo bench is coming"
+tmx send-keys k k k
 check "k moves back up" sh -c "tmux -L $SOCK capture-pane -p | grep -q '> free'"
 tmx send-keys Down Up Enter
 check "arrows and Enter open the free bench" wait_for "controls (:set NAME VALUE)"

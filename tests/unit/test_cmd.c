@@ -133,7 +133,7 @@ static void test_commands(void)
 	check(rc == 0 && b->sess->seed == 9, "seed before anything happens reseeds");
 	free(o);
 	bench_free(b);
-	check(bench_new(lab_find("gear"), 1, &cause) == NULL && strstr(cause, "coming"),
+	check(bench_new(lab_find("servo"), 1, &cause) == NULL && strstr(cause, "coming"),
 	      "a bench that is not built yet says it is coming");
 	free(cause);
 }

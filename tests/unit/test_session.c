@@ -350,7 +350,7 @@ static void test_header(void)
 	expect_fail("benchtop-session one\n", 1, "MAJOR.MINOR", "version not a number");
 	expect_ok("benchtop-session 1.7\nlab free\nseed 1\ntime 0\n", "minor version 1.7 opens");
 	expect_fail("benchtop-session 1.0\nlab nosuch\n", 2, "no bench called 'nosuch'", "unknown lab");
-	expect_fail("benchtop-session 1.0\nlab gear\n", 2, "gear bench is coming",
+	expect_fail("benchtop-session 1.0\nlab servo\n", 2, "servo bench is coming",
 		    "a coming lab");
 	expect_fail("benchtop-session 1.0\nseed 1\nlab free\n", 2, "before the 'lab' line",
 		    "seed before lab");

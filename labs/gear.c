@@ -1,0 +1,633 @@
+/*
+ * labs/gear.c - the gear-train efficiency bench: a DC motor on a variac
+ * drives, through coupling C1, a "four-square" loop of two gearboxes into
+ * which a torque is locked at the split coupling C2 (../shared/labs/gear.md).
+ *
+ * The point of the rig: the locked torque T makes power T w circulate round
+ * the loop - kilowatts - while the mains supplies only the losses, a couple
+ * of hundred watts on the wattmeter. The student reads W1(N) with C1 open
+ * (the motor's own loss), W2(N, T) with the loop closed, and takes the gear
+ * loss as W2 - W1.
+ *
+ * Model: armature V_a = 0.9 V_variac = k_phi w + R_a I; J w' = k_phi I -
+ * (L_mech(N) + L_g(N, T, oil)) / w. The motor's mechanical loss is what is
+ * left of its no-load wattmeter reading L_M(N) = a0 + a1 N + a2 N^2 after
+ * its no-load copper loss, so that W1 = L_M exactly; the gear loss is
+ * churning (b0 + b1 N) sqrt(mu/mu_ref) plus two meshes of 1 - eta_mesh each.
+ * The wattmeter reads V_a I, which with the loop loaded includes the extra
+ * copper loss R_a (I^2 - I0^2) that W2 - W1 credits to the gears: kept, as
+ * gear.md asks, for the discussion.
+ *
+ * Beyond the textbook (ideal 0): the oil warms from cold with a 15 minute
+ * time constant and the churning loss falls with its viscosity, so readings
+ * drift; pressing the tachometer on the shaft slows it 5-10 rev/min; the
+ * bolting of C2 loses 0-3 % of the torque; the wattmeter's pointer lags 1 s
+ * and jitters; the mains wanders +-2 %; a 3 A fuse protects the armature.
+ * `trim RPM` turns the variac as a student does by hand: a correction every
+ * 0.2 s from the tachometer, until it has read the target for 2 s.
+ */
+#include "gear.h"
+
+#include <gsl/gsl_errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../engine/noise.h"
+#include "../engine/ode.h"
+
+#define RPM_PER_RADS (60 / (2 * M_PI))
+#define STEP 0.005             /* s: the shaft's time constant is 0.2 s */
+#define OIL_TAU 900.0          /* s: the gear case warms in a quarter hour */
+#define W_SLOW 30.0            /* rad/s (290 rev/min): below it the loss torque fades */
+#define TACH_LOAD 0.165        /* N m: the hand tachometer pressed on the shaft */
+#define TACH_CAL 0.005         /* calibration: within +-0.5 %, fixed for the rig */
+#define WATT_TAU 1.0           /* s: wattmeter pointer */
+#define WATT_JITTER 1.0        /* W, one sigma: commutator ripple */
+#define WATT_STEP 1.0          /* W: a fifth of a 5 W division */
+#define MAINS 0.02             /* mains wander */
+#define BOLT_LOSS 0.03         /* torque lost bolting C2 up: 0 to 3 % */
+#define FUSE_S 0.3             /* over 3 A this long blows the fuse */
+#define TRIM_EVERY 200         /* ticks between a hand's corrections */
+#define TRIM_MAX_V 4.0         /* V a correction: 20 V/s */
+#define TRIM_HOLD 15           /* corrections within TRIM_OK in a row to finish:
+				* 3 s, long enough for the wattmeter to settle */
+#define START_MAX_V 5.0        /* the zero-start interlock */
+#define TRIM_OK 2.0            /* rev/min */
+#define TRIM_GIVE_UP 600       /* corrections (120 s) before giving up */
+#define REST 0.5               /* rad/s: slower than this the shaft is at rest */
+
+static const double masses[] = { 1, 2, 3, 4 };
+
+struct lab_model {
+	double p[GEAR_NPARAMS];
+	int ideal, noise;
+	eng_system sys;
+	eng_ode *ode;
+	long tick;
+	double y[3]; /* shaft speed w, oil temperature, shaft angle */
+	int running, coupled, fuse;
+	double mass, angle, torque; /* locked in: kg, deg, N m as bolted */
+	double mains_phase[2];
+	double tach_cal; /* the tachometer's calibration error */
+	gsl_rng *rng_tach, *rng_watt, *rng_bolt;
+	double current, watts_now, needle;
+	long over_ticks;
+	/* the hand on the variac */
+	int trimming;
+	double target;
+	int hold, corrections;
+	char trim_note[96];
+};
+
+static const lab_action gear_actions[] = {
+	{ "start", "", 0, 0, "switch the motor on at the variac's setting" },
+	{ "stop", "", 0, 0, "switch the motor off; the shaft runs down" },
+	{ "couple", "", 0, 0, "close coupling C1: motor to gear train (at rest only)" },
+	{ "uncouple", "", 0, 0, "open C1: the motor runs alone (at rest only)" },
+	{ "lock", "KG [ANGLE_DEG]", 1, 2,
+	  "lock a torque into C2: KG (1-4) on the rod at the protractor's angle (at rest)" },
+	{ "unlock", "", 0, 0, "unbolt C2: no torque in the loop (at rest)" },
+	{ "trim", "RPM", 1, 1, "turn the variac until the tachometer reads RPM (takes a while)" },
+	{ "replace", "", 0, 0, "replace the blown armature fuse" },
+};
+
+static const lab_readout gear_readouts[] = {
+	[GEAR_RO_SPEED] = { "speed", "rev/min", "%.0f", "hand tachometer" },
+	[GEAR_RO_WATTS] = { "watts", "W", "%.0f", "wattmeter on the supply" },
+	[GEAR_RO_VARIAC] = { "variac", "V", "%.1f", "variac output" },
+	[GEAR_RO_OIL] = { "oil", "degC", "%.1f", "gear-case thermometer" },
+	[GEAR_RO_POWER] = { "loop", "W", "%.0f", "power circulating in the loop, T w" },
+};
+
+double gear_motor_loss(double N)
+{
+	return GEAR_A0 + GEAR_A1 * N + GEAR_A2 * N * N;
+}
+
+static double churn_factor(double temp)
+{
+	/* sqrt(mu / mu_ref), mu falling exponentially with temperature */
+	return exp(-GEAR_VISC * (temp - GEAR_T_REF) / 2);
+}
+
+double gear_loss_model(double N, double T, double temp)
+{
+	double n = N < 50 ? 50 : N, mesh = GEAR_MESH * pow(n / 1000, -0.2);
+
+	return (GEAR_B0 + GEAR_B1 * N) * churn_factor(temp) + 2 * mesh * T * N / RPM_PER_RADS;
+}
+
+/* The no-load armature current at N: V_a I0 = L_M with V_a = k w + R I0. */
+static double no_load_current(const lab_model *m, double w)
+{
+	double k = m->p[GEAR_KPHI], R = m->p[GEAR_RA], L = gear_motor_loss(w * RPM_PER_RADS);
+
+	return (-k * w + sqrt(k * k * w * w + 4 * R * L)) / (2 * R);
+}
+
+static double mains(const lab_model *m, double t)
+{
+	if (!m->noise)
+		return 1;
+	return 1 + MAINS * (0.6 * sin(2 * M_PI * t / 300 + m->mains_phase[0]) +
+			    0.4 * sin(2 * M_PI * t / 120 + m->mains_phase[1]));
+}
+
+static double armature_volts(const lab_model *m, double t)
+{
+	return m->running && !m->fuse ? GEAR_VA_FRACTION * m->p[GEAR_VARIAC] * mains(m, t) : 0;
+}
+
+/* The supply is a rectified variac: current flows into the armature only,
+ * so a shaft spinning faster than the supply drives simply coasts. */
+static double armature_current(const lab_model *m, double t, double w)
+{
+	double I = (armature_volts(m, t) - m->p[GEAR_KPHI] * w) / m->p[GEAR_RA];
+
+	return I > 0 ? I : 0;
+}
+
+/* Everything that brakes the shaft, W at speed w; it fades to nothing as
+ * the shaft stops rather than go to infinity as a torque. */
+static double losses(const lab_model *m, double w, double temp)
+{
+	double N = fabs(w) * RPM_PER_RADS, I0 = no_load_current(m, fabs(w));
+	double L = gear_motor_loss(N) - m->p[GEAR_RA] * I0 * I0;
+
+	if (m->coupled)
+		L += gear_loss_model(N, m->torque, m->ideal ? GEAR_T_REF : temp);
+	return L;
+}
+
+static int gear_rhs(double t, const double y[], double f[], void *params)
+{
+	const lab_model *m = params;
+	double w = y[0], I = 0, drag;
+
+	if (m->running && !m->fuse)
+		I = armature_current(m, t, w);
+	/* The loss coefficients describe the rig at working speeds; below
+	 * them the loss torque fades linearly to nothing at rest, rather than
+	 * a constant loss in watts becoming an infinite torque. */
+	if (fabs(w) > W_SLOW)
+		drag = losses(m, w, y[1]) / w;
+	else
+		drag = losses(m, W_SLOW, y[1]) / W_SLOW * (w / W_SLOW);
+	f[0] = (m->p[GEAR_KPHI] * I - drag) / m->p[GEAR_J];
+	if (m->ideal) {
+		f[1] = 0;
+	} else {
+		/* The loop's losses heat the gear case; it settles some 25 degC
+		 * above the room at a few hundred watts. */
+		double gl = m->coupled ? gear_loss_model(fabs(w) * RPM_PER_RADS, m->torque, y[1]) : 0;
+		double rise = 40 * gl / (gl + 40);
+
+		f[1] = (m->p[GEAR_AMBIENT] + rise - y[1]) / OIL_TAU;
+	}
+	f[2] = w;
+	return GSL_SUCCESS;
+}
+
+static lab_model *gear_create(const double *params, unsigned long seed)
+{
+	lab_model *m = xcalloc(1, sizeof *m);
+	gsl_rng *rig = noise_new(seed, 0);
+
+	memcpy(m->p, params, sizeof m->p);
+	m->mains_phase[0] = 2 * M_PI * gsl_rng_uniform(rig);
+	m->mains_phase[1] = 2 * M_PI * gsl_rng_uniform(rig);
+	m->tach_cal = noise_uniform(rig, TACH_CAL);
+	noise_free(rig);
+	m->rng_tach = noise_new(seed, 1);
+	m->rng_watt = noise_new(seed, 2);
+	m->rng_bolt = noise_new(seed, 3);
+	m->ideal = params[GEAR_IDEAL] != 0;
+	m->noise = params[GEAR_NOISE] != 0 && !m->ideal;
+	m->y[1] = m->ideal ? GEAR_T_REF : params[GEAR_OIL_START];
+	m->sys = (eng_system){ 3, gear_rhs, NULL, NULL, NULL, m };
+	m->ode = eng_ode_new(&m->sys, gsl_odeiv2_step_rkf45, STEP, LAB_DT);
+	eng_ode_set(m->ode, 0, m->y);
+	return m;
+}
+
+static void gear_destroy(lab_model *m)
+{
+	if (!m)
+		return;
+	eng_ode_free(m->ode);
+	noise_free(m->rng_tach);
+	noise_free(m->rng_watt);
+	noise_free(m->rng_bolt);
+	free(m);
+}
+
+static void cut(lab_model *m)
+{
+	double y[3];
+
+	if (eng_ode_cut(m->ode, y) == GSL_SUCCESS)
+		memcpy(m->y, y, sizeof y);
+}
+
+static void restart(lab_model *m)
+{
+	eng_ode_set(m->ode, m->tick, m->y);
+}
+
+static int at_rest(const lab_model *m)
+{
+	return !m->running && fabs(m->y[0]) < REST;
+}
+
+static int gear_set(lab_model *m, size_t i, double v, char **cause)
+{
+	(void)cause;
+	cut(m);
+	m->p[i] = v;
+	m->ideal = m->p[GEAR_IDEAL] != 0;
+	m->noise = m->p[GEAR_NOISE] != 0 && !m->ideal;
+	if (i == GEAR_OIL_START)
+		m->y[1] = v;
+	if (i == GEAR_IDEAL && m->ideal)
+		m->y[1] = GEAR_T_REF;
+	if (i == GEAR_VARIAC && m->trimming) {
+		m->trimming = 0;
+		snprintf(m->trim_note, sizeof m->trim_note, "trim stopped: the variac was set by hand");
+	}
+	restart(m);
+	return 0;
+}
+
+static double gear_get(const lab_model *m, size_t i)
+{
+	return m->p[i];
+}
+
+/* What the hand tachometer reads now: pressing it slows the shaft (by the
+ * motor's speed-torque slope), its calibration is off by up to 0.5 %, and
+ * the last digit flickers. */
+static double tach(lab_model *m, int draw)
+{
+	double N = fabs(m->y[0]) * RPM_PER_RADS;
+
+	if (m->ideal || N < 1)
+		return m->ideal ? N : 0;
+	if (m->running && !m->fuse)
+		N -= TACH_LOAD * m->p[GEAR_RA] / (m->p[GEAR_KPHI] * m->p[GEAR_KPHI]) * RPM_PER_RADS;
+	if (m->noise) {
+		N *= 1 + m->tach_cal;
+		if (draw)
+			N += noise_uniform(m->rng_tach, 1.0);
+	}
+	return round(N);
+}
+
+static int refuse_moving(const lab_model *m, const char *what, char **cause)
+{
+	if (at_rest(m))
+		return 0;
+	*cause = xasprintf(m->running ? "stop the motor before you %s"
+				      : "wait for the shaft to stop before you %s",
+			   what);
+	return -1;
+}
+
+static int act_lock(lab_model *m, int argc, char **argv, strbuf *out, char **cause)
+{
+	double kg, deg = 0;
+	int ok = 0;
+
+	if (parse_double(argv[0], &kg)) {
+		*cause = xasprintf("lock takes a mass in kg, not '%.40s'", argv[0]);
+		return -1;
+	}
+	for (size_t k = 0; k < sizeof masses / sizeof masses[0]; k++)
+		ok |= kg == masses[k];
+	if (!ok) {
+		*cause = xasprintf("the rig's masses are 1, 2, 3 and 4 kg, not %g", kg);
+		return -1;
+	}
+	if (argc > 1 && (parse_double(argv[1], &deg) || deg < 0 || deg > 30)) {
+		*cause = xasprintf("the protractor reads 0 to 30 degrees, not '%.40s'", argv[1]);
+		return -1;
+	}
+	if (refuse_moving(m, "lock a torque in: C2 is bolted with the rig at rest", cause))
+		return -1;
+	cut(m);
+	m->mass = kg;
+	m->angle = deg;
+	m->torque = kg * GEAR_G * m->p[GEAR_ARM] * cos(deg * M_PI / 180);
+	if (!m->ideal)
+		m->torque *= 1 - (m->noise ? BOLT_LOSS * gsl_rng_uniform(m->rng_bolt) : 0.015);
+	restart(m);
+	sb_printf(out, "%g kg on the rod at %g deg: %.2f N m locked into the loop", kg, deg,
+		  kg * GEAR_G * m->p[GEAR_ARM] * cos(deg * M_PI / 180));
+	return 0;
+}
+
+static int gear_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, char **cause)
+{
+	const char *name = gear_actions[i].name;
+
+	if (!strcmp(name, "start") || !strcmp(name, "stop")) {
+		int on = name[2] == 'a';
+
+		if (on && m->fuse) {
+			*cause = xstrdup("the armature fuse has blown: replace it first");
+			return -1;
+		}
+		if (m->running == on) {
+			sb_printf(out, "the motor is already %s", on ? "running" : "stopped");
+			return 0;
+		}
+		if (on && m->p[GEAR_VARIAC] > START_MAX_V) {
+			/* Across a standing armature the full variac would
+			 * drive tens of amps through the 3 A fuse. */
+			*cause = xasprintf("the zero-start interlock holds: turn the variac down "
+					   "first (set variac 0; it is at %.0f V)",
+					   m->p[GEAR_VARIAC]);
+			return -1;
+		}
+		cut(m);
+		m->running = on;
+		if (!on)
+			m->trimming = 0;
+		restart(m);
+		sb_printf(out, on ? "motor on, variac at %.0f V" : "motor off", m->p[GEAR_VARIAC]);
+		return 0;
+	}
+	if (!strcmp(name, "couple") || !strcmp(name, "uncouple")) {
+		int on = name[0] == 'c';
+
+		if (m->coupled == on) {
+			sb_printf(out, "C1 is already %s", on ? "closed" : "open");
+			return 0;
+		}
+		if (refuse_moving(m, on ? "close C1" : "open C1", cause))
+			return -1;
+		cut(m);
+		m->coupled = on;
+		restart(m);
+		sb_add(out, on ? "C1 closed: the motor drives the gear loop"
+			       : "C1 open: the motor runs alone");
+		return 0;
+	}
+	if (!strcmp(name, "lock"))
+		return act_lock(m, argc, argv, out, cause);
+	if (!strcmp(name, "unlock")) {
+		if (m->mass == 0) {
+			sb_add(out, "no torque is locked in");
+			return 0;
+		}
+		if (refuse_moving(m, "unbolt C2", cause))
+			return -1;
+		cut(m);
+		m->mass = m->angle = m->torque = 0;
+		restart(m);
+		sb_add(out, "C2 unbolted: no torque in the loop");
+		return 0;
+	}
+	if (!strcmp(name, "trim")) {
+		double rpm;
+
+		if (parse_double(argv[0], &rpm) || rpm < 200 || rpm > 2200) {
+			*cause = xasprintf("trim takes 200 to 2200 rev/min, not '%.40s'", argv[0]);
+			return -1;
+		}
+		if (!m->running || m->fuse) {
+			*cause = xstrdup(m->fuse ? "the armature fuse has blown: replace it first"
+						 : "start the motor before you trim its speed");
+			return -1;
+		}
+		m->trimming = 1;
+		m->target = rpm;
+		m->hold = m->corrections = 0;
+		m->trim_note[0] = '\0';
+		sb_printf(out, "trimming the variac for %.0f rev/min", rpm);
+		return 0;
+	}
+	/* replace */
+	if (!m->fuse) {
+		sb_add(out, "the fuse is good");
+		return 0;
+	}
+	m->fuse = 0;
+	sb_add(out, "new fuse in; bring the variac up gently (trim does)");
+	return 0;
+}
+
+static void gear_sample(void *ctx, long tick, const double *y)
+{
+	lab_model *m = ctx;
+	double t = (double)tick * LAB_DT, w = y[0], W;
+
+	m->tick = tick;
+	memcpy(m->y, y, sizeof m->y);
+	m->current = m->running && !m->fuse ? armature_current(m, t, w) : 0;
+	if (m->ideal) {
+		/* the textbook wattmeter: losses only, copper at its no-load value */
+		double I0 = no_load_current(m, fabs(w));
+
+		W = m->p[GEAR_KPHI] * m->current * w + m->p[GEAR_RA] * I0 * I0;
+	} else {
+		W = armature_volts(m, t) * m->current;
+	}
+	if (!m->running || m->fuse)
+		W = 0;
+	if (m->noise && (tick & 7) == 0)
+		m->watts_now = W + noise_gauss(m->rng_watt, WATT_JITTER);
+	else if (!m->noise)
+		m->watts_now = W;
+	m->needle += (m->watts_now - m->needle) * (LAB_DT / WATT_TAU);
+	if (fabs(m->current) > GEAR_FUSE_A && !m->ideal) {
+		if (++m->over_ticks > (long)(FUSE_S * LAB_TICKS_PER_S)) {
+			/* the fuse opens the armature circuit: the motor is off
+			 * until it is replaced and started again */
+			m->fuse = 1;
+			m->running = 0;
+			m->trimming = 0;
+		}
+	} else {
+		m->over_ticks = 0;
+	}
+}
+
+/* One correction of the hand on the variac. */
+static void trim_step(lab_model *m)
+{
+	double err = m->target - tach(m, 1), dv;
+	/* the speed follows the variac at about 0.9/k_phi rad/s a volt */
+	double gain = GEAR_VA_FRACTION / m->p[GEAR_KPHI] * RPM_PER_RADS;
+
+	m->corrections++;
+	if (fabs(err) <= TRIM_OK) {
+		if (++m->hold >= TRIM_HOLD)
+			m->trimming = 0;
+		return;
+	}
+	m->hold = 0;
+	dv = 0.5 * err / gain;
+	dv = dv > TRIM_MAX_V ? TRIM_MAX_V : dv < -TRIM_MAX_V ? -TRIM_MAX_V : dv;
+	if (m->noise)
+		dv = round(dv * 10) / 10; /* a knob turned by hand */
+	m->p[GEAR_VARIAC] = fmin(250, fmax(0, m->p[GEAR_VARIAC] + dv));
+	if (m->corrections >= TRIM_GIVE_UP || (m->p[GEAR_VARIAC] >= 250 && err > 0)) {
+		m->trimming = 0;
+		snprintf(m->trim_note, sizeof m->trim_note,
+			 "trim gave up at %.0f rev/min with the variac at %.0f V", m->target - err,
+			 m->p[GEAR_VARIAC]);
+	}
+	cut(m);
+	restart(m);
+}
+
+static int gear_advance(lab_model *m, long ticks, char **cause)
+{
+	long end = m->tick + ticks;
+
+	while (m->tick < end) {
+		/* The hand moves on absolute ticks, so how the caller chops time
+		 * does not change when it moves. */
+		long next = end;
+		int st;
+
+		if (m->trimming) {
+			long k = (m->tick / TRIM_EVERY + 1) * TRIM_EVERY;
+
+			if (k < next)
+				next = k;
+		}
+		st = eng_ode_advance(m->ode, next - m->tick, gear_sample, m);
+		if (st != GSL_SUCCESS) {
+			*cause = xasprintf("the model diverged (%s)", gsl_strerror(st));
+			return -1;
+		}
+		if (m->trimming && m->tick % TRIM_EVERY == 0)
+			trim_step(m);
+	}
+	return 0;
+}
+
+static int gear_busy(const lab_model *m)
+{
+	return m->trimming;
+}
+
+static int gear_record(lab_model *m, lab_reading *r, strbuf *out, char **cause)
+{
+	double N = tach(m, 1), W = m->needle;
+
+	(void)cause;
+	if (!m->ideal) {
+		if (m->noise)
+			W += noise_gauss(m->rng_watt, 0.5);
+		W = WATT_STEP * round(W / WATT_STEP);
+		if (W > 1.02 * GEAR_WATT_FS)
+			W = 1.02 * GEAR_WATT_FS; /* pegged */
+	}
+	reading_num(r, "running", m->running && !m->fuse);
+	reading_num(r, "speed_rpm", N);
+	reading_num(r, "watts", W);
+	reading_num(r, "coupled", m->coupled);
+	reading_num(r, "mass", m->mass);
+	reading_num(r, "angle_deg", m->angle);
+	reading_num(r, "torque", m->mass * GEAR_G * m->p[GEAR_ARM] * cos(m->angle * M_PI / 180));
+	reading_num(r, "arm", m->p[GEAR_ARM]);
+	reading_num(r, "variac", m->p[GEAR_VARIAC]);
+	reading_num(r, "oil_C", m->y[1]);
+	reading_num(r, "noise", m->p[GEAR_NOISE]);
+	reading_num(r, "ideal", m->p[GEAR_IDEAL]);
+	if (!*r->label) {
+		char buf[48];
+
+		if (m->coupled)
+			snprintf(buf, sizeof buf, "%g kg %.0f", m->mass, N);
+		else
+			snprintf(buf, sizeof buf, "motor %.0f", N);
+		free(r->label);
+		r->label = xstrdup(buf);
+	}
+	sb_printf(out, "%.0f rev/min, wattmeter %.0f W, %s", N, W,
+		  m->coupled ? "C1 closed" : "C1 open (motor alone)");
+	if (m->coupled)
+		sb_printf(out, ", %g kg at %g deg", m->mass, m->angle);
+	if (W >= GEAR_WATT_FS)
+		sb_add(out, " - the wattmeter is pegged!");
+	return 0;
+}
+
+static void gear_view(const lab_model *m, lab_view *v)
+{
+	double N = fabs(m->y[0]) * RPM_PER_RADS, loop = m->coupled ? m->torque * fabs(m->y[0]) : 0;
+
+	v->readouts[GEAR_RO_SPEED] = round(N);
+	v->readouts[GEAR_RO_WATTS] = fmin(m->needle, 1.02 * GEAR_WATT_FS);
+	v->readouts[GEAR_RO_VARIAC] = m->p[GEAR_VARIAC];
+	v->readouts[GEAR_RO_OIL] = m->y[1];
+	v->readouts[GEAR_RO_POWER] = loop;
+	v->nscopes = 0;
+	v->art[GEAR_ART_ANGLE] = fmod(m->y[2], 2 * M_PI);
+	v->art[GEAR_ART_RPM] = N;
+	v->art[GEAR_ART_RUNNING] = m->running;
+	v->art[GEAR_ART_COUPLED] = m->coupled;
+	v->art[GEAR_ART_MASS] = m->mass;
+	v->art[GEAR_ART_ROD] = m->angle;
+	v->art[GEAR_ART_TORQUE] = m->torque;
+	v->art[GEAR_ART_POWER] = loop;
+	v->art[GEAR_ART_WATTS] = m->needle;
+	v->art[GEAR_ART_VARIAC] = m->p[GEAR_VARIAC];
+	v->art[GEAR_ART_OIL] = m->y[1];
+	v->art[GEAR_ART_FUSE] = m->fuse;
+	v->art[GEAR_ART_TRIMMING] = m->trimming;
+	if (m->fuse)
+		snprintf(v->status, sizeof v->status,
+			 "FUSE BLOWN (over 3 A): replace, then bring the variac up gently");
+	else if (m->trimming)
+		snprintf(v->status, sizeof v->status, "trimming the variac for %.0f rev/min", m->target);
+	else if (m->trim_note[0])
+		snprintf(v->status, sizeof v->status, "%s", m->trim_note);
+	else if (m->running && m->coupled && m->mass > 0)
+		snprintf(v->status, sizeof v->status,
+			 "%.2f kW circulating in the loop; the mains supplies %.0f W", loop / 1000,
+			 m->needle);
+	else if (m->running)
+		snprintf(v->status, sizeof v->status, "motor %s", m->coupled ? "driving the loop" : "alone");
+	else
+		snprintf(v->status, sizeof v->status, "motor off%s", m->coupled ? ", C1 closed" : ", C1 open");
+}
+
+/* TRANSITIONAL: stands in until labs/gear_analysis.c lands; remove then. */
+__attribute__((weak)) int gear_analyze(const struct eng_session *s, int json, strbuf *out,
+				       char **cause)
+{
+	(void)s;
+	(void)json;
+	(void)out;
+	*cause = xstrdup("the gear bench's analysis is not built yet");
+	return -1;
+}
+
+const lab_ops lab_gear = {
+	.id = "gear",
+	.title = "Gear train efficiency on a power-circulating rig",
+	.ready = 1,
+	.params = gear_params,
+	.nparams = GEAR_NPARAMS,
+	.actions = gear_actions,
+	.nactions = sizeof gear_actions / sizeof gear_actions[0],
+	.readouts = gear_readouts,
+	.nreadouts = sizeof gear_readouts / sizeof gear_readouts[0],
+	.sheet = gear_sheet,
+	.create = gear_create,
+	.destroy = gear_destroy,
+	.set = gear_set,
+	.act = gear_act,
+	.advance = gear_advance,
+	.get = gear_get,
+	.busy = gear_busy,
+	.record = gear_record,
+	.view = gear_view,
+	.analyze = gear_analyze,
+};

@@ -1,0 +1,84 @@
+/*
+ * labs/gear.h - what the gear-train efficiency bench shares with the rest of
+ * the program: its ops table, the order of its parameters, the fields its
+ * readings keep and the numbers its schematic is drawn from.
+ */
+#ifndef LAB_GEAR_H
+#define LAB_GEAR_H
+
+#include "lab.h"
+
+extern const lab_ops lab_gear;
+
+struct eng_session;
+/* labs/gear_analysis.c */
+int gear_analyze(const struct eng_session *s, int json, strbuf *out, char **cause);
+
+/* Order of gear_params[] (labs/gear_params.c). */
+enum gear_param {
+	GEAR_VARIAC,
+	GEAR_ARM,
+	GEAR_OIL_START,
+	GEAR_AMBIENT,
+	GEAR_KPHI,
+	GEAR_RA,
+	GEAR_J,
+	GEAR_NOISE,
+	GEAR_IDEAL,
+	GEAR_NPARAMS
+};
+extern const lab_param gear_params[GEAR_NPARAMS];
+extern const char gear_sheet[];
+
+/* The rig's constants (../shared/labs/gear.md section 5). */
+#define GEAR_G 9.81
+#define GEAR_A0 25.0      /* motor loss L_M = a0 + a1 N + a2 N^2, W */
+#define GEAR_A1 0.03      /* W per rev/min */
+#define GEAR_A2 1.5e-5    /* W per (rev/min)^2 */
+#define GEAR_B0 5.0       /* gear no-load (churning) loss b0 + b1 N at mu_ref, W */
+#define GEAR_B1 0.02      /* W per rev/min */
+#define GEAR_MESH 0.015   /* 1 - eta_mesh = 0.015 (N/1000)^-0.2, per mesh; two meshes */
+#define GEAR_T_REF 45.0   /* degC: the warm rig's oil, where mu = mu_ref */
+#define GEAR_VISC 0.028   /* mu falls as exp(-0.028 (T - 20)): halves from 20 to 45 degC */
+#define GEAR_VA_FRACTION 0.9 /* armature volts per variac volt (rectifier) */
+#define GEAR_WATT_FS 500.0   /* wattmeter full scale, W */
+#define GEAR_FUSE_A 3.0      /* armature fuse */
+
+/* The model's own gear loss, W, at N rev/min with torque T N m locked in and
+ * the oil at temp degC: churning plus two meshes. The analysis of an ideal
+ * run must match it (tests/unit/test_gear.c). */
+double gear_loss_model(double N, double T, double temp);
+/* The motor's own loss, W: what the wattmeter reads with the train uncoupled. */
+double gear_motor_loss(double N);
+
+/*
+ * A reading keeps (numbers unless marked word):
+ *   running, speed_rpm (the hand tachometer), watts (the wattmeter),
+ *   coupled (C1 closed: 1), mass (kg on the rod when the torque was locked,
+ *   0 for none), angle_deg (the rod's angle on the protractor), torque (N m,
+ *   m g arm cos(angle): what the student works out), arm, variac, oil_C,
+ *   noise, ideal.
+ */
+
+/* Readouts, in the order of gear_readouts[]. */
+enum gear_readout { GEAR_RO_SPEED, GEAR_RO_WATTS, GEAR_RO_VARIAC, GEAR_RO_OIL, GEAR_RO_POWER };
+
+/* lab_view.art for the schematic. */
+enum gear_art {
+	GEAR_ART_ANGLE,    /* shaft angle, rad (for the turning couplings) */
+	GEAR_ART_RPM,      /* shaft speed, rev/min (true) */
+	GEAR_ART_RUNNING,  /* motor switched on */
+	GEAR_ART_COUPLED,  /* C1 closed */
+	GEAR_ART_MASS,     /* locked-in mass, kg (0: no torque locked) */
+	GEAR_ART_ROD,      /* rod angle, deg */
+	GEAR_ART_TORQUE,   /* locked torque, N m */
+	GEAR_ART_POWER,    /* power circulating in the loop, W */
+	GEAR_ART_WATTS,    /* wattmeter pointer, W */
+	GEAR_ART_VARIAC,   /* variac, V */
+	GEAR_ART_OIL,      /* oil temperature, degC */
+	GEAR_ART_FUSE,     /* 1 when the fuse has blown */
+	GEAR_ART_TRIMMING, /* 1 while the variac is being trimmed */
+	GEAR_ART_N
+};
+
+#endif
