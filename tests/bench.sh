@@ -57,6 +57,30 @@ echo "  60 readings, $sim s simulated: median ms = $fms" \
 	"($(awk -v s="$sim" -v m="$fms" 'BEGIN { printf "%.0f", s / (m / 1000) }') x real time," \
 	"process start and analysis included)"
 
+echo "== benchtop run: the gear bench's whole procedure (motor alone, 1-4 kg, 11 speeds)"
+gscript=$tmp/gear.txt
+{
+	echo "start"
+	for n in 800 900 1000 1100 1200 1300 1400 1500 1600 1700 1800; do echo "trim $n; record"; done
+	for kg in 1 2 3 4; do
+		if [ "$kg" = 1 ]; then c=couple; else c=unlock; fi
+		echo "stop; set variac 0; wait 25; $c; lock $kg; start"
+		for n in 800 900 1000 1100 1200 1300 1400 1500 1600 1700 1800; do echo "trim $n; record"; done
+	done
+	echo "analyze"
+} >"$gscript"
+for i in 1 2 3 4 5 6 7; do
+	s=$(date +%s%N)
+	"$prog" run gear -f "$gscript" -o "$tmp/gear.bts" >/dev/null 2>&1
+	e=$(date +%s%N)
+	echo $(((e - s) / 1000000))
+done | median >"$tmp/gear.ms"
+gsim=$(sed -n 's/^time \([0-9.]*\)$/\1/p' "$tmp/gear.bts")
+gms=$(cat "$tmp/gear.ms")
+echo "  55 readings, $gsim s simulated: median ms = $gms" \
+	"($(awk -v s="$gsim" -v m="$gms" 'BEGIN { printf "%.0f", s / (m / 1000) }') x real time," \
+	"process start and analysis included)"
+
 if [ ! -x "$meter" ] && [ ! -f "$meter" ]; then
 	echo "== screen: skipped ($meter not found; set TTYMETER)"
 	exit 0
