@@ -598,17 +598,6 @@ static void gear_view(const lab_model *m, lab_view *v)
 		snprintf(v->status, sizeof v->status, "motor off%s", m->coupled ? ", C1 closed" : ", C1 open");
 }
 
-/* TRANSITIONAL: stands in until labs/gear_analysis.c lands; remove then. */
-__attribute__((weak)) int gear_analyze(const struct eng_session *s, int json, strbuf *out,
-				       char **cause)
-{
-	(void)s;
-	(void)json;
-	(void)out;
-	*cause = xstrdup("the gear bench's analysis is not built yet");
-	return -1;
-}
-
 const lab_ops lab_gear = {
 	.id = "gear",
 	.title = "Gear train efficiency on a power-circulating rig",
