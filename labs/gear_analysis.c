@@ -33,13 +33,13 @@
 #include "gear.h"
 #include "report.h"
 
-#define GA_COLUMNS 78  /* the TUI's analysis pane */
+#define GA_COLUMNS  78 /* the TUI's analysis pane */
 #define GA_SAME_RPM 2  /* rev/min: closer than this is the same speed again */
-#define GA_REACH 20    /* rev/min: how far W1 is carried past its readings */
+#define GA_REACH    20 /* rev/min: how far W1 is carried past its readings */
 #define GA_MAX_RUNS 8  /* runs on one graph: the markers there are */
 
 typedef struct ga_point {
-	double N, omega, W2, W1, Lg, T, Po, eta;
+	double N, omega, W2, W1, Lg, T, Po, eta, oil;
 	int outside; /* no W1 within GA_REACH of N */
 } ga_point;
 
@@ -103,8 +103,9 @@ static void ga_motor_points(const eng_session *s, ga_result *res)
 		if (!ga_is_motor(r))
 			continue;
 		for (size_t j = i + 1; j < s->nreadings && !later; j++)
-			later = ga_is_motor(s->readings[j]) &&
-				fabs(reading_get(s->readings[j], "speed_rpm", NAN) - N) <= GA_SAME_RPM;
+			later =
+			    ga_is_motor(s->readings[j]) &&
+			    fabs(reading_get(s->readings[j], "speed_rpm", NAN) - N) <= GA_SAME_RPM;
 		if (!later)
 			res->m[res->nm++] = (ga_motor){ N, reading_get(r, "watts", NAN) };
 	}
@@ -205,6 +206,7 @@ static void ga_torque_points(const eng_session *s, ga_result *res)
 		p.N = reading_get(r, "speed_rpm", NAN);
 		p.W2 = reading_get(r, "watts", NAN);
 		p.T = reading_get(r, "torque", NAN);
+		p.oil = reading_get(r, "oil_C", NAN);
 		p.omega = ga_omega(p.N);
 		p.W1 = ga_motor_at(res, p.N);
 		p.outside = !isfinite(p.W1);
@@ -267,8 +269,10 @@ static void ga_json_run(json_writer *w, const ga_run *u)
 		jw_knum(w, "power_out", p->Po);
 		jw_knum(w, "power_in", p->Po + p->Lg);
 		jw_knum(w, "efficiency", p->eta);
+		jw_knum(w, "oil_C", p->oil);
 		if (p->outside)
-			jw_kstr(w, "note", "no motor-alone reading within 20 rev/min of this speed");
+			jw_kstr(w, "note",
+				"no motor-alone reading within 20 rev/min of this speed");
 		jw_obj_end(w);
 	}
 	jw_arr_end(w);
@@ -325,10 +329,10 @@ static void ga_text_motor(const ga_result *res, strbuf *out)
 
 static void ga_text_run(const ga_run *u, strbuf *out)
 {
-	sb_printf(out, "%s on the rod (theta = %g deg): T = m g l cos(theta) = %.3f N m\n",
-		  u->label, u->angle, u->T);
-	sb_add(out, "   N        W2       W1       L_g      P_O       P_i       eta\n"
-		    "   rev/min  W        W        W        W         W         %\n");
+	sb_printf(out, "%g kg on the rod at theta = %g deg: T = m g l cos(theta) = %.3f N m\n",
+		  u->mass, u->angle, u->T);
+	sb_add(out, "   N        W2       W1       L_g      P_O       P_i       eta     oil\n"
+		    "   rev/min  W        W        W        W         W         %       degC\n");
 	for (size_t k = 0; k < u->n; k++) {
 		const ga_point *p = &u->pt[k];
 
@@ -339,6 +343,7 @@ static void ga_text_run(const ga_run *u, strbuf *out)
 		rp_cell(out, p->Po, 10, 1);
 		rp_cell(out, p->Po + p->Lg, 10, 1);
 		rp_cell(out, 100 * p->eta, 8, 2);
+		rp_cell(out, p->oil, 7, 1);
 		if (p->outside)
 			sb_add(out, "  (no W1)");
 		sb_addc(out, '\n');
@@ -354,6 +359,7 @@ static void ga_plot(const ga_result *res, int eff, strbuf *out)
 	char legend[GA_MAX_RUNS][48];
 	rp_plot_spec sp = { .xlabel = "speed N, rev/min" };
 	size_t ns = 0;
+	double lo = INFINITY, hi = -INFINITY;
 
 	if (eff) {
 		sp.title = "Graph 2: efficiency eta = P_O / (P_O + L_g) against speed";
@@ -370,11 +376,17 @@ static void ga_plot(const ga_result *res, int eff, strbuf *out)
 		for (size_t k = 0; k < u->n; k++) {
 			x[ns][k] = u->pt[k].N;
 			y[ns][k] = eff ? 100 * u->pt[k].eta : u->pt[k].Lg;
+			if (isfinite(y[ns][k])) {
+				lo = fmin(lo, x[ns][k]);
+				hi = fmax(hi, x[ns][k]);
+			}
 		}
 		snprintf(legend[ns], sizeof legend[ns], "= %s", u->label);
 		sr[ns] = (rp_series){ x[ns], y[ns], u->n, u->mark, legend[ns], RP_JOINED };
 		ns++;
 	}
+	/* ticks at the procedure's steps of 100 rev/min, when they fit */
+	sp.xstep = hi - lo <= 1500 ? 100 : 0;
 	sp.series = sr;
 	sp.nseries = ns;
 	rp_plot(out, &sp);
@@ -454,9 +466,10 @@ static void ga_text(const ga_result *res, strbuf *out)
 	sb_add(out, "L_g = W2 - W1 (W1 read off the motor-alone line at the same N);\n"
 		    "P_O = T w, w = 2 pi N / 60; P_i = P_O + L_g; eta = P_O / P_i.\n");
 	if (res->outside) {
-		char *t = xasprintf("Note: %zu point%s (no W1) lie more than %d rev/min outside "
+		char *t = xasprintf("Note: %zu point%s (no W1) %s more than %d rev/min outside "
 				    "the motor-alone readings' speeds: not worked out.",
-				    res->outside, res->outside == 1 ? "" : "s", GA_REACH);
+				    res->outside, res->outside == 1 ? "" : "s",
+				    res->outside == 1 ? "lies" : "lie", GA_REACH);
 
 		rp_wrap(out, t, GA_COLUMNS, 0);
 		free(t);

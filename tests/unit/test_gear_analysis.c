@@ -326,7 +326,7 @@ typedef struct pt {
 } pt;
 
 typedef struct want_point {
-	double N, W2, W1, Lg, T, Po, eta;
+	double N, W2, W1, Lg, T, Po, eta, oil;
 } want_point;
 
 typedef struct want_run {
@@ -379,7 +379,8 @@ static void work_out(const eng_session *s, tables *w)
 		for (size_t j = i + 1; j < s->nreadings; j++) {
 			const lab_reading *q = s->readings[j];
 
-			if (reading_get(q, "running", 0) == 1 && reading_get(q, "coupled", 0) == 0 &&
+			if (reading_get(q, "running", 0) == 1 &&
+			    reading_get(q, "coupled", 0) == 0 &&
 			    fabs(reading_get(q, "speed_rpm", NAN) - N) <= 2)
 				superseded = 1;
 		}
@@ -417,6 +418,7 @@ static void work_out(const eng_session *s, tables *w)
 		p.N = reading_get(r, "speed_rpm", NAN);
 		p.W2 = reading_get(r, "watts", NAN);
 		p.T = reading_get(r, "torque", NAN);
+		p.oil = reading_get(r, "oil_C", NAN);
 		p.W1 = w1_at(w, p.N);
 		p.Lg = p.W2 - p.W1;
 		p.Po = p.T * 2 * M_PI * p.N / 60;
@@ -479,7 +481,7 @@ static void check_tables(const eng_session *s, const jnode *j, const char *what)
 		const want_run *v = &w.run[i];
 
 		check(jnum(u, "mass") == v->mass && jnum(u, "angle_deg") == v->angle &&
-			      jlen(pts) == v->n,
+			  jlen(pts) == v->n,
 		      "%s: run %zu is %g kg at %g deg with %zu points (got %g kg, %g deg, %zu)",
 		      what, i, v->mass, v->angle, v->n, jnum(u, "mass"), jnum(u, "angle_deg"),
 		      jlen(pts));
@@ -489,8 +491,9 @@ static void check_tables(const eng_session *s, const jnode *j, const char *what)
 			const want_point *q = &v->p[k];
 			double got[] = { jnum(p, "speed_rpm"),   jnum(p, "watts_total"),
 					 jnum(p, "watts_motor"), jnum(p, "gear_loss"),
-					 jnum(p, "power_out"),   jnum(p, "efficiency") };
-			double exp[] = { q->N, q->W2, q->W1, q->Lg, q->Po, q->eta };
+					 jnum(p, "power_out"),   jnum(p, "efficiency"),
+					 jnum(p, "torque"),      jnum(p, "oil_C") };
+			double exp[] = { q->N, q->W2, q->W1, q->Lg, q->Po, q->eta, q->T, q->oil };
 
 			for (size_t e = 0; e < sizeof got / sizeof got[0]; e++) {
 				worst = fmax(worst, rel(got[e], exp[e]));
@@ -530,8 +533,7 @@ static void test_defaults(unsigned long seed)
 	check(jget(j, "lab") && jget(j, "lab")->t == J_STR && !strcmp(jget(j, "lab")->str, "gear"),
 	      "%s: \"lab\":\"gear\"", what);
 	check_tables(b->sess, j, what);
-	check(jlen(jget(j, "motor")) == 11 && jlen(runs) == 4, "%s: 11 speeds and 4 torques",
-	      what);
+	check(jlen(jget(j, "motor")) == 11 && jlen(runs) == 4, "%s: 11 speeds and 4 torques", what);
 	for (size_t k = 0; k < 11 && jlen(runs) == 4; k++)
 		for (size_t i = 1; i < 4; i++) {
 			double lo = jnum(jat(jget(jat(runs, i - 1), "points"), k), "efficiency");
@@ -633,7 +635,7 @@ static void test_few(void)
 	lab_reading *r;
 
 	check(j && jget(j, "motor") && jlen(jget(j, "motor")) == 0 && jget(j, "torques") &&
-		      jlen(jget(j, "torques")) == 0,
+		  jlen(jget(j, "torques")) == 0,
 	      "empty session: valid JSON with no motor points and no torques (%s)", json);
 	check(strstr(text, "No readings yet") && longest_line(text) <= 78,
 	      "empty session: a sentence, not an error");
@@ -649,7 +651,7 @@ static void test_few(void)
 	check(j && jlen(jget(j, "motor")) == 11 && jlen(jget(j, "torques")) == 0,
 	      "motor readings only: valid JSON, 11 motor points, no torques");
 	check(strstr(text, "No torque runs yet") && strstr(text, "Motor alone") &&
-		      !strstr(text, "Graph 1") && longest_line(text) <= 78,
+		  !strstr(text, "Graph 1") && longest_line(text) <= 78,
 	      "motor readings only: the motor table and a sentence, no graphs");
 	check_tables(b->sess, j, "motor only");
 	jfree(j);
@@ -689,7 +691,8 @@ static void test_few(void)
 	text = analyze(b->sess, 0);
 	j = jparse(json);
 	{
-		const jnode *m = jget(j, "motor"), *pts = jget(jat(jget(j, "torques"), 0), "points");
+		const jnode *m = jget(j, "motor"),
+			    *pts = jget(jat(jget(j, "torques"), 0), "points");
 		int found = 0;
 
 		for (size_t i = 0; i < jlen(m); i++)
@@ -698,14 +701,14 @@ static void test_few(void)
 		check(j && jlen(m) == 11 && found == 1,
 		      "a speed recorded again keeps the later reading (11 points, 77 W at 1001)");
 		check(jlen(pts) == 3 && isfinite(jnum(jat(pts, 1), "watts_motor")) &&
-			      !isfinite(jnum(jat(pts, 2), "watts_motor")) &&
-			      jget(jat(pts, 2), "note") && jnull(jat(pts, 2), "watts_motor"),
+			  !isfinite(jnum(jat(pts, 2), "watts_motor")) &&
+			  jget(jat(pts, 2), "note") && jnull(jat(pts, 2), "watts_motor"),
 		      "W1 is carried 20 rev/min past the motor line and no further (null, a note)");
 		check(jnum(jget(j, "skipped"), "motor_off") == 1 &&
-			      jnum(jget(j, "skipped"), "no_torque") == 1,
+			  jnum(jget(j, "skipped"), "no_torque") == 1,
 		      "the motor-off and no-mass readings are counted as left out");
 		check(strstr(text, "Readings left out: 2 of") && strstr(text, "(no W1)") &&
-			      longest_line(text) <= 78,
+			  longest_line(text) <= 78,
 		      "the text says what was left out and which points have no W1");
 	}
 	check_tables(b->sess, j, "odd readings");
@@ -728,7 +731,7 @@ static void test_few(void)
 	text = analyze(s, 0);
 	j = jparse(json);
 	check(j && jlen(jget(j, "motor")) == 0 &&
-		      jnull(jat(jget(jat(jget(j, "torques"), 0), "points"), 0), "efficiency"),
+		  jnull(jat(jget(jat(jget(j, "torques"), 0), "points"), 0), "efficiency"),
 	      "no motor readings: valid JSON, the efficiency null");
 	check(strstr(text, "No motor-alone readings") && longest_line(text) <= 78,
 	      "no motor readings: the text says so");
