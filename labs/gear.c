@@ -24,7 +24,8 @@
  * bolting of C2 loses 0-3 % of the torque; the wattmeter's pointer lags 1 s
  * and jitters; the mains wanders +-2 %; a 3 A fuse protects the armature.
  * `trim RPM` turns the variac as a student does by hand: a correction every
- * 0.2 s from the tachometer, until it has read the target for 2 s.
+ * 0.2 s from the tachometer, until it has read the target for 3 s (long
+ * enough for the wattmeter's pointer to settle too).
  */
 #include "gear.h"
 
@@ -311,6 +312,10 @@ static int act_lock(lab_model *m, int argc, char **argv, strbuf *out, char **cau
 	}
 	if (argc > 1 && (parse_double(argv[1], &deg) || deg < 0 || deg > 30)) {
 		*cause = xasprintf("the protractor reads 0 to 30 degrees, not '%.40s'", argv[1]);
+		return -1;
+	}
+	if (m->mass > 0) {
+		*cause = xasprintf("%g kg is locked in already: unlock first", m->mass);
 		return -1;
 	}
 	if (refuse_moving(m, "lock a torque in: C2 is bolted with the rig at rest", cause))

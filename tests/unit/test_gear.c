@@ -176,6 +176,7 @@ static void test_refusals(void)
 	run(b, "stop", &err);
 	refuse(b, "couple", "wait for the shaft to stop");
 	run(b, "wait 30; couple; lock 3 5", &err);
+	refuse(b, "lock 2", "unlock first");
 	check(b->params[GEAR_VARIAC] > 50, "trim left the variac where it ended (%.0f V)",
 	      b->params[GEAR_VARIAC]);
 	bench_free(b);
