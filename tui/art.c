@@ -3,7 +3,7 @@
 
 #include <string.h>
 
-static const tui_art_ops *const arts[] = { &free_art_ops, &forced_art_ops };
+static const tui_art_ops *const arts[] = { &free_art_ops, &forced_art_ops, &gear_art_ops };
 
 const tui_art_ops *art_for(const lab_ops *lab)
 {

@@ -30,5 +30,6 @@ const tui_art_ops *art_for(const lab_ops *lab);
 
 extern const tui_art_ops free_art_ops;
 extern const tui_art_ops forced_art_ops;
+extern const tui_art_ops gear_art_ops;
 
 #endif
