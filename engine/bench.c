@@ -76,6 +76,14 @@ void bench_free(eng_bench *b)
 	free(b);
 }
 
+/* A lab may move parameters itself (an oil sets c): read them back. */
+static void refresh_params(eng_bench *b)
+{
+	if (b->lab->get)
+		for (size_t i = 0; i < b->lab->nparams; i++)
+			b->params[i] = b->lab->get(b->model, i);
+}
+
 int bench_advance(eng_bench *b, long ticks, char **cause)
 {
 	if (ticks <= 0)
@@ -83,6 +91,8 @@ int bench_advance(eng_bench *b, long ticks, char **cause)
 	if (b->lab->advance(b->model, ticks, cause))
 		return -1;
 	b->sess->tick += ticks;
+	/* a trim turns the variac as time goes */
+	refresh_params(b);
 	return 0;
 }
 
@@ -151,14 +161,6 @@ static void log_words(eng_bench *b, int n, char **w)
 	session_log(b->sess, b->sess->tick, line.s);
 	sb_free(&line);
 	b->saved = 0;
-}
-
-/* A lab may move parameters itself (an oil sets c): read them back. */
-static void refresh_params(eng_bench *b)
-{
-	if (b->lab->get)
-		for (size_t i = 0; i < b->lab->nparams; i++)
-			b->params[i] = b->lab->get(b->model, i);
 }
 
 static int nargs(int n, int lo, int hi, const char *cmd, const char *usage, char **cause)
