@@ -44,11 +44,9 @@
 
 #include "../engine/util.h"
 #include "../labs/forced.h"
-#include "art.h"
-#include "screen.h"
+#include "canvas.h"
 
-#define ART_H       11 /* rows the drawing needs */
-#define ART_MAX_W   120
+#define ART_H       CANVAS_H /* rows the drawing needs: the canvas's */
 #define ART_MIN_W   30
 #define REST        3 /* the bar's row at rest */
 #define INSTR       7 /* the instruments' first row */
@@ -56,8 +54,7 @@
 #define MAX_ROWS    2    /* the blur reaches this far from rest ... */
 #define MOVE_ROWS   1    /* ... and the bar drawn where it is, this far */
 #define SHAKE_MM    0.05 /* smaller vibrations look still */
-#define HOLD_S      0.4  /* the eye's persistence for the blur's width */
-#define HOLD_MAX    64   /* frames of it kept */
+#define SIGN_MAX    64   /* frames of the bar's signs kept */
 #define METER_HZ    5.0  /* the pointer and the digits */
 #define LEFT_W      16   /* the speed display's and strobe's column */
 #define FACE_MAX_W  31
@@ -90,26 +87,12 @@ static const char *const lg_ascii[LG_N] = {
 	[LG_OIL_LIGHT] = ":", [LG_OIL_HEAVY] = "#", [LG_PISTON] = "=",
 };
 
-/* A cell: an ASCII character, 128 + a screen glyph or 192 + a local one,
- * and an element. A part's own blank (EL_FRAME ' ') is not BLANK: the blur
- * does not fill the inside of a box or a cylinder. */
-typedef unsigned short cell;
-#define CELL(el, code) ((cell)(((unsigned)(el) << 8) | (unsigned)(code)))
-#define GLYPH(g)       (128 + (g))
-#define LOCAL(g)       (192 + (g))
-#define BLANK          CELL(EL_NORMAL, ' ')
-
 typedef struct forced_pic {
-	int y, x, h, w;
-	int oy, ox, dw; /* the drawing's origin and width in the region */
-	int valid;
-	cell now[ART_H][ART_MAX_W], shown[ART_H][ART_MAX_W];
-	/* The swing the blur is drawn from: the largest of the last HOLD_S. */
-	double held[HOLD_MAX];
-	int nheld, next;
+	canvas cv;
+	swing_hold hold; /* the swing the blur is drawn from */
 	/* The bar's recent signs, to tell fast motion the disc does not
 	 * account for (ringing on after the motor stops). */
-	signed char sign[HOLD_MAX];
+	signed char sign[SIGN_MAX];
 	int nsign, nextsign;
 	int blurred;
 	double blur_scale;
@@ -120,25 +103,6 @@ typedef struct forced_pic {
 	int running, damaged, strobe;
 } forced_pic;
 
-static double hold_swing(forced_pic *a, double swing, int fps)
-{
-	int n = (int)(fps * HOLD_S + 0.5);
-	double m = swing;
-
-	if (n < 1)
-		n = 1;
-	if (n > HOLD_MAX)
-		n = HOLD_MAX;
-	a->held[a->next] = swing;
-	a->next = (a->next + 1) % n;
-	if (a->nheld < n)
-		a->nheld++;
-	for (int i = 0; i < a->nheld && i < n; i++)
-		if (a->held[i] > m)
-			m = a->held[i];
-	return m;
-}
-
 /* 1 when the bar's displacement changed sign more often in the last half
  * second than a motion the eye can follow at this frame rate would. */
 static int crosses_fast(forced_pic *a, double tip, double swing, int fps)
@@ -148,8 +112,8 @@ static int crosses_fast(forced_pic *a, double tip, double swing, int fps)
 
 	if (n < 4)
 		n = 4;
-	if (n > HOLD_MAX)
-		n = HOLD_MAX;
+	if (n > SIGN_MAX)
+		n = SIGN_MAX;
 	a->sign[a->nextsign] = s;
 	a->nextsign = (a->nextsign + 1) % n;
 	if (a->nsign < n)
@@ -165,22 +129,11 @@ static int crosses_fast(forced_pic *a, double tip, double swing, int fps)
 	return a->nsign >= n && changes > n / 2;
 }
 
-static void put(forced_pic *a, int r, int c, enum screen_el el, int code)
-{
-	if (r >= 0 && r < ART_H && c >= 0 && c < a->dw)
-		a->now[r][c] = CELL(el, code);
-}
-
-/* 1 when nothing is drawn at (r, c) yet. */
+/* 1 when nothing is drawn at (r, c) yet. A part's own blank (EL_FRAME ' ')
+ * is not BLANK: the blur does not fill the inside of a box or a cylinder. */
 static int empty(const forced_pic *a, int r, int c)
 {
-	return r >= 0 && r < ART_H && c >= 0 && c < a->dw && a->now[r][c] == BLANK;
-}
-
-static void text(forced_pic *a, int r, int c, enum screen_el el, const char *s)
-{
-	for (; *s; s++, c++)
-		put(a, r, c, el, (unsigned char)*s & 0x7f);
+	return r >= 0 && r < ART_H && c >= 0 && c < a->cv.dw && a->cv.now[r][c] == BLANK;
 }
 
 /* Geometry along the bar, in drawing columns. */
@@ -225,16 +178,16 @@ static int row_at(const bar_geom *g, int c)
 static void draw_frame(forced_pic *a, const bar_geom *g)
 {
 	for (int c = 0; c <= g->xt + 1; c++)
-		put(a, 0, c, EL_FRAME, GLYPH(GL_HATCH));
+		canvas_put(&a->cv, 0, c, EL_FRAME, GLYPH(GL_HATCH));
 }
 
 static void draw_pivot(forced_pic *a, const bar_geom *g)
 {
-	put(a, REST + 1, g->xp - 1, EL_FRAME, '/');
-	put(a, REST + 1, g->xp, EL_FRAME, '_');
-	put(a, REST + 1, g->xp + 1, EL_FRAME, '\\');
+	canvas_put(&a->cv, REST + 1, g->xp - 1, EL_FRAME, '/');
+	canvas_put(&a->cv, REST + 1, g->xp, EL_FRAME, '_');
+	canvas_put(&a->cv, REST + 1, g->xp + 1, EL_FRAME, '\\');
 	for (int c = g->xp - 2; c <= g->xp + 2; c++)
-		put(a, REST + 2, c, EL_FRAME, GLYPH(GL_HATCH));
+		canvas_put(&a->cv, REST + 2, c, EL_FRAME, GLYPH(GL_HATCH));
 }
 
 static void draw_spring(forced_pic *a, const bar_geom *g, double af)
@@ -242,7 +195,7 @@ static void draw_spring(forced_pic *a, const bar_geom *g, double af)
 	int xa = col_at(g, af), bottom = row_at(g, xa);
 
 	for (int r = 1; r < bottom; r++)
-		put(a, r, xa, EL_SPRING, GLYPH(r % 2 ? GL_COIL_A : GL_COIL_B));
+		canvas_put(&a->cv, r, xa, EL_SPRING, GLYPH(r % 2 ? GL_COIL_A : GL_COIL_B));
 }
 
 /* The cylinder stands on the floor; the rod comes down from the bar to the
@@ -261,35 +214,35 @@ static void draw_dashpot(forced_pic *a, const bar_geom *g, double cf, int oil)
 							: NULL;
 
 	for (int r = REST + 1; r <= REST + 2; r++) {
-		put(a, r, xc - 2, EL_FRAME, GLYPH(GL_VLINE));
-		put(a, r, xc + 2, EL_FRAME, GLYPH(GL_VLINE));
+		canvas_put(&a->cv, r, xc - 2, EL_FRAME, GLYPH(GL_VLINE));
+		canvas_put(&a->cv, r, xc + 2, EL_FRAME, GLYPH(GL_VLINE));
 		for (int c = xc - 1; c <= xc + 1; c++)
-			put(a, r, c, EL_FRAME, ' ');
+			canvas_put(&a->cv, r, c, EL_FRAME, ' ');
 	}
 	if (fill) {
-		put(a, REST + 1, xc - 1, EL_NORMAL, '~');
-		put(a, REST + 1, xc + 1, EL_NORMAL, '~');
-		put(a, REST + 2, xc - 1, EL_NORMAL, fill);
-		put(a, REST + 2, xc + 1, EL_NORMAL, fill);
+		canvas_put(&a->cv, REST + 1, xc - 1, EL_NORMAL, '~');
+		canvas_put(&a->cv, REST + 1, xc + 1, EL_NORMAL, '~');
+		canvas_put(&a->cv, REST + 2, xc - 1, EL_NORMAL, fill);
+		canvas_put(&a->cv, REST + 2, xc + 1, EL_NORMAL, fill);
 	}
 	for (int r = top; r < piston; r++)
-		put(a, r, xc, EL_NORMAL, GLYPH(GL_VLINE));
-	put(a, piston, xc, EL_NORMAL, LOCAL(LG_PISTON));
-	put(a, REST + 3, xc - 2, EL_FRAME, GLYPH(GL_BL));
-	put(a, REST + 3, xc + 2, EL_FRAME, GLYPH(GL_BR));
+		canvas_put(&a->cv, r, xc, EL_NORMAL, GLYPH(GL_VLINE));
+	canvas_put(&a->cv, piston, xc, EL_NORMAL, LOCAL(LG_PISTON));
+	canvas_put(&a->cv, REST + 3, xc - 2, EL_FRAME, GLYPH(GL_BL));
+	canvas_put(&a->cv, REST + 3, xc + 2, EL_FRAME, GLYPH(GL_BR));
 	for (int c = xc - 1; c <= xc + 1; c++)
-		put(a, REST + 3, c, EL_FRAME, GLYPH(GL_HLINE));
+		canvas_put(&a->cv, REST + 3, c, EL_FRAME, GLYPH(GL_HLINE));
 	if (letter)
-		text(a, REST + 3, xc, EL_MASS, letter);
+		canvas_text(&a->cv, REST + 3, xc, EL_MASS, letter);
 }
 
 static void draw_pickup(forced_pic *a, const bar_geom *g)
 {
 	int xq = col_at(g, g->pickup);
 
-	text(a, REST + 1, xq - 1, EL_FRAME, "[P]");
+	canvas_text(&a->cv, REST + 1, xq - 1, EL_FRAME, "[P]");
 	for (int c = xq - 1; c <= xq + 1; c++)
-		put(a, REST + 2, c, EL_FRAME, GLYPH(GL_HATCH));
+		canvas_put(&a->cv, REST + 2, c, EL_FRAME, GLYPH(GL_HATCH));
 }
 
 /* The exciter rides on the bar: a box whose floor is the bar, and in it
@@ -298,17 +251,17 @@ static void draw_exciter(forced_pic *a, const bar_geom *g, double ef, double th,
 {
 	int xe = col_at(g, ef), r = row_at(g, xe), box = r - 2;
 
-	put(a, box, xe - 2, EL_MASS, GLYPH(GL_TL));
-	put(a, box, xe + 2, EL_MASS, GLYPH(GL_TR));
+	canvas_put(&a->cv, box, xe - 2, EL_MASS, GLYPH(GL_TL));
+	canvas_put(&a->cv, box, xe + 2, EL_MASS, GLYPH(GL_TR));
 	for (int c = xe - 1; c <= xe + 1; c++) {
-		put(a, box, c, EL_MASS, GLYPH(GL_HLINE));
+		canvas_put(&a->cv, box, c, EL_MASS, GLYPH(GL_HLINE));
 		if (blur)
-			put(a, box + 1, c, EL_NORMAL, GLYPH(GL_BLUR));
+			canvas_put(&a->cv, box + 1, c, EL_NORMAL, GLYPH(GL_BLUR));
 		else
-			put(a, box + 1, c, EL_FRAME, ' ');
+			canvas_put(&a->cv, box + 1, c, EL_FRAME, ' ');
 	}
-	put(a, box + 1, xe - 2, EL_MASS, GLYPH(GL_VLINE));
-	put(a, box + 1, xe + 2, EL_MASS, GLYPH(GL_VLINE));
+	canvas_put(&a->cv, box + 1, xe - 2, EL_MASS, GLYPH(GL_VLINE));
+	canvas_put(&a->cv, box + 1, xe + 2, EL_MASS, GLYPH(GL_VLINE));
 	if (!blur) {
 		/* Up is the top of the disc; it turns clockwise as th grows. */
 		int k = (int)lround(th / (M_PI / 4));
@@ -316,14 +269,14 @@ static void draw_exciter(forced_pic *a, const bar_geom *g, double ef, double th,
 		static const char mk[8] = { '\'', '\'', 'o', '.', '.', '.', 'o', '\'' };
 
 		k = ((k % 8) + 8) % 8;
-		put(a, box + 1, xe + dc[k], EL_NORMAL, mk[k]);
+		canvas_put(&a->cv, box + 1, xe + dc[k], EL_NORMAL, mk[k]);
 	}
 }
 
 /* The bar; when blurred, a band as wide as its swing in what is empty. */
 static void draw_bar(forced_pic *a, const bar_geom *g)
 {
-	put(a, REST, g->xp, EL_FRAME, 'o');
+	canvas_put(&a->cv, REST, g->xp, EL_FRAME, 'o');
 	for (int c = g->xp + 1; c <= g->xt; c++) {
 		double f = frac_at(g, c) / g->pickup, mm = g->swing_mm * f;
 		int r = row_at(g, c), code = GLYPH(GL_BAR);
@@ -335,14 +288,14 @@ static void draw_bar(forced_pic *a, const bar_geom *g)
 				n = MAX_ROWS;
 			for (int k = 1; k <= n; k++) {
 				if (empty(a, r - k, c))
-					put(a, r - k, c, EL_NORMAL, GLYPH(GL_BLUR));
+					canvas_put(&a->cv, r - k, c, EL_NORMAL, GLYPH(GL_BLUR));
 				if (empty(a, r + k, c))
-					put(a, r + k, c, EL_NORMAL, GLYPH(GL_BLUR));
+					canvas_put(&a->cv, r + k, c, EL_NORMAL, GLYPH(GL_BLUR));
 			}
 			if (mm >= SHAKE_MM)
 				code = GLYPH(GL_SHAKE);
 		}
-		put(a, r, c, EL_NORMAL, code);
+		canvas_put(&a->cv, r, c, EL_NORMAL, code);
 	}
 }
 
@@ -351,24 +304,24 @@ static void draw_left(forced_pic *a)
 {
 	char buf[32];
 
-	text(a, INSTR, 0, EL_NORMAL, "speed control");
+	canvas_text(&a->cv, INSTR, 0, EL_NORMAL, "speed control");
 	if (a->running)
 		snprintf(buf, sizeof buf, "%5.0f", a->speed);
 	else
 		snprintf(buf, sizeof buf, "  OFF");
-	text(a, INSTR + 1, 0, EL_FRAME, "[");
-	text(a, INSTR + 1, 1, EL_VALUE, buf);
-	text(a, INSTR + 1, 6, EL_FRAME, "]rev/min");
+	canvas_text(&a->cv, INSTR + 1, 0, EL_FRAME, "[");
+	canvas_text(&a->cv, INSTR + 1, 1, EL_VALUE, buf);
+	canvas_text(&a->cv, INSTR + 1, 6, EL_FRAME, "]rev/min");
 	if (a->strobe) {
 		/* no flashes while the disc stands still */
 		if (a->running)
 			snprintf(buf, sizeof buf, "strobe %3.0f deg", a->phase);
 		else
 			snprintf(buf, sizeof buf, "strobe   - deg");
-		text(a, INSTR + 2, 0, EL_NORMAL, buf);
+		canvas_text(&a->cv, INSTR + 2, 0, EL_NORMAL, buf);
 	}
 	if (a->damaged)
-		text(a, INSTR + 3, 0, EL_ERROR, "DAMAGED: repair");
+		canvas_text(&a->cv, INSTR + 3, 0, EL_ERROR, "DAMAGED: repair");
 }
 
 static void range_text(double v, char *buf, size_t n)
@@ -397,7 +350,7 @@ static void scale_text(double v, char *buf, size_t n)
  * lies over to the peg with a kink. */
 static void draw_meter(forced_pic *a)
 {
-	int mw = a->dw - LEFT_W, mx, iw, s0, s1, stop, pc, tc, span, per;
+	int mw = a->cv.dw - LEFT_W, mx, iw, s0, s1, stop, pc, tc, span, per;
 	char buf[48], lab[24];
 
 	if (mw > FACE_MAX_W)
@@ -409,7 +362,7 @@ static void draw_meter(forced_pic *a)
 		per = 1;
 	span = 10 * per;
 	mw = span + 7;
-	mx = a->dw - mw;
+	mx = a->cv.dw - mw;
 	iw = mw - 2;
 	s0 = mx + 2;
 	s1 = s0 + span;
@@ -417,26 +370,26 @@ static void draw_meter(forced_pic *a)
 	pc = s0 + span / 2;
 
 	/* the rim */
-	put(a, INSTR, mx, EL_FRAME, GLYPH(GL_TL));
-	put(a, INSTR, mx + mw - 1, EL_FRAME, GLYPH(GL_TR));
-	put(a, INSTR + 3, mx, EL_FRAME, GLYPH(GL_BL));
-	put(a, INSTR + 3, mx + mw - 1, EL_FRAME, GLYPH(GL_BR));
+	canvas_put(&a->cv, INSTR, mx, EL_FRAME, GLYPH(GL_TL));
+	canvas_put(&a->cv, INSTR, mx + mw - 1, EL_FRAME, GLYPH(GL_TR));
+	canvas_put(&a->cv, INSTR + 3, mx, EL_FRAME, GLYPH(GL_BL));
+	canvas_put(&a->cv, INSTR + 3, mx + mw - 1, EL_FRAME, GLYPH(GL_BR));
 	for (int c = mx + 1; c < mx + mw - 1; c++) {
-		put(a, INSTR, c, EL_FRAME, GLYPH(GL_HLINE));
-		put(a, INSTR + 3, c, EL_FRAME, GLYPH(GL_HLINE));
+		canvas_put(&a->cv, INSTR, c, EL_FRAME, GLYPH(GL_HLINE));
+		canvas_put(&a->cv, INSTR + 3, c, EL_FRAME, GLYPH(GL_HLINE));
 	}
 	for (int r = INSTR + 1; r < INSTR + 3; r++) {
-		put(a, r, mx, EL_FRAME, GLYPH(GL_VLINE));
-		put(a, r, mx + mw - 1, EL_FRAME, GLYPH(GL_VLINE));
+		canvas_put(&a->cv, r, mx, EL_FRAME, GLYPH(GL_VLINE));
+		canvas_put(&a->cv, r, mx + mw - 1, EL_FRAME, GLYPH(GL_VLINE));
 	}
 	range_text(a->range, lab, sizeof lab);
 	snprintf(buf, sizeof buf, " range %s ", lab);
 	if ((int)strlen(buf) > iw - 2)
 		snprintf(buf, sizeof buf, " %s ", lab);
-	text(a, INSTR, mx + 2, EL_NORMAL, buf);
+	canvas_text(&a->cv, INSTR, mx + 2, EL_NORMAL, buf);
 
 	/* the scale: a ruler */
-	put(a, INSTR + 1, mx + 1, EL_NORMAL, '0');
+	canvas_put(&a->cv, INSTR + 1, mx + 1, EL_NORMAL, '0');
 	for (int c = s0; c <= s1; c++) {
 		int i = c - s0, g = LG_RULE;
 
@@ -448,18 +401,18 @@ static void draw_meter(forced_pic *a)
 			g = LG_RULE_MID;
 		else if (i % per == 0)
 			g = LG_RULE_TICK;
-		put(a, INSTR + 1, c, EL_NORMAL, LOCAL(g));
+		canvas_put(&a->cv, INSTR + 1, c, EL_NORMAL, LOCAL(g));
 	}
 	scale_text(a->range, lab, sizeof lab);
-	text(a, INSTR + 1, s1 + 2, EL_NORMAL, lab);
+	canvas_text(&a->cv, INSTR + 1, s1 + 2, EL_NORMAL, lab);
 
 	/* the pointer, its pivot and the stop */
-	put(a, INSTR + 3, pc, EL_FRAME, 'o');
-	put(a, INSTR + 2, stop + 1, EL_FRAME, LOCAL(LG_STOP));
+	canvas_put(&a->cv, INSTR + 3, pc, EL_FRAME, 'o');
+	canvas_put(&a->cv, INSTR + 2, stop + 1, EL_FRAME, LOCAL(LG_STOP));
 	if (a->damaged) {
-		put(a, INSTR + 2, pc + 1, EL_VALUE, GLYPH(GL_COIL_B));
+		canvas_put(&a->cv, INSTR + 2, pc + 1, EL_VALUE, GLYPH(GL_COIL_B));
 		for (int c = pc + 2; c <= stop; c++)
-			put(a, INSTR + 2, c, EL_VALUE, '~');
+			canvas_put(&a->cv, INSTR + 2, c, EL_VALUE, '~');
 		return;
 	}
 	{
@@ -471,10 +424,10 @@ static void draw_meter(forced_pic *a)
 		if (tc > stop)
 			tc = stop;
 	}
-	put(a, INSTR + 2, tc, EL_VALUE,
-	    tc < pc - 1   ? GLYPH(GL_COIL_A)
-	    : tc > pc + 1 ? GLYPH(GL_COIL_B)
-			  : GLYPH(GL_VLINE));
+	canvas_put(&a->cv, INSTR + 2, tc, EL_VALUE,
+		   tc < pc - 1   ? GLYPH(GL_COIL_A)
+		   : tc > pc + 1 ? GLYPH(GL_COIL_B)
+				 : GLYPH(GL_VLINE));
 }
 
 /* Takes the instruments' readings a few times a second. */
@@ -507,7 +460,7 @@ static int bar_blurred(forced_pic *a, const double *art, const art_clock *clk, d
 		a->blurred = 0;
 		return 0;
 	}
-	fast = art[FORCED_ART_FREQ] * clk->scale > clk->fps / 4.0 ||
+	fast = art_too_fast(clk, art[FORCED_ART_FREQ]) ||
 	       crosses_fast(a, art[FORCED_ART_TIP], swing, clk->fps);
 	if (!fast && a->blurred && art[FORCED_ART_RUNNING] == 0 && clk->scale >= a->blur_scale &&
 	    swing >= SHAKE_MM)
@@ -525,17 +478,15 @@ static void compose(forced_pic *a, const lab_view *v, const art_clock *clk)
 	double th;
 	bar_geom g;
 
-	for (int r = 0; r < ART_H; r++)
-		for (int c = 0; c < a->dw; c++)
-			a->now[r][c] = BLANK;
+	canvas_clear(&a->cv);
 	sample_meter(a, art, clk->fps);
 	g.xp = 2;
-	g.xt = a->dw - 3;
-	g.swing_mm = hold_swing(a, art[FORCED_ART_SWING], clk->fps);
+	g.xt = a->cv.dw - 3;
+	g.swing_mm = hold_swing(&a->hold, art[FORCED_ART_SWING], clk->fps);
 	g.blur = bar_blurred(a, art, clk, g.swing_mm);
 	g.rows_fp = art[FORCED_ART_TIP] * ROWS_PER_MM;
 	g.pickup = art[FORCED_ART_DP] > 0.05 ? art[FORCED_ART_DP] : 0.05;
-	disc_blur = !clk->paused && art[FORCED_ART_FREQ] * clk->scale > clk->fps / 4.0;
+	disc_blur = art_too_fast(clk, art[FORCED_ART_FREQ]);
 	/* Under the flash the mark is seen where it is at the flash, each
 	 * time: still, at the phase. */
 	strobe_still = disc_blur && art[FORCED_ART_STROBE] != 0;
@@ -554,68 +505,36 @@ static void compose(forced_pic *a, const lab_view *v, const art_clock *clk)
 
 static void *art_create(void)
 {
-	return xcalloc(1, sizeof(forced_pic));
-}
+	forced_pic *a = xcalloc(1, sizeof *a);
 
-static void art_destroy(void *p)
-{
-	free(p);
+	a->cv.local_utf8 = lg_utf8;
+	a->cv.local_ascii = lg_ascii;
+	return a;
 }
 
 static void art_place(void *p, int y, int x, int h, int w)
 {
 	forced_pic *a = p;
 
-	a->y = y;
-	a->x = x;
-	a->h = h;
-	a->w = w;
 	/* a column clear of the controls' rule */
-	a->dw = w - 1 > ART_MAX_W ? ART_MAX_W : w - 1;
-	a->ox = (w - 1 - a->dw) / 2;
-	a->oy = h > ART_H ? (h - ART_H) / 2 : 0;
-	a->valid = 0;
-}
-
-static const char *code_text(unsigned code, char ch[2])
-{
-	if (code >= 192)
-		return (screen.utf8 ? lg_utf8 : lg_ascii)[code - 192];
-	if (code >= 128)
-		return screen_glyph((enum screen_glyph)(code - 128));
-	ch[0] = (char)code;
-	ch[1] = '\0';
-	return ch;
+	canvas_place(&a->cv, y, x, h, w - 1);
 }
 
 static void art_draw(void *p, const lab_view *v, const art_clock *clk)
 {
 	forced_pic *a = p;
-	int rows = a->h < ART_H ? a->h : ART_H;
 
-	if (a->dw < ART_MIN_W || a->h < ART_H)
+	if (a->cv.dw < ART_MIN_W || a->cv.h < ART_H)
 		return;
 	compose(a, v, clk);
 	a->frame++;
-	for (int r = 0; r < rows; r++)
-		for (int c = 0; c < a->dw; c++) {
-			cell k = a->now[r][c];
-			char ch[2];
-
-			if (a->valid && k == a->shown[r][c])
-				continue;
-			attrset(screen_attr((enum screen_el)(k >> 8)));
-			mvaddstr(a->y + a->oy + r, a->x + a->ox + c, code_text(k & 0xff, ch));
-			a->shown[r][c] = k;
-		}
-	attrset(A_NORMAL);
-	a->valid = 1;
+	canvas_flush(&a->cv);
 }
 
 const tui_art_ops forced_art_ops = {
 	.lab_id = "forced",
 	.create = art_create,
-	.destroy = art_destroy,
+	.destroy = free, /* the state is one allocation */
 	.place = art_place,
 	.draw = art_draw,
 };

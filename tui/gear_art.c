@@ -48,11 +48,9 @@
 
 #include "../engine/util.h"
 #include "../labs/gear.h"
-#include "art.h"
-#include "screen.h"
+#include "canvas.h"
 
-#define ART_H       11 /* rows the drawing needs */
-#define ART_MAX_W   120
+#define ART_H       CANVAS_H /* rows the drawing needs: the canvas's */
 #define ART_MIN_W   48
 #define ROW_A       2 /* the loop's top shaft, driven through C1 */
 #define ROW_B       5 /* its bottom shaft, with C2 */
@@ -96,19 +94,8 @@ static const char *const lg_ascii[LG_N] = {
 	[LG_TEE_DN] = "+", [LG_TEE_UP] = "+",    [LG_FLANGE_L] = "]", [LG_FLANGE_R] = "[",
 };
 
-/* A cell: an ASCII character, 128 + a screen glyph or 192 + a local one,
- * and an element. */
-typedef unsigned short cell;
-#define CELL(el, code) ((cell)(((unsigned)(el) << 8) | (unsigned)(code)))
-#define GLYPH(g)       (128 + (g))
-#define LOCAL(g)       (192 + (g))
-#define BLANK          CELL(EL_NORMAL, ' ')
-
 typedef struct gear_pic {
-	int y, x, h, w;
-	int oy, ox, dw; /* the drawing's origin and width in the region */
-	int valid;
-	cell now[ART_H][ART_MAX_W], shown[ART_H][ART_MAX_W];
+	canvas cv;
 	double loop_th; /* the loop's angle, kept while C1 is open */
 	/* The instruments as last sampled. */
 	long frame;
@@ -125,31 +112,19 @@ typedef struct gear_geom {
 	int rx;       /* the right-hand instruments */
 } gear_geom;
 
-static void put(gear_pic *a, int r, int c, enum screen_el el, int code)
-{
-	if (r >= 0 && r < ART_H && c >= 0 && c < a->dw)
-		a->now[r][c] = CELL(el, code);
-}
-
-static void text(gear_pic *a, int r, int c, enum screen_el el, const char *s)
-{
-	for (; *s; s++, c++)
-		put(a, r, c, el, (unsigned char)*s & 0x7f);
-}
-
 static void frame_box(gear_pic *a, int top, int left, int bot, int right, enum screen_el el)
 {
-	put(a, top, left, el, GLYPH(GL_TL));
-	put(a, top, right, el, GLYPH(GL_TR));
-	put(a, bot, left, el, GLYPH(GL_BL));
-	put(a, bot, right, el, GLYPH(GL_BR));
+	canvas_put(&a->cv, top, left, el, GLYPH(GL_TL));
+	canvas_put(&a->cv, top, right, el, GLYPH(GL_TR));
+	canvas_put(&a->cv, bot, left, el, GLYPH(GL_BL));
+	canvas_put(&a->cv, bot, right, el, GLYPH(GL_BR));
 	for (int c = left + 1; c < right; c++) {
-		put(a, top, c, el, GLYPH(GL_HLINE));
-		put(a, bot, c, el, GLYPH(GL_HLINE));
+		canvas_put(&a->cv, top, c, el, GLYPH(GL_HLINE));
+		canvas_put(&a->cv, bot, c, el, GLYPH(GL_HLINE));
 	}
 	for (int r = top + 1; r < bot; r++) {
-		put(a, r, left, el, GLYPH(GL_VLINE));
-		put(a, r, right, el, GLYPH(GL_VLINE));
+		canvas_put(&a->cv, r, left, el, GLYPH(GL_VLINE));
+		canvas_put(&a->cv, r, right, el, GLYPH(GL_VLINE));
 	}
 }
 
@@ -162,26 +137,26 @@ static void shaft_mark(gear_pic *a, int r, int c, double th, int blur)
 	int k = (int)lround(th / (M_PI / 4));
 
 	if (blur) {
-		put(a, r, c, EL_NORMAL, GLYPH(GL_BLUR));
+		canvas_put(&a->cv, r, c, EL_NORMAL, GLYPH(GL_BLUR));
 		return;
 	}
 	k = ((k % 8) + 8) % 8;
 	if (mk[k])
-		put(a, r, c, EL_NORMAL, mk[k]);
+		canvas_put(&a->cv, r, c, EL_NORMAL, mk[k]);
 }
 
 static void shaft(gear_pic *a, int r, int c0, int c1)
 {
 	for (int c = c0; c <= c1; c++)
-		put(a, r, c, EL_FRAME, GLYPH(GL_BAR));
+		canvas_put(&a->cv, r, c, EL_FRAME, GLYPH(GL_BAR));
 }
 
 static void gearbox(gear_pic *a, int x, const char *name, char arrow)
 {
 	frame_box(a, BOX_TOP, x, BOX_BOT, x + GB_W - 1, EL_FRAME);
-	text(a, ROW_A + 1, x + 1, EL_NORMAL, name);
+	canvas_text(&a->cv, ROW_A + 1, x + 1, EL_NORMAL, name);
 	if (arrow)
-		put(a, ROW_A + 2, x + 2, EL_VALUE, arrow);
+		canvas_put(&a->cv, ROW_A + 2, x + 2, EL_VALUE, arrow);
 }
 
 /* The motor, its shaft, C1 and the supply's cable down to the wattmeter. */
@@ -190,32 +165,32 @@ static void draw_motor(gear_pic *a, double th, int blur)
 	char buf[48];
 
 	frame_box(a, BOX_TOP, 0, BOX_TOP + 2, MOTOR_W - 1, EL_FRAME);
-	text(a, ROW_A, 1, EL_NORMAL, "MOTOR");
-	put(a, ROW_A, MOTOR_W - 1, EL_FRAME, LOCAL(LG_TEE_L));
-	put(a, BOX_TOP + 2, 3, EL_FRAME, LOCAL(LG_TEE_DN));
+	canvas_text(&a->cv, ROW_A, 1, EL_NORMAL, "MOTOR");
+	canvas_put(&a->cv, ROW_A, MOTOR_W - 1, EL_FRAME, LOCAL(LG_TEE_L));
+	canvas_put(&a->cv, BOX_TOP + 2, 3, EL_FRAME, LOCAL(LG_TEE_DN));
 	for (int r = BOX_TOP + 3; r < INSTR; r++)
-		put(a, r, 3, EL_FRAME, GLYPH(GL_VLINE));
+		canvas_put(&a->cv, r, 3, EL_FRAME, GLYPH(GL_VLINE));
 	if (a->running && a->watts >= 1)
-		put(a, BOX_TOP + 4, 3, EL_VALUE, '^');
+		canvas_put(&a->cv, BOX_TOP + 4, 3, EL_VALUE, '^');
 	/* shaft, C1's halves (touching when closed) */
 	shaft(a, ROW_A, MOTOR_W, MOTOR_W + 1);
 	shaft_mark(a, ROW_A, MOTOR_W + 1, th, blur);
-	put(a, ROW_A, MOTOR_W + 2, EL_MASS, LOCAL(LG_FLANGE_L));
+	canvas_put(&a->cv, ROW_A, MOTOR_W + 2, EL_MASS, LOCAL(LG_FLANGE_L));
 	if (a->coupled) {
-		put(a, ROW_A, MOTOR_W + 3, EL_MASS, LOCAL(LG_FLANGE_R));
+		canvas_put(&a->cv, ROW_A, MOTOR_W + 3, EL_MASS, LOCAL(LG_FLANGE_R));
 		shaft(a, ROW_A, MOTOR_W + 4, MOTOR_W + 4);
 	} else {
-		put(a, ROW_A, MOTOR_W + 4, EL_MASS, LOCAL(LG_FLANGE_R));
+		canvas_put(&a->cv, ROW_A, MOTOR_W + 4, EL_MASS, LOCAL(LG_FLANGE_R));
 	}
-	text(a, ROW_A + 1, MOTOR_W + 2, EL_NORMAL, "C1");
+	canvas_text(&a->cv, ROW_A + 1, MOTOR_W + 2, EL_NORMAL, "C1");
 	if (!a->coupled)
-		text(a, ROW_A + 2, MOTOR_W, EL_NORMAL, "open");
+		canvas_text(&a->cv, ROW_A + 2, MOTOR_W, EL_NORMAL, "open");
 	snprintf(buf, sizeof buf, "variac %5.1f V", a->variac);
-	text(a, 0, 0, EL_NORMAL, buf);
+	canvas_text(&a->cv, 0, 0, EL_NORMAL, buf);
 	if (a->fuse)
-		text(a, 0, 16, EL_ERROR, "FUSE BLOWN");
+		canvas_text(&a->cv, 0, 16, EL_ERROR, "FUSE BLOWN");
 	else if (a->trimming)
-		text(a, 0, 16, EL_NORMAL, "trimming...");
+		canvas_text(&a->cv, 0, 16, EL_NORMAL, "trimming...");
 }
 
 /* The loop: the two shafts between the gearboxes, their marks, C2, and the
@@ -229,30 +204,30 @@ static void draw_loop(gear_pic *a, const gear_geom *g, double th, int blur)
 	gearbox(a, g->gx2, "G2", flow ? 'v' : 0);
 	shaft(a, ROW_A, x0, x1);
 	shaft(a, ROW_B, x0, x1);
-	put(a, ROW_A, g->gx1, EL_FRAME, LOCAL(LG_TEE_R));
-	put(a, ROW_A, g->gx1 + GB_W - 1, EL_FRAME, LOCAL(LG_TEE_L));
-	put(a, ROW_B, g->gx1 + GB_W - 1, EL_FRAME, LOCAL(LG_TEE_L));
-	put(a, ROW_A, g->gx2, EL_FRAME, LOCAL(LG_TEE_R));
-	put(a, ROW_B, g->gx2, EL_FRAME, LOCAL(LG_TEE_R));
+	canvas_put(&a->cv, ROW_A, g->gx1, EL_FRAME, LOCAL(LG_TEE_R));
+	canvas_put(&a->cv, ROW_A, g->gx1 + GB_W - 1, EL_FRAME, LOCAL(LG_TEE_L));
+	canvas_put(&a->cv, ROW_B, g->gx1 + GB_W - 1, EL_FRAME, LOCAL(LG_TEE_L));
+	canvas_put(&a->cv, ROW_A, g->gx2, EL_FRAME, LOCAL(LG_TEE_R));
+	canvas_put(&a->cv, ROW_B, g->gx2, EL_FRAME, LOCAL(LG_TEE_R));
 	if (flow)
 		for (int c = x0 + 4; c < x1; c += ARROW_EVERY) {
-			put(a, ROW_A, c, EL_VALUE, '>');
+			canvas_put(&a->cv, ROW_A, c, EL_VALUE, '>');
 			if (c < g->c2 - 1 || c > g->c2 + 2)
-				put(a, ROW_B, c, EL_VALUE, '<');
+				canvas_put(&a->cv, ROW_B, c, EL_VALUE, '<');
 		}
 	/* the gears mesh: the bottom shaft turns the other way */
 	shaft_mark(a, ROW_A, x0 + 1, th, blur);
 	shaft_mark(a, ROW_B, x0 + 1, -th, blur);
-	put(a, ROW_B, g->c2, EL_MASS, LOCAL(LG_FLANGE_L));
-	put(a, ROW_B, g->c2 + 1, EL_MASS, LOCAL(LG_FLANGE_R));
-	text(a, ROW_B - 1, g->c2, EL_NORMAL, "C2");
+	canvas_put(&a->cv, ROW_B, g->c2, EL_MASS, LOCAL(LG_FLANGE_L));
+	canvas_put(&a->cv, ROW_B, g->c2 + 1, EL_MASS, LOCAL(LG_FLANGE_R));
+	canvas_text(&a->cv, ROW_B - 1, g->c2, EL_NORMAL, "C2");
 	if (a->coupled) {
 		int mid = (x0 + x1) / 2;
 
 		snprintf(buf, sizeof buf, "P = %.2f kW", a->power / 1000);
-		text(a, ROW_A + 1, mid - (int)strlen(buf) / 2, EL_VALUE, buf);
+		canvas_text(&a->cv, ROW_A + 1, mid - (int)strlen(buf) / 2, EL_VALUE, buf);
 		if (flow)
-			text(a, ROW_A + 2, mid - 5, EL_NORMAL, "circulating");
+			canvas_text(&a->cv, ROW_A + 2, mid - 5, EL_NORMAL, "circulating");
 	}
 }
 
@@ -268,26 +243,26 @@ static void draw_c2(gear_pic *a, const gear_geom *g, double mass, double rod, do
 		return;
 	if (a->running || a->rpm >= 1) {
 		snprintf(buf, sizeof buf, "T = %.1f N m locked", torque);
-		text(a, r0, g->c2, EL_NORMAL, buf);
+		canvas_text(&a->cv, r0, g->c2, EL_NORMAL, buf);
 		return;
 	}
 	drop = (int)lround(ROD_L * tan(rod * M_PI / 180) / 2);
 	if (drop > ART_H - 2 - r0)
 		drop = ART_H - 2 - r0;
-	put(a, r0, c0, EL_FRAME, 'o');
+	canvas_put(&a->cv, r0, c0, EL_FRAME, 'o');
 	for (int i = 1; i <= ROD_L; i++) {
 		int r = r0 + (int)lround((double)i * drop / ROD_L);
 
-		put(a, r, c0 + i, EL_MASS, r != last ? GLYPH(GL_COIL_A) : GLYPH(GL_HLINE));
+		canvas_put(&a->cv, r, c0 + i, EL_MASS, r != last ? GLYPH(GL_COIL_A) : GLYPH(GL_HLINE));
 		last = r;
 	}
 	end = c0 + ROD_L;
 	for (int r = last + 1; r < ART_H - 1; r++)
-		put(a, r, end, EL_NORMAL, GLYPH(GL_VLINE));
+		canvas_put(&a->cv, r, end, EL_NORMAL, GLYPH(GL_VLINE));
 	snprintf(buf, sizeof buf, "[%gkg]", mass);
-	text(a, ART_H - 1, end - (int)strlen(buf) / 2, EL_MASS, buf);
+	canvas_text(&a->cv, ART_H - 1, end - (int)strlen(buf) / 2, EL_MASS, buf);
 	snprintf(buf, sizeof buf, "%g deg", rod);
-	text(a, r0, end + 2, EL_NORMAL, buf);
+	canvas_text(&a->cv, r0, end + 2, EL_NORMAL, buf);
 }
 
 /* The wattmeter, 0 to 500 W: what the mains supplies, under the motor. */
@@ -299,10 +274,10 @@ static void draw_wattmeter(gear_pic *a, const gear_geom *g)
 	char buf[32];
 
 	frame_box(a, INSTR, 0, INSTR + 3, mw - 1, EL_FRAME);
-	put(a, INSTR, 3, EL_FRAME, LOCAL(LG_TEE_UP));
+	canvas_put(&a->cv, INSTR, 3, EL_FRAME, LOCAL(LG_TEE_UP));
 	snprintf(buf, sizeof buf, " W = %3.0f W ", a->watts > 0 ? a->watts : 0);
-	text(a, INSTR, 4, EL_VALUE, buf);
-	put(a, INSTR + 1, 1, EL_NORMAL, '0');
+	canvas_text(&a->cv, INSTR, 4, EL_VALUE, buf);
+	canvas_put(&a->cv, INSTR + 1, 1, EL_NORMAL, '0');
 	for (int c = s0; c <= s1; c++) {
 		int i = c - s0, lg = LG_RULE;
 
@@ -314,20 +289,20 @@ static void draw_wattmeter(gear_pic *a, const gear_geom *g)
 			lg = LG_RULE_MID;
 		else if (i % per == 0)
 			lg = LG_RULE_TICK;
-		put(a, INSTR + 1, c, EL_NORMAL, LOCAL(lg));
+		canvas_put(&a->cv, INSTR + 1, c, EL_NORMAL, LOCAL(lg));
 	}
-	text(a, INSTR + 1, s1 + 1, EL_NORMAL, "500");
-	put(a, INSTR + 3, pc, EL_FRAME, 'o');
-	put(a, INSTR + 2, stop + 1, EL_FRAME, LOCAL(LG_STOP));
+	canvas_text(&a->cv, INSTR + 1, s1 + 1, EL_NORMAL, "500");
+	canvas_put(&a->cv, INSTR + 3, pc, EL_FRAME, 'o');
+	canvas_put(&a->cv, INSTR + 2, stop + 1, EL_FRAME, LOCAL(LG_STOP));
 	if (f < 0)
 		f = 0;
 	tc = s0 + (int)lround(f * g->span);
 	if (tc > stop)
 		tc = stop;
-	put(a, INSTR + 2, tc, EL_VALUE,
-	    tc < pc - 1   ? GLYPH(GL_COIL_A)
-	    : tc > pc + 1 ? GLYPH(GL_COIL_B)
-			  : GLYPH(GL_VLINE));
+	canvas_put(&a->cv, INSTR + 2, tc, EL_VALUE,
+		   tc < pc - 1   ? GLYPH(GL_COIL_A)
+		   : tc > pc + 1 ? GLYPH(GL_COIL_B)
+				 : GLYPH(GL_VLINE));
 }
 
 /* The hand tachometer and the gear case's thermometer. */
@@ -335,13 +310,13 @@ static void draw_right(gear_pic *a, const gear_geom *g)
 {
 	char buf[32];
 
-	text(a, INSTR, g->rx, EL_NORMAL, "tachometer");
+	canvas_text(&a->cv, INSTR, g->rx, EL_NORMAL, "tachometer");
 	snprintf(buf, sizeof buf, "%5.0f", a->rpm < 0.5 ? 0 : a->rpm);
-	text(a, INSTR + 1, g->rx, EL_FRAME, "[");
-	text(a, INSTR + 1, g->rx + 1, EL_VALUE, buf);
-	text(a, INSTR + 1, g->rx + 6, EL_FRAME, "]rev/min");
+	canvas_text(&a->cv, INSTR + 1, g->rx, EL_FRAME, "[");
+	canvas_text(&a->cv, INSTR + 1, g->rx + 1, EL_VALUE, buf);
+	canvas_text(&a->cv, INSTR + 1, g->rx + 6, EL_FRAME, "]rev/min");
 	snprintf(buf, sizeof buf, "oil %5.1f degC", a->oil);
-	text(a, INSTR + 2, g->rx, EL_NORMAL, buf);
+	canvas_text(&a->cv, INSTR + 2, g->rx, EL_NORMAL, buf);
 }
 
 /* Takes the instruments' readings a few times a second. */
@@ -370,23 +345,21 @@ static void compose(gear_pic *a, const lab_view *v, const art_clock *clk)
 {
 	const double *art = v->art;
 	double th = art[GEAR_ART_ANGLE];
-	int blur = !clk->paused && art[GEAR_ART_RPM] / 60 * clk->scale > clk->fps / 4.0;
+	int blur = art_too_fast(clk, art[GEAR_ART_RPM] / 60);
 	gear_geom g;
 
-	for (int r = 0; r < ART_H; r++)
-		for (int c = 0; c < a->dw; c++)
-			a->now[r][c] = BLANK;
+	canvas_clear(&a->cv);
 	sample_meter(a, art, clk->fps);
 	/* Couplings are drawn from the sample, like the rest, so C1 does not
 	 * close a frame before the arrows and the power appear. */
 	if (a->coupled)
 		a->loop_th = th;
 	g.gx1 = MOTOR_W + 5;
-	g.gx2 = a->dw - GB_W;
-	g.span = a->dw >= 70 ? 20 : 10;
+	g.gx2 = a->cv.dw - GB_W;
+	g.span = a->cv.dw >= 70 ? 20 : 10;
 	g.mw = g.span + 8;
 	g.c2 = g.mw + 3;
-	g.rx = a->dw - RIGHT_W;
+	g.rx = a->cv.dw - RIGHT_W;
 	draw_motor(a, th, blur);
 	draw_loop(a, &g, a->loop_th, blur && a->coupled);
 	draw_c2(a, &g, art[GEAR_ART_MASS], art[GEAR_ART_ROD], a->torque);
@@ -396,67 +369,36 @@ static void compose(gear_pic *a, const lab_view *v, const art_clock *clk)
 
 static void *art_create(void)
 {
-	return xcalloc(1, sizeof(gear_pic));
-}
+	gear_pic *a = xcalloc(1, sizeof *a);
 
-static void art_destroy(void *p)
-{
-	free(p);
+	a->cv.local_utf8 = lg_utf8;
+	a->cv.local_ascii = lg_ascii;
+	return a;
 }
 
 static void art_place(void *p, int y, int x, int h, int w)
 {
 	gear_pic *a = p;
 
-	a->y = y;
-	a->x = x;
-	a->h = h;
-	a->w = w;
 	/* a column clear of the controls' rule */
-	a->dw = w - 1 > ART_MAX_W ? ART_MAX_W : w - 1;
-	a->ox = (w - 1 - a->dw) / 2;
-	a->oy = h > ART_H ? (h - ART_H) / 2 : 0;
-	a->valid = 0;
-}
-
-static const char *code_text(unsigned code, char ch[2])
-{
-	if (code >= 192)
-		return (screen.utf8 ? lg_utf8 : lg_ascii)[code - 192];
-	if (code >= 128)
-		return screen_glyph((enum screen_glyph)(code - 128));
-	ch[0] = (char)code;
-	ch[1] = '\0';
-	return ch;
+	canvas_place(&a->cv, y, x, h, w - 1);
 }
 
 static void art_draw(void *p, const lab_view *v, const art_clock *clk)
 {
 	gear_pic *a = p;
 
-	if (a->dw < ART_MIN_W || a->h < ART_H)
+	if (a->cv.dw < ART_MIN_W || a->cv.h < ART_H)
 		return;
 	compose(a, v, clk);
 	a->frame++;
-	for (int r = 0; r < ART_H; r++)
-		for (int c = 0; c < a->dw; c++) {
-			cell k = a->now[r][c];
-			char ch[2];
-
-			if (a->valid && k == a->shown[r][c])
-				continue;
-			attrset(screen_attr((enum screen_el)(k >> 8)));
-			mvaddstr(a->y + a->oy + r, a->x + a->ox + c, code_text(k & 0xff, ch));
-			a->shown[r][c] = k;
-		}
-	attrset(A_NORMAL);
-	a->valid = 1;
+	canvas_flush(&a->cv);
 }
 
 const tui_art_ops gear_art_ops = {
 	.lab_id = "gear",
 	.create = art_create,
-	.destroy = art_destroy,
+	.destroy = free, /* the state is one allocation */
 	.place = art_place,
 	.draw = art_draw,
 };
