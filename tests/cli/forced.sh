@@ -93,10 +93,7 @@ set speed 1400; wait 12; record
 set speed 1500; wait 12; record
 X
 if [ -f "$MAN" ]; then
-	awk '/^\.Pa sweep\.txt :$/ { f = 1; next }
-	     f && /^\.Bd/ { g = 1; next }
-	     g && /^\.Ed/ { exit }
-	     g { print }' "$MAN" >man-sweep.txt
+	man_example sweep.txt "$MAN" >man-sweep.txt
 	ok "the script is the man page's example" cmp -s sweep.txt man-sweep.txt
 	ok "the man page runs it as this test does" \
 		grep -q '^\$ benchtop run forced -f sweep.txt -o forced.bts$' "$MAN"

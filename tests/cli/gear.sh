@@ -84,10 +84,7 @@ trim 1800; record
 stop
 X
 if [ -f "$MAN" ]; then
-	awk '/^\.Pa procedure\.txt :$/ { f = 1; next }
-	     f && /^\.Bd/ { g = 1; next }
-	     g && /^\.Ed/ { exit }
-	     g { print }' "$MAN" >man-procedure.txt
+	man_example procedure.txt "$MAN" >man-procedure.txt
 	ok "the script is the man page's example" cmp -s procedure.txt man-procedure.txt
 	ok "the man page runs it as this test does" \
 		grep -q '^\$ benchtop run gear -f procedure.txt -o gear.bts$' "$MAN"

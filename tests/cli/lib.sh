@@ -16,4 +16,12 @@ ok() {
 	shift
 	if "$@"; then pass "$desc"; else fail "$desc"; fi
 }
+# man_example NAME MAN: the example script the man page MAN shows as NAME
+# (the display after its ".Pa NAME :" line).
+man_example() {
+	awk -v pa=".Pa $1 :" '$0 == pa { f = 1; next }
+	     f && /^\.Bd/ { g = 1; next }
+	     g && /^\.Ed/ { exit }
+	     g { print }' "$2"
+}
 finish() { [ "$failures" -eq 0 ]; }

@@ -3,27 +3,13 @@
 # a voltmeter bent by over-range near resonance and repaired, the ASCII
 # form, and q giving the terminal back.
 . "$(dirname "$0")/lib.sh"
-if ! command -v tmux >/dev/null; then
-	fail "tmux is not installed (make deps installs it)"
+have_tmux || {
 	finish
 	exit
-fi
-
-# on_screen PATTERN [SECONDS]: 0 when an extended regex matches a line of
-# the screen within SECONDS (5).
-on_screen() {
-	n=$((${2:-5} * 20))
-	while [ "$n" -gt 0 ]; do
-		screen | grep -Eq -- "$1" && return 0
-		sleep 0.05
-		n=$((n - 1))
-	done
-	return 1
 }
 
 # The bench in a shell that keeps the terminal's modes before and after.
-rm -f "$T/status" "$T/sh.pid"
-start "sh -c 'echo \$\$ >$T/sh.pid; stty -a >$T/stty-before.txt; env $BT_ENV $BENCHTOP --new forced; echo \$? >$T/status; stty -a >$T/stty.txt; echo EXITED; sleep 30'"
+bench_stty --new forced
 
 check "the title names the forced-vibration bench" wait_for "forced: Forced vibration"
 check "the controls list speed" on_screen 'speed +100 rev/min'
@@ -61,11 +47,7 @@ sleep 1.5
 check "and stays gone on a safe range" sh -c "! tmux -L $SOCK capture-pane -p | grep -q 'DAMAGED'"
 check "the meter reads again" on_screen 'meter +[0-9.]+ V'
 
-tmx send-keys q
-check "q quits" wait_for "EXITED"
-check "with status 0" grep -qx 0 "$T/status"
-check "the terminal modes are as they were" sh -c "diff -q $T/stty-before.txt $T/stty.txt >/dev/null"
-check "and the screen is the shell's again" wait_gone "controls (:set NAME VALUE)" 2
+quit_gives_terminal_back
 
 # Outside a UTF-8 locale the bench is pure ASCII.
 BT_ENV="$BT_ENV LANG=C LC_ALL=C"

@@ -4,27 +4,13 @@
 # power in kW against the wattmeter's watts, the ASCII form, and q giving
 # the terminal back.
 . "$(dirname "$0")/lib.sh"
-if ! command -v tmux >/dev/null; then
-	fail "tmux is not installed (make deps installs it)"
+have_tmux || {
 	finish
 	exit
-fi
-
-# on_screen PATTERN [SECONDS]: 0 when an extended regex matches a line of
-# the screen within SECONDS (5).
-on_screen() {
-	n=$((${2:-5} * 20))
-	while [ "$n" -gt 0 ]; do
-		screen | grep -Eq -- "$1" && return 0
-		sleep 0.05
-		n=$((n - 1))
-	done
-	return 1
 }
 
 # The bench in a shell that keeps the terminal's modes before and after.
-rm -f "$T/status" "$T/sh.pid"
-start "sh -c 'echo \$\$ >$T/sh.pid; stty -a >$T/stty-before.txt; env $BT_ENV $BENCHTOP --new gear; echo \$? >$T/status; stty -a >$T/stty.txt; echo EXITED; sleep 30'"
+bench_stty --new gear
 
 check "the title names the gear-train bench" wait_for "gear: Gear train efficiency"
 check "the controls list the variac" on_screen 'variac +0 V'
@@ -67,11 +53,7 @@ check "while the wattmeter reads watts" on_screen 'W = +[0-9]+ W'
 check "the power is over a kilowatt at 1200 rev/min" on_screen 'P = [1-9]\.[0-9]{2} kW' 15
 check "and arrows go round the loop" sh -c "tmux -L $SOCK capture-pane -p | grep -q 'circulating' && tmux -L $SOCK capture-pane -p | grep -q '>═══>'"
 
-tmx send-keys q
-check "q quits" wait_for "EXITED"
-check "with status 0" grep -qx 0 "$T/status"
-check "the terminal modes are as they were" sh -c "diff -q $T/stty-before.txt $T/stty.txt >/dev/null"
-check "and the screen is the shell's again" wait_gone "controls (:set NAME VALUE)" 2
+quit_gives_terminal_back
 
 # Outside a UTF-8 locale the bench is pure ASCII.
 BT_ENV="$BT_ENV LANG=C LC_ALL=C"

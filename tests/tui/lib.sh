@@ -24,6 +24,13 @@ AUTOSAVE=$XDG_DATA_HOME/benchtop/autosave-free.bts
 
 tmx() { tmux -L "$SOCK" -f /dev/null "$@"; }
 
+# have_tmux: 0 when tmux is installed; a FAIL line when it is not.
+have_tmux() {
+	command -v tmux >/dev/null && return 0
+	fail "tmux is not installed (make deps installs it)"
+	return 1
+}
+
 # start COMMAND: runs COMMAND in a new 80x24 session, the only one. A
 # server just killed may still hold the socket for a moment: try again.
 start() {
@@ -43,6 +50,14 @@ start() {
 bench() {
 	rm -f "$T/status" "$T/sh.pid"
 	start "sh -c 'echo \$\$ >$T/sh.pid; env $BT_ENV $BENCHTOP $*; echo \$? >$T/status; sleep 60'"
+}
+
+# bench_stty [ARGS]: bench ARGS, in a shell that also keeps the terminal's
+# modes from before ($T/stty-before.txt) and after ($T/stty.txt) and says
+# EXITED at the end, for quit_gives_terminal_back.
+bench_stty() {
+	rm -f "$T/status" "$T/sh.pid"
+	start "sh -c 'echo \$\$ >$T/sh.pid; stty -a >$T/stty-before.txt; env $BT_ENV $BENCHTOP $*; echo \$? >$T/status; stty -a >$T/stty.txt; echo EXITED; sleep 30'"
 }
 
 # bench_pid: the benchtop process bench started.
@@ -66,6 +81,18 @@ wait_for() {
 	n=$((${2:-5} * 20))
 	while [ "$n" -gt 0 ]; do
 		screen | grep -qF -- "$1" && return 0
+		sleep 0.05
+		n=$((n - 1))
+	done
+	return 1
+}
+
+# on_screen PATTERN [SECONDS]: 0 when an extended regex matches a line of
+# the screen within SECONDS (5).
+on_screen() {
+	n=$((${2:-5} * 20))
+	while [ "$n" -gt 0 ]; do
+		screen | grep -Eq -- "$1" && return 0
 		sleep 0.05
 		n=$((n - 1))
 	done
@@ -114,4 +141,14 @@ check() {
 		fail "$desc"
 		screen | sed 's/^/    | /'
 	fi
+}
+
+# quit_gives_terminal_back: q to a bench started by bench_stty, and the
+# checks that it ended with status 0 and left the terminal as it found it.
+quit_gives_terminal_back() {
+	tmx send-keys q
+	check "q quits" wait_for "EXITED"
+	check "with status 0" grep -qx 0 "$T/status"
+	check "the terminal modes are as they were" sh -c "diff -q $T/stty-before.txt $T/stty.txt >/dev/null"
+	check "and the screen is the shell's again" wait_gone "controls (:set NAME VALUE)" 2
 }

@@ -2,11 +2,10 @@
 # screen, autosaves it from then on, and keeps an unrelated autosave; `save`
 # on the command line writes a file through the engine.
 . "$(dirname "$0")/lib.sh"
-if ! command -v tmux >/dev/null; then
-	fail "tmux is not installed (make deps installs it)"
+have_tmux || {
 	finish
 	exit
-fi
+}
 
 "$BENCHTOP" run free -e 'release 10; wait 1.5; record first' -o "$T/saved.bts" >/dev/null
 # an autosave of some other session, which must not be lost

@@ -13,38 +13,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../../engine/bench.h"
 #include "../../labs/forced.h"
 #include "../../saves/session_file.h"
-#include "check.h"
-
-static eng_bench *new_bench(unsigned long seed)
-{
-	char *cause = NULL;
-	eng_bench *b = bench_new(&lab_forced, seed, &cause);
-
-	if (!b) {
-		printf("FAIL: bench_new: %s\n", cause);
-		exit(1);
-	}
-	return b;
-}
-
-static int run(eng_bench *b, const char *script, char **err)
-{
-	strbuf out;
-	int rc;
-
-	sb_init(&out);
-	rc = bench_run_text(b, "test", script, 1, &out, err);
-	sb_free(&out);
-	return rc;
-}
-
-static const lab_reading *last(const eng_bench *b)
-{
-	return b->sess->nreadings ? b->sess->readings[b->sess->nreadings - 1] : NULL;
-}
+#include "bench_check.h"
 
 /* Closed form at the pickup for the default rig with damper c. */
 static void closed_form(double c, double speed_rpm, double *amp_mm, double *lag_deg)
@@ -81,7 +52,7 @@ static void test_steady_state(void)
 	} oils[] = { { "none", 4.75 }, { "tellus", 4.75 + 236 * 0.06 }, { "vitrea", 4.75 + 236 * 0.25 } };
 
 	for (size_t o = 0; o < 3; o++) {
-		eng_bench *b = new_bench(1);
+		eng_bench *b = new_bench(&lab_forced, 1);
 		char *err = NULL, *s;
 		double worst_a = 0, worst_p = 0;
 		int n = 0, ok = 1;
@@ -125,7 +96,7 @@ static void test_steady_state(void)
 
 static void test_disp_mode(void)
 {
-	eng_bench *b = new_bench(1);
+	eng_bench *b = new_bench(&lab_forced, 1);
 	char *err = NULL;
 	double want_a, want_p;
 
@@ -141,7 +112,7 @@ static void test_disp_mode(void)
 /* A reading straight after a speed step is not the steady one. */
 static void test_transient(void)
 {
-	eng_bench *b = new_bench(1);
+	eng_bench *b = new_bench(&lab_forced, 1);
 	char *err = NULL;
 	double early, settled;
 
@@ -155,7 +126,7 @@ static void test_transient(void)
 	      100 * fabs(early / settled - 1));
 	bench_free(b);
 	/* with noise and the motor's lag the same holds */
-	b = new_bench(2);
+	b = new_bench(&lab_forced, 2);
 	run(b, "set gain 1; set range 10; set speed 600; start; wait 40; "
 	       "set speed 700; wait 1.5; record; wait 40; record",
 	    &err);
@@ -168,7 +139,7 @@ static void test_transient(void)
 
 static void test_overload(void)
 {
-	eng_bench *b = new_bench(3);
+	eng_bench *b = new_bench(&lab_forced, 3);
 	char *err = NULL;
 	const lab_reading *r;
 
@@ -188,24 +159,9 @@ static void test_overload(void)
 	bench_free(b);
 }
 
-static void refuse(eng_bench *b, const char *stmt, const char *want)
-{
-	strbuf out;
-	char *err = NULL;
-	size_t before = b->sess->nlog;
-	int rc;
-
-	sb_init(&out);
-	rc = bench_exec(b, stmt, &out, &err);
-	check(rc == -1 && err && strstr(err, want) && b->sess->nlog == before,
-	      "'%s' is refused naming '%s' (%s)", stmt, want, err ? err : "accepted");
-	free(err);
-	sb_free(&out);
-}
-
 static void test_refusals_and_states(void)
 {
-	eng_bench *b = new_bench(1);
+	eng_bench *b = new_bench(&lab_forced, 1);
 	strbuf out;
 	char *err = NULL;
 
@@ -237,7 +193,7 @@ static void test_determinism(void)
 	static const char script[] = "set gain 10; set range 3; start; strobe on\n"
 				     "set speed 600; wait 15; record; set speed 700; wait 15; record\n"
 				     "set oil tellus; set speed 650; wait 10; record\n";
-	eng_bench *a = new_bench(9), *b = new_bench(9), *r;
+	eng_bench *a = new_bench(&lab_forced, 9), *b = new_bench(&lab_forced, 9), *r;
 	char *err = NULL;
 	strbuf ta, tb, tr;
 

@@ -24,7 +24,7 @@
 
 #include "../engine/session.h"
 #include "../labs/forced.h"
-#include "check.h"
+#include "bench_check.h"
 
 int forced_analyze(const struct eng_session *s, int json, strbuf *out, char **cause);
 
@@ -180,56 +180,7 @@ static eng_session *build(int flags, double noise, unsigned long seed)
 
 static char *analyze(const eng_session *s, int json)
 {
-	strbuf out;
-	char *cause = NULL;
-	int rc;
-
-	sb_init(&out);
-	rc = forced_analyze(s, json, &out, &cause);
-	if (rc != 0)
-		printf("FAIL: forced_analyze returned %d: %s\n", rc, cause ? cause : "?");
-	free(cause);
-	return sb_take(&out);
-}
-
-/* The number after the n-th (from 0) "key": in a JSON text; NAN for null. */
-static double jnum(const char *json, const char *key, int n)
-{
-	char pat[64];
-	const char *p = json;
-
-	snprintf(pat, sizeof pat, "\"%s\":", key);
-	for (int i = 0; i <= n; i++) {
-		p = strstr(p, pat);
-		if (!p)
-			return NAN;
-		p += strlen(pat);
-	}
-	if (strncmp(p, "null", 4) == 0)
-		return NAN;
-	return strtod(p, NULL);
-}
-
-/* The string after the n-th "key":, copied into buf; "" when absent. */
-static const char *jstr(const char *json, const char *key, int n, char *buf, size_t size)
-{
-	char pat[64];
-	const char *p = json, *e;
-
-	buf[0] = '\0';
-	snprintf(pat, sizeof pat, "\"%s\":\"", key);
-	for (int i = 0; i <= n; i++) {
-		p = strstr(p, pat);
-		if (!p)
-			return buf;
-		p += strlen(pat);
-	}
-	e = strchr(p, '"');
-	if (e && (size_t)(e - p) < size) {
-		memcpy(buf, p, (size_t)(e - p));
-		buf[e - p] = '\0';
-	}
-	return buf;
+	return run_analysis(forced_analyze, "forced_analyze", s, json);
 }
 
 static size_t count(const char *text, const char *what)
@@ -239,23 +190,6 @@ static size_t count(const char *text, const char *what)
 	for (const char *p = strstr(text, what); p; p = strstr(p + 1, what))
 		n++;
 	return n;
-}
-
-static size_t longest_line(const char *text)
-{
-	size_t w = 0;
-
-	for (const char *p = text; *p;) {
-		const char *e = strchr(p, '\n');
-		size_t n = e ? (size_t)(e - p) : strlen(p);
-
-		if (n > w)
-			w = n;
-		if (!e)
-			break;
-		p = e + 1;
-	}
-	return w;
 }
 
 static void test_omega_n(int flags, const char *how)

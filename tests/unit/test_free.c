@@ -17,53 +17,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../../engine/bench.h"
 #include "../../labs/free.h"
 #include "../../saves/session_file.h"
-#include "check.h"
-
-static eng_bench *new_bench(unsigned long seed)
-{
-	char *cause = NULL;
-	eng_bench *b = bench_new(&lab_free, seed, &cause);
-
-	if (!b) {
-		printf("FAIL: bench_new: %s\n", cause);
-		exit(1);
-	}
-	return b;
-}
-
-/* Runs a script; returns its output (caller frees) or NULL on error. */
-static char *run(eng_bench *b, const char *script, char **err)
-{
-	strbuf out;
-
-	sb_init(&out);
-	if (bench_run_text(b, "test", script, 1, &out, err)) {
-		sb_free(&out);
-		return NULL;
-	}
-	return sb_take(&out);
-}
-
-/* The number after the n-th (from 0) "key": in a JSON text. */
-static double jnum(const char *json, const char *key, int n)
-{
-	char pat[64];
-	const char *p = json;
-
-	snprintf(pat, sizeof pat, "\"%s\":", key);
-	for (int i = 0; i <= n; i++) {
-		p = strstr(p, pat);
-		if (!p)
-			return NAN;
-		p += strlen(pat);
-	}
-	if (strncmp(p, "null", 4) == 0)
-		return NAN;
-	return strtod(p, NULL);
-}
+#include "bench_check.h"
 
 typedef struct rig {
 	double K, a, b, M, L, mbar, mstylus, mspring, c, drum;
@@ -90,8 +46,8 @@ static char *rig_script(const rig *r, double release)
 /* Runs one rig ideal and compares the analysis with the closed form. */
 static int ideal_case(const rig *r, const char *name, double tol)
 {
-	eng_bench *b = new_bench(3);
-	char *err = NULL, *script = rig_script(r, 10), *out = run(b, script, &err), *json;
+	eng_bench *b = new_bench(&lab_free, 3);
+	char *err = NULL, *script = rig_script(r, 10), *out = run_output(b, script, &err), *json;
 	double I = rig_inertia(r), ka2 = r->K * r->a * r->a;
 	double wn = sqrt(ka2 / I), zeta = r->c / (2 * sqrt(ka2 * I)), wd = wn * sqrt(1 - zeta * zeta);
 	int ok = 1;
@@ -102,7 +58,7 @@ static int ideal_case(const rig *r, const char *name, double tol)
 		bench_free(b);
 		return 0;
 	}
-	json = run(b, "analyze --json", &err);
+	json = run_output(b, "analyze --json", &err);
 	ok &= check_rel(jnum(json, "omega_d", 0), wd, tol, "%s: omega_d", name);
 	ok &= check_rel(jnum(json, "zeta", 0), zeta, tol, "%s: zeta (%.4f)", name, zeta);
 	ok &= check_rel(jnum(json, "omega_n", 0), wn, tol, "%s: omega_n", name);
@@ -135,9 +91,9 @@ static void test_ideal_corners(void)
 		ideal_case(&cases[i].r, cases[i].name, 0.005);
 	{
 		/* No damping at all: nothing to be relative to, so absolute. */
-		eng_bench *b = new_bench(3);
-		char *err = NULL, *out = run(b, "set ideal 1; set Tf 0; set c 0; release 10; wait 6.5; "
-					       "record; analyze --json", &err);
+		eng_bench *b = new_bench(&lab_free, 3);
+		char *err = NULL, *out = run_output(b, "set ideal 1; set Tf 0; set c 0; release 10; "
+						      "wait 6.5; record; analyze --json", &err);
 
 		check(out && fabs(jnum(out, "zeta", 0)) < 2e-5, "c 0: zeta %.2g is zero to 2e-5",
 		      out ? jnum(out, "zeta", 0) : NAN);
@@ -197,15 +153,15 @@ static void test_ideal_random(void)
 static void test_noisy(void)
 {
 	for (unsigned long seed = 1; seed <= 5; seed++) {
-		eng_bench *b = new_bench(seed);
+		eng_bench *b = new_bench(&lab_free, seed);
 		char *err = NULL, *out, *json;
 		rig r = { 2000, 0.5, 0.6, 0.4, 0.75, 1.77, 0.05, 0.15, 0.22, 50 };
 		double I = rig_inertia(&r), ka2 = r.K * r.a * r.a;
 		double wn = sqrt(ka2 / I), zeta = r.c / (2 * sqrt(ka2 * I));
 
-		out = run(b, "set Tf 0; set M 0.4; release 15; wait 7; record", &err);
+		out = run_output(b, "set Tf 0; set M 0.4; release 15; wait 7; record", &err);
 		check(out != NULL, "noisy run (seed %lu) %s", seed, err ? err : "");
-		json = run(b, "analyze --json", &err);
+		json = run_output(b, "analyze --json", &err);
 		check_rel(jnum(json, "omega_d", 0), wn * sqrt(1 - zeta * zeta), 0.015,
 			  "noise on, seed %lu: omega_d within 1.5%%", seed);
 		check_rel(jnum(json, "omega_n", 0), wn, 0.015, "noise on, seed %lu: omega_n within 1.5%%",
@@ -222,9 +178,9 @@ static void test_noisy(void)
 static void test_coulomb(void)
 {
 	for (int ideal = 0; ideal <= 1; ideal++) {
-		eng_bench *b = new_bench(11);
+		eng_bench *b = new_bench(&lab_free, 11);
 		char *err = NULL, *script = xasprintf("set ideal %d; release 15; wait 7; record", ideal);
-		char *out = run(b, script, &err), *json = run(b, "analyze --json", &err);
+		char *out = run_output(b, script, &err), *json = run_output(b, "analyze --json", &err);
 		double zl = jnum(json, "zeta_large_amplitude", 0), zs = jnum(json, "zeta_small_amplitude", 0);
 
 		check(out && zl > 0 && zs > 1.3 * zl,
@@ -239,12 +195,12 @@ static void test_coulomb(void)
 
 static void test_dead_band(void)
 {
-	eng_bench *b = new_bench(1);
-	char *err = NULL, *out = run(b, "set noise 0; set Tf 0.5; release 0.5; wait 1", &err);
+	eng_bench *b = new_bench(&lab_free, 1);
+	char *err = NULL, *out = run_output(b, "set noise 0; set Tf 0.5; release 0.5; wait 1", &err);
 
 	check(out && strstr(out, "friction holds it"), "a pull-down inside the dead band stays put");
 	free(out);
-	out = run(b, "record", &err);
+	out = run_output(b, "record", &err);
 	check(out && strstr(out, "tip +0.50 mm"), "and the stylus is still at +0.50 mm");
 	free(out);
 	bench_free(b);
@@ -253,7 +209,7 @@ static void test_dead_band(void)
 static void test_spring(void)
 {
 	for (int ideal = 0; ideal <= 1; ideal++) {
-		eng_bench *b = new_bench(5);
+		eng_bench *b = new_bench(&lab_free, 5);
 		strbuf s;
 		char *err = NULL, *out, *json;
 
@@ -261,8 +217,8 @@ static void test_spring(void)
 		sb_printf(&s, "set ideal %d; set K 3500\n", ideal);
 		for (int i = 1; i <= 10; i++)
 			sb_printf(&s, "hang %.1f; record\n", 0.5 * i);
-		out = run(b, s.s, &err);
-		json = run(b, "analyze --json", &err);
+		out = run_output(b, s.s, &err);
+		json = run_output(b, "analyze --json", &err);
 		check(out != NULL, "spring test script runs");
 		check_rel(jnum(json, "K", 0), 3500, ideal ? 1e-9 : 0.03,
 			  "spring test (ideal %d): K from the least-squares line", ideal);
@@ -274,54 +230,49 @@ static void test_spring(void)
 	}
 }
 
-static void refuse(eng_bench *b, const char *stmt, const char *want)
+/* Here the label says in full what refuse() checks. */
+static void refuse_in_full(eng_bench *b, const char *stmt, const char *want)
 {
-	strbuf out;
 	char *err = NULL;
-	size_t before = b->sess->nlog;
-	int rc;
+	int ok = refused(b, stmt, want, &err);
 
-	sb_init(&out);
-	rc = bench_exec(b, stmt, &out, &err);
-	check(rc == -1 && err && strstr(err, want) && b->sess->nlog == before,
-	      "'%s' is refused with a message naming '%s' and nothing logged (%s)", stmt, want,
+	check(ok, "'%s' is refused with a message naming '%s' and nothing logged (%s)", stmt, want,
 	      err ? err : "no error");
 	free(err);
-	sb_free(&out);
 }
 
 static void test_refusals(void)
 {
-	eng_bench *b = new_bench(1);
+	eng_bench *b = new_bench(&lab_free, 1);
 	char *err = NULL, *out;
 
-	refuse(b, "set K 99999", "200 to 20000");
-	refuse(b, "set K nan", "number");
-	refuse(b, "set K inf", "number");
-	refuse(b, "set K 1e999", "number");
-	refuse(b, "set K abc", "number");
-	refuse(b, "set K", "usage");
-	refuse(b, "set noise 2", "0 or 1");
-	refuse(b, "set a 1.0", "beyond L");
-	refuse(b, "set Q 3", "unknown parameter");
-	refuse(b, "release 0", "release takes");
-	refuse(b, "release 200", "release takes");
-	refuse(b, "release x", "number");
-	refuse(b, "hang 9", "0 to 5");
-	refuse(b, "wait -1", "0 to");
-	refuse(b, "frobnicate", "unknown command");
-	refuse(b, "record \"open", "quote");
-	out = run(b, "get K; get a", &err);
+	refuse_in_full(b, "set K 99999", "200 to 20000");
+	refuse_in_full(b, "set K nan", "number");
+	refuse_in_full(b, "set K inf", "number");
+	refuse_in_full(b, "set K 1e999", "number");
+	refuse_in_full(b, "set K abc", "number");
+	refuse_in_full(b, "set K", "usage");
+	refuse_in_full(b, "set noise 2", "0 or 1");
+	refuse_in_full(b, "set a 1.0", "beyond L");
+	refuse_in_full(b, "set Q 3", "unknown parameter");
+	refuse_in_full(b, "release 0", "release takes");
+	refuse_in_full(b, "release 200", "release takes");
+	refuse_in_full(b, "release x", "number");
+	refuse_in_full(b, "hang 9", "0 to 5");
+	refuse_in_full(b, "wait -1", "0 to");
+	refuse_in_full(b, "frobnicate", "unknown command");
+	refuse_in_full(b, "record \"open", "quote");
+	out = run_output(b, "get K; get a", &err);
 	check(out && strstr(out, "K = 2000 N/m") && strstr(out, "a = 0.5 m"),
 	      "after the refusals K and a are as before");
 	free(out);
 	/* a script stops at its first bad line and names it */
-	out = run(b, "set M 0.2\nset M 0.4; set M -1\nset M 0.6", &err);
+	out = run_output(b, "set M 0.2\nset M 0.4; set M -1\nset M 0.6", &err);
 	check(!out && err && strncmp(err, "test:2: ", 8) == 0, "bad line reported as SOURCE:LINE (%s)",
 	      err);
 	free(err);
 	err = NULL;
-	out = run(b, "get M", &err);
+	out = run_output(b, "get M", &err);
 	check(out && strstr(out, "M = 0.4 kg"), "statements before the bad one took effect");
 	free(out);
 	bench_free(b);
@@ -342,8 +293,10 @@ static const char demo[] = "hang 1; record; hang 2; record; hang 0\n"
 
 static void test_determinism(void)
 {
-	eng_bench *a = new_bench(77), *b = new_bench(77), *c = new_bench(78), *r;
-	char *err = NULL, *oa = run(a, demo, &err), *ob = run(b, demo, &err), *oc = run(c, demo, &err);
+	eng_bench *a = new_bench(&lab_free, 77), *b = new_bench(&lab_free, 77);
+	eng_bench *c = new_bench(&lab_free, 78), *r;
+	char *err = NULL, *oa = run_output(a, demo, &err), *ob = run_output(b, demo, &err);
+	char *oc = run_output(c, demo, &err);
 	char *ta = session_text(a), *tb = session_text(b), *tc = session_text(c), *tr;
 
 	check(oa && ob && strcmp(oa, ob) == 0, "same script and seed: identical output");

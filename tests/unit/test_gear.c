@@ -9,33 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../../engine/bench.h"
 #include "../../labs/gear.h"
 #include "../../saves/session_file.h"
-#include "check.h"
-
-static eng_bench *new_bench(unsigned long seed)
-{
-	char *cause = NULL;
-	eng_bench *b = bench_new(&lab_gear, seed, &cause);
-
-	if (!b) {
-		printf("FAIL: bench_new: %s\n", cause);
-		exit(1);
-	}
-	return b;
-}
-
-static int run(eng_bench *b, const char *script, char **err)
-{
-	strbuf out;
-	int rc;
-
-	sb_init(&out);
-	rc = bench_run_text(b, "test", script, 1, &out, err);
-	sb_free(&out);
-	return rc;
-}
+#include "bench_check.h"
 
 /* The manual's procedure: motor alone at 800 ... 1800, then each mass. */
 static char *procedure(const char *head, const char *settle)
@@ -62,7 +38,7 @@ static double target_of(size_t i)
 
 static void test_procedure(unsigned long seed)
 {
-	eng_bench *b = new_bench(seed);
+	eng_bench *b = new_bench(&lab_gear, seed);
 	char *err = NULL, *script = procedure("# defaults", "");
 	double worst = 0, ratio_min = 1e9;
 	int rc = run(b, script, &err);
@@ -94,7 +70,7 @@ static void test_procedure(unsigned long seed)
  * its pointer (1 s) has settled on the trimmed speed. */
 static void test_ideal_losses(void)
 {
-	eng_bench *b = new_bench(1);
+	eng_bench *b = new_bench(&lab_gear, 1);
 	char *err = NULL, *script = procedure("set ideal 1", "wait 6;");
 	double worst_m = 0, worst_g = 0, W1[11];
 
@@ -125,37 +101,9 @@ static void test_ideal_losses(void)
 	bench_free(b);
 }
 
-static void refuse(eng_bench *b, const char *stmt, const char *want)
-{
-	strbuf out;
-	char *err = NULL;
-	size_t before = b->sess->nlog;
-	int rc;
-
-	sb_init(&out);
-	rc = bench_exec(b, stmt, &out, &err);
-	check(rc == -1 && err && strstr(err, want) && b->sess->nlog == before,
-	      "'%s' is refused naming '%s' (%s)", stmt, want, err ? err : "accepted");
-	free(err);
-	sb_free(&out);
-}
-
-static void says(eng_bench *b, const char *stmt, const char *want)
-{
-	strbuf out;
-	char *err = NULL;
-	int rc;
-
-	sb_init(&out);
-	rc = bench_exec(b, stmt, &out, &err);
-	check(rc == 0 && strstr(out.s, want), "'%s' only says '%s'", stmt, want);
-	free(err);
-	sb_free(&out);
-}
-
 static void test_refusals(void)
 {
-	eng_bench *b = new_bench(1);
+	eng_bench *b = new_bench(&lab_gear, 1);
 	char *err = NULL;
 
 	says(b, "uncouple", "already open");
@@ -181,7 +129,7 @@ static void test_refusals(void)
 	      b->params[GEAR_VARIAC]);
 	bench_free(b);
 	/* a variac slammed up on a running motor blows the fuse */
-	b = new_bench(1);
+	b = new_bench(&lab_gear, 1);
 	run(b, "start; trim 800; set variac 250; wait 2; record", &err);
 	check(reading_get(b->sess->readings[0], "running", 1) == 0,
 	      "slamming the variac to 250 V blows the 3 A fuse");
@@ -194,7 +142,7 @@ static void test_refusals(void)
 
 static void test_warm_up(void)
 {
-	eng_bench *b = new_bench(4);
+	eng_bench *b = new_bench(&lab_gear, 4);
 	char *err = NULL;
 	double w_cold, w_warm;
 
@@ -213,7 +161,7 @@ static void test_warm_up(void)
 
 static void test_replay(void)
 {
-	eng_bench *a = new_bench(8), *r;
+	eng_bench *a = new_bench(&lab_gear, 8), *r;
 	char *err = NULL, *script = procedure("# replay", "");
 	strbuf ta, tr;
 

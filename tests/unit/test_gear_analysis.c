@@ -12,10 +12,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../../engine/bench.h"
 #include "../../engine/session.h"
 #include "../../labs/gear.h"
-#include "check.h"
+#include "bench_check.h"
 
 /* ------------------------------------------------------------ JSON parser */
 
@@ -216,7 +215,7 @@ static size_t jlen(const jnode *j)
 }
 
 /* A number; NAN for null or absent. */
-static double jnum(const jnode *j, const char *key)
+static double jnum_of(const jnode *j, const char *key)
 {
 	const jnode *v = jget(j, key);
 
@@ -232,29 +231,6 @@ static int jnull(const jnode *j, const char *key)
 }
 
 /* ----------------------------------------------------------------- bench */
-
-static eng_bench *new_bench(unsigned long seed)
-{
-	char *cause = NULL;
-	eng_bench *b = bench_new(&lab_gear, seed, &cause);
-
-	if (!b) {
-		printf("FAIL: bench_new: %s\n", cause);
-		exit(1);
-	}
-	return b;
-}
-
-static int run(eng_bench *b, const char *script, char **err)
-{
-	strbuf out;
-	int rc;
-
-	sb_init(&out);
-	rc = bench_run_text(b, "test", script, 1, &out, err);
-	sb_free(&out);
-	return rc;
-}
 
 /* The manual's procedure (as tests/unit/test_gear.c): the motor alone at
  * 800 ... 1800, then each mass; masses 0 stops after the motor alone. */
@@ -278,7 +254,7 @@ static char *procedure(const char *head, const char *settle, int masses)
 static eng_bench *procedure_bench(unsigned long seed, const char *head, const char *settle,
 				  int masses)
 {
-	eng_bench *b = new_bench(seed);
+	eng_bench *b = new_bench(&lab_gear, seed);
 	char *err = NULL, *script = procedure(head, settle, masses);
 	int rc = run(b, script, &err);
 
@@ -290,33 +266,7 @@ static eng_bench *procedure_bench(unsigned long seed, const char *head, const ch
 
 static char *analyze(const eng_session *s, int json)
 {
-	strbuf out;
-	char *cause = NULL;
-	int rc;
-
-	sb_init(&out);
-	rc = gear_analyze(s, json, &out, &cause);
-	if (rc != 0)
-		printf("FAIL: gear_analyze returned %d: %s\n", rc, cause ? cause : "?");
-	free(cause);
-	return sb_take(&out);
-}
-
-static size_t longest_line(const char *text)
-{
-	size_t w = 0;
-
-	for (const char *p = text; *p;) {
-		const char *e = strchr(p, '\n');
-		size_t n = e ? (size_t)(e - p) : strlen(p);
-
-		if (n > w)
-			w = n;
-		if (!e)
-			break;
-		p = e + 1;
-	}
-	return w;
+	return run_analysis(gear_analyze, "gear_analyze", s, json);
 }
 
 /* ------------------------------------------- the manual, worked out here */
@@ -471,8 +421,8 @@ static void check_tables(const eng_session *s, const jnode *j, const char *what)
 	check(jlen(motor) == w.nm, "%s: %zu motor-alone points (want %zu)", what, jlen(motor),
 	      w.nm);
 	for (size_t i = 0; i < w.nm && i < jlen(motor); i++) {
-		worst = fmax(worst, rel(jnum(jat(motor, i), "speed_rpm"), w.m[i].N));
-		worst = fmax(worst, rel(jnum(jat(motor, i), "watts"), w.m[i].W));
+		worst = fmax(worst, rel(jnum_of(jat(motor, i), "speed_rpm"), w.m[i].N));
+		worst = fmax(worst, rel(jnum_of(jat(motor, i), "watts"), w.m[i].W));
 		entries += 2;
 	}
 	check(jlen(runs) == w.nruns, "%s: %zu torque runs (want %zu)", what, jlen(runs), w.nruns);
@@ -480,19 +430,19 @@ static void check_tables(const eng_session *s, const jnode *j, const char *what)
 		const jnode *u = jat(runs, i), *pts = jget(u, "points");
 		const want_run *v = &w.run[i];
 
-		check(jnum(u, "mass") == v->mass && jnum(u, "angle_deg") == v->angle &&
+		check(jnum_of(u, "mass") == v->mass && jnum_of(u, "angle_deg") == v->angle &&
 			  jlen(pts) == v->n,
 		      "%s: run %zu is %g kg at %g deg with %zu points (got %g kg, %g deg, %zu)",
-		      what, i, v->mass, v->angle, v->n, jnum(u, "mass"), jnum(u, "angle_deg"),
+		      what, i, v->mass, v->angle, v->n, jnum_of(u, "mass"), jnum_of(u, "angle_deg"),
 		      jlen(pts));
-		worst = fmax(worst, rel(jnum(u, "torque"), v->p[0].T));
+		worst = fmax(worst, rel(jnum_of(u, "torque"), v->p[0].T));
 		for (size_t k = 0; k < v->n && k < jlen(pts); k++) {
 			const jnode *p = jat(pts, k);
 			const want_point *q = &v->p[k];
-			double got[] = { jnum(p, "speed_rpm"),   jnum(p, "watts_total"),
-					 jnum(p, "watts_motor"), jnum(p, "gear_loss"),
-					 jnum(p, "power_out"),   jnum(p, "efficiency"),
-					 jnum(p, "torque"),      jnum(p, "oil_C") };
+			double got[] = { jnum_of(p, "speed_rpm"),   jnum_of(p, "watts_total"),
+					 jnum_of(p, "watts_motor"), jnum_of(p, "gear_loss"),
+					 jnum_of(p, "power_out"),   jnum_of(p, "efficiency"),
+					 jnum_of(p, "torque"),      jnum_of(p, "oil_C") };
 			double exp[] = { q->N, q->W2, q->W1, q->Lg, q->Po, q->eta, q->T, q->oil };
 
 			for (size_t e = 0; e < sizeof got / sizeof got[0]; e++) {
@@ -536,8 +486,8 @@ static void test_defaults(unsigned long seed)
 	check(jlen(jget(j, "motor")) == 11 && jlen(runs) == 4, "%s: 11 speeds and 4 torques", what);
 	for (size_t k = 0; k < 11 && jlen(runs) == 4; k++)
 		for (size_t i = 1; i < 4; i++) {
-			double lo = jnum(jat(jget(jat(runs, i - 1), "points"), k), "efficiency");
-			double hi = jnum(jat(jget(jat(runs, i), "points"), k), "efficiency");
+			double lo = jnum_of(jat(jget(jat(runs, i - 1), "points"), k), "efficiency");
+			double hi = jnum_of(jat(jget(jat(runs, i), "points"), k), "efficiency");
 
 			if (!(hi > lo)) {
 				order = 0;
@@ -552,10 +502,10 @@ static void test_defaults(unsigned long seed)
 		double x[64], y[64];
 
 		for (size_t k = 0; k < n && k < 64; k++) {
-			x[k] = jnum(jat(pts, k), "speed_rpm");
-			y[k] = jnum(jat(pts, k), "gear_loss");
-			if (i == 3 && !(jnum(jat(pts, k), "power_out") >
-					5 * jnum(jat(pts, k), "watts_total")))
+			x[k] = jnum_of(jat(pts, k), "speed_rpm");
+			y[k] = jnum_of(jat(pts, k), "gear_loss");
+			if (i == 3 && !(jnum_of(jat(pts, k), "power_out") >
+					5 * jnum_of(jat(pts, k), "watts_total")))
 				ratio = 0;
 		}
 		if (!(n >= 2 && y[n - 1] > y[0]))
@@ -572,13 +522,13 @@ static void test_defaults(unsigned long seed)
 
 		printf("  %s: eta 1 kg %.2f %% at %.0f, %.2f %% at %.0f; "
 		       "4 kg %.2f %% at %.0f, %.2f %% at %.0f rev/min\n",
-		       what, 100 * jnum(jat(p1, 0), "efficiency"), jnum(jat(p1, 0), "speed_rpm"),
-		       100 * jnum(jat(p1, 10), "efficiency"), jnum(jat(p1, 10), "speed_rpm"),
-		       100 * jnum(jat(p4, 0), "efficiency"), jnum(jat(p4, 0), "speed_rpm"),
-		       100 * jnum(jat(p4, 10), "efficiency"), jnum(jat(p4, 10), "speed_rpm"));
+		       what, 100 * jnum_of(jat(p1, 0), "efficiency"), jnum_of(jat(p1, 0), "speed_rpm"),
+		       100 * jnum_of(jat(p1, 10), "efficiency"), jnum_of(jat(p1, 10), "speed_rpm"),
+		       100 * jnum_of(jat(p4, 0), "efficiency"), jnum_of(jat(p4, 0), "speed_rpm"),
+		       100 * jnum_of(jat(p4, 10), "efficiency"), jnum_of(jat(p4, 10), "speed_rpm"));
 		printf("  %s: L_g 1 kg %.1f W at 800, 4 kg %.1f W at 1800; P_O/W2 up to %.1f\n",
-		       what, jnum(jat(p1, 0), "gear_loss"), jnum(jat(p4, 10), "gear_loss"),
-		       jnum(j, "circulating_ratio"));
+		       what, jnum_of(jat(p1, 0), "gear_loss"), jnum_of(jat(p4, 10), "gear_loss"),
+		       jnum_of(j, "circulating_ratio"));
 	}
 	check_text(text, what);
 	if (seed == 1 && getenv("GEAR_SHOW"))
@@ -606,11 +556,11 @@ static void test_ideal(void)
 
 		for (size_t k = 0; k < jlen(pts); k++) {
 			const jnode *p = jat(pts, k);
-			double N = jnum(p, "speed_rpm"), T = jnum(p, "torque");
+			double N = jnum_of(p, "speed_rpm"), T = jnum_of(p, "torque");
 			double Po = T * 2 * M_PI * N / 60;
 			double eta = Po / (Po + gear_loss_model(N, T, GEAR_T_REF));
 
-			worst = fmax(worst, rel(jnum(p, "efficiency"), eta));
+			worst = fmax(worst, rel(jnum_of(p, "efficiency"), eta));
 			n++;
 		}
 	}
@@ -696,16 +646,16 @@ static void test_few(void)
 		int found = 0;
 
 		for (size_t i = 0; i < jlen(m); i++)
-			if (fabs(jnum(jat(m, i), "speed_rpm") - 1000) <= 2)
-				found += jnum(jat(m, i), "watts") == 77;
+			if (fabs(jnum_of(jat(m, i), "speed_rpm") - 1000) <= 2)
+				found += jnum_of(jat(m, i), "watts") == 77;
 		check(j && jlen(m) == 11 && found == 1,
 		      "a speed recorded again keeps the later reading (11 points, 77 W at 1001)");
-		check(jlen(pts) == 3 && isfinite(jnum(jat(pts, 1), "watts_motor")) &&
-			  !isfinite(jnum(jat(pts, 2), "watts_motor")) &&
+		check(jlen(pts) == 3 && isfinite(jnum_of(jat(pts, 1), "watts_motor")) &&
+			  !isfinite(jnum_of(jat(pts, 2), "watts_motor")) &&
 			  jget(jat(pts, 2), "note") && jnull(jat(pts, 2), "watts_motor"),
 		      "W1 is carried 20 rev/min past the motor line and no further (null, a note)");
-		check(jnum(jget(j, "skipped"), "motor_off") == 1 &&
-			  jnum(jget(j, "skipped"), "no_torque") == 1,
+		check(jnum_of(jget(j, "skipped"), "motor_off") == 1 &&
+			  jnum_of(jget(j, "skipped"), "no_torque") == 1,
 		      "the motor-off and no-mass readings are counted as left out");
 		check(strstr(text, "Readings left out: 2 of") && strstr(text, "(no W1)") &&
 			  longest_line(text) <= 78,
