@@ -80,7 +80,7 @@ $(BUILD)/%.o: %.c $(BUILD)/.deps-ok
 $(BUILD)/tests/%: tests/unit/%.c $(CORE_O)
 	@mkdir -p $(dir $@)
 	@echo "  CC/LD   $@"
-	$(Q)$(CC) $(ALL_CFLAGS) -Itests -o $@ $< $(CORE_O) $(LIBS)
+	$(Q)$(CC) $(ALL_CFLAGS) -Itests -MMD -MP -MF $@.d -o $@ $< $(CORE_O) $(LIBS)
 
 units: $(UNIT_BIN)
 
@@ -121,4 +121,4 @@ format:
 clean:
 	rm -rf build build-san build-tsan benchtop
 
--include $(APP_O:.o=.d)
+-include $(APP_O:.o=.d) $(UNIT_BIN:=.d)

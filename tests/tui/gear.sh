@@ -26,6 +26,8 @@ tmx send-keys ':trim 1000' Enter
 check ":trim 1000 turns the variac" wait_for "trimming..."
 check "the tachometer comes up to about 1000 rev/min" on_screen '\[ +(9[89][0-9]|10[01][0-9])\]rev/min' 15
 
+# a statement waits for a trim under way, so let the trim finish first
+check "the trim finishes" wait_gone "trimming..." 20
 tmx send-keys ':couple' Enter
 check ":couple while it runs is refused" wait_for "stop the motor"
 
