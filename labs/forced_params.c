@@ -12,7 +12,6 @@
  */
 #include "forced.h"
 
-static const char *const off_on[] = { "0", "1", NULL };
 static const char *const oils[] = { "none", "tellus", "vitrea", NULL };
 static const char *const modes[] = { "vel", "disp", NULL };
 
@@ -47,8 +46,8 @@ const lab_param forced_params[FORCED_NPARAMS] = {
 			   "voltmeter full scale: 0.003 0.01 0.03 0.1 0.3 1 3 10" },
 	[FORCED_TIMEBASE] = { "timebase", "s", 0.05, 5, 1, LAB_REAL, NULL,
 			      "CRO sweep time across the screen" },
-	[FORCED_NOISE] = { "noise", "", 0, 1, 1, LAB_SWITCH, off_on,
+	[FORCED_NOISE] = { "noise", "", 0, 1, 1, LAB_SWITCH, lab_off_on,
 			   "random scatter: pointer, hum, pickup noise, oil level (0: none)" },
-	[FORCED_IDEAL] = { "ideal", "", 0, 1, 0, LAB_SWITCH, off_on,
+	[FORCED_IDEAL] = { "ideal", "", 0, 1, 0, LAB_SWITCH, lab_off_on,
 			   "1: the textbook equation of motion and nothing else" },
 };

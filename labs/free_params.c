@@ -9,8 +9,6 @@
  */
 #include "free.h"
 
-static const char *const off_on[] = { "0", "1", NULL };
-
 const lab_param free_params[FREE_NPARAMS] = {
 	[FREE_K] = { "K", "N/m", 200, 20000, 2000, LAB_REAL, NULL,
 		     "spring stiffness" },
@@ -33,8 +31,8 @@ const lab_param free_params[FREE_NPARAMS] = {
 		      "Coulomb friction torque, pivot and stylus drag" },
 	[FREE_DRUM] = { "drum", "mm/s", 0, 200, 50, LAB_REAL, NULL,
 			"drum surface speed (0 stops it; 25, 50, 100 usual)" },
-	[FREE_NOISE] = { "noise", "", 0, 1, 1, LAB_SWITCH, off_on,
+	[FREE_NOISE] = { "noise", "", 0, 1, 1, LAB_SWITCH, lab_off_on,
 			 "random scatter in release, pen and scale (0: none)" },
-	[FREE_IDEAL] = { "ideal", "", 0, 1, 0, LAB_SWITCH, off_on,
+	[FREE_IDEAL] = { "ideal", "", 0, 1, 0, LAB_SWITCH, lab_off_on,
 			 "1: the textbook equation of motion and nothing else" },
 };

@@ -10,8 +10,6 @@
  */
 #include "gear.h"
 
-static const char *const off_on[] = { "0", "1", NULL };
-
 const lab_param gear_params[GEAR_NPARAMS] = {
 	[GEAR_VARIAC] = { "variac", "V", 0, 250, 0, LAB_REAL, NULL,
 			  "variac output (the motor's supply); trim RPM turns it for you" },
@@ -24,8 +22,8 @@ const lab_param gear_params[GEAR_NPARAMS] = {
 			"motor constant (back-emf per rad/s)" },
 	[GEAR_RA] = { "Ra", "ohm", 0.5, 20, 4.0, LAB_REAL, NULL, "armature resistance" },
 	[GEAR_J] = { "J", "kg*m^2", 0.01, 1, 0.05, LAB_REAL, NULL, "inertia of motor and loop" },
-	[GEAR_NOISE] = { "noise", "", 0, 1, 1, LAB_SWITCH, off_on,
+	[GEAR_NOISE] = { "noise", "", 0, 1, 1, LAB_SWITCH, lab_off_on,
 			 "random scatter: pointer jitter, tachometer, mains, bolting (0: none)" },
-	[GEAR_IDEAL] = { "ideal", "", 0, 1, 0, LAB_SWITCH, off_on,
+	[GEAR_IDEAL] = { "ideal", "", 0, 1, 0, LAB_SWITCH, lab_off_on,
 			 "1: the textbook rig: exact meters, warm oil, no copper-loss error" },
 };

@@ -128,6 +128,9 @@ typedef struct lab_ops {
 	int (*analyze)(const struct eng_session *s, int json, strbuf *out, char **cause);
 } lab_ops;
 
+/* The choices of every LAB_SWITCH: "0" and "1". */
+extern const char *const lab_off_on[];
+
 /* labs/labs.c: every bench, built or coming, in chooser order. */
 extern const lab_ops *const lab_all[];
 extern const size_t lab_count;

@@ -19,6 +19,8 @@ COMING(servo, "Geared servomechanism: backlash, gear elasticity, friction");
 COMING(modal, "Nonlinear modal identification of a 3-DOF cubic-stiffness system");
 COMING(forklift, "Fork-lift mast: rigid bodies, elastic beam, parameter identification");
 
+const char *const lab_off_on[] = { "0", "1", NULL };
+
 const lab_ops *const lab_all[] = { &lab_free, &lab_forced, &lab_gear,
 				   &lab_servo, &lab_modal, &lab_forklift };
 const size_t lab_count = sizeof lab_all / sizeof lab_all[0];
