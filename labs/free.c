@@ -60,7 +60,7 @@ struct lab_model {
 	int released, burning;
 	double release_mm, paper; /* mm written since the release */
 	long release_tick;
-	double last_kept, gap_left;
+	double last_kept, gap_left, gap_next;
 	lab_trace *trace;
 	lab_scope scope;
 	/* spring test */
@@ -313,6 +313,7 @@ static int act_release(lab_model *m, double mm, strbuf *out, char **cause)
 	m->paper = 0;
 	m->last_kept = -1;
 	m->gap_left = 0;
+	m->gap_next = 1.0;
 	scope_clear(&m->scope, 1.15 * fabs(mm));
 	sb_printf(out, "released the bar end from %+.1f mm", mm);
 	if (m->mode == 0)
@@ -357,9 +358,14 @@ static void pen(lab_model *m, double y_mm, double dx)
 			m->gap_left -= dx;
 			return;
 		}
-		if (gsl_rng_uniform(m->rng_pen) < GAP_PER_MM * dx) {
-			m->gap_left = 0.3 + 1.2 * gsl_rng_uniform(m->rng_pen);
-			return;
+		/* Whether a gap starts is decided once a millimetre of paper,
+		 * not every tick: one random draw instead of twenty. */
+		if (m->paper >= m->gap_next) {
+			m->gap_next += 1.0;
+			if (gsl_rng_uniform(m->rng_pen) < GAP_PER_MM) {
+				m->gap_left = 0.3 + 1.2 * gsl_rng_uniform(m->rng_pen);
+				return;
+			}
 		}
 		y_mm += noise_uniform(m->rng_pen, PEN_HALF_WIDTH);
 	}
