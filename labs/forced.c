@@ -368,7 +368,6 @@ static void cro_sample(lab_model *m, double v)
 {
 	lab_scope *s = &m->cro;
 	double t = (double)(m->tick - m->sweep_start) * LAB_DT;
-	size_t bin;
 
 	if (t >= s->xspan) {
 		/* The sweep is over: hold the trace until the signal rises
@@ -394,18 +393,7 @@ static void cro_sample(lab_model *m, double v)
 	m->cro_prev = v;
 	if (fabs(v) > m->sweep_peak)
 		m->sweep_peak = fabs(v);
-	bin = (size_t)(t / s->xspan * (double)s->nbins);
-	if (bin >= s->nbins)
-		bin = s->nbins - 1;
-	if (!s->used[bin]) {
-		s->used[bin] = 1;
-		s->lo[bin] = s->hi[bin] = (float)v;
-	} else if (v < s->lo[bin]) {
-		s->lo[bin] = (float)v;
-	} else if (v > s->hi[bin]) {
-		s->hi[bin] = (float)v;
-	}
-	s->head = bin;
+	lab_scope_put(s, t, v);
 }
 
 static void forced_sample(void *ctx, long tick, const double *y)

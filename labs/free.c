@@ -351,8 +351,6 @@ static int free_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, 
 /* The stylus burns: keep the point, bin it for the screen. */
 static void pen(lab_model *m, double y_mm, double dx)
 {
-	size_t bin;
-
 	if (m->noise) {
 		if (m->gap_left > 0) {
 			m->gap_left -= dx;
@@ -375,18 +373,7 @@ static void pen(lab_model *m, double y_mm, double dx)
 		trace_push(m->trace, row);
 		m->last_kept = m->paper;
 	}
-	bin = (size_t)(m->paper / m->scope.xspan * (double)m->scope.nbins);
-	if (bin >= m->scope.nbins)
-		bin = m->scope.nbins - 1;
-	if (!m->scope.used[bin]) {
-		m->scope.used[bin] = 1;
-		m->scope.lo[bin] = m->scope.hi[bin] = (float)y_mm;
-	} else if (y_mm < m->scope.lo[bin]) {
-		m->scope.lo[bin] = (float)y_mm;
-	} else if (y_mm > m->scope.hi[bin]) {
-		m->scope.hi[bin] = (float)y_mm;
-	}
-	m->scope.head = bin;
+	lab_scope_put(&m->scope, m->paper, y_mm);
 }
 
 static void free_sample(void *ctx, long tick, const double *y)

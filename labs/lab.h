@@ -128,6 +128,10 @@ typedef struct lab_ops {
 	int (*analyze)(const struct eng_session *s, int json, strbuf *out, char **cause);
 } lab_ops;
 
+/* Writes y at x (0 .. xspan) into the scope's bins, widening the bin's band,
+ * and moves the pen there. */
+void lab_scope_put(lab_scope *s, double x, double y);
+
 /* The choices of every LAB_SWITCH: "0" and "1". */
 extern const char *const lab_off_on[];
 

@@ -25,6 +25,23 @@ const lab_ops *const lab_all[] = { &lab_free, &lab_forced, &lab_gear,
 				   &lab_servo, &lab_modal, &lab_forklift };
 const size_t lab_count = sizeof lab_all / sizeof lab_all[0];
 
+void lab_scope_put(lab_scope *s, double x, double y)
+{
+	size_t bin = x > 0 ? (size_t)(x / s->xspan * (double)s->nbins) : 0;
+
+	if (bin >= s->nbins)
+		bin = s->nbins - 1;
+	if (!s->used[bin]) {
+		s->used[bin] = 1;
+		s->lo[bin] = s->hi[bin] = (float)y;
+	} else if (y < s->lo[bin]) {
+		s->lo[bin] = (float)y;
+	} else if (y > s->hi[bin]) {
+		s->hi[bin] = (float)y;
+	}
+	s->head = bin;
+}
+
 const lab_ops *lab_find(const char *id)
 {
 	for (size_t i = 0; i < lab_count; i++)
