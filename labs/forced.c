@@ -69,6 +69,7 @@ struct lab_model {
 	double I, C, ka2, p0; /* p0: undamped natural frequency, rad/s */
 	int custom;           /* c set by hand, not by the oil */
 	double oil_level;     /* this filling's factor on c_d */
+	double scale[4]; /* of the state, for the integrator's error test */
 	eng_system sys;
 	eng_ode *ode;
 	long tick;
@@ -93,6 +94,9 @@ struct lab_model {
 	double sweep_peak, cro_prev;
 	int cro_shrink; /* sweeps in a row that wanted a smaller scale */
 };
+
+static const char *const state_names[] = { "theta_rad", "omega_rad/s", "disc_rad",
+					   "disc_rad/s" };
 
 static const lab_action forced_actions[] = {
 	{ "start", "", 0, 0, "start the exciter motor at the speed knob's setting" },
@@ -131,6 +135,41 @@ static int forced_rhs(double t, const double y[], double f[], void *params)
 	return GSL_SUCCESS;
 }
 
+/* The Jacobian, so that the driver can tell a stiff rig (a thick oil on a
+ * light bar) and step it implicitly. */
+static int forced_jac(double t, const double y[], double *J, double dfdt[], void *params)
+{
+	const lab_model *m = params;
+	double W = y[3], k = 1, dk = 0, ue = m->p[FORCED_MUE] * m->p[FORCED_DEX];
+	double we, cs = cos(y[2]), sn = sin(y[2]);
+
+	if (!m->ideal) {
+		double ph = 2 * M_PI * RIPPLE_HZ * t + m->ripple_phase;
+
+		k = 1 + RIPPLE * sin(ph);
+		dk = RIPPLE * 2 * M_PI * RIPPLE_HZ * cos(ph);
+	}
+	we = W * k;
+	memset(J, 0, 16 * sizeof *J);
+	J[0 * 4 + 1] = 1;
+	J[1 * 4 + 0] = -m->ka2 / m->I;
+	J[1 * 4 + 1] = -m->C / m->I;
+	J[1 * 4 + 2] = -ue * we * we * sn / m->I;
+	J[1 * 4 + 3] = 2 * ue * we * k * cs / m->I;
+	dfdt[0] = dfdt[3] = 0;
+	dfdt[1] = 2 * ue * we * W * dk * cs / m->I;
+	dfdt[2] = W * dk;
+	if (!m->ideal) {
+		double c2 = cos(2 * y[2] + 1.0), s2 = sin(2 * y[2] + 1.0);
+
+		J[1 * 4 + 2] += -MOTOR_UNBALANCE * ue * 4 * W * W * 2 * s2 / m->I;
+		J[1 * 4 + 3] += MOTOR_UNBALANCE * ue * 8 * W * c2 / m->I;
+		J[3 * 4 + 3] = -1 / MOTOR_TAU;
+	}
+	J[2 * 4 + 3] = k;
+	return GSL_SUCCESS;
+}
+
 static double viscosity(const lab_model *m)
 {
 	double mu20 = m->p[FORCED_OIL] == FORCED_OIL_TELLUS   ? FORCED_MU_TELLUS
@@ -156,13 +195,25 @@ static void derive(lab_model *m)
 	m->p0 = sqrt(m->ka2 / m->I);
 }
 
-/* 32 steps a period of the fastest thing moving: the bar's own mode, the
- * disc, or the motor's unbalance at twice the disc. */
+/* The longest step: 32 a period of the fastest thing moving (the bar's own
+ * mode, the disc, or the motor's unbalance at twice the disc), so that the
+ * cubic interpolation the instruments read is good to 1e-5; the error
+ * control takes shorter ones where it must. */
 static double step_for(const lab_model *m)
 {
 	double w = fmax(m->p0, 2 * fmax(disc_target(m), m->y[3])), h = 2 * M_PI / w / 32;
 
-	return h < 2e-4 ? 2e-4 : h > 0.005 ? 0.005 : h;
+	return h > 0.005 ? 0.005 : h;
+}
+
+/* The sizes the error test measures against: a micrometre at the pickup,
+ * a milliradian of the disc, a rev/min of the motor. */
+static void set_scale(lab_model *m)
+{
+	m->scale[0] = 1e-6 / m->p[FORCED_DP];
+	m->scale[1] = m->scale[0] * fmax(m->p0, disc_target(m));
+	m->scale[2] = 1e-3;
+	m->scale[3] = 0.1;
 }
 
 /* The smallest of 1, 2, 5 times a power of ten that is at least x (and at
@@ -216,8 +267,9 @@ static lab_model *forced_create(const double *params, unsigned long seed)
 	/* The default c is the empty dashpot's; any other is a custom damper. */
 	m->custom = params[FORCED_OIL] == FORCED_OIL_NONE && params[FORCED_C] != FORCED_C_BASE;
 	derive(m);
-	m->sys = (eng_system){ 4, forced_rhs, NULL, NULL, NULL, m };
-	m->ode = eng_ode_new(&m->sys, gsl_odeiv2_step_rkf45, step_for(m), LAB_DT);
+	set_scale(m);
+	m->sys = (eng_system){ 4, forced_rhs, forced_jac, NULL, NULL, m, m->scale, state_names };
+	m->ode = eng_ode_new(&m->sys, step_for(m), LAB_DT);
 	eng_ode_set(m->ode, 0, m->y);
 	cro_clear(m, 0.001);
 	return m;
@@ -234,13 +286,11 @@ static void forced_destroy(lab_model *m)
 	free(m);
 }
 
-/* Around a change: the exact state now, then the change, then on. */
+/* Around a change: the exact state now (the last good one if the model had
+ * diverged: a change may mend it), then the change, then on. */
 static void cut(lab_model *m)
 {
-	double y[4];
-
-	if (eng_ode_cut(m->ode, y) == GSL_SUCCESS)
-		memcpy(m->y, y, sizeof y);
+	eng_ode_cut(m->ode, m->y);
 }
 
 static void restart(lab_model *m)
@@ -248,6 +298,7 @@ static void restart(lab_model *m)
 	/* With ideal 1 the motor is at its speed at once. */
 	if (m->ideal)
 		m->y[3] = disc_target(m);
+	set_scale(m);
 	eng_ode_set_step(m->ode, step_for(m));
 	eng_ode_set(m->ode, m->tick, m->y);
 }
@@ -447,13 +498,7 @@ static void forced_sample(void *ctx, long tick, const double *y)
 
 static int forced_advance(lab_model *m, long ticks, char **cause)
 {
-	int st = eng_ode_advance(m->ode, ticks, forced_sample, m);
-
-	if (st != GSL_SUCCESS) {
-		*cause = xasprintf("the model diverged (%s); check the parameters", gsl_strerror(st));
-		return -1;
-	}
-	return 0;
+	return eng_ode_advance(m->ode, ticks, forced_sample, m, cause);
 }
 
 /* The reading window: whole turns of the disc covering READ_MIN_S at least,

@@ -48,6 +48,7 @@ struct lab_model {
 	double I, inv_I, ka2, c, tf, cq, wn;
 	double i_factor; /* bar non-uniformity, fixed for this rig */
 	int mode;        /* +1/-1 slipping that way, 0 held by friction */
+	double scale[2]; /* of th and w, for the integrator's error test */
 	eng_system sys;
 	eng_ode *ode;
 	long tick;
@@ -66,6 +67,8 @@ struct lab_model {
 	/* spring test */
 	double load, ext;
 };
+
+static const char *const state_names[] = { "theta_rad", "omega_rad/s" };
 
 static const lab_action free_actions[] = {
 	{ "release", "MM", 1, 1,
@@ -119,6 +122,28 @@ static int free_rhs(double t, const double y[], double f[], void *params)
 	return GSL_SUCCESS;
 }
 
+/* The Jacobian, so that the driver can tell a stiff rig (heavy damping on a
+ * light bar) and step it implicitly. */
+static int free_jac(double t, const double y[], double *dfdy, double dfdt[], void *params)
+{
+	const lab_model *m = params;
+	double t2 = y[0] * y[0], dspring = m->ka2;
+
+	(void)t;
+	if (!m->ideal)
+		dspring = m->ka2 * (1 - t2 * (2.0 - t2 * (2.0 / 3)));
+	dfdt[0] = dfdt[1] = 0;
+	if (m->mode == 0) {
+		dfdy[0] = dfdy[1] = dfdy[2] = dfdy[3] = 0;
+		return GSL_SUCCESS;
+	}
+	dfdy[0] = 0;
+	dfdy[1] = 1;
+	dfdy[2] = -dspring * m->inv_I;
+	dfdy[3] = -(m->c + 2 * m->cq * fabs(y[1])) * m->inv_I;
+	return GSL_SUCCESS;
+}
+
 /* Positive while slipping the way mode says; the velocity's zero is an event. */
 static double free_guard(double t, const double y[], void *params)
 {
@@ -165,14 +190,21 @@ static void derive(lab_model *m)
 	m->wn = sqrt(m->ka2 / m->I);
 }
 
-/* 32 steps a period: the Runge-Kutta-Fehlberg step then drifts less than
- * 1e-4 of the amplitude over a whole drum of paper, and the cubic
- * interpolation between steps is good to 1e-5 (tests/unit/test_ode.c). */
+/* The longest step: 32 a period keeps the cubic interpolation between steps,
+ * which the drum samples every millisecond, good to 1e-5 of the amplitude;
+ * the error control takes shorter ones where it must (tests/unit/test_ode.c). */
 static double step_for(const lab_model *m)
 {
 	double h = 2 * M_PI / m->wn / 32;
 
-	return h < 2e-4 ? 2e-4 : h > 0.01 ? 0.01 : h;
+	return h > 0.01 ? 0.01 : h;
+}
+
+/* The sizes the error test measures against: a 1 mm swing of the tip. */
+static void set_scale(lab_model *m)
+{
+	m->scale[0] = 1e-3 / m->p[FREE_L];
+	m->scale[1] = m->scale[0] * m->wn;
 }
 
 static double scale_reading(lab_model *m)
@@ -219,8 +251,9 @@ static lab_model *free_create(const double *params, unsigned long seed)
 	m->rng_scale = noise_new(seed, 3);
 	derive(m);
 	m->mode = 0;
-	m->sys = (eng_system){ 2, free_rhs, NULL, free_guard, free_event, m };
-	m->ode = eng_ode_new(&m->sys, gsl_odeiv2_step_rkf45, step_for(m), LAB_DT);
+	set_scale(m);
+	m->sys = (eng_system){ 2, free_rhs, free_jac, free_guard, free_event, m, m->scale, state_names };
+	m->ode = eng_ode_new(&m->sys, step_for(m), LAB_DT);
 	eng_ode_set(m->ode, 0, y);
 	m->drum_v = m->p[FREE_DRUM];
 	m->ripple = 1;
@@ -240,17 +273,16 @@ static void free_destroy(lab_model *m)
 	free(m);
 }
 
-/* Makes the current tick a grid point and hands back the state there. */
+/* Makes the current tick a grid point and hands back the state there (the
+ * last good one if the model had diverged: a change may mend it). */
 static void cut(lab_model *m, double *y)
 {
-	if (eng_ode_cut(m->ode, y) != GSL_SUCCESS) {
-		y[0] = m->th;
-		y[1] = m->w;
-	}
+	eng_ode_cut(m->ode, y);
 }
 
 static void restart(lab_model *m, const double *y)
 {
+	set_scale(m);
 	eng_ode_set_step(m->ode, step_for(m));
 	eng_ode_set(m->ode, m->tick, y);
 }
@@ -417,13 +449,7 @@ static void free_sample(void *ctx, long tick, const double *y)
 
 static int free_advance(lab_model *m, long ticks, char **cause)
 {
-	int st = eng_ode_advance(m->ode, ticks, free_sample, m);
-
-	if (st != GSL_SUCCESS) {
-		*cause = xasprintf("the model diverged (%s); check the parameters", gsl_strerror(st));
-		return -1;
-	}
-	return 0;
+	return eng_ode_advance(m->ode, ticks, free_sample, m, cause);
 }
 
 static int free_record(lab_model *m, lab_reading *r, strbuf *out, char **cause)

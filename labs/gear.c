@@ -39,7 +39,9 @@
 #include "../engine/ode.h"
 
 #define RPM_PER_RADS (60 / (2 * M_PI))
-#define STEP 0.005             /* s: the shaft's time constant is 0.2 s */
+#define STEP 0.01              /* s: the longest step; the shaft's time constant is
+				* 0.2 s with the defaults, and the error control
+				* steps shorter for a light, fast motor */
 #define OIL_TAU 900.0          /* s: the gear case warms in a quarter hour */
 #define W_SLOW 30.0            /* rad/s (290 rev/min): below it the loss torque fades */
 #define TACH_LOAD 0.165        /* N m: the hand tachometer pressed on the shaft */
@@ -60,6 +62,11 @@
 #define REST 0.5               /* rad/s: slower than this the shaft is at rest */
 
 static const double masses[] = { 1, 2, 3, 4 };
+
+/* The sizes the error test measures against: a tenth of a rev/min, a
+ * hundredth of a degree, a milliradian. */
+static const double state_scale[] = { 2 * M_PI / 600, 0.01, 1e-3 };
+static const char *const state_names[] = { "shaft_rad/s", "oil_degC", "shaft_rad" };
 
 struct lab_model {
 	double p[GEAR_NPARAMS];
@@ -207,8 +214,8 @@ static lab_model *gear_create(const double *params, unsigned long seed)
 	m->ideal = params[GEAR_IDEAL] != 0;
 	m->noise = params[GEAR_NOISE] != 0 && !m->ideal;
 	m->y[1] = m->ideal ? GEAR_T_REF : params[GEAR_OIL_START];
-	m->sys = (eng_system){ 3, gear_rhs, NULL, NULL, NULL, m };
-	m->ode = eng_ode_new(&m->sys, gsl_odeiv2_step_rkf45, STEP, LAB_DT);
+	m->sys = (eng_system){ 3, gear_rhs, NULL, NULL, NULL, m, state_scale, state_names };
+	m->ode = eng_ode_new(&m->sys, STEP, LAB_DT);
 	eng_ode_set(m->ode, 0, m->y);
 	return m;
 }
@@ -224,12 +231,11 @@ static void gear_destroy(lab_model *m)
 	free(m);
 }
 
+/* The exact state now (the last good one if the model had diverged: a
+ * change may mend it). */
 static void cut(lab_model *m)
 {
-	double y[3];
-
-	if (eng_ode_cut(m->ode, y) == GSL_SUCCESS)
-		memcpy(m->y, y, sizeof y);
+	eng_ode_cut(m->ode, m->y);
 }
 
 static void restart(lab_model *m)
@@ -496,7 +502,6 @@ static int gear_advance(lab_model *m, long ticks, char **cause)
 		/* The hand moves on absolute ticks, so how the caller chops time
 		 * does not change when it moves. */
 		long next = end;
-		int st;
 
 		if (m->trimming) {
 			long k = (m->tick / TRIM_EVERY + 1) * TRIM_EVERY;
@@ -504,11 +509,8 @@ static int gear_advance(lab_model *m, long ticks, char **cause)
 			if (k < next)
 				next = k;
 		}
-		st = eng_ode_advance(m->ode, next - m->tick, gear_sample, m);
-		if (st != GSL_SUCCESS) {
-			*cause = xasprintf("the model diverged (%s)", gsl_strerror(st));
+		if (eng_ode_advance(m->ode, next - m->tick, gear_sample, m, cause))
 			return -1;
-		}
 		if (m->trimming && m->tick % TRIM_EVERY == 0)
 			trim_step(m);
 	}
