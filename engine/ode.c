@@ -34,6 +34,7 @@ struct eng_ode {
 	double t1, *y1, *f1;
 	double *work, *err;
 	double *cubic, inv_h; /* the interpolant of the step ahead, by powers of s */
+	double *mid, *fmid;   /* a stiff step's midpoint: the cubic there, a rate */
 	/* stiffness test: the Jacobian and its eigenvalues */
 	double *dfdy, *dfdt;
 	gsl_vector_complex *eval;
@@ -71,13 +72,15 @@ eng_ode *eng_ode_new(const eng_system *sys, double h_max, double dt)
 	o->step = o->expl;
 	o->h_max = o->h_max_next = o->h = h_max;
 	o->dt = dt;
-	o->y0 = xcalloc(10 * n, sizeof(double));
+	o->y0 = xcalloc(12 * n, sizeof(double));
 	o->f0 = o->y0 + n;
 	o->y1 = o->y0 + 2 * n;
 	o->f1 = o->y0 + 3 * n;
 	o->work = o->y0 + 4 * n;
 	o->err = o->y0 + 5 * n;
 	o->cubic = o->y0 + 6 * n;
+	o->mid = o->y0 + 10 * n;
+	o->fmid = o->y0 + 11 * n;
 	return o;
 }
 
@@ -258,6 +261,63 @@ static double error_ratio(const eng_ode *o, const double *y)
 	return r;
 }
 
+/* The cubic Hermite interpolant of the step ahead, in s = (t - t0) / h:
+ * y0 + s (h f0 + s ((3 (y1 - y0) - h (2 f0 + f1)) + s (2 (y0 - y1) + h (f0 +
+ * f1)))). Its coefficients are worked out once a step, so that a sample at
+ * every tick costs three multiply-adds a state. */
+static void fit_cubic(eng_ode *o)
+{
+	double h = o->t1 - o->t0;
+
+	o->inv_h = h > 0 ? 1 / h : 0;
+	for (size_t i = 0; i < o->sys->dim; i++) {
+		double *c = o->cubic + 4 * i, dy = o->y1[i] - o->y0[i];
+
+		c[0] = o->y0[i];
+		c[1] = h * o->f0[i];
+		c[2] = 3 * dy - h * (2 * o->f0[i] + o->f1[i]);
+		c[3] = -2 * dy + h * (o->f0[i] + o->f1[i]);
+	}
+}
+
+static void hermite(const eng_ode *o, double t, double *y)
+{
+	double s = (t - o->t0) * o->inv_h;
+
+	for (size_t i = 0; i < o->sys->dim; i++) {
+		const double *c = o->cubic + 4 * i;
+
+		y[i] = c[0] + s * (c[1] + s * (c[2] + s * c[3]));
+	}
+}
+
+/* An implicit step may stride across a transient many times faster than
+ * itself and still land exactly, but the cubic between its ends cannot
+ * follow an exponential that dies inside it, and the instruments read that
+ * cubic every tick. So a stiff step is also held to a second test: a step
+ * straight to its midpoint must agree with the cubic there. While a fast
+ * mode is alive this keeps the steps short; once it has died they grow. */
+static double interpolation_ratio(eng_ode *o, double h)
+{
+	size_t n = o->sys->dim;
+	double *mid = o->work, r = 0;
+
+	o->t1 = o->t0 + h;
+	fit_cubic(o);
+	hermite(o, o->t0 + h / 2, o->mid);
+	if (try_step(o, h / 2, mid, o->fmid) != GSL_SUCCESS)
+		return INFINITY;
+	for (size_t i = 0; i < n; i++) {
+		double d = o->eps_rel * (scale_of(o, i) + fabs(mid[i])), e = fabs(mid[i] - o->mid[i]) / d;
+
+		if (!isfinite(e))
+			return INFINITY;
+		if (e > r)
+			r = e;
+	}
+	return r;
+}
+
 /* The next step from t0 whose error passes the test, into t1/y1/f1, and the
  * length of the step after it in o->h. The rule is GSL's
  * (gsl_odeiv2_control_hadjust): over 1.1 the step is taken again, shorter
@@ -274,6 +334,14 @@ static int step_ahead(eng_ode *o)
 
 		if (st == GSL_SUCCESS && !isfinite(r = error_ratio(o, o->y1)))
 			st = GSL_EBADFUNC;
+		if (st == GSL_SUCCESS && r <= 1.1 && o->step == o->impl) {
+			double ri = interpolation_ratio(o, h);
+
+			if (!isfinite(ri))
+				st = GSL_EBADFUNC;
+			else if (ri > r)
+				r = ri;
+		}
 		if (st == GSL_SUCCESS && r <= 1.1) {
 			o->t1 = o->t0 + h;
 			if (r < 0.5 && h < o->h_max) {
@@ -312,36 +380,6 @@ static int step_ahead(eng_ode *o)
 			free(what);
 			return -1;
 		}
-	}
-}
-
-/* The cubic Hermite interpolant of the step ahead, in s = (t - t0) / h:
- * y0 + s (h f0 + s ((3 (y1 - y0) - h (2 f0 + f1)) + s (2 (y0 - y1) + h (f0 +
- * f1)))). Its coefficients are worked out once a step, so that a sample at
- * every tick costs three multiply-adds a state. */
-static void fit_cubic(eng_ode *o)
-{
-	double h = o->t1 - o->t0;
-
-	o->inv_h = h > 0 ? 1 / h : 0;
-	for (size_t i = 0; i < o->sys->dim; i++) {
-		double *c = o->cubic + 4 * i, dy = o->y1[i] - o->y0[i];
-
-		c[0] = o->y0[i];
-		c[1] = h * o->f0[i];
-		c[2] = 3 * dy - h * (2 * o->f0[i] + o->f1[i]);
-		c[3] = -2 * dy + h * (o->f0[i] + o->f1[i]);
-	}
-}
-
-static void hermite(const eng_ode *o, double t, double *y)
-{
-	double s = (t - o->t0) * o->inv_h;
-
-	for (size_t i = 0; i < o->sys->dim; i++) {
-		const double *c = o->cubic + 4 * i;
-
-		y[i] = c[0] + s * (c[1] + s * (c[2] + s * c[3]));
 	}
 }
 

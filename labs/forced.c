@@ -657,6 +657,12 @@ static void forced_view(const lab_model *m, lab_view *v)
 			 shown_speed(m), m->y[3] / (2 * M_PI), oil_word(m));
 }
 
+/* The bar's kinetic and spring energy; the disc's is the motor's input. */
+static double forced_energy(const lab_model *m)
+{
+	return 0.5 * m->I * m->y[1] * m->y[1] + 0.5 * m->ka2 * m->y[0] * m->y[0];
+}
+
 const lab_ops lab_forced = {
 	.id = "forced",
 	.title = "Forced vibration: out-of-balance exciter, oil dashpot, resonance",
@@ -677,5 +683,6 @@ const lab_ops lab_forced = {
 	.busy = NULL,
 	.record = forced_record,
 	.view = forced_view,
+	.energy = forced_energy,
 	.analyze = forced_analyze,
 };

@@ -522,6 +522,16 @@ static void free_view(const lab_model *m, lab_view *v)
 			 "paper full: record keeps this trace, release starts a new one");
 }
 
+/* Kinetic plus the spring's energy, the integral of spring_torque(). */
+static double free_energy(const lab_model *m)
+{
+	double t2 = m->th * m->th, pot = 0.5 * m->ka2 * t2;
+
+	if (!m->ideal)
+		pot = m->ka2 * t2 * (0.5 - t2 * (1.0 / 6 - t2 * (1.0 / 45)));
+	return 0.5 * m->I * m->w * m->w + pot;
+}
+
 int free_analyze(const struct eng_session *s, int json, strbuf *out, char **cause);
 
 const lab_ops lab_free = {
@@ -543,5 +553,6 @@ const lab_ops lab_free = {
 	.busy = NULL,
 	.record = free_record,
 	.view = free_view,
+	.energy = free_energy,
 	.analyze = free_analyze,
 };

@@ -605,6 +605,12 @@ static void gear_view(const lab_model *m, lab_view *v)
 		snprintf(v->status, sizeof v->status, "motor off%s", m->coupled ? ", C1 closed" : ", C1 open");
 }
 
+/* The shaft's kinetic energy: the loop stores nothing else that moves. */
+static double gear_energy(const lab_model *m)
+{
+	return 0.5 * m->p[GEAR_J] * m->y[0] * m->y[0];
+}
+
 const lab_ops lab_gear = {
 	.id = "gear",
 	.title = "Gear train efficiency on a power-circulating rig",
@@ -625,5 +631,6 @@ const lab_ops lab_gear = {
 	.busy = gear_busy,
 	.record = gear_record,
 	.view = gear_view,
+	.energy = gear_energy,
 	.analyze = gear_analyze,
 };

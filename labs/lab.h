@@ -124,6 +124,10 @@ typedef struct lab_ops {
 	/* Fills a reading of every instrument now. */
 	int (*record)(lab_model *m, lab_reading *r, strbuf *out, char **cause);
 	void (*view)(const lab_model *m, lab_view *v);
+	/* The mechanical energy stored in what moves now, J: kinetic plus
+	 * the springs'. Without input it must never grow; the tests hold
+	 * every bench to that over the corners of its parameters. */
+	double (*energy)(const lab_model *m);
 	/* The analysis of a session's readings, as text or as one JSON object. */
 	int (*analyze)(const struct eng_session *s, int json, strbuf *out, char **cause);
 } lab_ops;
