@@ -479,11 +479,96 @@ static void test_gear(void)
 	}
 }
 
+/* ------------------------------------------------------------ chopping */
+
+/* The same bench, the same actions at the same ticks, time advanced in one
+ * call or in random chunks: every readout and the energy bit for bit the
+ * same. Stiff corners included, where the driver steps implicitly. */
+static void chop_run(const lab_ops *lab, const double *p, const char *const *script, int chop,
+		     lab_view *v, double *e)
+{
+	lab_model *m = lab->create(p, 9);
+	char *cause = NULL;
+	unsigned seed = 3;
+
+	for (size_t k = 0; script[k]; k++) {
+		char word[32], arg[32];
+		long ticks;
+
+		if (sscanf(script[k], "wait %ld", &ticks) == 1) {
+			while (ticks > 0) {
+				long n = chop ? 1 + (long)(rand_r(&seed) % 97) : ticks;
+
+				if (n > ticks)
+					n = ticks;
+				if (lab->advance(m, n, &cause))
+					break;
+				ticks -= n;
+			}
+		} else if (sscanf(script[k], "set %31s %31s", word, arg) == 2) {
+			lab->set(m, pindex(lab, word), atof(arg), &cause);
+		} else if (sscanf(script[k], "%31s %31s", word, arg) == 2) {
+			act(lab, m, word, arg);
+		} else {
+			act(lab, m, script[k], NULL);
+		}
+	}
+	memset(v, 0, sizeof *v);
+	lab->view(m, v);
+	*e = lab->energy(m);
+	lab->destroy(m);
+	free(cause);
+}
+
+static void chop_case(const lab_ops *lab, const char *name, const char *const *sets,
+		      const char *const *script)
+{
+	double p[LAB_MAX_PARAMS], ea, eb;
+	lab_view va, vb;
+	int same;
+
+	defaults(lab, p);
+	for (size_t k = 0; sets[k]; k += 2)
+		p[pindex(lab, sets[k])] = atof(sets[k + 1]);
+	chop_run(lab, p, script, 0, &va, &ea);
+	chop_run(lab, p, script, 1, &vb, &eb);
+	same = ea == eb && memcmp(va.readouts, vb.readouts, lab->nreadouts * sizeof(double)) == 0 &&
+	       ea > 0;
+	check(same, "%s %s: readouts and energy bit for bit the same whether time moves in one "
+		    "call or in random chunks (energy %.17g vs %.17g)",
+	      lab->id, name, ea, eb);
+}
+
+static void test_chopping(void)
+{
+	static const char *const none[] = { NULL };
+	static const char *const free_stiff[] = { "ideal", "1", "L", "0.3", "a", "0.3", "b", "0.05",
+						  "K", "20000", "mbar", "0.2", "mstylus", "0",
+						  "mspring", "0", "c", "100", "Tf", "0", NULL };
+	static const char *const free_script[] = { "wait 700", "release 15", "wait 3333",
+						   "set M 0.5", "wait 2500", NULL };
+	static const char *const forced_stiff[] = { "ideal", "1", "dc", "0.8", "c", "2000", "speed",
+						    "300", NULL };
+	static const char *const forced_script[] = { "start", "wait 7000", "set speed 700",
+						     "wait 5000", "stop", "wait 3000", NULL };
+	static const char *const gear_fast[] = { "J", "0.01", "Ra", "0.5", "kphi", "2", NULL };
+	static const char *const gear_script[] = { "start", "trim 640", "wait 12000", "stop",
+						   "wait 5000", NULL };
+
+	chop_case(&lab_free, "defaults", none, free_script);
+	chop_case(&lab_free, "stiff corner", free_stiff, free_script);
+	chop_case(&lab_forced, "defaults", none, forced_script);
+	chop_case(&lab_forced, "stiff corner", forced_stiff, forced_script);
+	chop_case(&lab_gear, "defaults", none, gear_script);
+	chop_case(&lab_gear, "fast motor", gear_fast, gear_script);
+}
+
 int main(void)
 {
 	gsl_set_error_handler_off();
 	test_free();
 	test_forced();
 	test_gear();
+	test_chopping();
 	return check_done();
 }
