@@ -190,13 +190,18 @@ static void derive(lab_model *m)
 	m->wn = sqrt(m->ka2 / m->I);
 }
 
-/* The longest step: 32 a period keeps the cubic interpolation between steps,
- * which the drum samples every millisecond, good to 1e-5 of the amplitude;
- * the error control takes shorter ones where it must (tests/unit/test_ode.c). */
+/* The longest step: 32 to a period of the swing, which keeps the cubic the
+ * drum samples every millisecond good to 1e-5 of the amplitude, and saves
+ * the error control the steps it would reject finding that out. An
+ * overdamped bar has no period: its slow creep back sets the pace, and the
+ * fast mode is the stiff stepper's business. */
 static double step_for(const lab_model *m)
 {
-	double h = 2 * M_PI / m->wn / 32;
+	double a = m->c / (2 * m->I), rate = m->wn, h;
 
+	if (a > m->wn)
+		rate = m->wn * m->wn / (a + sqrt(a * a - m->wn * m->wn));
+	h = 2 * M_PI / rate / 32;
 	return h > 0.01 ? 0.01 : h;
 }
 

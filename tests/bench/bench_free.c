@@ -29,7 +29,7 @@ static int cmp(const void *a, const void *b)
 /* Simulated seconds per wall second for one release followed by sim_s of
  * free vibration, re-released every 6 s so the trace is always being
  * written. */
-static double run(int ideal, double tf, double sim_s)
+static double run(int ideal, double tf, int stiff, double sim_s)
 {
 	double p[FREE_NPARAMS], t0, t1;
 	lab_model *m;
@@ -40,6 +40,18 @@ static double run(int ideal, double tf, double sim_s)
 		p[i] = free_params[i].def;
 	p[FREE_IDEAL] = ideal;
 	p[FREE_TF] = tf;
+	if (stiff) {
+		/* the fuzzer's heavy damping on a light bar: the driver steps
+		 * it implicitly */
+		p[FREE_L] = 0.3;
+		p[FREE_A] = 0.3;
+		p[FREE_B] = 0.05;
+		p[FREE_K] = 20000;
+		p[FREE_MBAR] = 0.2;
+		p[FREE_MSTYLUS] = 0;
+		p[FREE_MSPRING] = 0;
+		p[FREE_C] = 100;
+	}
 	m = lab_free.create(p, 42);
 	sb_init(&out);
 	t0 = now();
@@ -64,9 +76,11 @@ int main(int argc, char **argv)
 		const char *name;
 		int ideal;
 		double tf;
+		int stiff;
 	} cases[] = {
-		{ "defaults (friction, noise, drum ripple)", 0, 0.025 },
-		{ "ideal 1, Tf 0", 1, 0 },
+		{ "defaults (friction, noise, drum ripple)", 0, 0.025, 0 },
+		{ "ideal 1, Tf 0", 1, 0, 0 },
+		{ "stiff corner (c 100 on a 0.2 kg bar, ideal 1)", 1, 0, 1 },
 	};
 
 	gsl_set_error_handler_off();
@@ -74,7 +88,7 @@ int main(int argc, char **argv)
 		double r[RUNS];
 
 		for (int i = 0; i < RUNS; i++)
-			r[i] = run(cases[c].ideal, cases[c].tf, sim);
+			r[i] = run(cases[c].ideal, cases[c].tf, cases[c].stiff, sim);
 		qsort(r, RUNS, sizeof r[0], cmp);
 		printf("free bench, %s: %.0f x real time (median of %d runs of %.0f s simulated; "
 		       "min %.0f, max %.0f)\n",
