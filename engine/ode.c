@@ -308,7 +308,8 @@ static double interpolation_ratio(eng_ode *o, double h)
 	if (try_step(o, h / 2, mid, o->fmid) != GSL_SUCCESS)
 		return INFINITY;
 	for (size_t i = 0; i < n; i++) {
-		double d = o->eps_rel * (scale_of(o, i) + fabs(mid[i])), e = fabs(mid[i] - o->mid[i]) / d;
+		double d = o->eps_rel * (scale_of(o, i) + fabs(mid[i])),
+		       e = fabs(mid[i] - o->mid[i]) / d;
 
 		if (!isfinite(e))
 			return INFINITY;

@@ -49,7 +49,7 @@
  * the pen's line, and loose enough to keep that bench at 20,000 times real
  * time (make bench). */
 #define ENG_ODE_EPS_REL 3e-6
-#define ENG_ODE_H_MIN 1e-10  /* s: a step shorter than this is a failure */
+#define ENG_ODE_H_MIN   1e-10 /* s: a step shorter than this is a failure */
 
 typedef struct eng_system {
 	size_t dim;

@@ -195,8 +195,9 @@ static void free_corner(const corner *c, int ideal)
 	e0 = lab->energy(m);
 	rise = advance_watching(lab, m, 6000, e0, what);
 	if (rise >= 0)
-		check(rise <= 1e-5, "%s: no divergence over 6 s, and the energy never rises by more "
-				    "than 1e-5 of the release's a tick (largest %.2g)",
+		check(rise <= 1e-5,
+		      "%s: no divergence over 6 s, and the energy never rises by more "
+		      "than 1e-5 of the release's a tick (largest %.2g)",
 		      what, rise);
 	lab->destroy(m);
 }
@@ -231,8 +232,9 @@ static void free_closed_corner(const corner *c)
 		if (err > worst)
 			worst = err;
 	}
-	check(worst < 3e-5, "free %s, ideal 1, Tf 0: the tip follows the closed form within 3e-5 "
-			    "of the release over 6 s (worst %.2g)",
+	check(worst < 3e-5,
+	      "free %s, ideal 1, Tf 0: the tip follows the closed form within 3e-5 "
+	      "of the release over 6 s (worst %.2g)",
 	      c->name, worst);
 	lab->destroy(m);
 }
@@ -250,9 +252,7 @@ static void test_free(void)
 		/* least damped */
 		"c=min,Tf=min",
 		/* most damped, heaviest */
-		"c=max,Tf=max,mbar=max,M=max",
-		"drum=min",
-		NULL
+		"c=max,Tf=max,mbar=max,M=max", "drum=min", NULL
 	};
 	corner cs[64];
 	size_t n = make_corners(&lab_free, combos, free_fix, cs, 64);
@@ -302,8 +302,9 @@ static void forced_corner(const corner *c, int ideal)
 		e0 = 1e-30;
 	rise = advance_watching(lab, m, 5000, e0, what);
 	if (rise >= 0)
-		check(rise <= 1e-5, "%s: runs 20 s without divergence; stopped, the bar's energy "
-				    "never rises by more than 1e-5 a tick (largest %.2g)",
+		check(rise <= 1e-5,
+		      "%s: runs 20 s without divergence; stopped, the bar's energy "
+		      "never rises by more than 1e-5 a tick (largest %.2g)",
 		      what, rise);
 	lab->destroy(m);
 }
@@ -323,7 +324,8 @@ static void forced_closed_corner(const corner *c)
 	p[FORCED_IDEAL] = 1;
 	if (p[FORCED_SPEED] <= 0)
 		return;
-	I = p[FORCED_MBAR] * p[FORCED_L] * p[FORCED_L] / 3 + p[FORCED_MEX] * p[FORCED_DEX] * p[FORCED_DEX];
+	I = p[FORCED_MBAR] * p[FORCED_L] * p[FORCED_L] / 3 +
+	    p[FORCED_MEX] * p[FORCED_DEX] * p[FORCED_DEX];
 	k = p[FORCED_K] * p[FORCED_A] * p[FORCED_A];
 	C = p[FORCED_C] * p[FORCED_DC] * p[FORCED_DC];
 	W = 2 * M_PI * p[FORCED_SPEED] / 2 / 60;
@@ -352,8 +354,8 @@ static void forced_closed_corner(const corner *c)
 		      "forced %s, ideal 1: %.3g mm bends the pointer and the reading has no value",
 		      c->name, X);
 	} else
-	check_rel(reading_get(r, "amplitude_mm", NAN), X, 2e-4,
-		  "forced %s, ideal 1: steady amplitude at the pickup, mm", c->name);
+		check_rel(reading_get(r, "amplitude_mm", NAN), X, 2e-4,
+			  "forced %s, ideal 1: steady amplitude at the pickup, mm", c->name);
 	if (reading_field(r, "phase_deg"))
 		check_abs(reading_get(r, "phase_deg", NAN), ph, 1e-3,
 			  "forced %s, ideal 1: phase, deg", c->name);
@@ -370,12 +372,9 @@ static void test_forced(void)
 		"K=min,mbar=max,Mex=max,L=max,dex=max,a=min,speed=200",
 		/* the fuzzer's stiff case, and the thickest damper on the
 		 * lightest bar */
-		"dc=0.8,c=2000,speed=300",
-		"dc=0.8,c=1240,speed=300",
-		"c=max,dc=max,L=max,mbar=min,Mex=min,dex=min,speed=max",
-		"c=min,speed=709",
-		"mue=max,speed=max,K=max",
-		NULL
+		"dc=0.8,c=2000,speed=300", "dc=0.8,c=1240,speed=300",
+		"c=max,dc=max,L=max,mbar=min,Mex=min,dex=min,speed=max", "c=min,speed=709",
+		"mue=max,speed=max,K=max", NULL
 	};
 	corner cs[64];
 	size_t n = make_corners(&lab_forced, combos, forced_fix, cs, 64);
@@ -451,8 +450,9 @@ static void gear_corner(const corner *c, int ideal)
 		e0 = 1e-30;
 	rise = advance_watching(lab, m, 60000, e0, what);
 	if (rise >= 0)
-		check(rise <= 1e-9, "%s: up to %.0f V without divergence; stopped, the shaft's "
-				    "energy never rises (largest rise %.2g a tick)",
+		check(rise <= 1e-9,
+		      "%s: up to %.0f V without divergence; stopped, the shaft's "
+		      "energy never rises (largest rise %.2g a tick)",
 		      what, target, rise);
 	lab->destroy(m);
 	free(cause);
@@ -460,15 +460,12 @@ static void gear_corner(const corner *c, int ideal)
 
 static void test_gear(void)
 {
-	static const char *const combos[] = {
-		/* the fuzzer's fast motor: a 1.25 ms time constant */
-		"J=min,Ra=min,kphi=max,variac=150",
-		/* the slowest: heavy shaft, weak motor */
-		"J=max,Ra=max,kphi=min,variac=150",
-		"J=min,Ra=max,kphi=min,variac=max",
-		"J=max,Ra=min,kphi=max,variac=max",
-		"variac=120",
-		NULL
+	static const char *const combos[] = { /* the fuzzer's fast motor: a 1.25 ms time constant */
+					      "J=min,Ra=min,kphi=max,variac=150",
+					      /* the slowest: heavy shaft, weak motor */
+					      "J=max,Ra=max,kphi=min,variac=150",
+					      "J=min,Ra=max,kphi=min,variac=max",
+					      "J=max,Ra=min,kphi=max,variac=max", "variac=120", NULL
 	};
 	corner cs[64];
 	size_t n = make_corners(&lab_gear, combos, gear_fix, cs, 64);
@@ -534,26 +531,29 @@ static void chop_case(const lab_ops *lab, const char *name, const char *const *s
 	chop_run(lab, p, script, 1, &vb, &eb);
 	same = ea == eb && memcmp(va.readouts, vb.readouts, lab->nreadouts * sizeof(double)) == 0 &&
 	       ea > 0;
-	check(same, "%s %s: readouts and energy bit for bit the same whether time moves in one "
-		    "call or in random chunks (energy %.17g vs %.17g)",
+	check(same,
+	      "%s %s: readouts and energy bit for bit the same whether time moves in one "
+	      "call or in random chunks (energy %.17g vs %.17g)",
 	      lab->id, name, ea, eb);
 }
 
 static void test_chopping(void)
 {
 	static const char *const none[] = { NULL };
-	static const char *const free_stiff[] = { "ideal", "1", "L", "0.3", "a", "0.3", "b", "0.05",
-						  "K", "20000", "mbar", "0.2", "mstylus", "0",
-						  "mspring", "0", "c", "100", "Tf", "0", NULL };
-	static const char *const free_script[] = { "wait 700", "release 15", "wait 3333",
-						   "set M 0.5", "wait 2500", NULL };
-	static const char *const forced_stiff[] = { "ideal", "1", "dc", "0.8", "c", "2000", "speed",
-						    "300", NULL };
-	static const char *const forced_script[] = { "start", "wait 7000", "set speed 700",
-						     "wait 5000", "stop", "wait 3000", NULL };
+	static const char *const free_stiff[] = {
+		"ideal", "1",       "L", "0.3",     "a", "0.3", "b",   "0.05", "K", "20000", "mbar",
+		"0.2",   "mstylus", "0", "mspring", "0", "c",   "100", "Tf",   "0", NULL
+	};
+	static const char *const free_script[] = { "wait 700",  "release 15", "wait 3333",
+						   "set M 0.5", "wait 2500",  NULL };
+	static const char *const forced_stiff[] = { "ideal", "1",     "dc",  "0.8", "c",
+						    "2000",  "speed", "300", NULL };
+	static const char *const forced_script[] = { "start",     "wait 7000", "set speed 700",
+						     "wait 5000", "stop",      "wait 3000",
+						     NULL };
 	static const char *const gear_fast[] = { "J", "0.01", "Ra", "0.5", "kphi", "2", NULL };
-	static const char *const gear_script[] = { "start", "trim 640", "wait 12000", "stop",
-						   "wait 5000", NULL };
+	static const char *const gear_script[] = { "start", "trim 640",  "wait 12000",
+						   "stop",  "wait 5000", NULL };
 
 	chop_case(&lab_free, "defaults", none, free_script);
 	chop_case(&lab_free, "stiff corner", free_stiff, free_script);

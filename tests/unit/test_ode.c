@@ -83,10 +83,14 @@ static void test_oscillator(double w, double zeta, double steps_per_period, doub
 		eng_ode_set_tolerance(ode, eps);
 	eng_ode_set(ode, 0, y);
 	rc = eng_ode_advance(ode, 20000, damped_sample, &o, &cause);
-	check(rc == 0 && o.max_err < tol,
-	      "w=%g zeta=%g, steps up to a period/%g, tolerance %g: every tick of 20 s within %g "
-	      "of the closed form (max error %.2e)",
-	      w, zeta, steps_per_period, eps > 0 ? eps : ENG_ODE_EPS_REL, tol, o.max_err);
+	check(rc == 0 && o.max_err<tol,
+				   "w=%g zeta=%g, steps up to a period/%g, tolerance %g: every "
+				   "tick of 20 s within %g "
+				   "of the closed form (max error %.2e)",
+				   w, zeta, steps_per_period, eps> 0
+		  ? eps
+		  : ENG_ODE_EPS_REL,
+	      tol, o.max_err);
 	eng_ode_free(ode);
 	free(cause);
 }
@@ -124,7 +128,8 @@ static void test_chopping(void)
 		if (a.keep[i] != b.keep[i])
 			same = 0;
 	check(same, "samples identical whether advanced in one call or in random chunks");
-	check(eng_ode_tick(ob) == N, "tick count after chunks is %d (got %ld)", N, eng_ode_tick(ob));
+	check(eng_ode_tick(ob) == N, "tick count after chunks is %d (got %ld)", N,
+	      eng_ode_tick(ob));
 	free(a.keep);
 	free(b.keep);
 	eng_ode_free(oa);
@@ -275,8 +280,8 @@ static void stiff_sample(void *ctx, long tick, const double *y)
 static void test_stiff(int with_jacobian)
 {
 	stiff s = { .a = -18, .b = -16667 };
-	eng_system sys = { 2, stiff_rhs, with_jacobian ? stiff_jac : NULL, NULL, NULL, &s, NULL,
-			   NULL };
+	eng_system sys = { 2,    stiff_rhs, with_jacobian ? stiff_jac : NULL, NULL, NULL, &s,
+			   NULL, NULL };
 	double y[2] = { 1, 0 };
 	char *cause = NULL;
 	int rc;
@@ -290,11 +295,13 @@ static void test_stiff(int with_jacobian)
 	      with_jacobian ? "with a Jacobian" : "explicit only", cause ? cause : "ok");
 	check(s.max_err < 1e-6, "... every tick within 1e-6 of the closed form (max error %.2e)",
 	      s.max_err);
-	check(s.max_energy_rise <= 0, "... its energy never rises from one tick to the next, "
-				      "beyond rounding (largest rise %.3g)",
+	check(s.max_energy_rise <= 0,
+	      "... its energy never rises from one tick to the next, "
+	      "beyond rounding (largest rise %.3g)",
 	      s.max_energy_rise);
 	if (with_jacobian)
-		check(s.stiff_seen, "... the driver saw the system is stiff and stepped implicitly");
+		check(s.stiff_seen,
+		      "... the driver saw the system is stiff and stepped implicitly");
 	else
 		check(eng_ode_rejected(s.o) > 0 || eng_ode_steps(s.o) > 6000,
 		      "... with no Jacobian the error control shortened the steps (%lu steps, %lu "
@@ -367,7 +374,7 @@ static void test_divergence(void)
 	check_abs(t, 100 * log(10), 0.06, "... at the time its state passes 1e100 (%s)",
 		  cause ? cause : "no message");
 	check(cause && strstr(cause, "diverged") && strstr(cause, "x_m=1e+100") &&
-		      strstr(cause, "finite"),
+		  strstr(cause, "finite"),
 	      "... and the message names the state that blew up");
 	check(eng_ode_tick(o) < 230300, "... no sample is given out past it (tick %ld)",
 	      eng_ode_tick(o));
@@ -407,7 +414,7 @@ static void test_nan(void)
 	eng_ode_set(o, 0, y);
 	rc = eng_ode_advance(o, 2000, NULL, NULL, &cause);
 	check(rc == -1 && cause && strstr(cause, "diverged at t=") &&
-		      fabs(atof(strstr(cause, "t=") + 2) - 1) < 0.002 && strstr(cause, "finite"),
+		  fabs(atof(strstr(cause, "t=") + 2) - 1) < 0.002 && strstr(cause, "finite"),
 	      "equations that stop giving numbers stop the driver at t = 1 s, saying so (%s)",
 	      cause ? cause : "no message");
 	free(cause);
@@ -438,8 +445,9 @@ static void test_energy(void)
 	eng_ode_advance(ode, 600000, energy_sample, e, &cause);
 	/* Cash-Karp at the default tolerance gains about 5e-7 of the energy a
 	 * period: 2e-5 over a drum of paper. */
-	check(e[2] < 2.5e-3, "an undamped oscillator's energy rises by under 2.5e-3 over 600 s, "
-			     "3500 periods (largest rise %.2e)",
+	check(e[2] < 2.5e-3,
+	      "an undamped oscillator's energy rises by under 2.5e-3 over 600 s, "
+	      "3500 periods (largest rise %.2e)",
 	      e[2]);
 	check(e[1] < 2.5e-3, "... nor falls by more (largest drift %.2e)", e[1]);
 	free(cause);
