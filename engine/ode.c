@@ -327,10 +327,8 @@ static double interpolation_ratio(eng_ode *o, double h)
  * step already at h_max costs no pow(). */
 static int step_ahead(eng_ode *o)
 {
-	double q = o->order;
-
 	for (int tries = 0;; tries++) {
-		double h = o->h < o->h_max ? o->h : o->h_max, hh, r = 0;
+		double h = o->h < o->h_max ? o->h : o->h_max, hh, r = 0, q = o->order;
 		int st = try_step(o, h, o->y1, o->f1);
 
 		if (st == GSL_SUCCESS && !isfinite(r = error_ratio(o, o->y1)))
@@ -338,10 +336,13 @@ static int step_ahead(eng_ode *o)
 		if (st == GSL_SUCCESS && r <= 1.1 && o->step == o->impl) {
 			double ri = interpolation_ratio(o, h);
 
-			if (!isfinite(ri))
+			if (!isfinite(ri)) {
 				st = GSL_EBADFUNC;
-			else if (ri > r)
+			} else if (ri > r) {
+				/* the cubic's error goes as h^4 */
 				r = ri;
+				q = 3;
+			}
 		}
 		if (st == GSL_SUCCESS && r <= 1.1) {
 			o->t1 = o->t0 + h;
