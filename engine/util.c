@@ -2,12 +2,14 @@
 #include "util.h"
 
 #include <errno.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 void (*eng_fatal_hook)(void);
+volatile sig_atomic_t eng_interrupted;
 
 void eng_fatal(const char *fmt, ...)
 {
@@ -152,6 +154,29 @@ char *sb_take(strbuf *b)
 	return s;
 }
 
+void sb_add_double(strbuf *b, double v)
+{
+	char buf[40];
+
+	for (int digits = 15; digits < 17; digits++) {
+		double back;
+
+		snprintf(buf, sizeof buf, "%.*g", digits, v);
+		back = strtod(buf, NULL);
+		if (memcmp(&back, &v, sizeof v) == 0) {
+			sb_add(b, buf);
+			return;
+		}
+	}
+	/* 17 significant digits always read back (IEEE double). */
+	snprintf(buf, sizeof buf, "%.17g", v);
+	sb_add(b, buf);
+}
+
+/* strtod sets ERANGE for an underflow too, where it still returns the
+ * nearest double (a subnormal such as 7.4e-321, or 0): that is a number,
+ * and the writer prints such numbers. Only an overflow, which comes back
+ * as HUGE_VAL, is refused, and isfinite sees it. */
 int parse_double(const char *s, double *out)
 {
 	char *end;
@@ -161,9 +186,20 @@ int parse_double(const char *s, double *out)
 		return -1;
 	errno = 0;
 	v = strtod(s, &end);
-	if (*end != '\0' || errno == ERANGE || !isfinite(v))
+	if (*end != '\0' || !isfinite(v))
 		return -1;
 	*out = v;
+	return 0;
+}
+
+int parse_seed(const char *s, unsigned long *out)
+{
+	long v;
+
+	/* strtol would take blanks, a sign and "-0": a seed is digits. */
+	if (!s || *s < '0' || *s > '9' || parse_long(s, &v) || v < 0 || v > ENG_SEED_MAX)
+		return -1;
+	*out = (unsigned long)v;
 	return 0;
 }
 

@@ -7,8 +7,14 @@
 #ifndef ENG_UTIL_H
 #define ENG_UTIL_H
 
+#include <signal.h>
 #include <stdarg.h>
 #include <stddef.h>
+
+/* Set by the front ends' SIGINT, SIGTERM and SIGHUP handlers: long work in
+ * the engine (a replay) checks it and stops. Once set it stays set: the
+ * process is on its way out. */
+extern volatile sig_atomic_t eng_interrupted;
 
 /* Called before the process dies of memory exhaustion; the TUI sets it so the
  * terminal is restored first. */
@@ -38,8 +44,18 @@ void sb_vprintf(strbuf *b, const char *fmt, va_list ap);
 /* Hands the string to the caller (free it) and leaves b empty. */
 char *sb_take(strbuf *b);
 
-/* Strict parsing: the whole string must be a finite number. 0 on success. */
+/* The shortest decimal spelling of v that strtod reads back as exactly v
+ * (the same bits, -0 included): 15, 16 or 17 significant digits. */
+void sb_add_double(strbuf *b, double v);
+
+/* Strict parsing: the whole string must be a finite number. 0 on success.
+ * A number too small for a double (1e-320) reads as the nearest one, a
+ * subnormal or 0, as the C library gives it; one too large is an error. */
 int parse_double(const char *s, double *out);
 int parse_long(const char *s, long *out);
+/* A seed: digits only, 0 to ENG_SEED_MAX. The one rule for --seed, the
+ * seed command and the session file. */
+#define ENG_SEED_MAX LONG_MAX /* from <limits.h> */
+int parse_seed(const char *s, unsigned long *out);
 
 #endif

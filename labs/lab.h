@@ -145,7 +145,8 @@ int lab_action_index(const lab_ops *lab, const char *name);
 /* Checks and converts text for parameter i: a number in range, 0/1 for a
  * switch, a choice by name. On error *cause names what would be accepted. */
 int lab_param_parse(const lab_param *p, const char *text, double *value, char **cause);
-/* Writes a value as the user types it ("tellus", "2000"). */
+/* Writes a value as the user types it ("tellus", "2000"), in the fewest
+ * digits that read back as exactly that value: the log spells values so. */
 void lab_param_format(const lab_param *p, double value, strbuf *out);
 
 #endif

@@ -82,7 +82,10 @@ void lab_param_format(const lab_param *p, double value, strbuf *out)
 		sb_add(out, value != 0 ? "1" : "0");
 		return;
 	}
-	sb_printf(out, "%.10g", value);
+	/* The log and the session file spell values with this, so it must
+	 * read back as the same double: 0.123456789012345 typed is replayed
+	 * as that, not as ten digits of it. */
+	sb_add_double(out, value);
 }
 
 int lab_param_parse(const lab_param *p, const char *text, double *value, char **cause)
