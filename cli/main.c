@@ -2,6 +2,7 @@
  * cli/main.c - benchtop's entry point: which front end to start.
  */
 #include <gsl/gsl_errno.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -150,11 +151,11 @@ int main(int argc, char **argv)
 			}
 			opt.fps = (int)v;
 		} else if (!strcmp(argv[i], "--seed") && i + 1 < argc) {
-			if (parse_long(argv[++i], &v) || v < 0) {
-				fputs("benchtop: --seed takes a whole number from 0\n", stderr);
+			if (parse_seed(argv[++i], &opt.seed)) {
+				fprintf(stderr, "benchtop: --seed takes a whole number from 0 to %ld\n",
+					ENG_SEED_MAX);
 				return EXIT_USAGE;
 			}
-			opt.seed = (unsigned long)v;
 			opt.seed_set = 1;
 		} else if (!strcmp(argv[i], "--recover")) {
 			opt.recover = 1;

@@ -6,6 +6,7 @@
  * all the same.
  */
 #include <errno.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -85,13 +86,11 @@ int cli_run(int argc, char **argv)
 				outpath = argv[i + 1];
 			i++;
 		} else if (strcmp(argv[i], "--seed") == 0) {
-			long v;
-
-			if (i + 1 >= argc || parse_long(argv[i + 1], &v) || v < 0) {
-				fputs("benchtop: --seed takes a whole number from 0\n", stderr);
+			if (i + 1 >= argc || parse_seed(argv[i + 1], &seed)) {
+				fprintf(stderr, "benchtop: --seed takes a whole number from 0 to %ld\n",
+					ENG_SEED_MAX);
 				return EXIT_USAGE;
 			}
-			seed = (unsigned long)v;
 			i++;
 		} else {
 			fprintf(stderr, "benchtop: run: unknown option '%s'\n", argv[i]);
@@ -108,13 +107,15 @@ int cli_run(int argc, char **argv)
 	for (int i = 1; i < argc && !rc && !b->quit; i++) {
 		char *text = NULL;
 		const char *source = NULL;
+		size_t len = 0;
 
 		if (strcmp(argv[i], "-e") == 0) {
 			text = xstrdup(argv[++i]);
+			len = strlen(text);
 			source = "-e";
 		} else if (strcmp(argv[i], "-f") == 0) {
 			source = argv[++i];
-			text = cli_slurp(source, NULL, &cause);
+			text = cli_slurp(source, &len, &cause);
 			if (strcmp(source, "-") == 0)
 				source = "stdin";
 			if (!text) {
@@ -128,7 +129,7 @@ int cli_run(int argc, char **argv)
 			i++;
 			continue;
 		}
-		rc = bench_run_text(b, source, text, 1, &out, &cause);
+		rc = bench_run_text(b, source, text, len, 1, &out, &cause);
 		fputs(out.s, stdout);
 		sb_clear(&out);
 		free(text);

@@ -9,6 +9,7 @@
  * nothing; from a pipe, lines are read without prompts and errors are
  * reported as stdin:LINE and skipped.
  */
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -23,21 +24,29 @@
 #include "cli.h"
 #include "lineedit.h"
 
-static char *read_line(int tty, const char *prompt)
+/* A line and, in *len, its length: from a pipe it may hold a NUL byte,
+ * which bench_run_text refuses rather than stop there unseen. */
+static char *read_line(int tty, const char *prompt, size_t *len)
 {
 	char *line = NULL;
 	size_t cap = 0;
 	ssize_t n;
 
-	if (tty)
-		return readline(prompt);
+	if (tty) {
+		line = readline(prompt);
+		if (line && len)
+			*len = strlen(line);
+		return line;
+	}
 	n = getline(&line, &cap, stdin);
 	if (n < 0) {
 		free(line);
 		return NULL;
 	}
 	if (n > 0 && line[n - 1] == '\n')
-		line[n - 1] = '\0';
+		line[--n] = '\0';
+	if (len)
+		*len = (size_t)n;
 	return line;
 }
 
@@ -53,7 +62,7 @@ static const lab_ops *ask_lab(int tty)
 				printf("  %-9s %s%s\n", lab_all[i]->id, lab_all[i]->title,
 				       lab_all[i]->ready ? "" : " (coming)");
 		}
-		id = read_line(tty, "bench> ");
+		id = read_line(tty, "bench> ", NULL);
 		if (!id)
 			return NULL;
 		id[strcspn(id, " \t\r")] = '\0';
@@ -89,15 +98,12 @@ int cli_shell(const lab_ops *lab, int argc, char **argv)
 	unsigned long seed = 1;
 	eng_bench *b;
 	char *cause = NULL, *prompt, *line;
+	size_t len;
 	int lineno = 0, failed = 0;
 	strbuf out;
 
 	for (int i = 0; i < argc; i++) {
-		long v;
-
-		if (strcmp(argv[i], "--seed") == 0 && i + 1 < argc && !parse_long(argv[i + 1], &v) &&
-		    v >= 0) {
-			seed = (unsigned long)v;
+		if (strcmp(argv[i], "--seed") == 0 && i + 1 < argc && !parse_seed(argv[i + 1], &seed)) {
 			i++;
 		} else {
 			fprintf(stderr, "usage: benchtop shell [LAB] [--seed N]\n");
@@ -130,14 +136,14 @@ int cli_shell(const lab_ops *lab, int argc, char **argv)
 	}
 	prompt = xasprintf("%s> ", lab->id);
 	sb_init(&out);
-	while (!b->quit && (line = read_line(tty, prompt)) != NULL) {
+	while (!b->quit && (line = read_line(tty, prompt, &len)) != NULL) {
 		size_t before = b->sess->nlog + b->sess->nreadings;
 		int rc;
 
 		lineno++;
 		if (tty && *line)
 			add_history(line);
-		rc = bench_run_text(b, tty ? "shell" : "stdin", line, lineno, &out, &cause);
+		rc = bench_run_text(b, tty ? "shell" : "stdin", line, len, lineno, &out, &cause);
 		fputs(out.s, stdout);
 		fflush(stdout);
 		sb_clear(&out);

@@ -9,6 +9,7 @@
  */
 #include "bench.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -19,6 +20,11 @@
 /* An action still running after this much simulated time is reported
  * rather than waited for forever. */
 #define BUSY_LIMIT_S 3600
+/* A replay advances this much simulated time at a go between its looks at
+ * eng_interrupted and its progress reports: milliseconds of work. */
+#define REPLAY_CHUNK (10 * LAB_TICKS_PER_S)
+
+void (*bench_replay_progress)(long tick, long total);
 
 const char *const bench_commands[] = { "set", "get", "params", "wait", "at", "record", "readings",
 				       "save", "analyze", "help", "quit", "seed", "pause",
@@ -88,6 +94,12 @@ int bench_advance(eng_bench *b, long ticks, char **cause)
 {
 	if (ticks <= 0)
 		return 0;
+	if (ticks > BENCH_MAX_TICKS - b->sess->tick) {
+		*cause = xasprintf("a session holds at most %ld s (a day) of simulated time, and "
+				   "this one is at t=%.3f s: save it and start a new one",
+				   BENCH_MAX_S, (double)b->sess->tick / LAB_TICKS_PER_S);
+		return -1;
+	}
 	if (b->lab->advance(b->model, ticks, cause))
 		return -1;
 	b->sess->tick += ticks;
@@ -96,11 +108,86 @@ int bench_advance(eng_bench *b, long ticks, char **cause)
 	return 0;
 }
 
+static const char *const not_logged[] = { "get",  "params", "wait",   "at",     "readings",
+					 "save", "analyze", "analyse", "help", "quit",
+					 "exit", "seed",   "pause",  "resume", "speed", NULL };
+
+int bench_log_allowed(const lab_ops *lab, const char *cmd, char **cause)
+{
+	char **st, **w;
+	size_t ns = cmd_split(cmd, &st);
+	int one = ns == 1 && strcmp(st[0], cmd) == 0, n, ok = 0;
+
+	for (size_t i = 0; i < ns; i++)
+		free(st[i]);
+	free(st);
+	/* `benchtop script` prints each entry on a line of its own, where a
+	 * ';' or a '#' would start another command or a comment. */
+	if (!one) {
+		*cause = xstrdup("a log entry is one command, with no ';' or '#' outside quotes");
+		return -1;
+	}
+	n = cmd_words(cmd, &w);
+	if (n < 0) {
+		*cause = xstrdup("a quote is not closed");
+		return -1;
+	}
+	if (n > 0) {
+		ok = strcmp(w[0], "set") == 0 || strcmp(w[0], "record") == 0;
+		if (!ok && lab_action_index(lab, w[0]) >= 0) {
+			ok = 1;
+			/* bench_exec takes these before any action. */
+			for (size_t i = 0; not_logged[i]; i++)
+				ok &= strcmp(w[0], not_logged[i]) != 0;
+		}
+	}
+	if (!ok) {
+		strbuf acts;
+
+		sb_init(&acts);
+		for (size_t i = 0; i < lab->nactions; i++)
+			sb_printf(&acts, ", %s", lab->actions[i].name);
+		*cause = xasprintf("'%.40s' cannot be in a command log, which holds only what "
+				   "changes the bench: set, record%s",
+				   n > 0 ? w[0] : "", acts.s);
+		sb_free(&acts);
+	}
+	cmd_free_words(n, w);
+	return ok ? 0 : -1;
+}
+
+/* Moves the replay on to tick a chunk at a time, so that a long session
+ * shows progress and a signal stops it within milliseconds. */
+static int replay_to(eng_bench *b, long tick, long total, char **cause)
+{
+	while (b->sess->tick < tick) {
+		long step = tick - b->sess->tick;
+
+		if (eng_interrupted) {
+			*cause = xasprintf("the replay was stopped by a signal at t=%.3f s of %.3f s",
+					   (double)b->sess->tick / LAB_TICKS_PER_S,
+					   (double)total / LAB_TICKS_PER_S);
+			return -1;
+		}
+		if (bench_advance(b, step < REPLAY_CHUNK ? step : REPLAY_CHUNK, cause))
+			return -1;
+		if (bench_replay_progress)
+			bench_replay_progress(b->sess->tick, total);
+	}
+	return 0;
+}
+
 eng_bench *bench_from_session(const eng_session *s, char **cause)
 {
-	eng_bench *b = bench_new(s->lab, s->seed, cause);
+	eng_bench *b;
 	strbuf out;
 
+	if (s->tick < 0 || s->tick > BENCH_MAX_TICKS) {
+		*cause = xasprintf("its time, %.3f s, is past the %ld s a session can hold",
+				   (double)s->tick / LAB_TICKS_PER_S, BENCH_MAX_S);
+		return NULL;
+	}
+	b = bench_new(s->lab, s->seed, cause);
 	if (!b)
 		return NULL;
 	/* Rebuild from the initial parameters, then replay the log. */
@@ -111,17 +198,25 @@ eng_bench *bench_from_session(const eng_session *s, char **cause)
 	sb_init(&out);
 	b->replaying = 1;
 	for (size_t i = 0; i < s->nlog; i++) {
+		const eng_logent *e = &s->log[i];
 		char *err = NULL;
 
-		if (bench_advance(b, s->log[i].tick - b->sess->tick, &err) ||
-		    bench_exec(b, s->log[i].cmd, &out, &err)) {
-			*cause = xasprintf("log entry %zu (%s): %s", i + 1, s->log[i].cmd, err);
+		/* The reader checks both, but a session may come from elsewhere:
+		 * nothing in a log acts outside the bench, and no entry is run at
+		 * a time other than its own. */
+		if (e->tick < b->sess->tick)
+			err = xasprintf("it is at t=%.3f s, before the bench's time %.3f s",
+					(double)e->tick / LAB_TICKS_PER_S,
+					(double)b->sess->tick / LAB_TICKS_PER_S);
+		if (err || bench_log_allowed(b->lab, e->cmd, &err) ||
+		    replay_to(b, e->tick, s->tick, &err) || bench_exec(b, e->cmd, &out, &err)) {
+			*cause = xasprintf("log entry %zu (%.60s): %s", i + 1, e->cmd, err);
 			free(err);
 			goto fail;
 		}
 		sb_clear(&out);
 	}
-	if (bench_advance(b, s->tick - b->sess->tick, cause))
+	if (replay_to(b, s->tick, s->tick, cause))
 		goto fail;
 	b->replaying = 0;
 	sb_free(&out);
@@ -234,8 +329,8 @@ static int wait_ticks(eng_bench *b, double seconds, const char *what, char **cau
 {
 	long ticks;
 
-	if (!(seconds >= 0) || seconds > 864000) {
-		*cause = xasprintf("%s takes 0 to 864000 seconds of simulated time", what);
+	if (!(seconds >= 0) || seconds > BENCH_MAX_S) {
+		*cause = xasprintf("%s takes 0 to %ld seconds of simulated time", what, BENCH_MAX_S);
 		return -1;
 	}
 	ticks = lround(seconds * LAB_TICKS_PER_S);
@@ -302,6 +397,14 @@ static int do_record(eng_bench *b, int n, char **w, strbuf *out, char **cause)
 	sb_init(&label);
 	for (int i = 1; i < n; i++)
 		sb_printf(&label, "%s%s", i > 1 ? " " : "", w[i]);
+	/* The session file holds words up to this: a longer label would make
+	 * a file that cannot be opened. */
+	if (label.len > SESSION_MAX_WORD) {
+		*cause = xasprintf("a label is at most %d bytes, and this one has %zu",
+				   SESSION_MAX_WORD, label.len);
+		sb_free(&label);
+		return -1;
+	}
 	r = reading_new(b->sess->tick, label.s);
 	sb_free(&label);
 	sb_init(&said);
@@ -325,12 +428,13 @@ static int do_record(eng_bench *b, int n, char **w, strbuf *out, char **cause)
 
 static int do_seed(eng_bench *b, int n, char **w, strbuf *out, char **cause)
 {
-	long v;
+	unsigned long v;
 
 	if (nargs(n, 1, 1, "seed", "N", cause))
 		return -1;
-	if (parse_long(w[1], &v) || v < 0) {
-		*cause = xasprintf("seed takes a whole number from 0, not '%.40s'", w[1]);
+	if (parse_seed(w[1], &v)) {
+		*cause = xasprintf("seed takes a whole number from 0 to %ld, not '%.40s'",
+				   ENG_SEED_MAX, w[1]);
 		return -1;
 	}
 	if (b->sess->tick || b->sess->nlog || b->sess->nreadings) {
@@ -338,9 +442,9 @@ static int do_seed(eng_bench *b, int n, char **w, strbuf *out, char **cause)
 		return -1;
 	}
 	b->lab->destroy(b->model);
-	b->sess->seed = (unsigned long)v;
+	b->sess->seed = v;
 	b->model = b->lab->create(b->params, b->sess->seed);
-	sb_printf(out, "seed %ld\n", v);
+	sb_printf(out, "seed %lu\n", v);
 	return 0;
 }
 
@@ -390,6 +494,39 @@ static int do_action(eng_bench *b, int a, int n, char **w, strbuf *out, char **c
 	return wait_busy(b, cause);
 }
 
+/* What every statement must be before it runs: printable words, and short
+ * enough as the log spells them (record's label is held to its own limit
+ * in do_record) that the session file takes them back. */
+static int check_words(int n, char **w, char **cause)
+{
+	strbuf canon;
+	int rc = 0;
+
+	for (int i = 0; i < n; i++)
+		for (const unsigned char *p = (const unsigned char *)w[i]; *p; p++)
+			if (*p < ' ' || *p == 0x7f) {
+				*cause = xasprintf("a control character (0x%02x) in a command: "
+						   "commands are printable text",
+						   *p);
+				return -1;
+			}
+	if (strcmp(w[0], "record") == 0)
+		return 0;
+	sb_init(&canon);
+	for (int i = 0; i < n; i++) {
+		if (i)
+			sb_addc(&canon, ' ');
+		add_word(&canon, w[i]);
+	}
+	if (canon.len > BENCH_MAX_STMT) {
+		*cause = xasprintf("a command is at most %d bytes, and this one has %zu",
+				   BENCH_MAX_STMT, canon.len);
+		rc = -1;
+	}
+	sb_free(&canon);
+	return rc;
+}
+
 int bench_exec(eng_bench *b, const char *stmt, strbuf *out, char **cause)
 {
 	char **w;
@@ -402,7 +539,9 @@ int bench_exec(eng_bench *b, const char *stmt, strbuf *out, char **cause)
 	}
 	if (n == 0)
 		return 0;
-	if (strcmp(w[0], "set") == 0) {
+	if (check_words(n, w, cause)) {
+		rc = -1;
+	} else if (strcmp(w[0], "set") == 0) {
 		rc = do_set(b, n, w, out, cause);
 	} else if (strcmp(w[0], "get") == 0) {
 		int i;
@@ -435,6 +574,12 @@ int bench_exec(eng_bench *b, const char *stmt, strbuf *out, char **cause)
 	} else if (strcmp(w[0], "readings") == 0) {
 		if (!(rc = nargs(n, 0, 0, "readings", "", cause)))
 			show_readings(b, out);
+	} else if (b->replaying && (strcmp(w[0], "save") == 0 || strcmp(w[0], "quit") == 0 ||
+				    strcmp(w[0], "exit") == 0)) {
+		/* bench_log_allowed keeps these out of a replay already; a replay
+		 * never writes a file, whatever reaches here. */
+		*cause = xasprintf("%s is not run from a session's log", w[0]);
+		rc = -1;
 	} else if (strcmp(w[0], "save") == 0) {
 		if (!(rc = nargs(n, 1, 1, "save", "FILE", cause)) &&
 		    !(rc = session_save(b->sess, w[1], cause))) {
@@ -486,19 +631,26 @@ int bench_exec(eng_bench *b, const char *stmt, strbuf *out, char **cause)
 	return rc;
 }
 
-int bench_run_text(eng_bench *b, const char *source, const char *text, int line0, strbuf *out,
-		   char **cause)
+int bench_run_text(eng_bench *b, const char *source, const char *text, size_t n, int line0,
+		   strbuf *out, char **cause)
 {
-	const char *p = text;
+	const char *p = text, *end = text + n;
 	int line = line0;
 
-	while (*p && !b->quit) {
-		const char *nl = strchr(p, '\n');
-		size_t len = nl ? (size_t)(nl - p) : strlen(p);
-		char *l = xmalloc(len + 1), **st;
+	while (p < end && !b->quit) {
+		const char *nl = memchr(p, '\n', (size_t)(end - p));
+		size_t len = nl ? (size_t)(nl - p) : (size_t)(end - p);
+		char *l, **st;
 		size_t ns;
 		int rc = 0;
 
+		/* As a C string the line would silently end there. */
+		if (memchr(p, '\0', len)) {
+			*cause = xasprintf("%s:%d: a NUL byte in the line: a script is text", source,
+					   line);
+			return -1;
+		}
+		l = xmalloc(len + 1);
 		memcpy(l, p, len);
 		l[len] = '\0';
 		ns = cmd_split(l, &st);
@@ -517,7 +669,7 @@ int bench_run_text(eng_bench *b, const char *source, const char *text, int line0
 		if (rc)
 			return -1;
 		line++;
-		p = nl ? nl + 1 : p + len;
+		p = nl ? nl + 1 : end;
 	}
 	return 0;
 }

@@ -16,6 +16,16 @@
 #include "session.h"
 #include "util.h"
 
+/* The most simulated time a session holds: one day. Every bench replays
+ * that in well under a minute (benchtop-session(5) gives the figures), and
+ * the session file refuses more, so nothing the bench can reach is a file
+ * that cannot be opened again. */
+#define BENCH_MAX_S 86400L
+#define BENCH_MAX_TICKS (BENCH_MAX_S * LAB_TICKS_PER_S)
+/* The longest statement, as the log spells it: anything longer is refused,
+ * so every log line fits the session file's limits. */
+#define BENCH_MAX_STMT 4096
+
 enum bench_clock {
 	BENCH_VIRTUAL, /* time moves only when a command asks (run, shell) */
 	BENCH_REALTIME /* the engine thread moves time (TUI) */
@@ -38,8 +48,19 @@ typedef struct eng_bench {
  * built yet or its model cannot be made. */
 eng_bench *bench_new(const lab_ops *lab, unsigned long seed, char **cause);
 /* A bench rebuilt from a session (read from a file): the log is replayed to
- * the session's time. s is copied, not taken. */
+ * the session's time. s is copied, not taken. Every log entry must pass
+ * bench_log_allowed, whatever the reader checked. The replay stops with an
+ * error when eng_interrupted is set, and calls bench_replay_progress (when
+ * not NULL) every few seconds of simulated time with the tick reached and
+ * the session's. */
 eng_bench *bench_from_session(const eng_session *s, char **cause);
+extern void (*bench_replay_progress)(long tick, long total);
+/* 0 when cmd may stand in a session's log: one statement (no ';' or '#'
+ * outside quotes) that changes the bench and its readings - set, record or
+ * one of lab's actions. Otherwise -1 and *cause saying what a log holds.
+ * Nothing else (save, analyze, quit, seed, wait ...) is ever logged, so a
+ * log that holds it was not written by benchtop. */
+int bench_log_allowed(const lab_ops *lab, const char *cmd, char **cause);
 void bench_free(eng_bench *b);
 
 /* Moves simulated time on by ticks. -1 and *cause if the model diverged. */
@@ -47,10 +68,11 @@ int bench_advance(eng_bench *b, long ticks, char **cause);
 /* Runs one statement (already split: no ';' or comments). Output goes to out.
  * Returns 0, or -1 with *cause (nothing changed). */
 int bench_exec(eng_bench *b, const char *stmt, strbuf *out, char **cause);
-/* Runs every statement of text, numbering lines from line0, and stops at the
- * first error: *cause is then "SOURCE:LINE: message". Output goes to out. */
-int bench_run_text(eng_bench *b, const char *source, const char *text, int line0, strbuf *out,
-		   char **cause);
+/* Runs every statement of the len bytes of text, numbering lines from line0,
+ * and stops at the first error: *cause is then "SOURCE:LINE: message". A
+ * line holding a NUL byte is such an error. Output goes to out. */
+int bench_run_text(eng_bench *b, const char *source, const char *text, size_t len, int line0,
+		   strbuf *out, char **cause);
 
 /* Splits a line into statements: returns how many, puts copies in *stmts
  * (free each and the array). '#' starts a comment, ';' separates, double

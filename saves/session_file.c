@@ -12,6 +12,7 @@
 #include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <inttypes.h>
 #include <limits.h>
 #include <math.h>
 #include <stdio.h>
@@ -20,14 +21,16 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "../engine/bench.h"
+#include "crc32.h"
+
 #define MAGIC "benchtop-session"
+/* The last line from format 1.1 on: "end-of-session crc32 HHHHHHHH". */
+#define END_KEY "end-of-session"
 /* Longest line the reader takes: a trace row is a few hundred bytes, so
  * anything near this is junk, not a session. */
 #define MAX_LINE (1L << 20)
 #define MAX_FILE (256L << 20)
-/* Times past this (about 31 700 years) would overflow ticks; no run gets
- * near it. */
-#define MAX_TIME_S 1e12
 /* Widest trace the reader takes; the benches write two or three columns. */
 #define MAX_COLS 256
 
@@ -121,8 +124,11 @@ static void format_trace(const lab_trace *t, strbuf *out)
 	for (size_t r = 0; r < t->nrows; r++) {
 		if (!row_finite(t, r))
 			continue;
-		for (size_t c = 0; c < t->ncols; c++)
-			sb_printf(out, c ? " %.10g" : "%.10g", trace_at(t, r, c));
+		for (size_t c = 0; c < t->ncols; c++) {
+			if (c)
+				sb_addc(out, ' ');
+			sb_add_double(out, trace_at(t, r, c));
+		}
 		sb_addc(out, '\n');
 	}
 }
@@ -145,7 +151,8 @@ static void format_reading(const lab_reading *r, size_t n, strbuf *out)
 		} else if (isfinite(f->value)) {
 			sb_add(out, "num ");
 			add_word(out, f->name);
-			sb_printf(out, " %.10g", f->value);
+			sb_addc(out, ' ');
+			sb_add_double(out, f->value);
 		} else {
 			/* Same reason as for trace rows: see format_trace. */
 			continue;
@@ -160,6 +167,7 @@ static void format_reading(const lab_reading *r, size_t n, strbuf *out)
 void session_format(const eng_session *s, strbuf *out)
 {
 	const lab_ops *lab = s->lab;
+	size_t start = out->len;
 
 	sb_printf(out, "# benchtop session: %s, %s\n", lab->id, lab->title);
 	sb_add(out, "# the format is described in benchtop-session(5)\n");
@@ -188,6 +196,9 @@ void session_format(const eng_session *s, strbuf *out)
 	}
 	for (size_t i = 0; i < s->nreadings; i++)
 		format_reading(s->readings[i], i + 1, out);
+	/* Last, so that a file cut anywhere lacks it. */
+	sb_printf(out, END_KEY " crc32 %08" PRIx32 "\n",
+		  crc32_update(0, out->s + start, out->len - start));
 }
 
 /* ---------------------------------------------------------------- reader */
@@ -200,6 +211,10 @@ typedef struct parser {
 	char *cur;           /* the next word of buf */
 	char *cause;
 	eng_session *s;
+	long minor;            /* of the magic line */
+	uint32_t crc, crc_before; /* of the lines so far, and before this one */
+	int partial;           /* this line has no newline: the text ends in it */
+	int ended;             /* the end-of-session line has been read */
 	int seen_seed, seen_time;
 	unsigned char seen_initial[LAB_MAX_PARAMS];
 	lab_reading *r; /* the reading being read, not yet in s */
@@ -246,9 +261,15 @@ static int next_line(parser *ps)
 	sb_clear(&ps->buf);
 	sb_addn(&ps->buf, ps->p, n);
 	ps->p += n + (nl != NULL);
+	ps->partial = nl == NULL;
 	/* Tolerate a file that went through a CRLF editor. */
 	if (ps->buf.len && ps->buf.s[ps->buf.len - 1] == '\r')
 		ps->buf.s[--ps->buf.len] = '\0';
+	/* The checksum is of the lines as read, each with its newline: the
+	 * bytes the writer wrote, whatever a CRLF editor made of them. */
+	ps->crc_before = ps->crc;
+	ps->crc = crc32_update(ps->crc, ps->buf.s, ps->buf.len);
+	ps->crc = crc32_update(ps->crc, "\n", 1);
 	for (size_t i = 0; i < ps->buf.len; i++) {
 		unsigned char c = (unsigned char)ps->buf.s[i];
 
@@ -350,6 +371,9 @@ static int next_word(parser *ps, char **word)
 			*p++ = '\0';
 	}
 	ps->cur = p;
+	if (strlen(*word) > SESSION_MAX_WORD)
+		return fail(ps, "a word of %zu bytes: the most is %d", strlen(*word),
+			    SESSION_MAX_WORD);
 	return 1;
 }
 
@@ -389,8 +413,11 @@ static int time_ticks(parser *ps, const char *what, const char *text, long *tick
 
 	if (number(ps, what, text, &v))
 		return -1;
-	if (v < 0 || v > MAX_TIME_S)
-		return fail(ps, "%s must be from 0 to %g s, not %s", what, MAX_TIME_S, text);
+	/* A replay works through every second of it: past a day that takes
+	 * too long to be worth it, and no bench lets a session get there. */
+	if (v < 0 || v > (double)BENCH_MAX_S)
+		return fail(ps, "%s must be from 0 to %ld s (a day: the most a session holds), not %s",
+			    what, BENCH_MAX_S, text);
 	*tick = lround(v * LAB_TICKS_PER_S);
 	return 0;
 }
@@ -456,6 +483,7 @@ static int read_magic(parser *ps)
 				"%d.x only (it writes %d.%d)",
 			    major, minor, SESSION_FORMAT_MAJOR, SESSION_FORMAT_MAJOR,
 			    SESSION_FORMAT_MINOR);
+	ps->minor = minor;
 	return 0;
 }
 
@@ -482,13 +510,18 @@ static int read_lab(parser *ps)
 static int read_seed(parser *ps)
 {
 	char *w;
-	size_t v;
+	unsigned long v;
 
 	if (ps->seen_seed)
 		return fail(ps, "a second 'seed' line");
-	if (words(ps, "seed N", 1, &w) || count(ps, "the seed", w, ULONG_MAX, &v))
+	if (words(ps, "seed N", 1, &w))
 		return -1;
-	ps->s->seed = (unsigned long)v;
+	/* The range --seed and the seed command take, so that a file's seed
+	 * can be typed back (benchtop script). */
+	if (parse_seed(w, &v))
+		return fail(ps, "the seed must be a whole number from 0 to %ld, not '%s'",
+			    ENG_SEED_MAX, w);
+	ps->s->seed = v;
 	ps->seen_seed = 1;
 	return 0;
 }
@@ -532,7 +565,7 @@ static int read_initial(parser *ps)
 static int read_log(parser *ps)
 {
 	eng_session *s = ps->s;
-	char *w, *cmd;
+	char *w, *cmd, *err = NULL;
 	long tick;
 
 	if (next_word(ps, &w) != 1)
@@ -547,6 +580,13 @@ static int read_log(parser *ps)
 		*--e = '\0';
 	if (!*cmd)
 		return fail(ps, "a log entry with no command");
+	/* A log is replayed when the file is opened or recovered, and printed
+	 * as a script to run: what it holds must act on the bench alone. */
+	if (bench_log_allowed(s->lab, cmd, &err)) {
+		fail(ps, "log entry '%.60s': %s", cmd, err);
+		free(err);
+		return -1;
+	}
 	if (s->nlog && tick < s->log[s->nlog - 1].tick)
 		return fail(ps, "log time %s is before the entry above it", w);
 	if (tick > s->tick)
@@ -661,7 +701,37 @@ static int one_of(const char *key, const char *const *list)
 }
 
 static const char *const in_reading_keys[] = { "num", "word", "trace", "end", NULL };
-static const char *const top_keys[] = { "seed", "time", "initial", "log", "reading", NULL };
+static const char *const top_keys[] = { "seed", "time", "initial", "log", "reading", END_KEY, NULL };
+
+/* The end-of-session line: its checksum must be that of every line above
+ * it. Without the checksum ("end-of-session" alone, for a file edited by
+ * hand) it still marks the end. */
+static int read_end(parser *ps)
+{
+	char *w[3];
+	unsigned long want;
+	int n = 0, rc;
+
+	while (n < 3 && (rc = next_word(ps, &w[n])) == 1)
+		n++;
+	if (rc < 0)
+		return -1;
+	if (n == 0) {
+		ps->ended = 1;
+		return 0;
+	}
+	want = n == 2 ? strtoul(w[1], NULL, 16) : 0;
+	if (n != 2 || strcmp(w[0], "crc32") != 0 || strlen(w[1]) != 8 ||
+	    strspn(w[1], "0123456789abcdefABCDEF") != 8)
+		return fail(ps, "the line is '" END_KEY " crc32 CHECKSUM', with 8 hexadecimal digits");
+	if (want != ps->crc_before)
+		return fail(ps, "the checksum is %08" PRIx32 ", not %s: the file was changed or damaged "
+				"after it was written (to open a file edited by hand, leave '" END_KEY
+				"' alone on its line)",
+			    ps->crc_before, w[1]);
+	ps->ended = 1;
+	return 0;
+}
 
 /* A line outside any reading. */
 static int read_top(parser *ps, const char *key)
@@ -674,6 +744,8 @@ static int read_top(parser *ps, const char *key)
 		return fail(ps, "'%s' outside a reading", key);
 	if (!one_of(key, top_keys))
 		return 0; /* a newer minor version's: skip it */
+	if (strcmp(key, END_KEY) == 0)
+		return read_end(ps);
 	if (!ps->s)
 		return fail(ps, "'%s' before the 'lab' line", key);
 	if (strcmp(key, "seed") == 0)
@@ -723,10 +795,21 @@ static int read_line(parser *ps)
 
 	if (ps->t)
 		return read_trace_row(ps);
+	if (ps->ended) {
+		const char *p = ps->buf.s;
+
+		while (*p == ' ' || *p == '\t')
+			p++;
+		return *p ? fail(ps, "text after the '" END_KEY "' line") : 0;
+	}
 	if (is_empty(ps->buf.s))
 		return 0;
 	if (next_word(ps, &key) < 0)
 		return -1;
+	/* Every line of a whole file ends in a newline. In an older file the
+	 * cut cannot be told; from 1.1 a line the text stops in is one. */
+	if (ps->partial && ps->minor >= 1 && strcmp(key, END_KEY) != 0)
+		return fail(ps, "the file stops in the middle of this line: it was cut short");
 	/* The likely way to get numbers here is a trace with more rows than
 	 * its 'trace' line promised; say so rather than "not a key". */
 	if (!is_key(key) && ps->r && key[0] && strchr("0123456789+-.", key[0]))
@@ -753,6 +836,9 @@ static int read_finish(parser *ps)
 		return fail(ps, "no 'seed' line");
 	if (!ps->seen_time)
 		return fail(ps, "no 'time' line");
+	if (ps->minor >= 1 && !ps->ended)
+		return fail(ps, "the file stops here without its '" END_KEY "' line: it was cut "
+				"short");
 	return 0;
 }
 

@@ -5,7 +5,10 @@
  * The reader checks the format's major version, reports the first problem as
  * "SOURCE:LINE: reason" and never half-loads: on any error nothing is
  * returned. Unknown keys in a known section are skipped, so a newer minor
- * version still opens.
+ * version still opens. From 1.1 a file ends with an 'end-of-session' line
+ * carrying the CRC-32 of all before it, and a file without it was cut
+ * short; 1.0 files, which have none, still open. The reader takes in a log
+ * only what bench_log_allowed allows, and times up to BENCH_MAX_S.
  */
 #ifndef SAVE_SESSION_FILE_H
 #define SAVE_SESSION_FILE_H
@@ -16,7 +19,11 @@
 #include "../engine/util.h"
 
 #define SESSION_FORMAT_MAJOR 1
-#define SESSION_FORMAT_MINOR 0
+#define SESSION_FORMAT_MINOR 1
+/* The longest word (a label, a name, a text field) the reader takes. The
+ * bench holds labels to it, and with it every line the writer can make of
+ * what it read stays under the reader's line limit. */
+#define SESSION_MAX_WORD 1024
 
 /* The whole session as text. */
 void session_format(const eng_session *s, strbuf *out);

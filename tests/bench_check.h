@@ -39,7 +39,7 @@ static int run(eng_bench *b, const char *script, char **err)
 	int rc;
 
 	sb_init(&out);
-	rc = bench_run_text(b, "test", script, 1, &out, err);
+	rc = bench_run_text(b, "test", script, strlen(script), 1, &out, err);
 	sb_free(&out);
 	return rc;
 }
@@ -50,7 +50,7 @@ static char *run_output(eng_bench *b, const char *script, char **err)
 	strbuf out;
 
 	sb_init(&out);
-	if (bench_run_text(b, "test", script, 1, &out, err)) {
+	if (bench_run_text(b, "test", script, strlen(script), 1, &out, err)) {
 		sb_free(&out);
 		return NULL;
 	}
