@@ -88,6 +88,7 @@ static void restore_raw(void)
 static void on_quit_signal(int sig)
 {
 	screen_signal = sig;
+	eng_interrupted = 1; /* a replay under way stops too */
 }
 
 static void on_crash(int sig)

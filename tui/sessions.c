@@ -21,6 +21,11 @@
 #include "../saves/autosave.h"
 #include "../saves/session_file.h"
 #include "dialog.h"
+#include "screen.h"
+
+/* A replay shows how far it has gone once it has taken this long. */
+#define PROGRESS_AFTER_S 0.3
+#define PROGRESS_EVERY_S 0.1
 
 static unsigned long fresh_seed(void)
 {
@@ -66,6 +71,49 @@ static void set_aside(const lab_ops *lab, const char *what, strbuf *note)
 	free(cause);
 }
 
+static double mono_s(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + (double)ts.tv_nsec * 1e-9;
+}
+
+static double progress_next;
+
+/* bench_replay_progress on the screen: a line saying how far the replay
+ * is, a few times a second, so that a long session is seen to be
+ * replaying, and how to stop it (the signal handlers set eng_interrupted). */
+static void show_progress(long tick, long total)
+{
+	double now = mono_s();
+	char msg[160];
+	int len;
+
+	if (now < progress_next || screen_too_small(0))
+		return;
+	progress_next = now + PROGRESS_EVERY_S;
+	snprintf(msg, sizeof msg, "replaying the session: t = %.0f of %.0f s (%.0f%%); Ctrl-C stops",
+		 (double)tick / LAB_TICKS_PER_S, (double)total / LAB_TICKS_PER_S,
+		 total ? 100.0 * (double)tick / (double)total : 100.0);
+	len = (int)strlen(msg) < COLS ? (int)strlen(msg) : COLS;
+	erase();
+	screen_put(LINES / 2, (COLS - len) / 2, len, msg, EL_NORMAL);
+	screen_flush();
+}
+
+/* bench_from_session with progress on the screen. */
+static eng_bench *replay(const eng_session *s, char **cause)
+{
+	eng_bench *b;
+
+	progress_next = mono_s() + PROGRESS_AFTER_S;
+	bench_replay_progress = show_progress;
+	b = bench_from_session(s, cause);
+	bench_replay_progress = NULL;
+	return b;
+}
+
 static int same_file(const char *a, const char *b)
 {
 	char ra[PATH_MAX], rb[PATH_MAX];
@@ -77,7 +125,7 @@ static eng_bench *resume_session(const eng_session *resume, const char *resume_p
 				 char **cause)
 {
 	char *err = NULL, *path;
-	eng_bench *b = bench_from_session(resume, &err);
+	eng_bench *b = replay(resume, &err);
 
 	if (!b) {
 		*cause = xasprintf("%s: %s", resume_path ? resume_path : "session", err);
@@ -152,10 +200,17 @@ eng_bench *sessions_open(const lab_ops *lab, const eng_session *resume, const ch
 			int ans = ask_recover(lab, s, opt->recover);
 
 			if (ans == 'r') {
-				b = bench_from_session(s, &err);
+				b = replay(s, &err);
 				if (b) {
 					sb_add(note, "recovered the autosaved session: ");
 					describe(s, note);
+				} else if (screen_signal) {
+					/* Stopped, not broken: the autosave stays as it is. */
+					*cause = xasprintf("%s: %s", path, err);
+					session_free(s);
+					free(path);
+					free(err);
+					return NULL;
 				} else {
 					char *why = xasprintf("autosave would not replay (%s)", err);
 

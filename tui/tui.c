@@ -331,7 +331,8 @@ static int bench_session(const lab_ops *lab, const eng_session *resume, const ch
 	b = sessions_open(lab, resume, resume_path, opt, &note, cause);
 	if (!b) {
 		sb_free(&note);
-		return *cause ? 1 : screen_signal ? 128 + (int)screen_signal : 0;
+		/* A replay a signal stopped leaves a message too. */
+		return screen_signal ? 128 + (int)screen_signal : *cause ? 1 : 0;
 	}
 	saver_init(&u.saver, lab->id, &note);
 	u.t = eng_thread_start(b, cause);
