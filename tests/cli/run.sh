@@ -96,7 +96,7 @@ ok "a truncated session: exit 1 with FILE:LINE" eval '[ $rc -eq 1 ] && grep -q "
 head -c 4096 /dev/urandom >junk.bts
 $B analyze junk.bts 2>junk.err; rc=$?
 ok "binary junk: exit 1 with a message" eval '[ $rc -eq 1 ] && [ -s junk.err ]'
-sed 's/^benchtop-session 1.0/benchtop-session 9.0/' a.bts >v9.bts
+sed "s/^benchtop-session 1\.[0-9]*/benchtop-session 9.0/" a.bts >v9.bts
 $B analyze v9.bts 2>v9.err; rc=$?
 ok "a newer major version is refused by name" eval '[ $rc -eq 1 ] && grep -q "v9.bts:[0-9]*:.*format 9" v9.err'
 $B analyze nosuch.bts 2>ns.err; rc=$?

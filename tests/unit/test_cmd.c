@@ -150,7 +150,9 @@ static void test_long_line(void)
 	line[n] = '\0';
 	memcpy(line, "record ", 7);
 	o = exec(b, line, &rc);
-	check(rc == 0 && b->sess->nreadings == 1, "a 4 MiB label is taken without a crash");
+	/* The session file could not take it back: refused, nothing recorded. */
+	check(rc == -1 && b->sess->nreadings == 0 && b->sess->nlog == 0,
+	      "a 4 MiB label is refused without a crash, and nothing is recorded");
 	free(o);
 	memcpy(line, "set K ", 6);
 	o = exec(b, line, &rc);

@@ -15,6 +15,8 @@
 #include "../engine/session.h"
 #include "../saves/autosave.h"
 #include "../saves/export.h"
+#include "../engine/bench.h"
+#include "../saves/crc32.h"
 #include "../saves/session_file.h"
 #include "check.h"
 
@@ -290,8 +292,9 @@ static void test_truncated(void)
 	expect_fail_n(text, (size_t)(cut - text) + 1, 0, "file ends inside reading 2: trace paper",
 		      "cut mid-trace");
 	/* Just before the last reading's end. */
-	expect_fail_n(text, len - strlen("end\n"), 0, "file ends inside reading 3 (no 'end' line)",
-		      "cut before end");
+	cut = strstr(text, "\nend\nend-of-session ");
+	expect_fail_n(text, cut ? (size_t)(cut - text) + 1 : 0, 0,
+		      "file ends inside reading 3 (no 'end' line)", "cut before end");
 	/* Before the time line: nothing but the header. */
 	cut = strstr(text, "time ");
 	expect_fail_n(text, (size_t)(cut - text), 5, "no 'time' line", "cut before time");
@@ -348,7 +351,8 @@ static void test_header(void)
 		    "major version 2.0");
 	expect_fail("benchtop-session 2.0\n", 1, "2.0", "the message names the file's version");
 	expect_fail("benchtop-session one\n", 1, "MAJOR.MINOR", "version not a number");
-	expect_ok("benchtop-session 1.7\nlab free\nseed 1\ntime 0\n", "minor version 1.7 opens");
+	expect_ok("benchtop-session 1.7\nlab free\nseed 1\ntime 0\nend-of-session\n",
+		  "minor version 1.7 opens");
 	expect_fail("benchtop-session 1.0\nlab nosuch\n", 2, "no bench called 'nosuch'", "unknown lab");
 	expect_fail("benchtop-session 1.0\nlab servo\n", 2, "servo bench is coming",
 		    "a coming lab");
@@ -379,8 +383,9 @@ static void test_header(void)
 
 static void test_body(void)
 {
-	expect_fail(HEAD "log 2.000 a\nlog 1.000 b\n", 6, "before the entry above", "log goes back");
-	expect_fail(HEAD "log 11.000 a\n", 5, "after the session's time", "log after time");
+	expect_fail(HEAD "log 2.000 set M 1\nlog 1.000 record\n", 6, "before the entry above",
+		    "log goes back");
+	expect_fail(HEAD "log 11.000 record\n", 5, "after the session's time", "log after time");
 	expect_fail(HEAD "log 1.000\n", 5, "no command", "log without a command");
 	expect_fail("benchtop-session 1.0\nlab free\nseed 1\nlog 1 a\n", 4, "before the 'time'",
 		    "log before time");
@@ -407,6 +412,210 @@ static void test_body(void)
 		  "colour blue\n  # indented comment\nnum a 1\nend\n",
 		  "unknown keys at top level and in a reading are skipped");
 	expect_ok("benchtop-session 1.0\r\nlab free\r\nseed 1\r\ntime 1\r\n", "CRLF line ends");
+}
+
+/* The file as it is on disk once the end-of-session line is taken off, and
+ * that line: for tests that build files of their own. */
+static char *without_end(const char *text, char **end_line)
+{
+	const char *e = strstr(text, "end-of-session ");
+
+	*end_line = xstrdup(e ? e : "");
+	return xasprintf("%.*s", e ? (int)(e - text) : (int)strlen(text), text);
+}
+
+static void test_end_marker(void)
+{
+	eng_session *s = sample_session();
+	char *text = format_text(s), *body, *end, *t2;
+	unsigned int want = 0;
+
+	check(crc32_update(0, "123456789", 9) == 0xcbf43926u,
+	      "crc32 of \"123456789\" is cbf43926, the standard check value");
+	body = without_end(text, &end);
+	check(sscanf(end, "end-of-session crc32 %8x\n", &want) == 1 &&
+		      want == crc32_update(0, body, strlen(body)) &&
+		      strlen(end) == strlen("end-of-session crc32 12345678\n") &&
+		      strcmp(body + strlen(body) - 4, "end\n") == 0,
+	      "the last line is end-of-session with the CRC-32 of all above it: %s", end);
+	check(strncmp(text, "# benchtop session", 18) == 0 && strstr(text, "\nbenchtop-session 1.1\n"),
+	      "the file says format 1.1");
+
+	/* A changed byte anywhere above it is caught, at the last line. */
+	t2 = xstrdup(text);
+	*strstr(t2, "tip_mm 0.1234") = 'T';
+	expect_fail(t2, 0, "the checksum is", "one byte changed");
+	free(t2);
+	t2 = xstrdup(text);
+	strstr(t2, "end-of-session crc32 ")[strlen("end-of-session crc32 ")] ^= 1;
+	expect_fail(t2, 0, "changed or damaged", "the checksum changed");
+	free(t2);
+	/* Without its checksum, for a file edited by hand, it still opens. */
+	t2 = xasprintf("%s# an edit\nend-of-session\n", body);
+	expect_ok(t2, "end-of-session alone (a file edited by hand) opens");
+	free(t2);
+	t2 = xasprintf("%send-of-session crc32\n", body);
+	expect_fail(t2, 0, "8 hexadecimal digits", "a checksum line without its number");
+	free(t2);
+	t2 = xasprintf("%send-of-session crc32 %08x extra\n", body, want);
+	expect_fail(t2, 0, "8 hexadecimal digits", "a checksum line with more after it");
+	free(t2);
+	t2 = xasprintf("%send-of-session crc32 0x%06x\n", body, want & 0xffffff);
+	expect_fail(t2, 0, "8 hexadecimal digits", "a checksum spelt 0x...");
+	free(t2);
+	/* Nothing but blank lines after it. */
+	t2 = xasprintf("%s\n  \n", text);
+	expect_ok(t2, "blank lines after end-of-session");
+	free(t2);
+	t2 = xasprintf("%s# more\n", text);
+	expect_fail(t2, 0, "text after the 'end-of-session' line", "a comment after the end");
+	free(t2);
+	t2 = xasprintf("%s%s", text, text);
+	expect_fail(t2, 0, "text after the 'end-of-session' line", "two files one after the other");
+	free(t2);
+	/* A CRLF editor changes no line, so no checksum either. */
+	{
+		strbuf crlf;
+
+		sb_init(&crlf);
+		for (const char *p = text; *p; p++) {
+			if (*p == '\n')
+				sb_addc(&crlf, '\r');
+			sb_addc(&crlf, *p);
+		}
+		expect_ok(crlf.s, "the file with CRLF line ends opens");
+		sb_free(&crlf);
+	}
+	/* 1.1 needs its last line; 1.0, which had none, does not. */
+	expect_fail("benchtop-session 1.1\nlab free\nseed 1\ntime 0\n", 4,
+		    "without its 'end-of-session' line: it was cut short", "1.1 without its end");
+	expect_ok("benchtop-session 1.0\nlab free\nseed 1\ntime 0\n", "1.0 without an end opens");
+	t2 = xstrdup("benchtop-session 1.0\nlab free\nseed 1\ntime 0\nend-of-session crc32 00000000\n");
+	expect_fail(t2, 5, "the checksum is", "1.0 with a wrong checksum");
+	free(t2);
+	expect_fail("benchtop-session 1.1\nlab free\nseed 1\ntime 1\nreading 1 0 \"x\"\nend-of-session\n",
+		    6, "reading 1 has no 'end' before this 'end-of-session' line", "the end inside a reading");
+	expect_fail("benchtop-session 1.1\nlab free\nseed 1\nlog 0 record", 4,
+		    "stops in the middle of this line", "1.1 that stops in a line");
+	free(body);
+	free(end);
+	free(text);
+	session_free(s);
+}
+
+/* A real session, as the bench writes it. */
+static char *bench_text(const char *lab, const char *script)
+{
+	char *cause = NULL, *text = NULL;
+	eng_bench *b = bench_new(lab_find(lab), 5, &cause);
+	strbuf out;
+
+	sb_init(&out);
+	if (b && bench_run_text(b, "cut", script, strlen(script), 1, &out, &cause) == 0) {
+		sb_clear(&out);
+		session_format(b->sess, &out);
+		text = sb_take(&out);
+	} else {
+		check(0, "a real session to cut: %s", cause ? cause : "?");
+	}
+	sb_free(&out);
+	free(cause);
+	bench_free(b);
+	return text;
+}
+
+/* Every cut of text that step picks must be refused with file:line, or load
+ * and write back the whole file: never load as something else. */
+static void cut_all(const char *what, const char *text, int every_line, size_t step)
+{
+	size_t len = strlen(text), tried = 0, refused = 0, whole = 0, other = 0, bad_msg = 0;
+	long first_other = -1;
+
+	for (size_t n = 0; n <= len; n++) {
+		char *cause = NULL;
+		eng_session *p;
+
+		if (!(n % step == 0 || n == len || n + 1 == len ||
+		      (every_line && ((n && text[n - 1] == '\n') || text[n] == '\n'))))
+			continue;
+		tried++;
+		p = session_parse(text, n, SRC, &cause);
+		if (!p) {
+			refused++;
+			bad_msg += strncmp(cause, SRC ":", strlen(SRC ":")) != 0;
+		} else {
+			char *again = format_text(p);
+
+			if (strcmp(again, text) == 0) {
+				whole++;
+			} else {
+				other++;
+				if (first_other < 0)
+					first_other = (long)n;
+			}
+			free(again);
+		}
+		free(cause);
+		session_free(p);
+	}
+	check(other == 0 && bad_msg == 0 && whole >= 1 && refused + whole == tried,
+	      "%s, %zu bytes, cut at %zu points: %zu refused with file:line, %zu load whole, %zu load "
+	      "as something else (the first at byte %ld)",
+	      what, len, tried, refused, whole, other, first_other);
+}
+
+static void test_every_cut(void)
+{
+	char *small = bench_text("free", "hang 1; record; hang 0; release 5; wait 0.2; record");
+	char *big = bench_text("free", "hang 1; record; hang 2; record; hang 0; set M 0.4; "
+				       "release 15; wait 1.5; record \"with M\"");
+	char *forced = bench_text("forced", "start; set speed 600; wait 5; record; strobe on; "
+					    "set oil tellus; wait 1; record");
+	char *gear = bench_text("gear", "start; trim 800; record; stop; set variac 0; wait 20; "
+					"couple; lock 1; start; trim 900; record");
+
+	if (small)
+		cut_all("a free session", small, 1, 1);
+	if (forced)
+		cut_all("a forced session", forced, 1, 1);
+	if (gear)
+		cut_all("a gear session", gear, 1, 1);
+	if (big)
+		cut_all("a free session with more trace, at every line's ends and every 29th byte",
+			big, 1, 29);
+	free(small);
+	free(big);
+	free(forced);
+	free(gear);
+}
+
+static void test_log_refused(void)
+{
+	static const char *const bad[] = {
+		"save /tmp/benchtop-test-pwned", "analyze", "quit", "seed 4", "wait 1",
+		"frobnicate", "set M 1; save x", "record # comment", "release \"15",
+	};
+
+	for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
+		char *text = xasprintf(HEAD "log 1.000 set M 1\nlog 2.000 %s\n", bad[i]);
+		char *what = xasprintf("a log holding '%s'", bad[i]);
+
+		expect_fail(text, 6, "log entry '", what);
+		free(what);
+		free(text);
+	}
+	{
+		char *text = xasprintf(HEAD "log 1.000 set M 1; save x\n");
+		char *cause = NULL;
+
+		session_free(session_parse(text, strlen(text), SRC, &cause));
+		check(cause && strstr(cause, "one command"),
+		      "a second command after ';' is named as such (%s)", cause ? cause : "read");
+		free(cause);
+		free(text);
+	}
+	expect_ok(HEAD "log 1.000 set M 1\nlog 1.000 release 15\nlog 2.000 record \"a; b\"\n",
+		  "a log of set, an action and record opens");
 }
 
 static void test_huge_line(void)
@@ -594,6 +803,9 @@ int main(void)
 	test_junk();
 	test_header();
 	test_body();
+	test_end_marker();
+	test_every_cut();
+	test_log_refused();
 	test_huge_line();
 	test_export();
 	test_autosave();
