@@ -16,10 +16,10 @@
 #include "session.h"
 #include "util.h"
 
-/* The most simulated time a session holds: one day. Every bench replays
- * that in well under a minute (benchtop-session(5) gives the figures), and
- * the session file refuses more, so nothing the bench can reach is a file
- * that cannot be opened again. */
+/* The most simulated time a session holds: one day. The slowest bench
+ * replays that in half a minute (benchtop-session(5) gives the figures),
+ * and the session file refuses more, so nothing the bench can reach is a
+ * file that cannot be opened again. */
 #define BENCH_MAX_S 86400L
 #define BENCH_MAX_TICKS (BENCH_MAX_S * LAB_TICKS_PER_S)
 /* The longest statement, as the log spells it: anything longer is refused,

@@ -5,6 +5,7 @@
 # is refused; a NUL byte in a script stops it at its line.
 . "$(dirname "$0")/lib.sh"
 B=$BENCHTOP
+top=$(pwd)
 cd "$T"
 
 # A session as a student might hand it in, with a line added to its log.
@@ -107,6 +108,12 @@ ok "having run the line before it" grep -q '^log 0.000 set M 0.5$' nul.bts
 printf 'set M 0.5\nget M\000\nrecord\n' | $B shell free >sh.out 2>sh.err; rc=$?
 ok "the shell names stdin:LINE for a NUL byte and goes on" \
 	eval '[ $rc -eq 1 ] && grep -q "^stdin:2: a NUL byte in the line" sh.err && grep -q "^reading 1" sh.out'
+
+# The example in benchtop-session(5) is a whole 1.1 file, checksum and all.
+awk '/^\.Sh EXAMPLES/ { e = 1 } e && /^\.Bd/ { f = 1; next } f && /^\.Ed/ { exit } f { print }' \
+	"$top/man/benchtop-session.5" >example.bts
+$B analyze example.bts >/dev/null 2>err.txt
+ok "the man page's example session opens ($(cat err.txt))" [ ! -s err.txt ]
 
 # Control characters in a label would be flattened in the log: refused.
 printf 'record "a\tb"\n' >tab.txt
