@@ -14,7 +14,7 @@ MANDIR  ?= $(PREFIX)/share/man
 VERSION := 0.1.0
 
 CC      ?= cc
-PKGS    := ncursesw gsl
+PKGS    := ncursesw gsl zlib
 CSTD    := -std=c17 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE
 WARN    := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes
 OPT     ?= -O2 -g
@@ -56,7 +56,7 @@ endif
 all: $(BUILD)/.deps-ok $(PROG)
 
 # The libraries and tools benchtop needs, as Debian/Ubuntu packages.
-DEB_BUILD := build-essential pkg-config libncurses-dev libreadline-dev libgsl-dev
+DEB_BUILD := build-essential pkg-config libncurses-dev libreadline-dev libgsl-dev zlib1g-dev
 DEB_TEST  := tmux expect mandoc
 deps:
 	@sh tests/deps.sh "$(DEB_BUILD)" "$(DEB_TEST)"

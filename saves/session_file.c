@@ -20,9 +20,9 @@
 #include <string.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include "../engine/bench.h"
-#include "crc32.h"
 
 #define MAGIC "benchtop-session"
 /* The last line from format 1.1 on: "end-of-session crc32 HHHHHHHH". */
@@ -198,7 +198,7 @@ void session_format(const eng_session *s, strbuf *out)
 		format_reading(s->readings[i], i + 1, out);
 	/* Last, so that a file cut anywhere lacks it. */
 	sb_printf(out, END_KEY " crc32 %08" PRIx32 "\n",
-		  crc32_update(0, out->s + start, out->len - start));
+		  (uint32_t)crc32_z(0, (const Bytef *)out->s + start, out->len - start));
 }
 
 /* ---------------------------------------------------------------- reader */
@@ -268,8 +268,8 @@ static int next_line(parser *ps)
 	/* The checksum is of the lines as read, each with its newline: the
 	 * bytes the writer wrote, whatever a CRLF editor made of them. */
 	ps->crc_before = ps->crc;
-	ps->crc = crc32_update(ps->crc, ps->buf.s, ps->buf.len);
-	ps->crc = crc32_update(ps->crc, "\n", 1);
+	ps->crc = (uint32_t)crc32_z(ps->crc, (const Bytef *)ps->buf.s, ps->buf.len);
+	ps->crc = (uint32_t)crc32_z(ps->crc, (const Bytef *)"\n", 1);
 	for (size_t i = 0; i < ps->buf.len; i++) {
 		unsigned char c = (unsigned char)ps->buf.s[i];
 

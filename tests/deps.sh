@@ -13,6 +13,7 @@ have_cmd cc || missing="$missing build-essential"
 have_cmd pkg-config || missing="$missing pkg-config"
 have_pc ncursesw || missing="$missing libncurses-dev"
 have_pc gsl || missing="$missing libgsl-dev"
+have_pc zlib || missing="$missing zlib1g-dev"
 { have_pc readline || [ -f /usr/include/readline/readline.h ]; } || missing="$missing libreadline-dev"
 for p in $test_pkgs; do
 	have_cmd "$p" || missing="$missing $p"

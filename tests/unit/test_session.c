@@ -16,7 +16,7 @@
 #include "../saves/autosave.h"
 #include "../saves/export.h"
 #include "../engine/bench.h"
-#include "../saves/crc32.h"
+#include <zlib.h>
 #include "../saves/session_file.h"
 #include "check.h"
 
@@ -430,11 +430,9 @@ static void test_end_marker(void)
 	char *text = format_text(s), *body, *end, *t2;
 	unsigned int want = 0;
 
-	check(crc32_update(0, "123456789", 9) == 0xcbf43926u,
-	      "crc32 of \"123456789\" is cbf43926, the standard check value");
 	body = without_end(text, &end);
 	check(sscanf(end, "end-of-session crc32 %8x\n", &want) == 1 &&
-		      want == crc32_update(0, body, strlen(body)) &&
+		      want == crc32_z(0, (const Bytef *)body, strlen(body)) &&
 		      strlen(end) == strlen("end-of-session crc32 12345678\n") &&
 		      strcmp(body + strlen(body) - 4, "end\n") == 0,
 	      "the last line is end-of-session with the CRC-32 of all above it: %s", end);
