@@ -7,6 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../engine/text.h"
+
 void jw_init(json_writer *w, strbuf *out)
 {
 	w->out = out;
@@ -57,20 +59,11 @@ void jw_arr_end(json_writer *w)
 	jw_close(w, ']');
 }
 
+/* The one JSON string writer (engine/text.h): RFC 8259 escapes, and valid
+ * UTF-8 whatever a label in the session file holds. */
 static void jw_quote(strbuf *out, const char *s)
 {
-	sb_addc(out, '"');
-	for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
-		if (*p == '"' || *p == '\\') {
-			sb_addc(out, '\\');
-			sb_addc(out, (char)*p);
-		} else if (*p < 0x20) {
-			sb_printf(out, "\\u%04x", *p);
-		} else {
-			sb_addc(out, (char)*p);
-		}
-	}
-	sb_addc(out, '"');
+	sb_add_json_string(out, s, strlen(s));
 }
 
 void jw_key(json_writer *w, const char *key)
