@@ -57,7 +57,7 @@ all: $(BUILD)/.deps-ok $(PROG)
 
 # The libraries and tools benchtop needs, as Debian/Ubuntu packages.
 DEB_BUILD := build-essential pkg-config libncurses-dev libreadline-dev libgsl-dev
-DEB_TEST  := tmux expect mandoc
+DEB_TEST  := tmux expect mandoc python3
 deps:
 	@sh tests/deps.sh "$(DEB_BUILD)" "$(DEB_TEST)"
 

@@ -5,11 +5,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "../engine/bench.h"
+#include "../engine/text.h"
 #include "../saves/export.h"
 #include "../saves/session_file.h"
 #include "cli.h"
+#include "output.h"
 
 static eng_session *load(const char *path)
 {
@@ -17,7 +20,7 @@ static eng_session *load(const char *path)
 	eng_session *s = session_load(path, &cause);
 
 	if (!s) {
-		fprintf(stderr, "benchtop: %s\n", cause);
+		cli_error("benchtop: %s\n", cause);
 		free(cause);
 	}
 	return s;
@@ -48,12 +51,14 @@ int cli_analyze(int argc, char **argv)
 	sb_init(&out);
 	rc = s->lab->analyze(s, json, &out, &cause);
 	if (rc) {
-		fprintf(stderr, "benchtop: %s: %s\n", path, cause);
+		cli_error("benchtop: %s: %s\n", path, cause);
 		free(cause);
-	} else {
+	} else if (json) {
+		/* Already safe: the JSON writer escapes every string. */
 		fputs(out.s, stdout);
-		if (json)
-			putchar('\n');
+		putchar('\n');
+	} else {
+		cli_print(stdout, out.s, out.len);
 	}
 	sb_free(&out);
 	session_free(s);
@@ -86,9 +91,9 @@ int cli_export(int argc, char **argv)
 		return 1;
 	sb_init(&out);
 	rc = export_csv(s, dir, &out, &cause);
-	fputs(out.s, stdout);
+	cli_print(stdout, out.s, out.len);
 	if (rc) {
-		fprintf(stderr, "benchtop: %s\n", cause);
+		cli_error("benchtop: %s\n", cause);
 		free(cause);
 	}
 	sb_free(&out);
@@ -97,11 +102,15 @@ int cli_export(int argc, char **argv)
 }
 
 /* The session's log as a script `benchtop run LAB -f` reproduces it from:
- * the seed, the parameters it started from, and each command at its time. */
+ * the seed, the parameters it started from, and each command at its time.
+ * The script is data for run, so the commands go out as they were logged,
+ * except to a terminal, where they are made visible like all other text. */
 int cli_script(int argc, char **argv)
 {
 	eng_session *s;
 	const lab_ops *lab;
+	strbuf out;
+	char *name;
 
 	if (argc != 1) {
 		fputs("usage: benchtop script FILE\n", stderr);
@@ -110,21 +119,29 @@ int cli_script(int argc, char **argv)
 	if (!(s = load(argv[0])))
 		return 1;
 	lab = s->lab;
-	printf("# the command log of %s; replay with: benchtop run %s -f SCRIPT\n", argv[0],
-	       lab->id);
-	printf("seed %lu\n", s->seed);
+	sb_init(&out);
+	/* The file name is shown in a comment: a newline in it would end
+	 * the comment and start a command. */
+	name = text_visible(argv[0], 0);
+	sb_printf(&out, "# the command log of %s; replay with: benchtop run %s -f SCRIPT\n", name,
+		  lab->id);
+	free(name);
+	sb_printf(&out, "seed %lu\n", s->seed);
 	for (size_t i = 0; i < lab->nparams; i++)
 		if (s->initial[i] != lab->params[i].def) {
-			strbuf v;
-
-			sb_init(&v);
-			lab_param_format(&lab->params[i], s->initial[i], &v);
-			printf("set %s %s\n", lab->params[i].name, v.s);
-			sb_free(&v);
+			sb_printf(&out, "set %s ", lab->params[i].name);
+			lab_param_format(&lab->params[i], s->initial[i], &out);
+			sb_addc(&out, '\n');
 		}
 	for (size_t i = 0; i < s->nlog; i++)
-		printf("at %.3f; %s\n", (double)s->log[i].tick / LAB_TICKS_PER_S, s->log[i].cmd);
-	printf("at %.3f\n", (double)s->tick / LAB_TICKS_PER_S);
+		sb_printf(&out, "at %.3f; %s\n", (double)s->log[i].tick / LAB_TICKS_PER_S,
+			  s->log[i].cmd);
+	sb_printf(&out, "at %.3f\n", (double)s->tick / LAB_TICKS_PER_S);
+	if (isatty(STDOUT_FILENO))
+		cli_print(stdout, out.s, out.len);
+	else
+		fwrite(out.s, 1, out.len, stdout);
+	sb_free(&out);
 	session_free(s);
 	return 0;
 }

@@ -11,6 +11,7 @@
 #include "../saves/session_file.h"
 #include "../tui/tui.h"
 #include "cli.h"
+#include "output.h"
 
 #ifndef BENCHTOP_VERSION
 #define BENCHTOP_VERSION "0"
@@ -61,7 +62,7 @@ static int screen_or_shell(const lab_ops *lab, const eng_session *resume, const 
 
 	if (tui_usable(&why))
 		return tui_main(lab, resume, path, opt);
-	fprintf(stderr, "benchtop: %s; starting line mode (benchtop shell)\n", why);
+	cli_error("benchtop: %s; starting line mode (benchtop shell)\n", why);
 	if (resume) {
 		fputs("benchtop: a saved session opens only on the screen; use benchtop analyze\n",
 		      stderr);
@@ -70,7 +71,7 @@ static int screen_or_shell(const lab_ops *lab, const eng_session *resume, const 
 	return cli_shell(lab, 0, NULL);
 }
 
-int main(int argc, char **argv)
+static int dispatch(int argc, char **argv)
 {
 	tui_options opt = { .fps = 20 };
 	int i = 1;
@@ -111,10 +112,12 @@ int main(int argc, char **argv)
 			if (argc > 2 && argv[2][0] != '-') {
 				lab = lab_find(argv[2]);
 				if (!lab || !lab->ready) {
-					fprintf(stderr, lab ? "benchtop: the %s bench is coming, "
-							      "not built yet\n"
-							    : "benchtop: no bench called '%s'\n",
-						argv[2]);
+					if (lab)
+						cli_error("benchtop: the %s bench is coming, not "
+							  "built yet\n",
+							  lab->id);
+					else
+						cli_error("benchtop: no bench called '%s'\n", argv[2]);
 					return lab ? 1 : EXIT_USAGE;
 				}
 				k = 3;
@@ -130,7 +133,7 @@ int main(int argc, char **argv)
 				return usage();
 			s = session_load(argv[2], &cause);
 			if (!s) {
-				fprintf(stderr, "benchtop: %s\n", cause);
+				cli_error("benchtop: %s\n", cause);
 				free(cause);
 				return 1;
 			}
@@ -161,7 +164,7 @@ int main(int argc, char **argv)
 		} else if (!strcmp(argv[i], "--new")) {
 			opt.recover = -1;
 		} else if (argv[i][0] == '-') {
-			fprintf(stderr, "benchtop: unknown option '%s'\n", argv[i]);
+			cli_error("benchtop: unknown option '%s'\n", argv[i]);
 			return usage();
 		} else {
 			break;
@@ -173,8 +176,7 @@ int main(int argc, char **argv)
 		const lab_ops *lab = lab_find(argv[i]);
 
 		if (!lab) {
-			fprintf(stderr, "benchtop: no bench called '%s' (benchtop list shows them)\n",
-				argv[i]);
+			cli_error("benchtop: no bench called '%s' (benchtop list shows them)\n", argv[i]);
 			return EXIT_USAGE;
 		}
 		if (!lab->ready) {
@@ -184,4 +186,11 @@ int main(int argc, char **argv)
 		return screen_or_shell(lab, NULL, NULL, &opt);
 	}
 	return screen_or_shell(NULL, NULL, NULL, &opt);
+}
+
+int main(int argc, char **argv)
+{
+	/* Every front end's output is checked at the very end, so that
+	 * `benchtop analyze lab.bts >/dev/full` does not report success. */
+	return cli_finish(dispatch(argc, argv));
 }

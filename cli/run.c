@@ -13,6 +13,7 @@
 #include "../engine/bench.h"
 #include "../saves/session_file.h"
 #include "cli.h"
+#include "output.h"
 
 char *cli_slurp(const char *path, size_t *len, char **cause)
 {
@@ -71,8 +72,7 @@ int cli_run(int argc, char **argv)
 		return usage();
 	lab = lab_find(argv[0]);
 	if (!lab) {
-		fprintf(stderr, "benchtop: no bench called '%s' (benchtop list shows them)\n",
-			argv[0]);
+		cli_error("benchtop: no bench called '%s' (benchtop list shows them)\n", argv[0]);
 		return EXIT_USAGE;
 	}
 	/* First pass: options that shape the bench. */
@@ -94,13 +94,13 @@ int cli_run(int argc, char **argv)
 			seed = (unsigned long)v;
 			i++;
 		} else {
-			fprintf(stderr, "benchtop: run: unknown option '%s'\n", argv[i]);
+			cli_error("benchtop: run: unknown option '%s'\n", argv[i]);
 			return usage();
 		}
 	}
 	b = bench_new(lab, seed, &cause);
 	if (!b) {
-		fprintf(stderr, "benchtop: %s\n", cause);
+		cli_error("benchtop: %s\n", cause);
 		free(cause);
 		return 1;
 	}
@@ -118,7 +118,7 @@ int cli_run(int argc, char **argv)
 			if (strcmp(source, "-") == 0)
 				source = "stdin";
 			if (!text) {
-				fprintf(stderr, "benchtop: %s\n", cause);
+				cli_error("benchtop: %s\n", cause);
 				free(cause);
 				cause = NULL;
 				rc = 1;
@@ -129,12 +129,12 @@ int cli_run(int argc, char **argv)
 			continue;
 		}
 		rc = bench_run_text(b, source, text, 1, &out, &cause);
-		fputs(out.s, stdout);
+		cli_print(stdout, out.s, out.len);
 		sb_clear(&out);
 		free(text);
 		if (rc) {
 			fflush(stdout);
-			fprintf(stderr, "%s\n", cause);
+			cli_error("%s\n", cause);
 			free(cause);
 			cause = NULL;
 			rc = 1;
@@ -143,7 +143,7 @@ int cli_run(int argc, char **argv)
 	fflush(stdout);
 	if (outpath) {
 		if (session_save(b->sess, outpath, &cause)) {
-			fprintf(stderr, "benchtop: %s\n", cause);
+			cli_error("benchtop: %s\n", cause);
 			free(cause);
 			rc = 1;
 		}

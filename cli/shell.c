@@ -22,6 +22,7 @@
 #include "../saves/session_file.h"
 #include "cli.h"
 #include "lineedit.h"
+#include "output.h"
 
 static char *read_line(int tty, const char *prompt)
 {
@@ -62,8 +63,10 @@ static const lab_ops *ask_lab(int tty)
 			free(id);
 			return lab;
 		}
-		fprintf(stderr, lab ? "the %s bench is coming, not built yet\n"
-				    : "no bench called '%s'\n", id);
+		if (lab)
+			cli_error("the %s bench is coming, not built yet\n", lab->id);
+		else
+			cli_error("no bench called '%s'\n", id);
 		free(id);
 		if (!tty)
 			return NULL;
@@ -78,7 +81,7 @@ static void autosave(const eng_bench *b)
 		free(path);
 		return;
 	}
-	fprintf(stderr, "benchtop: autosave failed: %s\n", cause ? cause : "?");
+	cli_error("benchtop: autosave failed: %s\n", cause ? cause : "?");
 	free(cause);
 	free(path);
 }
@@ -108,7 +111,7 @@ int cli_shell(const lab_ops *lab, int argc, char **argv)
 		return 1;
 	b = bench_new(lab, seed, &cause);
 	if (!b) {
-		fprintf(stderr, "benchtop: %s\n", cause);
+		cli_error("benchtop: %s\n", cause);
 		free(cause);
 		return 1;
 	}
@@ -116,9 +119,14 @@ int cli_shell(const lab_ops *lab, int argc, char **argv)
 		/* The autosave slot is the screen's too: keep what is there. */
 		char *aside = autosave_set_aside(lab->id, &cause);
 
-		if (aside)
-			printf("the last autosaved %s session is kept as %s (benchtop open reopens it)\n",
-			       lab->id, aside);
+		if (aside) {
+			char *msg = xasprintf("the last autosaved %s session is kept as %s "
+					      "(benchtop open reopens it)\n",
+					      lab->id, aside);
+
+			cli_puts(msg);
+			free(msg);
+		}
 		free(aside);
 		free(cause);
 		cause = NULL;
@@ -138,7 +146,7 @@ int cli_shell(const lab_ops *lab, int argc, char **argv)
 		if (tty && *line)
 			add_history(line);
 		rc = bench_run_text(b, tty ? "shell" : "stdin", line, lineno, &out, &cause);
-		fputs(out.s, stdout);
+		cli_print(stdout, out.s, out.len);
 		fflush(stdout);
 		sb_clear(&out);
 		if (rc) {
@@ -147,7 +155,7 @@ int cli_shell(const lab_ops *lab, int argc, char **argv)
 
 			if (tty && strncmp(msg, "shell:", 6) == 0)
 				msg = strchr(msg + 6, ':') + 2;
-			fprintf(stderr, "%s\n", msg);
+			cli_error("%s\n", msg);
 			free(cause);
 			cause = NULL;
 			failed = 1;
