@@ -23,6 +23,7 @@
 #include <unistd.h>
 #include <wchar.h>
 
+#include "../engine/text.h"
 #include "../engine/util.h"
 
 /* Long enough for a multibyte sequence to arrive whole over a slow link,
@@ -299,7 +300,16 @@ static size_t next_char(const char *s, int *cols)
 	return n;
 }
 
-int screen_width(const char *s)
+/* The flags for this terminal: everything escaped, and on a terminal that
+ * is not UTF-8 every non-ASCII character too. */
+static int visible_flags(void)
+{
+	return screen.utf8 ? 0 : TEXT_ASCII;
+}
+
+/* Columns of text that is already visible (no controls, valid UTF-8 on a
+ * UTF-8 terminal). */
+static int raw_width(const char *s)
 {
 	int w = 0, c;
 
@@ -310,8 +320,17 @@ int screen_width(const char *s)
 	return w;
 }
 
-/* Writes the first characters of s that fit in w columns; returns the
- * columns used. Control characters are shown as '?'. */
+int screen_width(const char *s)
+{
+	char *v = text_visible(s, visible_flags());
+	int w = raw_width(v);
+
+	free(v);
+	return w;
+}
+
+/* Writes the first characters of visible text s that fit in w columns;
+ * returns the columns used. */
 static int put_cut(const char *s, int w)
 {
 	int used = 0, c;
@@ -321,31 +340,33 @@ static int put_cut(const char *s, int w)
 
 		if (used + c > w)
 			break;
-		if ((unsigned char)*s < 0x20 || *s == 0x7f)
-			addch('?');
-		else
-			addnstr(s, (int)n);
+		addnstr(s, (int)n);
 		used += c;
 		s += n;
 	}
 	return used;
 }
 
+/* Every string drawn goes through here or screen_put_marked, made visible
+ * first: a label holding ESC [ 2 J shows as ^[[2J instead of clearing the
+ * screen (engine/text.h). */
 void screen_put(int y, int x, int w, const char *s, enum screen_el el)
 {
+	char *v;
 	int used, ell;
 
 	if (w <= 0)
 		return;
+	v = text_visible(s, visible_flags());
 	move(y, x);
 	attrset(screen_attr(el));
-	if (screen_width(s) <= w) {
-		used = put_cut(s, w);
+	if (raw_width(v) <= w) {
+		used = put_cut(v, w);
 	} else {
-		ell = screen_width(screen_glyph(GL_ELLIPSIS));
+		ell = raw_width(screen_glyph(GL_ELLIPSIS));
 		if (ell > w)
 			ell = 0;
-		used = put_cut(s, w - ell);
+		used = put_cut(v, w - ell);
 		if (ell) {
 			addstr(screen_glyph(GL_ELLIPSIS));
 			used += ell;
@@ -354,34 +375,47 @@ void screen_put(int y, int x, int w, const char *s, enum screen_el el)
 	for (; used < w; used++)
 		addch(' ');
 	attrset(A_NORMAL);
+	free(v);
 }
 
 void screen_put_marked(int y, int x, int w, const char *s, enum screen_el el, enum screen_el alt)
 {
 	int used = 0, on = 0;
+	strbuf v;
 
+	/* Made visible a stretch at a time: the \1 marks are ours. */
+	sb_init(&v);
+	for (const char *p = s; *p;) {
+		size_t n = strcspn(p, "\1");
+
+		sb_add_visible(&v, p, n, visible_flags());
+		p += n;
+		if (*p)
+			sb_addc(&v, *p++);
+	}
 	move(y, x);
 	attrset(screen_attr(el));
-	while (*s && used < w) {
+	for (const char *p = v.s; *p && used < w;) {
 		size_t n;
 		int c;
 
-		if (*s == '\1') {
+		if (*p == '\1') {
 			on = !on;
 			attrset(screen_attr(on ? alt : el));
-			s++;
+			p++;
 			continue;
 		}
-		n = next_char(s, &c);
+		n = next_char(p, &c);
 		if (used + c > w)
 			break;
-		addnstr(s, (int)n);
+		addnstr(p, (int)n);
 		used += c;
-		s += n;
+		p += n;
 	}
 	attrset(A_NORMAL);
 	for (; used < w; used++)
 		addch(' ');
+	sb_free(&v);
 }
 
 int screen_too_small(int draw)

@@ -77,10 +77,13 @@ int screen_getch(int ms);
 attr_t screen_attr(enum screen_el el);
 const char *screen_glyph(enum screen_glyph g);
 
-/* Display columns of a UTF-8 (or, in other locales, byte) string. */
+/* Display columns of a string as screen_put shows it: UTF-8 (or, in other
+ * locales, bytes), with controls and the like in their visible form. */
 int screen_width(const char *s);
 /* Writes s at (y, x) in exactly w columns: cut with an ellipsis when too
- * long, padded with spaces when short. */
+ * long, padded with spaces when short. Control characters, escape
+ * sequences, bidi controls and bad UTF-8 are shown in the visible forms of
+ * engine/text.h, never sent to the terminal. */
 void screen_put(int y, int x, int w, const char *s, enum screen_el el);
 /* Like screen_put, but each \1 in s switches between el and alt (the keys
  * in a hint line). */

@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../engine/text.h"
 #include "../engine/util.h"
 #include "screen.h"
 
@@ -29,7 +30,9 @@ sheet *sheet_new(const char *title, const char *text)
 	sheet *p = xcalloc(1, sizeof *p);
 
 	p->title = xstrdup(title);
-	p->text = xstrdup(text);
+	/* Made visible before it is wrapped, so lines break where they show;
+	 * the text's own newlines stay, as they make the lines. */
+	p->text = text_visible(text, TEXT_KEEP_NL | (screen.utf8 ? 0 : TEXT_ASCII));
 	p->page = 10;
 	return p;
 }

@@ -18,6 +18,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "../cli/output.h"
 #include "../engine/thread.h"
 #include "bench_view.h"
 #include "chooser.h"
@@ -362,7 +363,7 @@ int tui_main(const lab_ops *lab, const eng_session *resume, const char *resume_p
 
 	cmdline_setup();
 	if (screen_init(&cause)) {
-		fprintf(stderr, "benchtop: %s\n", cause);
+		cli_error("benchtop: %s\n", cause);
 		free(cause);
 		return 1;
 	}
@@ -377,7 +378,7 @@ int tui_main(const lab_ops *lab, const eng_session *resume, const char *resume_p
 	rc = bench_session(lab, resume, resume_path, opt, &cause);
 	screen_end();
 	if (cause) {
-		fprintf(stderr, "benchtop: %s\n", cause);
+		cli_error("benchtop: %s\n", cause);
 		free(cause);
 	}
 	return rc;
