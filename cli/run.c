@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "../engine/bench.h"
 #include "../saves/session_file.h"
@@ -17,14 +18,26 @@
 
 char *cli_slurp(const char *path, size_t *len, char **cause)
 {
-	FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "rb");
+	FILE *f = stdin;
 	strbuf b;
 	char buf[65536];
 	size_t n;
 
-	if (!f) {
-		*cause = xasprintf("%s: %s", path, strerror(errno));
-		return NULL;
+	/* A named script must be a regular file: a FIFO would wait for a
+	 * writer without end. A pipe is read with -f -. */
+	if (strcmp(path, "-") != 0) {
+		char *why = NULL;
+		int fd = open_regular_file(path, &why);
+
+		if (fd < 0 || !(f = fdopen(fd, "rb"))) {
+			*cause = why ? xasprintf("%s%s", why,
+						 strstr(why, "FIFO") ? " (use -f - to read a pipe)" : "")
+				     : xasprintf("%s: %s", path, strerror(errno));
+			free(why);
+			if (fd >= 0)
+				close(fd);
+			return NULL;
+		}
 	}
 	sb_init(&b);
 	while ((n = fread(buf, 1, sizeof buf, f)) > 0) {

@@ -14,10 +14,14 @@
 #include <fcntl.h>
 #include <limits.h>
 #include <math.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #define MAGIC "benchtop-session"
@@ -787,29 +791,6 @@ static int fail_errno(char **cause, const char *what, const char *path)
 	return -1;
 }
 
-/* The umask, for the mode mkstemp cannot give. Linux reports it in
- * /proc; elsewhere umask() must be set to read it, which another thread
- * creating a file at that instant would see, so that is the fallback. */
-static mode_t current_umask(void)
-{
-	FILE *f = fopen("/proc/self/status", "r");
-	char line[256];
-	unsigned int m;
-	mode_t old;
-
-	if (f) {
-		while (fgets(line, sizeof line, f))
-			if (sscanf(line, "Umask: %o", &m) == 1) {
-				fclose(f);
-				return (mode_t)m;
-			}
-		fclose(f);
-	}
-	old = umask(022);
-	umask(old);
-	return old;
-}
-
 static int write_all(int fd, const char *data, size_t len)
 {
 	while (len) {
@@ -843,35 +824,161 @@ static int sync_dir(const char *path, char **cause)
 	return rc;
 }
 
-int save_atomic(const char *path, const char *data, size_t len, char **cause)
+/* What kind of thing a non-regular file is, for messages. */
+static const char *kind_of(mode_t mode)
 {
-	char *tmp = xasprintf("%s.XXXXXX", path);
-	int fd = mkstemp(tmp);
+	if (S_ISDIR(mode))
+		return "a directory";
+	if (S_ISLNK(mode))
+		return "a symbolic link";
+	if (S_ISFIFO(mode))
+		return "a FIFO (named pipe), not a file";
+	if (S_ISCHR(mode) || S_ISBLK(mode))
+		return "a device, not a file";
+	if (S_ISSOCK(mode))
+		return "a socket, not a file";
+	return "not a regular file";
+}
 
-	if (fd < 0) {
-		fail_errno(cause, "cannot save", path);
-		free(tmp);
+/* Whether a save may put a file at path, and what is there now. A save
+ * replaces path by renaming a new file onto it, which would replace a
+ * symbolic link itself (not the file it names), turn a FIFO or a device
+ * such as /dev/null into a plain file, or fail on a directory: all of
+ * these are refused, with what to do instead. 0, with *have set when a
+ * regular file is there (its status in *st), or -1 and *cause. */
+static int check_target(const char *path, struct stat *st, int *have, char **cause)
+{
+	*have = 0;
+	if (lstat(path, st) != 0)
+		return errno == ENOENT ? 0 : fail_errno(cause, "cannot save", path);
+	if (S_ISLNK(st->st_mode)) {
+		char to[PATH_MAX];
+		ssize_t n = readlink(path, to, sizeof to - 1);
+
+		to[n > 0 ? n : 0] = '\0';
+		*cause = xasprintf("cannot save %s: it is a symbolic link%s%s; save to the file it "
+				   "names, or to another name",
+				   path, n > 0 ? " to " : "", to);
 		return -1;
 	}
-	if (fchmod(fd, 0644 & ~current_umask()) || write_all(fd, data, len) || fsync(fd)) {
+	if (!S_ISREG(st->st_mode)) {
+		*cause = xasprintf("cannot save %s: it is %s", path, kind_of(st->st_mode));
+		return -1;
+	}
+	/* Rename needs only the directory to be writable; a file its owner
+	 * made read-only is meant to stay as it is (root included). */
+	if (!(st->st_mode & S_IWUSR)) {
+		*cause = xasprintf("cannot save %s: it is read-only (chmod u+w it to replace it)", path);
+		return -1;
+	}
+	*have = 1;
+	return 0;
+}
+
+/* Creates a new temporary file next to path: O_EXCL, so an existing name
+ * (a symbolic link planted there included) is never opened. Its name is
+ * path.tmp-XXXXXX; *tmp gets it (caller frees). */
+static int open_temp(const char *path, mode_t mode, char **tmp)
+{
+	struct timespec ts;
+	unsigned long seed;
+
+	clock_gettime(CLOCK_REALTIME, &ts);
+	/* Two threads or processes saving at one instant get different names
+	 * from the pid and the stack address; a clash only costs a retry. */
+	seed = (unsigned long)ts.tv_nsec ^ ((unsigned long)getpid() << 16) ^ (unsigned long)(uintptr_t)&ts;
+	for (int i = 0; i < 100; i++) {
+		int fd;
+
+		seed = seed * 6364136223846793005UL + 1442695040888963407UL;
+		*tmp = xasprintf("%s.tmp-%06lx", path, (seed >> 40) & 0xffffff);
+		fd = open(*tmp, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, mode);
+		if (fd >= 0 || errno != EEXIST)
+			return fd;
+		free(*tmp);
+	}
+	*tmp = NULL;
+	errno = EEXIST;
+	return -1;
+}
+
+/* Signals are held back from creating the temporary file until it is
+ * renamed or removed, so none can end the process with the temporary left
+ * behind: one that comes meanwhile takes effect when the save is done.
+ * Faults are not held back (blocking them is undefined). SIGXFSZ, held,
+ * leaves write to fail with EFBIG, and is then dropped: a clean failure. */
+static void hold_signals(sigset_t *old)
+{
+	sigset_t all;
+
+	sigfillset(&all);
+	sigdelset(&all, SIGSEGV);
+	sigdelset(&all, SIGBUS);
+	sigdelset(&all, SIGFPE);
+	sigdelset(&all, SIGILL);
+	sigdelset(&all, SIGABRT);
+	sigdelset(&all, SIGTRAP);
+	pthread_sigmask(SIG_BLOCK, &all, old);
+}
+
+static void drop_signal(int sig)
+{
+	sigset_t one;
+	struct timespec now = { 0, 0 };
+
+	sigemptyset(&one);
+	sigaddset(&one, sig);
+	while (sigtimedwait(&one, NULL, &now) == sig)
+		;
+}
+
+int save_atomic(const char *path, const char *data, size_t len, char **cause)
+{
+	struct stat st;
+	sigset_t old;
+	char *tmp = NULL;
+	int have, fd, rc = -1;
+	/* A new file gets 0666 less the umask, as from any editor; one that
+	 * replaces a file never gets more access than that file had, so a
+	 * session made private stays private. */
+	mode_t mode = 0666;
+
+	if (check_target(path, &st, &have, cause))
+		return -1;
+	if (have)
+		mode &= st.st_mode & 0777;
+	hold_signals(&old);
+	fd = open_temp(path, mode, &tmp);
+	if (fd < 0) {
+		fail_errno(cause, "cannot save", path);
+		goto out;
+	}
+	if (write_all(fd, data, len) || fsync(fd)) {
+		int err = errno;
+
 		fail_errno(cause, "cannot save", path);
 		close(fd);
-		goto fail;
+		/* Past the file-size limit, write fails with EFBIG and also
+		 * raises SIGXFSZ, which would end the process as the mask is
+		 * restored and lose the session: the error says it all. */
+		if (err == EFBIG)
+			drop_signal(SIGXFSZ);
+		goto out;
 	}
-	if (close(fd)) {
+	if (close(fd) || rename(tmp, path)) {
 		fail_errno(cause, "cannot save", path);
-		goto fail;
-	}
-	if (rename(tmp, path)) {
-		fail_errno(cause, "cannot save", path);
-		goto fail;
+		goto out;
 	}
 	free(tmp);
-	return sync_dir(path, cause);
-fail:
-	unlink(tmp);
-	free(tmp);
-	return -1;
+	tmp = NULL;
+	rc = 0;
+out:
+	if (tmp) {
+		unlink(tmp);
+		free(tmp);
+	}
+	pthread_sigmask(SIG_SETMASK, &old, NULL);
+	return rc ? rc : sync_dir(path, cause);
 }
 
 int session_save(const eng_session *s, const char *path, char **cause)
@@ -886,24 +993,52 @@ int session_save(const eng_session *s, const char *path, char **cause)
 	return rc;
 }
 
+/* Opens path for reading only when it is a regular file (session_file.h). A FIFO would
+ * block the open (and the read) until something writes to it, a device
+ * such as /dev/zero or /dev/tty would be read without end: both are
+ * refused. The open itself is O_NONBLOCK so that it cannot wait on a
+ * FIFO put there after the stat; fstat then decides on what was opened. */
+int open_regular_file(const char *path, char **cause)
+{
+	struct stat st;
+	int fd, flags;
+
+	if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+		*cause = xasprintf("cannot open %s: it is %s", path, kind_of(st.st_mode));
+		return -1;
+	}
+	fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+	if (fd < 0)
+		return fail_errno(cause, "cannot open", path);
+	if (fstat(fd, &st) != 0) {
+		fail_errno(cause, "cannot open", path);
+		close(fd);
+		return -1;
+	}
+	if (!S_ISREG(st.st_mode)) {
+		*cause = xasprintf("cannot open %s: it is %s", path, kind_of(st.st_mode));
+		close(fd);
+		return -1;
+	}
+	flags = fcntl(fd, F_GETFL);
+	if (flags >= 0)
+		fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
+	return fd;
+}
+
 /* Reads the whole of path into b, refusing more than MAX_FILE bytes. The
- * size is checked as it is read, not only from stat, so a pipe or a file
- * still growing cannot get past it. */
+ * size is checked as it is read, not only from stat, so a file still
+ * growing cannot get past it. */
 static int read_file(const char *path, strbuf *b, char **cause)
 {
-	int fd = open(path, O_RDONLY);
+	int fd = open_regular_file(path, cause);
 	struct stat st;
 	char chunk[65536];
 	ssize_t n;
 
 	if (fd < 0)
-		return fail_errno(cause, "cannot open", path);
-	if (fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
-		close(fd);
-		*cause = xasprintf("cannot open %s: it is a directory", path);
 		return -1;
-	}
-	if (fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > MAX_FILE)
+	if (fstat(fd, &st) == 0 && st.st_size > MAX_FILE)
 		goto too_big;
 	while ((n = read(fd, chunk, sizeof chunk)) != 0) {
 		if (n < 0 && errno == EINTR)

@@ -25,10 +25,17 @@ void session_format(const eng_session *s, strbuf *out);
 eng_session *session_parse(const char *text, size_t len, const char *source, char **cause);
 
 /* Writes data to path through a temporary file in the same directory,
- * fsync and rename, so that path holds either the old or the new content. */
+ * fsync and rename, so that path holds either the old or the new content.
+ * Refuses a path that is a symbolic link, FIFO, device, directory or a
+ * read-only file; a signal that comes during the save takes effect after
+ * it, so no temporary file is left behind. */
 int save_atomic(const char *path, const char *data, size_t len, char **cause);
 int session_save(const eng_session *s, const char *path, char **cause);
-/* Reads and parses a file; refuses files over 256 MiB. */
+/* Reads and parses a file; refuses files over 256 MiB and anything that
+ * is not a regular file (a FIFO is refused, never waited on). */
 eng_session *session_load(const char *path, char **cause);
+/* Opens a regular file for reading without ever blocking on a FIFO; a
+ * descriptor, or -1 and *cause. */
+int open_regular_file(const char *path, char **cause);
 
 #endif

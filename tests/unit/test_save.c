@@ -1,0 +1,307 @@
+/*
+ * tests/unit/test_save.c - the file-system side of saving and loading:
+ * save_atomic refuses what a rename would wreck (a symbolic link, a FIFO, a
+ * device, a socket, a directory, a read-only file), keeps a private file
+ * private, and leaves no temporary file when a signal comes in the middle
+ * of a save; session_load refuses a FIFO or a device at once instead of
+ * blocking on it or reading it without end.
+ */
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <sys/resource.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <sys/un.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "../saves/session_file.h"
+#include "check.h"
+
+static char dir[] = "/tmp/benchtop-save.XXXXXX";
+
+static char *in_dir(const char *name)
+{
+	return xasprintf("%s/%s", dir, name);
+}
+
+/* Names in the directory that look like a save's temporary file: a saved
+ * file's name with more after it (NAME.bts.tmp-XXXXXX, or mkstemp's
+ * NAME.bts.XXXXXX of old). */
+static int temps(void)
+{
+	DIR *d = opendir(dir);
+	struct dirent *e;
+	int n = 0;
+
+	if (!d)
+		return -1;
+	while ((e = readdir(d)))
+		if (strstr(e->d_name, ".bts."))
+			n++;
+	closedir(d);
+	return n;
+}
+
+static char *slurp(const char *path)
+{
+	FILE *f = fopen(path, "rb");
+	strbuf b;
+	char buf[4096];
+	size_t n;
+
+	if (!f)
+		return NULL;
+	sb_init(&b);
+	while ((n = fread(buf, 1, sizeof buf, f)) > 0)
+		sb_addn(&b, buf, n);
+	fclose(f);
+	return sb_take(&b);
+}
+
+static void put(const char *path, const char *text)
+{
+	FILE *f = fopen(path, "w");
+
+	if (f) {
+		fputs(text, f);
+		fclose(f);
+	}
+}
+
+static void test_refusals(void)
+{
+	char *target = in_dir("target.bts"), *link = in_dir("link.bts"), *fifo = in_dir("fifo.bts");
+	char *sock = in_dir("sock.bts"), *sub = in_dir("adir.bts"), *ro = in_dir("ro.bts");
+	char *dev = in_dir("null.bts"), *cause = NULL, *text;
+	struct sockaddr_un sa = { .sun_family = AF_UNIX };
+	struct stat st;
+	int fd, rc;
+
+	put(target, "the target\n");
+	check(symlink(target, link) == 0, "made a symbolic link");
+	rc = save_atomic(link, "new\n", 4, &cause);
+	check(rc == -1 && cause && strstr(cause, "symbolic link to ") && strstr(cause, target),
+	      "a symbolic link is refused, naming where it points (%s)", cause ? cause : "saved");
+	text = slurp(target);
+	check(lstat(link, &st) == 0 && S_ISLNK(st.st_mode) && text && !strcmp(text, "the target\n"),
+	      "the link is still a link and its target unchanged");
+	free(text);
+	free(cause);
+	cause = NULL;
+
+	check(mkfifo(fifo, 0644) == 0, "made a FIFO");
+	rc = save_atomic(fifo, "new\n", 4, &cause);
+	check(rc == -1 && cause && strstr(cause, "FIFO"),
+	      "a FIFO is refused (%s)", cause ? cause : "saved");
+	check(lstat(fifo, &st) == 0 && S_ISFIFO(st.st_mode), "the FIFO is still a FIFO");
+	free(cause);
+	cause = NULL;
+
+	fd = socket(AF_UNIX, SOCK_STREAM, 0);
+	snprintf(sa.sun_path, sizeof sa.sun_path, "%s", sock);
+	check(fd >= 0 && bind(fd, (struct sockaddr *)&sa, sizeof sa) == 0, "made a socket");
+	rc = save_atomic(sock, "new\n", 4, &cause);
+	check(rc == -1 && cause && strstr(cause, "socket"),
+	      "a socket is refused (%s)", cause ? cause : "saved");
+	check(lstat(sock, &st) == 0 && S_ISSOCK(st.st_mode), "the socket is still a socket");
+	if (fd >= 0)
+		close(fd);
+	free(cause);
+	cause = NULL;
+
+	/* A device like /dev/null, made here (never the real one: a save that
+	 * renamed over /dev/null would break the machine). Only root can. */
+	if (mknod(dev, S_IFCHR | 0666, makedev(1, 3)) == 0) {
+		rc = save_atomic(dev, "new\n", 4, &cause);
+		check(rc == -1 && cause && strstr(cause, "device"),
+		      "a device is refused (%s)", cause ? cause : "saved");
+		check(lstat(dev, &st) == 0 && S_ISCHR(st.st_mode), "the device is still a device");
+		free(cause);
+		cause = NULL;
+	} else {
+		printf("note: cannot make a device node here (%s); device refusal not tried\n",
+		       strerror(errno));
+	}
+
+	mkdir(sub, 0755);
+	rc = save_atomic(sub, "new\n", 4, &cause);
+	check(rc == -1 && cause && strstr(cause, "directory"),
+	      "a directory is refused (%s)", cause ? cause : "saved");
+	free(cause);
+	cause = NULL;
+
+	put(ro, "handed in\n");
+	chmod(ro, 0444);
+	rc = save_atomic(ro, "new\n", 4, &cause);
+	check(rc == -1 && cause && strstr(cause, "read-only"),
+	      "a read-only file is refused, also for root (%s)", cause ? cause : "saved");
+	text = slurp(ro);
+	check(text && !strcmp(text, "handed in\n"), "and keeps its content");
+	free(text);
+	free(cause);
+	cause = NULL;
+
+	check(temps() == 0, "no refusal left a temporary file (%d)", temps());
+	free(target);
+	free(link);
+	free(fifo);
+	free(sock);
+	free(sub);
+	free(ro);
+	free(dev);
+}
+
+static void test_modes(void)
+{
+	char *path = in_dir("mode.bts"), *cause = NULL;
+	struct stat st;
+
+	umask(022);
+	unlink(path);
+	memset(&st, 0, sizeof st);
+	if (save_atomic(path, "a\n", 2, &cause) == 0)
+		stat(path, &st);
+	check((st.st_mode & 0777) == 0644,
+	      "a new file is 0666 less the umask (%o)", (unsigned)(st.st_mode & 0777));
+	chmod(path, 0600);
+	memset(&st, 0, sizeof st);
+	if (save_atomic(path, "b\n", 2, &cause) == 0)
+		stat(path, &st);
+	check((st.st_mode & 0777) == 0600,
+	      "a private file stays private when saved over (%o)", (unsigned)(st.st_mode & 0777));
+	free(cause);
+	free(path);
+}
+
+/* In a child: RLIMIT_FSIZE below the data, so the write raises SIGXFSZ,
+ * whose default action ends the process. */
+static void test_sigxfsz(void)
+{
+	char *path = in_dir("big.bts");
+	size_t len = 1 << 20;
+	pid_t pid;
+	int status = 0;
+
+	pid = fork();
+	if (pid == 0) {
+		struct rlimit rl = { 4096, 4096 };
+		char *data = xmalloc(len), *cause = NULL;
+		int rc;
+
+		memset(data, 'x', len);
+		setrlimit(RLIMIT_FSIZE, &rl);
+		rc = save_atomic(path, data, len, &cause);
+		/* Reaching here means the signal was held back. */
+		_exit(rc == -1 && cause && strstr(cause, "too large") ? 0 : 3);
+	}
+	check(pid > 0 && waitpid(pid, &status, 0) == pid, "the saving child ran");
+	check(WIFEXITED(status) && WEXITSTATUS(status) == 0,
+	      "a file-size limit during a save is a clean failure, not death by SIGXFSZ "
+	      "(status %#x)",
+	      (unsigned)status);
+	check(temps() == 0, "and leaves no temporary file (%d)", temps());
+	check(access(path, F_OK) != 0, "nor a half-written file");
+	free(path);
+}
+
+/* A child saves 64 MiB; as soon as its temporary file shows, SIGTERM (its
+ * default action ends the process). The signal must wait for the save,
+ * which then completes. Polled, so it holds on a loaded machine. */
+static void test_signal_mid_save(void)
+{
+	char *path = in_dir("term.bts");
+	size_t len = (size_t)64 << 20;
+	pid_t pid;
+	int status = 0, seen = 0;
+	struct stat st;
+	struct timespec tick = { 0, 200000 };
+
+	pid = fork();
+	if (pid == 0) {
+		char *data = xmalloc(len), *cause = NULL;
+
+		memset(data, 'y', len);
+		signal(SIGTERM, SIG_DFL);
+		save_atomic(path, data, len, &cause);
+		_exit(7);
+	}
+	/* 20 s at most: the poll ends as soon as the file shows. */
+	for (int i = 0; pid > 0 && i < 100000 && !seen; i++) {
+		seen = temps() > 0;
+		if (!seen)
+			nanosleep(&tick, NULL);
+	}
+	if (pid > 0)
+		kill(pid, SIGTERM);
+	check(pid > 0 && waitpid(pid, &status, 0) == pid, "the saving child ran");
+	check(seen, "its temporary file was seen, so SIGTERM came in the middle of the save");
+	check(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM,
+	      "SIGTERM ended the process (status %#x)", (unsigned)status);
+	check(temps() == 0, "a signal in the middle of a save leaves no temporary file (%d)", temps());
+	memset(&st, 0, sizeof st);
+	stat(path, &st);
+	check((size_t)st.st_size == len, "the save was finished first (%lld of %zu bytes)",
+	      (long long)st.st_size, len);
+	unlink(path);
+	free(path);
+}
+
+static void test_load(void)
+{
+	char *fifo = in_dir("in.fifo"), *cause = NULL;
+	eng_session *s;
+	int fd;
+
+	mkfifo(fifo, 0644);
+	/* On the old code this would block for good: the alarm ends the test
+	 * with a failure instead of hanging make test. */
+	alarm(20);
+	s = session_load(fifo, &cause);
+	check(!s && cause && strstr(cause, "FIFO") && strstr(cause, fifo),
+	      "loading a FIFO is refused at once (%s)", cause ? cause : "loaded");
+	free(cause);
+	cause = NULL;
+	fd = open_regular_file(fifo, &cause);
+	check(fd == -1 && cause && strstr(cause, "FIFO"), "open_regular_file refuses a FIFO");
+	free(cause);
+	cause = NULL;
+	s = session_load("/dev/zero", &cause);
+	check(!s && cause && strstr(cause, "device"), "loading /dev/zero is refused, not read (%s)",
+	      cause ? cause : "loaded");
+	free(cause);
+	cause = NULL;
+	s = session_load(dir, &cause);
+	check(!s && cause && strstr(cause, "directory"), "loading a directory is refused (%s)",
+	      cause ? cause : "loaded");
+	alarm(0);
+	free(cause);
+	free(fifo);
+}
+
+int main(void)
+{
+	char *cmd;
+
+	if (!mkdtemp(dir)) {
+		perror("mkdtemp");
+		return 1;
+	}
+	test_refusals();
+	test_modes();
+	test_sigxfsz();
+	test_signal_mid_save();
+	test_load();
+	cmd = xasprintf("chmod -R u+w '%s'; rm -rf '%s'", dir, dir);
+	if (system(cmd) != 0)
+		fprintf(stderr, "could not remove %s\n", dir);
+	free(cmd);
+	return check_done();
+}
