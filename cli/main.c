@@ -192,5 +192,6 @@ int main(int argc, char **argv)
 {
 	/* Every front end's output is checked at the very end, so that
 	 * `benchtop analyze lab.bts >/dev/full` does not report success. */
+	cli_guard_fds();
 	return cli_finish(dispatch(argc, argv));
 }

@@ -2,8 +2,10 @@
 #include "output.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <stdarg.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "../engine/text.h"
 
@@ -40,6 +42,22 @@ void cli_error(const char *fmt, ...)
 	sb_free(&b);
 }
 
+void cli_guard_fds(void)
+{
+	/* O_RDONLY for 1 and 2, so that writing to them fails as it would
+	 * have, and O_WRONLY for 0, so that reading it does. */
+	static const int modes[3] = { O_WRONLY, O_RDONLY, O_RDONLY };
+
+	for (int fd = 0; fd <= 2; fd++)
+		if (fcntl(fd, F_GETFD) == -1 && errno == EBADF) {
+			int got = open("/dev/null", modes[fd]);
+
+			/* open takes the lowest free descriptor: fd itself. */
+			if (got != fd && got >= 0)
+				close(got);
+		}
+}
+
 int cli_finish(int rc)
 {
 	int lost = ferror(stdout), closed;
@@ -48,10 +66,6 @@ int cli_finish(int rc)
 	 * now, so only now is it known whether it went anywhere. */
 	errno = 0;
 	closed = fclose(stdout);
-	/* A standard output closed before benchtop started (>&-) that nothing
-	 * was written to is not an error. */
-	if (closed && errno == EBADF && !lost)
-		return rc;
 	if (closed || lost) {
 		if (errno)
 			fprintf(stderr, "benchtop: cannot write standard output: %s\n", strerror(errno));

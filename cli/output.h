@@ -18,6 +18,11 @@ void cli_print(FILE *f, const char *s, size_t len);
 void cli_puts(const char *s);
 /* A message on standard error, formatted and then made visible. */
 void cli_error(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/* Makes sure descriptors 0, 1 and 2 are open (on /dev/null, the wrong way
+ * round so that using them still fails) before anything else is: a file
+ * opened later, a session being saved or the autosave lock, must never
+ * become standard output. SQLite takes the same care. */
+void cli_guard_fds(void);
 /* Flushes and closes standard output. When anything written to it was
  * lost (a full disk, a closed pipe with SIGPIPE ignored, /dev/full) says so
  * on standard error and returns rc, or 1 if rc was 0; otherwise rc. */
