@@ -73,17 +73,57 @@ static const lab_ops *ask_lab(int tty)
 	}
 }
 
-static void autosave(const eng_bench *b)
+/* Writes the autosave of the slot held; with final, a session that could
+ * not be kept (no slot, or the write failed) is said to be lost. 0 when it
+ * is on disk. */
+static int autosave(const eng_bench *b, const autosave_slot *slot, const char *why, int final)
 {
-	char *cause = NULL, *path = autosave_path(b->lab->id, &cause);
+	char *cause = NULL;
 
-	if (path && session_save(b->sess, path, &cause) == 0) {
-		free(path);
+	if (!slot->path) {
+		if (final)
+			cli_error("benchtop: the session was not autosaved: %s\n", why ? why : "?");
+		return -1;
+	}
+	if (session_save(b->sess, slot->path, &cause) == 0)
+		return 0;
+	cli_error("benchtop: %s%s\n", final ? "the last autosave failed: " : "autosave failed: ",
+		  cause ? cause : "?");
+	free(cause);
+	return -1;
+}
+
+/* Claims the autosave slot (the screen's too, so whatever is in it now is
+ * kept aside first) and says where this shell autosaves when another
+ * benchtop has the bench open. */
+static void start_autosave(const lab_ops *lab, autosave_slot *slot, char **why)
+{
+	char *note = NULL, *cause = NULL, *aside;
+
+	if (autosave_claim(lab->id, slot, &note, why)) {
+		cli_error("benchtop: no autosave: %s\n", *why);
 		return;
 	}
-	cli_error("benchtop: autosave failed: %s\n", cause ? cause : "?");
+	if (note) {
+		cli_puts(note);
+		cli_puts("\n");
+		free(note);
+	}
+	if (access(slot->path, F_OK) != 0)
+		return;
+	aside = autosave_set_aside_path(slot->path, &cause);
+	if (aside) {
+		char *msg = xasprintf("the last autosaved %s session is kept as %s (benchtop open "
+				      "reopens it)\n",
+				      lab->id, aside);
+
+		cli_puts(msg);
+		free(msg);
+	} else {
+		cli_error("benchtop: %s\n", cause);
+	}
+	free(aside);
 	free(cause);
-	free(path);
 }
 
 int cli_shell(const lab_ops *lab, int argc, char **argv)
@@ -91,8 +131,9 @@ int cli_shell(const lab_ops *lab, int argc, char **argv)
 	int tty = isatty(STDIN_FILENO) && isatty(STDOUT_FILENO);
 	unsigned long seed = 1;
 	eng_bench *b;
-	char *cause = NULL, *prompt, *line;
-	int lineno = 0, failed = 0;
+	char *cause = NULL, *prompt, *line, *why = NULL;
+	int lineno = 0, failed = 0, lost = 0;
+	autosave_slot slot = { .path = NULL, .fd = -1 };
 	strbuf out;
 
 	for (int i = 0; i < argc; i++) {
@@ -116,20 +157,7 @@ int cli_shell(const lab_ops *lab, int argc, char **argv)
 		return 1;
 	}
 	if (tty) {
-		/* The autosave slot is the screen's too: keep what is there. */
-		char *aside = autosave_set_aside(lab->id, &cause);
-
-		if (aside) {
-			char *msg = xasprintf("the last autosaved %s session is kept as %s "
-					      "(benchtop open reopens it)\n",
-					      lab->id, aside);
-
-			cli_puts(msg);
-			free(msg);
-		}
-		free(aside);
-		free(cause);
-		cause = NULL;
+		start_autosave(lab, &slot, &why);
 		lineedit_init(lab);
 		lineedit_history_load();
 		printf("benchtop %s: %s\n'help' lists the commands, 'help sheet' shows the lab "
@@ -161,17 +189,20 @@ int cli_shell(const lab_ops *lab, int argc, char **argv)
 			failed = 1;
 		}
 		if (tty && b->sess->nlog + b->sess->nreadings != before)
-			autosave(b);
+			autosave(b, &slot, why, 0);
 		free(line);
 	}
 	if (tty) {
-		autosave(b);
-		lineedit_history_save();
 		if (!b->quit)
 			putchar('\n');
+		/* The exit status says whether the session is kept. */
+		lost = autosave(b, &slot, why, 1) != 0;
+		lineedit_history_save();
 	}
+	autosave_release(&slot);
+	free(why);
 	sb_free(&out);
 	free(prompt);
 	bench_free(b);
-	return failed && !tty ? 1 : 0;
+	return lost || (failed && !tty) ? 1 : 0;
 }

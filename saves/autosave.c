@@ -5,11 +5,13 @@
 #include "autosave.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "../engine/util.h"
 
@@ -19,6 +21,9 @@
 #define DIR_MODE 0755
 /* More set-aside autosaves in one second than this is a runaway loop. */
 #define MAX_SUFFIX 1000
+/* Benchtops open on one bench at once, for one user: a class never gets
+ * near it; past it a runaway script does. */
+#define MAX_SLOTS 32
 
 static int make_dir(const char *path, mode_t mode, char **cause)
 {
@@ -101,16 +106,24 @@ static int exists(const char *path)
 
 char *autosave_set_aside(const char *lab_id, char **cause)
 {
-	char *path = autosave_path(lab_id, cause), *base, *to = NULL;
+	char *path = autosave_path(lab_id, cause), *to;
+
+	if (!path)
+		return NULL;
+	to = autosave_set_aside_path(path, cause);
+	free(path);
+	return to;
+}
+
+char *autosave_set_aside_path(const char *path, char **cause)
+{
+	char *base, *to = NULL;
 	char stamp[32];
 	time_t now = time(NULL);
 	struct tm tm;
 
-	if (!path)
-		return NULL;
 	if (!exists(path)) {
 		*cause = xasprintf("no autosave to set aside: %s: %s", path, strerror(ENOENT));
-		free(path);
 		return NULL;
 	}
 	localtime_r(&now, &tm);
@@ -134,6 +147,119 @@ char *autosave_set_aside(const char *lab_id, char **cause)
 		to = NULL;
 	}
 	free(base);
-	free(path);
 	return to;
+}
+
+/* ------------------------------------------------------------ the lock */
+
+/* Tries to take the lock file of one slot. 1: taken (*fd holds it); 0:
+ * another process holds it (*holder is its pid, or 0 when unknown); -1:
+ * this file system cannot lock, or the file cannot be opened (errno). */
+static int try_lock(const char *lock_path, int *fd, long *holder)
+{
+	struct flock fl = { .l_type = F_WRLCK, .l_whence = SEEK_SET };
+
+	*fd = open(lock_path, O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+	if (*fd < 0)
+		return -1;
+	if (fcntl(*fd, F_SETLK, &fl) == 0) {
+		char pid[32];
+		int n = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
+
+		/* The pid is for people looking; the lock is what counts, so
+		 * a failure to write it does not matter. */
+		if (ftruncate(*fd, 0) == 0) {
+			ssize_t w = write(*fd, pid, (size_t)n);
+
+			(void)w;
+		}
+		return 1;
+	}
+	if (errno == EACCES || errno == EAGAIN) {
+		struct flock who = { .l_type = F_WRLCK, .l_whence = SEEK_SET };
+
+		*holder = fcntl(*fd, F_GETLK, &who) == 0 && who.l_type != F_UNLCK ? (long)who.l_pid : 0;
+		close(*fd);
+		*fd = -1;
+		return 0;
+	}
+	{
+		int err = errno;
+
+		close(*fd);
+		*fd = -1;
+		errno = err;
+	}
+	return -1;
+}
+
+static const char *base_name(const char *path)
+{
+	const char *s = strrchr(path, '/');
+
+	return s ? s + 1 : path;
+}
+
+int autosave_claim(const char *lab_id, autosave_slot *slot, char **note, char **cause)
+{
+	char *first, *dir;
+	long holder = 0;
+
+	slot->path = NULL;
+	slot->fd = -1;
+	slot->n = 0;
+	*note = NULL;
+	if (!(first = autosave_path(lab_id, cause)))
+		return -1;
+	dir = xasprintf("%.*s", (int)(base_name(first) - first - 1), first);
+	for (int n = 1; n <= MAX_SLOTS; n++) {
+		char *bts = n == 1 ? xstrdup(first) : xasprintf("%s/autosave-%s-%d.bts", dir, lab_id, n);
+		char *lock = xasprintf("%.*s.lock", (int)(strlen(bts) - strlen(".bts")), bts);
+		long who = 0;
+		int got = try_lock(lock, &slot->fd, &who);
+
+		free(lock);
+		if (got == 0) {
+			if (n == 1)
+				holder = who;
+			free(bts);
+			continue;
+		}
+		slot->path = bts;
+		slot->n = n;
+		if (got < 0) {
+			/* No locks here (some network file systems): autosave
+			 * all the same, and say what is not guarded. */
+			*note = xasprintf("the autosave cannot be locked (%s): another benchtop on %s "
+					  "would share it",
+					  strerror(errno), lab_id);
+		} else if (n > 1) {
+			char whom[48] = "another benchtop";
+
+			/* Short enough for the screen's message line. */
+			if (holder > 0)
+				snprintf(whom, sizeof whom, "benchtop pid %ld", holder);
+			*note = xasprintf("%s is also open in %s: autosaving to %s", lab_id, whom,
+					  base_name(bts));
+		}
+		free(dir);
+		free(first);
+		return 0;
+	}
+	*cause = xasprintf("%s is open in %d other benchtops: no autosave slot is free", lab_id,
+			   MAX_SLOTS);
+	free(dir);
+	free(first);
+	return -1;
+}
+
+void autosave_release(autosave_slot *slot)
+{
+	/* Closing the lock file releases the lock; the file stays, empty of
+	 * meaning, for the next benchtop to lock. */
+	if (slot->fd >= 0)
+		close(slot->fd);
+	slot->fd = -1;
+	free(slot->path);
+	slot->path = NULL;
 }

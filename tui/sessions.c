@@ -52,9 +52,9 @@ static void describe(const eng_session *s, strbuf *out)
 
 /* Moves the autosave out of the way and says where to, after what led to
  * it (file names without their directory: the message line is short). */
-static void set_aside(const lab_ops *lab, const char *what, strbuf *note)
+static void set_aside(const char *path, const char *what, strbuf *note)
 {
-	char *cause = NULL, *to = autosave_set_aside(lab->id, &cause);
+	char *cause = NULL, *to = autosave_set_aside_path(path, &cause);
 
 	if (note->len)
 		sb_add(note, "; ");
@@ -73,10 +73,10 @@ static int same_file(const char *a, const char *b)
 	return realpath(a, ra) && realpath(b, rb) && strcmp(ra, rb) == 0;
 }
 
-static eng_bench *resume_session(const eng_session *resume, const char *resume_path, strbuf *note,
-				 char **cause)
+static eng_bench *resume_session(const eng_session *resume, const char *resume_path,
+				 const char *path, strbuf *note, char **cause)
 {
-	char *err = NULL, *path;
+	char *err = NULL;
 	eng_bench *b = bench_from_session(resume, &err);
 
 	if (!b) {
@@ -84,26 +84,26 @@ static eng_bench *resume_session(const eng_session *resume, const char *resume_p
 		free(err);
 		return NULL;
 	}
-	/* This session autosaves over the lab's autosave: keep that one if
+	/* This session autosaves over the slot's autosave: keep that one if
 	 * it is another session. */
-	path = autosave_path(resume->lab->id, &err);
 	if (path && access(path, F_OK) == 0 && !(resume_path && same_file(path, resume_path))) {
 		char *what = xasprintf("resumed %s", resume_path ? base_name(resume_path) : "it");
 
-		set_aside(resume->lab, what, note);
+		set_aside(path, what, note);
 		free(what);
 	} else {
+		if (note->len)
+			sb_add(note, "; ");
 		sb_printf(note, "resumed %s: ", resume_path ? base_name(resume_path) : "the session");
 		describe(resume, note);
 	}
-	free(path);
-	free(err);
 	return b;
 }
 
 /* What to do with an autosave that has something in it. */
-static int ask_recover(const lab_ops *lab, const eng_session *s, int recover)
+static int ask_recover(const lab_ops *lab, const char *path, const eng_session *s, int recover)
 {
+	const char *name = base_name(path);
 	char stamp[32], *text;
 	strbuf what;
 	time_t now = time(NULL);
@@ -117,9 +117,9 @@ static int ask_recover(const lab_ops *lab, const eng_session *s, int recover)
 	sb_init(&what);
 	describe(s, &what);
 	text = xasprintf("An autosaved %s session (%s) exists:\n\n"
-			 "r recover, n start new\n(the old one is kept as autosave-%s-%s.bts)\n\n"
+			 "r recover, n start new\n(the old one is kept as %.*s-%s.bts)\n\n"
 			 "q leaves it as it is",
-			 lab->id, what.s, lab->id, stamp);
+			 lab->id, what.s, (int)(strlen(name) - strlen(".bts")), name, stamp);
 	sb_free(&what);
 	ans = dialog_ask(text, "rnqRNQ");
 	free(text);
@@ -127,53 +127,50 @@ static int ask_recover(const lab_ops *lab, const eng_session *s, int recover)
 }
 
 eng_bench *sessions_open(const lab_ops *lab, const eng_session *resume, const char *resume_path,
-			 const tui_options *opt, strbuf *note, char **cause)
+			 const tui_options *opt, const char *path, strbuf *note, char **cause)
 {
-	char *err = NULL, *path;
+	char *err = NULL;
 	eng_bench *b = NULL;
 
 	*cause = NULL;
 	if (resume)
-		return resume_session(resume, resume_path, note, cause);
-	path = autosave_path(lab->id, &err);
-	free(err);
-	err = NULL;
+		return resume_session(resume, resume_path, path, note, cause);
 	if (path && access(path, F_OK) == 0) {
 		eng_session *s = session_load(path, &err);
 
 		if (!s) {
 			char *why = xasprintf("unreadable autosave (%s)", err);
 
-			set_aside(lab, why, note);
+			set_aside(path, why, note);
 			free(why);
 		} else if (s->lab != lab) {
-			set_aside(lab, "the autosave was of another bench", note);
+			set_aside(path, "the autosave was of another bench", note);
 		} else if (s->nlog || s->nreadings) {
-			int ans = ask_recover(lab, s, opt->recover);
+			int ans = ask_recover(lab, path, s, opt->recover);
 
 			if (ans == 'r') {
 				b = bench_from_session(s, &err);
 				if (b) {
+					if (note->len)
+						sb_add(note, "; ");
 					sb_add(note, "recovered the autosaved session: ");
 					describe(s, note);
 				} else {
 					char *why = xasprintf("autosave would not replay (%s)", err);
 
-					set_aside(lab, why, note);
+					set_aside(path, why, note);
 					free(why);
 				}
 			} else if (ans == 'n') {
-				set_aside(lab, "new session", note);
+				set_aside(path, "new session", note);
 			} else {
 				session_free(s);
-				free(path);
 				free(err);
 				return NULL; /* q, or a signal */
 			}
 		}
 		session_free(s);
 	}
-	free(path);
 	free(err);
 	if (!b)
 		b = bench_new(lab, opt->seed_set ? opt->seed : fresh_seed(), cause);
@@ -182,22 +179,31 @@ eng_bench *sessions_open(const lab_ops *lab, const eng_session *resume, const ch
 
 void saver_init(tui_saver *s, const char *lab_id, strbuf *note)
 {
-	char *cause = NULL;
+	char *said = NULL;
 
 	memset(s, 0, sizeof *s);
-	s->path = autosave_path(lab_id, &cause);
-	if (!s->path) {
+	if (autosave_claim(lab_id, &s->slot, &said, &s->why)) {
 		if (note->len)
 			sb_add(note, "; ");
-		sb_printf(note, "no autosave: %s", cause);
+		sb_printf(note, "no autosave: %s", s->why);
+	} else if (said) {
+		if (note->len)
+			sb_add(note, "; ");
+		sb_add(note, said);
 	}
-	free(cause);
+	free(said);
 }
 
 void saver_free(tui_saver *s)
 {
-	free(s->path);
-	s->path = NULL;
+	autosave_release(&s->slot);
+	free(s->why);
+	s->why = NULL;
+}
+
+const char *saver_path(const tui_saver *s)
+{
+	return s->slot.path;
 }
 
 struct format_job {
@@ -225,12 +231,16 @@ int saver_save(tui_saver *s, eng_thread *t, int force, char **cause)
 	struct format_job j = { .nlog = s->nlog, .nreadings = s->nreadings, .force = force };
 	int rc = 0;
 
-	if (!s->path)
-		return 0;
+	if (!s->slot.path) {
+		/* Nothing can be kept: only the last save says so. */
+		if (force)
+			*cause = xstrdup(s->why ? s->why : "no data directory");
+		return force ? -1 : 0;
+	}
 	sb_init(&j.text);
 	eng_thread_call(t, format_session, &j);
 	if (j.wrote) {
-		rc = save_atomic(s->path, j.text.s, j.text.len, cause);
+		rc = save_atomic(s->slot.path, j.text.s, j.text.len, cause);
 		if (rc == 0) {
 			s->nlog = j.nlog;
 			s->nreadings = j.nreadings;

@@ -7,25 +7,33 @@
 #define TUI_SESSIONS_H
 
 #include "../engine/thread.h"
+#include "../saves/autosave.h"
 #include "tui.h"
 
 /* The bench to work on. With resume, that session (its path for
- * messages); else the autosave of lab if there is one and the user (or
- * opt->recover) takes it; else a new bench. What happened goes to note.
- * NULL when the user left at the question (*cause NULL) or on failure. */
+ * messages); else the autosave at autosave (the slot this screen holds; NULL
+ * when there is none) if there is one and the user (or opt->recover) takes
+ * it; else a new bench. What happened goes to note. NULL when the user left
+ * at the question (*cause NULL) or on failure. */
 eng_bench *sessions_open(const lab_ops *lab, const eng_session *resume, const char *resume_path,
-			 const tui_options *opt, strbuf *note, char **cause);
+			 const tui_options *opt, const char *autosave, strbuf *note, char **cause);
 
 typedef struct tui_saver {
-	char *path; /* NULL: autosave is off (no data directory); why is in note */
+	autosave_slot slot; /* slot.path NULL: autosave is off; why says why */
+	char *why;
 	size_t nlog, nreadings;
 	int saved; /* at least once */
 } tui_saver;
 
+/* Claims the bench's autosave slot (saves/autosave.h), before the session
+ * is opened: another benchtop on the bench means another slot, and note
+ * says so. */
 void saver_init(tui_saver *s, const char *lab_id, strbuf *note);
 void saver_free(tui_saver *s);
 /* Writes the autosave when the session changed since the last one, or
  * always with force. 0, or -1 and *cause. */
 int saver_save(tui_saver *s, eng_thread *t, int force, char **cause);
+/* The autosave file, or NULL when there is none. */
+const char *saver_path(const tui_saver *s);
 
 #endif

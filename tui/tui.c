@@ -275,8 +275,9 @@ static void autosave(session_ui *u, int force)
 	}
 }
 
-static int run_bench(session_ui *u, int fps)
+static int run_bench(session_ui *u, int fps, char **cause)
 {
+	char *err = NULL;
 	double interval = 1.0 / fps, next = now_s(), next_save = next + AUTOSAVE_S;
 	int rc = 0;
 
@@ -312,7 +313,14 @@ static int run_bench(session_ui *u, int fps)
 			next_save = t + AUTOSAVE_S;
 		}
 	}
-	autosave(u, 1);
+	/* The last autosave decides the exit status. The screen is about to
+	 * go, so a failure is told on standard error (tui_main), not on the
+	 * message line. */
+	if (saver_save(&u->saver, u->t, 1, &err)) {
+		*cause = xasprintf("the session was not autosaved: %s", err ? err : "?");
+		free(err);
+		rc = 1;
+	}
 	if (screen_signal)
 		rc = 128 + (int)screen_signal;
 	return rc;
@@ -329,12 +337,15 @@ static int bench_session(const lab_ops *lab, const eng_session *resume, const ch
 	memset(&u, 0, sizeof u);
 	u.lab = lab;
 	sb_init(&note);
-	b = sessions_open(lab, resume, resume_path, opt, &note, cause);
+	/* The slot first: with another benchtop on this bench, the autosave
+	 * to recover or set aside is this slot's, not the other's. */
+	saver_init(&u.saver, lab->id, &note);
+	b = sessions_open(lab, resume, resume_path, opt, saver_path(&u.saver), &note, cause);
 	if (!b) {
+		saver_free(&u.saver);
 		sb_free(&note);
 		return *cause ? 1 : screen_signal ? 128 + (int)screen_signal : 0;
 	}
-	saver_init(&u.saver, lab->id, &note);
 	u.t = eng_thread_start(b, cause);
 	if (!u.t) {
 		bench_free(b);
@@ -346,7 +357,7 @@ static int bench_session(const lab_ops *lab, const eng_session *resume, const ch
 	u.v = bench_view_new(lab, fps);
 	bench_view_message(u.v, note.len ? note.s : "", 0);
 	sb_free(&note);
-	rc = run_bench(&u, fps);
+	rc = run_bench(&u, fps, cause);
 	bench_free(eng_thread_stop(u.t));
 	cmdline_end();
 	sheet_free(u.pane);
