@@ -881,23 +881,25 @@ static int check_target(const char *path, struct stat *st, int *have, char **cau
 static int open_temp(const char *path, mode_t mode, char **tmp)
 {
 	struct timespec ts;
-	unsigned long seed;
+	uint64_t seed;
 
 	clock_gettime(CLOCK_REALTIME, &ts);
 	/* Two threads or processes saving at one instant get different names
 	 * from the pid and the stack address; a clash only costs a retry. */
-	seed = (unsigned long)ts.tv_nsec ^ ((unsigned long)getpid() << 16) ^ (unsigned long)(uintptr_t)&ts;
+	seed = (uint64_t)ts.tv_nsec ^ ((uint64_t)getpid() << 32) ^ (uint64_t)(uintptr_t)&ts;
 	for (int i = 0; i < 100; i++) {
 		int fd;
 
-		seed = seed * 6364136223846793005UL + 1442695040888963407UL;
-		*tmp = xasprintf("%s.tmp-%06lx", path, (seed >> 40) & 0xffffff);
+		seed = seed * 6364136223846793005u + 1442695040888963407u;
+		*tmp = xasprintf("%s.tmp-%06lx", path, (unsigned long)(seed >> 40) & 0xffffff);
 		fd = open(*tmp, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, mode);
-		if (fd >= 0 || errno != EEXIST)
+		if (fd >= 0)
 			return fd;
 		free(*tmp);
+		*tmp = NULL;
+		if (errno != EEXIST)
+			return -1;
 	}
-	*tmp = NULL;
 	errno = EEXIST;
 	return -1;
 }
