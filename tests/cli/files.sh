@@ -66,25 +66,31 @@ while [ $i -lt 400 ]; do
 done >big.txt
 # kill_mid_save NAME COMMAND...: runs COMMAND in the background, sends
 # SIGTERM once NAME.bts.* exists, and leaves its status in $st and whether
-# the temporary file was seen in $seen.
+# the temporary file was seen in $seen. A save that slipped between two
+# looks (a fast disk, tmpfs) is tried again, up to five times.
 kill_mid_save() {
 	name=$1
 	shift
-	"$@" >/dev/null 2>&1 &
-	pid=$!
+	tries=0
 	seen=0
-	n=0
-	while [ $n -lt 3000 ] && kill -0 $pid 2>/dev/null; do
-		if ls -a | grep -q "^$name\.bts\."; then
-			seen=1
-			break
-		fi
-		sleep 0.01
-		n=$((n + 1))
+	while [ $seen -eq 0 ] && [ $tries -lt 5 ]; do
+		rm -f "$name.bts"
+		"$@" >/dev/null 2>&1 &
+		pid=$!
+		n=0
+		while [ $n -lt 3000 ] && kill -0 $pid 2>/dev/null; do
+			if ls -a | grep -q "^$name\.bts\."; then
+				seen=1
+				break
+			fi
+			sleep 0.01
+			n=$((n + 1))
+		done
+		kill -TERM $pid 2>/dev/null
+		wait $pid
+		st=$?
+		tries=$((tries + 1))
 	done
-	kill -TERM $pid 2>/dev/null
-	wait $pid
-	st=$?
 }
 kill_mid_save big $B run free -f big.txt -o big.bts
 ok "run: SIGTERM came while the temporary file was there" [ $seen -eq 1 ]

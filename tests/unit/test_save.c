@@ -215,16 +215,10 @@ static void test_sigxfsz(void)
 /* A child saves 64 MiB; as soon as its temporary file shows, SIGTERM (its
  * default action ends the process). The signal must wait for the save,
  * which then completes. Polled, so it holds on a loaded machine. */
-static void test_signal_mid_save(void)
+static pid_t save_in_child(const char *path, size_t len)
 {
-	char *path = in_dir("term.bts");
-	size_t len = (size_t)64 << 20;
-	pid_t pid;
-	int status = 0, seen = 0;
-	struct stat st;
-	struct timespec tick = { 0, 200000 };
+	pid_t pid = fork();
 
-	pid = fork();
 	if (pid == 0) {
 		char *data = xmalloc(len), *cause = NULL;
 
@@ -233,15 +227,40 @@ static void test_signal_mid_save(void)
 		save_atomic(path, data, len, &cause);
 		_exit(7);
 	}
-	/* 20 s at most: the poll ends as soon as the file shows. */
-	for (int i = 0; pid > 0 && i < 100000 && !seen; i++) {
-		seen = temps() > 0;
-		if (!seen)
-			nanosleep(&tick, NULL);
+	return pid;
+}
+
+static void test_signal_mid_save(void)
+{
+	char *path = in_dir("term.bts");
+	size_t len = (size_t)64 << 20;
+	pid_t pid = -1;
+	int status = 0, seen = 0;
+	struct stat st;
+	struct timespec tick = { 0, 200000 };
+
+	/* A save that slipped between two looks (tmpfs is fast) is tried
+	 * again, up to five times. */
+	for (int attempt = 0; attempt < 5 && !seen; attempt++) {
+		unlink(path);
+		pid = save_in_child(path, len);
+		/* 20 s at most: the poll ends as soon as the file shows. */
+		for (int i = 0; pid > 0 && i < 100000 && !seen; i++) {
+			seen = temps() > 0;
+			if (!seen && waitpid(pid, &status, WNOHANG) == pid) {
+				pid = -1; /* done before it was seen */
+				break;
+			}
+			if (!seen)
+				nanosleep(&tick, NULL);
+		}
+		if (pid > 0) {
+			kill(pid, SIGTERM);
+			if (waitpid(pid, &status, 0) != pid)
+				pid = -1;
+		}
 	}
-	if (pid > 0)
-		kill(pid, SIGTERM);
-	check(pid > 0 && waitpid(pid, &status, 0) == pid, "the saving child ran");
+	check(pid > 0, "the saving child ran");
 	check(seen, "its temporary file was seen, so SIGTERM came in the middle of the save");
 	check(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM,
 	      "SIGTERM ended the process (status %#x)", (unsigned)status);
