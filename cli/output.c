@@ -68,7 +68,8 @@ int cli_finish(int rc)
 	closed = fclose(stdout);
 	if (closed || lost) {
 		if (errno)
-			fprintf(stderr, "benchtop: cannot write standard output: %s\n", strerror(errno));
+			fprintf(stderr, "benchtop: cannot write standard output: %s\n",
+				strerror(errno));
 		else
 			fputs("benchtop: cannot write standard output\n", stderr);
 		return rc ? rc : 1;

@@ -30,9 +30,9 @@
 #include "util.h"
 
 /* Flags for sb_add_visible. */
-#define TEXT_KEEP_NL 1  /* '\n' passes: the text is the program's own lines */
+#define TEXT_KEEP_NL  1 /* '\n' passes: the text is the program's own lines */
 #define TEXT_KEEP_TAB 2 /* '\t' passes */
-#define TEXT_ASCII 4    /* the terminal is not UTF-8: non-ASCII as <U+XXXX> */
+#define TEXT_ASCII    4 /* the terminal is not UTF-8: non-ASCII as <U+XXXX> */
 
 /* Appends s[0..len) to out with every character a terminal would act on,
  * or that is not UTF-8, in its visible form (see above). */

@@ -100,10 +100,10 @@ static void test_slots(void)
 	check(pid > 0 && report(rep, &r), "a second process claimed a slot");
 	want = xasprintf("%s/benchtop/autosave-free-2.bts", dir);
 	pid_text = xasprintf("in benchtop pid %ld:", (long)getpid());
-	check(r.rc == 0 && r.n == 2 && !strcmp(r.path, want), "the second gets autosave-free-2.bts (%s)",
-	      r.path);
+	check(r.rc == 0 && r.n == 2 && !strcmp(r.path, want),
+	      "the second gets autosave-free-2.bts (%s)", r.path);
 	check(strstr(r.note, "free is also open") && strstr(r.note, pid_text) &&
-		      strstr(r.note, "autosaving to autosave-free-2.bts"),
+		  strstr(r.note, "autosaving to autosave-free-2.bts"),
 	      "and is told who has the first and where it autosaves: %s", r.note);
 	finish_child(pid, rep, go);
 	free(want);
@@ -158,7 +158,8 @@ static void test_set_aside_slot(void)
 		fclose(f);
 	}
 	to = autosave_set_aside_path(path, &cause);
-	check(to && strstr(to, "/autosave-free-2-") && access(to, F_OK) == 0 && access(path, F_OK) != 0,
+	check(to && strstr(to, "/autosave-free-2-") && access(to, F_OK) == 0 &&
+		  access(path, F_OK) != 0,
 	      "a slot's autosave is set aside under its own name: %s", to ? to : cause);
 	free(to);
 	free(cause);

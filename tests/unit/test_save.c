@@ -99,8 +99,8 @@ static void test_refusals(void)
 
 	check(mkfifo(fifo, 0644) == 0, "made a FIFO");
 	rc = save_atomic(fifo, "new\n", 4, &cause);
-	check(rc == -1 && cause && strstr(cause, "FIFO"),
-	      "a FIFO is refused (%s)", cause ? cause : "saved");
+	check(rc == -1 && cause && strstr(cause, "FIFO"), "a FIFO is refused (%s)",
+	      cause ? cause : "saved");
 	check(lstat(fifo, &st) == 0 && S_ISFIFO(st.st_mode), "the FIFO is still a FIFO");
 	free(cause);
 	cause = NULL;
@@ -109,8 +109,8 @@ static void test_refusals(void)
 	snprintf(sa.sun_path, sizeof sa.sun_path, "%s", sock);
 	check(fd >= 0 && bind(fd, (struct sockaddr *)&sa, sizeof sa) == 0, "made a socket");
 	rc = save_atomic(sock, "new\n", 4, &cause);
-	check(rc == -1 && cause && strstr(cause, "socket"),
-	      "a socket is refused (%s)", cause ? cause : "saved");
+	check(rc == -1 && cause && strstr(cause, "socket"), "a socket is refused (%s)",
+	      cause ? cause : "saved");
 	check(lstat(sock, &st) == 0 && S_ISSOCK(st.st_mode), "the socket is still a socket");
 	if (fd >= 0)
 		close(fd);
@@ -121,8 +121,8 @@ static void test_refusals(void)
 	 * renamed over /dev/null would break the machine). Only root can. */
 	if (mknod(dev, S_IFCHR | 0666, makedev(1, 3)) == 0) {
 		rc = save_atomic(dev, "new\n", 4, &cause);
-		check(rc == -1 && cause && strstr(cause, "device"),
-		      "a device is refused (%s)", cause ? cause : "saved");
+		check(rc == -1 && cause && strstr(cause, "device"), "a device is refused (%s)",
+		      cause ? cause : "saved");
 		check(lstat(dev, &st) == 0 && S_ISCHR(st.st_mode), "the device is still a device");
 		free(cause);
 		cause = NULL;
@@ -133,8 +133,8 @@ static void test_refusals(void)
 
 	mkdir(sub, 0755);
 	rc = save_atomic(sub, "new\n", 4, &cause);
-	check(rc == -1 && cause && strstr(cause, "directory"),
-	      "a directory is refused (%s)", cause ? cause : "saved");
+	check(rc == -1 && cause && strstr(cause, "directory"), "a directory is refused (%s)",
+	      cause ? cause : "saved");
 	free(cause);
 	cause = NULL;
 
@@ -169,14 +169,14 @@ static void test_modes(void)
 	memset(&st, 0, sizeof st);
 	if (save_atomic(path, "a\n", 2, &cause) == 0)
 		stat(path, &st);
-	check((st.st_mode & 0777) == 0644,
-	      "a new file is 0666 less the umask (%o)", (unsigned)(st.st_mode & 0777));
+	check((st.st_mode & 0777) == 0644, "a new file is 0666 less the umask (%o)",
+	      (unsigned)(st.st_mode & 0777));
 	chmod(path, 0600);
 	memset(&st, 0, sizeof st);
 	if (save_atomic(path, "b\n", 2, &cause) == 0)
 		stat(path, &st);
-	check((st.st_mode & 0777) == 0600,
-	      "a private file stays private when saved over (%o)", (unsigned)(st.st_mode & 0777));
+	check((st.st_mode & 0777) == 0600, "a private file stays private when saved over (%o)",
+	      (unsigned)(st.st_mode & 0777));
 	free(cause);
 	free(path);
 }
@@ -264,7 +264,8 @@ static void test_signal_mid_save(void)
 	check(seen, "its temporary file was seen, so SIGTERM came in the middle of the save");
 	check(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM,
 	      "SIGTERM ended the process (status %#x)", (unsigned)status);
-	check(temps() == 0, "a signal in the middle of a save leaves no temporary file (%d)", temps());
+	check(temps() == 0, "a signal in the middle of a save leaves no temporary file (%d)",
+	      temps());
 	memset(&st, 0, sizeof st);
 	stat(path, &st);
 	check((size_t)st.st_size == len, "the save was finished first (%lld of %zu bytes)",

@@ -21,7 +21,8 @@ static void visible_is(const char *in, size_t len, int flags, const char *want, 
 
 	sb_init(&b);
 	sb_add_visible(&b, in, len, flags);
-	check(strcmp(b.s, want) == 0 && (text_needs_escape(in, len, flags) == (strcmp(in, want) != 0)),
+	check(strcmp(b.s, want) == 0 &&
+		  (text_needs_escape(in, len, flags) == (strcmp(in, want) != 0)),
 	      "visible: %s: got \"%s\", want \"%s\"", what, b.s, want);
 	sb_free(&b);
 }
@@ -48,11 +49,19 @@ static void test_visible(void)
 	    "accents, Greek, line drawing and emoji stay");
 	VIS("\x1b[2J", 0, "^[[2J", "ESC [ 2 J");
 	VIS("\x1b]0;pwned\x07", 0, "^[]0;pwned^G", "a window-title sequence");
-	VIS("a\x7f" "b", 0, "a^?b", "DEL");
-	VIS("\x9b" "2J", 0, "\\x9b2J", "a lone 0x9b (CSI in 8-bit terminals)");
-	VIS("\xc2\x9b" "2J", 0, "<U+009B>2J", "U+009B, CSI as UTF-8");
+	VIS("a\x7f"
+	    "b",
+	    0, "a^?b", "DEL");
+	VIS("\x9b"
+	    "2J",
+	    0, "\\x9b2J", "a lone 0x9b (CSI in 8-bit terminals)");
+	VIS("\xc2\x9b"
+	    "2J",
+	    0, "<U+009B>2J", "U+009B, CSI as UTF-8");
 	VIS("\xc2\x85", 0, "<U+0085>", "NEL");
-	VIS("abc\xe2\x80\xae" "fed", 0, "abc<U+202E>fed", "right-to-left override");
+	VIS("abc\xe2\x80\xae"
+	    "fed",
+	    0, "abc<U+202E>fed", "right-to-left override");
 	VIS("\xe2\x81\xa6x\xe2\x81\xa9", 0, "<U+2066>x<U+2069>", "bidi isolates");
 	VIS("\xe2\x80\xa8", 0, "<U+2028>", "line separator");
 	VIS("a\nb\tc\r", 0, "a^Jb^Ic^M", "newline, tab and CR in a label");
@@ -63,7 +72,9 @@ static void test_visible(void)
 	VIS("\xed\xa0\x80", 0, "\\xed\\xa0\\x80", "a UTF-16 surrogate");
 	VIS("\xf4\x90\x80\x80", 0, "\\xf4\\x90\\x80\\x80", "past U+10FFFF");
 	VIS("\xe2\x82", 0, "\\xe2\\x82", "a character cut short at the end");
-	VIS("\xe2\x82" "A", 0, "\\xe2\\x82A", "a character cut short by ASCII");
+	VIS("\xe2\x82"
+	    "A",
+	    0, "\\xe2\\x82A", "a character cut short by ASCII");
 	VIS("\xff\xfe", 0, "\\xff\\xfe", "bytes that never start a character");
 	VIS("caf\xc3\xa9", TEXT_ASCII, "caf<U+00E9>", "non-ASCII on a non-UTF-8 terminal");
 	VIS("\xc3", TEXT_ASCII, "\\xc3", "a bad byte on a non-UTF-8 terminal");
@@ -87,10 +98,14 @@ static void test_json(void)
 	JSON("a\"b\\c/", "\"a\\\"b\\\\c/\"", "quote and backslash escaped, slash not");
 	JSON("\x1b[2J", "\"\\u001b[2J\"", "ESC as \\u001b");
 	JSON("\n\t\x01", "\"\\u000a\\u0009\\u0001\"", "C0 controls as \\u00XX");
-	JSON("\x7f\xc2\x9b\xe2\x80\xae", "\"\\u007f\\u009b\\u202e\"", "DEL, C1 and bidi escaped too");
+	JSON("\x7f\xc2\x9b\xe2\x80\xae", "\"\\u007f\\u009b\\u202e\"",
+	     "DEL, C1 and bidi escaped too");
 	JSON("caf\xc3\xa9", "\"caf\xc3\xa9\"", "valid UTF-8 stays");
 	JSON("\x9b", "\"\xef\xbf\xbd\"", "a bad byte becomes U+FFFD");
-	JSON("a\xe2\x82" "b\xff", "\"a\xef\xbf\xbd" "b\xef\xbf\xbd\"",
+	JSON("a\xe2\x82"
+	     "b\xff",
+	     "\"a\xef\xbf\xbd"
+	     "b\xef\xbf\xbd\"",
 	     "a cut-short character is one U+FFFD");
 	JSON("a\0b", "\"a\\u0000b\"", "NUL");
 }
@@ -132,7 +147,8 @@ static void test_decoder(void)
 {
 	unsigned char s[4];
 	long bad = 0, tried = 0;
-	static const unsigned char edge[] = { 0x00, 0x7f, 0x80, 0x8f, 0x90, 0x9f, 0xa0, 0xbf, 0xc0, 0xff };
+	static const unsigned char edge[] = { 0x00, 0x7f, 0x80, 0x8f, 0x90,
+					      0x9f, 0xa0, 0xbf, 0xc0, 0xff };
 
 	if (!setlocale(LC_CTYPE, "C.UTF-8") && !setlocale(LC_CTYPE, "en_US.UTF-8")) {
 		check(0, "decoder: no UTF-8 locale to compare with");
