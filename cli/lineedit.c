@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include <readline/history.h>
 #include <readline/readline.h>
@@ -141,15 +142,23 @@ void lineedit_init(const lab_ops *lab)
 	rl_basic_word_break_characters = " \t;";
 }
 
+/* The history file, when it is a regular file or not there yet: readline
+ * opens it plainly, so a FIFO put in its place would block the start (and
+ * the end) of every session for good. */
 static char *history_file(void)
 {
 	char *cause = NULL, *dir = data_dir(&cause), *path;
+	struct stat st;
 
 	free(cause);
 	if (!dir)
 		return NULL;
 	path = xasprintf("%s/history", dir);
 	free(dir);
+	if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+		free(path);
+		return NULL;
+	}
 	return path;
 }
 
