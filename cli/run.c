@@ -10,21 +10,35 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "../engine/bench.h"
 #include "../saves/session_file.h"
 #include "cli.h"
+#include "output.h"
 
 char *cli_slurp(const char *path, size_t *len, char **cause)
 {
-	FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "rb");
+	FILE *f = stdin;
 	strbuf b;
 	char buf[65536];
 	size_t n;
 
-	if (!f) {
-		*cause = xasprintf("%s: %s", path, strerror(errno));
-		return NULL;
+	/* A named script must be a regular file: a FIFO would wait for a
+	 * writer without end. A pipe is read with -f -. */
+	if (strcmp(path, "-") != 0) {
+		char *why = NULL;
+		int fd = open_regular_file(path, &why);
+
+		if (fd < 0 || !(f = fdopen(fd, "rb"))) {
+			*cause = why ? xasprintf("%s%s", why,
+						 strstr(why, "FIFO") ? " (use -f - to read a pipe)" : "")
+				     : xasprintf("%s: %s", path, strerror(errno));
+			free(why);
+			if (fd >= 0)
+				close(fd);
+			return NULL;
+		}
 	}
 	sb_init(&b);
 	while ((n = fread(buf, 1, sizeof buf, f)) > 0) {
@@ -72,8 +86,7 @@ int cli_run(int argc, char **argv)
 		return usage();
 	lab = lab_find(argv[0]);
 	if (!lab) {
-		fprintf(stderr, "benchtop: no bench called '%s' (benchtop list shows them)\n",
-			argv[0]);
+		cli_error("benchtop: no bench called '%s' (benchtop list shows them)\n", argv[0]);
 		return EXIT_USAGE;
 	}
 	/* First pass: options that shape the bench. */
@@ -93,13 +106,13 @@ int cli_run(int argc, char **argv)
 			}
 			i++;
 		} else {
-			fprintf(stderr, "benchtop: run: unknown option '%s'\n", argv[i]);
+			cli_error("benchtop: run: unknown option '%s'\n", argv[i]);
 			return usage();
 		}
 	}
 	b = bench_new(lab, seed, &cause);
 	if (!b) {
-		fprintf(stderr, "benchtop: %s\n", cause);
+		cli_error("benchtop: %s\n", cause);
 		free(cause);
 		return 1;
 	}
@@ -119,7 +132,7 @@ int cli_run(int argc, char **argv)
 			if (strcmp(source, "-") == 0)
 				source = "stdin";
 			if (!text) {
-				fprintf(stderr, "benchtop: %s\n", cause);
+				cli_error("benchtop: %s\n", cause);
 				free(cause);
 				cause = NULL;
 				rc = 1;
@@ -130,12 +143,12 @@ int cli_run(int argc, char **argv)
 			continue;
 		}
 		rc = bench_run_text(b, source, text, len, 1, &out, &cause);
-		fputs(out.s, stdout);
+		cli_print(stdout, out.s, out.len);
 		sb_clear(&out);
 		free(text);
 		if (rc) {
 			fflush(stdout);
-			fprintf(stderr, "%s\n", cause);
+			cli_error("%s\n", cause);
 			free(cause);
 			cause = NULL;
 			rc = 1;
@@ -144,7 +157,7 @@ int cli_run(int argc, char **argv)
 	fflush(stdout);
 	if (outpath) {
 		if (session_save(b->sess, outpath, &cause)) {
-			fprintf(stderr, "benchtop: %s\n", cause);
+			cli_error("benchtop: %s\n", cause);
 			free(cause);
 			rc = 1;
 		}

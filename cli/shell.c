@@ -23,6 +23,7 @@
 #include "../saves/session_file.h"
 #include "cli.h"
 #include "lineedit.h"
+#include "output.h"
 
 /* A line and, in *len, its length: from a pipe it may hold a NUL byte,
  * which bench_run_text refuses rather than stop there unseen. */
@@ -71,25 +72,67 @@ static const lab_ops *ask_lab(int tty)
 			free(id);
 			return lab;
 		}
-		fprintf(stderr, lab ? "the %s bench is coming, not built yet\n"
-				    : "no bench called '%s'\n", id);
+		if (lab)
+			cli_error("the %s bench is coming, not built yet\n", lab->id);
+		else
+			cli_error("no bench called '%s'\n", id);
 		free(id);
 		if (!tty)
 			return NULL;
 	}
 }
 
-static void autosave(const eng_bench *b)
+/* Writes the autosave of the slot held; with final, a session that could
+ * not be kept (no slot, or the write failed) is said to be lost. 0 when it
+ * is on disk. */
+static int autosave(const eng_bench *b, const autosave_slot *slot, const char *why, int final)
 {
-	char *cause = NULL, *path = autosave_path(b->lab->id, &cause);
+	char *cause = NULL;
 
-	if (path && session_save(b->sess, path, &cause) == 0) {
-		free(path);
+	if (!slot->path) {
+		if (final)
+			cli_error("benchtop: the session was not autosaved: %s\n", why ? why : "?");
+		return -1;
+	}
+	if (session_save(b->sess, slot->path, &cause) == 0)
+		return 0;
+	cli_error("benchtop: %s%s\n", final ? "the last autosave failed: " : "autosave failed: ",
+		  cause ? cause : "?");
+	free(cause);
+	return -1;
+}
+
+/* Claims the autosave slot (the screen's too, so whatever is in it now is
+ * kept aside first) and says where this shell autosaves when another
+ * benchtop has the bench open. */
+static void start_autosave(const lab_ops *lab, autosave_slot *slot, char **why)
+{
+	char *note = NULL, *cause = NULL, *aside;
+
+	if (autosave_claim(lab->id, slot, &note, why)) {
+		cli_error("benchtop: no autosave: %s\n", *why);
 		return;
 	}
-	fprintf(stderr, "benchtop: autosave failed: %s\n", cause ? cause : "?");
+	if (note) {
+		cli_puts(note);
+		cli_puts("\n");
+		free(note);
+	}
+	if (access(slot->path, F_OK) != 0)
+		return;
+	aside = autosave_set_aside_path(slot->path, &cause);
+	if (aside) {
+		char *msg = xasprintf("the last autosaved %s session is kept as %s (benchtop open "
+				      "reopens it)\n",
+				      lab->id, aside);
+
+		cli_puts(msg);
+		free(msg);
+	} else {
+		cli_error("benchtop: %s\n", cause);
+	}
+	free(aside);
 	free(cause);
-	free(path);
 }
 
 int cli_shell(const lab_ops *lab, int argc, char **argv)
@@ -97,9 +140,10 @@ int cli_shell(const lab_ops *lab, int argc, char **argv)
 	int tty = isatty(STDIN_FILENO) && isatty(STDOUT_FILENO);
 	unsigned long seed = 1;
 	eng_bench *b;
-	char *cause = NULL, *prompt, *line;
+	char *cause = NULL, *prompt, *line, *why = NULL;
 	size_t len;
-	int lineno = 0, failed = 0;
+	int lineno = 0, failed = 0, lost = 0;
+	autosave_slot slot = { .path = NULL, .fd = -1 };
 	strbuf out;
 
 	for (int i = 0; i < argc; i++) {
@@ -114,20 +158,12 @@ int cli_shell(const lab_ops *lab, int argc, char **argv)
 		return 1;
 	b = bench_new(lab, seed, &cause);
 	if (!b) {
-		fprintf(stderr, "benchtop: %s\n", cause);
+		cli_error("benchtop: %s\n", cause);
 		free(cause);
 		return 1;
 	}
 	if (tty) {
-		/* The autosave slot is the screen's too: keep what is there. */
-		char *aside = autosave_set_aside(lab->id, &cause);
-
-		if (aside)
-			printf("the last autosaved %s session is kept as %s (benchtop open reopens it)\n",
-			       lab->id, aside);
-		free(aside);
-		free(cause);
-		cause = NULL;
+		start_autosave(lab, &slot, &why);
 		lineedit_init(lab);
 		lineedit_history_load();
 		printf("benchtop %s: %s\n'help' lists the commands, 'help sheet' shows the lab "
@@ -144,7 +180,7 @@ int cli_shell(const lab_ops *lab, int argc, char **argv)
 		if (tty && *line)
 			add_history(line);
 		rc = bench_run_text(b, tty ? "shell" : "stdin", line, len, lineno, &out, &cause);
-		fputs(out.s, stdout);
+		cli_print(stdout, out.s, out.len);
 		fflush(stdout);
 		sb_clear(&out);
 		if (rc) {
@@ -153,23 +189,26 @@ int cli_shell(const lab_ops *lab, int argc, char **argv)
 
 			if (tty && strncmp(msg, "shell:", 6) == 0)
 				msg = strchr(msg + 6, ':') + 2;
-			fprintf(stderr, "%s\n", msg);
+			cli_error("%s\n", msg);
 			free(cause);
 			cause = NULL;
 			failed = 1;
 		}
 		if (tty && b->sess->nlog + b->sess->nreadings != before)
-			autosave(b);
+			autosave(b, &slot, why, 0);
 		free(line);
 	}
 	if (tty) {
-		autosave(b);
-		lineedit_history_save();
 		if (!b->quit)
 			putchar('\n');
+		/* The exit status says whether the session is kept. */
+		lost = autosave(b, &slot, why, 1) != 0;
+		lineedit_history_save();
 	}
+	autosave_release(&slot);
+	free(why);
 	sb_free(&out);
 	free(prompt);
 	bench_free(b);
-	return failed && !tty ? 1 : 0;
+	return lost || (failed && !tty) ? 1 : 0;
 }
