@@ -12,10 +12,12 @@
  * ratio read from small peaks larger than from large ones.
  *
  * Beyond the textbook (ideal 0): quadratic air drag, the spring's geometry
- * (sin th cos th), a bar not quite uniform (+-1 % in I, fixed per seed), the
- * drum's start-up lag and 1 % speed ripple, and with noise 1 the hand
- * release's random velocity, the pen's line width, burn gaps and scatter on
- * the spring-test scale.
+ * (sin th cos th), a bar not quite uniform (+-1 % in its own mbar L^2/3,
+ * fixed per seed), the drum's start-up lag and 1 % speed ripple, and with
+ * noise 1 the hand release's random velocity, the pen's line width, burn
+ * gaps and scatter on the spring-test scale. The paper written while the
+ * drum is still speeding up is not proportional to time: a reading says
+ * from where on it was (drum_steady_mm) and the analysis starts there.
  */
 #include "free.h"
 
@@ -31,6 +33,7 @@
 #define G_ACC 9.81
 #define DRUM_TAU 0.17        /* s: drum reaches 95 % speed in 0.5 s */
 #define DRUM_RIPPLE 0.01     /* relative speed ripple, once per revolution */
+#define DRUM_STEADY 0.005    /* within this of its speed the drum is up to it */
 #define PEN_HALF_WIDTH 0.15  /* mm: half the 0.3 mm burnt line */
 #define PEN_STEP 0.025       /* mm of paper at least between kept trace points */
 #define GAP_PER_MM (1.0 / 150.0)
@@ -59,6 +62,8 @@ struct lab_model {
 	double drum_v, drum_pos, drum_phase, ripple;
 	int released, burning;
 	double release_mm, paper; /* mm written since the release */
+	double steady_mm;         /* paper written when the drum was last up to
+				   * speed; -1 while it is not */
 	long release_tick;
 	double last_kept, gap_left, gap_next;
 	lab_trace *trace;
@@ -156,7 +161,11 @@ static void derive(lab_model *m)
 {
 	m->ideal = m->p[FREE_IDEAL] != 0;
 	m->noise = m->p[FREE_NOISE] != 0 && !m->ideal;
-	m->I = free_inertia(m->p) * (m->ideal ? 1 : m->i_factor);
+	/* The make-up factor is the bar's own non-uniformity: it scales the
+	 * bar's mbar L^2/3 and nothing else. The added mass, the stylus and the
+	 * spring are weighed and placed, not made up. */
+	m->I = free_inertia(m->p) +
+	       (m->ideal ? 0 : (m->i_factor - 1) * m->p[FREE_MBAR] * m->p[FREE_L] * m->p[FREE_L] / 3);
 	m->inv_I = 1 / m->I;
 	m->ka2 = m->p[FREE_K] * m->p[FREE_A] * m->p[FREE_A];
 	m->c = m->p[FREE_C];
@@ -283,6 +292,14 @@ static int free_set(lab_model *m, size_t i, double v, char **cause)
 	return 0;
 }
 
+/* Whether the drum turns at its set speed, so that paper is time. */
+static int drum_steady(const lab_model *m)
+{
+	double target = m->p[FREE_DRUM];
+
+	return fabs(m->drum_v - target) <= DRUM_STEADY * fmax(target, 1);
+}
+
 static int act_release(lab_model *m, double mm, strbuf *out, char **cause)
 {
 	double y[2], limit = 0.06 * m->p[FREE_L] * 1000;
@@ -311,6 +328,7 @@ static int act_release(lab_model *m, double mm, strbuf *out, char **cause)
 	m->release_mm = mm;
 	m->release_tick = m->tick;
 	m->paper = 0;
+	m->steady_mm = drum_steady(m) ? 0 : -1;
 	m->last_kept = -1;
 	m->gap_left = 0;
 	m->gap_next = 1.0;
@@ -405,6 +423,10 @@ static void free_sample(void *ctx, long tick, const double *y)
 		m->drum_pos -= FREE_PAPER_MM;
 	if (!m->burning)
 		return;
+	if (!drum_steady(m))
+		m->steady_mm = -1;
+	else if (m->steady_mm < 0)
+		m->steady_mm = m->paper;
 	pen(m, m->tip, dx);
 	m->paper += dx;
 	if (m->paper >= FREE_PAPER_MM) {
@@ -443,6 +465,10 @@ static int free_record(lab_model *m, lab_reading *r, strbuf *out, char **cause)
 		reading_num(r, "release_mm", m->release_mm);
 		reading_num(r, "release_t", (double)m->release_tick / LAB_TICKS_PER_S);
 		reading_num(r, "paper_mm", m->paper);
+		/* The paper before this was written while the drum was still
+		 * getting up to speed: its x is not proportional to time. */
+		if (m->steady_mm != 0)
+			reading_num(r, "drum_steady_mm", m->steady_mm < 0 ? m->paper : m->steady_mm);
 		reading_add_trace(r, trace_copy(m->trace));
 	}
 	if (!*r->label) {

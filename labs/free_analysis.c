@@ -7,12 +7,19 @@
  *  - for every recorded trace: the peaks and troughs, found between
  *    crossings of the rest line (with a band as wide as the pen line, so
  *    the pen's scatter does not make false crossings) and placed by a
- *    least-squares parabola through the points near each, which averages
- *    the line width out; the first half cycle (the hand release) and a
- *    half cycle cut by the end of the paper are skipped;
+ *    least-squares parabola through the points near each (at least the
+ *    three around the extreme sample, so that a fast bar on a slow drum,
+ *    with only a few points a cycle, is still placed between them), which
+ *    averages the line width out; the first half cycle (the hand release),
+ *    a half cycle cut by the end of the paper and what was written while
+ *    the drum was still speeding up (its x is not proportional to time)
+ *    are skipped;
  *  - the damped wavelength on the paper is the slope of extremum position
- *    against half-cycle number, so a peak lost in a burn gap costs nothing;
- *    fd = v / s with the drum speed as set, as the student knows it;
+ *    against half-cycle number, each extremum numbered from the one before
+ *    by the gap between them, so a peak lost in a burn gap costs nothing;
+ *    fd = v / s with the drum speed as set, as the student knows it; with
+ *    fewer than FEW_POINTS points a cycle the swings cannot be placed and
+ *    the case says so;
  *  - the log decrement is minus the slope of ln(peak-to-peak amplitude)
  *    against cycle number (peak-to-peak needs no rest line, which dry
  *    friction shifts), over all cycles and separately over the
@@ -21,6 +28,7 @@
 #include <gsl/gsl_sort.h>
 #include <gsl/gsl_statistics_double.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -37,12 +45,17 @@ typedef struct spring_fit {
 	double K, r2;
 } spring_fit;
 
+/* Fewer points of the trace than this a cycle and a parabola cannot place
+ * a swing: the case says why rather than give a frequency. */
+#define FEW_POINTS 3.0
+
 typedef struct free_case {
 	const char *label;
 	double M, b, I, K, wn_theory;
 	double wd, delta, zeta, wn, zeta_large, zeta_small;
 	double cycles;
-	const char *why; /* when the trace could not be read */
+	const char *why;  /* when the trace could not be read */
+	char remark[120]; /* read, but with something left out: say what */
 } free_case;
 
 typedef struct extremum {
@@ -77,30 +90,40 @@ static spring_fit fit_spring(const eng_session *s)
 	return f;
 }
 
-/* Peak (or trough) of the samples [lo, hi) by a parabola through the
- * points within w of the extreme sample. */
-static int place_extremum(const double *x, const double *y, size_t lo, size_t hi, int sign,
-			  extremum *e)
+/* Peak (or trough) of the samples [lo, hi) of x, y (n samples in all) by a
+ * parabola through the points within w of the extreme sample, and at least
+ * through the extreme sample and its two neighbours, which may lie just
+ * outside the half cycle: with a few points a cycle, the peak falls
+ * between samples and only the curve through them places it. */
+static int place_extremum(const double *x, const double *y, size_t n_all, size_t lo, size_t hi,
+			  int sign, extremum *e)
 {
-	size_t best = lo, n = 0;
+	size_t best = lo, n = 0, from, to;
 	double w, X[4096], Y[4096], c0, c1, c2;
 
 	for (size_t i = lo; i < hi; i++)
 		if (sign * y[i] > sign * y[best])
 			best = i;
+	e->x = x[best];
+	e->y = y[best];
+	e->sign = sign;
+	if (best == 0 || best + 1 >= n_all)
+		return 0; /* the end of the trace: no curve through it */
 	w = 0.15 * (x[hi - 1] - x[lo]);
-	for (size_t i = lo; i < hi && n < 4096; i++)
-		if (fabs(x[i] - x[best]) <= w) {
-			X[n] = x[i] - x[best];
-			Y[n] = y[i];
-			n++;
-		}
-	if (n < 3 || best == lo || best == hi - 1) {
-		e->x = x[best];
-		e->y = y[best];
-		e->sign = sign;
-		return n >= 1 ? 0 : -1;
+	w = fmax(w, fmax(x[best] - x[best - 1], x[best + 1] - x[best]));
+	from = best;
+	while (from > 0 && x[best] - x[from - 1] <= w)
+		from--;
+	to = best + 1;
+	while (to < n_all && x[to] - x[best] <= w)
+		to++;
+	for (size_t i = from; i < to && n < 4096; i++) {
+		X[n] = x[i] - x[best];
+		Y[n] = y[i];
+		n++;
 	}
+	if (n < 3)
+		return 0;
 	{
 		/* normal equations of y = c0 + c1 X + c2 X^2 */
 		double s0 = (double)n, s1 = 0, s2 = 0, s3 = 0, s4 = 0, t0 = 0, t1 = 0, t2 = 0, det;
@@ -118,7 +141,7 @@ static int place_extremum(const double *x, const double *y, size_t lo, size_t hi
 		}
 		det = s0 * (s2 * s4 - s3 * s3) - s1 * (s1 * s4 - s3 * s2) + s2 * (s1 * s3 - s2 * s2);
 		if (fabs(det) < 1e-300)
-			goto sample;
+			return 0;
 		c0 = (t0 * (s2 * s4 - s3 * s3) - s1 * (t1 * s4 - s3 * t2) + s2 * (t1 * s3 - s2 * t2)) /
 		     det;
 		c1 = (s0 * (t1 * s4 - t2 * s3) - t0 * (s1 * s4 - s3 * s2) + s2 * (s1 * t2 - t1 * s2)) /
@@ -126,42 +149,64 @@ static int place_extremum(const double *x, const double *y, size_t lo, size_t hi
 		c2 = (s0 * (s2 * t2 - s3 * t1) - s1 * (s1 * t2 - s3 * t0) + t0 * (s1 * s3 - s2 * s2)) /
 		     det;
 		if (sign * c2 >= 0 || fabs(c1 / (2 * c2)) > w)
-			goto sample;
+			return 0; /* no vertex near the sample: keep the sample */
 		e->x = x[best] - c1 / (2 * c2);
 		e->y = c0 - c1 * c1 / (4 * c2);
-		e->sign = sign;
 		return 0;
 	}
-sample:
-	e->x = x[best];
-	e->y = y[best];
-	e->sign = sign;
+}
+
+/* The columns of a paper trace: x_mm and y_mm by name, else the first two.
+ * -1 when it has no two columns to read. */
+static int trace_columns(const lab_trace *t, size_t *cx, size_t *cy)
+{
+	int fx = -1, fy = -1;
+
+	for (size_t c = 0; c < t->ncols; c++) {
+		if (fx < 0 && strcmp(t->cols[c], "x_mm") == 0)
+			fx = (int)c;
+		if (fy < 0 && strcmp(t->cols[c], "y_mm") == 0)
+			fy = (int)c;
+	}
+	if (fx < 0 || fy < 0) {
+		if (t->ncols < 2)
+			return -1;
+		fx = 0;
+		fy = 1;
+	}
+	*cx = (size_t)fx;
+	*cy = (size_t)fy;
 	return 0;
 }
 
 /* Splits the trace at crossings of the rest line and places one extremum in
- * every whole half cycle. Returns how many. */
-static size_t find_extrema(const lab_trace *t, double band, double floor_mm, extremum **out)
+ * every whole half cycle that starts at x_from or later. Returns how many;
+ * *spacing is the median distance between neighbouring points. */
+static size_t find_extrema(const lab_trace *t, size_t cx, size_t cy, double band, double floor_mm,
+			   double x_from, extremum **out, double *spacing)
 {
-	size_t n = t->nrows, ne = 0, start = 0;
+	size_t n = t->nrows, ne = 0, cap = 0, start = 0;
 	double *x = xmalloc(n * sizeof *x + 1), *y = xmalloc(n * sizeof *y + 1);
 	extremum *e = NULL;
 	int state = 0, first = 1;
 
 	for (size_t i = 0; i < n; i++) {
-		x[i] = trace_at(t, i, 0);
-		y[i] = trace_at(t, i, 1);
+		x[i] = trace_at(t, i, cx);
+		y[i] = trace_at(t, i, cy);
 	}
 	for (size_t i = 0; i < n; i++) {
 		int now = y[i] > band ? 1 : y[i] < -band ? -1 : state;
 
 		if (now != state) {
-			if (state != 0 && !first) {
+			if (state != 0 && !first && x[start] >= x_from) {
 				extremum ex;
 
-				if (place_extremum(x, y, start, i, state, &ex) == 0 &&
+				if (place_extremum(x, y, n, start, i, state, &ex) == 0 &&
 				    fabs(ex.y) > floor_mm) {
-					e = xrealloc(e, (ne + 1) * sizeof *e);
+					if (ne == cap) {
+						cap = cap ? 2 * cap : 64;
+						e = xrealloc(e, cap * sizeof *e);
+					}
 					e[ne++] = ex;
 				}
 			}
@@ -172,6 +217,14 @@ static size_t find_extrema(const lab_trace *t, double band, double floor_mm, ext
 		}
 	}
 	/* the last half cycle is cut by the end of the paper: not used */
+	*spacing = NAN;
+	if (n >= 2) {
+		/* x is no longer needed: its gaps, sorted, give the median */
+		for (size_t i = 0; i + 1 < n; i++)
+			x[i] = x[i + 1] - x[i];
+		gsl_sort(x, 1, n - 1);
+		*spacing = gsl_stats_median_from_sorted_data(x, 1, n - 1);
+	}
 	free(x);
 	free(y);
 	*out = e;
@@ -202,37 +255,56 @@ static double decrement(const double *c, const double *a, size_t n)
 static void read_trace(const lab_reading *r, const lab_trace *t, free_case *fc)
 {
 	int noisy = reading_get(r, "noise", 0) != 0 && reading_get(r, "ideal", 0) == 0;
-	double v = reading_get(r, "drum", NAN);
-	double band = noisy ? 0.3 : 1e-4, floor_mm = noisy ? 0.5 : 0.01;
-	extremum *e;
-	size_t ne = find_extrema(t, band, floor_mm, &e), na = 0;
+	double v = reading_get(r, "drum", NAN), steady = reading_get(r, "drum_steady_mm", 0);
+	double band = noisy ? 0.3 : 1e-4, floor_mm = noisy ? 0.5 : 0.01, spacing;
+	extremum *e = NULL;
+	size_t ne, na = 0, cx, cy;
 	double *pos, *half, *amp, *cyc, s0, a0, slope;
 
 	fc->cycles = 0;
+	if (trace_columns(t, &cx, &cy)) {
+		fc->why = "the trace has one column: it needs x_mm and y_mm";
+		return;
+	}
 	if (!(v > 0)) {
 		fc->why = "the drum was not turning";
-		free(e);
 		return;
 	}
+	if (!(steady >= 0))
+		steady = 0;
+	ne = find_extrema(t, cx, cy, band, floor_mm, steady, &e, &spacing);
 	if (ne < 3) {
-		fc->why = "too few swings on the paper to measure";
+		fc->why = steady > 0 ? "too few swings on the paper once the drum was up to speed"
+				     : "too few swings on the paper to measure";
 		free(e);
 		return;
 	}
-	/* Half-cycle numbers from the spacing, robust to a peak lost in a
-	 * burn gap: the median gap between neighbours is half a wavelength. */
+	if (steady > 0)
+		snprintf(fc->remark, sizeof fc->remark,
+			 "the drum was still speeding up for the first %.0f mm: not used", steady);
+	/* Half-cycle numbers, each from the one before by the gap between
+	 * them in units of the median gap: a peak lost in a burn gap counts
+	 * two, and the median need only be right to a quarter of a half
+	 * cycle, not to a fraction of the whole trace. */
 	pos = xmalloc(ne * sizeof *pos);
 	half = xmalloc(ne * sizeof *half);
 	for (size_t i = 0; i + 1 < ne; i++)
 		pos[i] = e[i + 1].x - e[i].x;
 	gsl_sort(pos, 1, ne - 1);
 	s0 = gsl_stats_median_from_sorted_data(pos, 1, ne - 1);
+	half[0] = 0;
 	for (size_t i = 0; i < ne; i++) {
+		if (i > 0)
+			half[i] = half[i - 1] + fmax(1, round((e[i].x - e[i - 1].x) / s0));
 		pos[i] = e[i].x;
-		half[i] = round((e[i].x - e[0].x) / s0);
 	}
-	if (rp_line_fit(half, pos, ne, &a0, &slope, NULL) || !(slope > 0)) {
+	if (!(s0 > 0) || rp_line_fit(half, pos, ne, &a0, &slope, NULL) || !(slope > 0)) {
 		fc->why = "the swings on the paper are not evenly spaced";
+		goto done;
+	}
+	if (2 * slope < FEW_POINTS * spacing) {
+		/* a period of a few points: no curve places a peak between them */
+		fc->why = "fewer than 3 points of the trace a cycle: run the drum faster";
 		goto done;
 	}
 	fc->wd = 2 * M_PI * v / (2 * slope);
@@ -269,10 +341,50 @@ done:
 	free(e);
 }
 
+/* Which trace readings a later one of the same release stands for: a
+ * student records again after the same release, and the later reading
+ * holds the longer trace. One pass from the end with a set of the release
+ * times seen, so the analysis stays linear in the number of readings. */
+static unsigned char *superseded(const eng_session *s)
+{
+	unsigned char *later = xcalloc(s->nreadings + 1, 1);
+	size_t cap = 16;
+	double *set;
+	unsigned char *used;
+
+	while (cap < 2 * s->nreadings)
+		cap *= 2;
+	set = xmalloc(cap * sizeof *set);
+	used = xcalloc(cap, 1);
+	for (size_t i = s->nreadings; i-- > 0;) {
+		const lab_reading *r = s->readings[i];
+		double rt = reading_get(r, "release_t", NAN) + 0.0; /* -0 is 0 */
+		uint64_t bits;
+		size_t k;
+
+		if (!isfinite(rt) || !reading_trace(r, "paper"))
+			continue;
+		memcpy(&bits, &rt, sizeof bits);
+		bits ^= bits >> 29;
+		bits *= 0xbf58476d1ce4e5b9u;
+		bits ^= bits >> 32;
+		for (k = (size_t)bits & (cap - 1); used[k] && set[k] != rt; k = (k + 1) & (cap - 1))
+			;
+		if (used[k])
+			later[i] = 1;
+		used[k] = 1;
+		set[k] = rt;
+	}
+	free(set);
+	free(used);
+	return later;
+}
+
 static size_t gather(const eng_session *s, const spring_fit *sp, free_case **out)
 {
 	free_case *cs = NULL;
-	size_t n = 0;
+	size_t n = 0, cap = 0;
+	unsigned char *later = superseded(s);
 
 	for (size_t i = 0; i < s->nreadings; i++) {
 		const lab_reading *r = s->readings[i];
@@ -280,21 +392,8 @@ static size_t gather(const eng_session *s, const spring_fit *sp, free_case **out
 		free_case fc = { 0 };
 		double p[FREE_NPARAMS];
 
-		if (!t)
+		if (!t || later[i])
 			continue;
-		/* Recorded again after the same release: the later reading
-		 * holds the longer trace and stands for the case. */
-		{
-			double rt = reading_get(r, "release_t", NAN);
-			int later = 0;
-
-			for (size_t j = i + 1; j < s->nreadings && isfinite(rt); j++)
-				if (reading_get(s->readings[j], "release_t", NAN) == rt &&
-				    reading_trace(s->readings[j], "paper"))
-					later = 1;
-			if (later)
-				continue;
-		}
 		fc.label = r->label;
 		for (size_t k = 0; k < FREE_NPARAMS; k++)
 			p[k] = reading_get(r, free_params[k].name, free_params[k].def);
@@ -308,9 +407,13 @@ static size_t gather(const eng_session *s, const spring_fit *sp, free_case **out
 		fc.wn_theory = sqrt(fc.K * p[FREE_A] * p[FREE_A] / fc.I);
 		fc.wd = fc.delta = fc.zeta = fc.wn = fc.zeta_large = fc.zeta_small = NAN;
 		read_trace(r, t, &fc);
-		cs = xrealloc(cs, (n + 1) * sizeof *cs);
+		if (n == cap) {
+			cap = cap ? 2 * cap : 16;
+			cs = xrealloc(cs, cap * sizeof *cs);
+		}
 		cs[n++] = fc;
 	}
+	free(later);
 	*out = cs;
 	return n;
 }
@@ -353,6 +456,8 @@ static void write_json(const spring_fit *sp, const free_case *cs, size_t n, strb
 		jw_knum(&w, "zeta_small_amplitude", c->zeta_small);
 		if (c->why)
 			jw_kstr(&w, "note", c->why);
+		if (c->remark[0])
+			jw_kstr(&w, "remark", c->remark);
 		jw_obj_end(&w);
 	}
 	jw_arr_end(&w);
@@ -404,6 +509,8 @@ static void write_text(const eng_session *s, const spring_fit *sp, const free_ca
 		rp_cell(out, c->zeta_small, 10, 4);
 		if (c->why)
 			sb_printf(out, "   (%s)", c->why);
+		else if (c->remark[0])
+			sb_printf(out, "   (%s)", c->remark);
 		sb_addc(out, '\n');
 	}
 	sb_add(out, "\nwn calc = sqrt(K a^2 / I); wn meas = wd / sqrt(1 - nu^2);\n"

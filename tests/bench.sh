@@ -1,10 +1,11 @@
 #!/bin/sh
 # tests/bench.sh BUILD PROG - the figures `make bench` prints: the free
 # bench's model speed against real time, a whole experiment in `benchtop
-# run`, and what the screen costs a remote user (start-up to the first
-# frame, peak memory, terminal bytes/s and CPU while the trace animates and
-# while nothing moves), measured with ../shared/tools/ttymeter. Medians of
-# several runs; a shared machine makes any one run noisy.
+# run`, the free analysis of a session of 20000 readings, and what the
+# screen costs a remote user (start-up to the first frame, peak memory,
+# terminal bytes/s and CPU while the trace animates and while nothing
+# moves), measured with ../shared/tools/ttymeter. Medians of several runs;
+# a shared machine makes any one run noisy.
 build=${1:-build}
 prog=${2:-./benchtop}
 case $prog in /*) ;; *) prog=$(pwd)/$prog ;; esac
@@ -32,6 +33,18 @@ for i in 1 2 3 4 5 6 7; do
 	e=$(date +%s%N)
 	echo $(((e - s) / 1000000))
 done | median | sed 's/^/  whole experiment (39 s simulated): median ms = /'
+
+echo "== benchtop analyze: a free session of 20000 readings (10000 releases, each recorded twice)"
+mscript=$tmp/many.txt
+awk 'BEGIN { for (i = 0; i < 10000; i++) print "release 5; wait 0.01; record; record" }' >"$mscript"
+"$prog" run free -f "$mscript" -o "$tmp/many.bts" >/dev/null
+for i in 1 2 3; do
+	s=$(date +%s%N)
+	"$prog" analyze "$tmp/many.bts" >/dev/null
+	e=$(date +%s%N)
+	echo $(((e - s) / 1000000))
+done | median | sed 's/^/  reading the file and the analysis: median ms = /'
+rm -f "$tmp/many.bts"
 
 echo "== benchtop run: the forced bench's full sweep, three dampings to steady state"
 fscript=$tmp/forced.txt

@@ -10,6 +10,12 @@
  *  - noise on: within what a careful student gets from a paper trace;
  *  - Coulomb friction: the small-amplitude damping ratio above the large;
  *  - the spring test's least-squares K; refusals that change nothing;
+ *  - a fast bar on a slow drum (87 Hz at 25 mm/s, 11 points a cycle):
+ *    omega_d as the closed form gives it, and a drum too slow to read says so;
+ *  - a release as the drum speeds up: the reading says where it was up to
+ *    speed, as the drum's first-order lag puts it;
+ *  - the bar's make-up factor: added mass counts M b^2, measured from the
+ *    swing itself;
  *  - determinism and replay of a session's log.
  */
 #include <gsl/gsl_errno.h>
@@ -321,6 +327,132 @@ static void test_determinism(void)
 	bench_free(c);
 }
 
+/* A bar of 87 Hz: K 20000 at a = L = 0.3 m, mbar 0.2 kg and nothing else,
+ * I = mbar L^2 / 3 = 0.006 kg m^2. */
+static const char fast_bar[] = "set ideal 1; set Tf 0; set c 0.05; set a 0.3; set b 0.3; set L 0.3; "
+			       "set mbar 0.2; set mstylus 0; set mspring 0; set K 20000\n";
+
+static char *fast_bar_json(double drum)
+{
+	eng_bench *b = new_bench(&lab_free, 3);
+	char *err = NULL, *script = xasprintf("%sset drum %g; release 10; wait 2; record", fast_bar,
+					      drum);
+	char *out = run_output(b, script, &err), *json;
+
+	check(out != NULL, "87 Hz bar, drum %g mm/s: the script runs (%s)", drum, err ? err : "ok");
+	json = run_output(b, "analyze --json", &err);
+	free(out);
+	free(script);
+	free(err);
+	bench_free(b);
+	return json;
+}
+
+static void test_fast_bar(void)
+{
+	double ka2 = 20000 * 0.3 * 0.3, I = 0.2 * 0.3 * 0.3 / 3, zeta = 0.05 / (2 * sqrt(ka2 * I));
+	double wn = sqrt(ka2 / I), wd = wn * sqrt(1 - zeta * zeta);
+	char *json = fast_bar_json(25), note[160];
+
+	/* 1000 points a second: 11.5 a cycle, under 6 a half cycle */
+	check_rel(jnum(json, "omega_d", 0), wd, 1e-4,
+		  "87 Hz on a 25 mm/s drum (11 points a cycle): omega_d by the closed form");
+	check_rel(jnum(json, "zeta", 0), zeta, 2e-3, "and zeta");
+	check(!*jstr(json, "note", 0, note, sizeof note), "and no note (%s)", note);
+	free(json);
+	/* 5 mm/s keeps a point every 0.025 mm: 200 a second, 2.3 a cycle */
+	json = fast_bar_json(5);
+	check(isnan(jnum(json, "omega_d", 0)) &&
+		      strstr(jstr(json, "note", 0, note, sizeof note), "points of the trace a cycle"),
+	      "87 Hz on a 5 mm/s drum (2.3 points a cycle): no omega_d, and a note says why (%s)",
+	      note);
+	free(json);
+}
+
+/* Released as the drum goes from 50 to 100 mm/s: v = 100 - 50 exp(-t / 0.17)
+ * is within 0.5 %% of 100 from t = 0.17 ln 100, when the paper has moved
+ * 100 t - 50 0.17 (1 - exp(-t / 0.17)). The 1 %% ripple moves it a little. */
+static void test_drum_spin_up(void)
+{
+	double t = 0.17 * log(100), x = 100 * t - 50 * 0.17 * (1 - exp(-t / 0.17));
+	eng_bench *b = new_bench(&lab_free, 2);
+	char *err = NULL, *out, *json, remark[160];
+
+	out = run_output(b, "set noise 0; set Tf 0; wait 1; set drum 100; release 10; wait 3.5; record",
+			 &err);
+	check(out != NULL, "release as the drum speeds up (%s)", err ? err : "ok");
+	check_rel(reading_get(last(b), "drum_steady_mm", NAN), x, 0.02,
+		  "the reading says from where on the paper the drum was up to speed");
+	json = run_output(b, "analyze --json", &err);
+	check(strstr(jstr(json, "remark", 0, remark, sizeof remark), "speeding up") &&
+		      isfinite(jnum(json, "omega_d", 0)),
+	      "the analysis reads the rest and says what it left out (%s)", remark);
+	free(out);
+	free(json);
+	out = run_output(b, "wait 1; release 10; wait 3.5; record", &err);
+	check(out && isnan(reading_get(last(b), "drum_steady_mm", NAN)),
+	      "released on a steady drum, a reading has no drum_steady_mm");
+	free(out);
+	bench_free(b);
+}
+
+/* The natural frequency of the rig as it swings: the mean period between
+ * the first and the last of the tip's upward zero crossings over `seconds`
+ * (each placed by linear interpolation between ticks). */
+static double swing_omega(eng_bench *b, double seconds)
+{
+	double prev = NAN, first = NAN, lastc = NAN;
+	int n = 0;
+	char *cause = NULL;
+
+	for (long k = 0; k < lround(seconds * 1000); k++) {
+		lab_view v;
+		double tip;
+
+		if (bench_advance(b, 1, &cause))
+			break;
+		memset(&v, 0, sizeof v);
+		b->lab->view(b->model, &v);
+		tip = v.readouts[FREE_RO_TIP];
+		if (prev < 0 && tip >= 0) {
+			double tc = 1e-3 * ((double)b->sess->tick - tip / (tip - prev));
+
+			if (n++ == 0)
+				first = tc;
+			lastc = tc;
+		}
+		prev = tip;
+	}
+	free(cause);
+	return n >= 2 ? 2 * M_PI * (n - 1) / (lastc - first) : NAN;
+}
+
+/* The bar is up to 1 %% off uniform, fixed by the seed; the mass clamped to
+ * it is weighed and placed. So K a^2 / omega^2 grows by M b^2, exactly,
+ * when M goes on - whatever the bar's own factor. No damping, a 2 mm swing:
+ * the spring's geometry and the air are below 1e-5 there. */
+static void test_make_up(void)
+{
+	for (unsigned long seed = 1; seed <= 3; seed++) {
+		double ka2 = 2000 * 0.5 * 0.5, I[2];
+
+		for (int k = 0; k < 2; k++) {
+			eng_bench *b = new_bench(&lab_free, seed);
+			char *err = NULL, *script = xasprintf("set noise 0; set Tf 0; set c 0; set M %d; "
+							      "release 2",
+							      5 * k);
+
+			run(b, script, &err);
+			I[k] = ka2 / pow(swing_omega(b, 3), 2);
+			free(script);
+			free(err);
+			bench_free(b);
+		}
+		check_rel(I[1] - I[0], 5 * 0.6 * 0.6, 2e-4,
+			  "seed %lu: 5 kg at 0.6 m adds M b^2 to the swinging inertia", seed);
+	}
+}
+
 int main(void)
 {
 	gsl_set_error_handler_off();
@@ -331,6 +463,9 @@ int main(void)
 	test_dead_band();
 	test_spring();
 	test_refusals();
+	test_fast_bar();
+	test_drum_spin_up();
+	test_make_up();
 	test_determinism();
 	return check_done();
 }
