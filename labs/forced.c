@@ -5,7 +5,9 @@
  * velocity pickup, an amplifier and a voltmeter (../shared/labs/forced.md).
  *
  * Model: I th'' + C th' + K a^2 th = mue dex W^2 cos(phi), phi' = W,
- * I = mbar L^2/3 + Mex dex^2, C = c dc^2, W the disc's angular speed.
+ * I = mbar L^2/3 + Mex dex^2, C = C_air + c dc^2, W the disc's angular
+ * speed. The air and the pivot damp the bar where they are, whatever the
+ * dashpot's position: only the dashpot's own c acts at dc.
  * The motor does not change speed at once: W follows the knob with a lag,
  * so the bar goes through a real transient after every step - a reading
  * taken too soon is wrong, as the manual warns.
@@ -13,8 +15,10 @@
  * Instruments run on the model's signal at every tick: the pickup
  * (44 mV per mm/s, or integrated with a 1 Hz roll-off in DISP mode), the
  * amplifier, and an average-responding voltmeter scaled in rms whose
- * pointer lags 0.5 s. More than 110 % of full scale for a second bends the
- * pointer; it reads nothing until `repair`. A reading is the average of
+ * pointer lags 0.5 s. The pointer stops at a pin just past full scale, so
+ * nothing it shows or a reading keeps is beyond it; a reading past full
+ * scale says meter=over. Driven more than 110 % of full scale for a second,
+ * the pointer bends against the pin; it reads nothing until `repair`. A reading is the average of
  * where the pointer dwells over whole turns of the disc (what a student
  * reads off an unsteady pointer), and the stroboscope's phase comes from
  * the same window.
@@ -42,7 +46,8 @@
 #define MOTOR_UNBALANCE 0.02  /* the motor's own, as a fraction of the disc's */
 #define METER_TAU 0.5         /* s: pointer movement */
 #define FORM_FACTOR 1.1107207345 /* pi / (2 sqrt 2): average to rms of a sine */
-#define OVERLOAD 1.10         /* of full scale ... */
+#define PIN 1.05              /* of full scale: the pointer's stop */
+#define OVERLOAD 1.10         /* of full scale, driven against the pin ... */
 #define OVERLOAD_S 1.0        /* ... for this long bends the pointer */
 #define HUM_V 30e-6           /* at the amplifier input */
 #define PICKUP_NOISE_V 20e-6  /* rms */
@@ -59,7 +64,7 @@ static const double ranges[] = { 0.003, 0.01, 0.03, 0.1, 0.3, 1, 3, 10 };
 
 /* What one tick leaves for the reading window. */
 typedef struct tick_rec {
-	float needle;   /* V, rms-scaled */
+	float needle;   /* V, rms-scaled, where the pointer is (at most the pin) */
 	float xc, xs;   /* displacement times cos and sin of the disc angle */
 } tick_rec;
 
@@ -79,7 +84,8 @@ struct lab_model {
 	/* instruments */
 	double x_hp, x_last;   /* DISP integrator's high-pass state */
 	double signal;         /* amplifier output, V */
-	double needle;         /* V, rms-scaled */
+	double needle;         /* V, rms-scaled: where the movement drives the
+				* pointer, which the pin stops at PIN full scale */
 	double jitter;         /* pointer wander, fraction */
 	long over_ticks;
 	int damaged, damages;
@@ -147,11 +153,10 @@ static void derive(lab_model *m)
 	m->ideal = p[FORCED_IDEAL] != 0;
 	m->noise = p[FORCED_NOISE] != 0 && !m->ideal;
 	if (!m->custom)
-		m->p[FORCED_C] = FORCED_C_BASE +
-				 FORCED_DASHPOT_KAPPA * viscosity(m) * (m->noise ? m->oil_level : 1);
+		m->p[FORCED_C] = FORCED_DASHPOT_KAPPA * viscosity(m) * (m->noise ? m->oil_level : 1);
 	m->I = p[FORCED_MBAR] * p[FORCED_L] * p[FORCED_L] / 3 +
 	       p[FORCED_MEX] * p[FORCED_DEX] * p[FORCED_DEX];
-	m->C = m->p[FORCED_C] * p[FORCED_DC] * p[FORCED_DC];
+	m->C = FORCED_C_AIR + m->p[FORCED_C] * p[FORCED_DC] * p[FORCED_DC];
 	m->ka2 = p[FORCED_K] * p[FORCED_A] * p[FORCED_A];
 	m->p0 = sqrt(m->ka2 / m->I);
 }
@@ -213,8 +218,8 @@ static lab_model *forced_create(const double *params, unsigned long seed)
 	m->rng_read = noise_new(seed, 2);
 	m->rng_oil = noise_new(seed, 3);
 	m->oil_level = 1;
-	/* The default c is the empty dashpot's; any other is a custom damper. */
-	m->custom = params[FORCED_OIL] == FORCED_OIL_NONE && params[FORCED_C] != FORCED_C_BASE;
+	/* The empty dashpot's c is 0; any other with no oil is a custom damper. */
+	m->custom = params[FORCED_OIL] == FORCED_OIL_NONE && params[FORCED_C] != 0;
 	derive(m);
 	m->sys = (eng_system){ 4, forced_rhs, NULL, NULL, NULL, m };
 	m->ode = eng_ode_new(&m->sys, gsl_odeiv2_step_rkf45, step_for(m), LAB_DT);
@@ -396,6 +401,13 @@ static void cro_sample(lab_model *m, double v)
 	lab_scope_put(s, t, v);
 }
 
+/* Where the pointer is when the movement drives it to v volts: not past
+ * the pin. */
+static double pointer(const lab_model *m, double v)
+{
+	return fmin(v, PIN * m->p[FORCED_RANGE]);
+}
+
 static void forced_sample(void *ctx, long tick, const double *y)
 {
 	lab_model *m = ctx;
@@ -438,7 +450,7 @@ static void forced_sample(void *ctx, long tick, const double *y)
 	if (m->noise && (tick & 63) == 0)
 		m->jitter = 0.9 * m->jitter + noise_gauss(m->rng_sig, 0.004);
 	r = &m->ring[tick % RING];
-	r->needle = (float)m->needle;
+	r->needle = (float)pointer(m, m->needle);
 	r->xc = (float)(x * cos(y[2]));
 	r->xs = (float)(x * sin(y[2]));
 	m->nring++;
@@ -516,9 +528,25 @@ static int forced_record(lab_model *m, lab_reading *r, strbuf *out, char **cause
 	static const size_t rig[] = { FORCED_K, FORCED_A, FORCED_L, FORCED_MBAR, FORCED_MEX, FORCED_DEX,
 				     FORCED_MUE, FORCED_DC, FORCED_DP, FORCED_NOISE, FORCED_IDEAL };
 	double needle, phase, speed = shown_speed(m), range = m->p[FORCED_RANGE];
+	int over = 0;
 
 	(void)cause;
 	averages(m, &needle, &phase);
+	if (m->running && !m->damaged) {
+		if (!m->ideal) {
+			if (m->noise)
+				needle += noise_gauss(m->rng_read, SCATTER * range);
+			needle = range * READ_STEP * round(needle / (range * READ_STEP));
+			if (needle < 0)
+				needle = 0;
+		}
+		/* Past the last division the scale has no number to read: the
+		 * reading says so, and keeps the full scale as what it is, a
+		 * bound. */
+		over = needle > range;
+		if (over)
+			needle = range;
+	}
 	reading_num(r, "running", m->running);
 	reading_num(r, "speed_rpm", speed);
 	reading_num(r, "range_V", range);
@@ -526,8 +554,9 @@ static int forced_record(lab_model *m, lab_reading *r, strbuf *out, char **cause
 	reading_text(r, "mode", m->p[FORCED_MODE] == FORCED_MODE_VEL ? "vel" : "disp");
 	reading_text(r, "oil", oil_word(m));
 	reading_num(r, "c", m->p[FORCED_C]);
+	reading_num(r, "C_air", FORCED_C_AIR);
 	reading_num(r, "temp", m->p[FORCED_TEMP]);
-	reading_text(r, "meter", m->damaged ? "damaged" : "ok");
+	reading_text(r, "meter", m->damaged ? "damaged" : over ? "over" : "ok");
 	reading_num(r, "damages", m->damages);
 	for (size_t k = 0; k < sizeof rig / sizeof rig[0]; k++)
 		reading_num(r, forced_params[rig[k]].name, m->p[rig[k]]);
@@ -543,20 +572,16 @@ static int forced_record(lab_model *m, lab_reading *r, strbuf *out, char **cause
 		sb_add(out, ", the motor is stopped: nothing to read");
 	} else if (m->damaged) {
 		sb_add(out, ", the voltmeter is damaged: no reading (repair)");
+	} else if (over) {
+		reading_num(r, "meter_V", needle);
+		sb_printf(out, ", meter off the scale: the pointer is against its stop past %g V "
+			       "(choose a higher range)",
+			  range);
 	} else {
-		if (!m->ideal) {
-			if (m->noise)
-				needle += noise_gauss(m->rng_read, SCATTER * range);
-			needle = range * READ_STEP * round(needle / (range * READ_STEP));
-			if (needle < 0)
-				needle = 0;
-		}
 		reading_num(r, "meter_V", needle);
 		reading_num(r, "amplitude_mm", amplitude_of(m, needle, speed));
 		sb_printf(out, ", meter %.4g V on the %g V range (%.4g mm at the pickup)", needle, range,
 			  amplitude_of(m, needle, speed));
-		if (needle > range)
-			sb_add(out, " - off the scale!");
 	}
 	if (m->strobe && m->running) {
 		if (m->noise)
@@ -574,12 +599,12 @@ static int forced_record(lab_model *m, lab_reading *r, strbuf *out, char **cause
 
 static void forced_view(const lab_model *m, lab_view *v)
 {
-	double frac = m->damaged ? 1.2 : m->needle * (1 + m->jitter) / m->p[FORCED_RANGE];
+	double frac = m->damaged ? 1.2 : pointer(m, m->needle * (1 + m->jitter)) / m->p[FORCED_RANGE];
 	double needle_v, phase;
 
 	averages(m, &needle_v, &phase);
 	v->readouts[FORCED_RO_SPEED] = shown_speed(m);
-	v->readouts[FORCED_RO_METER] = m->damaged ? NAN : m->needle * (1 + m->jitter);
+	v->readouts[FORCED_RO_METER] = m->damaged ? NAN : pointer(m, m->needle * (1 + m->jitter));
 	v->readouts[FORCED_RO_RANGE] = m->p[FORCED_RANGE];
 	v->readouts[FORCED_RO_PHASE] = m->strobe && m->running ? phase : NAN;
 	v->nscopes = 1;

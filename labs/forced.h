@@ -49,7 +49,9 @@ enum forced_mode { FORCED_MODE_VEL, FORCED_MODE_DISP };
 #define FORCED_PICKUP_V_PER_MM_S 0.044 /* velocity pickup, V per mm/s */
 #define FORCED_DISP_V_PER_MM 0.100     /* DISP integrator, V per mm */
 #define FORCED_DASHPOT_KAPPA 236.0     /* m: c_d = kappa * viscosity */
-#define FORCED_C_BASE 4.75             /* N s/m at dc: air and pivot, nu = 0.015 */
+/* Air and pivot: a damping torque of their own, wherever the dashpot is;
+ * the empty dashpot's 4.75 N s/m at the default dc 0.50 m, nu = 0.015. */
+#define FORCED_C_AIR (4.75 * 0.50 * 0.50) /* N m s/rad */
 #define FORCED_MU_TELLUS 0.060         /* Pa s at 20 degC */
 #define FORCED_MU_VITREA 0.25          /* Pa s at 20 degC */
 
@@ -58,15 +60,19 @@ enum forced_mode { FORCED_MODE_VEL, FORCED_MODE_DISP };
  *   running      1 when the motor turns
  *   speed_rpm    motor speed as the display shows it
  *   meter_V      the voltmeter's reading, the average of where the pointer
- *                dwells; absent when the meter is damaged
+ *                dwells, never beyond the full scale; absent when the meter
+ *                is damaged
  *   range_V, gain, mode (word: vel or disp)
  *   amplitude_mm the peak displacement at the pickup that the reading stands
  *                for (from meter_V, gain, mode and the disc speed)
  *   phase_deg    displacement lag behind the exciting force, 0 to 180, when
  *                the stroboscope is on
- *   oil (word: none, tellus, vitrea or custom), c, temp
- *   meter (word: ok or damaged), damages (how many times so far)
+ *   oil (word: none, tellus, vitrea or custom), c (the dashpot's own, N s/m),
+ *   C_air (the air and pivot's torque coefficient, N m s/rad), temp
+ *   meter (word: ok, over or damaged), damages (how many times so far)
  *   and the rig: K, a, L, mbar, Mex, dex, mue, dc, dp, noise, ideal
+ * With meter=over the pointer was against its stop past full scale: meter_V
+ * is the full scale, a bound and not a value, and there is no amplitude_mm.
  */
 
 /* Readouts, in the order of forced_readouts[]. */

@@ -5,7 +5,8 @@
  *
  *  - the readings fall into curves, one per damper: the same oil and the
  *    same c. A reading with the motor stopped, with no meter reading (the
- *    pointer was bent) or with no amplitude is not a point;
+ *    pointer was bent), off the scale (meter=over: its meter_V is only a
+ *    bound) or with no amplitude is not a point;
  *  - the amplitude curve between readings is a Steffen spline of amplitude
  *    against disc speed (monotone between readings, so it never invents a
  *    bump the readings do not show); its peak gives omega_peak and A_max;
@@ -101,6 +102,7 @@ static void fa_json(const fa_result *res, strbuf *out)
 	jw_obj(&w);
 	jw_kint(&w, "motor_stopped", (long)res->stopped);
 	jw_kint(&w, "no_meter_reading", (long)res->no_meter);
+	jw_kint(&w, "over_range", (long)res->over);
 	jw_kint(&w, "no_amplitude", (long)res->no_amp);
 	jw_obj_end(&w);
 	jw_key(&w, "curves");
@@ -357,6 +359,10 @@ static void fa_text_skipped(const fa_result *res, const char *head, strbuf *out)
 			  res->no_meter);
 		sep = ",";
 	}
+	if (res->over) {
+		sb_printf(&t, "%s %zu off the scale (the pointer against its stop)", sep, res->over);
+		sep = ",";
+	}
 	if (res->no_amp)
 		sb_printf(&t, "%s %zu with no amplitude", sep, res->no_amp);
 	sb_addc(&t, '.');
@@ -383,7 +389,7 @@ static void fa_text_empty(const fa_result *res, strbuf *out)
 
 static void fa_text(const fa_result *res, strbuf *out)
 {
-	size_t drawable = 0, skipped = res->stopped + res->no_meter + res->no_amp;
+	size_t drawable = 0, skipped = res->stopped + res->no_meter + res->over + res->no_amp;
 
 	sb_add(out, "FORCED VIBRATION: ANALYSIS OF THE READINGS\n\n");
 	if (res->ncurves == 0) {

@@ -80,6 +80,11 @@ static int fa_point_of(const lab_reading *r, size_t seq, fa_result *res, fa_poin
 		res->no_meter++;
 		return 0;
 	}
+	/* Off the scale: the full scale it keeps is a bound, not a point. */
+	if (reading_word(r, "meter") && strcmp(reading_word(r, "meter"), "over") == 0) {
+		res->over++;
+		return 0;
+	}
 	p->rpm = reading_get(r, "speed_rpm", NAN);
 	p->amp = reading_get(r, "amplitude_mm", NAN);
 	if (!isfinite(p->amp) || p->amp < 0 || !(p->rpm > 0)) {
@@ -156,7 +161,8 @@ static void fa_label(fa_result *res)
 }
 
 /* wn and nu the rig should give: I = mbar L^2/3 + Mex dex^2,
- * p = sqrt(K a^2 / I), nu = c dc^2 / (2 I p). */
+ * p = sqrt(K a^2 / I), nu = (C_air + c dc^2) / (2 I p). A reading without
+ * C_air comes from a bench whose c held the air and pivot too. */
 static void fa_theory(fa_curve *c)
 {
 	const lab_reading *r = c->last;
@@ -170,7 +176,7 @@ static void fa_theory(fa_curve *c)
 	double I = mbar * L * L / 3 + Mex * dex * dex;
 
 	c->wn_theory = sqrt(K * a * a / I);
-	c->nu_theory = c->c * dc * dc / (2 * I * c->wn_theory);
+	c->nu_theory = (reading_get(r, "C_air", 0) + c->c * dc * dc) / (2 * I * c->wn_theory);
 }
 
 /* ------------------------------------------------- the interpolated curve */

@@ -45,7 +45,7 @@ typedef struct fa_curve {
 typedef struct fa_result {
 	size_t ncurves;
 	fa_curve *cv;
-	size_t readings, stopped, no_meter, no_amp;
+	size_t readings, stopped, no_meter, over, no_amp;
 } fa_result;
 
 #define FA_HALF_MARK '#'

@@ -5,8 +5,9 @@
  * Defaults follow ../shared/labs/forced.md section 5: a 0.80 m, 2.0 kg bar;
  * a 3000 N/m spring at 0.70 m; a 4.0 kg exciter at 0.40 m carrying an
  * unbalance of 2.0e-4 kg m; dashpot at 0.50 m, pickup at 0.75 m. That puts
- * resonance at 37.1 rad/s: the disc at 354 rev/min, the motor at 709. The
- * empty dashpot's c (air and pivot) gives nu = 0.015; the oils add theirs.
+ * resonance at 37.1 rad/s: the disc at 354 rev/min, the motor at 709. Air
+ * and pivot give nu = 0.015 (FORCED_C_AIR, wherever the dashpot is); the
+ * empty dashpot's c is 0, and the oils add theirs at dc.
  * The bench opens as a technician leaves it: motor stopped, speed knob at
  * 100 rev/min, gain x1 and the voltmeter on its highest range.
  */
@@ -27,7 +28,7 @@ const lab_param forced_params[FORCED_NPARAMS] = {
 			 "exciter position, from the pivot" },
 	[FORCED_MUE] = { "mue", "kg*m", 1e-5, 1e-2, 2.0e-4, LAB_REAL, NULL,
 			 "disc unbalance: mass times eccentricity" },
-	[FORCED_C] = { "c", "N*s/m", 0, 2000, FORCED_C_BASE, LAB_REAL, NULL,
+	[FORCED_C] = { "c", "N*s/m", 0, 2000, 0, LAB_REAL, NULL,
 		       "dashpot coefficient (the oil sets it; set c for any damper)" },
 	[FORCED_DC] = { "dc", "m", 0.05, 1.5, 0.50, LAB_REAL, NULL,
 			"dashpot position, from the pivot" },

@@ -160,7 +160,7 @@ check() { # oil: wn within 1 %; and with a second word, nu h-p within 10 %
 			e = ($3 - wn) / wn
 			if (e < -0.01 || e > 0.01) { print oil ": wn " $3 ", theory " wn; exit 1 }
 			if (nu == "") exit 0
-			z = $2 * 0.5 ^ 2 / (2 * sqrt(ka2 * I))
+			z = (4.75 * 0.5 ^ 2 + $2 * 0.5 ^ 2) / (2 * sqrt(ka2 * I))
 			e = ($4 - z) / z
 			if (e < -0.10 || e > 0.10) { print oil ": nu h-p " $4 ", theory " z; exit 1 }
 		}
@@ -169,12 +169,12 @@ check() { # oil: wn within 1 %; and with a second word, nu h-p within 10 %
 ok "no oil: omega_n within 1 % of sqrt(K a^2 / I)" check none
 ok "Tellus: omega_n within 1 % of sqrt(K a^2 / I)" check tellus
 ok "Vitrea: omega_n within 1 % of sqrt(K a^2 / I)" check vitrea
-ok "no oil: half-power damping ratio within 10 % of c dc^2 / (2 sqrt(K a^2 I))" check none nu
-ok "Tellus: half-power damping ratio within 10 % of c dc^2 / (2 sqrt(K a^2 I))" check tellus nu
-ok "the oils' c: none 4.75, Tellus and Vitrea within 5 % on their share" awk '
-	$1 == "\"none\"" && $2 != 4.75 { exit 1 }
-	$1 == "\"tellus\"" && ($2 < 4.75 + 0.95 * 236 * 0.06 || $2 > 4.75 + 1.05 * 236 * 0.06) { exit 1 }
-	$1 == "\"vitrea\"" && ($2 < 4.75 + 0.95 * 236 * 0.25 || $2 > 4.75 + 1.05 * 236 * 0.25) { exit 1 }
+ok "no oil: half-power damping ratio within 10 % of (C_air + c dc^2) / (2 sqrt(K a^2 I))" check none nu
+ok "Tellus: half-power damping ratio within 10 % of (C_air + c dc^2) / (2 sqrt(K a^2 I))" check tellus nu
+ok "the oils' c: none 0, Tellus and Vitrea within 5 % of 236 mu" awk '
+	$1 == "\"none\"" && $2 != 0 { exit 1 }
+	$1 == "\"tellus\"" && ($2 < 0.95 * 236 * 0.06 || $2 > 1.05 * 236 * 0.06) { exit 1 }
+	$1 == "\"vitrea\"" && ($2 < 0.95 * 236 * 0.25 || $2 > 1.05 * 236 * 0.25) { exit 1 }
 	END { if (NR != 3) exit 1 }' curves.txt
 
 # The session replays into the same analysis
@@ -211,13 +211,25 @@ $B analyze bent.bts --json >bent.json
 ok "the analysis counts the bent reading as having no meter reading" \
 	grep -q '"no_meter_reading":1' bent.json
 
+# Off the scale: the pointer stops at its pin, and a reading past full
+# scale says meter=over and keeps the full scale, not a number beyond it.
+$B run forced -o over.bts -e '
+set gain 1; set range 3; set speed 700; start; wait 30; record steady
+set range 1; wait 0.5; record over
+readings' >over.out 2>&1
+ok "on a range too low: meter=over" reading over.out 2 'meter=over '
+ok "and meter_V is the range's 1 V, not beyond it" [ "$(meter_v over.out 2)" = 1 ]
+ok "record says it is off the scale" grep -q 'reading 2 "over".*off the scale' over.out
+$B analyze over.bts --json >over.json
+ok "the analysis counts it as off the scale, not a point" grep -q '"over_range":1' over.json
+
 # A custom damper: set c, until the next set oil
 $B run forced -e '
 set gain 1; set range 0.3; set speed 600; start; wait 5; set c 30; record
 set oil tellus; record
 readings' >custom.out 2>&1
 ok "set c makes a custom damper" reading custom.out 1 ' oil=custom c=30 '
-ok "set oil after it sets c from the oil again" reading custom.out 2 ' oil=tellus c=1[89]\.'
+ok "set oil after it sets c from the oil again" reading custom.out 2 ' oil=tellus c=1[34]\.'
 
 # Values the bench refuses
 $B run forced -e 'set range 2' >/dev/null 2>range.err; rc=$?

@@ -4,9 +4,10 @@
  * excitation:
  *   theta_0 = (mue dex / I) r^2 / sqrt((1 - r^2)^2 + (2 nu r)^2),
  *   lag = atan2(2 nu r, 1 - r^2),  r = W / p,  p = sqrt(K a^2 / I),
- *   nu = c dc^2 / (2 I p),  I = mbar L^2/3 + Mex dex^2,
- * and the behaviour of its instruments: transients, the voltmeter's
- * overload and repair, the oils, refusals and determinism.
+ *   nu = (C_air + c dc^2) / (2 I p),  I = mbar L^2/3 + Mex dex^2,
+ * C_air = 4.75 0.5^2 N m s/rad the air and pivot's, wherever the dashpot
+ * is, and the behaviour of its instruments: transients, the voltmeter's
+ * pin, overload and repair, the oils, refusals and determinism.
  */
 #include <gsl/gsl_errno.h>
 #include <math.h>
@@ -17,15 +18,21 @@
 #include "../../saves/session_file.h"
 #include "bench_check.h"
 
-/* Closed form at the pickup for the default rig with damper c. */
-static void closed_form(double c, double speed_rpm, double *amp_mm, double *lag_deg)
+/* Closed form at the pickup for the default rig with the dashpot's c at dc. */
+static void closed_form_at(double c, double dc, double speed_rpm, double *amp_mm,
+			   double *lag_deg)
 {
 	double I = 2.0 * 0.8 * 0.8 / 3 + 4.0 * 0.4 * 0.4, ka2 = 3000 * 0.7 * 0.7;
-	double p = sqrt(ka2 / I), nu = c * 0.5 * 0.5 / (2 * I * p);
+	double p = sqrt(ka2 / I), nu = (4.75 * 0.5 * 0.5 + c * dc * dc) / (2 * I * p);
 	double W = 2 * M_PI * speed_rpm / 2 / 60, r = W / p;
 
 	*amp_mm = 1000 * 0.75 * (2e-4 * 0.4 / I) * r * r / hypot(1 - r * r, 2 * nu * r);
 	*lag_deg = 180 / M_PI * atan2(2 * nu * r, 1 - r * r);
+}
+
+static void closed_form(double c, double speed_rpm, double *amp_mm, double *lag_deg)
+{
+	closed_form_at(c, 0.5, speed_rpm, amp_mm, lag_deg);
 }
 
 /* A gain and range that keep the pointer under full scale through the
@@ -49,7 +56,7 @@ static void test_steady_state(void)
 	static const struct {
 		const char *oil;
 		double c;
-	} oils[] = { { "none", 4.75 }, { "tellus", 4.75 + 236 * 0.06 }, { "vitrea", 4.75 + 236 * 0.25 } };
+	} oils[] = { { "none", 0 }, { "tellus", 236 * 0.06 }, { "vitrea", 236 * 0.25 } };
 
 	for (size_t o = 0; o < 3; o++) {
 		eng_bench *b = new_bench(&lab_forced, 1);
@@ -100,7 +107,7 @@ static void test_disp_mode(void)
 	char *err = NULL;
 	double want_a, want_p;
 
-	closed_form(4.75 + 236 * 0.06, 900, &want_a, &want_p);
+	closed_form(236 * 0.06, 900, &want_a, &want_p);
 	run(b, "set ideal 1; set oil tellus; set mode disp; set range 0.3; set speed 900; start; "
 	       "wait 30; record",
 	    &err);
@@ -183,7 +190,7 @@ static void test_refusals_and_states(void)
 	run(b, "set temp 30", &err);
 	check(b->params[FORCED_C] == 30, "a custom damper ignores the oil temperature");
 	run(b, "set oil tellus; set temp 30", &err);
-	check_rel(b->params[FORCED_C], 4.75 + 236 * 0.06 * exp(-0.045 * 10), 0.051,
+	check_rel(b->params[FORCED_C], 236 * 0.06 * exp(-0.045 * 10), 0.051,
 		  "warm Tellus is thinner: c follows mu20 exp(-0.045 (T - 20)) (+-5%% oil level)");
 	bench_free(b);
 }
@@ -217,6 +224,101 @@ static void test_determinism(void)
 	bench_free(r);
 }
 
+/* The dashpot moved along the bar: its own c goes with dc^2, the air and
+ * the pivot do not move with it. At resonance, where damping is all. */
+static void test_dashpot_position(void)
+{
+	static const struct {
+		const char *oil;
+		double c, dc;
+	} cases[] = { { "none", 0, 0.8 }, { "none", 0, 0.2 }, { "tellus", 236 * 0.06, 0.8 } };
+
+	for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+		eng_bench *b = new_bench(&lab_forced, 1);
+		char *err = NULL, *s;
+		double want_a, want_p, gain, range;
+
+		closed_form_at(cases[k].c, cases[k].dc, 709, &want_a, &want_p);
+		pick_range(want_a, 709, &gain, &range);
+		s = xasprintf("set ideal 1; set oil %s; set dc %g; set gain %g; set range %g; "
+			      "set speed 709; start; wait 120; record",
+			      cases[k].oil, cases[k].dc, gain, range);
+		check(run(b, s, &err) == 0 && last(b), "oil %s, dashpot at %g m: runs (%s)",
+		      cases[k].oil, cases[k].dc, err ? err : "ok");
+		check_rel(last(b) ? reading_get(last(b), "amplitude_mm", NAN) : NAN, want_a, 0.005,
+			  "oil %s, dashpot at %g m: the amplitude at resonance", cases[k].oil,
+			  cases[k].dc);
+		free(s);
+		free(err);
+		bench_free(b);
+	}
+}
+
+/* The signal's rms at the pickup on the default rig, no oil, at a motor
+ * speed: what the voltmeter reads with gain 1 in VEL mode. */
+static double signal_rms(double speed_rpm)
+{
+	double amp, lag, W = 2 * M_PI * speed_rpm / 2 / 60;
+
+	closed_form(0, speed_rpm, &amp, &lag);
+	return 0.044 * amp * W / M_SQRT2;
+}
+
+/* The pointer stops at its pin just past full scale: nothing shown or
+ * recorded lies beyond it, and a reading past full scale says so. */
+static void test_over_range(void)
+{
+	eng_bench *b = new_bench(&lab_forced, 1);
+	char *err = NULL, *s;
+	double rpm = 600;
+	const lab_reading *r;
+	lab_view v;
+
+	/* a speed where the signal is 2 % to 8 % past the 1 V range: the
+	 * pointer sits on its pin but is not driven hard enough to bend */
+	while (rpm < 709 && !(signal_rms(rpm) > 1.02 && signal_rms(rpm) < 1.08))
+		rpm += 0.5;
+	check(rpm < 709, "%.1f rev/min gives %.3f V rms with no oil", rpm, signal_rms(rpm));
+	s = xasprintf("set ideal 1; set gain 1; set range 10; set speed %g; start; wait 120; "
+		      "set range 1; wait 5; record",
+		      rpm);
+	run(b, s, &err);
+	free(s);
+	r = last(b);
+	check(r && strcmp(reading_word(r, "meter"), "over") == 0,
+	      "%.3f V on the 1 V range: the reading says meter=over (%s)", signal_rms(rpm),
+	      r ? reading_word(r, "meter") : "none");
+	check(r && reading_get(r, "meter_V", NAN) == 1 && !reading_field(r, "amplitude_mm"),
+	      "and keeps the full scale, 1 V, with no amplitude (meter_V %g)",
+	      r ? reading_get(r, "meter_V", NAN) : NAN);
+	bench_free(b);
+	/* twice the range, read within the second before it bends */
+	b = new_bench(&lab_forced, 1);
+	rpm = 600;
+	while (rpm < 709 && !(signal_rms(rpm) > 2.1 && signal_rms(rpm) < 2.2))
+		rpm += 0.5;
+	s = xasprintf("set gain 1; set range 3; set speed %g; start; wait 120; set range 1; "
+		      "wait 0.5; record",
+		      rpm);
+	run(b, s, &err);
+	free(s);
+	r = last(b);
+	check(r && strcmp(reading_word(r, "meter"), "over") == 0 &&
+		      reading_get(r, "meter_V", NAN) <= 1,
+	      "%.3f V, half a second on the 1 V range: meter=over and %g V, not beyond the range",
+	      signal_rms(rpm), r ? reading_get(r, "meter_V", NAN) : NAN);
+	memset(&v, 0, sizeof v);
+	b->lab->view(b->model, &v);
+	check(v.readouts[FORCED_RO_METER] <= 1.05 && v.art[FORCED_ART_NEEDLE] <= 1.05,
+	      "the pointer shows no more than its pin, 1.05 of full scale (%.4g V, %.3f)",
+	      v.readouts[FORCED_RO_METER], v.art[FORCED_ART_NEEDLE]);
+	run(b, "wait 2; record", &err);
+	check(strcmp(reading_word(last(b), "meter"), "damaged") == 0,
+	      "held there past a second it bends, as before");
+	free(err);
+	bench_free(b);
+}
+
 int main(void)
 {
 	gsl_set_error_handler_off();
@@ -224,6 +326,8 @@ int main(void)
 	test_disp_mode();
 	test_transient();
 	test_overload();
+	test_dashpot_position();
+	test_over_range();
 	test_refusals_and_states();
 	test_determinism();
 	return check_done();

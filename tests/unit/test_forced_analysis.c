@@ -3,7 +3,8 @@
  * built by hand from the closed-form steady state of a rotating unbalance
  * on the default rig (labs/forced_params.c, ../shared/labs/forced.md):
  *
- *   I = mbar L^2/3 + Mex dex^2,  p = sqrt(K a^2 / I),  nu = c dc^2 / (2 I p)
+ *   I = mbar L^2/3 + Mex dex^2,  p = sqrt(K a^2 / I),
+ *   nu = (C_air + c dc^2) / (2 I p), C_air the air and pivot's 4.75 0.5^2
  *   theta_0 = (mue dex / I) r^2 / sqrt((1 - r^2)^2 + (2 nu r)^2),  r = w/p
  *   amplitude at the pickup = dp theta_0,  phase = atan2(2 nu r, 1 - r^2)
  *
@@ -57,11 +58,14 @@ static double true_p(void)
 	return sqrt(def(FORCED_K) * a * a / inertia());
 }
 
+/* The air and the pivot: 4.75 N s/m as if at the dashpot's 0.5 m. */
+#define C_AIR (4.75 * 0.5 * 0.5)
+
 static double true_nu(double c)
 {
 	double dc = def(FORCED_DC);
 
-	return c * dc * dc / (2 * inertia() * true_p());
+	return (C_AIR + c * dc * dc) / (2 * inertia() * true_p());
 }
 
 static double disc_omega(double rpm)
@@ -90,12 +94,16 @@ typedef struct damper {
 } damper;
 
 static const damper dampers[3] = {
-	{ "none", FORCED_C_BASE },
-	{ "tellus", FORCED_C_BASE + FORCED_DASHPOT_KAPPA * FORCED_MU_TELLUS },
-	{ "vitrea", FORCED_C_BASE + FORCED_DASHPOT_KAPPA * FORCED_MU_VITREA },
+	{ "none", 0 },
+	{ "tellus", FORCED_DASHPOT_KAPPA * FORCED_MU_TELLUS },
+	{ "vitrea", FORCED_DASHPOT_KAPPA * FORCED_MU_VITREA },
 };
 
 enum { WITH_PHASE = 1, FINE = 2 };
+
+/* 1: readings as the bench wrote them before C_air, with the air and pivot
+ * in c */
+static int old_bench;
 
 static void add_reading(eng_session *s, const damper *d, double rpm, double amp, double phase)
 {
@@ -116,6 +124,8 @@ static void add_reading(eng_session *s, const damper *d, double rpm, double amp,
 		reading_num(r, "phase_deg", phase);
 	reading_text(r, "oil", d->oil);
 	reading_num(r, "c", d->c);
+	if (!old_bench)
+		reading_num(r, "C_air", C_AIR);
 	for (size_t k = 0; k < sizeof rig / sizeof rig[0]; k++)
 		reading_num(r, forced_params[rig[k]].name, def(rig[k]));
 	session_add_reading(s, r);
@@ -425,6 +435,18 @@ static void test_selection(void)
 	reading_text(r, "meter", "damaged");
 	reading_num(r, "c", dampers[0].c);
 	session_add_reading(s, r);
+	/* off the scale: the full scale it keeps is a bound, and an old file's
+	 * reading may carry an amplitude worked out from it */
+	r = reading_new(3, "over");
+	reading_num(r, "running", 1);
+	reading_num(r, "speed_rpm", 705);
+	reading_num(r, "range_V", 1);
+	reading_num(r, "meter_V", 1);
+	reading_num(r, "amplitude_mm", 9);
+	reading_text(r, "oil", "none");
+	reading_text(r, "meter", "over");
+	reading_num(r, "c", dampers[0].c);
+	session_add_reading(s, r);
 	/* recorded again at 1500: the later reading is the settled one */
 	add_reading(s, &dampers[0], 1500, 0.5, -179.5);
 	for (int k = 0; k < 2; k++)
@@ -432,14 +454,17 @@ static void test_selection(void)
 			add_reading(s, &custom[k], 100.0 * i,
 				    amplitude_mm(disc_omega(100.0 * i), 0.1), NAN);
 	text = analyze(s, 0);
-	check(longest_line(text) <= 78 && strstr(text, "Readings left out: 2 of "),
+	check(longest_line(text) <= 78 && strstr(text, "Readings left out: 3 of "),
 	      "left-out readings are counted in the text, which fits 78 columns (longest %zu)",
 	      longest_line(text));
+	check(strstr(text, "1 off the scale") != NULL, "and the one off the scale is named so");
 	free(text);
 	json = analyze(s, 1);
 	check(count(json, "\"speed_rpm\":") == before + 30,
-	      "stopped, damaged-meter and repeated readings add no point (%zu, want %zu)",
+	      "stopped, damaged-meter, off-the-scale and repeated readings add no point (%zu, want "
+	      "%zu)",
 	      count(json, "\"speed_rpm\":"), before + 30);
+	check(jnum(json, "over_range", 0) == 1, "skipped.over_range counts the reading off the scale");
 	check(count(json, "\"omega_n\":") == 5, "two custom dampers with different c: two curves");
 	{
 		/* the last point of the first curve is the second 1500 reading */
@@ -458,6 +483,47 @@ static void test_selection(void)
 	session_free(s);
 }
 
+/* nu the rig should give: the air and pivot's C_air wherever the dashpot
+ * is, the dashpot's own c at dc; a file from before C_air was recorded had
+ * them both in c. */
+static void test_theory(void)
+{
+	eng_session *s = build(FINE | WITH_PHASE, 0, 1);
+	char *json = analyze(s, 1);
+	double I = inertia(), p = true_p();
+
+	for (int k = 0; k < 3; k++)
+		check_rel(jnum(json, "nu_theory", k), true_nu(dampers[k].c), 1e-9,
+			  "%s: nu_theory = (C_air + c dc^2) / (2 I p)", dampers[k].oil);
+	free(json);
+	session_free(s);
+	/* the dashpot moved out to 0.8 m: only its own c goes with dc^2 */
+	s = session_new(&test_lab, 1);
+	for (int i = 1; i <= 15; i++) {
+		add_reading(s, &dampers[1], 100.0 * i, 0.1 * i, NAN);
+		reading_num(s->readings[s->nreadings - 1], "dc", 0.8);
+	}
+	json = analyze(s, 1);
+	check_rel(jnum(json, "nu_theory", 0), (C_AIR + dampers[1].c * 0.64) / (2 * I * p), 1e-9,
+		  "tellus at dc = 0.8 m: nu_theory = (C_air + c 0.8^2) / (2 I p)");
+	free(json);
+	session_free(s);
+	/* an old file: no C_air, and the empty dashpot's c was 4.75 */
+	s = session_new(&test_lab, 1);
+	old_bench = 1;
+	for (int i = 1; i <= 15; i++) {
+		damper old = { "none", 4.75 };
+
+		add_reading(s, &old, 100.0 * i, 0.1 * i, NAN);
+	}
+	old_bench = 0;
+	json = analyze(s, 1);
+	check_rel(jnum(json, "nu_theory", 0), 4.75 * 0.25 / (2 * I * p), 1e-9,
+		  "a file without C_air: nu_theory = c dc^2 / (2 I p), as its bench had it");
+	free(json);
+	session_free(s);
+}
+
 int main(void)
 {
 	gsl_set_error_handler_off();
@@ -470,6 +536,7 @@ int main(void)
 	test_coarse(0, "no phase");
 	test_noise();
 	test_json_contract();
+	test_theory();
 	test_text();
 	test_few();
 	test_selection();
