@@ -390,6 +390,12 @@ static int do_action(eng_bench *b, int a, int n, char **w, strbuf *out, char **c
 	return wait_busy(b, cause);
 }
 
+void bench_notices(eng_bench *b, strbuf *out)
+{
+	if (b->lab->notices)
+		b->lab->notices(b->model, out);
+}
+
 int bench_exec(eng_bench *b, const char *stmt, strbuf *out, char **cause)
 {
 	char **w;
@@ -483,6 +489,9 @@ int bench_exec(eng_bench *b, const char *stmt, strbuf *out, char **cause)
 		rc = -1;
 	}
 	cmd_free_words(n, w);
+	/* what the bench said of its own accord while this ran (a trim that
+	 * ended while a script waited for it) follows what the command said */
+	bench_notices(b, out);
 	return rc;
 }
 

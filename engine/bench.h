@@ -47,6 +47,10 @@ int bench_advance(eng_bench *b, long ticks, char **cause);
 /* Runs one statement (already split: no ';' or comments). Output goes to out.
  * Returns 0, or -1 with *cause (nothing changed). */
 int bench_exec(eng_bench *b, const char *stmt, strbuf *out, char **cause);
+/* Appends what the lab has said of its own accord since it was last asked
+ * (lab_ops.notices): bench_exec does after every statement, and the engine
+ * thread after every advance. */
+void bench_notices(eng_bench *b, strbuf *out);
 /* Runs every statement of text, numbering lines from line0, and stops at the
  * first error: *cause is then "SOURCE:LINE: message". Output goes to out. */
 int bench_run_text(eng_bench *b, const char *source, const char *text, int line0, strbuf *out,

@@ -159,7 +159,9 @@ static void run_ready(eng_thread *t)
 static void advance(eng_thread *t, long n)
 {
 	eng_bench *b = t->b;
+	strbuf said;
 
+	sb_init(&said);
 	run_ready(t);
 	while (n > 0 && !t->failed) {
 		long step = n;
@@ -172,7 +174,11 @@ static void advance(eng_thread *t, long n)
 			step = 1; /* held by busy: look again every tick */
 		pthread_mutex_unlock(&t->mu);
 		rc = bench_advance(b, step, &cause);
+		/* a trim that has just ended says so on the message line */
+		bench_notices(b, &said);
 		pthread_mutex_lock(&t->mu);
+		push_output(t, said.s, 0);
+		sb_clear(&said);
 		if (rc) {
 			t->failed = 1;
 			push_output(t, cause ? cause : "the model diverged", 1);
@@ -183,6 +189,7 @@ static void advance(eng_thread *t, long n)
 		n -= step;
 		run_ready(t);
 	}
+	sb_free(&said);
 }
 
 /* Fills the snapshot outside the lock, then swaps it in. mu is held. */

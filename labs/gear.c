@@ -23,9 +23,11 @@
  * drift; pressing the tachometer on the shaft slows it 5-10 rev/min; the
  * bolting of C2 loses 0-3 % of the torque; the wattmeter's pointer lags 1 s
  * and jitters; the mains wanders +-2 %; a 3 A fuse protects the armature.
- * `trim RPM` turns the variac as a student does by hand: a correction every
- * 0.2 s from the tachometer, until it has read the target for 3 s (long
- * enough for the wattmeter's pointer to settle too).
+ * `trim RPM` turns the variac as a student does by hand, a correction every
+ * 0.2 s: see trim_step. It ends when the speed has settled on the target
+ * and the wattmeter's pointer has stopped moving, so a reading taken at
+ * once is the settled one, or gives up saying why; either way the bench
+ * says so (gear_notices), on every front end.
  */
 #include "gear.h"
 
@@ -41,7 +43,7 @@
 #define RPM_PER_RADS (60 / (2 * M_PI))
 #define STEP 0.005             /* s: the shaft's time constant is 0.2 s */
 #define OIL_TAU 900.0          /* s: the gear case warms in a quarter hour */
-#define W_SLOW 30.0            /* rad/s (290 rev/min): below it the loss torque fades */
+#define W_COULOMB (400 / RPM_PER_RADS) /* rad/s: below it the loss torque is Coulomb's */
 #define TACH_LOAD 0.165        /* N m: the hand tachometer pressed on the shaft */
 #define TACH_CAL 0.005         /* calibration: within +-0.5 %, fixed for the rig */
 #define WATT_TAU 1.0           /* s: wattmeter pointer */
@@ -52,12 +54,19 @@
 #define FUSE_S 0.3             /* over 3 A this long blows the fuse */
 #define TRIM_EVERY 200         /* ticks between a hand's corrections */
 #define TRIM_MAX_V 4.0         /* V a correction: 20 V/s */
-#define TRIM_HOLD 15           /* corrections within TRIM_OK in a row to finish:
-				* 3 s, long enough for the wattmeter to settle */
+#define TRIM_HOLD 15           /* corrections settled in a row to finish: 3 s */
 #define START_MAX_V 5.0        /* the zero-start interlock */
-#define TRIM_OK 2.0            /* rev/min */
-#define TRIM_GIVE_UP 600       /* corrections (120 s) before giving up */
-#define REST 0.5               /* rad/s: slower than this the shaft is at rest */
+#define TRIM_OK 2.0            /* rev/min: the tachometer's digits on the target */
+#define TRIM_FINE 1.0          /* rev/min: the speed, read through the flicker */
+#define TRIM_SETTLED 0.5       /* rev/min: how far the speed has still to go */
+#define TRIM_POINTER 0.5       /* W: how far the wattmeter's pointer has to go */
+#define TRIM_TC 1.0            /* s: the hand closes the gap on the target so */
+#define TRIM_AMPS 2.5          /* A: the hand keeps the armature under this */
+#define TRIM_SPIKE 0.1         /* s: but for a turn's step, back under it by then */
+#define TRIM_STALL 25          /* corrections (5 s) held by TRIM_AMPS short of it */
+#define TRIM_RISE 0.1          /* rev/min a correction: the speed no longer rising */
+#define TRIM_GIVE_UP_S 600.0   /* s, and 20 shaft time constants, before giving up */
+#define NOTICE_MAX 480         /* bytes of notices kept for the front end */
 
 static const double masses[] = { 1, 2, 3, 4 };
 
@@ -68,18 +77,23 @@ struct lab_model {
 	eng_ode *ode;
 	long tick;
 	double y[3]; /* shaft speed w, oil temperature, shaft angle */
+	int turning; /* 0: friction holds the shaft at rest (w = 0) */
 	int running, coupled, fuse;
 	double mass, angle, torque; /* locked in: kg, deg, N m as bolted */
 	double mains_phase[2];
 	double tach_cal; /* the tachometer's calibration error */
 	gsl_rng *rng_tach, *rng_watt, *rng_bolt;
-	double current, watts_now, needle;
+	double current, watts_now, watts_clean, needle;
 	long over_ticks;
 	/* the hand on the variac */
 	int trimming;
 	double target;
-	int hold, corrections;
+	int hold, corrections, stalled;
+	double knob;   /* where the hand means the variac to be */
+	double seen;   /* the speed it read at the last correction, rev/min */
 	char trim_note[96];
+	/* what the bench has to say of its own accord, for gear_notices */
+	char notices[NOTICE_MAX];
 };
 
 static const lab_action gear_actions[] = {
@@ -150,8 +164,9 @@ static double armature_current(const lab_model *m, double t, double w)
 	return I > 0 ? I : 0;
 }
 
-/* Everything that brakes the shaft, W at speed w; it fades to nothing as
- * the shaft stops rather than go to infinity as a torque. */
+/* Everything that brakes the shaft, W at speed w: the motor's mechanical
+ * loss (its no-load wattmeter reading less its no-load copper loss, so that
+ * W1 = L_M exactly) and, with C1 closed, the gears'. */
 static double losses(const lab_model *m, double w, double temp)
 {
 	double N = fabs(w) * RPM_PER_RADS, I0 = no_load_current(m, fabs(w));
@@ -162,21 +177,34 @@ static double losses(const lab_model *m, double w, double temp)
 	return L;
 }
 
+/*
+ * The torque that brakes the shaft at speed w >= 0, N m. At working speeds
+ * it is the losses in watts over w, which the wattmeter and the analysis
+ * see. Below W_COULOMB (400 rev/min) it holds at its value there: brush,
+ * bearing and tooth friction and the churning of the oil are a finite
+ * torque as the shaft slows, not a constant power, which over w would grow
+ * without bound (and made a hump near 290 rev/min that a run-up had to
+ * climb). So the loss torque never rises as the shaft slows, the motor
+ * breaks the shaft away at rest with a finite current, and a run-down ends,
+ * at the event where w comes to zero, in a time J w / torque.
+ */
+static double loss_torque(const lab_model *m, double w, double temp)
+{
+	double v = w > W_COULOMB ? w : W_COULOMB;
+
+	return losses(m, v, temp) / v;
+}
+
 static int gear_rhs(double t, const double y[], double f[], void *params)
 {
 	const lab_model *m = params;
-	double w = y[0], I = 0, drag;
+	double w = y[0], I = 0;
 
 	if (m->running && !m->fuse)
 		I = armature_current(m, t, w);
-	/* The loss coefficients describe the rig at working speeds; below
-	 * them the loss torque fades linearly to nothing at rest, rather than
-	 * a constant loss in watts becoming an infinite torque. */
-	if (fabs(w) > W_SLOW)
-		drag = losses(m, w, y[1]) / w;
-	else
-		drag = losses(m, W_SLOW, y[1]) / W_SLOW * (w / W_SLOW);
-	f[0] = (m->p[GEAR_KPHI] * I - drag) / m->p[GEAR_J];
+	f[0] = (m->p[GEAR_KPHI] * I - loss_torque(m, fabs(w), y[1])) / m->p[GEAR_J];
+	if (!m->turning)
+		f[0] = 0; /* held by friction: see gear_guard */
 	if (m->ideal) {
 		f[1] = 0;
 	} else {
@@ -187,8 +215,34 @@ static int gear_rhs(double t, const double y[], double f[], void *params)
 
 		f[1] = (m->p[GEAR_AMBIENT] + rise - y[1]) / OIL_TAU;
 	}
-	f[2] = w;
+	f[2] = m->turning ? w : 0;
 	return GSL_SUCCESS;
+}
+
+/* Turning, the shaft's speed: it only runs forwards (the supply is
+ * rectified), and where it comes down to zero is an event. At rest, how
+ * much more torque friction holds than the motor gives: negative once the
+ * armature breaks the shaft away. */
+static double gear_guard(double t, const double y[], void *params)
+{
+	const lab_model *m = params;
+
+	if (m->turning)
+		return y[0];
+	return loss_torque(m, 0, y[1]) - m->p[GEAR_KPHI] * armature_current(m, t, 0);
+}
+
+/* The shaft has stopped, or the motor has overcome friction at rest: it
+ * stays at rest unless the motor's torque is more than friction holds. */
+static void settle(lab_model *m, double t, double *y)
+{
+	y[0] = 0;
+	m->turning = m->p[GEAR_KPHI] * armature_current(m, t, 0) > loss_torque(m, 0, y[1]);
+}
+
+static void gear_event(double t, double y[], void *params)
+{
+	settle(params, t, y);
 }
 
 static lab_model *gear_create(const double *params, unsigned long seed)
@@ -207,7 +261,7 @@ static lab_model *gear_create(const double *params, unsigned long seed)
 	m->ideal = params[GEAR_IDEAL] != 0;
 	m->noise = params[GEAR_NOISE] != 0 && !m->ideal;
 	m->y[1] = m->ideal ? GEAR_T_REF : params[GEAR_OIL_START];
-	m->sys = (eng_system){ 3, gear_rhs, NULL, NULL, NULL, m };
+	m->sys = (eng_system){ 3, gear_rhs, NULL, gear_guard, gear_event, m };
 	m->ode = eng_ode_new(&m->sys, gsl_odeiv2_step_rkf45, STEP, LAB_DT);
 	eng_ode_set(m->ode, 0, m->y);
 	return m;
@@ -237,9 +291,20 @@ static void restart(lab_model *m)
 	eng_ode_set(m->ode, m->tick, m->y);
 }
 
+/* A line for the front end to show when it next looks (gear_notices); the
+ * status line keeps it too, until the next trim. */
+static void tell(lab_model *m, const char *line)
+{
+	size_t have = strlen(m->notices);
+
+	if (have + strlen(line) + 2 <= sizeof m->notices)
+		snprintf(m->notices + have, sizeof m->notices - have, "%s\n", line);
+	snprintf(m->trim_note, sizeof m->trim_note, "%s", line);
+}
+
 static int at_rest(const lab_model *m)
 {
-	return !m->running && fabs(m->y[0]) < REST;
+	return !m->running && !m->turning;
 }
 
 static int gear_set(lab_model *m, size_t i, double v, char **cause)
@@ -255,7 +320,7 @@ static int gear_set(lab_model *m, size_t i, double v, char **cause)
 		m->y[1] = GEAR_T_REF;
 	if (i == GEAR_VARIAC && m->trimming) {
 		m->trimming = 0;
-		snprintf(m->trim_note, sizeof m->trim_note, "trim stopped: the variac was set by hand");
+		tell(m, "trim stopped: the variac was set by hand");
 	}
 	restart(m);
 	return 0;
@@ -266,22 +331,33 @@ static double gear_get(const lab_model *m, size_t i)
 	return m->p[i];
 }
 
-/* What the hand tachometer reads now: pressing it slows the shaft (by the
- * motor's speed-torque slope), its calibration is off by up to 0.5 %, and
- * the last digit flickers. */
-static double tach(lab_model *m, int draw)
+/* What the hand tachometer shows before its last digit: pressing it slows
+ * the shaft (by the motor's speed-torque slope) and its calibration is off
+ * by up to 0.5 %. */
+static double tach_steady(const lab_model *m)
 {
 	double N = fabs(m->y[0]) * RPM_PER_RADS;
 
-	if (m->ideal || N < 1)
-		return m->ideal ? N : 0;
+	if (m->ideal)
+		return N;
 	if (m->running && !m->fuse)
 		N -= TACH_LOAD * m->p[GEAR_RA] / (m->p[GEAR_KPHI] * m->p[GEAR_KPHI]) * RPM_PER_RADS;
-	if (m->noise) {
+	if (m->noise)
 		N *= 1 + m->tach_cal;
-		if (draw)
-			N += noise_uniform(m->rng_tach, 1.0);
-	}
+	return N;
+}
+
+/* What it reads: whole rev/min, the last digit flickering. */
+static double tach(lab_model *m, int draw)
+{
+	double N = tach_steady(m);
+
+	if (m->ideal)
+		return N;
+	if (fabs(m->y[0]) * RPM_PER_RADS < 1)
+		return 0;
+	if (m->noise && draw)
+		N += noise_uniform(m->rng_tach, 1.0);
 	return round(N);
 }
 
@@ -357,10 +433,13 @@ static int gear_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, 
 		}
 		cut(m);
 		m->running = on;
-		if (!on)
-			m->trimming = 0;
 		restart(m);
 		sb_printf(out, on ? "motor on, variac at %.0f V" : "motor off", m->p[GEAR_VARIAC]);
+		if (!on && m->trimming) {
+			m->trimming = 0;
+			sb_add(out, "; the trim stops with it");
+			snprintf(m->trim_note, sizeof m->trim_note, "trim stopped: the motor was switched off");
+		}
 		return 0;
 	}
 	if (!strcmp(name, "couple") || !strcmp(name, "uncouple")) {
@@ -408,7 +487,8 @@ static int gear_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, 
 		}
 		m->trimming = 1;
 		m->target = rpm;
-		m->hold = m->corrections = 0;
+		m->hold = m->corrections = m->stalled = 0;
+		m->knob = m->p[GEAR_VARIAC];
 		m->trim_note[0] = '\0';
 		sb_printf(out, "trimming the variac for %.0f rev/min", rpm);
 		return 0;
@@ -441,6 +521,7 @@ static void gear_sample(void *ctx, long tick, const double *y)
 	}
 	if (!m->running || m->fuse)
 		W = 0;
+	m->watts_clean = W;
 	if (m->noise && (tick & 7) == 0)
 		m->watts_now = W + noise_gauss(m->rng_watt, WATT_JITTER);
 	else if (!m->noise)
@@ -452,6 +533,9 @@ static void gear_sample(void *ctx, long tick, const double *y)
 			 * until it is replaced and started again */
 			m->fuse = 1;
 			m->running = 0;
+			tell(m, m->trimming ? "the armature fuse has blown (over 3 A): the motor is off, "
+					      "the trim stopped"
+					    : "the armature fuse has blown (over 3 A): the motor is off");
 			m->trimming = 0;
 		}
 	} else {
@@ -459,33 +543,105 @@ static void gear_sample(void *ctx, long tick, const double *y)
 	}
 }
 
-/* One correction of the hand on the variac. */
+/* The trim is over: say how, and let scripts go on. */
+static void trim_end(lab_model *m, const char *fmt, double a, double b)
+{
+	char line[96];
+
+	m->trimming = 0;
+	snprintf(line, sizeof line, fmt, a, b);
+	tell(m, line);
+}
+
+/*
+ * One correction of the hand on the variac, every h = 0.2 s.
+ *
+ * The hand knows the rig as a student comes to: the settled speed follows
+ * the variac at G = 0.9 / k_phi rad/s a volt, and the shaft takes its time
+ * constant tau = J R_a / k_phi^2 to follow (0.2 s on the default rig, over
+ * a minute with a heavy shaft on a weak motor). It reads the tachometer
+ * through the flicker of its last digit, and from how the speed moved since
+ * the last correction it sees where the speed is heading with the knob where
+ * it is: the settled speed n_inf = n_0 + (n_1 - n_0) / (1 - exp(-h / tau)) of
+ * a first-order lag. It turns the knob so that the speed closes on the
+ * target in about TRIM_TC whatever tau is - a light shaft gets a nudge, a
+ * heavy one is driven past and eased back - never more than TRIM_MAX_V a
+ * correction, and never so far that the armature current (the wattmeter's
+ * watts over the supply volts) would pass TRIM_AMPS, short of the 3 A fuse.
+ * Sizing the turns by tau is what keeps a heavy shaft from winding the
+ * variac up while the speed lags, and overshooting.
+ *
+ * It is done when the digits read the target within TRIM_OK, the speed
+ * within TRIM_FINE, where it is heading within TRIM_SETTLED of where it is,
+ * and the wattmeter's pointer within TRIM_POINTER of where it is going, for
+ * TRIM_HOLD corrections in a row without a turn: a reading taken then is the
+ * settled one. It gives up, saying why, at 250 V short of the target, when
+ * the current it allows will not take the shaft up to the target, or after
+ * TRIM_GIVE_UP_S and 20 tau.
+ */
 static void trim_step(lab_model *m)
 {
-	double err = m->target - tach(m, 1), dv;
-	/* the speed follows the variac at about 0.9/k_phi rad/s a volt */
-	double gain = GEAR_VA_FRACTION / m->p[GEAR_KPHI] * RPM_PER_RADS;
+	const double h = TRIM_EVERY * LAB_DT, k = m->p[GEAR_KPHI], R = m->p[GEAR_RA];
+	double tau = m->p[GEAR_J] * R / (k * k), a = exp(-h / tau), p = exp(-h / TRIM_TC);
+	double G = GEAR_VA_FRACTION / k * RPM_PER_RADS, V = m->p[GEAR_VARIAC];
+	double n = tach_steady(m), shown = tach(m, 1), e = m->target - n, heading, want, dv, top;
+	double knob, v, rise;
 
 	m->corrections++;
-	if (fabs(err) <= TRIM_OK) {
+	if (m->corrections == 1) {
+		m->seen = n; /* a first look, to see which way the speed goes */
+		return;
+	}
+	rise = n - m->seen;
+	heading = m->seen + rise / (1 - a);
+	/* With the supply below the back-emf no current flows: the shaft only
+	 * coasts down until they meet, lower than its slowing suggests. */
+	if (m->current <= 0 && m->turning)
+		heading += fmin(0, (GEAR_VA_FRACTION * V / k - fabs(m->y[0])) * RPM_PER_RADS);
+	m->seen = n;
+	if (fabs(m->target - shown) <= TRIM_OK && fabs(e) <= TRIM_FINE &&
+	    fabs(heading - n) <= TRIM_SETTLED && fabs(m->needle - m->watts_clean) <= TRIM_POINTER) {
 		if (++m->hold >= TRIM_HOLD)
-			m->trimming = 0;
+			trim_end(m, "trim: %.0f rev/min held (variac %.1f V)", m->target, V);
 		return;
 	}
 	m->hold = 0;
-	dv = 0.5 * err / gain;
-	dv = dv > TRIM_MAX_V ? TRIM_MAX_V : dv < -TRIM_MAX_V ? -TRIM_MAX_V : dv;
-	if (m->noise)
-		dv = round(dv * 10) / 10; /* a knob turned by hand */
-	m->p[GEAR_VARIAC] = fmin(250, fmax(0, m->p[GEAR_VARIAC] + dv));
-	if (m->corrections >= TRIM_GIVE_UP || (m->p[GEAR_VARIAC] >= 250 && err > 0)) {
-		m->trimming = 0;
-		snprintf(m->trim_note, sizeof m->trim_note,
-			 "trim gave up at %.0f rev/min with the variac at %.0f V", m->target - err,
-			 m->p[GEAR_VARIAC]);
+	/* the settled speed that closes the gap in TRIM_TC, and the turn that
+	 * heads there */
+	want = n + (1 - p) / (1 - a) * e;
+	dv = (want - heading) / G;
+	knob = m->knob + fmax(-TRIM_MAX_V, fmin(TRIM_MAX_V, dv));
+	/* A turn steps the current up, and the shaft's speeding up takes it
+	 * back down with tau: allow the step that is back under TRIM_AMPS in
+	 * TRIM_SPIKE, a third of the time the fuse takes to blow. A shaft that
+	 * friction holds at rest takes nothing back. */
+	top = V + (TRIM_AMPS - m->current) * (m->turning ? exp(fmin(TRIM_SPIKE / tau, 3)) : 1) * R /
+			  GEAR_VA_FRACTION;
+	/* held by the current it allows short of the target, and the speed
+	 * no longer rising: the rig cannot be run there within it */
+	if (knob >= top && rise < TRIM_RISE && n < m->target - TRIM_OK)
+		m->stalled++;
+	else
+		m->stalled = 0;
+	m->knob = fmin(250, fmax(0, fmin(knob, top)));
+	/* a knob turned by hand stops on tenths of a volt */
+	v = m->noise ? round(m->knob * 10) / 10 : m->knob;
+	if (v != V) {
+		cut(m);
+		m->p[GEAR_VARIAC] = v;
+		restart(m);
 	}
-	cut(m);
-	restart(m);
+	if (m->p[GEAR_VARIAC] >= 250 && heading < m->target - TRIM_OK)
+		trim_end(m, "trim gave up: at the variac's %.0f V the shaft goes no faster than about "
+			    "%.0f rev/min",
+			 250, fmax(0, heading));
+	else if (m->stalled >= TRIM_STALL)
+		trim_end(m, "trim gave up at %.0f rev/min: more would take over %.1f A, near the "
+			    "armature's 3 A fuse",
+			 shown, TRIM_AMPS);
+	else if (m->corrections * h >= TRIM_GIVE_UP_S + 20 * tau)
+		trim_end(m, "trim gave up after %.0f s at %.0f rev/min: the speed will not settle",
+			 m->corrections * h, shown);
 }
 
 static int gear_advance(lab_model *m, long ticks, char **cause)
@@ -518,6 +674,12 @@ static int gear_advance(lab_model *m, long ticks, char **cause)
 static int gear_busy(const lab_model *m)
 {
 	return m->trimming;
+}
+
+static void gear_notices(lab_model *m, strbuf *out)
+{
+	sb_add(out, m->notices);
+	m->notices[0] = '\0';
 }
 
 static int gear_record(lab_model *m, lab_reading *r, strbuf *out, char **cause)
@@ -621,6 +783,7 @@ const lab_ops lab_gear = {
 	.advance = gear_advance,
 	.get = gear_get,
 	.busy = gear_busy,
+	.notices = gear_notices,
 	.record = gear_record,
 	.view = gear_view,
 	.analyze = gear_analyze,

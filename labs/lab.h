@@ -121,6 +121,12 @@ typedef struct lab_ops {
 	/* Nonzero while an action is still under way (a trim, a sweep); scripts
 	 * wait for it before their next command. May be NULL. */
 	int (*busy)(const lab_model *m);
+	/* What the bench has to say of its own accord since the last call - an
+	 * action that ended (a trim holding its speed, or giving up), a fuse
+	 * that blew - one line each, appended to out and then forgotten. The
+	 * engine asks after every command and every advance, so each front end
+	 * shows them as they happen. May be NULL. */
+	void (*notices)(lab_model *m, strbuf *out);
 	/* Fills a reading of every instrument now. */
 	int (*record)(lab_model *m, lab_reading *r, strbuf *out, char **cause);
 	void (*view)(const lab_model *m, lab_view *v);

@@ -113,6 +113,15 @@ ok "11 readings with the motor alone, then 11 at each of 1, 2, 3 and 4 kg" awk '
 		for (i = 0; i < 55; i++) if (m[i] != int(i / 11)) exit 1
 	}' gear.bts
 ok "the wattmeter is never pegged" sh -c "! grep -q 'pegged' run.out"
+# every trim says how it ended, after its own line and before the reading
+ok "each of the 55 trims ends with 'trim: N rev/min held (variac V)'" awk '
+	/^trimming the variac for / { want = $5; open = 1; next }
+	/^trim: [0-9]+ rev\/min held \(variac [0-9.]+ V\)$/ {
+		if (!open || $2 != want) exit 1
+		open = 0; held++; next
+	}
+	/^reading / && open { exit 1 }
+	END { exit open || held != 55 }' run.out
 
 # The analysis: tables, two graphs and the JSON contract.
 if $B analyze gear.bts >an.txt 2>an.err; then
@@ -180,6 +189,13 @@ if [ -s an.txt ]; then
 	$B analyze again.bts >an2.txt 2>/dev/null
 	ok "the replay gives the same analysis" cmp -s an.txt an2.txt
 fi
+
+# The shell says so too, as the trim ends; and a trim that cannot reach
+# its speed says why.
+printf 'start\ntrim 900\nset kphi 2\ntrim 1800\n' | $B shell gear >shell.out 2>shell.err
+ok "the shell prints 'trim: 900 rev/min held (variac V)'" \
+	grep -q '^trim: 900 rev/min held (variac [0-9.]* V)$' shell.out
+ok "and why a trim to 1800 with kphi 2 gave up" grep -q '^trim gave up: at the variac' shell.out
 
 # What the technician refuses: exit 1 and a message saying why.
 refused() { # description, commands, what stderr must say

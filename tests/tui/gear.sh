@@ -26,8 +26,10 @@ tmx send-keys ':trim 1000' Enter
 check ":trim 1000 turns the variac" wait_for "trimming..."
 check "the tachometer comes up to about 1000 rev/min" on_screen '\[ +(9[89][0-9]|10[01][0-9])\]rev/min' 15
 
-# a statement waits for a trim under way, so let the trim finish first
-check "the trim finishes" wait_gone "trimming..." 20
+# a statement waits for a trim under way, so let the trim finish first;
+# the screen says how it ended
+check "the trim finishes and says so" wait_for "trim: 1000 rev/min held (variac" 40
+check "and the trimming mark goes" wait_gone "trimming..." 5
 tmx send-keys ':couple' Enter
 check ":couple while it runs is refused" wait_for "stop the motor"
 
