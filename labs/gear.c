@@ -16,7 +16,10 @@
  * churning (b0 + b1 N) sqrt(mu/mu_ref) plus two meshes of 1 - eta_mesh each.
  * The wattmeter reads V_a I, which with the loop loaded includes the extra
  * copper loss R_a (I^2 - I0^2) that W2 - W1 credits to the gears: kept, as
- * gear.md asks, for the discussion.
+ * gear.md asks, for the discussion. Those losses are watts at working
+ * speeds; below 400 rev/min the torque they make holds at its value there
+ * (loss_torque), and the shaft comes to rest and stays, held by friction,
+ * at an event of the integrator (gear_guard), as the free bench's bar does.
  *
  * Beyond the textbook (ideal 0): the oil warms from cold with a 15 minute
  * time constant and the churning loss falls with its viscosity, so readings
@@ -54,10 +57,11 @@
 #define FUSE_S 0.3             /* over 3 A this long blows the fuse */
 #define TRIM_EVERY 200         /* ticks between a hand's corrections */
 #define TRIM_MAX_V 4.0         /* V a correction: 20 V/s */
-#define TRIM_HOLD 15           /* corrections settled in a row to finish: 3 s */
+#define TRIM_HOLD 10           /* corrections settled in a row to finish: 2 s */
 #define START_MAX_V 5.0        /* the zero-start interlock */
 #define TRIM_OK 2.0            /* rev/min: the tachometer's digits on the target */
-#define TRIM_FINE 1.0          /* rev/min: the speed, read through the flicker */
+#define TRIM_FINE 0.5          /* rev/min: the speed, read through the flicker, to
+				* begin holding (and half the knob's tenth of a volt) */
 #define TRIM_SETTLED 0.5       /* rev/min: how far the speed has still to go */
 #define TRIM_POINTER 0.5       /* W: how far the wattmeter's pointer has to go */
 #define TRIM_TC 1.0            /* s: the hand closes the gap on the target so */
@@ -67,6 +71,7 @@
 #define TRIM_RISE 0.1          /* rev/min a correction: the speed no longer rising */
 #define TRIM_GIVE_UP_S 600.0   /* s, and 20 shaft time constants, before giving up */
 #define NOTICE_MAX 480         /* bytes of notices kept for the front end */
+#define NOTE_S 15              /* s the status line shows how a trim ended */
 
 static const double masses[] = { 1, 2, 3, 4 };
 
@@ -91,7 +96,8 @@ struct lab_model {
 	int hold, corrections, stalled;
 	double knob;   /* where the hand means the variac to be */
 	double seen;   /* the speed it read at the last correction, rev/min */
-	char trim_note[96];
+	char trim_note[96]; /* how the last trim ended, on the status line ... */
+	long note_tick;     /* ... for NOTE_S from when it did */
 	/* what the bench has to say of its own accord, for gear_notices */
 	char notices[NOTICE_MAX];
 };
@@ -300,6 +306,7 @@ static void tell(lab_model *m, const char *line)
 	if (have + strlen(line) + 2 <= sizeof m->notices)
 		snprintf(m->notices + have, sizeof m->notices - have, "%s\n", line);
 	snprintf(m->trim_note, sizeof m->trim_note, "%s", line);
+	m->note_tick = m->tick;
 }
 
 static int at_rest(const lab_model *m)
@@ -439,6 +446,7 @@ static int gear_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, 
 			m->trimming = 0;
 			sb_add(out, "; the trim stops with it");
 			snprintf(m->trim_note, sizeof m->trim_note, "trim stopped: the motor was switched off");
+			m->note_tick = m->tick;
 		}
 		return 0;
 	}
@@ -585,7 +593,8 @@ static void trim_step(lab_model *m)
 	double tau = m->p[GEAR_J] * R / (k * k), a = exp(-h / tau), p = exp(-h / TRIM_TC);
 	double G = GEAR_VA_FRACTION / k * RPM_PER_RADS, V = m->p[GEAR_VARIAC];
 	double n = tach_steady(m), shown = tach(m, 1), e = m->target - n, heading, want, dv, top;
-	double knob, v, rise;
+	double knob, v, rise, fine;
+	int settled, touch = 0;
 
 	m->corrections++;
 	if (m->corrections == 1) {
@@ -599,18 +608,30 @@ static void trim_step(lab_model *m)
 	if (m->current <= 0 && m->turning)
 		heading += fmin(0, (GEAR_VA_FRACTION * V / k - fabs(m->y[0])) * RPM_PER_RADS);
 	m->seen = n;
-	if (fabs(m->target - shown) <= TRIM_OK && fabs(e) <= TRIM_FINE &&
-	    fabs(heading - n) <= TRIM_SETTLED && fabs(m->needle - m->watts_clean) <= TRIM_POINTER) {
-		if (++m->hold >= TRIM_HOLD)
+	/* Holding begins close on the target, as close as the knob's tenths of
+	 * a volt allow, with the speed still and the pointer settled; it goes
+	 * on while the speed stays within TRIM_OK. With noise on, the mains
+	 * wanders the speed as the hand waits: it keeps it there with touches
+	 * of a tenth of a volt, as a student does, instead of starting again. */
+	fine = TRIM_FINE + (m->noise ? 0.05 * G : 0);
+	settled = fabs(heading - n) <= TRIM_SETTLED && fabs(m->needle - m->watts_clean) <= TRIM_POINTER;
+	if (fabs(m->target - shown) <= TRIM_OK &&
+	    (m->hold ? fabs(e) <= TRIM_OK && (m->noise || settled) : fabs(e) <= fine && settled)) {
+		if (++m->hold >= TRIM_HOLD) {
 			trim_end(m, "trim: %.0f rev/min held (variac %.1f V)", m->target, V);
-		return;
+			return;
+		}
+		if (!m->noise || fabs(e) <= fine)
+			return;
+		touch = 1;
+	} else {
+		m->hold = 0;
 	}
-	m->hold = 0;
 	/* the settled speed that closes the gap in TRIM_TC, and the turn that
 	 * heads there */
 	want = n + (1 - p) / (1 - a) * e;
 	dv = (want - heading) / G;
-	knob = m->knob + fmax(-TRIM_MAX_V, fmin(TRIM_MAX_V, dv));
+	knob = m->knob + (touch ? fmax(-0.1, fmin(0.1, dv)) : fmax(-TRIM_MAX_V, fmin(TRIM_MAX_V, dv)));
 	/* A turn steps the current up, and the shaft's speeding up takes it
 	 * back down with tau: allow the step that is back under TRIM_AMPS in
 	 * TRIM_SPIKE, a third of the time the fuse takes to blow. A shaft that
@@ -753,7 +774,7 @@ static void gear_view(const lab_model *m, lab_view *v)
 			 "FUSE BLOWN (over 3 A): replace, then bring the variac up gently");
 	else if (m->trimming)
 		snprintf(v->status, sizeof v->status, "trimming the variac for %.0f rev/min", m->target);
-	else if (m->trim_note[0])
+	else if (m->trim_note[0] && m->tick - m->note_tick < NOTE_S * LAB_TICKS_PER_S)
 		snprintf(v->status, sizeof v->status, "%s", m->trim_note);
 	else if (m->running && m->coupled && m->mass > 0)
 		snprintf(v->status, sizeof v->status,

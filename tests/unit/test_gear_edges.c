@@ -108,7 +108,8 @@ static void check_run_down(const char *name, rig r, int ideal)
 	for (int i = 0; i < 100; i++) {
 		bench_advance(b, 100, &err);
 		v = view_of(b);
-		moving_after |= v.art[GEAR_ART_RPM] != 0 || v.art[GEAR_ART_ANGLE] != angle;
+		/* the angle to its rounding: it is a thousand radians by now */
+		moving_after |= v.art[GEAR_ART_RPM] != 0 || fabs(v.art[GEAR_ART_ANGLE] - angle) > 1e-9;
 	}
 	check(!moving_after, "%s: and stays at rest, not turning back (10 s more)", name);
 	free(script);
