@@ -177,13 +177,14 @@ static void test_settled(void)
 		if (r->J == 0.01 && r->Ra == 0.5 && r->kphi == 2)
 			continue;
 		for (int loaded = 0; loaded <= 1; loaded++) {
-			eng_bench *b = new_bench(&lab_gear, 1);
+			eng_bench *b;
 			rig rr = *r;
 			char *err = NULL, *script, *out;
 			const lab_reading *a, *z;
 
 			if (loaded && r->kphi == 0.5)
 				continue; /* 4 kg on the weakest motor: it cannot run (above) */
+			b = new_bench(&lab_gear, 1);
 			rr.torque = loaded ? 19.62 : 0;
 			script = rig_script(&rr, loaded, "start; trim 800; record; wait 10; record");
 			out = run_output(b, script, &err);
