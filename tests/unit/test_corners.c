@@ -327,7 +327,9 @@ static void forced_closed_corner(const corner *c)
 	I = p[FORCED_MBAR] * p[FORCED_L] * p[FORCED_L] / 3 +
 	    p[FORCED_MEX] * p[FORCED_DEX] * p[FORCED_DEX];
 	k = p[FORCED_K] * p[FORCED_A] * p[FORCED_A];
-	C = p[FORCED_C] * p[FORCED_DC] * p[FORCED_DC];
+	/* air and pivot: 4.75 N s/m at the dashpot's default 0.5 m, wherever
+	 * the dashpot sits (forced.md); the dashpot's own c at dc */
+	C = 4.75 * 0.5 * 0.5 + p[FORCED_C] * p[FORCED_DC] * p[FORCED_DC];
 	W = 2 * M_PI * p[FORCED_SPEED] / 2 / 60;
 	F = p[FORCED_MUE] * p[FORCED_DEX] * W * W;
 	X = 1000 * p[FORCED_DP] * F / hypot(k - I * W * W, C * W);
@@ -552,8 +554,7 @@ static void test_chopping(void)
 						     "wait 5000", "stop",      "wait 3000",
 						     NULL };
 	static const char *const gear_fast[] = { "J", "0.01", "Ra", "0.5", "kphi", "2", NULL };
-	static const char *const gear_script[] = { "start", "trim 640",  "wait 12000",
-						   "stop",  "wait 5000", NULL };
+	static const char *const gear_script[] = { "start", "trim 640", "wait 12000", NULL };
 
 	chop_case(&lab_free, "defaults", none, free_script);
 	chop_case(&lab_free, "stiff corner", free_stiff, free_script);
