@@ -57,7 +57,7 @@ all: $(BUILD)/.deps-ok $(PROG)
 
 # The libraries and tools benchtop needs, as Debian/Ubuntu packages.
 DEB_BUILD := build-essential pkg-config libncurses-dev libreadline-dev libgsl-dev zlib1g-dev
-DEB_TEST  := tmux expect mandoc python3
+DEB_TEST  := tmux expect mandoc python3 locales
 deps:
 	@sh tests/deps.sh "$(DEB_BUILD)" "$(DEB_TEST)"
 

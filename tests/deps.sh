@@ -16,7 +16,11 @@ have_pc gsl || missing="$missing libgsl-dev"
 have_pc zlib || missing="$missing zlib1g-dev"
 { have_pc readline || [ -f /usr/include/readline/readline.h ]; } || missing="$missing libreadline-dev"
 for p in $test_pkgs; do
-	have_cmd "$p" || missing="$missing $p"
+	case $p in
+	# the locale sources localedef builds a test's comma locale from
+	locales) [ -f /usr/share/i18n/locales/de_DE ] || missing="$missing $p" ;;
+	*) have_cmd "$p" || missing="$missing $p" ;;
+	esac
 done
 [ -z "$missing" ] && exit 0
 

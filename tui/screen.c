@@ -166,7 +166,12 @@ int screen_init(char **cause)
 {
 	const char *cs;
 
+	/* The user's locale for characters (curses draws UTF-8 by it), never
+	 * for numbers: commands, logs and session files are read and written
+	 * with a decimal point everywhere, and a comma locale would write
+	 * "time 14,777" into an autosave nothing can open. */
 	setlocale(LC_ALL, "");
+	setlocale(LC_NUMERIC, "C");
 	cs = nl_langinfo(CODESET);
 	screen.utf8 = cs && (strcmp(cs, "UTF-8") == 0 || strcmp(cs, "utf8") == 0);
 	have_modes = tcgetattr(STDIN_FILENO, &saved_modes) == 0;
