@@ -8,6 +8,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "../engine/bench.h"
 #include "../labs/lab.h"
 #include "../saves/session_file.h"
 #include "../tui/tui.h"
@@ -194,5 +195,6 @@ int main(int argc, char **argv)
 	/* Every front end's output is checked at the very end, so that
 	 * `benchtop analyze lab.bts >/dev/full` does not report success. */
 	cli_guard_fds();
+	bench_save_hook = session_save;
 	return cli_finish(dispatch(argc, argv));
 }

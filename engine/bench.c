@@ -15,7 +15,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../saves/session_file.h"
+
+int (*bench_save_hook)(const eng_session *s, const char *path, char **cause);
 
 /* An action still running after this much simulated time is reported
  * rather than waited for forever. */
@@ -399,9 +400,9 @@ static int do_record(eng_bench *b, int n, char **w, strbuf *out, char **cause)
 		sb_printf(&label, "%s%s", i > 1 ? " " : "", w[i]);
 	/* The session file holds words up to this: a longer label would make
 	 * a file that cannot be opened. */
-	if (label.len > SESSION_MAX_WORD) {
+	if (label.len > BENCH_MAX_WORD) {
 		*cause = xasprintf("a label is at most %d bytes, and this one has %zu",
-				   SESSION_MAX_WORD, label.len);
+				   BENCH_MAX_WORD, label.len);
 		sb_free(&label);
 		return -1;
 	}
@@ -587,8 +588,10 @@ int bench_exec(eng_bench *b, const char *stmt, strbuf *out, char **cause)
 		*cause = xasprintf("%s is not run from a session's log", w[0]);
 		rc = -1;
 	} else if (strcmp(w[0], "save") == 0) {
-		if (!(rc = nargs(n, 1, 1, "save", "FILE", cause)) &&
-		    !(rc = session_save(b->sess, w[1], cause))) {
+		if (!(rc = nargs(n, 1, 1, "save", "FILE", cause)) && !bench_save_hook) {
+			*cause = xstrdup("save is not available here");
+			rc = -1;
+		} else if (!rc && !(rc = bench_save_hook(b->sess, w[1], cause))) {
 			sb_printf(out, "saved %s\n", w[1]);
 			free(b->last_save);
 			b->last_save = xstrdup(w[1]);

@@ -25,6 +25,9 @@
 /* The longest statement, as the log spells it: anything longer is refused,
  * so every log line fits the session file's limits. */
 #define BENCH_MAX_STMT 4096
+/* The longest label a reading takes, which the session file holds to as
+ * its longest word (saves/session_file.h). */
+#define BENCH_MAX_WORD 1024
 
 enum bench_clock {
 	BENCH_VIRTUAL, /* time moves only when a command asks (run, shell) */
@@ -43,6 +46,11 @@ typedef struct eng_bench {
 	int saved;      /* set by `save`: the session is on disk as it is now */
 	char *last_save; /* path of the last `save` */
 } eng_bench;
+
+/* What `save FILE` calls to write the session. The runner knows no files:
+ * the front ends point this at the file layer (session_save) before they
+ * run anything. NULL: `save` says it cannot save here. */
+extern int (*bench_save_hook)(const eng_session *s, const char *path, char **cause);
 
 /* A bench for lab with a fresh session. NULL (and *cause) if the lab is not
  * built yet or its model cannot be made. */

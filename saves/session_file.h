@@ -15,15 +15,16 @@
 
 #include <stddef.h>
 
+#include "../engine/bench.h"
 #include "../engine/session.h"
 #include "../engine/util.h"
 
 #define SESSION_FORMAT_MAJOR 1
 #define SESSION_FORMAT_MINOR 1
-/* The longest word (a label, a name, a text field) the reader takes. The
- * bench holds labels to it, and with it every line the writer can make of
- * what it read stays under the reader's line limit. */
-#define SESSION_MAX_WORD 1024
+/* The longest word (a label, a name, a text field) the reader takes: the
+ * bench's longest label. With it every line the writer can make of what it
+ * read stays under the reader's line limit. */
+#define SESSION_MAX_WORD BENCH_MAX_WORD
 
 /* The whole session as text. */
 void session_format(const eng_session *s, strbuf *out);

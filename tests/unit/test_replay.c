@@ -340,6 +340,9 @@ int main(void)
 	char *cmd;
 
 	gsl_set_error_handler_off();
+	/* as the front ends do: `save` reaches the file layer, so a replay
+	 * that let it through would write */
+	bench_save_hook = session_save;
 	if (!mkdtemp(tmpdir)) {
 		perror("mkdtemp");
 		return 1;
