@@ -17,8 +17,10 @@ run_one() {
 	name=$1
 	shift
 	log=$logs/$name.log
+	t0=$(date +%s)
 	"$@" >"$log" 2>&1
 	rc=$?
+	secs=$(($(date +%s) - t0))
 	p=$(grep -c '^PASS' "$log")
 	f=$(grep -c '^FAIL' "$log")
 	if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then
@@ -32,10 +34,10 @@ run_one() {
 	passed=$((passed + p))
 	failed=$((failed + f))
 	if [ "$f" -gt 0 ]; then
-		printf '%-28s %4d passed %4d FAILED  (log: %s)\n' "$name" "$p" "$f" "$log"
+		printf '%-28s %4d passed %4d FAILED %4ds  (log: %s)\n' "$name" "$p" "$f" "$secs" "$log"
 		grep '^FAIL' "$log" | head -n 20 | sed 's/^/    /'
 	else
-		printf '%-28s %4d passed\n' "$name" "$p"
+		printf '%-28s %4d passed %4ds\n' "$name" "$p" "$secs"
 		rm -f "$log"
 	fi
 }

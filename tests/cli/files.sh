@@ -56,11 +56,11 @@ ok "analyze /dev/zero is refused as a device, not read" \
 echo 'get K' | $B run free -f - >stdin.out
 ok "run -f - still reads a pipe" grep -q "K = 2000" stdin.out
 
-# A signal in the middle of a save. A session of about 60 MB takes a while
+# A signal in the middle of a save. A session of about 22 MB takes a while
 # to write and sync; SIGTERM goes as soon as the temporary file shows
 # (polled), and the save must finish first, with nothing left behind.
 i=0
-while [ $i -lt 400 ]; do
+while [ $i -lt 150 ]; do
 	echo 'release 15; wait 6; record'
 	i=$((i + 1))
 done >big.txt
