@@ -154,21 +154,54 @@ char *sb_take(strbuf *b)
 	return s;
 }
 
+/* v as a whole number k of 10^-d, when it is exactly the double nearest
+ * k 10^-d: then glibc's correctly rounded strtod reads the decimal back to
+ * the same bits. Typed values, times and most settings are of this kind,
+ * and spelling them takes integer arithmetic, not printf's conversion,
+ * which costs the session file most of its writing time. */
+static int add_decimal(strbuf *b, double v)
+{
+	static const double p10[] = { 1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9 };
+
+	if (!isfinite(v) || (v == 0 && signbit(v)))
+		return 0;
+	for (int d = 0; d < 10; d++) {
+		double x = v * p10[d];
+		char digits[24], *q = digits + sizeof digits;
+		unsigned long long k;
+		int n = 0;
+
+		if (fabs(x) >= 9e15)
+			return 0; /* past 2^53: no longer exact */
+		if ((double)llround(x) / p10[d] != v)
+			continue;
+		k = (unsigned long long)llabs(llround(x));
+		do {
+			*--q = (char)('0' + k % 10);
+			k /= 10;
+			n++;
+		} while (k || n <= d);
+		if (v < 0)
+			sb_addc(b, '-');
+		sb_addn(b, q, (size_t)(n - d));
+		if (d) {
+			sb_addc(b, '.');
+			sb_addn(b, q + n - d, (size_t)d);
+		}
+		return 1;
+	}
+	return 0;
+}
+
 void sb_add_double(strbuf *b, double v)
 {
 	char buf[40];
 
-	for (int digits = 15; digits < 17; digits++) {
-		double back;
-
-		snprintf(buf, sizeof buf, "%.*g", digits, v);
-		back = strtod(buf, NULL);
-		if (memcmp(&back, &v, sizeof v) == 0) {
-			sb_add(b, buf);
-			return;
-		}
-	}
-	/* 17 significant digits always read back (IEEE double). */
+	if (add_decimal(b, v))
+		return;
+	/* 17 significant digits always read back (IEEE double); a number that
+	 * needs them all is most numbers a model computes, and trying 15 and
+	 * 16 first would double the cost of the rest. */
 	snprintf(buf, sizeof buf, "%.17g", v);
 	sb_add(b, buf);
 }

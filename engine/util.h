@@ -44,8 +44,9 @@ void sb_vprintf(strbuf *b, const char *fmt, va_list ap);
 /* Hands the string to the caller (free it) and leaves b empty. */
 char *sb_take(strbuf *b);
 
-/* The shortest decimal spelling of v that strtod reads back as exactly v
- * (the same bits, -0 included): 15, 16 or 17 significant digits. */
+/* A decimal spelling of v that strtod reads back as exactly v (the same
+ * bits, -0 included): the plain decimal of a typed value such as 0.5 or
+ * 2000, otherwise 17 significant digits. */
 void sb_add_double(strbuf *b, double v);
 
 /* Strict parsing: the whole string must be a finite number. 0 on success.

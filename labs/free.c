@@ -36,6 +36,7 @@
 #define DRUM_STEADY 0.005    /* within this of its speed the drum is up to it */
 #define PEN_HALF_WIDTH 0.15  /* mm: half the 0.3 mm burnt line */
 #define PEN_STEP 0.025       /* mm of paper at least between kept trace points */
+#define TRACE_RES 1e4        /* kept trace points per mm, both ways */
 #define GAP_PER_MM (1.0 / 150.0)
 #define AIR_QUADRATIC 0.01   /* N m s^2/rad^2 */
 #define RELEASE_JITTER 0.05  /* of the peak velocity */
@@ -65,6 +66,9 @@ struct lab_model {
 	double release_mm, paper; /* mm written since the release */
 	double steady_mm;         /* paper written when the drum was last up to
 				   * speed; -1 while it is not */
+	int settling;             /* the drum may not be at its speed: look each
+				   * tick (it only ever closes on it, so once
+				   * there it stays until a set) */
 	long release_tick;
 	double last_kept, gap_left, gap_next;
 	lab_trace *trace;
@@ -320,6 +324,7 @@ static int free_set(lab_model *m, size_t i, double v, char **cause)
 	cut(m, y);
 	memcpy(m->p, p, sizeof p);
 	derive(m);
+	m->settling = 1; /* a new drum speed, or a rig that takes it otherwise */
 	/* New stiffness or friction may free a bar that friction was holding. */
 	if (m->mode == 0)
 		settle_mode(m, y[0]);
@@ -334,7 +339,7 @@ static int drum_steady(const lab_model *m)
 {
 	double target = m->p[FREE_DRUM];
 
-	return fabs(m->drum_v - target) <= DRUM_STEADY * fmax(target, 1);
+	return fabs(m->drum_v - target) <= DRUM_STEADY * (target > 1 ? target : 1);
 }
 
 static int act_release(lab_model *m, double mm, strbuf *out, char **cause)
@@ -423,7 +428,11 @@ static void pen(lab_model *m, double y_mm, double dx)
 		y_mm += noise_uniform(m->rng_pen, PEN_HALF_WIDTH);
 	}
 	if (m->last_kept < 0 || m->paper - m->last_kept >= PEN_STEP - 1e-9) {
-		double row[2] = { m->paper, y_mm };
+		/* kept to a tenth of a micrometre, a three-thousandth of the
+		 * line's width: the session file then writes each point as a
+		 * short exact decimal instead of 17 digits */
+		double row[2] = { round(m->paper * TRACE_RES) / TRACE_RES,
+				  round(y_mm * TRACE_RES) / TRACE_RES };
 
 		trace_push(m->trace, row);
 		m->last_kept = m->paper;
@@ -460,10 +469,15 @@ static void free_sample(void *ctx, long tick, const double *y)
 		m->drum_pos -= FREE_PAPER_MM;
 	if (!m->burning)
 		return;
-	if (!drum_steady(m))
-		m->steady_mm = -1;
-	else if (m->steady_mm < 0)
-		m->steady_mm = m->paper;
+	if (m->settling) {
+		if (!drum_steady(m)) {
+			m->steady_mm = -1;
+		} else {
+			if (m->steady_mm < 0)
+				m->steady_mm = m->paper;
+			m->settling = 0;
+		}
+	}
 	pen(m, m->tip, dx);
 	m->paper += dx;
 	if (m->paper >= FREE_PAPER_MM) {
