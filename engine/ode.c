@@ -34,6 +34,7 @@ struct eng_ode {
 	double t1, *y1, *f1;
 	double *work, *err;
 	double *cubic, inv_h; /* the interpolant of the step ahead, by powers of s */
+	double inv_h_max;
 	double *mid, *fmid;   /* a stiff step's midpoint: the cubic there, a rate */
 	/* stiffness test: the Jacobian and its eigenvalues */
 	double *dfdy, *dfdt;
@@ -194,6 +195,7 @@ static int ode_restart(eng_ode *o, double t, const double *y)
 	memcpy(o->y0, y, o->sys->dim * sizeof *y);
 	o->ahead = 0;
 	o->h_max = o->h_max_next;
+	o->inv_h_max = 1 / o->h_max;
 	if (!(o->h > 0) || o->h > o->h_max)
 		o->h = o->h_max;
 	if (blown_up(o, o->y0))
@@ -244,17 +246,28 @@ int eng_ode_stiff(const eng_ode *o)
 
 /* The step's error against the tolerance, measured as GSL's scaled control
  * does: D_i = eps (scale_i + |y_i|), r = max |err_i| / D_i. Infinite when
- * the state stopped being finite or blew up past its bound. */
-static double error_ratio(const eng_ode *o, const double *y)
+ * the state stopped being finite or blew up past its bound. A step already
+ * at h_max that passes needs no exact ratio (it cannot grow): then 0, with
+ * no division, which at the free bench's 20,000 times real time is a tenth
+ * of the time the driver takes. */
+static double error_ratio(const eng_ode *o, const double *y, int at_max)
 {
 	double r = 0;
+	int fails = 0;
 
 	for (size_t i = 0; i < o->sys->dim; i++) {
 		double sc = scale_of(o, i), a = fabs(y[i]);
-		double e = fabs(o->err[i]) / (o->eps_rel * (sc + a));
 
 		if (!(a <= BLOWN_UP * sc))
 			return INFINITY; /* NaN too */
+		if (fabs(o->err[i]) > 1.1 * o->eps_rel * (sc + a))
+			fails = 1;
+	}
+	if (at_max && !fails)
+		return 0;
+	for (size_t i = 0; i < o->sys->dim; i++) {
+		double e = fabs(o->err[i]) / (o->eps_rel * (scale_of(o, i) + fabs(y[i])));
+
 		if (e > r)
 			r = e;
 	}
@@ -269,7 +282,8 @@ static void fit_cubic(eng_ode *o)
 {
 	double h = o->t1 - o->t0;
 
-	o->inv_h = h > 0 ? 1 / h : 0;
+	/* most steps are h_max long: keep its division from every step */
+	o->inv_h = h == o->h_max ? o->inv_h_max : h > 0 ? 1 / h : 0;
 	for (size_t i = 0; i < o->sys->dim; i++) {
 		double *c = o->cubic + 4 * i, dy = o->y1[i] - o->y0[i];
 
@@ -331,7 +345,7 @@ static int step_ahead(eng_ode *o)
 		double h = o->h < o->h_max ? o->h : o->h_max, hh, r = 0, q = o->order;
 		int st = try_step(o, h, o->y1, o->f1);
 
-		if (st == GSL_SUCCESS && !isfinite(r = error_ratio(o, o->y1)))
+		if (st == GSL_SUCCESS && !isfinite(r = error_ratio(o, o->y1, h >= o->h_max)))
 			st = GSL_EBADFUNC;
 		if (st == GSL_SUCCESS && r <= 1.1 && o->step == o->impl) {
 			double ri = interpolation_ratio(o, h);
