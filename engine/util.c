@@ -193,11 +193,42 @@ static int add_decimal(strbuf *b, double v)
 	return 0;
 }
 
+/* v as k 2^-13 exactly (a trace point, or 0.5, or 2000): its decimal is
+ * k 5^13 10^-13, exact in at most 13 places, by integer arithmetic alone. */
+static int add_binary_fraction(strbuf *b, double v)
+{
+	double x = v * 8192; /* exact: a power of two */
+	char digits[32], *q = digits + sizeof digits;
+	unsigned long long k;
+	int n = 0, d = 13;
+
+	if (!(fabs(x) < 1.4e10) || x != (double)llrint(x) || (v == 0 && signbit(v)))
+		return 0; /* past 2^64 / 5^13, not a multiple, or -0 */
+	k = (unsigned long long)llabs(llrint(x)) * 1220703125ULL; /* 5^13 */
+	while (d > 0 && k % 10 == 0) {
+		k /= 10;
+		d--;
+	}
+	do {
+		*--q = (char)('0' + k % 10);
+		k /= 10;
+		n++;
+	} while (k || n <= d);
+	if (v < 0)
+		sb_addc(b, '-');
+	sb_addn(b, q, (size_t)(n - d));
+	if (d) {
+		sb_addc(b, '.');
+		sb_addn(b, q + n - d, (size_t)d);
+	}
+	return 1;
+}
+
 void sb_add_double(strbuf *b, double v)
 {
 	char buf[40];
 
-	if (add_decimal(b, v))
+	if (add_binary_fraction(b, v) || add_decimal(b, v))
 		return;
 	/* 17 significant digits always read back (IEEE double); a number that
 	 * needs them all is most numbers a model computes, and trying 15 and

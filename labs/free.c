@@ -36,7 +36,7 @@
 #define DRUM_STEADY 0.005    /* within this of its speed the drum is up to it */
 #define PEN_HALF_WIDTH 0.15  /* mm: half the 0.3 mm burnt line */
 #define PEN_STEP 0.025       /* mm of paper at least between kept trace points */
-#define TRACE_RES 1e4        /* kept trace points per mm, both ways */
+#define TRACE_RES 8192.0     /* kept trace points per mm, both ways: 2^13 */
 #define GAP_PER_MM (1.0 / 150.0)
 #define AIR_QUADRATIC 0.01   /* N m s^2/rad^2 */
 #define RELEASE_JITTER 0.05  /* of the peak velocity */
@@ -408,6 +408,18 @@ static int free_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, 
 	return 0;
 }
 
+/* x to the nearest multiple of 1/TRACE_RES, in two additions: adding 1.5
+ * 2^52 leaves no bits below the units, so the sum is rounded to a whole
+ * number, and taking it off again is exact. A libm call or a division here
+ * costs a tenth of the bench's speed (make bench). Traces stay far under
+ * 2^51. */
+static double on_grid(double x)
+{
+	const double big = 6755399441055744.0; /* 1.5 * 2^52 */
+
+	return ((x * TRACE_RES + big) - big) * (1 / TRACE_RES);
+}
+
 /* The stylus burns: keep the point, bin it for the screen. */
 static void pen(lab_model *m, double y_mm, double dx)
 {
@@ -428,11 +440,10 @@ static void pen(lab_model *m, double y_mm, double dx)
 		y_mm += noise_uniform(m->rng_pen, PEN_HALF_WIDTH);
 	}
 	if (m->last_kept < 0 || m->paper - m->last_kept >= PEN_STEP - 1e-9) {
-		/* kept to a tenth of a micrometre, a three-thousandth of the
-		 * line's width: the session file then writes each point as a
-		 * short exact decimal instead of 17 digits */
-		double row[2] = { round(m->paper * TRACE_RES) / TRACE_RES,
-				  round(y_mm * TRACE_RES) / TRACE_RES };
+		/* kept to 2^-13 mm (0.12 um, a 2500th of the line's width):
+		 * the session file then writes each point as an exact
+		 * decimal without a printf conversion */
+		double row[2] = { on_grid(m->paper), on_grid(y_mm) };
 
 		trace_push(m->trace, row);
 		m->last_kept = m->paper;

@@ -116,6 +116,70 @@ static void test_doubles(void)
 	gsl_rng_free(r);
 }
 
+/* The spellings the writer takes short cuts for: multiples of 2^-13 (the
+ * drum's trace points) and of powers of ten (typed values) are written as
+ * plain decimals, exactly; a strtod of the text must give the same bits,
+ * and the text must be the short one a person typed. */
+static void test_spellings(void)
+{
+	static const struct {
+		double v;
+		const char *text;
+	} plain[] = {
+		{ 0.5, "0.5" },
+		{ 2000, "2000" },
+		{ -0.25, "-0.25" },
+		{ 0.1, "0.1" },
+		{ 0.22, "0.22" },
+		{ 12.5, "12.5" },
+		{ 1e-5, "0.00001" },
+		{ 0.0, "0" },
+		{ -3, "-3" },
+		{ 1.0 / 8192, "0.0001220703125" },
+		{ 123456789012.0, "123456789012" },
+		{ -0.0, "-0" },
+		{ 1e20, "1e+20" },
+		{ 1.0 / 3, "0.33333333333333331" },
+	};
+	gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+	size_t bad = 0, n = 0;
+
+	for (size_t i = 0; i < sizeof plain / sizeof *plain; i++) {
+		strbuf b;
+
+		sb_init(&b);
+		sb_add_double(&b, plain[i].v);
+		check(strcmp(b.s, plain[i].text) == 0 && same_bits(strtod(b.s, NULL), plain[i].v),
+		      "%.17g is written %s and reads back (wrote %s)", plain[i].v, plain[i].text,
+		      b.s);
+		sb_free(&b);
+	}
+	gsl_rng_set(r, 7);
+	for (int i = 0; i < 20000; i++, n++) {
+		/* a trace point to 2^-13 mm, up to a metre either way, and a
+		 * decimal of up to 9 places */
+		double tp = (double)((long)gsl_rng_uniform_int(r, 16384000) - 8192000) / 8192;
+		double dd = (double)((long)gsl_rng_uniform_int(r, 2000000000) - 1000000000) /
+			    pow(10, (double)gsl_rng_uniform_int(r, 10));
+		const double vs[2] = { tp, dd };
+
+		for (int k = 0; k < 2; k++) {
+			strbuf b;
+
+			sb_init(&b);
+			sb_add_double(&b, vs[k]);
+			if (!same_bits(strtod(b.s, NULL), vs[k]) || strlen(b.s) > 24)
+				bad++;
+			sb_free(&b);
+		}
+	}
+	check(bad == 0,
+	      "%zu trace points on the 2^-13 mm grid and as many decimals of up to 9 "
+	      "places read back bit for bit, none longer than 24 characters (%zu not)",
+	      n, bad);
+	gsl_rng_free(r);
+}
+
 /* The issue's example: a bar damped long enough that the tip's reading is a
  * subnormal number. The file the bench writes must open again. */
 static void test_subnormal_reading(void)
@@ -339,6 +403,7 @@ int main(void)
 {
 	gsl_set_error_handler_off();
 	test_doubles();
+	test_spellings();
 	test_subnormal_reading();
 	test_long_parameter();
 	test_labels();
