@@ -151,6 +151,9 @@ void trace_push(lab_trace *t, const double *row)
 		t->cap = t->cap ? 2 * t->cap : 256;
 		t->data = xrealloc(t->data, t->cap * t->ncols * sizeof *t->data);
 	}
-	memcpy(t->data + t->nrows * t->ncols, row, t->ncols * sizeof *row);
+	/* A row is a couple of numbers, pushed every tick: a loop the compiler
+	 * unrolls, not a call to memcpy. */
+	for (size_t c = 0, at = t->nrows * t->ncols; c < t->ncols; c++)
+		t->data[at + c] = row[c];
 	t->nrows++;
 }
