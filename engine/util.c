@@ -154,6 +154,31 @@ char *sb_take(strbuf *b)
 	return s;
 }
 
+/* Writes (neg ? -1 : 1) k 10^-d as a plain decimal, trailing zeros of its
+ * fraction dropped. */
+static void add_scaled(strbuf *b, int neg, unsigned long long k, int d)
+{
+	char digits[32], *q = digits + sizeof digits;
+	int n = 0;
+
+	while (d > 0 && k % 10 == 0) {
+		k /= 10;
+		d--;
+	}
+	do {
+		*--q = (char)('0' + k % 10);
+		k /= 10;
+		n++;
+	} while (k || n <= d);
+	if (neg)
+		sb_addc(b, '-');
+	sb_addn(b, q, (size_t)(n - d));
+	if (d) {
+		sb_addc(b, '.');
+		sb_addn(b, q + n - d, (size_t)d);
+	}
+}
+
 /* v as a whole number k of 10^-d, when it is exactly the double nearest
  * k 10^-d: then glibc's correctly rounded strtod reads the decimal back to
  * the same bits. Typed values, times and most settings are of this kind,
@@ -167,28 +192,13 @@ static int add_decimal(strbuf *b, double v)
 		return 0;
 	for (int d = 0; d < 10; d++) {
 		double x = v * p10[d];
-		char digits[24], *q = digits + sizeof digits;
-		unsigned long long k;
-		int n = 0;
 
 		if (fabs(x) >= 9e15)
 			return 0; /* past 2^53: no longer exact */
-		if ((double)llround(x) / p10[d] != v)
-			continue;
-		k = (unsigned long long)llabs(llround(x));
-		do {
-			*--q = (char)('0' + k % 10);
-			k /= 10;
-			n++;
-		} while (k || n <= d);
-		if (v < 0)
-			sb_addc(b, '-');
-		sb_addn(b, q, (size_t)(n - d));
-		if (d) {
-			sb_addc(b, '.');
-			sb_addn(b, q + n - d, (size_t)d);
+		if ((double)llround(x) / p10[d] == v) {
+			add_scaled(b, v < 0, (unsigned long long)llabs(llround(x)), d);
+			return 1;
 		}
-		return 1;
 	}
 	return 0;
 }
@@ -198,29 +208,10 @@ static int add_decimal(strbuf *b, double v)
 static int add_binary_fraction(strbuf *b, double v)
 {
 	double x = v * 8192; /* exact: a power of two */
-	char digits[32], *q = digits + sizeof digits;
-	unsigned long long k;
-	int n = 0, d = 13;
 
 	if (!(fabs(x) < 1.4e10) || x != (double)llrint(x) || (v == 0 && signbit(v)))
 		return 0; /* past 2^64 / 5^13, not a multiple, or -0 */
-	k = (unsigned long long)llabs(llrint(x)) * 1220703125ULL; /* 5^13 */
-	while (d > 0 && k % 10 == 0) {
-		k /= 10;
-		d--;
-	}
-	do {
-		*--q = (char)('0' + k % 10);
-		k /= 10;
-		n++;
-	} while (k || n <= d);
-	if (v < 0)
-		sb_addc(b, '-');
-	sb_addn(b, q, (size_t)(n - d));
-	if (d) {
-		sb_addc(b, '.');
-		sb_addn(b, q + n - d, (size_t)d);
-	}
+	add_scaled(b, v < 0, (unsigned long long)llabs(llrint(x)) * 1220703125ULL, 13); /* 5^13 */
 	return 1;
 }
 
