@@ -50,6 +50,13 @@ static double scale_of(const eng_ode *o, size_t i)
 	return o->sys->scale ? o->sys->scale[i] : 1.0;
 }
 
+/* What state i may be off by in a step, at value y: eps (scale_i + |y|),
+ * as GSL's scaled control measures it. */
+static double allowed(const eng_ode *o, size_t i, double y)
+{
+	return o->eps_rel * (scale_of(o, i) + fabs(y));
+}
+
 eng_ode *eng_ode_new(const eng_system *sys, double h_max, double dt)
 {
 	eng_ode *o = xcalloc(1, sizeof *o);
@@ -260,13 +267,13 @@ static double error_ratio(const eng_ode *o, const double *y, int at_max)
 
 		if (!(a <= BLOWN_UP * sc))
 			return INFINITY; /* NaN too */
-		if (fabs(o->err[i]) > 1.1 * o->eps_rel * (sc + a))
+		if (fabs(o->err[i]) > 1.1 * allowed(o, i, a))
 			fails = 1;
 	}
 	if (at_max && !fails)
 		return 0;
 	for (size_t i = 0; i < o->sys->dim; i++) {
-		double e = fabs(o->err[i]) / (o->eps_rel * (scale_of(o, i) + fabs(y[i])));
+		double e = fabs(o->err[i]) / allowed(o, i, y[i]);
 
 		if (e > r)
 			r = e;
@@ -322,8 +329,7 @@ static double interpolation_ratio(eng_ode *o, double h)
 	if (try_step(o, h / 2, mid, o->fmid) != GSL_SUCCESS)
 		return INFINITY;
 	for (size_t i = 0; i < n; i++) {
-		double d = o->eps_rel * (scale_of(o, i) + fabs(mid[i])),
-		       e = fabs(mid[i] - o->mid[i]) / d;
+		double e = fabs(mid[i] - o->mid[i]) / allowed(o, i, mid[i]);
 
 		if (!isfinite(e))
 			return INFINITY;
