@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <stdarg.h>
+#include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
 
@@ -31,15 +32,14 @@ void cli_puts(const char *s)
 
 void cli_error(const char *fmt, ...)
 {
-	strbuf b;
 	va_list ap;
+	char *s;
 
-	sb_init(&b);
 	va_start(ap, fmt);
-	sb_vprintf(&b, fmt, ap);
+	s = xvasprintf(fmt, ap);
 	va_end(ap);
-	cli_print(stderr, b.s, b.len);
-	sb_free(&b);
+	cli_print(stderr, s, strlen(s));
+	free(s);
 }
 
 void cli_guard_fds(void)

@@ -59,16 +59,24 @@ char *xstrdup(const char *s)
 	return memcpy(xmalloc(n), s, n);
 }
 
-char *xasprintf(const char *fmt, ...)
+char *xvasprintf(const char *fmt, va_list ap)
 {
 	strbuf b;
-	va_list ap;
 
 	sb_init(&b);
-	va_start(ap, fmt);
 	sb_vprintf(&b, fmt, ap);
-	va_end(ap);
 	return sb_take(&b);
+}
+
+char *xasprintf(const char *fmt, ...)
+{
+	va_list ap;
+	char *s;
+
+	va_start(ap, fmt);
+	s = xvasprintf(fmt, ap);
+	va_end(ap);
+	return s;
 }
 
 void sb_init(strbuf *b)

@@ -25,6 +25,7 @@ void *xcalloc(size_t n, size_t size);
 void *xrealloc(void *p, size_t n);
 char *xstrdup(const char *s);
 char *xasprintf(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+char *xvasprintf(const char *fmt, va_list ap) __attribute__((format(printf, 1, 0)));
 void eng_fatal(const char *fmt, ...) __attribute__((format(printf, 1, 2), noreturn));
 
 /* A growable, always NUL-terminated string. */
