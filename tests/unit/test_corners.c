@@ -89,12 +89,11 @@ static size_t make_corners(const lab_ops *lab, const char *const *combos, void (
 }
 
 /* One tick at a time, so the energy is seen at every tick. Returns the
- * largest rise of energy from one tick to the next, relative to e_ref;
- * -1 (and a FAIL) on divergence. */
-static double advance_watching(const lab_ops *lab, lab_model *m, long ticks, double e_ref,
-			       const char *what)
+ * largest rise of energy from one tick to the next, relative to the energy
+ * at the start; -1 (and a FAIL) on divergence. */
+static double advance_watching(const lab_ops *lab, lab_model *m, long ticks, const char *what)
 {
-	double e_prev = lab->energy(m), rise = 0;
+	double e_prev = lab->energy(m), e_ref = e_prev > 0 ? e_prev : 1e-30, rise = 0;
 	char *cause = NULL;
 
 	for (long k = 0; k < ticks; k++) {
@@ -175,7 +174,7 @@ static double free_closed(double I, double c, double k, double th0, double t)
 static void free_corner(const corner *c, int ideal)
 {
 	const lab_ops *lab = &lab_free;
-	double p[LAB_MAX_PARAMS], pull, e0, rise;
+	double p[LAB_MAX_PARAMS], pull, rise;
 	lab_model *m;
 	char what[160], mm[32];
 
@@ -192,8 +191,7 @@ static void free_corner(const corner *c, int ideal)
 		lab->destroy(m);
 		return;
 	}
-	e0 = lab->energy(m);
-	rise = advance_watching(lab, m, 6000, e0, what);
+	rise = advance_watching(lab, m, 6000, what);
 	if (rise >= 0)
 		check(rise <= 1e-5,
 		      "%s: no divergence over 6 s, and the energy never rises by more "
@@ -278,7 +276,7 @@ static void forced_fix(double *p)
 static void forced_corner(const corner *c, int ideal)
 {
 	const lab_ops *lab = &lab_forced;
-	double p[LAB_MAX_PARAMS], e0, rise;
+	double p[LAB_MAX_PARAMS], rise;
 	lab_model *m;
 	char what[160];
 
@@ -297,10 +295,7 @@ static void forced_corner(const corner *c, int ideal)
 		lab->destroy(m);
 		return;
 	}
-	e0 = lab->energy(m);
-	if (e0 <= 0)
-		e0 = 1e-30;
-	rise = advance_watching(lab, m, 5000, e0, what);
+	rise = advance_watching(lab, m, 5000, what);
 	if (rise >= 0)
 		check(rise <= 1e-5,
 		      "%s: runs 20 s without divergence; stopped, the bar's energy "
@@ -401,7 +396,7 @@ static void gear_fix(double *p)
 static void gear_corner(const corner *c, int ideal)
 {
 	const lab_ops *lab = &lab_gear;
-	double p[LAB_MAX_PARAMS], target, e0, rise, tau;
+	double p[LAB_MAX_PARAMS], target, rise, tau;
 	size_t vi = pindex(lab, "variac");
 	lab_model *m;
 	lab_view v;
@@ -447,10 +442,7 @@ static void gear_corner(const corner *c, int ideal)
 			  what, N);
 	}
 	act(lab, m, "stop", NULL);
-	e0 = lab->energy(m);
-	if (e0 <= 0)
-		e0 = 1e-30;
-	rise = advance_watching(lab, m, 60000, e0, what);
+	rise = advance_watching(lab, m, 60000, what);
 	if (rise >= 0)
 		check(rise <= 1e-9,
 		      "%s: up to %.0f V without divergence; stopped, the shaft's "
