@@ -1,6 +1,11 @@
 /*
  * cli/cli.h - the command-line front ends that need no screen: batch runs,
  * the line-mode shell, and the file commands (analyze, export, script).
+ *
+ * DESIGN
+ * cli/ is the top floor: main() and every subcommand (run, shell, the
+ * screen through tui.h, analyze, export, script). It may include every
+ * folder below it (engine/, labs/, saves/, tui/); nothing includes cli/.
  */
 #ifndef CLI_H
 #define CLI_H

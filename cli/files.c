@@ -12,7 +12,7 @@
 #include "../saves/export.h"
 #include "../saves/session_file.h"
 #include "cli.h"
-#include "output.h"
+#include "../tui/output.h"
 
 static eng_session *load(const char *path)
 {
@@ -20,7 +20,7 @@ static eng_session *load(const char *path)
 	eng_session *s = session_load(path, &cause);
 
 	if (!s) {
-		cli_error("benchtop: %s\n", cause);
+		out_error("benchtop: %s\n", cause);
 		free(cause);
 	}
 	return s;
@@ -51,14 +51,14 @@ int cli_analyze(int argc, char **argv)
 	sb_init(&out);
 	rc = s->lab->analyze(s, json, &out, &cause);
 	if (rc) {
-		cli_error("benchtop: %s: %s\n", path, cause);
+		out_error("benchtop: %s: %s\n", path, cause);
 		free(cause);
 	} else if (json) {
 		/* Already safe: the JSON writer escapes every string. */
 		fputs(out.s, stdout);
 		putchar('\n');
 	} else {
-		cli_print(stdout, out.s, out.len);
+		out_print(stdout, out.s, out.len);
 	}
 	sb_free(&out);
 	session_free(s);
@@ -91,9 +91,9 @@ int cli_export(int argc, char **argv)
 		return 1;
 	sb_init(&out);
 	rc = export_csv(s, dir, &out, &cause);
-	cli_print(stdout, out.s, out.len);
+	out_print(stdout, out.s, out.len);
 	if (rc) {
-		cli_error("benchtop: %s\n", cause);
+		out_error("benchtop: %s\n", cause);
 		free(cause);
 	}
 	sb_free(&out);
@@ -138,7 +138,7 @@ int cli_script(int argc, char **argv)
 			  s->log[i].cmd);
 	sb_printf(&out, "at %.3f\n", (double)s->tick / LAB_TICKS_PER_S);
 	if (isatty(STDOUT_FILENO))
-		cli_print(stdout, out.s, out.len);
+		out_print(stdout, out.s, out.len);
 	else
 		fwrite(out.s, 1, out.len, stdout);
 	sb_free(&out);

@@ -13,7 +13,7 @@
 #include "../saves/session_file.h"
 #include "../tui/tui.h"
 #include "cli.h"
-#include "output.h"
+#include "../tui/output.h"
 
 #ifndef BENCHTOP_VERSION
 #define BENCHTOP_VERSION "0"
@@ -64,7 +64,7 @@ static int screen_or_shell(const lab_ops *lab, const eng_session *resume, const 
 
 	if (tui_usable(&why))
 		return tui_main(lab, resume, path, opt);
-	cli_error("benchtop: %s; starting line mode (benchtop shell)\n", why);
+	out_error("benchtop: %s; starting line mode (benchtop shell)\n", why);
 	if (resume) {
 		fputs("benchtop: a saved session opens only on the screen; use benchtop analyze\n",
 		      stderr);
@@ -115,11 +115,11 @@ static int dispatch(int argc, char **argv)
 				lab = lab_find(argv[2]);
 				if (!lab || !lab->ready) {
 					if (lab)
-						cli_error("benchtop: the %s bench is coming, not "
+						out_error("benchtop: the %s bench is coming, not "
 							  "built yet\n",
 							  lab->id);
 					else
-						cli_error("benchtop: no bench called '%s'\n", argv[2]);
+						out_error("benchtop: no bench called '%s'\n", argv[2]);
 					return lab ? 1 : EXIT_USAGE;
 				}
 				k = 3;
@@ -135,7 +135,7 @@ static int dispatch(int argc, char **argv)
 				return usage();
 			s = session_load(argv[2], &cause);
 			if (!s) {
-				cli_error("benchtop: %s\n", cause);
+				out_error("benchtop: %s\n", cause);
 				free(cause);
 				return 1;
 			}
@@ -166,7 +166,7 @@ static int dispatch(int argc, char **argv)
 		} else if (!strcmp(argv[i], "--new")) {
 			opt.recover = -1;
 		} else if (argv[i][0] == '-') {
-			cli_error("benchtop: unknown option '%s'\n", argv[i]);
+			out_error("benchtop: unknown option '%s'\n", argv[i]);
 			return usage();
 		} else {
 			break;
@@ -178,7 +178,7 @@ static int dispatch(int argc, char **argv)
 		const lab_ops *lab = lab_find(argv[i]);
 
 		if (!lab) {
-			cli_error("benchtop: no bench called '%s' (benchtop list shows them)\n", argv[i]);
+			out_error("benchtop: no bench called '%s' (benchtop list shows them)\n", argv[i]);
 			return EXIT_USAGE;
 		}
 		if (!lab->ready) {
@@ -194,7 +194,7 @@ int main(int argc, char **argv)
 {
 	/* Every front end's output is checked at the very end, so that
 	 * `benchtop analyze lab.bts >/dev/full` does not report success. */
-	cli_guard_fds();
+	out_guard_fds();
 	bench_save_hook = session_save;
-	return cli_finish(dispatch(argc, argv));
+	return out_finish(dispatch(argc, argv));
 }

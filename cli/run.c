@@ -15,7 +15,7 @@
 #include "../engine/bench.h"
 #include "../saves/session_file.h"
 #include "cli.h"
-#include "output.h"
+#include "../tui/output.h"
 
 char *cli_slurp(const char *path, size_t *len, char **cause)
 {
@@ -86,7 +86,7 @@ int cli_run(int argc, char **argv)
 		return usage();
 	lab = lab_find(argv[0]);
 	if (!lab) {
-		cli_error("benchtop: no bench called '%s' (benchtop list shows them)\n", argv[0]);
+		out_error("benchtop: no bench called '%s' (benchtop list shows them)\n", argv[0]);
 		return EXIT_USAGE;
 	}
 	/* First pass: options that shape the bench. */
@@ -106,13 +106,13 @@ int cli_run(int argc, char **argv)
 			}
 			i++;
 		} else {
-			cli_error("benchtop: run: unknown option '%s'\n", argv[i]);
+			out_error("benchtop: run: unknown option '%s'\n", argv[i]);
 			return usage();
 		}
 	}
 	b = bench_new(lab, seed, &cause);
 	if (!b) {
-		cli_error("benchtop: %s\n", cause);
+		out_error("benchtop: %s\n", cause);
 		free(cause);
 		return 1;
 	}
@@ -132,7 +132,7 @@ int cli_run(int argc, char **argv)
 			if (strcmp(source, "-") == 0)
 				source = "stdin";
 			if (!text) {
-				cli_error("benchtop: %s\n", cause);
+				out_error("benchtop: %s\n", cause);
 				free(cause);
 				cause = NULL;
 				rc = 1;
@@ -143,12 +143,12 @@ int cli_run(int argc, char **argv)
 			continue;
 		}
 		rc = bench_run_text(b, source, text, len, 1, &out, &cause);
-		cli_print(stdout, out.s, out.len);
+		out_print(stdout, out.s, out.len);
 		sb_clear(&out);
 		free(text);
 		if (rc) {
 			fflush(stdout);
-			cli_error("%s\n", cause);
+			out_error("%s\n", cause);
 			free(cause);
 			cause = NULL;
 			rc = 1;
@@ -157,7 +157,7 @@ int cli_run(int argc, char **argv)
 	fflush(stdout);
 	if (outpath) {
 		if (session_save(b->sess, outpath, &cause)) {
-			cli_error("benchtop: %s\n", cause);
+			out_error("benchtop: %s\n", cause);
 			free(cause);
 			rc = 1;
 		}

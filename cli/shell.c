@@ -22,8 +22,8 @@
 #include "../saves/autosave.h"
 #include "../saves/session_file.h"
 #include "cli.h"
-#include "lineedit.h"
-#include "output.h"
+#include "../tui/lineedit.h"
+#include "../tui/output.h"
 
 /* A line and, in *len, its length: from a pipe it may hold a NUL byte,
  * which bench_run_text refuses rather than stop there unseen. */
@@ -73,9 +73,9 @@ static const lab_ops *ask_lab(int tty)
 			return lab;
 		}
 		if (lab)
-			cli_error("the %s bench is coming, not built yet\n", lab->id);
+			out_error("the %s bench is coming, not built yet\n", lab->id);
 		else
-			cli_error("no bench called '%s'\n", id);
+			out_error("no bench called '%s'\n", id);
 		free(id);
 		if (!tty)
 			return NULL;
@@ -91,12 +91,12 @@ static int autosave(const eng_bench *b, const autosave_slot *slot, const char *w
 
 	if (!slot->path) {
 		if (final)
-			cli_error("benchtop: the session was not autosaved: %s\n", why ? why : "?");
+			out_error("benchtop: the session was not autosaved: %s\n", why ? why : "?");
 		return -1;
 	}
 	if (session_save(b->sess, slot->path, &cause) == 0)
 		return 0;
-	cli_error("benchtop: %s%s\n", final ? "the last autosave failed: " : "autosave failed: ",
+	out_error("benchtop: %s%s\n", final ? "the last autosave failed: " : "autosave failed: ",
 		  cause ? cause : "?");
 	free(cause);
 	return -1;
@@ -110,12 +110,12 @@ static void start_autosave(const lab_ops *lab, autosave_slot *slot, char **why)
 	char *note = NULL, *cause = NULL, *aside;
 
 	if (autosave_claim(lab->id, slot, &note, why)) {
-		cli_error("benchtop: no autosave: %s\n", *why);
+		out_error("benchtop: no autosave: %s\n", *why);
 		return;
 	}
 	if (note) {
-		cli_puts(note);
-		cli_puts("\n");
+		out_puts(note);
+		out_puts("\n");
 		free(note);
 	}
 	if (access(slot->path, F_OK) != 0)
@@ -126,10 +126,10 @@ static void start_autosave(const lab_ops *lab, autosave_slot *slot, char **why)
 				      "reopens it)\n",
 				      lab->id, aside);
 
-		cli_puts(msg);
+		out_puts(msg);
 		free(msg);
 	} else {
-		cli_error("benchtop: %s\n", cause);
+		out_error("benchtop: %s\n", cause);
 	}
 	free(aside);
 	free(cause);
@@ -158,7 +158,7 @@ int cli_shell(const lab_ops *lab, int argc, char **argv)
 		return 1;
 	b = bench_new(lab, seed, &cause);
 	if (!b) {
-		cli_error("benchtop: %s\n", cause);
+		out_error("benchtop: %s\n", cause);
 		free(cause);
 		return 1;
 	}
@@ -180,7 +180,7 @@ int cli_shell(const lab_ops *lab, int argc, char **argv)
 		if (tty && *line)
 			add_history(line);
 		rc = bench_run_text(b, tty ? "shell" : "stdin", line, len, lineno, &out, &cause);
-		cli_print(stdout, out.s, out.len);
+		out_print(stdout, out.s, out.len);
 		fflush(stdout);
 		sb_clear(&out);
 		if (rc) {
@@ -189,7 +189,7 @@ int cli_shell(const lab_ops *lab, int argc, char **argv)
 
 			if (tty && strncmp(msg, "shell:", 6) == 0)
 				msg = strchr(msg + 6, ':') + 2;
-			cli_error("%s\n", msg);
+			out_error("%s\n", msg);
 			free(cause);
 			cause = NULL;
 			failed = 1;

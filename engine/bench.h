@@ -8,11 +8,21 @@
  * error, naming SOURCE:LINE. Time only moves in advance(): in batch and shell
  * modes `wait` calls it; in the TUI the engine thread calls it as the wall
  * clock goes, and `wait` holds back the statements after it.
+ *
+ * DESIGN
+ * engine/ is the ground floor, in two parts. The kit the models are built
+ * from: ode.h (the one stepping driver), noise.h, reading.h, util.h,
+ * text.h. The runner that drives any model through the lab interface
+ * (lab.h): bench.c and cmd.c (the command language), thread.c (real time),
+ * session.c (what a session holds). engine/ includes only engine/, the C
+ * library, pthreads and GSL; never labs/, saves/, tui/ or cli/. It knows no
+ * bench by name and opens no file: `save` goes through bench_save_hook,
+ * which a front end points at the file layer.
  */
 #ifndef ENG_BENCH_H
 #define ENG_BENCH_H
 
-#include "../labs/lab.h"
+#include "lab.h"
 #include "session.h"
 #include "util.h"
 

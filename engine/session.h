@@ -10,7 +10,7 @@
 
 #include <stddef.h>
 
-#include "../labs/lab.h"
+#include "lab.h"
 #include "reading.h"
 
 typedef struct eng_logent {

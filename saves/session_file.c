@@ -27,6 +27,7 @@
 #include <zlib.h>
 
 #include "../engine/bench.h"
+#include "../labs/lab.h"
 
 #define MAGIC "benchtop-session"
 /* The last line from format 1.1 on: "end-of-session crc32 HHHHHHHH". */

@@ -9,6 +9,14 @@
  * carrying the CRC-32 of all before it, and a file without it was cut
  * short; 1.0 files, which have none, still open. The reader takes in a log
  * only what bench_log_allowed allows, and times up to BENCH_MAX_S.
+ *
+ * DESIGN
+ * saves/ is the file layer: session files, autosave slots and their locks,
+ * CSV export. It sits above the benches (it finds a file's bench in
+ * labs/lab.h) and below the front ends. It may include engine/ and labs/,
+ * never tui/ or cli/; it writes only the files it is asked for, and reading
+ * one never acts outside the bench (a log holds only what
+ * bench_log_allowed lets in).
  */
 #ifndef SAVE_SESSION_FILE_H
 #define SAVE_SESSION_FILE_H

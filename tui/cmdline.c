@@ -18,7 +18,7 @@
 #include <readline/history.h>
 #include <readline/readline.h>
 
-#include "../cli/lineedit.h"
+#include "lineedit.h"
 #include "../engine/util.h"
 #include "screen.h"
 

@@ -2,7 +2,7 @@
  * tui/cmdline.h - the `:` command line on the bench screen: GNU readline's
  * callback interface fed with the keys curses reads, drawn on the bottom
  * row by curses. Tab completion and the history across runs are the line
- * shell's (cli/lineedit.h), so both front ends complete and remember alike.
+ * shell's (tui/lineedit.h), so both front ends complete and remember alike.
  */
 #ifndef TUI_CMDLINE_H
 #define TUI_CMDLINE_H

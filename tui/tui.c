@@ -18,7 +18,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "../cli/output.h"
+#include "output.h"
 #include "../engine/thread.h"
 #include "bench_view.h"
 #include "chooser.h"
@@ -375,7 +375,7 @@ int tui_main(const lab_ops *lab, const eng_session *resume, const char *resume_p
 
 	cmdline_setup();
 	if (screen_init(&cause)) {
-		cli_error("benchtop: %s\n", cause);
+		out_error("benchtop: %s\n", cause);
 		free(cause);
 		return 1;
 	}
@@ -390,7 +390,7 @@ int tui_main(const lab_ops *lab, const eng_session *resume, const char *resume_p
 	rc = bench_session(lab, resume, resume_path, opt, &cause);
 	screen_end();
 	if (cause) {
-		cli_error("benchtop: %s\n", cause);
+		out_error("benchtop: %s\n", cause);
 		free(cause);
 	}
 	return rc;

@@ -1,5 +1,12 @@
 /*
  * tui/tui.h - the ncurses front end: the lab chooser and the bench screen.
+ *
+ * DESIGN
+ * tui/ is what talks to a terminal: the screen (chooser, bench view,
+ * schematics, scopes, panes), the readline line editor that the screen's
+ * command line and the shell share (lineedit.h), and text made safe for a
+ * terminal (output.h). It may include engine/, labs/ and saves/; never
+ * cli/, which sits above it and starts it. Only tui/ draws.
  */
 #ifndef TUI_H
 #define TUI_H

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../../labs/lab.h"
 #include "../../engine/bench.h"
 #include "check.h"
 

@@ -12,6 +12,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "../labs/lab.h"
 #include "../saves/session_file.h"
 #include "bench_check.h"
 

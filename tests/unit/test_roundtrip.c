@@ -14,6 +14,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../labs/lab.h"
 #include "../saves/session_file.h"
 #include "bench_check.h"
 

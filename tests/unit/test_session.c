@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "../labs/lab.h"
 #include "../engine/reading.h"
 #include "../engine/session.h"
 #include "../saves/autosave.h"

@@ -1,4 +1,4 @@
-/* cli/output.c - see output.h. */
+/* tui/output.c - see output.h. */
 #include "output.h"
 
 #include <errno.h>
@@ -10,7 +10,7 @@
 
 #include "../engine/text.h"
 
-void cli_print(FILE *f, const char *s, size_t len)
+void out_print(FILE *f, const char *s, size_t len)
 {
 	strbuf b;
 
@@ -25,12 +25,12 @@ void cli_print(FILE *f, const char *s, size_t len)
 	sb_free(&b);
 }
 
-void cli_puts(const char *s)
+void out_puts(const char *s)
 {
-	cli_print(stdout, s, strlen(s));
+	out_print(stdout, s, strlen(s));
 }
 
-void cli_error(const char *fmt, ...)
+void out_error(const char *fmt, ...)
 {
 	va_list ap;
 	char *s;
@@ -38,11 +38,11 @@ void cli_error(const char *fmt, ...)
 	va_start(ap, fmt);
 	s = xvasprintf(fmt, ap);
 	va_end(ap);
-	cli_print(stderr, s, strlen(s));
+	out_print(stderr, s, strlen(s));
 	free(s);
 }
 
-void cli_guard_fds(void)
+void out_guard_fds(void)
 {
 	/* O_RDONLY for 1 and 2, so that writing to them fails as it would
 	 * have, and O_WRONLY for 0, so that reading it does. */
@@ -58,7 +58,7 @@ void cli_guard_fds(void)
 		}
 }
 
-int cli_finish(int rc)
+int out_finish(int rc)
 {
 	int lost = ferror(stdout), closed;
 

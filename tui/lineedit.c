@@ -1,4 +1,4 @@
-/* cli/lineedit.c - see lineedit.h. */
+/* tui/lineedit.c - see lineedit.h. */
 #include "lineedit.h"
 
 #include <stdio.h>

@@ -1,10 +1,10 @@
 /*
- * cli/lineedit.h - what the shell and the TUI command line share of GNU
+ * tui/lineedit.h - what the shell and the TUI command line share of GNU
  * readline: completion of commands, parameter names and choices for one
  * bench, and the history kept across runs in the data directory.
  */
-#ifndef CLI_LINEEDIT_H
-#define CLI_LINEEDIT_H
+#ifndef TUI_LINEEDIT_H
+#define TUI_LINEEDIT_H
 
 #include "../labs/lab.h"
 

@@ -1,0 +1,162 @@
+/*
+ * engine/lab.h - the one interface every bench implements, and the helpers
+ * every bench shares for its parameters and scopes (engine/lab.c).
+ *
+ * The interface belongs to the layer that runs models: the runner
+ * (bench.c, thread.c) drives any lab through this table and knows none of
+ * them by name; the benches in labs/ implement it from above.
+ *
+ * A bench is a const lab_ops table (see labs/free.c). It says what the
+ * apparatus has - parameters, actions, readouts, scopes, a lab sheet - and
+ * supplies the model behind it: create/destroy, set, act, advance, read,
+ * record, view and analyze. Labs never draw: the TUI, the line-mode shell and
+ * batch runs all go through this table, so every bench works in all three.
+ *
+ * Time is counted in ticks of LAB_DT (1 ms). The engine calls advance() with
+ * a number of ticks and applies commands between calls, so a result depends
+ * only on the commands, the tick at which each took effect, and the seed:
+ * never on how the engine chose to chop time into advance() calls. A model
+ * keeps that promise by integrating on a grid of its own (engine/ode.h) and
+ * by drawing random numbers only from its own seeded generator.
+ */
+#ifndef ENG_LAB_H
+#define ENG_LAB_H
+
+#include <stddef.h>
+
+#include "reading.h"
+#include "util.h"
+
+#define LAB_DT 0.001
+#define LAB_TICKS_PER_S 1000L
+
+enum lab_param_kind {
+	LAB_REAL,   /* a number in [min, max] */
+	LAB_SWITCH, /* 0 or 1 */
+	LAB_CHOICE  /* an index into choices; typed by name */
+};
+
+typedef struct lab_param {
+	const char *name;
+	const char *unit; /* "" when dimensionless */
+	double min, max, def;
+	enum lab_param_kind kind;
+	const char *const *choices; /* LAB_CHOICE only, NULL-terminated */
+	const char *help;
+} lab_param;
+
+typedef struct lab_action {
+	const char *name;
+	const char *usage; /* the arguments, "MM" or "on|off" */
+	int min_args, max_args;
+	const char *help;
+} lab_action;
+
+/* A digital readout or meter face. */
+typedef struct lab_readout {
+	const char *name;
+	const char *unit;
+	const char *format; /* printf format for the value, "%+.2f" */
+	const char *help;
+} lab_readout;
+
+/*
+ * A scope is any instrument that draws y against x: a drum of paper, a CRO,
+ * a chart recorder. The lab keeps it as bins of minimum and maximum so that a
+ * dense trace reads as the band a pen leaves on paper, at any screen width.
+ */
+#define LAB_SCOPE_BINS 320
+#define LAB_MAX_SCOPES 2
+typedef struct lab_scope {
+	const char *title;
+	const char *xunit, *yunit;
+	double xspan;      /* x covered by all the bins */
+	double ymin, ymax; /* full-scale of the display */
+	int y_up;          /* 1: larger y higher on the screen (a CRO); 0: lower (a
+			    * drum, where a pull-down is positive) */
+	size_t nbins;      /* <= LAB_SCOPE_BINS */
+	size_t head;       /* bin being written now; nbins when the pen is up */
+	unsigned char used[LAB_SCOPE_BINS];
+	float lo[LAB_SCOPE_BINS], hi[LAB_SCOPE_BINS];
+} lab_scope;
+
+#define LAB_MAX_PARAMS 24
+#define LAB_MAX_READOUTS 12
+#define LAB_MAX_ART 16
+
+/* Everything the screen needs of a model at one instant. */
+typedef struct lab_view {
+	double readouts[LAB_MAX_READOUTS];
+	size_t nscopes;
+	lab_scope scopes[LAB_MAX_SCOPES];
+	double art[LAB_MAX_ART]; /* the schematic's numbers: see the lab's header */
+	char status[160];        /* one line on what the bench is doing */
+} lab_view;
+
+typedef struct lab_model lab_model; /* each lab defines its own */
+struct eng_session;
+
+typedef struct lab_ops {
+	const char *id;
+	const char *title;
+	int ready; /* 0: listed in the chooser as coming, nothing else works */
+
+	const lab_param *params;
+	size_t nparams;
+	const lab_action *actions;
+	size_t nactions;
+	const lab_readout *readouts;
+	size_t nreadouts;
+	const char *sheet; /* the lab sheet: objective, procedure, analysis */
+
+	/* params holds nparams values, already in range. NULL on failure. */
+	lab_model *(*create)(const double *params, unsigned long seed);
+	void (*destroy)(lab_model *m);
+	/* A checked value for parameter i; the lab may still refuse it for the
+	 * state the bench is in (returns -1 and sets *cause). */
+	int (*set)(lab_model *m, size_t i, double value, char **cause);
+	/* Runs action i. Whatever it has to say goes to out. */
+	int (*act)(lab_model *m, size_t i, int argc, char **argv, strbuf *out, char **cause);
+	/* Integrates the model by ticks. -1 with *cause if the model diverged. */
+	int (*advance)(lab_model *m, long ticks, char **cause);
+	/* The value of parameter i now, where the lab itself changes one (an
+	 * oil sets the damper's coefficient). May be NULL. */
+	double (*get)(const lab_model *m, size_t i);
+	/* Nonzero while an action is still under way (a trim, a sweep); scripts
+	 * wait for it before their next command. May be NULL. */
+	int (*busy)(const lab_model *m);
+	/* What the bench has to say of its own accord since the last call - an
+	 * action that ended (a trim holding its speed, or giving up), a fuse
+	 * that blew - one line each, appended to out and then forgotten. The
+	 * engine asks after every command and every advance, so each front end
+	 * shows them as they happen. May be NULL. */
+	void (*notices)(lab_model *m, strbuf *out);
+	/* Fills a reading of every instrument now. */
+	int (*record)(lab_model *m, lab_reading *r, strbuf *out, char **cause);
+	void (*view)(const lab_model *m, lab_view *v);
+	/* The mechanical energy stored in what moves now, J: kinetic plus
+	 * the springs'. Without input it must never grow; the tests hold
+	 * every bench to that over the corners of its parameters. */
+	double (*energy)(const lab_model *m);
+	/* The analysis of a session's readings, as text or as one JSON object. */
+	int (*analyze)(const struct eng_session *s, int json, strbuf *out, char **cause);
+} lab_ops;
+
+/* Writes y at x (0 .. xspan) into the scope's bins, widening the bin's band,
+ * and moves the pen there. */
+void lab_scope_put(lab_scope *s, double x, double y);
+
+/* The choices of every LAB_SWITCH: "0" and "1". */
+extern const char *const lab_off_on[];
+
+/* Index of a parameter or action by name, -1 if none. */
+int lab_param_index(const lab_ops *lab, const char *name);
+int lab_action_index(const lab_ops *lab, const char *name);
+/* Checks and converts text for parameter i: a number in range, 0/1 for a
+ * switch, a choice by name. On error *cause names what would be accepted. */
+int lab_param_parse(const lab_param *p, const char *text, double *value, char **cause);
+/* Writes a value as the user types it ("tellus", "2000"), in the fewest
+ * digits that read back as exactly that value: the log spells values so. */
+void lab_param_format(const lab_param *p, double value, strbuf *out);
+
+#endif
