@@ -87,7 +87,11 @@ units: $(UNIT_BIN)
 run: all
 	./$(PROG)
 
-test: deps $(PROG) $(UNIT_BIN)
+# The test tools are checked after the build, not beside it: under -j2 a
+# `deps` prerequisite ran next to .deps-ok's and the two apt-gets fought
+# over dpkg's lock.
+test: $(PROG) $(UNIT_BIN)
+	@sh tests/deps.sh "$(DEB_BUILD)" "$(DEB_TEST)"
 	@sh tests/run-tests.sh "$(BUILD)" "$(PROG)"
 
 bench: all $(BUILD)/tests/bench_free
