@@ -2,7 +2,8 @@
  * labs/forced.c - the forced-vibration bench: the pinned bar and spring of
  * the free bench, shaken by an out-of-balance disc that a motor on the bar
  * turns at half its own speed, damped by an oil dashpot, and read through a
- * velocity pickup, an amplifier and a voltmeter (../shared/labs/forced.md).
+ * velocity pickup, an amplifier and a voltmeter. The physics, and where
+ * every number comes from: labs/forced.md.
  *
  * Model: I th'' + C th' + K a^2 th = mue dex W^2 cos(phi), phi' = W,
  * I = mbar L^2/3 + Mex dex^2, C = C_air + c dc^2, W the disc's angular

@@ -45,7 +45,8 @@ enum forced_oil { FORCED_OIL_NONE, FORCED_OIL_TELLUS, FORCED_OIL_VITREA };
 /* Voltmeter input: the pickup's velocity signal or its integral. */
 enum forced_mode { FORCED_MODE_VEL, FORCED_MODE_DISP };
 
-/* The rig's constants (../shared/labs/forced.md section 5). */
+/* The rig's constants; labs/forced.md, "Constants", says where each comes
+ * from. */
 #define FORCED_PICKUP_V_PER_MM_S 0.044 /* velocity pickup, V per mm/s */
 #define FORCED_DISP_V_PER_MM 0.100     /* DISP integrator, V per mm */
 #define FORCED_DASHPOT_KAPPA 236.0     /* m: c_d = kappa * viscosity */

@@ -1,6 +1,6 @@
 /*
  * labs/forced_analysis.c - what the lab manual asks of the forced-vibration
- * readings (../shared/labs/forced.md section 4), done as a careful student
+ * readings (labs/forced.md, "Analysis"), done as a careful student
  * does it on graph paper, with GSL in place of the French curve:
  *
  *  - the readings fall into curves, one per damper: the same oil and the

@@ -2,14 +2,16 @@
  * labs/forced_params.c - the forced-vibration bench's parameters and their
  * defaults: the one table to edit for a different rig.
  *
- * Defaults follow ../shared/labs/forced.md section 5: a 0.80 m, 2.0 kg bar;
- * a 3000 N/m spring at 0.70 m; a 4.0 kg exciter at 0.40 m carrying an
- * unbalance of 2.0e-4 kg m; dashpot at 0.50 m, pickup at 0.75 m. That puts
- * resonance at 37.1 rad/s: the disc at 354 rev/min, the motor at 709. Air
- * and pivot give nu = 0.015 (FORCED_C_AIR, wherever the dashpot is); the
- * empty dashpot's c is 0, and the oils add theirs at dc.
+ * A 0.80 m, 2.0 kg bar; a 3000 N/m spring at 0.70 m; a 4.0 kg exciter at
+ * 0.40 m carrying an unbalance of 2.0e-4 kg m; dashpot at 0.50 m, pickup at
+ * 0.75 m. That puts resonance at 37.1 rad/s: the disc at 354 rev/min, the
+ * motor at 709. Air and pivot give nu = 0.015 (FORCED_C_AIR, wherever the
+ * dashpot is); the empty dashpot's c is 0, and the oils add theirs at dc.
  * The bench opens as a technician leaves it: motor stopped, speed knob at
  * 100 rev/min, gain x1 and the voltmeter on its highest range.
+ * Where each default comes from: labs/forced.md, "Defaults"; change one
+ * here and there together (tests/cli/references.sh holds them to each
+ * other).
  */
 #include "forced.h"
 

@@ -1,5 +1,5 @@
-/* labs/forced_sheet.c - the lab sheet of the forced-vibration bench (after
- * ../shared/labs/forced.md sections 3 and 4, in our words). */
+/* labs/forced_sheet.c - the lab sheet of the forced-vibration bench: the
+ * student's version of labs/forced.md, "Procedure" and "Analysis". */
 #include "forced.h"
 
 const char forced_sheet[] =

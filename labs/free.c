@@ -1,7 +1,7 @@
 /*
  * labs/free.c - the free-vibration bench: a pinned bar on a spring, an added
  * mass, and a heated stylus writing the motion on a drum of teledeltos paper
- * (../shared/labs/free.md).
+ * (labs/free.md: the physics, and where every number comes from).
  *
  * Model: I th'' + c th' + Tf sgn(th') + K a^2 th = 0, with
  * I = mbar L^2/3 + M b^2 + mstylus L^2 + mspring a^2/3.

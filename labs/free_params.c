@@ -2,10 +2,12 @@
  * labs/free_params.c - the free-vibration bench's parameters and their
  * defaults: the one table to edit for a different rig.
  *
- * Defaults follow ../shared/labs/free.md section 5: a 0.75 m, 1.77 kg steel
- * bar, a 2000 N/m spring at 0.50 m, masses clamped at 0.60 m. The viscous
- * coefficient 0.22 N m s/rad gives nu = 0.008 with no added mass; the
- * Coulomb torque is the pivot's 0.010 plus the stylus drag's 0.015 N m.
+ * A 0.75 m, 1.77 kg steel bar, a 2000 N/m spring at 0.50 m, masses clamped
+ * at 0.60 m. The viscous coefficient 0.22 N m s/rad gives nu = 0.008 with
+ * no added mass; the Coulomb torque is the pivot's 0.010 plus the stylus
+ * drag's 0.015 N m. Where each default comes from:
+ * labs/free.md, "Defaults"; change one here and there together
+ * (tests/cli/references.sh holds them to each other).
  */
 #include "free.h"
 

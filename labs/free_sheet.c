@@ -1,6 +1,6 @@
 /* labs/free_sheet.c - the lab sheet of the free-vibration bench, shown by
- * `?` in the TUI and `help sheet` in line mode (after ../shared/labs/free.md,
- * sections 3 and 4, in our words). */
+ * `?` in the TUI and `help sheet` in line mode: the student's version of
+ * labs/free.md, "Procedure" and "Analysis". */
 #include "free.h"
 
 const char free_sheet[] =

@@ -1,7 +1,8 @@
 /*
  * labs/gear.c - the gear-train efficiency bench: a DC motor on a variac
  * drives, through coupling C1, a "four-square" loop of two gearboxes into
- * which a torque is locked at the split coupling C2 (../shared/labs/gear.md).
+ * which a torque is locked at the split coupling C2. The physics, and where
+ * every number comes from: labs/gear.md.
  *
  * The point of the rig: the locked torque T makes power T w circulate round
  * the loop - kilowatts - while the mains supplies only the losses, a couple
@@ -15,11 +16,12 @@
  * its no-load copper loss, so that W1 = L_M exactly; the gear loss is
  * churning (b0 + b1 N) sqrt(mu/mu_ref) plus two meshes of 1 - eta_mesh each.
  * The wattmeter reads V_a I, which with the loop loaded includes the extra
- * copper loss R_a (I^2 - I0^2) that W2 - W1 credits to the gears: kept, as
- * gear.md asks, for the discussion. Those losses are watts at working
- * speeds; below 400 rev/min the torque they make holds at its value there
- * (loss_torque), and the shaft comes to rest and stays, held by friction,
- * at an event of the integrator (gear_guard), as the free bench's bar does.
+ * copper loss R_a (I^2 - I0^2) that W2 - W1 credits to the gears: kept for
+ * the discussion (labs/gear.md, "Beyond the textbook"). Those losses are
+ * watts at working speeds; below 400 rev/min the torque they make holds at
+ * its value there (loss_torque), and the shaft comes to rest and stays, held
+ * by friction, at an event of the integrator (gear_guard), as the free
+ * bench's bar does.
  *
  * Beyond the textbook (ideal 0): the oil warms from cold with a 15 minute
  * time constant and the churning loss falls with its viscosity, so readings

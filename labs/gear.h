@@ -30,7 +30,8 @@ enum gear_param {
 extern const lab_param gear_params[GEAR_NPARAMS];
 extern const char gear_sheet[];
 
-/* The rig's constants (../shared/labs/gear.md section 5). */
+/* The rig's constants; labs/gear.md, "Constants", says where each comes
+ * from. */
 #define GEAR_G 9.81
 #define GEAR_A0 25.0      /* motor loss L_M = a0 + a1 N + a2 N^2, W */
 #define GEAR_A1 0.03      /* W per rev/min */

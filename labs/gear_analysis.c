@@ -1,6 +1,6 @@
 /*
  * labs/gear_analysis.c - what the lab manual asks of the gear-train
- * readings (../shared/labs/gear.md sections 2-4), done as the student does
+ * readings (labs/gear.md, "Model" and "Analysis"), done as the student does
  * it with the wattmeter's readings and a slide rule:
  *
  *  - the motor alone (C1 open, motor running): W1 = L_M at each speed N.

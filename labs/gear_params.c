@@ -2,11 +2,13 @@
  * labs/gear_params.c - the gear-train bench's parameters and their
  * defaults: the one table to edit for a different rig.
  *
- * After ../shared/labs/gear.md section 5: a DC motor of k_phi 0.95 V s/rad
- * and 4 ohm armature on a 0-250 V variac, a 0.50 m torque rod, loop inertia
- * 0.05 kg m^2, SAE 90 oil starting cold at 20 degC. The bench opens as a
- * technician leaves it: variac at zero, motor stopped, C1 open, no torque.
- * The motor and gear loss coefficients are in labs/gear.h.
+ * A DC motor of k_phi 0.95 V s/rad and 4 ohm armature on a 0-250 V variac,
+ * a 0.50 m torque rod, loop inertia 0.05 kg m^2, SAE 90 oil starting cold
+ * at 20 degC. The bench opens as a technician leaves it: variac at zero,
+ * motor stopped, C1 open, no torque. The motor and gear loss coefficients
+ * are in labs/gear.h. Where each default comes from:
+ * labs/gear.md, "Defaults"; change one here and there together
+ * (tests/cli/references.sh holds them to each other).
  */
 #include "gear.h"
 

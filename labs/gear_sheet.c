@@ -1,5 +1,5 @@
-/* labs/gear_sheet.c - the lab sheet of the gear-train bench (after
- * ../shared/labs/gear.md sections 3 and 4, in our words). */
+/* labs/gear_sheet.c - the lab sheet of the gear-train bench: the student's
+ * version of labs/gear.md, "Procedure" and "Analysis". */
 #include "gear.h"
 
 const char gear_sheet[] =

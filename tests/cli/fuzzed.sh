@@ -43,7 +43,7 @@ done
 
 # gear: a 1.25 ms motor (J 0.01, Ra 0.5, kphi 2). Alone and settled, the
 # wattmeter reads the motor's loss a0 + a1 N + a2 N^2 = 25 + 0.03 N +
-# 1.5e-5 N^2 W (gear.md) at the tachometer's N.
+# 1.5e-5 N^2 W (labs/gear.md, "Constants") at the tachometer's N.
 $B run gear -e 'set ideal 1; set J 0.01; set Ra 0.5; set kphi 2; start; trim 640; wait 5; record' \
 	-o gear.bts >gear.out 2>&1
 ok "gear, a 1.25 ms motor: the wattmeter reads the motor's loss at its speed" \

@@ -323,7 +323,7 @@ static void forced_closed_corner(const corner *c)
 	    p[FORCED_MEX] * p[FORCED_DEX] * p[FORCED_DEX];
 	k = p[FORCED_K] * p[FORCED_A] * p[FORCED_A];
 	/* air and pivot: 4.75 N s/m at the dashpot's default 0.5 m, wherever
-	 * the dashpot sits (forced.md); the dashpot's own c at dc */
+	 * the dashpot sits (labs/forced.md, "Model"); the dashpot's own c at dc */
 	C = 4.75 * 0.5 * 0.5 + p[FORCED_C] * p[FORCED_DC] * p[FORCED_DC];
 	W = 2 * M_PI * p[FORCED_SPEED] / 2 / 60;
 	F = p[FORCED_MUE] * p[FORCED_DEX] * W * W;
@@ -391,7 +391,7 @@ static void gear_fix(double *p)
 }
 
 /* The motor alone on the variac, ideal: once settled, the wattmeter reads
- * the motor's no-load loss a0 + a1 N + a2 N^2 (gear.md) at the speed the
+ * the motor's no-load loss a0 + a1 N + a2 N^2 (labs/gear.md) at the speed the
  * tachometer shows; stopped, the shaft's energy only falls. */
 static void gear_corner(const corner *c, int ideal)
 {

@@ -1,7 +1,7 @@
 /*
  * tests/unit/test_forced_analysis.c - labs/forced_analysis.c on sessions
  * built by hand from the closed-form steady state of a rotating unbalance
- * on the default rig (labs/forced_params.c, ../shared/labs/forced.md):
+ * on the default rig (labs/forced_params.c; labs/forced.md, "Model"):
  *
  *   I = mbar L^2/3 + Mex dex^2,  p = sqrt(K a^2 / I),
  *   nu = (C_air + c dc^2) / (2 I p), C_air the air and pivot's 4.75 0.5^2

@@ -12,7 +12,7 @@
  *    a reading taken the moment trim returns is the one taken 10 s later;
  *  - the end of a trim is announced.
  *
- * The rig's loss coefficients are gear.md's (labs/gear.h); I0 is the
+ * The rig's loss coefficients are labs/gear.md's (labs/gear.h); I0 is the
  * no-load current of V_a I0 = L_M, V_a = k_phi w + R_a I0, solved here.
  */
 #include <gsl/gsl_errno.h>
@@ -31,7 +31,7 @@ typedef struct rig {
 	double oil;                 /* degC */
 } rig;
 
-/* The loss torque of gear.md's losses at speed w >= W_COULOMB, N m. */
+/* The loss torque of labs/gear.md's losses at speed w >= W_COULOMB, N m. */
 static double loss_torque_at(const rig *r, double w)
 {
 	double N = w * RPM, L = GEAR_A0 + GEAR_A1 * N + GEAR_A2 * N * N;
