@@ -27,7 +27,7 @@ const char forced_sheet[] =
 	"PROCEDURE\n"
 	"1. With no oil (set oil none), start the motor at 100 rev/min:\n"
 	"   set speed 100   start   then choose gain and range so the pointer\n"
-	"   reads in the upper part of the scale:   set gain 100   set range 0.01\n"
+	"   reads in the upper part of the scale:   set gain 100   set range 0.03\n"
 	"2. The pointer is unsteady: wait for the bar to settle after every change\n"
 	"   (several seconds: wait 10), then record. record takes the average of\n"
 	"   where the pointer dwells.\n"
