@@ -4,13 +4,15 @@
 #   make run      build and open the lab
 #   make test     build and run every test; ends with "N passed, N failed"
 #   make bench    speed, start-up and memory figures
-#   make install  PREFIX=/usr/local DESTDIR= : the program and its man pages
+#   make install  PREFIX=/usr/local DESTDIR= : the program, its man pages and
+#                 the benches' physics references (labs/*.md) in DOCDIR
 #   SAN=1         build with -fsanitize=address,undefined
 #   TSAN=1        build with -fsanitize=thread
 
 PREFIX  ?= /usr/local
 BINDIR  ?= $(PREFIX)/bin
 MANDIR  ?= $(PREFIX)/share/man
+DOCDIR  ?= $(PREFIX)/share/doc/benchtop
 VERSION := 0.1.0
 
 CC      ?= cc
@@ -45,6 +47,8 @@ CORE_O  := $(CORE:%.c=$(BUILD)/%.o)
 APP_O   := $(CORE_O) $(TUI:%.c=$(BUILD)/%.o) $(CLI:%.c=$(BUILD)/%.o)
 UNIT    := $(wildcard tests/unit/test_*.c)
 UNIT_BIN := $(UNIT:tests/unit/%.c=$(BUILD)/tests/%)
+# Each bench's physics and procedure reference, beside its code.
+REFS    := $(wildcard labs/*.md)
 
 PROG    := benchtop
 ifneq ($(BUILD),build)
@@ -98,14 +102,18 @@ $(BUILD)/tests/bench_free: tests/bench/bench_free.c $(CORE_O)
 	$(Q)$(CC) $(ALL_CFLAGS) -Itests -o $@ $< $(CORE_O) $(LIBS)
 
 install: all
-	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5
+	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5 \
+	  $(DESTDIR)$(DOCDIR)
 	install -m 755 $(PROG) $(DESTDIR)$(BINDIR)/benchtop
 	install -m 644 man/benchtop.1 $(DESTDIR)$(MANDIR)/man1/benchtop.1
 	install -m 644 man/benchtop-session.5 $(DESTDIR)$(MANDIR)/man5/benchtop-session.5
+	install -m 644 $(REFS) $(DESTDIR)$(DOCDIR)
 
 uninstall:
 	rm -f $(DESTDIR)$(BINDIR)/benchtop $(DESTDIR)$(MANDIR)/man1/benchtop.1 \
-	      $(DESTDIR)$(MANDIR)/man5/benchtop-session.5
+	      $(DESTDIR)$(MANDIR)/man5/benchtop-session.5 \
+	      $(addprefix $(DESTDIR)$(DOCDIR)/,$(notdir $(REFS)))
+	rmdir $(DESTDIR)$(DOCDIR) 2>/dev/null || true
 
 lint:
 	cppcheck --quiet --enable=warning,performance,portability --std=c11 \
