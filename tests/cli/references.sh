@@ -35,6 +35,7 @@ while IFS= read -r line; do
 	where=${line%%:labs/*}
 	cite=labs/${line#*:labs/}
 	md=${cite%%.md*}.md
+	case $md in labs/NAME.md | labs/ID.md) continue ;; esac # README's placeholders
 	if [ ! -f "$md" ]; then
 		echo "$where: $md does not exist" >>"$T/bad-cites"
 		continue
