@@ -51,7 +51,11 @@ static const struct {
 	{ "speed", "X", "time scale, 0.1 to 10 (live screen only)" },
 };
 
-eng_bench *bench_new(const lab_ops *lab, unsigned long seed, char **cause)
+/* A bench for lab on a fresh session that starts from initial (the lab's
+ * defaults when NULL) and seed. The model is made before anything is
+ * kept, so a lab that cannot make it leaves nothing behind. */
+static eng_bench *bench_make(const lab_ops *lab, unsigned long seed, const double *initial,
+			     char **cause)
 {
 	eng_bench *b;
 
@@ -62,15 +66,23 @@ eng_bench *bench_new(const lab_ops *lab, unsigned long seed, char **cause)
 	b = xcalloc(1, sizeof *b);
 	b->lab = lab;
 	b->sess = session_new(lab, seed);
+	if (initial)
+		memcpy(b->sess->initial, initial, sizeof b->sess->initial);
 	memcpy(b->params, b->sess->initial, sizeof b->params);
 	b->model = lab->create(b->params, seed);
 	if (!b->model) {
-		*cause = xasprintf("the %s bench could not be set up", lab->id);
+		*cause = xasprintf("the %s bench could not be set up%s", lab->id,
+				   initial ? " with the parameters and seed it starts from" : "");
 		session_free(b->sess);
 		free(b);
 		return NULL;
 	}
 	return b;
+}
+
+eng_bench *bench_new(const lab_ops *lab, unsigned long seed, char **cause)
+{
+	return bench_make(lab, seed, NULL, cause);
 }
 
 void bench_free(eng_bench *b)
@@ -188,14 +200,10 @@ eng_bench *bench_from_session(const eng_session *s, char **cause)
 				   (double)s->tick / LAB_TICKS_PER_S, BENCH_MAX_S);
 		return NULL;
 	}
-	b = bench_new(s->lab, s->seed, cause);
+	/* Rebuild from the initial parameters, then replay the log. */
+	b = bench_make(s->lab, s->seed, s->initial, cause);
 	if (!b)
 		return NULL;
-	/* Rebuild from the initial parameters, then replay the log. */
-	b->lab->destroy(b->model);
-	memcpy(b->sess->initial, s->initial, sizeof s->initial);
-	memcpy(b->params, s->initial, sizeof b->params);
-	b->model = b->lab->create(b->params, s->seed);
 	sb_init(&out);
 	b->replaying = 1;
 	for (size_t i = 0; i < s->nlog; i++) {
@@ -342,12 +350,16 @@ static int wait_ticks(eng_bench *b, double seconds, const char *what, char **cau
 	return bench_advance(b, ticks, cause);
 }
 
-/* Scripts wait for an action that takes time (a trim, a sweep) to end. */
+/* Scripts wait for an action that takes time (a trim, a sweep) to end. A
+ * replay does not: every front end holds the statements after an action
+ * until it ends, so the log's next entry is no earlier than that anyway,
+ * and a session saved while the action was under way (the screen's
+ * autosave, mid-trim) ends before it ends. */
 static int wait_busy(eng_bench *b, char **cause)
 {
 	long waited = 0;
 
-	if (b->clock != BENCH_VIRTUAL || !b->lab->busy)
+	if (b->clock != BENCH_VIRTUAL || b->replaying || !b->lab->busy)
 		return 0;
 	while (b->lab->busy(b->model)) {
 		if (waited >= BUSY_LIMIT_S * LAB_TICKS_PER_S) {
@@ -430,6 +442,7 @@ static int do_record(eng_bench *b, int n, char **w, strbuf *out, char **cause)
 static int do_seed(eng_bench *b, int n, char **w, strbuf *out, char **cause)
 {
 	unsigned long v;
+	lab_model *m;
 
 	if (nargs(n, 1, 1, "seed", "N", cause))
 		return -1;
@@ -442,9 +455,16 @@ static int do_seed(eng_bench *b, int n, char **w, strbuf *out, char **cause)
 		*cause = xstrdup("seed must come before anything else happens on the bench");
 		return -1;
 	}
+	/* The new model first: one the lab cannot make leaves the old one. */
+	m = b->lab->create(b->params, v);
+	if (!m) {
+		*cause = xasprintf("the %s bench could not be set up with seed %lu: the seed stays %lu",
+				   b->lab->id, v, b->sess->seed);
+		return -1;
+	}
 	b->lab->destroy(b->model);
+	b->model = m;
 	b->sess->seed = v;
-	b->model = b->lab->create(b->params, b->sess->seed);
 	sb_printf(out, "seed %lu\n", v);
 	return 0;
 }
@@ -475,9 +495,56 @@ static int do_set(eng_bench *b, int n, char **w, strbuf *out, char **cause)
 	return 0;
 }
 
+/* Puts the bench back as it was before the action logged as entry nlog at
+ * tick, which ran on and then failed: the model is rebuilt from the
+ * session without it (a model that has run on has no other way back), and
+ * the entry and the time since go. If even that fails, the action stays
+ * logged, as the model still has it, and *cause says so. */
+static void undo_action(eng_bench *b, size_t nlog, long tick, int saved, char **cause)
+{
+	eng_session upto = *b->sess;
+	eng_bench *nb;
+	lab_model *m;
+	char *err = NULL;
+
+	upto.nlog = nlog;
+	upto.tick = tick;
+	nb = bench_from_session(&upto, &err);
+	if (!nb) {
+		char *was = *cause;
+
+		*cause = xasprintf("%s; the bench could not be put back as it was before (%s), so "
+				   "'%s' stays in the log",
+				   was, err ? err : "?", b->sess->log[nlog].cmd);
+		free(was);
+		free(err);
+		return;
+	}
+	m = b->model;
+	b->model = nb->model;
+	nb->model = m;
+	memcpy(b->params, nb->params, sizeof b->params);
+	bench_free(nb);
+	{
+		char *was = *cause;
+
+		*cause = xasprintf("%s: the bench is back as it was before '%s'", was,
+				   b->sess->log[nlog].cmd);
+		free(was);
+	}
+	for (size_t i = nlog; i < b->sess->nlog; i++)
+		free(b->sess->log[i].cmd);
+	b->sess->nlog = nlog;
+	b->sess->tick = tick;
+	b->saved = saved;
+}
+
 static int do_action(eng_bench *b, int a, int n, char **w, strbuf *out, char **cause)
 {
 	const lab_action *act = &b->lab->actions[a];
+	size_t nlog = b->sess->nlog;
+	long tick = b->sess->tick;
+	int saved = b->saved;
 	strbuf said;
 
 	if (nargs(n, act->min_args, act->max_args, act->name, act->usage, cause))
@@ -492,7 +559,11 @@ static int do_action(eng_bench *b, int a, int n, char **w, strbuf *out, char **c
 	if (said.len)
 		sb_printf(out, "%s\n", said.s);
 	sb_free(&said);
-	return wait_busy(b, cause);
+	if (wait_busy(b, cause)) {
+		undo_action(b, nlog, tick, saved, cause);
+		return -1;
+	}
+	return 0;
 }
 
 /* What every statement must be before it runs: printable words, and short
