@@ -27,6 +27,7 @@ static const char usage_text[] =
 	"       benchtop analyze FILE [--json]\n"
 	"       benchtop export FILE [-d DIR]\n"
 	"       benchtop script FILE\n"
+	"       benchtop commands [LAB]\n"
 	"       benchtop list | --help | --version\n";
 
 static void help(void)
@@ -43,6 +44,7 @@ static void help(void)
 	      "  analyze FILE     print the analysis of a saved session\n"
 	      "  export FILE      write its readings and traces as CSV\n"
 	      "  script FILE      print its command log as a script for run\n"
+	      "  commands [LAB]   the command language's commands (and LAB's actions)\n"
 	      "  --fps N          screen frames a second (1 to 60, default 20)\n"
 	      "  --seed N         seed the bench's random imperfections\n"
 	      "  --recover/--new  take or set aside an autosaved session without asking\n"
@@ -97,6 +99,21 @@ static int dispatch(int argc, char **argv)
 			for (size_t k = 0; k < lab_count; k++)
 				printf("%s\t%s%s\n", lab_all[k]->id, lab_all[k]->title,
 				       lab_all[k]->ready ? "" : " (coming)");
+			return 0;
+		}
+		if (!strcmp(cmd, "commands")) {
+			const lab_ops *lab = argc == 3 ? lab_find(argv[2]) : NULL;
+			strbuf out;
+
+			if (argc > 3 || (argc == 3 && !lab)) {
+				if (argc == 3)
+					out_error("benchtop: no bench called '%s'\n", argv[2]);
+				return usage();
+			}
+			sb_init(&out);
+			bench_list_commands(lab, &out);
+			out_puts(out.s);
+			sb_free(&out);
 			return 0;
 		}
 		if (!strcmp(cmd, "run"))

@@ -6,6 +6,8 @@
  * effect, in a canonical spelling, so that replaying the log from the
  * session's initial parameters and seed rebuilds the same bench. Commands
  * that only look (get, params, readings, analyze, help, save) are not logged.
+ * Which is which, and everything else about a command, is its entry in
+ * bench_cmds[] (bench.h).
  */
 #include "bench.h"
 
@@ -26,30 +28,6 @@ int (*bench_save_hook)(const eng_session *s, const char *path, char **cause);
 #define REPLAY_CHUNK (10 * LAB_TICKS_PER_S)
 
 void (*bench_replay_progress)(long tick, long total);
-
-const char *const bench_commands[] = { "set", "get", "params", "wait", "at", "record", "readings",
-				       "save", "analyze", "help", "quit", "seed", "pause",
-				       "resume", "speed", NULL };
-
-static const struct {
-	const char *name, *usage, *help;
-} cmd_help[] = {
-	{ "set", "NAME VALUE", "change a parameter (params lists them)" },
-	{ "get", "NAME", "show a parameter's value" },
-	{ "params", "", "list the parameters: name, value, unit, range, help" },
-	{ "wait", "SECONDS", "let simulated time run on" },
-	{ "at", "SECONDS", "wait until simulated time SECONDS" },
-	{ "record", "[LABEL]", "take a reading of every instrument now" },
-	{ "readings", "", "list the readings taken so far" },
-	{ "save", "FILE", "write the whole session to FILE" },
-	{ "analyze", "[--json]", "the analysis of the readings" },
-	{ "help", "[COMMAND|PARAM|sheet]", "this list, or more on one thing" },
-	{ "quit", "", "leave (the TUI autosaves first)" },
-	{ "seed", "N", "seed the random imperfections (before anything else)" },
-	{ "pause", "", "stop the clock (live screen only)" },
-	{ "resume", "", "start the clock again (live screen only)" },
-	{ "speed", "X", "time scale, 0.1 to 10 (live screen only)" },
-};
 
 /* A bench for lab on a fresh session that starts from initial (the lab's
  * defaults when NULL) and seed. The model is made before anything is
@@ -103,16 +81,24 @@ static void refresh_params(eng_bench *b)
 			b->params[i] = b->lab->get(b->model, i);
 }
 
-int bench_advance(eng_bench *b, long ticks, char **cause)
+/* 0 when the session has room for ticks more of simulated time. */
+static int room_for(const eng_bench *b, long ticks, char **cause)
 {
-	if (ticks <= 0)
-		return 0;
 	if (ticks > BENCH_MAX_TICKS - b->sess->tick) {
 		*cause = xasprintf("a session holds at most %ld s (a day) of simulated time, and "
 				   "this one is at t=%.3f s: save it and start a new one",
 				   BENCH_MAX_S, (double)b->sess->tick / LAB_TICKS_PER_S);
 		return -1;
 	}
+	return 0;
+}
+
+int bench_advance(eng_bench *b, long ticks, char **cause)
+{
+	if (ticks <= 0)
+		return 0;
+	if (room_for(b, ticks, cause))
+		return -1;
 	if (b->lab->advance(b->model, ticks, cause))
 		return -1;
 	b->sess->tick += ticks;
@@ -120,10 +106,6 @@ int bench_advance(eng_bench *b, long ticks, char **cause)
 	refresh_params(b);
 	return 0;
 }
-
-static const char *const not_logged[] = { "get",  "params", "wait",   "at",     "readings",
-					 "save", "analyze", "analyse", "help", "quit",
-					 "exit", "seed",   "pause",  "resume", "speed", NULL };
 
 int bench_log_allowed(const lab_ops *lab, const char *cmd, char **cause)
 {
@@ -146,24 +128,24 @@ int bench_log_allowed(const lab_ops *lab, const char *cmd, char **cause)
 		return -1;
 	}
 	if (n > 0) {
-		ok = strcmp(w[0], "set") == 0 || strcmp(w[0], "record") == 0;
-		if (!ok && lab_action_index(lab, w[0]) >= 0) {
-			ok = 1;
-			/* bench_exec takes these before any action. */
-			for (size_t i = 0; not_logged[i]; i++)
-				ok &= strcmp(w[0], not_logged[i]) != 0;
-		}
+		const bench_cmd *c = bench_cmd_find(w[0]);
+
+		/* bench_exec takes the table's commands before any action. */
+		ok = c ? (c->flags & BENCH_CMD_LOGGED) != 0 : lab_action_index(lab, w[0]) >= 0;
 	}
 	if (!ok) {
-		strbuf acts;
+		strbuf what;
 
-		sb_init(&acts);
+		sb_init(&what);
+		for (size_t i = 0; i < bench_ncmds; i++)
+			if (bench_cmds[i].flags & BENCH_CMD_LOGGED)
+				sb_printf(&what, "%s%s", what.len ? ", " : "", bench_cmds[i].name);
 		for (size_t i = 0; i < lab->nactions; i++)
-			sb_printf(&acts, ", %s", lab->actions[i].name);
+			sb_printf(&what, ", %s", lab->actions[i].name);
 		*cause = xasprintf("'%.40s' cannot be in a command log, which holds only what "
-				   "changes the bench: set, record%s",
-				   n > 0 ? w[0] : "", acts.s);
-		sb_free(&acts);
+				   "changes the bench: %s",
+				   n > 0 ? w[0] : "", what.s);
+		sb_free(&what);
 	}
 	cmd_free_words(n, w);
 	return ok ? 0 : -1;
@@ -267,12 +249,19 @@ static void log_words(eng_bench *b, int n, char **w)
 	b->saved = 0;
 }
 
-static int nargs(int n, int lo, int hi, const char *cmd, const char *usage, char **cause)
+/* The one message for words a command does not take, the table's and the
+ * benches' actions alike: what it takes and what it does. */
+static int usage_error(const char *name, const char *usage, const char *help, char **cause)
 {
-	if (n - 1 < lo || n - 1 > hi) {
-		*cause = xasprintf("usage: %s%s%s", cmd, *usage ? " " : "", usage);
-		return -1;
-	}
+	*cause = xasprintf("usage: %s%s%s - %s", name, *usage ? " " : "", usage, help);
+	return -1;
+}
+
+static int arg_count(int n, char **w, const char *usage, int lo, int hi, const char *help,
+		     char **cause)
+{
+	if (n - 1 < lo || (hi != BENCH_ANY_ARGS && n - 1 > hi))
+		return usage_error(w[0], usage, help, cause);
 	return 0;
 }
 
@@ -402,9 +391,12 @@ static void show_readings(eng_bench *b, strbuf *out)
 	}
 }
 
-static int do_record(eng_bench *b, int n, char **w, strbuf *out, char **cause)
+static int cmd_record(const bench_call *c)
 {
-	strbuf label, said;
+	eng_bench *b = c->b;
+	int n = c->argc;
+	char **w = c->argv, **cause = c->cause;
+	strbuf label, said, *out = c->out;
 	lab_reading *r;
 
 	sb_init(&label);
@@ -439,13 +431,13 @@ static int do_record(eng_bench *b, int n, char **w, strbuf *out, char **cause)
 	return 0;
 }
 
-static int do_seed(eng_bench *b, int n, char **w, strbuf *out, char **cause)
+static int cmd_seed(const bench_call *c)
 {
+	eng_bench *b = c->b;
+	char **w = c->argv, **cause = c->cause;
 	unsigned long v;
 	lab_model *m;
 
-	if (nargs(n, 1, 1, "seed", "N", cause))
-		return -1;
 	if (parse_seed(w[1], &v)) {
 		*cause = xasprintf("seed takes a whole number from 0 to %ld, not '%.40s'",
 				   ENG_SEED_MAX, w[1]);
@@ -465,17 +457,19 @@ static int do_seed(eng_bench *b, int n, char **w, strbuf *out, char **cause)
 	b->lab->destroy(b->model);
 	b->model = m;
 	b->sess->seed = v;
-	sb_printf(out, "seed %lu\n", v);
+	sb_printf(c->out, "seed %lu\n", v);
 	return 0;
 }
 
-static int do_set(eng_bench *b, int n, char **w, strbuf *out, char **cause)
+static int cmd_set(const bench_call *c)
 {
+	eng_bench *b = c->b;
+	char **w = c->argv, **cause = c->cause;
 	double v;
 	int i;
 	strbuf canon;
 
-	if (nargs(n, 2, 2, "set", "NAME VALUE", cause) || (i = find_param(b, w[1], cause)) < 0)
+	if ((i = find_param(b, w[1], cause)) < 0)
 		return -1;
 	if (lab_param_parse(&b->lab->params[i], w[2], &v, cause))
 		return -1;
@@ -491,7 +485,7 @@ static int do_set(eng_bench *b, int n, char **w, strbuf *out, char **cause)
 		log_words(b, 3, lw);
 	}
 	sb_free(&canon);
-	show_param(b, i, out);
+	show_param(b, i, c->out);
 	return 0;
 }
 
@@ -547,7 +541,7 @@ static int do_action(eng_bench *b, int a, int n, char **w, strbuf *out, char **c
 	int saved = b->saved;
 	strbuf said;
 
-	if (nargs(n, act->min_args, act->max_args, act->name, act->usage, cause))
+	if (arg_count(n, w, act->usage, act->min_args, act->max_args, act->help, cause))
 		return -1;
 	sb_init(&said);
 	if (b->lab->act(b->model, (size_t)a, n - 1, w + 1, &said, cause)) {
@@ -568,7 +562,7 @@ static int do_action(eng_bench *b, int a, int n, char **w, strbuf *out, char **c
 
 /* What every statement must be before it runs: printable words, and short
  * enough as the log spells them (record's label is held to its own limit
- * in do_record) that the session file takes them back. */
+ * in cmd_record) that the session file takes them back. */
 static int check_words(int n, char **w, char **cause)
 {
 	strbuf canon;
@@ -605,11 +599,221 @@ void bench_notices(eng_bench *b, strbuf *out)
 		b->lab->notices(b->model, out);
 }
 
+static int cmd_get(const bench_call *c)
+{
+	int i = find_param(c->b, c->argv[1], c->cause);
+
+	if (i < 0)
+		return -1;
+	show_param(c->b, i, c->out);
+	return 0;
+}
+
+static int cmd_params(const bench_call *c)
+{
+	show_params(c->b, c->out);
+	return 0;
+}
+
+/* wait SECONDS and at SECONDS: the one reading of the number, and the same
+ * checks on the screen (which holds the statements after it) as in a
+ * script (which moves the clock there and then). */
+static int wait_or_at(const bench_call *c, int at)
+{
+	eng_bench *b = c->b;
+	double v;
+
+	if (parse_double(c->argv[1], &v)) {
+		*c->cause = xasprintf("%s takes a number of seconds, not '%.40s'", c->argv[0],
+				      c->argv[1]);
+		return -1;
+	}
+	if (at && lround(v * LAB_TICKS_PER_S) < b->sess->tick) {
+		*c->cause = xasprintf("it is already t=%.3f s, past %s",
+				      (double)b->sess->tick / LAB_TICKS_PER_S, c->argv[1]);
+		return -1;
+	}
+	return wait_ticks(b, at ? v - (double)b->sess->tick / LAB_TICKS_PER_S : v, c->argv[0],
+			  c->cause);
+}
+
+static int cmd_wait(const bench_call *c)
+{
+	return wait_or_at(c, 0);
+}
+
+static int cmd_at(const bench_call *c)
+{
+	return wait_or_at(c, 1);
+}
+
+static int cmd_readings(const bench_call *c)
+{
+	show_readings(c->b, c->out);
+	return 0;
+}
+
+static int cmd_save(const bench_call *c)
+{
+	eng_bench *b = c->b;
+
+	if (!bench_save_hook) {
+		*c->cause = xstrdup("save is not available here");
+		return -1;
+	}
+	if (bench_save_hook(b->sess, c->argv[1], c->cause))
+		return -1;
+	sb_printf(c->out, "saved %s\n", c->argv[1]);
+	free(b->last_save);
+	b->last_save = xstrdup(c->argv[1]);
+	b->saved = 1;
+	return 0;
+}
+
+static int cmd_analyze(const bench_call *c)
+{
+	int json = c->argc == 2;
+
+	if (json && strcmp(c->argv[1], "--json") != 0)
+		return usage_error(c->argv[0], c->cmd->usage, c->cmd->help, c->cause);
+	if (c->b->lab->analyze(c->b->sess, json, c->out, c->cause))
+		return -1;
+	if (json)
+		sb_addc(c->out, '\n');
+	return 0;
+}
+
+static int cmd_help(const bench_call *c)
+{
+	bench_help(c->b->lab, c->argc > 1 ? c->argv[1] : NULL, c->out);
+	return 0;
+}
+
+static int cmd_quit(const bench_call *c)
+{
+	c->b->quit = 1;
+	return 0;
+}
+
+/* The clock commands have the clock and nothing else (bench_call.b is
+ * NULL): what they may do is the same whoever runs them. */
+static int cmd_pause(const bench_call *c)
+{
+	c->clock->paused = 1;
+	sb_add(c->out, "paused\n");
+	return 0;
+}
+
+static int cmd_resume(const bench_call *c)
+{
+	c->clock->paused = 0;
+	sb_add(c->out, "running\n");
+	return 0;
+}
+
+static int cmd_speed(const bench_call *c)
+{
+	double v;
+
+	/* Refused outside the range, not clamped: bad input changes nothing. */
+	if (parse_double(c->argv[1], &v) || !(v >= BENCH_SCALE_MIN && v <= BENCH_SCALE_MAX)) {
+		*c->cause = xasprintf("speed takes a time scale from %g to %g, not '%.40s'",
+				      BENCH_SCALE_MIN, BENCH_SCALE_MAX, c->argv[1]);
+		return -1;
+	}
+	c->clock->scale = v;
+	sb_printf(c->out, "time scale %gx\n", v);
+	return 0;
+}
+
+#define LOGGED BENCH_CMD_LOGGED
+#define CLOCK BENCH_CMD_CLOCK
+#define OUTSIDE BENCH_CMD_OUTSIDE
+/* In the order help lists them. The range in speed's help is
+ * BENCH_SCALE_MIN .. BENCH_SCALE_MAX. */
+const bench_cmd bench_cmds[] = {
+	{ "set", NULL, "NAME VALUE", 2, 2, LOGGED, BENCH_COMPLETE_SETTING,
+	  "change a parameter (params lists them)", cmd_set },
+	{ "get", NULL, "NAME", 1, 1, 0, BENCH_COMPLETE_PARAM, "show a parameter's value", cmd_get },
+	{ "params", NULL, "", 0, 0, 0, BENCH_COMPLETE_NOTHING,
+	  "list the parameters: name, value, unit, range, help", cmd_params },
+	{ "wait", NULL, "SECONDS", 1, 1, 0, BENCH_COMPLETE_NOTHING, "let simulated time run on",
+	  cmd_wait },
+	{ "at", NULL, "SECONDS", 1, 1, 0, BENCH_COMPLETE_NOTHING,
+	  "wait until simulated time SECONDS", cmd_at },
+	{ "record", NULL, "[LABEL]", 0, BENCH_ANY_ARGS, LOGGED, BENCH_COMPLETE_NOTHING,
+	  "take a reading of every instrument now", cmd_record },
+	{ "readings", NULL, "", 0, 0, 0, BENCH_COMPLETE_NOTHING, "list the readings taken so far",
+	  cmd_readings },
+	{ "save", NULL, "FILE", 1, 1, OUTSIDE, BENCH_COMPLETE_NOTHING,
+	  "write the whole session to FILE", cmd_save },
+	{ "analyze", "analyse", "[--json]", 0, 1, 0, BENCH_COMPLETE_OPTION,
+	  "the analysis of the readings", cmd_analyze },
+	{ "help", NULL, "[TOPIC]", 0, 1, 0, BENCH_COMPLETE_TOPIC,
+	  "this list, or more on a command, a parameter or the sheet", cmd_help },
+	{ "quit", "exit", "", 0, 0, OUTSIDE, BENCH_COMPLETE_NOTHING,
+	  "leave (the TUI autosaves first)", cmd_quit },
+	{ "seed", NULL, "N", 1, 1, 0, BENCH_COMPLETE_NOTHING,
+	  "seed the random imperfections (before anything else)", cmd_seed },
+	{ "pause", NULL, "", 0, 0, CLOCK, BENCH_COMPLETE_NOTHING, "stop the clock (live screen only)",
+	  cmd_pause },
+	{ "resume", NULL, "", 0, 0, CLOCK, BENCH_COMPLETE_NOTHING,
+	  "start the clock again (live screen only)", cmd_resume },
+	{ "speed", NULL, "X", 1, 1, CLOCK, BENCH_COMPLETE_NOTHING,
+	  "time scale, 0.1 to 10 (live screen only)", cmd_speed },
+};
+const size_t bench_ncmds = sizeof bench_cmds / sizeof bench_cmds[0];
+#undef LOGGED
+#undef CLOCK
+#undef OUTSIDE
+
+const bench_cmd *bench_cmd_find(const char *name)
+{
+	for (size_t i = 0; i < bench_ncmds; i++)
+		if (strcmp(name, bench_cmds[i].name) == 0 ||
+		    (bench_cmds[i].alias && strcmp(name, bench_cmds[i].alias) == 0))
+			return &bench_cmds[i];
+	return NULL;
+}
+
+/* Runs entry c on the bench, its words checked. */
+static int run_cmd(eng_bench *b, const bench_cmd *c, int n, char **w, strbuf *out, char **cause)
+{
+	bench_call call = { .cmd = c, .b = b, .argc = n, .argv = w, .out = out, .cause = cause };
+	bench_clockctl own = { 0, 1.0 };
+	strbuf said;
+	int rc;
+
+	if (b->replaying && (c->flags & BENCH_CMD_OUTSIDE)) {
+		/* bench_log_allowed keeps these out of a replay already; a replay
+		 * never writes a file, whatever reaches here. */
+		*cause = xasprintf("%s is not run from a session's log", w[0]);
+		return -1;
+	}
+	if (arg_count(n, w, c->usage, c->min_args, c->max_args, c->help, cause))
+		return -1;
+	if (!(c->flags & BENCH_CMD_CLOCK))
+		return c->run(&call);
+	/* The screen runs these itself, through bench_clock_exec, the moment
+	 * they are typed. A bench's own clock has nothing to pause, but the
+	 * same function checks the words, so a script fails where the screen
+	 * would, with the same message. */
+	call.b = NULL;
+	call.clock = &own;
+	sb_init(&said);
+	call.out = &said;
+	rc = c->run(&call);
+	sb_free(&said);
+	if (!rc && b->clock == BENCH_VIRTUAL && !b->replaying)
+		sb_printf(out, "(%s only matters on the live screen)\n", c->name);
+	return rc;
+}
+
 int bench_exec(eng_bench *b, const char *stmt, strbuf *out, char **cause)
 {
 	char **w;
-	int n = cmd_words(stmt, &w), rc = 0, a;
-	double v;
+	int n = cmd_words(stmt, &w), rc, a;
+	const bench_cmd *c;
 
 	if (n < 0) {
 		*cause = xstrdup("a quote is not closed");
@@ -617,90 +821,11 @@ int bench_exec(eng_bench *b, const char *stmt, strbuf *out, char **cause)
 	}
 	if (n == 0)
 		return 0;
+	/* The table's commands come before a bench's actions of the same name. */
 	if (check_words(n, w, cause)) {
 		rc = -1;
-	} else if (strcmp(w[0], "set") == 0) {
-		rc = do_set(b, n, w, out, cause);
-	} else if (strcmp(w[0], "get") == 0) {
-		int i;
-
-		if (nargs(n, 1, 1, "get", "NAME", cause) || (i = find_param(b, w[1], cause)) < 0)
-			rc = -1;
-		else
-			show_param(b, i, out);
-	} else if (strcmp(w[0], "params") == 0) {
-		if (!(rc = nargs(n, 0, 0, "params", "", cause)))
-			show_params(b, out);
-	} else if (strcmp(w[0], "wait") == 0 || strcmp(w[0], "at") == 0) {
-		int at = w[0][0] == 'a';
-
-		if (nargs(n, 1, 1, w[0], "SECONDS", cause)) {
-			rc = -1;
-		} else if (parse_double(w[1], &v)) {
-			*cause = xasprintf("%s takes a number of seconds, not '%.40s'", w[0], w[1]);
-			rc = -1;
-		} else if (at && lround(v * LAB_TICKS_PER_S) < b->sess->tick) {
-			*cause = xasprintf("it is already t=%.3f s, past %s",
-					   (double)b->sess->tick / LAB_TICKS_PER_S, w[1]);
-			rc = -1;
-		} else {
-			rc = wait_ticks(b, at ? v - (double)b->sess->tick / LAB_TICKS_PER_S : v, w[0],
-					cause);
-		}
-	} else if (strcmp(w[0], "record") == 0) {
-		rc = do_record(b, n, w, out, cause);
-	} else if (strcmp(w[0], "readings") == 0) {
-		if (!(rc = nargs(n, 0, 0, "readings", "", cause)))
-			show_readings(b, out);
-	} else if (b->replaying && (strcmp(w[0], "save") == 0 || strcmp(w[0], "quit") == 0 ||
-				    strcmp(w[0], "exit") == 0)) {
-		/* bench_log_allowed keeps these out of a replay already; a replay
-		 * never writes a file, whatever reaches here. */
-		*cause = xasprintf("%s is not run from a session's log", w[0]);
-		rc = -1;
-	} else if (strcmp(w[0], "save") == 0) {
-		if (!(rc = nargs(n, 1, 1, "save", "FILE", cause)) && !bench_save_hook) {
-			*cause = xstrdup("save is not available here");
-			rc = -1;
-		} else if (!rc && !(rc = bench_save_hook(b->sess, w[1], cause))) {
-			sb_printf(out, "saved %s\n", w[1]);
-			free(b->last_save);
-			b->last_save = xstrdup(w[1]);
-			b->saved = 1;
-		}
-	} else if (strcmp(w[0], "analyze") == 0 || strcmp(w[0], "analyse") == 0) {
-		int json = n == 2 && strcmp(w[1], "--json") == 0;
-
-		if (n > 2 || (n == 2 && !json)) {
-			*cause = xstrdup("usage: analyze [--json]");
-			rc = -1;
-		} else {
-			rc = b->lab->analyze(b->sess, json, out, cause);
-			if (!rc && json)
-				sb_addc(out, '\n');
-		}
-	} else if (strcmp(w[0], "help") == 0) {
-		if (!(rc = nargs(n, 0, 1, "help", "[COMMAND|PARAM|sheet]", cause)))
-			bench_help(b->lab, n > 1 ? w[1] : NULL, out);
-	} else if (strcmp(w[0], "quit") == 0 || strcmp(w[0], "exit") == 0) {
-		b->quit = 1;
-	} else if (strcmp(w[0], "seed") == 0) {
-		rc = do_seed(b, n, w, out, cause);
-	} else if (strcmp(w[0], "pause") == 0 || strcmp(w[0], "resume") == 0 ||
-		   strcmp(w[0], "speed") == 0) {
-		/* The live screen handles these before they get here; on a
-		 * virtual clock there is nothing to pause, but the words are
-		 * checked alike so a script fails here as it would there. */
-		int speed = w[0][0] == 's';
-
-		if (nargs(n, speed, speed, w[0], speed ? "X" : "", cause)) {
-			rc = -1;
-		} else if (speed && (parse_double(w[1], &v) || v < 0.1 || v > 10)) {
-			*cause = xasprintf("speed takes a time scale from 0.1 to 10, not '%.40s'", w[1]);
-			rc = -1;
-		} else if (b->clock == BENCH_VIRTUAL && !b->replaying) {
-			sb_printf(out, "(%s only matters on the live screen)\n", w[0]);
-		}
+	} else if ((c = bench_cmd_find(w[0]))) {
+		rc = run_cmd(b, c, n, w, out, cause);
 	} else if ((a = lab_action_index(b->lab, w[0])) >= 0) {
 		rc = do_action(b, a, n, w, out, cause);
 	} else {
@@ -711,6 +836,52 @@ int bench_exec(eng_bench *b, const char *stmt, strbuf *out, char **cause)
 	/* what the bench said of its own accord while this ran (a trim that
 	 * ended while a script waited for it) follows what the command said */
 	bench_notices(b, out);
+	return rc;
+}
+
+/* The clock entry stmt names, or NULL; *n and *w its words (free them). */
+static const bench_cmd *clock_entry(const char *stmt, int *n, char ***w)
+{
+	const bench_cmd *c;
+
+	*n = cmd_words(stmt, w);
+	if (*n <= 0) {
+		*n = 0;
+		return NULL;
+	}
+	c = bench_cmd_find((*w)[0]);
+	return c && (c->flags & BENCH_CMD_CLOCK) ? c : NULL;
+}
+
+int bench_clock_command(const char *stmt)
+{
+	char **w;
+	int n;
+	const bench_cmd *c = clock_entry(stmt, &n, &w);
+
+	cmd_free_words(n, w);
+	return c != NULL;
+}
+
+int bench_clock_exec(bench_clockctl *clk, const char *stmt, strbuf *out, char **cause)
+{
+	char **w;
+	int n, rc = -1;
+	const bench_cmd *c = clock_entry(stmt, &n, &w);
+	bench_clockctl next = *clk;
+
+	if (!c)
+		*cause = xasprintf("'%.40s' is not a clock command", stmt);
+	else if (!check_words(n, w, cause) &&
+		 !arg_count(n, w, c->usage, c->min_args, c->max_args, c->help, cause)) {
+		bench_call call = { .cmd = c, .clock = &next, .argc = n, .argv = w, .out = out,
+				    .cause = cause };
+
+		rc = c->run(&call);
+		if (rc == 0)
+			*clk = next;
+	}
+	cmd_free_words(n, w);
 	return rc;
 }
 
@@ -759,14 +930,18 @@ int bench_run_text(eng_bench *b, const char *source, const char *text, size_t n,
 
 void bench_help(const lab_ops *lab, const char *topic, strbuf *out)
 {
-	size_t ncmd = sizeof cmd_help / sizeof cmd_help[0];
+	const bench_cmd *c;
 	int i;
 
 	if (!topic) {
 		sb_printf(out, "commands (one a line or separated by ';'; '#' starts a comment):\n");
-		for (size_t k = 0; k < ncmd; k++)
-			sb_printf(out, "  %-9s %-22s %s\n", cmd_help[k].name, cmd_help[k].usage,
-				  cmd_help[k].help);
+		for (size_t k = 0; k < bench_ncmds; k++) {
+			c = &bench_cmds[k];
+			sb_printf(out, "  %-9s %-22s %s", c->name, c->usage, c->help);
+			if (c->alias)
+				sb_printf(out, " (or %s)", c->alias);
+			sb_addc(out, '\n');
+		}
 		sb_printf(out, "on the %s bench:\n", lab->id);
 		for (size_t k = 0; k < lab->nactions; k++)
 			sb_printf(out, "  %-9s %-22s %s\n", lab->actions[k].name,
@@ -779,12 +954,10 @@ void bench_help(const lab_ops *lab, const char *topic, strbuf *out)
 		sb_add(out, lab->sheet ? lab->sheet : "no lab sheet\n");
 		return;
 	}
-	for (size_t k = 0; k < ncmd; k++)
-		if (strcmp(topic, cmd_help[k].name) == 0) {
-			sb_printf(out, "%s %s\n  %s\n", cmd_help[k].name, cmd_help[k].usage,
-				  cmd_help[k].help);
-			return;
-		}
+	if ((c = bench_cmd_find(topic))) {
+		sb_printf(out, "%s %s\n  %s\n", c->name, c->usage, c->help);
+		return;
+	}
 	if ((i = lab_action_index(lab, topic)) >= 0) {
 		sb_printf(out, "%s %s\n  %s\n", lab->actions[i].name, lab->actions[i].usage,
 			  lab->actions[i].help);
@@ -800,4 +973,18 @@ void bench_help(const lab_ops *lab, const char *topic, strbuf *out)
 		return;
 	}
 	sb_printf(out, "no help on '%.40s': help lists the commands, params the parameters\n", topic);
+}
+
+void bench_list_commands(const lab_ops *lab, strbuf *out)
+{
+	for (size_t k = 0; k < bench_ncmds; k++) {
+		const bench_cmd *c = &bench_cmds[k];
+
+		sb_printf(out, "%s\t%s\t%s\n", c->name, c->usage, c->help);
+		if (c->alias)
+			sb_printf(out, "%s\t%s\tthe same as %s\n", c->alias, c->usage, c->name);
+	}
+	for (size_t k = 0; lab && k < lab->nactions; k++)
+		sb_printf(out, "%s\t%s\t%s\n", lab->actions[k].name, lab->actions[k].usage,
+			  lab->actions[k].help);
 }

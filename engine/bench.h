@@ -104,9 +104,84 @@ size_t cmd_split(const char *line, char ***stmts);
 int cmd_words(const char *stmt, char ***words);
 void cmd_free_words(int n, char **words);
 
-/* Every command name, for completion and help: NULL-terminated. */
-extern const char *const bench_commands[];
-/* Names that complete after `set`, `get` or an action for this lab. */
+/*
+ * The command table: one entry says everything about a command, as tmux's
+ * cmd_entry does - its name, its usage, how many words it takes, its help
+ * and the function that runs it. bench_exec finds the entry, checks the
+ * count (one message for every command: "usage: NAME USAGE - HELP") and
+ * calls the function; help, Tab completion (tui/lineedit.c) and `benchtop
+ * commands` (which tests/cli/commands.sh holds benchtop(1) to) read the same
+ * entries. A bench's own actions are its lab_action table, looked up after
+ * these, and checked for their counts the same way.
+ */
+#define BENCH_ANY_ARGS -1 /* max_args: no limit */
+
+enum {
+	BENCH_CMD_LOGGED = 1 << 0,  /* changes the bench: logged, and what a log may hold */
+	BENCH_CMD_CLOCK = 1 << 1,   /* acts on the clock, not the bench (pause, resume,
+				     * speed): the screen runs it the moment it is typed */
+	BENCH_CMD_OUTSIDE = 1 << 2, /* acts outside the bench (save, quit): never run
+				     * from a session's log */
+};
+
+/* What Tab offers for the words after a command's name. */
+enum bench_complete {
+	BENCH_COMPLETE_NOTHING,
+	BENCH_COMPLETE_PARAM,   /* a parameter's name */
+	BENCH_COMPLETE_SETTING, /* a parameter's name, then its choices */
+	BENCH_COMPLETE_TOPIC,   /* what help knows: commands, actions, parameters, sheet */
+	BENCH_COMPLETE_OPTION   /* the --words of its usage */
+};
+
+/* The controls of a live clock, as the clock commands set them. */
+typedef struct bench_clockctl {
+	int paused;
+	double scale; /* BENCH_SCALE_MIN .. BENCH_SCALE_MAX */
+} bench_clockctl;
+#define BENCH_SCALE_MIN 0.1
+#define BENCH_SCALE_MAX 10.0
+
+struct bench_cmd;
+/* One call of a command's function. The count of words is checked. */
+typedef struct bench_call {
+	const struct bench_cmd *cmd;
+	eng_bench *b;          /* NULL for a clock command: it has only the clock */
+	bench_clockctl *clock; /* a clock command's clock; NULL for the others */
+	int argc;              /* words, the name included */
+	char **argv;
+	strbuf *out;
+	char **cause; /* set when the function returns -1 */
+} bench_call;
+
+typedef struct bench_cmd {
+	const char *name;
+	const char *alias;      /* another spelling of it (analyse, exit), or NULL */
+	const char *usage;      /* its arguments, "NAME VALUE", as benchtop(1) has them */
+	int min_args, max_args; /* words after the name; max BENCH_ANY_ARGS: no limit */
+	unsigned flags;         /* BENCH_CMD_* */
+	enum bench_complete complete;
+	const char *help; /* one line */
+	/* 0, or -1 with *c->cause and nothing changed. */
+	int (*run)(const bench_call *c);
+} bench_cmd;
+
+extern const bench_cmd bench_cmds[];
+extern const size_t bench_ncmds;
+/* The entry for a name or an alias, or NULL: a bench's action, or nothing. */
+const bench_cmd *bench_cmd_find(const char *name);
+/* help [TOPIC] for lab. */
 void bench_help(const lab_ops *lab, const char *topic, strbuf *out);
+/* The table as `benchtop commands` prints it: a line a command, its name,
+ * usage and help separated by tabs; an alias as a line of its own whose
+ * help is "the same as NAME". With lab, its actions follow, alike. */
+void bench_list_commands(const lab_ops *lab, strbuf *out);
+
+/* The screen's side of the clock commands, which it runs the moment they
+ * are typed: 1 when stmt is one (by the table's flag). */
+int bench_clock_command(const char *stmt);
+/* Runs clock command stmt on c by the same entry, checks and messages as
+ * bench_exec runs it in a script: 0 with what it says in out, or -1 with
+ * *cause and c unchanged. */
+int bench_clock_exec(bench_clockctl *c, const char *stmt, strbuf *out, char **cause);
 
 #endif

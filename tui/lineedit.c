@@ -28,61 +28,86 @@ static void add(char ***v, size_t *n, const char *s, const char *text)
 	(*v)[*n] = NULL;
 }
 
+/* The --words of a usage, "[--json]", for BENCH_COMPLETE_OPTION. */
+static void add_options(char ***v, size_t *n, const char *usage, const char *text)
+{
+	for (const char *p = usage; (p = strstr(p, "--")); p += 2) {
+		char opt[32];
+
+		snprintf(opt, sizeof opt, "%.*s", (int)strcspn(p, " |]"), p);
+		add(v, n, opt, text);
+	}
+}
+
 char **lineedit_candidates(const lab_ops *lab, const char *line, int start, const char *text)
 {
-	char **v = NULL, first[32] = "";
+	char **v = NULL, first[32] = "", second[32] = "";
 	size_t n = 0;
 	int words = 0;
 	const char *p = line;
+	const bench_cmd *c;
 
-	/* Which word is being completed, and what the first word was. */
+	/* Which word of its statement is being completed, and what the
+	 * statement's first two words were. */
 	while (p < line + start) {
-		while (p < line + start && (*p == ' ' || *p == '\t' || *p == ';'))
+		size_t k;
+
+		while (p < line + start && (*p == ' ' || *p == '\t' || *p == ';')) {
+			if (*p == ';')
+				words = 0;
 			p++;
+		}
 		if (p >= line + start)
 			break;
-		if (words == 0 || p[-1] == ';') {
-			size_t k = strcspn(p, " \t;");
-
-			words = 0;
+		k = strcspn(p, " \t;");
+		if (words == 0)
 			snprintf(first, sizeof first, "%.*s", (int)(k < 31 ? k : 31), p);
-		}
+		else if (words == 1)
+			snprintf(second, sizeof second, "%.*s", (int)(k < 31 ? k : 31), p);
 		words++;
-		p += strcspn(p, " \t;");
+		p += k;
 	}
 	if (words == 0) {
-		for (size_t i = 0; bench_commands[i]; i++)
-			add(&v, &n, bench_commands[i], text);
+		/* Each command once, by its name: an alias would only double
+		 * the list. */
+		for (size_t i = 0; i < bench_ncmds; i++)
+			add(&v, &n, bench_cmds[i].name, text);
 		for (size_t i = 0; i < lab->nactions; i++)
 			add(&v, &n, lab->actions[i].name, text);
-	} else if (words == 1 && (!strcmp(first, "set") || !strcmp(first, "get") ||
-				  !strcmp(first, "help"))) {
-		for (size_t i = 0; i < lab->nparams; i++)
-			add(&v, &n, lab->params[i].name, text);
-		if (!strcmp(first, "help")) {
-			for (size_t i = 0; bench_commands[i]; i++)
-				add(&v, &n, bench_commands[i], text);
+		return v;
+	}
+	c = bench_cmd_find(first);
+	if (!c)
+		return NULL;
+	if (words == 1) {
+		switch (c->complete) {
+		case BENCH_COMPLETE_PARAM:
+		case BENCH_COMPLETE_SETTING:
+			for (size_t i = 0; i < lab->nparams; i++)
+				add(&v, &n, lab->params[i].name, text);
+			break;
+		case BENCH_COMPLETE_TOPIC:
+			for (size_t i = 0; i < lab->nparams; i++)
+				add(&v, &n, lab->params[i].name, text);
+			for (size_t i = 0; i < bench_ncmds; i++)
+				add(&v, &n, bench_cmds[i].name, text);
 			for (size_t i = 0; i < lab->nactions; i++)
 				add(&v, &n, lab->actions[i].name, text);
 			add(&v, &n, "sheet", text);
+			break;
+		case BENCH_COMPLETE_OPTION:
+			add_options(&v, &n, c->usage, text);
+			break;
+		case BENCH_COMPLETE_NOTHING:
+			break;
 		}
-	} else if (words == 2 && !strcmp(first, "set")) {
+	} else if (words == 2 && c->complete == BENCH_COMPLETE_SETTING) {
 		/* A choice parameter completes its names. */
-		char name[32];
-		const char *q = line;
-		int i;
+		int i = lab_param_index(lab, second);
 
-		while (*q == ' ' || *q == '\t')
-			q++;
-		q += strcspn(q, " \t");
-		q += strspn(q, " \t");
-		snprintf(name, sizeof name, "%.*s", (int)strcspn(q, " \t"), q);
-		i = lab_param_index(lab, name);
 		if (i >= 0 && lab->params[i].choices)
 			for (size_t k = 0; lab->params[i].choices[k]; k++)
 				add(&v, &n, lab->params[i].choices[k], text);
-	} else if (words == 1 && !strcmp(first, "analyze")) {
-		add(&v, &n, "--json", text);
 	}
 	return v;
 }

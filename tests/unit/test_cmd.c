@@ -163,11 +163,82 @@ static void test_long_line(void)
 	bench_free(b);
 }
 
+/* The table: every entry's word counts checked by the parser, with the one
+ * message, and nothing changed; help and the log read the same entries. */
+static void test_table(void)
+{
+	char *cause = NULL, *o;
+	const lab_ops *lab = lab_find("free");
+	eng_bench *b = bench_new(lab, 1, &cause);
+	strbuf help;
+	int rc;
+
+	sb_init(&help);
+	bench_help(lab, NULL, &help);
+	for (size_t i = 0; i < bench_ncmds; i++) {
+		const bench_cmd *c = &bench_cmds[i];
+		char *want = xasprintf("usage: %s%s%s - %s", c->name, *c->usage ? " " : "", c->usage,
+				       c->help);
+		char *line = NULL;
+
+		if (c->min_args > 0) {
+			strbuf st;
+
+			sb_init(&st);
+			sb_add(&st, c->name);
+			for (int k = 1; k < c->min_args; k++)
+				sb_add(&st, " 1");
+			o = exec(b, st.s, &rc);
+			check(rc == -1 && strcmp(o, want) == 0, "'%s' (too few words): %s", st.s, o);
+			free(o);
+			sb_free(&st);
+		}
+		if (c->max_args != BENCH_ANY_ARGS) {
+			strbuf st;
+
+			sb_init(&st);
+			sb_add(&st, c->name);
+			for (int k = 0; k <= c->max_args; k++)
+				sb_add(&st, " 1");
+			o = exec(b, st.s, &rc);
+			check(rc == -1 && strcmp(o, want) == 0, "'%s' (too many words): %s", st.s, o);
+			free(o);
+			sb_free(&st);
+		}
+		line = xasprintf("  %-9s %-22s %s", c->name, c->usage, c->help);
+		check(strstr(help.s, line) != NULL, "help lists %s with its usage and help", c->name);
+		free(line);
+		if (c->alias)
+			check(bench_cmd_find(c->alias) == c, "%s is %s", c->alias, c->name);
+		if (!(c->flags & BENCH_CMD_LOGGED)) {
+			check(bench_log_allowed(lab, c->name, &cause) == -1,
+			      "%s, which is not logged, may not stand in a log", c->name);
+			free(cause);
+			cause = NULL;
+		}
+		free(want);
+	}
+	check(b->sess->nlog == 0 && b->sess->tick == 0 && !b->quit && b->sess->seed == 1,
+	      "a command refused for its words changed nothing (%zu logged, t=%ld, quit %d)",
+	      b->sess->nlog, b->sess->tick, b->quit);
+	o = exec(b, "analyse --xml", &rc);
+	check(rc == -1 && strncmp(o, "usage: analyse [--json] - ", 26) == 0,
+	      "a word a command does not take is the same message: %s", o);
+	free(o);
+	o = exec(b, "release", &rc);
+	check(rc == -1 && strncmp(o, "usage: release MM - ", 20) == 0,
+	      "and so is a bench's action with too few: %s", o);
+	free(o);
+	sb_free(&help);
+	bench_free(b);
+}
+
 int main(void)
 {
 	gsl_set_error_handler_off();
 	test_lexing();
 	test_commands();
 	test_long_line();
+	test_table();
 	return check_done();
 }
