@@ -332,6 +332,10 @@ static int wait_ticks(eng_bench *b, double seconds, const char *what, char **cau
 		return -1;
 	}
 	ticks = lround(seconds * LAB_TICKS_PER_S);
+	/* Refused alike on both clocks: the screen would otherwise take the
+	 * wait and stop the clock when the day runs out. */
+	if (room_for(b, ticks, cause))
+		return -1;
 	if (b->clock == BENCH_REALTIME) {
 		b->hold = b->sess->tick + ticks;
 		return 0;

@@ -30,8 +30,6 @@
 #define WAKE_NS 10000000L  /* 10 ms between wakes */
 #define CATCHUP_S 0.5      /* most wall time one wake makes up for */
 #define OUTPUT_KEEP 256    /* unread messages kept; older ones go */
-#define SCALE_MIN 0.1
-#define SCALE_MAX 10.0
 
 struct outmsg {
 	char *text;
@@ -68,9 +66,9 @@ struct eng_thread {
 
 static double clamp_scale(double s)
 {
-	if (!(s >= SCALE_MIN)) /* also NaN */
-		return SCALE_MIN;
-	return s > SCALE_MAX ? SCALE_MAX : s;
+	if (!(s >= BENCH_SCALE_MIN)) /* also NaN */
+		return BENCH_SCALE_MIN;
+	return s > BENCH_SCALE_MAX ? BENCH_SCALE_MAX : s;
 }
 
 static double elapsed_s(const struct timespec *a, const struct timespec *b)
@@ -350,51 +348,43 @@ eng_bench *eng_thread_stop(eng_thread *t)
 
 /* pause, resume and speed belong to the clock, not the bench: they are not
  * logged (the log's ticks already say when everything happened) and they
- * act at once, even while a wait holds the statements before them. Returns
- * 1 when stmt was one of them. Caller holds mu. */
-static int clock_command(eng_thread *t, const char *stmt)
+ * act at once, even while a wait holds the statements before them. Their
+ * rules are the command table's (bench_clock_exec), the same a script is
+ * held to. Returns 1 when stmt was one of them, with *refused set when it
+ * was refused. Caller holds mu. */
+static int clock_command(eng_thread *t, const char *stmt, int *refused)
 {
-	char **w;
-	int n = cmd_words(stmt, &w), handled = 1;
-	double v;
+	bench_clockctl c = { t->paused, t->scale };
+	char *cause = NULL;
+	strbuf said;
 
-	if (n <= 0) {
-		cmd_free_words(n < 0 ? 0 : n, w);
+	if (!bench_clock_command(stmt))
 		return 0;
-	}
-	if (strcmp(w[0], "pause") == 0 && n == 1) {
-		t->paused = 1;
-		push_output(t, "paused", 0);
-	} else if (strcmp(w[0], "resume") == 0 && n == 1) {
-		t->paused = 0;
-		push_output(t, "running", 0);
-	} else if (strcmp(w[0], "speed") == 0) {
-		if (n != 2 || parse_double(w[1], &v) || !(v > 0)) {
-			push_output(t, "usage: speed X (a time scale from 0.1 to 10)", 1);
-		} else {
-			char msg[64];
-
-			t->scale = clamp_scale(v);
-			snprintf(msg, sizeof msg, "time scale %gx", t->scale);
-			push_output(t, msg, 0);
-		}
-	} else if (strcmp(w[0], "pause") == 0 || strcmp(w[0], "resume") == 0) {
-		push_output(t, "usage: pause or resume, with nothing after it", 1);
+	sb_init(&said);
+	if (bench_clock_exec(&c, stmt, &said, &cause) == 0) {
+		t->paused = c.paused;
+		t->scale = clamp_scale(c.scale);
+		push_output(t, said.s, 0);
 	} else {
-		handled = 0;
+		push_output(t, cause, 1);
+		*refused = 1;
 	}
-	cmd_free_words(n, w);
-	return handled;
+	sb_free(&said);
+	free(cause);
+	return 1;
 }
 
 void eng_thread_submit(eng_thread *t, const char *line)
 {
 	char **st;
 	size_t n = cmd_split(line, &st);
+	int refused = 0;
 
 	pthread_mutex_lock(&t->mu);
 	for (size_t i = 0; i < n; i++) {
-		if (clock_command(t, st[i])) {
+		/* A refused clock command drops the rest of the line, as any
+		 * error does in a script. */
+		if (refused || clock_command(t, st[i], &refused)) {
 			free(st[i]);
 			continue;
 		}

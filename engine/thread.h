@@ -41,7 +41,8 @@ eng_bench *eng_thread_stop(eng_thread *t);
 
 /* Queues a line as the user typed it: statements run in order, each when
  * the ones before it (and any `wait` among them) are done. pause, resume and
- * speed X act at once. */
+ * speed X act at once, by the rules a script has (bench_clock_exec); one
+ * refused drops the statements after it. */
 void eng_thread_submit(eng_thread *t, const char *line);
 /* Copies the newest snapshot; returns its serial. */
 unsigned long eng_thread_snapshot(eng_thread *t, eng_snapshot *snap);
@@ -52,7 +53,8 @@ unsigned long eng_thread_snapshot(eng_thread *t, eng_snapshot *snap);
 char *eng_thread_output(eng_thread *t, int *error, int *longest);
 void eng_thread_pause(eng_thread *t, int paused);
 int eng_thread_paused(eng_thread *t);
-/* Time scale, clamped to 0.1 .. 10. */
+/* Time scale, clamped to BENCH_SCALE_MIN .. BENCH_SCALE_MAX (the + and -
+ * keys step within them). */
 void eng_thread_set_scale(eng_thread *t, double scale);
 double eng_thread_scale(eng_thread *t);
 /* Runs fn(bench, ctx) inside the engine thread between ticks and waits for

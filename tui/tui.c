@@ -31,7 +31,8 @@
 #define DEFAULT_FPS 20
 #define PANE_LINES 3    /* a statement printing more lines than this opens a pane */
 
-static const double speed_steps[] = { 0.1, 0.2, 0.5, 1, 2, 5, 10 };
+/* The + and - keys' steps, across the range `speed` takes. */
+static const double speed_steps[] = { BENCH_SCALE_MIN, 0.2, 0.5, 1, 2, 5, BENCH_SCALE_MAX };
 #define NSTEPS (sizeof speed_steps / sizeof *speed_steps)
 
 int tui_usable(const char **why)

@@ -233,6 +233,33 @@ static void test_table(void)
 	bench_free(b);
 }
 
+/* wait and at keep to the day a session holds on the screen's clock as on
+ * a script's: the screen took the wait and stopped the clock when the day
+ * ran out. */
+static void test_wait_limit(void)
+{
+	char *cause = NULL, *virt, *real;
+	eng_bench *b = bench_new(lab_find("free"), 1, &cause);
+	int rc;
+
+	free(exec(b, "wait 1", &rc));
+	virt = exec(b, "wait 86400", &rc);
+	check(rc == -1 && strstr(virt, "at most 86400 s"), "a script refuses wait 86400 at t=1 s: %s",
+	      virt);
+	b->clock = BENCH_REALTIME;
+	real = exec(b, "wait 86400", &rc);
+	check(rc == -1 && strcmp(real, virt) == 0 && b->hold == 0,
+	      "the screen's clock refuses it in the same words, holding nothing: %s", real);
+	free(real);
+	real = exec(b, "at 86401", &rc);
+	check(rc == -1 && strcmp(real, virt) == 0, "and at 86401 alike: %s", real);
+	free(real);
+	free(virt);
+	free(exec(b, "wait 86399", &rc));
+	check(rc == 0 && b->hold == 86400000, "a wait to the day's end is taken (hold %ld)", b->hold);
+	bench_free(b);
+}
+
 int main(void)
 {
 	gsl_set_error_handler_off();
@@ -240,5 +267,6 @@ int main(void)
 	test_commands();
 	test_long_line();
 	test_table();
+	test_wait_limit();
 	return check_done();
 }

@@ -54,6 +54,23 @@ static int one_reading(const eng_snapshot *s)
 	return s->nreadings >= 1 && s->pending == 0;
 }
 
+/* What a script says when it refuses stmt, or NULL if it takes it. */
+static char *script_refusal(const char *stmt)
+{
+	char *cause = NULL;
+	eng_bench *b = bench_new(&lab_free, 1, &cause);
+	strbuf out;
+
+	sb_init(&out);
+	if (b && bench_exec(b, stmt, &out, &cause) == 0) {
+		free(cause);
+		cause = NULL;
+	}
+	sb_free(&out);
+	bench_free(b);
+	return cause;
+}
+
 static int count_log(eng_bench *b, void *ctx)
 {
 	*(size_t *)ctx = b->sess->nlog;
@@ -131,19 +148,39 @@ int main(void)
 	check(s.nreadings == 1 && s.params[FREE_K] == 2000,
 	      "nothing after the error ran and K is unchanged");
 
-	/* Clock commands act at once and clamp. */
-	eng_thread_submit(t, "speed 50");
-	check(eng_thread_scale(t) == 10.0, "speed 50 clamps to 10 (got %g)", eng_thread_scale(t));
+	/* Clock commands act at once, by the rules a script has: what a
+	 * script refuses the screen refuses in the same words, and it changes
+	 * nothing. The keys' setter still clamps. */
 	eng_thread_set_scale(t, 0.01);
-	check(eng_thread_scale(t) == 0.1, "a scale of 0.01 clamps to 0.1");
+	check(eng_thread_scale(t) == 0.1, "a scale of 0.01 set by the keys clamps to 0.1");
 	eng_thread_submit(t, "speed 2");
 	check(eng_thread_scale(t) == 2.0, "speed 2 is taken as it is");
 	free(eng_thread_output(t, &err, NULL));
-	eng_thread_submit(t, "speed fast");
-	out = eng_thread_output(t, &err, NULL);
-	check(out && err && strstr(out, "usage: speed"), "speed fast is an error: %s",
-	      out ? out : "-");
-	free(out);
+	{
+		static const char *const bad[] = { "speed 50", "speed 0.05", "speed fast", "speed",
+						   "speed 1 2", "pause now", "resume 1" };
+
+		for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
+			char *want = script_refusal(bad[i]);
+
+			eng_thread_submit(t, bad[i]);
+			out = eng_thread_output(t, &err, NULL);
+			check(out && err && want && strcmp(out, want) == 0 &&
+				      eng_thread_scale(t) == 2.0 && !eng_thread_paused(t),
+			      "'%s' is refused as a script refuses it (%s / %s), and the clock is "
+			      "as it was",
+			      bad[i], out ? out : "-", want ? want : "accepted");
+			free(out);
+			free(want);
+		}
+	}
+	eng_thread_snapshot(t, &s);
+	nlog = s.nreadings;
+	eng_thread_submit(t, "speed 50; record");
+	check(wait_for(t, &s, idle, 2.0) && s.nreadings == nlog,
+	      "and the rest of its line is dropped, as in a script (%zu readings, was %zu)",
+	      s.nreadings, nlog);
+	free(eng_thread_output(t, &err, NULL));
 	eng_thread_submit(t, "pause");
 	check(eng_thread_paused(t), "pause typed as a command pauses");
 	eng_thread_submit(t, "wait 100; resume; record");
