@@ -454,8 +454,9 @@ static int cmd_seed(const bench_call *c)
 	/* The new model first: one the lab cannot make leaves the old one. */
 	m = b->lab->create(b->params, v);
 	if (!m) {
-		*cause = xasprintf("the %s bench could not be set up with seed %lu: the seed stays %lu",
-				   b->lab->id, v, b->sess->seed);
+		*cause =
+		    xasprintf("the %s bench could not be set up with seed %lu: the seed stays %lu",
+			      b->lab->id, v, b->sess->seed);
 		return -1;
 	}
 	b->lab->destroy(b->model);
@@ -628,8 +629,8 @@ static int wait_or_at(const bench_call *c, int at)
 	double v;
 
 	if (parse_double(c->argv[1], &v)) {
-		*c->cause = xasprintf("%s takes a number of seconds, not '%.40s'", c->argv[0],
-				      c->argv[1]);
+		*c->cause =
+		    xasprintf("%s takes a number of seconds, not '%.40s'", c->argv[0], c->argv[1]);
 		return -1;
 	}
 	if (at && lround(v * LAB_TICKS_PER_S) < b->sess->tick) {
@@ -730,8 +731,8 @@ static int cmd_speed(const bench_call *c)
 	return 0;
 }
 
-#define LOGGED BENCH_CMD_LOGGED
-#define CLOCK BENCH_CMD_CLOCK
+#define LOGGED  BENCH_CMD_LOGGED
+#define CLOCK   BENCH_CMD_CLOCK
 #define OUTSIDE BENCH_CMD_OUTSIDE
 /* In the order help lists them. The range in speed's help is
  * BENCH_SCALE_MIN .. BENCH_SCALE_MAX. */
@@ -759,8 +760,8 @@ const bench_cmd bench_cmds[] = {
 	  "leave (the TUI autosaves first)", cmd_quit },
 	{ "seed", NULL, "N", 1, 1, 0, BENCH_COMPLETE_NOTHING,
 	  "seed the random imperfections (before anything else)", cmd_seed },
-	{ "pause", NULL, "", 0, 0, CLOCK, BENCH_COMPLETE_NOTHING, "stop the clock (live screen only)",
-	  cmd_pause },
+	{ "pause", NULL, "", 0, 0, CLOCK, BENCH_COMPLETE_NOTHING,
+	  "stop the clock (live screen only)", cmd_pause },
 	{ "resume", NULL, "", 0, 0, CLOCK, BENCH_COMPLETE_NOTHING,
 	  "start the clock again (live screen only)", cmd_resume },
 	{ "speed", NULL, "X", 1, 1, CLOCK, BENCH_COMPLETE_NOTHING,
@@ -878,8 +879,9 @@ int bench_clock_exec(bench_clockctl *clk, const char *stmt, strbuf *out, char **
 		*cause = xasprintf("'%.40s' is not a clock command", stmt);
 	else if (!check_words(n, w, cause) &&
 		 !arg_count(n, w, c->usage, c->min_args, c->max_args, c->help, cause)) {
-		bench_call call = { .cmd = c, .clock = &next, .argc = n, .argv = w, .out = out,
-				    .cause = cause };
+		bench_call call = {
+			.cmd = c, .clock = &next, .argc = n, .argv = w, .out = out, .cause = cause
+		};
 
 		rc = c->run(&call);
 		if (rc == 0)

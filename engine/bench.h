@@ -114,7 +114,7 @@ void cmd_free_words(int n, char **words);
  * entries. A bench's own actions are its lab_action table, looked up after
  * these, and checked for their counts the same way.
  */
-#define BENCH_ANY_ARGS -1 /* max_args: no limit */
+#define BENCH_ANY_ARGS (-1) /* max_args: no limit */
 
 enum {
 	BENCH_CMD_LOGGED = 1 << 0,  /* changes the bench: logged, and what a log may hold */

@@ -16,13 +16,13 @@
 #include "../../engine/bench.h"
 #include "check.h"
 
-#define REFUSED 13 /* the seed, and the value of x, that create refuses */
+#define REFUSED     13   /* the seed, and the value of x, that create refuses */
 #define WHILE_TICKS 2000 /* how long `run` keeps the model busy */
 
 struct lab_model {
 	double x;
-	long ticks;    /* advanced so far */
-	long busy_to;  /* busy until this tick; -1: for ever */
+	long ticks;   /* advanced so far */
+	long busy_to; /* busy until this tick; -1: for ever */
 };
 
 static int null_calls; /* calls made with no model */
@@ -202,11 +202,12 @@ static void test_seed_refused(void)
 	free(cause);
 	check(b->model == before && b->sess->seed == 1,
 	      "and the bench keeps its model and seed 1 (seed %lu, %s model)", b->sess->seed,
-	      b->model == before ? "the same" : b->model ? "another" : "no");
+	      b->model == before ? "the same"
+	      : b->model         ? "another"
+				 : "no");
 	rc = exec(b, "wait 1; record", &cause);
-	check(rc == 0 && null_calls == 0, "the bench works on: wait and record reach a model (%d "
-					  "calls without one)",
-	      null_calls);
+	check(rc == 0 && null_calls == 0,
+	      "the bench works on: wait and record reach a model (%d calls without one)", null_calls);
 	free(cause);
 	rc = exec(b, "seed 7", &cause);
 	check(rc == -1, "seed still comes before anything else, refused or not");
@@ -264,7 +265,7 @@ static void test_action_undone(void)
 	check(b->saved == 1, "and the session is as saved as it was");
 	rc = exec(b, "wait 1; record second", &cause);
 	check(rc == 0 && b->sess->nreadings == 2 &&
-		      reading_get(b->sess->readings[1], "ticks", -1) == 2000,
+		  reading_get(b->sess->readings[1], "ticks", -1) == 2000,
 	      "the bench goes on from there: the next reading is at t = 2 s (%g ticks)",
 	      b->sess->nreadings == 2 ? reading_get(b->sess->readings[1], "ticks", -1) : -1);
 	free(cause);
