@@ -61,12 +61,37 @@ typedef struct lab_readout {
 } lab_readout;
 
 /*
+ * The runner's arrays are fixed, so that a view is a plain value the engine
+ * thread copies whole to the screen without allocating: a bench has at most
+ * LAB_MAX_PARAMS parameters, LAB_MAX_READOUTS readouts and LAB_MAX_SCOPES
+ * scopes. A bench gives its lab_ops the sizes of its tables through
+ * LAB_COUNT and LAB_FIT, which refuse at build time a bench that outgrows
+ * them: nothing is ever cut short at run time. Raise a ceiling here when a
+ * bench needs more (the modal rig's 30 parameters, the servo's four
+ * recorder channels fit).
+ */
+#define LAB_MAX_PARAMS 48
+#define LAB_MAX_READOUTS 16
+#define LAB_MAX_SCOPES 4
+
+/* 0, or a build error saying msg when cond (a constant) is false: a static
+ * assertion that can stand inside an initialiser. */
+#define LAB_ZERO_UNLESS(cond, msg) (0 * sizeof(struct { _Static_assert(cond, msg); char c; }))
+/* n, where n (a constant) must not be more than max. */
+#define LAB_FIT(n, max) ((size_t)(n) + LAB_ZERO_UNLESS((n) <= (max), #n " is more than " #max))
+/* The entries of table (an array whose size is known here), which must not
+ * be more than max: .nparams = LAB_COUNT(free_params, LAB_MAX_PARAMS). */
+#define LAB_COUNT(table, max)                      \
+	(sizeof(table) / sizeof((table)[0]) +      \
+	 LAB_ZERO_UNLESS(sizeof(table) / sizeof((table)[0]) <= (max), \
+			 #table " has more entries than " #max))
+
+/*
  * A scope is any instrument that draws y against x: a drum of paper, a CRO,
  * a chart recorder. The lab keeps it as bins of minimum and maximum so that a
  * dense trace reads as the band a pen leaves on paper, at any screen width.
  */
 #define LAB_SCOPE_BINS 320
-#define LAB_MAX_SCOPES 2
 typedef struct lab_scope {
 	const char *title;
 	const char *xunit, *yunit;
@@ -80,15 +105,12 @@ typedef struct lab_scope {
 	float lo[LAB_SCOPE_BINS], hi[LAB_SCOPE_BINS];
 } lab_scope;
 
-#define LAB_MAX_PARAMS 24
-#define LAB_MAX_READOUTS 12
 #define LAB_MAX_ART 16
 
 /* Everything the screen needs of a model at one instant. */
 typedef struct lab_view {
-	double readouts[LAB_MAX_READOUTS];
-	size_t nscopes;
-	lab_scope scopes[LAB_MAX_SCOPES];
+	double readouts[LAB_MAX_READOUTS]; /* lab_ops.nreadouts of them */
+	lab_scope scopes[LAB_MAX_SCOPES];  /* lab_ops.nscopes of them */
 	double art[LAB_MAX_ART]; /* the schematic's numbers: see the lab's header */
 	char status[160];        /* one line on what the bench is doing */
 } lab_view;
@@ -101,12 +123,14 @@ typedef struct lab_ops {
 	const char *title;
 	int ready; /* 0: listed in the chooser as coming, nothing else works */
 
+	/* The tables, each sized by LAB_COUNT (or LAB_FIT) against its ceiling. */
 	const lab_param *params;
 	size_t nparams;
 	const lab_action *actions;
 	size_t nactions;
 	const lab_readout *readouts;
 	size_t nreadouts;
+	size_t nscopes; /* the scopes view() fills, lab_view.scopes[0 ..] */
 	const char *sheet; /* the lab sheet: objective, procedure, analysis */
 
 	/* params holds nparams values, already in range. NULL on failure. */

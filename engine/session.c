@@ -10,9 +10,18 @@ eng_session *session_new(const lab_ops *lab, unsigned long seed)
 {
 	eng_session *s = xcalloc(1, sizeof *s);
 
+	/* A bench whose tables were sized with LAB_COUNT cannot get here
+	 * larger than the runner's arrays; one sized by hand is refused
+	 * loudly rather than cut short. */
+	if (lab->nparams > LAB_MAX_PARAMS || lab->nreadouts > LAB_MAX_READOUTS ||
+	    lab->nscopes > LAB_MAX_SCOPES)
+		eng_fatal("the %s bench has %zu parameters, %zu readouts and %zu scopes: the "
+			  "runner holds %d, %d and %d (engine/lab.h)",
+			  lab->id, lab->nparams, lab->nreadouts, lab->nscopes, LAB_MAX_PARAMS,
+			  LAB_MAX_READOUTS, LAB_MAX_SCOPES);
 	s->lab = lab;
 	s->seed = seed;
-	for (size_t i = 0; i < lab->nparams && i < LAB_MAX_PARAMS; i++)
+	for (size_t i = 0; i < lab->nparams; i++)
 		s->initial[i] = lab->params[i].def;
 	return s;
 }

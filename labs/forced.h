@@ -77,6 +77,8 @@ enum forced_mode { FORCED_MODE_VEL, FORCED_MODE_DISP };
 
 /* Readouts, in the order of forced_readouts[]. */
 enum forced_readout { FORCED_RO_SPEED, FORCED_RO_METER, FORCED_RO_RANGE, FORCED_RO_PHASE };
+/* Scopes, in lab_view.scopes[]: the CRO on the pickup's signal. */
+enum forced_scope { FORCED_SCOPE_CRO, FORCED_NSCOPES };
 
 /* lab_view.art for the schematic. */
 enum forced_art {

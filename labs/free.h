@@ -32,6 +32,8 @@ extern const char free_sheet[];
 
 /* Readouts, in the order of free_readouts[]. */
 enum free_readout { FREE_RO_T, FREE_RO_TIP, FREE_RO_DRUM, FREE_RO_PAPER, FREE_RO_LOAD, FREE_RO_EXT };
+/* Scopes, in lab_view.scopes[]: the drum's paper. */
+enum free_scope { FREE_SCOPE_DRUM, FREE_NSCOPES };
 
 /* lab_view.art for the schematic. */
 enum free_art {

@@ -182,7 +182,7 @@ void session_format(const eng_session *s, strbuf *out)
 	sb_add(out, "time ");
 	add_time(out, s->tick);
 	sb_addc(out, '\n');
-	for (size_t i = 0; i < lab->nparams && i < LAB_MAX_PARAMS; i++) {
+	for (size_t i = 0; i < lab->nparams; i++) {
 		strbuf v;
 
 		sb_init(&v);
@@ -553,7 +553,7 @@ static int read_initial(parser *ps)
 	if (words(ps, "initial NAME VALUE", 2, w))
 		return -1;
 	i = lab_param_index(lab, w[0]);
-	if (i < 0 || i >= LAB_MAX_PARAMS)
+	if (i < 0)
 		return fail(ps, "the %s bench has no parameter '%s'", lab->id, w[0]);
 	if (ps->seen_initial[i])
 		return fail(ps, "parameter %s given twice", w[0]);

@@ -193,7 +193,7 @@ static void draw_controls(bench_view *v, const eng_snapshot *s)
 {
 	const lab_ops *lab = v->lab;
 
-	for (size_t i = 0; i < lab->nparams && i < LAB_MAX_PARAMS; i++) {
+	for (size_t i = 0; i < lab->nparams; i++) {
 		const lab_param *p = &lab->params[i];
 		int c = (int)i / v->ctl_rows, r = (int)i % v->ctl_rows, namew, w;
 		char line[128];
@@ -231,7 +231,7 @@ static void draw_readouts(bench_view *v)
 
 	sb_init(&row);
 	sb_addc(&row, ' ');
-	for (size_t i = 0; i < lab->nreadouts && i < LAB_MAX_READOUTS; i++) {
+	for (size_t i = 0; i < lab->nreadouts; i++) {
 		const lab_readout *ro = &lab->readouts[i];
 		char val[32];
 		int w;
@@ -328,7 +328,7 @@ void bench_view_draw(bench_view *v, const eng_snapshot *s, double now)
 	draw_controls(v, s);
 	if (v->art_ops)
 		v->art_ops->draw(v->art, &s->view, &clk);
-	if (s->view.nscopes) {
+	if (v->lab->nscopes) {
 		scope_clock(&v->scope, clk.paused ? 0 : clk.scale / v->fps);
 		scope_draw(&v->scope, &s->view.scopes[0]);
 	}
