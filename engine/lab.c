@@ -1,7 +1,7 @@
 /*
  * engine/lab.c - what every bench shares of the lab interface: its
  * parameters typed and spelled, its actions found by name, its scopes'
- * bins filled.
+ * bins filled, its schematic's struct carried in the view.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -26,6 +26,26 @@ void lab_scope_put(lab_scope *s, double x, double y)
 		s->hi[bin] = (float)y;
 	}
 	s->head = bin;
+}
+
+void lab_art_copy_in(lab_art *a, const void *p, size_t size)
+{
+	/* lab_art_put checks the size at build time; a call of its own is
+	 * checked here */
+	if (size > LAB_ART_MAX)
+		eng_fatal("a schematic's struct of %zu bytes is larger than LAB_ART_MAX", size);
+	memcpy(a->u.bytes, p, size);
+	a->size = size;
+}
+
+int lab_art_copy_out(const lab_art *a, void *p, size_t size)
+{
+	if (a->size != size) {
+		memset(p, 0, size);
+		return -1;
+	}
+	memcpy(p, a->u.bytes, size);
+	return 0;
 }
 
 int lab_param_index(const lab_ops *lab, const char *name)

@@ -105,15 +105,46 @@ typedef struct lab_scope {
 	float lo[LAB_SCOPE_BINS], hi[LAB_SCOPE_BINS];
 } lab_scope;
 
-#define LAB_MAX_ART 16
+/*
+ * What a bench's schematic is drawn from: a struct of the lab's own,
+ * declared in its header (labs/NAME.h: free_art) beside what each field
+ * means, filled by its view() and read by its drawing (tui/NAME_art.c). The
+ * view keeps it as bytes, so that it stays a plain value of fixed size that
+ * the engine thread copies whole; lab_art_put and lab_art_get copy the
+ * struct in and out, and refuse at build time one larger than LAB_ART_MAX.
+ */
+#define LAB_ART_MAX 512
+typedef struct lab_art {
+	size_t size; /* sizeof the struct put, 0 for none */
+	union {
+		max_align_t align;
+		unsigned char bytes[LAB_ART_MAX];
+	} u;
+} lab_art;
 
 /* Everything the screen needs of a model at one instant. */
 typedef struct lab_view {
 	double readouts[LAB_MAX_READOUTS]; /* lab_ops.nreadouts of them */
 	lab_scope scopes[LAB_MAX_SCOPES];  /* lab_ops.nscopes of them */
-	double art[LAB_MAX_ART]; /* the schematic's numbers: see the lab's header */
-	char status[160];        /* one line on what the bench is doing */
+	lab_art art;                       /* the schematic's struct */
+	char status[160];                  /* one line on what the bench is doing */
 } lab_view;
+
+/* Puts the lab's struct *p into view v. p may be a compound literal,
+ * lab_art_put(v, &(free_art){ .tip = ... }): the macro takes it whole. */
+#define lab_art_put(v, ...)                                                                  \
+	lab_art_copy_in(&(v)->art, (__VA_ARGS__),                                              \
+			sizeof *(__VA_ARGS__) +                                                    \
+				LAB_ZERO_UNLESS(sizeof *(__VA_ARGS__) <= LAB_ART_MAX,              \
+						"the schematic's struct is larger than LAB_ART_MAX"))
+/* Takes it out of v into *p: 0, or -1 with *p zeroed when v holds none of
+ * that size (a view of another bench, or of one that puts none). */
+#define lab_art_get(v, p)                                                                    \
+	lab_art_copy_out(&(v)->art, (p),                                                       \
+			 sizeof *(p) + LAB_ZERO_UNLESS(sizeof *(p) <= LAB_ART_MAX,                 \
+						       "the schematic's struct is larger than LAB_ART_MAX"))
+void lab_art_copy_in(lab_art *a, const void *p, size_t size);
+int lab_art_copy_out(const lab_art *a, void *p, size_t size);
 
 typedef struct lab_model lab_model; /* each lab defines its own */
 struct eng_session;
@@ -157,6 +188,8 @@ typedef struct lab_ops {
 	void (*notices)(lab_model *m, strbuf *out);
 	/* Fills a reading of every instrument now. */
 	int (*record)(lab_model *m, lab_reading *r, strbuf *out, char **cause);
+	/* Fills v (zeroed): its nreadouts readouts and nscopes scopes, its
+	 * schematic's struct (lab_art_put) and the status line. */
 	void (*view)(const lab_model *m, lab_view *v);
 	/* The mechanical energy stored in what moves now, J: kinetic plus
 	 * the springs'. Without input it must never grow; the tests hold

@@ -653,22 +653,24 @@ static void forced_view(const lab_model *m, lab_view *v)
 	v->readouts[FORCED_RO_RANGE] = m->p[FORCED_RANGE];
 	v->readouts[FORCED_RO_PHASE] = m->strobe && m->running ? phase : NAN;
 	v->scopes[FORCED_SCOPE_CRO] = m->cro;
-	v->art[FORCED_ART_TIP] = 1000 * m->p[FORCED_DP] * m->y[0];
-	v->art[FORCED_ART_SWING] = m->swing;
-	v->art[FORCED_ART_FREQ] = m->y[3] / (2 * M_PI);
-	v->art[FORCED_ART_DISC] = fmod(m->y[2], 2 * M_PI);
-	v->art[FORCED_ART_RUNNING] = m->running;
-	v->art[FORCED_ART_SPEED] = shown_speed(m);
-	v->art[FORCED_ART_NEEDLE] = frac > 1.2 ? 1.2 : frac < 0 ? 0 : frac;
-	v->art[FORCED_ART_DAMAGED] = m->damaged;
-	v->art[FORCED_ART_STROBE] = m->strobe;
-	v->art[FORCED_ART_PHASE] = phase;
-	v->art[FORCED_ART_OIL] = m->custom ? 3 : m->p[FORCED_OIL];
-	v->art[FORCED_ART_RANGE] = m->p[FORCED_RANGE];
-	v->art[FORCED_ART_DEX] = m->p[FORCED_DEX] / m->p[FORCED_L];
-	v->art[FORCED_ART_A] = m->p[FORCED_A] / m->p[FORCED_L];
-	v->art[FORCED_ART_DC] = m->p[FORCED_DC] / m->p[FORCED_L];
-	v->art[FORCED_ART_DP] = m->p[FORCED_DP] / m->p[FORCED_L];
+	lab_art_put(v, &(forced_art){
+			.tip = 1000 * m->p[FORCED_DP] * m->y[0],
+			.swing = m->swing,
+			.freq = m->y[3] / (2 * M_PI),
+			.disc = fmod(m->y[2], 2 * M_PI),
+			.speed = shown_speed(m),
+			.needle = frac > 1.2 ? 1.2 : frac < 0 ? 0 : frac,
+			.phase = phase,
+			.range = m->p[FORCED_RANGE],
+			.dex = m->p[FORCED_DEX] / m->p[FORCED_L],
+			.a = m->p[FORCED_A] / m->p[FORCED_L],
+			.dc = m->p[FORCED_DC] / m->p[FORCED_L],
+			.dp = m->p[FORCED_DP] / m->p[FORCED_L],
+			.running = m->running,
+			.damaged = m->damaged,
+			.strobe = m->strobe,
+			.oil = m->custom ? FORCED_OIL_CUSTOM : (int)m->p[FORCED_OIL],
+		       });
 	if (m->damaged)
 		snprintf(v->status, sizeof v->status,
 			 "VOLTMETER DAMAGED: the pointer is bent (repair, then a safer range)");

@@ -42,6 +42,8 @@ extern const char forced_sheet[];
 
 /* Oils, in the order of the `oil` choice. */
 enum forced_oil { FORCED_OIL_NONE, FORCED_OIL_TELLUS, FORCED_OIL_VITREA };
+/* What the schematic shows for a damper whose c was set by hand. */
+#define FORCED_OIL_CUSTOM 3
 /* Voltmeter input: the pickup's velocity signal or its integral. */
 enum forced_mode { FORCED_MODE_VEL, FORCED_MODE_DISP };
 
@@ -80,25 +82,24 @@ enum forced_readout { FORCED_RO_SPEED, FORCED_RO_METER, FORCED_RO_RANGE, FORCED_
 /* Scopes, in lab_view.scopes[]: the CRO on the pickup's signal. */
 enum forced_scope { FORCED_SCOPE_CRO, FORCED_NSCOPES };
 
-/* lab_view.art for the schematic. */
-enum forced_art {
-	FORCED_ART_TIP,        /* displacement at the pickup now, mm */
-	FORCED_ART_SWING,      /* recent peak of it, mm */
-	FORCED_ART_FREQ,       /* excitation (disc) frequency, Hz */
-	FORCED_ART_DISC,       /* disc angle, rad */
-	FORCED_ART_RUNNING,    /* 1 while the motor turns */
-	FORCED_ART_SPEED,      /* motor speed display, rev/min */
-	FORCED_ART_NEEDLE,     /* pointer, fraction of full scale (0 .. 1.2) */
-	FORCED_ART_DAMAGED,    /* 1 when the pointer is bent */
-	FORCED_ART_STROBE,     /* 1 when the stroboscope flashes */
-	FORCED_ART_PHASE,      /* strobe phase, deg */
-	FORCED_ART_OIL,        /* enum forced_oil, or 3 for a custom damper */
-	FORCED_ART_RANGE,      /* full scale, V */
-	FORCED_ART_DEX,        /* exciter position / L */
-	FORCED_ART_A,          /* spring position / L */
-	FORCED_ART_DC,         /* dashpot position / L */
-	FORCED_ART_DP,         /* pickup position / L */
-	FORCED_ART_N
-};
+/* What the schematic (tui/forced_art.c) is drawn from, in lab_view.art. */
+typedef struct forced_art {
+	double tip;    /* displacement at the pickup now, mm */
+	double swing;  /* recent peak of it, mm */
+	double freq;   /* excitation (disc) frequency, Hz */
+	double disc;   /* disc angle, rad */
+	double speed;  /* motor speed display, rev/min */
+	double needle; /* pointer, fraction of full scale (0 .. 1.2) */
+	double phase;  /* strobe phase, deg */
+	double range;  /* full scale, V */
+	double dex;    /* exciter position / L */
+	double a;      /* spring position / L */
+	double dc;     /* dashpot position / L */
+	double dp;     /* pickup position / L */
+	int running;   /* 1 while the motor turns */
+	int damaged;   /* 1 when the pointer is bent */
+	int strobe;    /* 1 when the stroboscope flashes */
+	int oil;       /* enum forced_oil, or FORCED_OIL_CUSTOM */
+} forced_art;
 
 #endif

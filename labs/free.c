@@ -556,17 +556,19 @@ static void free_view(const lab_model *m, lab_view *v)
 	v->readouts[FREE_RO_LOAD] = m->load;
 	v->readouts[FREE_RO_EXT] = m->ext;
 	v->scopes[FREE_SCOPE_DRUM] = m->scope;
-	v->art[FREE_ART_TIP] = m->tip;
-	v->art[FREE_ART_SWING] = m->swing;
-	v->art[FREE_ART_FREQ] = m->wn / (2 * M_PI);
-	v->art[FREE_ART_A] = m->p[FREE_A] / m->p[FREE_L];
-	v->art[FREE_ART_B] = m->p[FREE_B] / m->p[FREE_L];
-	v->art[FREE_ART_M] = m->p[FREE_M];
-	v->art[FREE_ART_DRUM_POS] = m->drum_pos;
-	v->art[FREE_ART_BURNING] = m->burning;
-	v->art[FREE_ART_LOAD] = m->load;
-	v->art[FREE_ART_EXT] = m->ext;
-	v->art[FREE_ART_STUCK] = m->mode == 0;
+	lab_art_put(v, &(free_art){
+			.tip = m->tip,
+			.swing = m->swing,
+			.freq = m->wn / (2 * M_PI),
+			.a = m->p[FREE_A] / m->p[FREE_L],
+			.b = m->p[FREE_B] / m->p[FREE_L],
+			.m = m->p[FREE_M],
+			.drum_pos = m->drum_pos,
+			.load = m->load,
+			.ext = m->ext,
+			.burning = m->burning,
+			.stuck = m->mode == 0,
+		       });
 	if (!m->released)
 		snprintf(v->status, sizeof v->status, "bar at rest: release MM to set it swinging");
 	else if (m->burning)

@@ -1,7 +1,7 @@
 /*
  * labs/free.h - what the free-vibration bench shares with the rest of the
- * program: its ops table, the order of its parameter table, and the meaning
- * of the numbers it hands the TUI's schematic (lab_view.art).
+ * program: its ops table, the order of its parameter table, and what it
+ * hands the TUI's schematic (free_art, in lab_view.art).
  */
 #ifndef LAB_FREE_H
 #define LAB_FREE_H
@@ -35,21 +35,20 @@ enum free_readout { FREE_RO_T, FREE_RO_TIP, FREE_RO_DRUM, FREE_RO_PAPER, FREE_RO
 /* Scopes, in lab_view.scopes[]: the drum's paper. */
 enum free_scope { FREE_SCOPE_DRUM, FREE_NSCOPES };
 
-/* lab_view.art for the schematic. */
-enum free_art {
-	FREE_ART_TIP,      /* tip displacement now, mm (down positive) */
-	FREE_ART_SWING,    /* recent peak |tip|, mm: what the eye sees as a blur */
-	FREE_ART_FREQ,     /* damped natural frequency, Hz */
-	FREE_ART_A,        /* spring position / L */
-	FREE_ART_B,        /* added-mass position / L */
-	FREE_ART_M,        /* added mass, kg */
-	FREE_ART_DRUM_POS, /* paper position under the stylus, mm, 0..300 */
-	FREE_ART_BURNING,  /* 1 while the stylus writes */
-	FREE_ART_LOAD,     /* weight on the spring-test hanger, kg */
-	FREE_ART_EXT,      /* its extension on the scale, mm */
-	FREE_ART_STUCK,    /* 1 when friction holds the bar still */
-	FREE_ART_N
-};
+/* What the schematic (tui/free_art.c) is drawn from, in lab_view.art. */
+typedef struct free_art {
+	double tip;      /* tip displacement now, mm (down positive) */
+	double swing;    /* recent peak |tip|, mm: what the eye sees as a blur */
+	double freq;     /* damped natural frequency, Hz */
+	double a;        /* spring position / L */
+	double b;        /* added-mass position / L */
+	double m;        /* added mass, kg */
+	double drum_pos; /* paper position under the stylus, mm, 0..300 */
+	double load;     /* weight on the spring-test hanger, kg */
+	double ext;      /* its extension on the scale, mm */
+	int burning;     /* 1 while the stylus writes */
+	int stuck;       /* 1 when friction holds the bar still */
+} free_art;
 
 /* Paper on the drum: one revolution. */
 #define FREE_PAPER_MM 300.0

@@ -757,19 +757,21 @@ static void gear_view(const lab_model *m, lab_view *v)
 	v->readouts[GEAR_RO_VARIAC] = m->p[GEAR_VARIAC];
 	v->readouts[GEAR_RO_OIL] = m->y[1];
 	v->readouts[GEAR_RO_POWER] = loop;
-	v->art[GEAR_ART_ANGLE] = fmod(m->y[2], 2 * M_PI);
-	v->art[GEAR_ART_RPM] = N;
-	v->art[GEAR_ART_RUNNING] = m->running;
-	v->art[GEAR_ART_COUPLED] = m->coupled;
-	v->art[GEAR_ART_MASS] = m->mass;
-	v->art[GEAR_ART_ROD] = m->angle;
-	v->art[GEAR_ART_TORQUE] = m->torque;
-	v->art[GEAR_ART_POWER] = loop;
-	v->art[GEAR_ART_WATTS] = m->needle;
-	v->art[GEAR_ART_VARIAC] = m->p[GEAR_VARIAC];
-	v->art[GEAR_ART_OIL] = m->y[1];
-	v->art[GEAR_ART_FUSE] = m->fuse;
-	v->art[GEAR_ART_TRIMMING] = m->trimming;
+	lab_art_put(v, &(gear_art){
+			.angle = fmod(m->y[2], 2 * M_PI),
+			.rpm = N,
+			.mass = m->mass,
+			.rod = m->angle,
+			.torque = m->torque,
+			.power = loop,
+			.watts = m->needle,
+			.variac = m->p[GEAR_VARIAC],
+			.oil = m->y[1],
+			.running = m->running,
+			.coupled = m->coupled,
+			.fuse = m->fuse,
+			.trimming = m->trimming,
+		       });
 	if (m->fuse)
 		snprintf(v->status, sizeof v->status,
 			 "FUSE BLOWN (over 3 A): replace, then bring the variac up gently");

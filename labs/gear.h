@@ -63,22 +63,21 @@ double gear_motor_loss(double N);
 /* Readouts, in the order of gear_readouts[]. */
 enum gear_readout { GEAR_RO_SPEED, GEAR_RO_WATTS, GEAR_RO_VARIAC, GEAR_RO_OIL, GEAR_RO_POWER };
 
-/* lab_view.art for the schematic. */
-enum gear_art {
-	GEAR_ART_ANGLE,    /* shaft angle, rad (for the turning couplings) */
-	GEAR_ART_RPM,      /* shaft speed, rev/min (true) */
-	GEAR_ART_RUNNING,  /* motor switched on */
-	GEAR_ART_COUPLED,  /* C1 closed */
-	GEAR_ART_MASS,     /* locked-in mass, kg (0: no torque locked) */
-	GEAR_ART_ROD,      /* rod angle, deg */
-	GEAR_ART_TORQUE,   /* locked torque, N m */
-	GEAR_ART_POWER,    /* power circulating in the loop, W */
-	GEAR_ART_WATTS,    /* wattmeter pointer, W */
-	GEAR_ART_VARIAC,   /* variac, V */
-	GEAR_ART_OIL,      /* oil temperature, degC */
-	GEAR_ART_FUSE,     /* 1 when the fuse has blown */
-	GEAR_ART_TRIMMING, /* 1 while the variac is being trimmed */
-	GEAR_ART_N
-};
+/* What the schematic (tui/gear_art.c) is drawn from, in lab_view.art. */
+typedef struct gear_art {
+	double angle;  /* shaft angle, rad (for the turning couplings) */
+	double rpm;    /* shaft speed, rev/min (true) */
+	double mass;   /* locked-in mass, kg (0: no torque locked) */
+	double rod;    /* rod angle, deg */
+	double torque; /* locked torque, N m */
+	double power;  /* power circulating in the loop, W */
+	double watts;  /* wattmeter pointer, W */
+	double variac; /* variac, V */
+	double oil;    /* oil temperature, degC */
+	int running;   /* motor switched on */
+	int coupled;   /* C1 closed */
+	int fuse;      /* 1 when the fuse has blown */
+	int trimming;  /* 1 while the variac is being trimmed */
+} gear_art;
 
 #endif

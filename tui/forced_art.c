@@ -1,5 +1,5 @@
 /*
- * tui/forced_art.c - the forced-vibration bench drawn from lab_view.art
+ * tui/forced_art.c - the forced-vibration bench drawn from its forced_art
  * (labs/forced.h). Above: the bar pinned at the left, the spring from the
  * frame at a, the exciter box at dex with its out-of-balance disc (a mark
  * going round), the dashpot at dc (a cylinder whose oil shows by a level
@@ -58,7 +58,6 @@
 #define METER_HZ    5.0  /* the pointer and the digits */
 #define LEFT_W      16   /* the speed display's and strobe's column */
 #define FACE_MAX_W  31
-#define OIL_CUSTOM  3 /* FORCED_ART_OIL for a damper whose c was set by hand */
 
 /* Glyphs of this drawing's own, beyond screen.h's: the meter's scale (a
  * ruler with its ticks, middle and ends), the stop peg, the oils' fills
@@ -210,7 +209,7 @@ static void draw_dashpot(forced_pic *a, const bar_geom *g, double cf, int oil)
 					      : 0;
 	const char *letter = oil == FORCED_OIL_TELLUS   ? "T"
 			     : oil == FORCED_OIL_VITREA ? "V"
-			     : oil == OIL_CUSTOM        ? "C"
+			     : oil == FORCED_OIL_CUSTOM        ? "C"
 							: NULL;
 
 	for (int r = REST + 1; r <= REST + 2; r++) {
@@ -431,7 +430,7 @@ static void draw_meter(forced_pic *a)
 }
 
 /* Takes the instruments' readings a few times a second. */
-static void sample_meter(forced_pic *a, const double *art, int fps)
+static void sample_meter(forced_pic *a, const forced_art *art, int fps)
 {
 	long every = lround(fps / METER_HZ);
 
@@ -439,20 +438,20 @@ static void sample_meter(forced_pic *a, const double *art, int fps)
 		every = 1;
 	if (a->have_meter && a->frame % every != 0)
 		return;
-	a->needle = art[FORCED_ART_NEEDLE];
-	a->speed = art[FORCED_ART_SPEED];
-	a->phase = art[FORCED_ART_PHASE];
-	a->range = art[FORCED_ART_RANGE];
-	a->running = art[FORCED_ART_RUNNING] != 0;
-	a->damaged = art[FORCED_ART_DAMAGED] != 0;
-	a->strobe = art[FORCED_ART_STROBE] != 0;
+	a->needle = art->needle;
+	a->speed = art->speed;
+	a->phase = art->phase;
+	a->range = art->range;
+	a->running = art->running;
+	a->damaged = art->damaged;
+	a->strobe = art->strobe;
 	a->have_meter = 1;
 }
 
 /* 1 when the bar is to be drawn as a blur: its motion (at the disc's
  * frequency, or at its own when it rings on after the motor stops) is too
  * fast for single positions. */
-static int bar_blurred(forced_pic *a, const double *art, const art_clock *clk, double swing)
+static int bar_blurred(forced_pic *a, const forced_art *art, const art_clock *clk, double swing)
 {
 	int fast;
 
@@ -460,9 +459,9 @@ static int bar_blurred(forced_pic *a, const double *art, const art_clock *clk, d
 		a->blurred = 0;
 		return 0;
 	}
-	fast = art_too_fast(clk, art[FORCED_ART_FREQ]) ||
-	       crosses_fast(a, art[FORCED_ART_TIP], swing, clk->fps);
-	if (!fast && a->blurred && art[FORCED_ART_RUNNING] == 0 && clk->scale >= a->blur_scale &&
+	fast = art_too_fast(clk, art->freq) ||
+	       crosses_fast(a, art->tip, swing, clk->fps);
+	if (!fast && a->blurred && !art->running && clk->scale >= a->blur_scale &&
 	    swing >= SHAKE_MM)
 		fast = 1;
 	if (fast && !a->blurred)
@@ -473,30 +472,32 @@ static int bar_blurred(forced_pic *a, const double *art, const art_clock *clk, d
 
 static void compose(forced_pic *a, const lab_view *v, const art_clock *clk)
 {
-	const double *art = v->art;
+	forced_art fa;
+	const forced_art *art = &fa;
 	int disc_blur, strobe_still;
 	double th;
 	bar_geom g;
 
+	lab_art_get(v, &fa);
 	canvas_clear(&a->cv);
 	sample_meter(a, art, clk->fps);
 	g.xp = 2;
 	g.xt = a->cv.dw - 3;
-	g.swing_mm = hold_swing(&a->hold, art[FORCED_ART_SWING], clk->fps);
+	g.swing_mm = hold_swing(&a->hold, art->swing, clk->fps);
 	g.blur = bar_blurred(a, art, clk, g.swing_mm);
-	g.rows_fp = art[FORCED_ART_TIP] * ROWS_PER_MM;
-	g.pickup = art[FORCED_ART_DP] > 0.05 ? art[FORCED_ART_DP] : 0.05;
-	disc_blur = art_too_fast(clk, art[FORCED_ART_FREQ]);
+	g.rows_fp = art->tip * ROWS_PER_MM;
+	g.pickup = art->dp > 0.05 ? art->dp : 0.05;
+	disc_blur = art_too_fast(clk, art->freq);
 	/* Under the flash the mark is seen where it is at the flash, each
 	 * time: still, at the phase. */
-	strobe_still = disc_blur && art[FORCED_ART_STROBE] != 0;
-	th = strobe_still ? art[FORCED_ART_PHASE] * M_PI / 180 : art[FORCED_ART_DISC];
+	strobe_still = disc_blur && art->strobe;
+	th = strobe_still ? art->phase * M_PI / 180 : art->disc;
 
 	draw_pivot(a, &g);
-	draw_spring(a, &g, art[FORCED_ART_A]);
-	draw_dashpot(a, &g, art[FORCED_ART_DC], (int)lround(art[FORCED_ART_OIL]));
+	draw_spring(a, &g, art->a);
+	draw_dashpot(a, &g, art->dc, art->oil);
 	draw_pickup(a, &g);
-	draw_exciter(a, &g, art[FORCED_ART_DEX], th, disc_blur && !strobe_still);
+	draw_exciter(a, &g, art->dex, th, disc_blur && !strobe_still);
 	draw_frame(a, &g);
 	draw_bar(a, &g);
 	draw_left(a);

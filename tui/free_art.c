@@ -1,5 +1,5 @@
 /*
- * tui/free_art.c - the free-vibration bench drawn from lab_view.art
+ * tui/free_art.c - the free-vibration bench drawn from its free_art
  * (labs/free.h): the bar pinned at the left, the spring from the frame above
  * at a, the added mass at b, the stylus at the right end against the drum
  * (whose seam shows it turning) and, while a load hangs, the spring-test
@@ -158,23 +158,25 @@ static void draw_hanger(free_pic *a, double load, double ext)
 
 static void compose(free_pic *a, const lab_view *v, const art_clock *clk)
 {
-	const double *art = v->art;
+	free_art art;
 	bar_geom g;
+
+	lab_art_get(v, &art);
 
 	canvas_clear(&a->cv);
 	g.rest = 4;
 	g.xp = 2;
 	g.xd = a->cv.dw - DRUM_W - 1;
 	g.xt = g.xd - 2;
-	g.blur = art_too_fast(clk, art[FREE_ART_FREQ]);
-	g.tip_rows = art[FREE_ART_TIP] * ROWS_PER_MM;
-	g.swing_mm = hold_swing(&a->hold, art[FREE_ART_SWING], clk->fps);
+	g.blur = art_too_fast(clk, art.freq);
+	g.tip_rows = art.tip * ROWS_PER_MM;
+	g.swing_mm = hold_swing(&a->hold, art.swing, clk->fps);
 	draw_frame(a, &g);
-	draw_drum(a, &g, art[FREE_ART_DRUM_POS]);
-	draw_spring(a, &g, art[FREE_ART_A]);
-	draw_bar(a, &g, art[FREE_ART_BURNING] != 0);
-	draw_mass(a, &g, art[FREE_ART_B], art[FREE_ART_M]);
-	draw_hanger(a, art[FREE_ART_LOAD], art[FREE_ART_EXT]);
+	draw_drum(a, &g, art.drum_pos);
+	draw_spring(a, &g, art.a);
+	draw_bar(a, &g, art.burning);
+	draw_mass(a, &g, art.b, art.m);
+	draw_hanger(a, art.load, art.ext);
 }
 
 static void *art_create(void)

@@ -1,5 +1,5 @@
 /*
- * tui/gear_art.c - the gear-train efficiency bench drawn from lab_view.art
+ * tui/gear_art.c - the gear-train efficiency bench drawn from its gear_art
  * (labs/gear.h): the motor on its variac, coupling C1 (a gap when open), the
  * two gearboxes joined by the two shafts of the loop, the split coupling C2
  * with, while a torque is locked and the rig stands, the rod at its
@@ -320,7 +320,7 @@ static void draw_right(gear_pic *a, const gear_geom *g)
 }
 
 /* Takes the instruments' readings a few times a second. */
-static void sample_meter(gear_pic *a, const double *art, int fps)
+static void sample_meter(gear_pic *a, const gear_art *art, int fps)
 {
 	long every = lround(fps / METER_HZ);
 
@@ -328,26 +328,30 @@ static void sample_meter(gear_pic *a, const double *art, int fps)
 		every = 1;
 	if (a->have_meter && a->frame % every != 0)
 		return;
-	a->rpm = art[GEAR_ART_RPM];
-	a->watts = art[GEAR_ART_WATTS];
-	a->power = art[GEAR_ART_POWER];
-	a->variac = art[GEAR_ART_VARIAC];
-	a->oil = art[GEAR_ART_OIL];
-	a->torque = art[GEAR_ART_TORQUE];
-	a->running = art[GEAR_ART_RUNNING] != 0;
-	a->coupled = art[GEAR_ART_COUPLED] != 0;
-	a->fuse = art[GEAR_ART_FUSE] != 0;
-	a->trimming = art[GEAR_ART_TRIMMING] != 0;
+	a->rpm = art->rpm;
+	a->watts = art->watts;
+	a->power = art->power;
+	a->variac = art->variac;
+	a->oil = art->oil;
+	a->torque = art->torque;
+	a->running = art->running;
+	a->coupled = art->coupled;
+	a->fuse = art->fuse;
+	a->trimming = art->trimming;
 	a->have_meter = 1;
 }
 
 static void compose(gear_pic *a, const lab_view *v, const art_clock *clk)
 {
-	const double *art = v->art;
-	double th = art[GEAR_ART_ANGLE];
-	int blur = art_too_fast(clk, art[GEAR_ART_RPM] / 60);
+	gear_art ga;
+	const gear_art *art = &ga;
+	double th;
+	int blur;
 	gear_geom g;
 
+	lab_art_get(v, &ga);
+	th = art->angle;
+	blur = art_too_fast(clk, art->rpm / 60);
 	canvas_clear(&a->cv);
 	sample_meter(a, art, clk->fps);
 	/* Couplings are drawn from the sample, like the rest, so C1 does not
@@ -362,7 +366,7 @@ static void compose(gear_pic *a, const lab_view *v, const art_clock *clk)
 	g.rx = a->cv.dw - RIGHT_W;
 	draw_motor(a, th, blur);
 	draw_loop(a, &g, a->loop_th, blur && a->coupled);
-	draw_c2(a, &g, art[GEAR_ART_MASS], art[GEAR_ART_ROD], a->torque);
+	draw_c2(a, &g, art->mass, art->rod, a->torque);
 	draw_wattmeter(a, &g);
 	draw_right(a, &g);
 }

@@ -1,6 +1,7 @@
 # tests/cli/ceilings.sh - a bench whose tables outgrow what the runner
-# holds (engine/lab.h: LAB_MAX_PARAMS, LAB_MAX_READOUTS, LAB_MAX_SCOPES)
-# does not compile, with a message naming the table, rather than being cut
+# holds (engine/lab.h: LAB_MAX_PARAMS, LAB_MAX_READOUTS, LAB_MAX_SCOPES), or
+# whose schematic's struct is larger than a view takes (LAB_ART_MAX), does
+# not compile, with a message naming the table, rather than being cut
 # short at run time; one at the ceilings compiles. The tables are sized
 # from the header's own constants, so this holds whatever they are raised to.
 . "$(dirname "$0")/lib.sh"
@@ -38,6 +39,14 @@ ok "one readout more does not" \
 ok "one scope more does not" \
 	refused scopes "$(echo "$full" | sed 's/LAB_FIT(LAB_MAX_SCOPES,/LAB_FIT(LAB_MAX_SCOPES + 1,/')" \
 	"is more than LAB_MAX_SCOPES"
+art='
+typedef struct art { unsigned char b[LAB_ART_MAX]; } art;
+void put(lab_view *v, const art *a);
+void put(lab_view *v, const art *a) { lab_art_put(v, a); }'
+ok "a schematic struct as large as the view holds compiles" builds art "$art"
+ok "one byte larger does not" \
+	refused art1 "$(echo "$art" | sed 's/b\[LAB_ART_MAX\]/b[LAB_ART_MAX + 1]/')" \
+	"larger than LAB_ART_MAX"
 ok "the ceilings hold the coming benches: 30 parameters (modal), 4 scopes (servo's recorder)" \
 	builds coming '_Static_assert(LAB_MAX_PARAMS >= 30 && LAB_MAX_SCOPES >= 4, "too low");'
 finish

@@ -3,9 +3,10 @@
  * modal rig's 30 parameters, as many readouts and scopes as the runner
  * holds) goes through the runner whole: its session starts from every
  * default, every parameter can be set, logged, replayed and written to the
- * session file, and its view holds every readout and scope without running
- * into the status line. The runner once cut such a bench at 24 parameters
- * without a word.
+ * session file, and its view holds every readout and scope, and a
+ * schematic's struct as large as the view takes, without running into the
+ * status line. The runner once cut such a bench at 24 parameters without a
+ * word, and a schematic's 17th number would have written into the status.
  *
  * The bench here is a table of numbers with no model behind it, so that
  * only the runner is under test.
@@ -32,6 +33,11 @@ static lab_readout big_readouts[NREADOUTS];
 struct lab_model {
 	double p[NPARAMS];
 };
+
+/* The largest schematic's struct a view holds. */
+typedef struct big_art {
+	unsigned char b[LAB_ART_MAX];
+} big_art;
 
 static lab_model *big_create(const double *params, unsigned long seed)
 {
@@ -73,9 +79,16 @@ static int big_record(lab_model *m, lab_reading *r, strbuf *out, char **cause)
 	return 0;
 }
 
-/* Every readout and scope gets a value of its own, the status last. */
+/* Every readout and scope gets a value of its own, and the schematic's
+ * struct is put after the status line is written. */
 static void big_view(const lab_model *m, lab_view *v)
 {
+	big_art art;
+
+	snprintf(v->status, sizeof v->status, STATUS);
+	for (size_t i = 0; i < LAB_ART_MAX; i++)
+		art.b[i] = (unsigned char)(i * 7 + 1);
+	lab_art_put(v, &art);
 	for (size_t i = 0; i < NREADOUTS; i++)
 		v->readouts[i] = m->p[i % NPARAMS] + (double)i;
 	for (size_t i = 0; i < NSCOPES; i++) {
@@ -84,7 +97,6 @@ static void big_view(const lab_model *m, lab_view *v)
 		v->scopes[i].head = LAB_SCOPE_BINS;
 		v->scopes[i].hi[LAB_SCOPE_BINS - 1] = (float)i;
 	}
-	snprintf(v->status, sizeof v->status, STATUS);
 }
 
 static double big_energy(const lab_model *m)
@@ -181,6 +193,10 @@ static void test_view(void)
 {
 	eng_bench *b = new_bench(&big_lab, 1);
 	lab_view v;
+	big_art art;
+	struct {
+		unsigned char b[8];
+	} small;
 	int all = 1;
 
 	memset(&v, 0, sizeof v);
@@ -193,6 +209,14 @@ static void test_view(void)
 		all &= v.scopes[i].title == readout_names[i] && v.scopes[i].hi[LAB_SCOPE_BINS - 1] == i;
 	check(all, "and all %d scopes", NSCOPES);
 	check(strcmp(v.status, STATUS) == 0, "and the status line after them is whole");
+	check(lab_art_get(&v, &art) == 0, "the schematic's struct of %d bytes comes out", LAB_ART_MAX);
+	all = 1;
+	for (size_t i = 0; i < LAB_ART_MAX; i++)
+		all &= art.b[i] == (unsigned char)(i * 7 + 1);
+	check(all, "as it was put");
+	small.b[0] = 1;
+	check(lab_art_get(&v, &small) == -1 && small.b[0] == 0,
+	      "and is not taken for a struct of another size, which comes out zeroed");
 	bench_free(b);
 }
 

@@ -64,13 +64,16 @@ static double run_down_time(const rig *r, double w0)
 	return t + r->J * s * (w0 - W_COULOMB) / (3.0 * n);
 }
 
-static lab_view view_of(const eng_bench *b)
+/* What the schematic is drawn from: the true speed, the shaft's angle. */
+static gear_art art_of(const eng_bench *b)
 {
 	lab_view v;
+	gear_art a;
 
 	memset(&v, 0, sizeof v);
 	b->lab->view(b->model, &v);
-	return v;
+	lab_art_get(&v, &a);
+	return a;
 }
 
 static char *rig_script(const rig *r, int ideal, const char *then)
@@ -87,29 +90,29 @@ static void check_run_down(const char *name, rig r, int ideal)
 	eng_bench *b = new_bench(&lab_gear, 1);
 	char *err = NULL, *script = rig_script(&r, ideal, "start; trim 800; stop");
 	double w0, t_want, t = 0, angle;
-	lab_view v;
+	gear_art v;
 	int moving_after = 0;
 
 	check(run(b, script, &err) == 0, "%s: trim 800, then stop (%s)", name, err ? err : "ok");
-	v = view_of(b);
-	w0 = v.art[GEAR_ART_RPM] / RPM;
+	v = art_of(b);
+	w0 = v.rpm / RPM;
 	if (r.torque > 0)
-		r.torque = v.art[GEAR_ART_TORQUE];
-	r.oil = v.art[GEAR_ART_OIL];
+		r.torque = v.torque;
+	r.oil = v.oil;
 	t_want = run_down_time(&r, w0);
-	while (view_of(b).art[GEAR_ART_RPM] != 0 && t < 10 * t_want) {
+	while (art_of(b).rpm != 0 && t < 10 * t_want) {
 		bench_advance(b, 10, &err);
 		t += 0.01;
 	}
 	check(fabs(t - t_want) <= 0.005 * t_want + 0.02,
 	      "%s: from %.0f rev/min the shaft comes to rest in %.2f s; J int dw / T(w) gives %.2f s",
 	      name, w0 * RPM, t, t_want);
-	angle = view_of(b).art[GEAR_ART_ANGLE];
+	angle = art_of(b).angle;
 	for (int i = 0; i < 100; i++) {
 		bench_advance(b, 100, &err);
-		v = view_of(b);
+		v = art_of(b);
 		/* the angle to its rounding: it is a thousand radians by now */
-		moving_after |= v.art[GEAR_ART_RPM] != 0 || fabs(v.art[GEAR_ART_ANGLE] - angle) > 1e-9;
+		moving_after |= v.rpm != 0 || fabs(v.angle - angle) > 1e-9;
 	}
 	check(!moving_after, "%s: and stays at rest, not turning back (10 s more)", name);
 	free(script);
@@ -149,7 +152,7 @@ static void test_run_up(void)
 			script = rig_script(&rr, 0, "start; trim 800; record");
 			out = run_output(b, script, &err);
 			check(out && last(b) && reading_get(last(b), "running", 0) == 1 &&
-				      view_of(b).art[GEAR_ART_FUSE] == 0,
+				      art_of(b).fuse == 0,
 			      "J %g, Ra %g, kphi %g%s: the run-up keeps the fuse", r->J, r->Ra, r->kphi,
 			      loaded ? ", 4 kg" : "");
 			check(out && (strstr(out, "trim: 800 rev/min held") || strstr(out, "trim gave up")),
@@ -217,23 +220,23 @@ static void test_heavy_shaft(void)
 	b->clock = BENCH_REALTIME; /* trim returns at once; time is ours */
 	run(b, "trim 800", &err);
 	while (b->lab->busy(b->model) && t < 600) {
-		lab_view v;
+		gear_art v;
 
 		bench_advance(b, 100, &err);
 		t += 0.1;
-		v = view_of(b);
-		top_rpm = fmax(top_rpm, v.art[GEAR_ART_RPM]);
-		top_v = fmax(top_v, v.art[GEAR_ART_VARIAC]);
+		v = art_of(b);
+		top_rpm = fmax(top_rpm, v.rpm);
+		top_v = fmax(top_v, v.variac);
 	}
-	check(!b->lab->busy(b->model) && view_of(b).art[GEAR_ART_FUSE] == 0 &&
-		      fabs(view_of(b).art[GEAR_ART_RPM] - 807) < 10,
+	check(!b->lab->busy(b->model) && art_of(b).fuse == 0 &&
+		      fabs(art_of(b).rpm - 807) < 10,
 	      "J 0.71: trim 800 ends in %.0f s with the fuse whole at %.0f rev/min", t,
-	      view_of(b).art[GEAR_ART_RPM]);
+	      art_of(b).rpm);
 	check(top_rpm < 800 * 1.02, "the speed never overshoots 800 by 2 %% (at most %.0f rev/min)",
 	      top_rpm);
-	check(top_v < 1.1 * view_of(b).art[GEAR_ART_VARIAC],
+	check(top_v < 1.1 * art_of(b).variac,
 	      "the variac never winds up past 110 %% of where it ends (at most %.1f V, ends %.1f V)",
-	      top_v, view_of(b).art[GEAR_ART_VARIAC]);
+	      top_v, art_of(b).variac);
 	free(err);
 	bench_free(b);
 }
