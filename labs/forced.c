@@ -104,11 +104,14 @@ struct lab_model {
 static const char *const state_names[] = { "theta_rad", "omega_rad/s", "disc_rad",
 					   "disc_rad/s" };
 
-static const lab_action forced_actions[] = {
-	{ "start", "", 0, 0, "start the exciter motor at the speed knob's setting" },
-	{ "stop", "", 0, 0, "stop the motor" },
-	{ "strobe", "on|off", 1, 1, "the stroboscope: with it on, readings keep the phase" },
-	{ "repair", "", 0, 0, "the instructor straightens a bent voltmeter pointer" },
+static const lab_action forced_actions[FORCED_NACTIONS] = {
+	[FORCED_ACT_START] = { "start", "", 0, 0,
+			       "start the exciter motor at the speed knob's setting" },
+	[FORCED_ACT_STOP] = { "stop", "", 0, 0, "stop the motor" },
+	[FORCED_ACT_STROBE] = { "strobe", "on|off", 1, 1,
+				"the stroboscope: with it on, readings keep the phase" },
+	[FORCED_ACT_REPAIR] = { "repair", "", 0, 0,
+				"the instructor straightens a bent voltmeter pointer" },
 };
 
 static const lab_readout forced_readouts[] = {
@@ -373,51 +376,72 @@ static double shown_speed(const lab_model *m)
 	return m->ideal ? rpm : 5 * round(rpm / 5);
 }
 
+static int act_motor(lab_model *m, int on, strbuf *out)
+{
+	if (m->running == on) {
+		sb_add(out, on ? "the motor is already running" : "the motor is already stopped");
+		return 0;
+	}
+	cut(m);
+	m->running = on;
+	restart(m);
+	if (on)
+		sb_printf(out, "motor started: the knob is at %g rev/min (the disc turns at half)",
+			  m->p[FORCED_SPEED]);
+	else
+		sb_add(out, "motor stopped");
+	return 0;
+}
+
+static int act_strobe(lab_model *m, const char *word, strbuf *out, char **cause)
+{
+	int on = strcmp(word, "on") == 0;
+
+	if (!on && strcmp(word, "off")) {
+		*cause = xasprintf("strobe takes on or off, not '%.40s'", word);
+		return -1;
+	}
+	if (m->strobe == on) {
+		sb_printf(out, "the stroboscope is already %s", word);
+		return 0;
+	}
+	m->strobe = on;
+	sb_printf(out, "stroboscope %s", word);
+	return 0;
+}
+
+static int act_repair(lab_model *m, strbuf *out)
+{
+	if (!m->damaged) {
+		sb_add(out, "the voltmeter is not damaged");
+		return 0;
+	}
+	m->damaged = 0;
+	m->needle = 0;
+	m->over_ticks = 0;
+	/* A reading looks back over the pointer's history: not past the
+	 * repair, to the bent pointer. */
+	m->nring = 0;
+	sb_add(out, "the voltmeter's pointer is straightened; choose a safe range");
+	return 0;
+}
+
 static int forced_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, char **cause)
 {
 	(void)argc;
-	switch (i) {
-	case 0: /* start */
-	case 1: /* stop */
-		if (m->running == (i == 0)) {
-			sb_add(out, i == 0 ? "the motor is already running" : "the motor is already stopped");
-			return 0;
-		}
-		cut(m);
-		m->running = i == 0;
-		restart(m);
-		if (i == 0)
-			sb_printf(out, "motor started: the knob is at %g rev/min (the disc turns at half)",
-				  m->p[FORCED_SPEED]);
-		else
-			sb_add(out, "motor stopped");
-		return 0;
-	case 2: /* strobe */
-		if (strcmp(argv[0], "on") && strcmp(argv[0], "off")) {
-			*cause = xasprintf("strobe takes on or off, not '%.40s'", argv[0]);
-			return -1;
-		}
-		if (m->strobe == (argv[0][1] == 'n')) {
-			sb_printf(out, "the stroboscope is already %s", argv[0]);
-			return 0;
-		}
-		m->strobe = argv[0][1] == 'n';
-		sb_printf(out, "stroboscope %s", argv[0]);
-		return 0;
-	default: /* repair */
-		if (!m->damaged) {
-			sb_add(out, "the voltmeter is not damaged");
-			return 0;
-		}
-		m->damaged = 0;
-		m->needle = 0;
-		m->over_ticks = 0;
-		/* A reading looks back over the pointer's history: not past the
-		 * repair, to the bent pointer. */
-		m->nring = 0;
-		sb_add(out, "the voltmeter's pointer is straightened; choose a safe range");
-		return 0;
+	switch ((enum forced_action)i) {
+	case FORCED_ACT_START:
+	case FORCED_ACT_STOP:
+		return act_motor(m, i == FORCED_ACT_START, out);
+	case FORCED_ACT_STROBE:
+		return act_strobe(m, argv[0], out, cause);
+	case FORCED_ACT_REPAIR:
+		return act_repair(m, out);
+	case FORCED_NACTIONS:
+		break;
 	}
+	*cause = xasprintf("the forced bench has no action %zu", i);
+	return -1;
 }
 
 static void cro_sample(lab_model *m, double v)
@@ -696,7 +720,7 @@ const lab_ops lab_forced = {
 	.params = forced_params,
 	.nparams = LAB_COUNT(forced_params, LAB_MAX_PARAMS),
 	.actions = forced_actions,
-	.nactions = sizeof forced_actions / sizeof forced_actions[0],
+	.nactions = FORCED_NACTIONS,
 	.readouts = forced_readouts,
 	.nreadouts = LAB_COUNT(forced_readouts, LAB_MAX_READOUTS),
 	.nscopes = LAB_FIT(FORCED_NSCOPES, LAB_MAX_SCOPES),

@@ -77,6 +77,15 @@ enum forced_mode { FORCED_MODE_VEL, FORCED_MODE_DISP };
  * is the full scale, a bound and not a value, and there is no amplitude_mm.
  */
 
+/* Actions: the index of each in forced_actions[], which forced_act switches on. */
+enum forced_action {
+	FORCED_ACT_START,
+	FORCED_ACT_STOP,
+	FORCED_ACT_STROBE,
+	FORCED_ACT_REPAIR,
+	FORCED_NACTIONS
+};
+
 /* Readouts, in the order of forced_readouts[]. */
 enum forced_readout { FORCED_RO_SPEED, FORCED_RO_METER, FORCED_RO_RANGE, FORCED_RO_PHASE };
 /* Scopes, in lab_view.scopes[]: the CRO on the pickup's signal. */

@@ -79,10 +79,12 @@ struct lab_model {
 
 static const char *const state_names[] = { "theta_rad", "omega_rad/s" };
 
-static const lab_action free_actions[] = {
-	{ "release", "MM", 1, 1,
-	  "pull the bar end down MM mm (negative: up) and let go; starts a new trace" },
-	{ "hang", "KG", 1, 1, "spring test: hang KG on the hanger (0 takes it off)" },
+static const lab_action free_actions[FREE_NACTIONS] = {
+	[FREE_ACT_RELEASE] = { "release", "MM", 1, 1,
+			       "pull the bar end down MM mm (negative: up) and let go; starts a "
+			       "new trace" },
+	[FREE_ACT_HANG] = { "hang", "KG", 1, 1,
+			    "spring test: hang KG on the hanger (0 takes it off)" },
 };
 
 static const lab_readout free_readouts[] = {
@@ -384,17 +386,8 @@ static int act_release(lab_model *m, double mm, strbuf *out, char **cause)
 	return 0;
 }
 
-static int free_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, char **cause)
+static int act_hang(lab_model *m, double v, strbuf *out, char **cause)
 {
-	double v;
-
-	(void)argc;
-	if (parse_double(argv[0], &v)) {
-		*cause = xasprintf("%s takes a number, not '%.40s'", free_actions[i].name, argv[0]);
-		return -1;
-	}
-	if (i == 0)
-		return act_release(m, v, out, cause);
 	if (v < 0 || v > 5) {
 		*cause = xasprintf("the hanger takes 0 to 5 kg, not %g", v);
 		return -1;
@@ -406,6 +399,31 @@ static int free_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, 
 	else
 		sb_printf(out, "hanger %.2f kg: the scale reads %.1f mm", v, m->ext);
 	return 0;
+}
+
+/* Both actions take one number. */
+static int free_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, char **cause)
+{
+	double v;
+
+	(void)argc;
+	if (i >= FREE_NACTIONS) {
+		*cause = xasprintf("the free bench has no action %zu", i);
+		return -1;
+	}
+	if (parse_double(argv[0], &v)) {
+		*cause = xasprintf("%s takes a number, not '%.40s'", free_actions[i].name, argv[0]);
+		return -1;
+	}
+	switch ((enum free_action)i) {
+	case FREE_ACT_RELEASE:
+		return act_release(m, v, out, cause);
+	case FREE_ACT_HANG:
+		return act_hang(m, v, out, cause);
+	case FREE_NACTIONS:
+		break;
+	}
+	return -1;
 }
 
 /* x to the nearest multiple of 1/TRACE_RES, in two additions: adding 1.5
@@ -598,7 +616,7 @@ const lab_ops lab_free = {
 	.params = free_params,
 	.nparams = LAB_COUNT(free_params, LAB_MAX_PARAMS),
 	.actions = free_actions,
-	.nactions = sizeof free_actions / sizeof free_actions[0],
+	.nactions = FREE_NACTIONS,
 	.readouts = free_readouts,
 	.nreadouts = LAB_COUNT(free_readouts, LAB_MAX_READOUTS),
 	.nscopes = LAB_FIT(FREE_NSCOPES, LAB_MAX_SCOPES),

@@ -30,6 +30,9 @@ enum free_param {
 extern const lab_param free_params[FREE_NPARAMS];
 extern const char free_sheet[];
 
+/* Actions: the index of each in free_actions[], which free_act switches on. */
+enum free_action { FREE_ACT_RELEASE, FREE_ACT_HANG, FREE_NACTIONS };
+
 /* Readouts, in the order of free_readouts[]. */
 enum free_readout { FREE_RO_T, FREE_RO_TIP, FREE_RO_DRUM, FREE_RO_PAPER, FREE_RO_LOAD, FREE_RO_EXT };
 /* Scopes, in lab_view.scopes[]: the drum's paper. */

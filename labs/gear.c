@@ -109,16 +109,20 @@ struct lab_model {
 	char notices[NOTICE_MAX];
 };
 
-static const lab_action gear_actions[] = {
-	{ "start", "", 0, 0, "switch the motor on at the variac's setting" },
-	{ "stop", "", 0, 0, "switch the motor off; the shaft runs down" },
-	{ "couple", "", 0, 0, "close coupling C1: motor to gear train (at rest only)" },
-	{ "uncouple", "", 0, 0, "open C1: the motor runs alone (at rest only)" },
-	{ "lock", "KG [ANGLE_DEG]", 1, 2,
-	  "lock a torque into C2: KG (1-4) on the rod at the protractor's angle (at rest)" },
-	{ "unlock", "", 0, 0, "unbolt C2: no torque in the loop (at rest)" },
-	{ "trim", "RPM", 1, 1, "turn the variac until the tachometer reads RPM (takes a while)" },
-	{ "replace", "", 0, 0, "replace the blown armature fuse" },
+static const lab_action gear_actions[GEAR_NACTIONS] = {
+	[GEAR_ACT_START] = { "start", "", 0, 0, "switch the motor on at the variac's setting" },
+	[GEAR_ACT_STOP] = { "stop", "", 0, 0, "switch the motor off; the shaft runs down" },
+	[GEAR_ACT_COUPLE] = { "couple", "", 0, 0,
+			      "close coupling C1: motor to gear train (at rest only)" },
+	[GEAR_ACT_UNCOUPLE] = { "uncouple", "", 0, 0,
+				"open C1: the motor runs alone (at rest only)" },
+	[GEAR_ACT_LOCK] = { "lock", "KG [ANGLE_DEG]", 1, 2,
+			    "lock a torque into C2: KG (1-4) on the rod at the protractor's "
+			    "angle (at rest)" },
+	[GEAR_ACT_UNLOCK] = { "unlock", "", 0, 0, "unbolt C2: no torque in the loop (at rest)" },
+	[GEAR_ACT_TRIM] = { "trim", "RPM", 1, 1,
+			    "turn the variac until the tachometer reads RPM (takes a while)" },
+	[GEAR_ACT_REPLACE] = { "replace", "", 0, 0, "replace the blown armature fuse" },
 };
 
 static const lab_readout gear_readouts[] = {
@@ -421,93 +425,91 @@ static int act_lock(lab_model *m, int argc, char **argv, strbuf *out, char **cau
 	return 0;
 }
 
-static int gear_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, char **cause)
+static int act_motor(lab_model *m, int on, strbuf *out, char **cause)
 {
-	const char *name = gear_actions[i].name;
-
-	if (!strcmp(name, "start") || !strcmp(name, "stop")) {
-		int on = name[2] == 'a';
-
-		if (on && m->fuse) {
-			*cause = xstrdup("the armature fuse has blown: replace it first");
-			return -1;
-		}
-		if (m->running == on) {
-			sb_printf(out, "the motor is already %s", on ? "running" : "stopped");
-			return 0;
-		}
-		if (on && m->p[GEAR_VARIAC] > START_MAX_V) {
-			/* Across a standing armature the full variac would
-			 * drive tens of amps through the 3 A fuse. */
-			*cause = xasprintf("the zero-start interlock holds: turn the variac down "
-					   "first (set variac 0; it is at %.0f V)",
-					   m->p[GEAR_VARIAC]);
-			return -1;
-		}
-		cut(m);
-		m->running = on;
-		restart(m);
-		sb_printf(out, on ? "motor on, variac at %.0f V" : "motor off", m->p[GEAR_VARIAC]);
-		if (!on && m->trimming) {
-			m->trimming = 0;
-			sb_add(out, "; the trim stops with it");
-			snprintf(m->trim_note, sizeof m->trim_note, "trim stopped: the motor was switched off");
-			m->note_tick = m->tick;
-		}
+	if (on && m->fuse) {
+		*cause = xstrdup("the armature fuse has blown: replace it first");
+		return -1;
+	}
+	if (m->running == on) {
+		sb_printf(out, "the motor is already %s", on ? "running" : "stopped");
 		return 0;
 	}
-	if (!strcmp(name, "couple") || !strcmp(name, "uncouple")) {
-		int on = name[0] == 'c';
+	if (on && m->p[GEAR_VARIAC] > START_MAX_V) {
+		/* Across a standing armature the full variac would
+		 * drive tens of amps through the 3 A fuse. */
+		*cause = xasprintf("the zero-start interlock holds: turn the variac down "
+				   "first (set variac 0; it is at %.0f V)",
+				   m->p[GEAR_VARIAC]);
+		return -1;
+	}
+	cut(m);
+	m->running = on;
+	restart(m);
+	sb_printf(out, on ? "motor on, variac at %.0f V" : "motor off", m->p[GEAR_VARIAC]);
+	if (!on && m->trimming) {
+		m->trimming = 0;
+		sb_add(out, "; the trim stops with it");
+		snprintf(m->trim_note, sizeof m->trim_note, "trim stopped: the motor was switched off");
+		m->note_tick = m->tick;
+	}
+	return 0;
+}
 
-		if (m->coupled == on) {
-			sb_printf(out, "C1 is already %s", on ? "closed" : "open");
-			return 0;
-		}
-		if (refuse_moving(m, on ? "close C1" : "open C1", cause))
-			return -1;
-		cut(m);
-		m->coupled = on;
-		restart(m);
-		sb_add(out, on ? "C1 closed: the motor drives the gear loop"
-			       : "C1 open: the motor runs alone");
+static int act_couple(lab_model *m, int on, strbuf *out, char **cause)
+{
+	if (m->coupled == on) {
+		sb_printf(out, "C1 is already %s", on ? "closed" : "open");
 		return 0;
 	}
-	if (!strcmp(name, "lock"))
-		return act_lock(m, argc, argv, out, cause);
-	if (!strcmp(name, "unlock")) {
-		if (m->mass == 0) {
-			sb_add(out, "no torque is locked in");
-			return 0;
-		}
-		if (refuse_moving(m, "unbolt C2", cause))
-			return -1;
-		cut(m);
-		m->mass = m->angle = m->torque = 0;
-		restart(m);
-		sb_add(out, "C2 unbolted: no torque in the loop");
-		return 0;
-	}
-	if (!strcmp(name, "trim")) {
-		double rpm;
+	if (refuse_moving(m, on ? "close C1" : "open C1", cause))
+		return -1;
+	cut(m);
+	m->coupled = on;
+	restart(m);
+	sb_add(out, on ? "C1 closed: the motor drives the gear loop" : "C1 open: the motor runs alone");
+	return 0;
+}
 
-		if (parse_double(argv[0], &rpm) || rpm < 200 || rpm > 2200) {
-			*cause = xasprintf("trim takes 200 to 2200 rev/min, not '%.40s'", argv[0]);
-			return -1;
-		}
-		if (!m->running || m->fuse) {
-			*cause = xstrdup(m->fuse ? "the armature fuse has blown: replace it first"
-						 : "start the motor before you trim its speed");
-			return -1;
-		}
-		m->trimming = 1;
-		m->target = rpm;
-		m->hold = m->corrections = m->stalled = 0;
-		m->knob = m->p[GEAR_VARIAC];
-		m->trim_note[0] = '\0';
-		sb_printf(out, "trimming the variac for %.0f rev/min", rpm);
+static int act_unlock(lab_model *m, strbuf *out, char **cause)
+{
+	if (m->mass == 0) {
+		sb_add(out, "no torque is locked in");
 		return 0;
 	}
-	/* replace */
+	if (refuse_moving(m, "unbolt C2", cause))
+		return -1;
+	cut(m);
+	m->mass = m->angle = m->torque = 0;
+	restart(m);
+	sb_add(out, "C2 unbolted: no torque in the loop");
+	return 0;
+}
+
+static int act_trim(lab_model *m, const char *arg, strbuf *out, char **cause)
+{
+	double rpm;
+
+	if (parse_double(arg, &rpm) || rpm < 200 || rpm > 2200) {
+		*cause = xasprintf("trim takes 200 to 2200 rev/min, not '%.40s'", arg);
+		return -1;
+	}
+	if (!m->running || m->fuse) {
+		*cause = xstrdup(m->fuse ? "the armature fuse has blown: replace it first"
+					 : "start the motor before you trim its speed");
+		return -1;
+	}
+	m->trimming = 1;
+	m->target = rpm;
+	m->hold = m->corrections = m->stalled = 0;
+	m->knob = m->p[GEAR_VARIAC];
+	m->trim_note[0] = '\0';
+	sb_printf(out, "trimming the variac for %.0f rev/min", rpm);
+	return 0;
+}
+
+static int act_replace(lab_model *m, strbuf *out)
+{
 	if (!m->fuse) {
 		sb_add(out, "the fuse is good");
 		return 0;
@@ -515,6 +517,30 @@ static int gear_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, 
 	m->fuse = 0;
 	sb_add(out, "new fuse in; bring the variac up gently (trim does)");
 	return 0;
+}
+
+static int gear_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, char **cause)
+{
+	switch ((enum gear_action)i) {
+	case GEAR_ACT_START:
+	case GEAR_ACT_STOP:
+		return act_motor(m, i == GEAR_ACT_START, out, cause);
+	case GEAR_ACT_COUPLE:
+	case GEAR_ACT_UNCOUPLE:
+		return act_couple(m, i == GEAR_ACT_COUPLE, out, cause);
+	case GEAR_ACT_LOCK:
+		return act_lock(m, argc, argv, out, cause);
+	case GEAR_ACT_UNLOCK:
+		return act_unlock(m, out, cause);
+	case GEAR_ACT_TRIM:
+		return act_trim(m, argv[0], out, cause);
+	case GEAR_ACT_REPLACE:
+		return act_replace(m, out);
+	case GEAR_NACTIONS:
+		break;
+	}
+	*cause = xasprintf("the gear bench has no action %zu", i);
+	return -1;
 }
 
 static void gear_sample(void *ctx, long tick, const double *y)
@@ -802,7 +828,7 @@ const lab_ops lab_gear = {
 	.params = gear_params,
 	.nparams = LAB_COUNT(gear_params, LAB_MAX_PARAMS),
 	.actions = gear_actions,
-	.nactions = sizeof gear_actions / sizeof gear_actions[0],
+	.nactions = GEAR_NACTIONS,
 	.readouts = gear_readouts,
 	.nreadouts = LAB_COUNT(gear_readouts, LAB_MAX_READOUTS),
 	.nscopes = 0, /* no scope: its instruments are meters */

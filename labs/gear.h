@@ -60,6 +60,19 @@ double gear_motor_loss(double N);
  *   noise, ideal.
  */
 
+/* Actions: the index of each in gear_actions[], which gear_act switches on. */
+enum gear_action {
+	GEAR_ACT_START,
+	GEAR_ACT_STOP,
+	GEAR_ACT_COUPLE,
+	GEAR_ACT_UNCOUPLE,
+	GEAR_ACT_LOCK,
+	GEAR_ACT_UNLOCK,
+	GEAR_ACT_TRIM,
+	GEAR_ACT_REPLACE,
+	GEAR_NACTIONS
+};
+
 /* Readouts, in the order of gear_readouts[]. */
 enum gear_readout { GEAR_RO_SPEED, GEAR_RO_WATTS, GEAR_RO_VARIAC, GEAR_RO_OIL, GEAR_RO_POWER };
 
