@@ -82,6 +82,14 @@ $(BUILD)/tests/%: tests/unit/%.c $(CORE_O)
 	@echo "  CC/LD   $@"
 	$(Q)$(CC) $(ALL_CFLAGS) -Itests -MMD -MP -MF $@.d -o $@ $< $(CORE_O) $(LIBS)
 
+# Unit tests of the screen's parts (test_tui_*.c) link tui/ too; they draw
+# into their own structures, never on a terminal.
+TUI_O   := $(TUI:%.c=$(BUILD)/%.o)
+$(BUILD)/tests/test_tui_%: tests/unit/test_tui_%.c $(CORE_O) $(TUI_O)
+	@mkdir -p $(dir $@)
+	@echo "  CC/LD   $@"
+	$(Q)$(CC) $(ALL_CFLAGS) -Itests -MMD -MP -MF $@.d -o $@ $< $(CORE_O) $(TUI_O) $(LIBS)
+
 units: $(UNIT_BIN)
 
 run: all

@@ -1,14 +1,22 @@
-/* tui/art.c - which bench has which schematic. See art.h. */
+/* tui/art.c - the schematics that registered themselves, found by the
+ * bench's table. See art.h. */
 #include "art.h"
 
-#include <string.h>
+/* Filled by the constructors before main(), read only afterwards: no lock. */
+static art_entry *arts;
 
-static const tui_art_ops *const arts[] = { &free_art_ops, &forced_art_ops, &gear_art_ops };
+void art_register(art_entry *e)
+{
+	if (art_for(e->ops->lab))
+		return;
+	e->next = arts;
+	arts = e;
+}
 
 const tui_art_ops *art_for(const lab_ops *lab)
 {
-	for (size_t i = 0; i < sizeof arts / sizeof *arts; i++)
-		if (strcmp(arts[i]->lab_id, lab->id) == 0)
-			return arts[i];
+	for (const art_entry *e = arts; e; e = e->next)
+		if (e->ops->lab == lab)
+			return e->ops;
 	return NULL;
 }

@@ -532,10 +532,12 @@ static void art_draw(void *p, const lab_view *v, const art_clock *clk)
 	canvas_flush(&a->cv);
 }
 
-const tui_art_ops forced_art_ops = {
-	.lab_id = "forced",
+static const tui_art_ops forced_art_ops = {
+	.lab = &lab_forced,
 	.create = art_create,
 	.destroy = free, /* the state is one allocation */
 	.place = art_place,
 	.draw = art_draw,
 };
+
+ART_REGISTER(forced_art_ops)

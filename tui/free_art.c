@@ -201,10 +201,12 @@ static void art_draw(void *p, const lab_view *v, const art_clock *clk)
 	canvas_flush(&a->cv);
 }
 
-const tui_art_ops free_art_ops = {
-	.lab_id = "free",
+static const tui_art_ops free_art_ops = {
+	.lab = &lab_free,
 	.create = art_create,
 	.destroy = free, /* the state is one allocation */
 	.place = art_place,
 	.draw = art_draw,
 };
+
+ART_REGISTER(free_art_ops)

@@ -399,10 +399,12 @@ static void art_draw(void *p, const lab_view *v, const art_clock *clk)
 	canvas_flush(&a->cv);
 }
 
-const tui_art_ops gear_art_ops = {
-	.lab_id = "gear",
+static const tui_art_ops gear_art_ops = {
+	.lab = &lab_gear,
 	.create = art_create,
 	.destroy = free, /* the state is one allocation */
 	.place = art_place,
 	.draw = art_draw,
 };
+
+ART_REGISTER(gear_art_ops)
