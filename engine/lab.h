@@ -52,12 +52,33 @@ typedef struct lab_action {
 	const char *help;
 } lab_action;
 
-/* A digital readout or meter face. */
+/* How an instrument on the bench's schematic shows a readout. The screen
+ * draws every face the same way (tui/canvas.h) from what the readout says
+ * of it; a bench's drawing only says where it goes. */
+enum lab_face {
+	LAB_FACE_NONE,    /* only in the row of readouts */
+	LAB_FACE_POINTER, /* a pointer over a scale from 0 to full scale, with a
+			   * stop just past it */
+	LAB_FACE_DIGITS   /* a digital display */
+};
+
+/* A readout: a number in the row under the schematic, and an instrument's
+ * face on it when face says so. */
 typedef struct lab_readout {
 	const char *name;
 	const char *unit;
 	const char *format; /* printf format for the value, "%+.2f" */
 	const char *help;
+	enum lab_face face;
+	/* POINTER: the scale's end, in unit; 0 for a meter with switched
+	 * ranges, whose full scale is the range it is on (the drawing passes
+	 * it). DIGITS: the largest value the display shows, which sets how
+	 * many digits it has (99999: five). */
+	double full_scale;
+	/* What the face is labelled: over a display ("tachometer"), or before
+	 * the reading on a meter's rim ("W ="). NULL: the readout's name. A
+	 * meter with switched ranges shows its range there instead. */
+	const char *legend;
 } lab_readout;
 
 /*

@@ -115,8 +115,10 @@ static const lab_action forced_actions[FORCED_NACTIONS] = {
 };
 
 static const lab_readout forced_readouts[] = {
-	[FORCED_RO_SPEED] = { "speed", "rev/min", "%.0f", "motor speed display" },
-	[FORCED_RO_METER] = { "meter", "V", "%.4g", "voltmeter pointer" },
+	[FORCED_RO_SPEED] = { "speed", "rev/min", "%.0f", "motor speed display", LAB_FACE_DIGITS,
+			      99999, "speed control" },
+	[FORCED_RO_METER] = { "meter", "V", "%.4g", "voltmeter pointer", LAB_FACE_POINTER,
+			      0 /* switched: the range */, NULL },
 	[FORCED_RO_RANGE] = { "range", "V", "%g", "voltmeter full scale" },
 	[FORCED_RO_PHASE] = { "phase", "deg", "%.0f", "stroboscope: displacement lag" },
 };
@@ -668,7 +670,6 @@ static int forced_record(lab_model *m, lab_reading *r, strbuf *out, char **cause
 
 static void forced_view(const lab_model *m, lab_view *v)
 {
-	double frac = m->damaged ? 1.2 : pointer(m, m->needle * (1 + m->jitter)) / m->p[FORCED_RANGE];
 	double needle_v, phase;
 
 	averages(m, &needle_v, &phase);
@@ -682,10 +683,7 @@ static void forced_view(const lab_model *m, lab_view *v)
 			.swing = m->swing,
 			.freq = m->y[3] / (2 * M_PI),
 			.disc = fmod(m->y[2], 2 * M_PI),
-			.speed = shown_speed(m),
-			.needle = frac > 1.2 ? 1.2 : frac < 0 ? 0 : frac,
 			.phase = phase,
-			.range = m->p[FORCED_RANGE],
 			.dex = m->p[FORCED_DEX] / m->p[FORCED_L],
 			.a = m->p[FORCED_A] / m->p[FORCED_L],
 			.dc = m->p[FORCED_DC] / m->p[FORCED_L],

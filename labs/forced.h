@@ -91,16 +91,16 @@ enum forced_readout { FORCED_RO_SPEED, FORCED_RO_METER, FORCED_RO_RANGE, FORCED_
 /* Scopes, in lab_view.scopes[]: the CRO on the pickup's signal. */
 enum forced_scope { FORCED_SCOPE_CRO, FORCED_NSCOPES };
 
-/* What the schematic (tui/forced_art.c) is drawn from, in lab_view.art. */
+/* What the schematic (tui/forced_art.c) is drawn from, in lab_view.art,
+ * beside the readouts: the speed display and the voltmeter are drawn from
+ * FORCED_RO_SPEED, FORCED_RO_METER (not finite: the pointer is bent) and
+ * FORCED_RO_RANGE. */
 typedef struct forced_art {
 	double tip;    /* displacement at the pickup now, mm */
 	double swing;  /* recent peak of it, mm */
 	double freq;   /* excitation (disc) frequency, Hz */
 	double disc;   /* disc angle, rad */
-	double speed;  /* motor speed display, rev/min */
-	double needle; /* pointer, fraction of full scale (0 .. 1.2) */
 	double phase;  /* strobe phase, deg */
-	double range;  /* full scale, V */
 	double dex;    /* exciter position / L */
 	double a;      /* spring position / L */
 	double dc;     /* dashpot position / L */

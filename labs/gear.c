@@ -126,8 +126,10 @@ static const lab_action gear_actions[GEAR_NACTIONS] = {
 };
 
 static const lab_readout gear_readouts[] = {
-	[GEAR_RO_SPEED] = { "speed", "rev/min", "%.0f", "hand tachometer" },
-	[GEAR_RO_WATTS] = { "watts", "W", "%.0f", "wattmeter on the supply" },
+	[GEAR_RO_SPEED] = { "speed", "rev/min", "%.0f", "hand tachometer", LAB_FACE_DIGITS, 99999,
+			    "tachometer" },
+	[GEAR_RO_WATTS] = { "watts", "W", "%.0f", "wattmeter on the supply", LAB_FACE_POINTER,
+			    GEAR_WATT_FS, "W =" },
 	[GEAR_RO_VARIAC] = { "variac", "V", "%.1f", "variac output" },
 	[GEAR_RO_OIL] = { "oil", "degC", "%.1f", "gear-case thermometer" },
 	[GEAR_RO_POWER] = { "loop", "W", "%.0f", "power circulating in the loop, T w" },
@@ -790,7 +792,6 @@ static void gear_view(const lab_model *m, lab_view *v)
 			.rod = m->angle,
 			.torque = m->torque,
 			.power = loop,
-			.watts = m->needle,
 			.variac = m->p[GEAR_VARIAC],
 			.oil = m->y[1],
 			.running = m->running,

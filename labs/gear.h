@@ -76,7 +76,9 @@ enum gear_action {
 /* Readouts, in the order of gear_readouts[]. */
 enum gear_readout { GEAR_RO_SPEED, GEAR_RO_WATTS, GEAR_RO_VARIAC, GEAR_RO_OIL, GEAR_RO_POWER };
 
-/* What the schematic (tui/gear_art.c) is drawn from, in lab_view.art. */
+/* What the schematic (tui/gear_art.c) is drawn from, in lab_view.art,
+ * beside the readouts: the wattmeter and the tachometer are drawn from
+ * GEAR_RO_WATTS and GEAR_RO_SPEED. */
 typedef struct gear_art {
 	double angle;  /* shaft angle, rad (for the turning couplings) */
 	double rpm;    /* shaft speed, rev/min (true) */
@@ -84,7 +86,6 @@ typedef struct gear_art {
 	double rod;    /* rod angle, deg */
 	double torque; /* locked torque, N m */
 	double power;  /* power circulating in the loop, W */
-	double watts;  /* wattmeter pointer, W */
 	double variac; /* variac, V */
 	double oil;    /* oil temperature, degC */
 	int running;   /* motor switched on */

@@ -5,7 +5,11 @@
  * cells that differ from the frame last shown, so an animation costs the
  * terminal the few characters that moved. Also the two judgements about
  * motion every bench makes the same way: the swing the blur is drawn from,
- * and whether a motion is too fast to be drawn where it is.
+ * and whether a motion is too fast to be drawn where it is. And the
+ * instruments' faces, drawn from what a bench's readout says of its face
+ * (lab_readout: face, legend, unit, format, full scale), so that every
+ * bench's meters and displays look alike and a new bench gets them by
+ * saying where they go.
  *
  * A schematic's own state embeds a canvas; each keeps only its drawing.
  */
@@ -18,11 +22,12 @@
 #define CANVAS_H     11 /* rows every schematic's drawing takes */
 #define CANVAS_MAX_W 120
 
-/* A cell: an ASCII character, 128 + a screen glyph or 192 + a drawing's
- * local one, and an element. */
+/* A cell: an ASCII character, 128 + a screen glyph, 160 + one of the
+ * faces' or 192 + a drawing's local one, and an element. */
 typedef unsigned short cell;
 #define CELL(el, code) ((cell)(((unsigned)(el) << 8) | (unsigned)(code)))
 #define GLYPH(g)       (128 + (g))
+#define FACE(g)        (160 + (g))
 #define LOCAL(g)       (192 + (g))
 #define BLANK          CELL(EL_NORMAL, ' ')
 
@@ -48,6 +53,9 @@ void canvas_text(canvas *cv, int r, int c, enum screen_el el, const char *s);
 /* Writes the cells that changed since the last flush (all of them after a
  * place) to stdscr; the terminal gets them at the screen's next flush. */
 void canvas_flush(canvas *cv);
+/* What a cell's code (its low byte) is written as, in the screen's codeset;
+ * ch holds a plain character's. */
+const char *canvas_code_text(const canvas *cv, unsigned code, char ch[2]);
 
 /* A bar's swing, as the lab reports it, sags between the peaks it is
  * refreshed by; sampled at a frame rate that makes a blur band pulse. The
@@ -66,5 +74,36 @@ double hold_swing(swing_hold *h, double swing, int fps);
  * of the frame rate, where single positions would strobe and it is drawn
  * as a blur instead; never while paused. */
 int art_too_fast(const art_clock *clk, double hz);
+
+/*
+ * Instrument faces. A pointer meter (LAB_FACE_POINTER) is FACE_POINTER_H
+ * rows in a rim: the legend on the rim, a scale of ten divisions from 0 to
+ * the full-scale figure, the pointer's tip under it, the pivot on the bottom
+ * of the rim and a stop just past full scale, against which any larger
+ * value pins it. A value that is not finite means the meter cannot read (bent by
+ * over-range): the pointer lies over to the stop. A meter with switched
+ * ranges (full_scale 0 in its readout) shows its range on the rim and reads
+ * on a 0-10 or 0-3 scale; one with a fixed scale shows its reading there.
+ *
+ *   ╭─ range 1 V ───╮        ╭──┴ W = 304 W ──╮
+ *   │0├┴┴┴┴┼┴┴┴┴┤ 10│        │0├┴┴┴┴┼┴┴┴┴┤ 500│
+ *   │      │     ┃ │        │       ╲     ┃  │
+ *   ╰──────o────────╯        ╰──────o─────────╯
+ *
+ * A display (LAB_FACE_DIGITS) is FACE_DIGITS_H rows: its legend, then the
+ * digits in brackets and the unit, "[  700]rev/min"; with nothing to show
+ * (a value that is not finite) it reads OFF.
+ */
+#define FACE_POINTER_H 4
+#define FACE_DIGITS_H  2
+/* The columns the face of ro takes given at most w (a pointer meter's scale
+ * is as long as whole divisions allow). */
+int canvas_face_width(const lab_readout *ro, int w);
+/* Draws the face of ro at row r, column c, in at most w columns, showing
+ * value; full_scale is the scale's end where ro's is 0 (switched ranges).
+ * lead: a column of the top rim, from c, where a meter's leads come in
+ * from above, 0 for none; the legend then starts after it. */
+void canvas_face(canvas *cv, int r, int c, int w, int lead, const lab_readout *ro, double value,
+		 double full_scale);
 
 #endif

@@ -6,7 +6,8 @@
  * mark, a fill and a letter: T tellus, V vitrea, C a custom damper, none
  * when empty) and the velocity pickup. Below: the speed-control unit's
  * display, the stroboscope's phase, and the voltmeter's face with its
- * pointer, range and stop.
+ * pointer, range and stop; the display and the voltmeter are the shared
+ * faces of tui/canvas.h, drawn from the bench's readouts.
  *
  * At 80x24, near resonance with Tellus in the dashpot and the strobe on:
  *
@@ -59,31 +60,19 @@
 #define LEFT_W      16   /* the speed display's and strobe's column */
 #define FACE_MAX_W  31
 
-/* Glyphs of this drawing's own, beyond screen.h's: the meter's scale (a
- * ruler with its ticks, middle and ends), the stop peg, the oils' fills
- * and the piston. */
-enum local_glyph {
-	LG_RULE,
-	LG_RULE_TICK,
-	LG_RULE_MID,
-	LG_RULE_L,
-	LG_RULE_R,
-	LG_STOP,
-	LG_OIL_LIGHT,
-	LG_OIL_HEAVY,
-	LG_PISTON,
-	LG_N
-};
+/* Glyphs of this drawing's own, beyond screen.h's and the faces': the
+ * oils' fills and the piston. */
+enum local_glyph { LG_OIL_LIGHT, LG_OIL_HEAVY, LG_PISTON, LG_N };
 
 static const char *const lg_utf8[LG_N] = {
-	[LG_RULE] = "\u2500",      [LG_RULE_TICK] = "\u2534", [LG_RULE_MID] = "\u253c",
-	[LG_RULE_L] = "\u251c",    [LG_RULE_R] = "\u2524",    [LG_STOP] = "\u2503",
-	[LG_OIL_LIGHT] = "\u2591", [LG_OIL_HEAVY] = "\u2593", [LG_PISTON] = "\u2534",
+	[LG_OIL_LIGHT] = "\u2591",
+	[LG_OIL_HEAVY] = "\u2593",
+	[LG_PISTON] = "\u2534",
 };
 static const char *const lg_ascii[LG_N] = {
-	[LG_RULE] = "-",      [LG_RULE_TICK] = "'", [LG_RULE_MID] = "+",
-	[LG_RULE_L] = "|",    [LG_RULE_R] = "|",    [LG_STOP] = "]",
-	[LG_OIL_LIGHT] = ":", [LG_OIL_HEAVY] = "#", [LG_PISTON] = "=",
+	[LG_OIL_LIGHT] = ":",
+	[LG_OIL_HEAVY] = "#",
+	[LG_PISTON] = "=",
 };
 
 typedef struct forced_pic {
@@ -98,7 +87,8 @@ typedef struct forced_pic {
 	/* The instruments as last sampled. */
 	long frame;
 	int have_meter;
-	double needle, speed, phase, range;
+	double ro[LAB_MAX_READOUTS]; /* the view's readouts */
+	double phase;
 	int running, damaged, strobe;
 } forced_pic;
 
@@ -298,19 +288,14 @@ static void draw_bar(forced_pic *a, const bar_geom *g)
 	}
 }
 
-/* The speed-control unit's display, the stroboscope, and the warning. */
+/* The speed-control unit's display (OFF with the motor off), the
+ * stroboscope, and the warning. */
 static void draw_left(forced_pic *a)
 {
 	char buf[32];
 
-	canvas_text(&a->cv, INSTR, 0, EL_NORMAL, "speed control");
-	if (a->running)
-		snprintf(buf, sizeof buf, "%5.0f", a->speed);
-	else
-		snprintf(buf, sizeof buf, "  OFF");
-	canvas_text(&a->cv, INSTR + 1, 0, EL_FRAME, "[");
-	canvas_text(&a->cv, INSTR + 1, 1, EL_VALUE, buf);
-	canvas_text(&a->cv, INSTR + 1, 6, EL_FRAME, "]rev/min");
+	canvas_face(&a->cv, INSTR, 0, LEFT_W, 0, &lab_forced.readouts[FORCED_RO_SPEED],
+		    a->running ? a->ro[FORCED_RO_SPEED] : NAN, 0);
 	if (a->strobe) {
 		/* no flashes while the disc stands still */
 		if (a->running)
@@ -323,114 +308,19 @@ static void draw_left(forced_pic *a)
 		canvas_text(&a->cv, INSTR + 3, 0, EL_ERROR, "DAMAGED: repair");
 }
 
-static void range_text(double v, char *buf, size_t n)
-{
-	if (v < 1)
-		snprintf(buf, n, "%.3g mV", v * 1000);
-	else
-		snprintf(buf, n, "%.3g V", v);
-}
-
-/* The scale's right-hand figure: 1-3-10 ranges read on a 0-10 or 0-3
- * scale. */
-static void scale_text(double v, char *buf, size_t n)
-{
-	double m = v > 0 ? v / pow(10, floor(log10(v) + 1e-9)) : 1;
-
-	if (fabs(m - 1) < 1e-6)
-		snprintf(buf, n, "10");
-	else
-		snprintf(buf, n, "%.2g", m);
-}
-
-/* The voltmeter: range on the rim, a scale from 0 to full scale, the
- * pointer's tip under it, its pivot at the bottom and the stop peg just
- * past full scale. Beyond full scale it pins against the peg; bent, it
- * lies over to the peg with a kink. */
+/* The voltmeter, at the right, on the range it is switched to. */
 static void draw_meter(forced_pic *a)
 {
-	int mw = a->cv.dw - LEFT_W, mx, iw, s0, s1, stop, pc, tc, span, per;
-	char buf[48], lab[24];
+	const lab_readout *ro = &lab_forced.readouts[FORCED_RO_METER];
+	int w = a->cv.dw - LEFT_W, mw;
 
-	if (mw > FACE_MAX_W)
-		mw = FACE_MAX_W;
-	/* Inside the rim: "0", a scale of ten divisions, the column the
-	 * pointer pins in, and the figure over the peg. */
-	per = (mw - 7) / 10;
-	if (per < 1)
-		per = 1;
-	span = 10 * per;
-	mw = span + 7;
-	mx = a->cv.dw - mw;
-	iw = mw - 2;
-	s0 = mx + 2;
-	s1 = s0 + span;
-	stop = s1 + 1;
-	pc = s0 + span / 2;
-
-	/* the rim */
-	canvas_put(&a->cv, INSTR, mx, EL_FRAME, GLYPH(GL_TL));
-	canvas_put(&a->cv, INSTR, mx + mw - 1, EL_FRAME, GLYPH(GL_TR));
-	canvas_put(&a->cv, INSTR + 3, mx, EL_FRAME, GLYPH(GL_BL));
-	canvas_put(&a->cv, INSTR + 3, mx + mw - 1, EL_FRAME, GLYPH(GL_BR));
-	for (int c = mx + 1; c < mx + mw - 1; c++) {
-		canvas_put(&a->cv, INSTR, c, EL_FRAME, GLYPH(GL_HLINE));
-		canvas_put(&a->cv, INSTR + 3, c, EL_FRAME, GLYPH(GL_HLINE));
-	}
-	for (int r = INSTR + 1; r < INSTR + 3; r++) {
-		canvas_put(&a->cv, r, mx, EL_FRAME, GLYPH(GL_VLINE));
-		canvas_put(&a->cv, r, mx + mw - 1, EL_FRAME, GLYPH(GL_VLINE));
-	}
-	range_text(a->range, lab, sizeof lab);
-	snprintf(buf, sizeof buf, " range %s ", lab);
-	if ((int)strlen(buf) > iw - 2)
-		snprintf(buf, sizeof buf, " %s ", lab);
-	canvas_text(&a->cv, INSTR, mx + 2, EL_NORMAL, buf);
-
-	/* the scale: a ruler */
-	canvas_put(&a->cv, INSTR + 1, mx + 1, EL_NORMAL, '0');
-	for (int c = s0; c <= s1; c++) {
-		int i = c - s0, g = LG_RULE;
-
-		if (i == 0)
-			g = LG_RULE_L;
-		else if (i == span)
-			g = LG_RULE_R;
-		else if (2 * i == span)
-			g = LG_RULE_MID;
-		else if (i % per == 0)
-			g = LG_RULE_TICK;
-		canvas_put(&a->cv, INSTR + 1, c, EL_NORMAL, LOCAL(g));
-	}
-	scale_text(a->range, lab, sizeof lab);
-	canvas_text(&a->cv, INSTR + 1, s1 + 2, EL_NORMAL, lab);
-
-	/* the pointer, its pivot and the stop */
-	canvas_put(&a->cv, INSTR + 3, pc, EL_FRAME, 'o');
-	canvas_put(&a->cv, INSTR + 2, stop + 1, EL_FRAME, LOCAL(LG_STOP));
-	if (a->damaged) {
-		canvas_put(&a->cv, INSTR + 2, pc + 1, EL_VALUE, GLYPH(GL_COIL_B));
-		for (int c = pc + 2; c <= stop; c++)
-			canvas_put(&a->cv, INSTR + 2, c, EL_VALUE, '~');
-		return;
-	}
-	{
-		double f = a->needle;
-
-		if (f < 0)
-			f = 0;
-		tc = s0 + (int)lround(f * span);
-		if (tc > stop)
-			tc = stop;
-	}
-	canvas_put(&a->cv, INSTR + 2, tc, EL_VALUE,
-		   tc < pc - 1   ? GLYPH(GL_COIL_A)
-		   : tc > pc + 1 ? GLYPH(GL_COIL_B)
-				 : GLYPH(GL_VLINE));
+	mw = canvas_face_width(ro, w < FACE_MAX_W ? w : FACE_MAX_W);
+	canvas_face(&a->cv, INSTR, a->cv.dw - mw, mw, 0, ro, a->ro[FORCED_RO_METER],
+		    a->ro[FORCED_RO_RANGE]);
 }
 
 /* Takes the instruments' readings a few times a second. */
-static void sample_meter(forced_pic *a, const forced_art *art, int fps)
+static void sample_meter(forced_pic *a, const lab_view *v, const forced_art *art, int fps)
 {
 	long every = lround(fps / METER_HZ);
 
@@ -438,10 +328,8 @@ static void sample_meter(forced_pic *a, const forced_art *art, int fps)
 		every = 1;
 	if (a->have_meter && a->frame % every != 0)
 		return;
-	a->needle = art->needle;
-	a->speed = art->speed;
+	memcpy(a->ro, v->readouts, sizeof a->ro);
 	a->phase = art->phase;
-	a->range = art->range;
 	a->running = art->running;
 	a->damaged = art->damaged;
 	a->strobe = art->strobe;
@@ -480,7 +368,7 @@ static void compose(forced_pic *a, const lab_view *v, const art_clock *clk)
 
 	lab_art_get(v, &fa);
 	canvas_clear(&a->cv);
-	sample_meter(a, art, clk->fps);
+	sample_meter(a, v, art, clk->fps);
 	g.xp = 2;
 	g.xt = a->cv.dw - 3;
 	g.swing_mm = hold_swing(&a->hold, art->swing, clk->fps);

@@ -6,7 +6,9 @@
  * protractor angle and the mass hanging from it; and the point of the rig,
  * the power going round the loop (arrows, "P = 3.70 kW") against what the
  * wattmeter on the supply reads ("W = 268 W"), with its face, the hand
- * tachometer's digits and the oil thermometer.
+ * tachometer's digits and the oil thermometer. The wattmeter and the
+ * tachometer are the shared faces of tui/canvas.h, drawn from the bench's
+ * readouts.
  *
  * At 80x24, 4 kg locked in, trimming for 1800 rev/min on a cold rig:
  *
@@ -18,7 +20,7 @@
  *      ^        │   ├═░══╡╞══<═══<═══<═══<═══<═══<═══┤   │
  *      │        ╰───╯    T = 19.4 N m locked         ╰───╯
  *   ╭──┴ W = 304 W ──╮                   tachometer
- *   │0├┴┴┴┴┼┴┴┴┴┤500 │                   [ 1813]rev/min
+ *   │0├┴┴┴┴┼┴┴┴┴┤ 500│                   [ 1813]rev/min
  *   │       │     ┃  │                   oil  20.4 degC
  *   ╰──────o─────────╯
  *
@@ -29,7 +31,7 @@
  *      │        │   ├═'══╡╞══════════════════════════┤   │
  *      │        ╰───╯     o────      10 deg          ╰───╯
  *   ╭──┴ W =   0 W ──╮         ╲────     tachometer
- *   │0├┴┴┴┴┼┴┴┴┴┤500 │             │     [    0]rev/min
+ *   │0├┴┴┴┴┼┴┴┴┴┤ 500│             │     [    0]rev/min
  *   │ ╲           ┃  │             │     oil  20.0 degC
  *   ╰──────o─────────╯           [3kg]
  *
@@ -61,37 +63,30 @@
 #define GB_W        5
 #define ROD_L       9  /* the torque rod, columns */
 #define RIGHT_W     17 /* the tachometer's and thermometer's column */
+#define CABLE_X     3  /* the motor's supply, down to the wattmeter */
+#define WATT_W      18 /* the wattmeter's face: ten 1-column divisions ... */
+#define WATT_WIDE   28 /* ... or 2-column ones, in a drawing 70 wide */
 #define METER_HZ    5.0
 #define ARROW_EVERY 4
 #define FLOW_MIN    5.0 /* W: less going round draws no arrows */
 
-/* Glyphs of this drawing's own, beyond screen.h's. */
+/* Glyphs of this drawing's own, beyond screen.h's and the faces'. */
 enum local_glyph {
-	LG_RULE,
-	LG_RULE_TICK,
-	LG_RULE_MID,
-	LG_RULE_L,
-	LG_RULE_R,
-	LG_STOP,
 	LG_TEE_L,  /* a wall a shaft leaves to the right */
 	LG_TEE_R,  /* a wall a shaft comes into from the left */
-	LG_TEE_DN, /* the motor's cable leaving its case */
-	LG_TEE_UP, /* ... and coming into the wattmeter */
+	LG_TEE_DN, /* the motor's cable leaving its case (for the wattmeter) */
 	LG_FLANGE_L,
 	LG_FLANGE_R,
 	LG_N
 };
 
 static const char *const lg_utf8[LG_N] = {
-	[LG_RULE] = "\u2500",   [LG_RULE_TICK] = "\u2534", [LG_RULE_MID] = "\u253c",
-	[LG_RULE_L] = "\u251c", [LG_RULE_R] = "\u2524",    [LG_STOP] = "\u2503",
-	[LG_TEE_L] = "\u251c",  [LG_TEE_R] = "\u2524",     [LG_TEE_DN] = "\u252c",
-	[LG_TEE_UP] = "\u2534", [LG_FLANGE_L] = "\u2561",  [LG_FLANGE_R] = "\u255e",
+	[LG_TEE_L] = "\u251c",    [LG_TEE_R] = "\u2524",    [LG_TEE_DN] = "\u252c",
+	[LG_FLANGE_L] = "\u2561", [LG_FLANGE_R] = "\u255e",
 };
 static const char *const lg_ascii[LG_N] = {
-	[LG_RULE] = "-",   [LG_RULE_TICK] = "'", [LG_RULE_MID] = "+", [LG_RULE_L] = "|",
-	[LG_RULE_R] = "|", [LG_STOP] = "]",      [LG_TEE_L] = "|",    [LG_TEE_R] = "|",
-	[LG_TEE_DN] = "+", [LG_TEE_UP] = "+",    [LG_FLANGE_L] = "]", [LG_FLANGE_R] = "[",
+	[LG_TEE_L] = "|",    [LG_TEE_R] = "|",    [LG_TEE_DN] = "+",
+	[LG_FLANGE_L] = "]", [LG_FLANGE_R] = "[",
 };
 
 typedef struct gear_pic {
@@ -100,7 +95,8 @@ typedef struct gear_pic {
 	/* The instruments as last sampled. */
 	long frame;
 	int have_meter;
-	double rpm, watts, power, variac, oil, torque;
+	double ro[LAB_MAX_READOUTS]; /* the view's readouts */
+	double rpm, power, variac, oil, torque;
 	int running, coupled, fuse, trimming;
 } gear_pic;
 
@@ -108,7 +104,7 @@ typedef struct gear_pic {
 typedef struct gear_geom {
 	int gx1, gx2; /* the gearboxes' left walls */
 	int c2;       /* C2's left flange */
-	int mw, span; /* the wattmeter's width and its scale's */
+	int mw;       /* the wattmeter's width */
 	int rx;       /* the right-hand instruments */
 } gear_geom;
 
@@ -167,11 +163,11 @@ static void draw_motor(gear_pic *a, double th, int blur)
 	frame_box(a, BOX_TOP, 0, BOX_TOP + 2, MOTOR_W - 1, EL_FRAME);
 	canvas_text(&a->cv, ROW_A, 1, EL_NORMAL, "MOTOR");
 	canvas_put(&a->cv, ROW_A, MOTOR_W - 1, EL_FRAME, LOCAL(LG_TEE_L));
-	canvas_put(&a->cv, BOX_TOP + 2, 3, EL_FRAME, LOCAL(LG_TEE_DN));
+	canvas_put(&a->cv, BOX_TOP + 2, CABLE_X, EL_FRAME, LOCAL(LG_TEE_DN));
 	for (int r = BOX_TOP + 3; r < INSTR; r++)
-		canvas_put(&a->cv, r, 3, EL_FRAME, GLYPH(GL_VLINE));
-	if (a->running && a->watts >= 1)
-		canvas_put(&a->cv, BOX_TOP + 4, 3, EL_VALUE, '^');
+		canvas_put(&a->cv, r, CABLE_X, EL_FRAME, GLYPH(GL_VLINE));
+	if (a->running && a->ro[GEAR_RO_WATTS] >= 1)
+		canvas_put(&a->cv, BOX_TOP + 4, CABLE_X, EL_VALUE, '^');
 	/* shaft, C1's halves (touching when closed) */
 	shaft(a, ROW_A, MOTOR_W, MOTOR_W + 1);
 	shaft_mark(a, ROW_A, MOTOR_W + 1, th, blur);
@@ -265,62 +261,23 @@ static void draw_c2(gear_pic *a, const gear_geom *g, double mass, double rod, do
 	canvas_text(&a->cv, r0, end + 2, EL_NORMAL, buf);
 }
 
-/* The wattmeter, 0 to 500 W: what the mains supplies, under the motor. */
-static void draw_wattmeter(gear_pic *a, const gear_geom *g)
-{
-	int per = g->span / 10, s0 = 2, s1 = s0 + g->span, stop = s1 + 1, pc = s0 + g->span / 2;
-	int tc, mw = g->mw;
-	double f = a->watts / GEAR_WATT_FS;
-	char buf[32];
-
-	frame_box(a, INSTR, 0, INSTR + 3, mw - 1, EL_FRAME);
-	canvas_put(&a->cv, INSTR, 3, EL_FRAME, LOCAL(LG_TEE_UP));
-	snprintf(buf, sizeof buf, " W = %3.0f W ", a->watts > 0 ? a->watts : 0);
-	canvas_text(&a->cv, INSTR, 4, EL_VALUE, buf);
-	canvas_put(&a->cv, INSTR + 1, 1, EL_NORMAL, '0');
-	for (int c = s0; c <= s1; c++) {
-		int i = c - s0, lg = LG_RULE;
-
-		if (i == 0)
-			lg = LG_RULE_L;
-		else if (i == g->span)
-			lg = LG_RULE_R;
-		else if (2 * i == g->span)
-			lg = LG_RULE_MID;
-		else if (i % per == 0)
-			lg = LG_RULE_TICK;
-		canvas_put(&a->cv, INSTR + 1, c, EL_NORMAL, LOCAL(lg));
-	}
-	canvas_text(&a->cv, INSTR + 1, s1 + 1, EL_NORMAL, "500");
-	canvas_put(&a->cv, INSTR + 3, pc, EL_FRAME, 'o');
-	canvas_put(&a->cv, INSTR + 2, stop + 1, EL_FRAME, LOCAL(LG_STOP));
-	if (f < 0)
-		f = 0;
-	tc = s0 + (int)lround(f * g->span);
-	if (tc > stop)
-		tc = stop;
-	canvas_put(&a->cv, INSTR + 2, tc, EL_VALUE,
-		   tc < pc - 1   ? GLYPH(GL_COIL_A)
-		   : tc > pc + 1 ? GLYPH(GL_COIL_B)
-				 : GLYPH(GL_VLINE));
-}
-
-/* The hand tachometer and the gear case's thermometer. */
-static void draw_right(gear_pic *a, const gear_geom *g)
+/* The wattmeter on the mains, under the motor, its leads coming in where
+ * the motor's cable comes down; the hand tachometer and the gear case's
+ * thermometer at the right. */
+static void draw_instruments(gear_pic *a, const gear_geom *g)
 {
 	char buf[32];
 
-	canvas_text(&a->cv, INSTR, g->rx, EL_NORMAL, "tachometer");
-	snprintf(buf, sizeof buf, "%5.0f", a->rpm < 0.5 ? 0 : a->rpm);
-	canvas_text(&a->cv, INSTR + 1, g->rx, EL_FRAME, "[");
-	canvas_text(&a->cv, INSTR + 1, g->rx + 1, EL_VALUE, buf);
-	canvas_text(&a->cv, INSTR + 1, g->rx + 6, EL_FRAME, "]rev/min");
+	canvas_face(&a->cv, INSTR, 0, g->mw, CABLE_X, &lab_gear.readouts[GEAR_RO_WATTS],
+		    a->ro[GEAR_RO_WATTS], 0);
+	canvas_face(&a->cv, INSTR, g->rx, RIGHT_W, 0, &lab_gear.readouts[GEAR_RO_SPEED],
+		    a->ro[GEAR_RO_SPEED], 0);
 	snprintf(buf, sizeof buf, "oil %5.1f degC", a->oil);
 	canvas_text(&a->cv, INSTR + 2, g->rx, EL_NORMAL, buf);
 }
 
 /* Takes the instruments' readings a few times a second. */
-static void sample_meter(gear_pic *a, const gear_art *art, int fps)
+static void sample_meter(gear_pic *a, const lab_view *v, const gear_art *art, int fps)
 {
 	long every = lround(fps / METER_HZ);
 
@@ -328,8 +285,8 @@ static void sample_meter(gear_pic *a, const gear_art *art, int fps)
 		every = 1;
 	if (a->have_meter && a->frame % every != 0)
 		return;
+	memcpy(a->ro, v->readouts, sizeof a->ro);
 	a->rpm = art->rpm;
-	a->watts = art->watts;
 	a->power = art->power;
 	a->variac = art->variac;
 	a->oil = art->oil;
@@ -353,22 +310,20 @@ static void compose(gear_pic *a, const lab_view *v, const art_clock *clk)
 	th = art->angle;
 	blur = art_too_fast(clk, art->rpm / 60);
 	canvas_clear(&a->cv);
-	sample_meter(a, art, clk->fps);
+	sample_meter(a, v, art, clk->fps);
 	/* Couplings are drawn from the sample, like the rest, so C1 does not
 	 * close a frame before the arrows and the power appear. */
 	if (a->coupled)
 		a->loop_th = th;
 	g.gx1 = MOTOR_W + 5;
 	g.gx2 = a->cv.dw - GB_W;
-	g.span = a->cv.dw >= 70 ? 20 : 10;
-	g.mw = g.span + 8;
+	g.mw = canvas_face_width(&lab_gear.readouts[GEAR_RO_WATTS], a->cv.dw >= 70 ? WATT_WIDE : WATT_W);
 	g.c2 = g.mw + 3;
 	g.rx = a->cv.dw - RIGHT_W;
 	draw_motor(a, th, blur);
 	draw_loop(a, &g, a->loop_th, blur && a->coupled);
 	draw_c2(a, &g, art->mass, art->rod, a->torque);
-	draw_wattmeter(a, &g);
-	draw_right(a, &g);
+	draw_instruments(a, &g);
 }
 
 static void *art_create(void)

@@ -17,6 +17,7 @@ check "and oil" on_screen 'oil +none'
 check "and the voltmeter's range" on_screen 'range +10 V'
 check "the schematic has the pickup and the dashpot" sh -c "tmux -L $SOCK capture-pane -p | grep -q '\[P\]' && tmux -L $SOCK capture-pane -p | grep -q '╰───╯'"
 check "the voltmeter's face shows its range" wait_for "range 10 V"
+check "and reads on a 0-10 scale" wait_for "┤ 10│"
 check "the motor's speed display says OFF" wait_for "[  OFF]rev/min"
 
 tmx send-keys ':start' Enter

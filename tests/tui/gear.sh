@@ -54,6 +54,7 @@ check "the motor starts again" wait_for "motor on"
 tmx send-keys ':trim 1200' Enter
 check "kilowatts circulate in the loop" on_screen 'P = [0-9]+\.[0-9]{2} kW' 10
 check "while the wattmeter reads watts" on_screen 'W = +[0-9]+ W'
+check "on its 0-500 W face" wait_for "┤ 500│"
 check "the power is over a kilowatt at 1200 rev/min" on_screen 'P = [1-9]\.[0-9]{2} kW' 15
 check "and arrows go round the loop" sh -c "tmux -L $SOCK capture-pane -p | grep -q 'circulating' && tmux -L $SOCK capture-pane -p | grep -q '>═══>'"
 

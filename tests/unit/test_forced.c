@@ -273,7 +273,6 @@ static void test_over_range(void)
 	double rpm = 600;
 	const lab_reading *r;
 	lab_view v;
-	forced_art art;
 
 	/* a speed where the signal is 2 % to 8 % past the 1 V range: the
 	 * pointer sits on its pin but is not driven hard enough to bend */
@@ -310,10 +309,10 @@ static void test_over_range(void)
 	      signal_rms(rpm), r ? reading_get(r, "meter_V", NAN) : NAN);
 	memset(&v, 0, sizeof v);
 	b->lab->view(b->model, &v);
-	lab_art_get(&v, &art);
-	check(v.readouts[FORCED_RO_METER] <= 1.05 && art.needle <= 1.05,
-	      "the pointer shows no more than its pin, 1.05 of full scale (%.4g V, %.3f)",
-	      v.readouts[FORCED_RO_METER], art.needle);
+	check(v.readouts[FORCED_RO_METER] <= 1.05 * v.readouts[FORCED_RO_RANGE],
+	      "the pointer, drawn from the meter's readout, shows no more than its pin, 1.05 of "
+	      "full scale (%.4g V on the %g V range)",
+	      v.readouts[FORCED_RO_METER], v.readouts[FORCED_RO_RANGE]);
 	run(b, "wait 2; record", &err);
 	check(strcmp(reading_word(last(b), "meter"), "damaged") == 0,
 	      "held there past a second it bends, as before");
