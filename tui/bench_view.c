@@ -8,13 +8,10 @@
 
 #include "art.h"
 #include "scope.h"
+#include "layout.h"
 #include "screen.h"
 
 #define METER_HZ 4.0   /* readouts, clock and status: like a digital meter */
-#define PANE_MIN_H 11  /* the schematic's height */
-#define VALUE_W 6      /* a parameter's value column */
-#define CTL_GAP 2
-#define MAX_CTL_COLS 4
 #define LINE_MAX 512
 #define TITLE_RIGHT_W 26 /* the clock and run state, right of the title */
 
@@ -30,13 +27,13 @@ struct bench_view {
 	int fps;
 	const tui_art_ops *art_ops;
 	void *art;
-	tui_scope scope;
+	tui_scope scope[LAB_MAX_SCOPES]; /* lab->nscopes of them */
 	int valid; /* 0: lay out and draw everything */
 	int rows, cols;
 
 	/* layout */
-	int pane_y, pane_h, art_w, ctl_x, ctl_rows, ctl_ncols;
-	int ctl_colx[MAX_CTL_COLS], ctl_namew[MAX_CTL_COLS];
+	int pane_y, pane_h, art_w, ctl_x;
+	controls_fit ctl_fit;
 	int scope_y, scope_h, ro_y, status_y, msg_y, hint_y, cmd_y;
 
 	/* what is on the screen */
@@ -99,17 +96,19 @@ static void show_marked(shown_text *st, int y, int w, const char *t)
 	st->valid = 1;
 }
 
-static int param_width(const lab_param *p, int w)
+/* Every scope the bench has, in the region under the schematic. */
+static void place_scopes(bench_view *v)
 {
-	int n = (int)strlen(p->name);
+	scope_cell cells[LAB_MAX_SCOPES];
 
-	return n > w ? n : w;
+	scope_grid(v->lab->nscopes, v->scope_y, 0, v->scope_h, COLS, cells);
+	for (size_t i = 0; i < v->lab->nscopes; i++)
+		scope_place(&v->scope[i], cells[i].y, cells[i].x, cells[i].h, cells[i].w);
 }
 
 static void layout(bench_view *v)
 {
-	const lab_ops *lab = v->lab;
-	int mid, x, n = (int)lab->nparams, per;
+	int mid, n = (int)v->lab->nparams;
 
 	v->rows = LINES;
 	v->cols = COLS;
@@ -125,35 +124,15 @@ static void layout(bench_view *v)
 		v->pane_h = n + 1;
 	if (v->pane_h < PANE_MIN_H)
 		v->pane_h = PANE_MIN_H;
+	controls_fit_in(&v->ctl_fit, v->lab, v->pane_h, mid, COLS);
+	v->pane_h = v->ctl_fit.pane_h;
+	v->ctl_x = COLS - v->ctl_fit.width - 1;
 	v->scope_y = v->pane_y + v->pane_h;
 	v->scope_h = v->ro_y - v->scope_y;
-
-	/* Controls: a heading, then as many columns as the height needs. */
-	v->ctl_rows = v->pane_h - 1;
-	v->ctl_ncols = n ? (n + v->ctl_rows - 1) / v->ctl_rows : 0;
-	if (v->ctl_ncols > MAX_CTL_COLS)
-		v->ctl_ncols = MAX_CTL_COLS;
-	per = v->ctl_ncols ? (n + v->ctl_ncols - 1) / v->ctl_ncols : 0;
-	x = 0;
-	for (int c = 0; c < v->ctl_ncols; c++) {
-		int namew = 0, unitw = 0;
-
-		for (int i = c * per; i < n && i < (c + 1) * per; i++) {
-			namew = param_width(&lab->params[i], namew);
-			if ((int)strlen(lab->params[i].unit) > unitw)
-				unitw = (int)strlen(lab->params[i].unit);
-		}
-		v->ctl_namew[c] = namew;
-		v->ctl_colx[c] = x;
-		x += namew + 1 + VALUE_W + 1 + unitw + CTL_GAP;
-	}
-	x -= CTL_GAP;
-	v->ctl_x = COLS - x - 1;
-	v->ctl_rows = per;
 	v->art_w = v->ctl_x - 2;
 	if (v->art_ops)
 		v->art_ops->place(v->art, v->pane_y, 0, v->pane_h, v->art_w);
-	scope_place(&v->scope, v->scope_y, 0, v->scope_h, COLS);
+	place_scopes(v);
 }
 
 static void draw_static(bench_view *v)
@@ -193,26 +172,32 @@ static void draw_controls(bench_view *v, const eng_snapshot *s)
 {
 	const lab_ops *lab = v->lab;
 
+	const controls_fit *f = &v->ctl_fit;
+
 	for (size_t i = 0; i < lab->nparams; i++) {
 		const lab_param *p = &lab->params[i];
-		int c = (int)i / v->ctl_rows, r = (int)i % v->ctl_rows, namew, w;
+		int c = f->rows ? (int)i / f->rows : 0, r = f->rows ? (int)i % f->rows : 0, namew, w;
 		char line[128];
 		strbuf val;
 
-		if (c >= v->ctl_ncols)
+		if (c >= f->ncols)
 			break;
-		namew = v->ctl_namew[c];
-		w = (c + 1 < v->ctl_ncols ? v->ctl_colx[c + 1] - CTL_GAP : COLS - v->ctl_x - 1) -
-		    v->ctl_colx[c];
+		namew = f->namew[c];
+		w = (c + 1 < f->ncols ? f->colx[c + 1] - CTL_GAP : COLS - v->ctl_x - 1) - f->colx[c];
+		if ((int)i == f->shown) {
+			snprintf(line, sizeof line, "+%zu more: params", lab->nparams - i);
+			show(&v->ctl[i], v->pane_y + 1 + r, v->ctl_x + f->colx[c], w, line, EL_DIM);
+			break;
+		}
 		sb_init(&val);
 		lab_param_format(p, s->params[i], &val);
-		if (val.len > VALUE_W && p->kind == LAB_REAL) {
+		if (val.len > CTL_VALUE_W && p->kind == LAB_REAL) {
 			sb_clear(&val);
 			sb_printf(&val, "%.4g", s->params[i]);
 		}
-		snprintf(line, sizeof line, "%-*s %*s %s", namew, p->name, VALUE_W, val.s, p->unit);
+		snprintf(line, sizeof line, "%-*s %*s %s", namew, p->name, CTL_VALUE_W, val.s, p->unit);
 		sb_free(&val);
-		show(&v->ctl[i], v->pane_y + 1 + r, v->ctl_x + v->ctl_colx[c], w, line, EL_NORMAL);
+		show(&v->ctl[i], v->pane_y + 1 + r, v->ctl_x + f->colx[c], w, line, EL_NORMAL);
 	}
 }
 
@@ -312,7 +297,8 @@ void bench_view_draw(bench_view *v, const eng_snapshot *s, double now)
 		v->message.valid = v->hints.valid = 0;
 		for (size_t i = 0; i < LAB_MAX_PARAMS; i++)
 			v->ctl[i].valid = 0;
-		scope_invalidate(&v->scope);
+		for (size_t i = 0; i < v->lab->nscopes; i++)
+			scope_invalidate(&v->scope[i]);
 		v->have_meter = 0;
 		v->valid = 1;
 	}
@@ -328,9 +314,9 @@ void bench_view_draw(bench_view *v, const eng_snapshot *s, double now)
 	draw_controls(v, s);
 	if (v->art_ops)
 		v->art_ops->draw(v->art, &s->view, &clk);
-	if (v->lab->nscopes) {
-		scope_clock(&v->scope, clk.paused ? 0 : clk.scale / v->fps);
-		scope_draw(&v->scope, &s->view.scopes[0]);
+	for (size_t i = 0; i < v->lab->nscopes; i++) {
+		scope_clock(&v->scope[i], clk.paused ? 0 : clk.scale / v->fps);
+		scope_draw(&v->scope[i], &s->view.scopes[i]);
 	}
 	draw_readouts(v);
 	draw_status(v, s);

@@ -1,7 +1,8 @@
 /*
  * tui/bench_view.h - the bench screen: title row, schematic and controls,
- * the scope across the full width, readouts, status, message, key hints and
- * the command line at the bottom.
+ * every scope the bench has across the full width (side by side or stacked
+ * as the room suits, tui/layout.h), readouts, status, message, key
+ * hints and the command line at the bottom.
  *
  * It draws only what changed since the last frame: each element keeps what
  * it last put on the screen and is written again only when that differs.
