@@ -75,7 +75,7 @@ static int best_columns(int n, int h, int w)
 
 	for (int cols = 1; cols <= n; cols++) {
 		int rows = (n + cols - 1) / cols;
-		int ch = h / rows, cw = (w - (cols - 1) * SCOPE_GAP) / cols;
+		int ch = rows > 0 ? h / rows : h, cw = (w - (cols - 1) * SCOPE_GAP) / cols;
 		int ok = ch >= SCOPE_MIN_H && cw >= SCOPE_MIN_W;
 		long v = worth(ch, cw);
 
