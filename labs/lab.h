@@ -9,12 +9,26 @@
  * never saves/, tui/ or cli/. A bench never draws and never opens a file.
  *
  * A bench NAME is, and adding one means exactly:
- *   labs/NAME.c, NAME.h        the model and its const lab_ops lab_NAME
+ *   labs/NAME.h                 what it shares: lab_NAME; enums indexing
+ *                               its parameters, actions, readouts and
+ *                               scopes; NAME_art, the struct its schematic
+ *                               is drawn from
+ *   labs/NAME.c                 the model and its const lab_ops lab_NAME,
+ *                               its tables sized with LAB_COUNT and LAB_FIT
+ *                               (a bench past a ceiling does not compile);
+ *                               its action table indexed by the enum, which
+ *                               act() switches on; readouts that say their
+ *                               face (a meter, a display); view() filling
+ *                               them, its scopes and NAME_art (lab_art_put)
  *   labs/NAME_params.c          its parameter table, defaults in one place
  *   labs/NAME_sheet.c           its lab sheet
  *   labs/NAME_analysis.c        its analysis of a session's readings
  *   labs/NAME.md                its physics and procedure reference
- *   tui/NAME_art.c              its schematic, drawn from its view
+ *   tui/NAME_art.c              its schematic, drawn from NAME_art, its
+ *                               instruments placed with canvas_face, ending
+ *                               in ART_REGISTER (no other tui/ file changes:
+ *                               the screen finds it from lab_NAME, and lays
+ *                               out its controls and every scope itself)
  *   one line in lab_all[] (labs/labs.c)
  *   tests/unit/test_NAME*.c, tests/cli/NAME.sh, tests/tui/NAME.sh
  */
