@@ -25,9 +25,9 @@
 #define NSCOPES LAB_MAX_SCOPES
 #define STATUS "the status line, after every readout and scope"
 
-static char param_names[NPARAMS][8];
+static char param_names[NPARAMS][16];
 static lab_param big_params[NPARAMS];
-static char readout_names[NREADOUTS][8];
+static char readout_names[NREADOUTS][16];
 static lab_readout big_readouts[NREADOUTS];
 
 struct lab_model {
