@@ -43,11 +43,11 @@ void art_register(art_entry *e);
  * whole, never from an archive, so every one's constructor runs). A second
  * schematic for the same bench is refused: the first stays.
  */
-#define ART_REGISTER(ops)                                                  \
-	static art_entry ops##_entry = { &(ops), NULL };                    \
-	__attribute__((constructor)) static void ops##_register(void)      \
-	{                                                                   \
-		art_register(&ops##_entry);                                 \
+#define ART_REGISTER(ops)                                                                          \
+	static art_entry ops##_entry = { &(ops), NULL };                                           \
+	__attribute__((constructor)) static void ops##_register(void)                              \
+	{                                                                                          \
+		art_register(&ops##_entry);                                                        \
 	}
 
 #endif

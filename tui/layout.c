@@ -13,7 +13,8 @@ static int control_columns(controls_fit *f, const lab_ops *lab, int ncols, int p
 		int namew = 0, unitw = 0;
 
 		for (int i = c * per; i < n && i < (c + 1) * per; i++) {
-			int nw = (int)strlen(lab->params[i].name), uw = (int)strlen(lab->params[i].unit);
+			int nw = (int)strlen(lab->params[i].name),
+			    uw = (int)strlen(lab->params[i].unit);
 
 			namew = nw > namew ? nw : namew;
 			unitw = uw > unitw ? uw : unitw;

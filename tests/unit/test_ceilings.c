@@ -20,10 +20,10 @@
 #include "../saves/session_file.h"
 #include "bench_check.h"
 
-#define NPARAMS 30 /* the modal rig's */
+#define NPARAMS   30 /* the modal rig's */
 #define NREADOUTS LAB_MAX_READOUTS
-#define NSCOPES LAB_MAX_SCOPES
-#define STATUS "the status line, after every readout and scope"
+#define NSCOPES   LAB_MAX_SCOPES
+#define STATUS    "the status line, after every readout and scope"
 
 static char param_names[NPARAMS][16];
 static lab_param big_params[NPARAMS];
@@ -130,13 +130,14 @@ static void make_tables(void)
 {
 	for (int i = 0; i < NPARAMS; i++) {
 		snprintf(param_names[i], sizeof param_names[i], "p%d", i);
-		big_params[i] = (lab_param){ param_names[i], "", 0, 1000, 10 + i, LAB_REAL, NULL,
-					     "a parameter" };
+		big_params[i] = (lab_param){ param_names[i], "",       0,    1000,
+					     10 + i,         LAB_REAL, NULL, "a parameter" };
 	}
 	for (int i = 0; i < NREADOUTS; i++) {
 		snprintf(readout_names[i], sizeof readout_names[i], "r%d", i);
-		big_readouts[i] = (lab_readout){ .name = readout_names[i], .unit = "", .format = "%g",
-						 .help = "a readout" };
+		big_readouts[i] = (lab_readout){
+			.name = readout_names[i], .unit = "", .format = "%g", .help = "a readout"
+		};
 	}
 }
 
@@ -159,13 +160,15 @@ static void test_session_and_bench(void)
 
 	for (int i = 0; i < NPARAMS; i++)
 		all &= s->initial[i] == 10 + i;
-	check(all, "a new session starts every one of %d parameters at its default (p29 %g, want 39)",
+	check(all,
+	      "a new session starts every one of %d parameters at its default (p29 %g, want 39)",
 	      NPARAMS, s->initial[NPARAMS - 1]);
 	session_free(s);
 
 	b = new_bench(&big_lab, 1);
 	check(b->params[NPARAMS - 1] == 10 + NPARAMS - 1 && b->model->p[NPARAMS - 1] == 39,
-	      "the model is made from the last parameter's default too (%g)", b->model->p[NPARAMS - 1]);
+	      "the model is made from the last parameter's default too (%g)",
+	      b->model->p[NPARAMS - 1]);
 	check(run(b, "set p29 777; set p25 5", &cause) == 0, "set p29 and p25 are taken (%s)",
 	      cause ? cause : "ok");
 	free(cause);
@@ -206,10 +209,12 @@ static void test_view(void)
 	check(all, "the view holds all %d readouts", NREADOUTS);
 	all = 1;
 	for (size_t i = 0; i < NSCOPES; i++)
-		all &= v.scopes[i].title == readout_names[i] && v.scopes[i].hi[LAB_SCOPE_BINS - 1] == i;
+		all &= v.scopes[i].title == readout_names[i] &&
+		       v.scopes[i].hi[LAB_SCOPE_BINS - 1] == i;
 	check(all, "and all %d scopes", NSCOPES);
 	check(strcmp(v.status, STATUS) == 0, "and the status line after them is whole");
-	check(lab_art_get(&v, &art) == 0, "the schematic's struct of %d bytes comes out", LAB_ART_MAX);
+	check(lab_art_get(&v, &art) == 0, "the schematic's struct of %d bytes comes out",
+	      LAB_ART_MAX);
 	all = 1;
 	for (size_t i = 0; i < LAB_ART_MAX; i++)
 		all &= art.b[i] == (unsigned char)(i * 7 + 1);

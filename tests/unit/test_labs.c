@@ -20,7 +20,7 @@ static void test_tables(const lab_ops *lab)
 	int named = 1, unique = 1, shapes = 1;
 
 	check(lab->nparams <= LAB_MAX_PARAMS && lab->nreadouts <= LAB_MAX_READOUTS &&
-		      lab->nscopes <= LAB_MAX_SCOPES,
+		  lab->nscopes <= LAB_MAX_SCOPES,
 	      "%s: %zu parameters, %zu readouts and %zu scopes, within %d, %d and %d", lab->id,
 	      lab->nparams, lab->nreadouts, lab->nscopes, LAB_MAX_PARAMS, LAB_MAX_READOUTS,
 	      LAB_MAX_SCOPES);
@@ -42,8 +42,8 @@ static void test_tables(const lab_ops *lab)
 			unique &= strcmp(a->name, lab->actions[j].name) != 0;
 	}
 	check(named && unique && shapes,
-	      "%s: every one of %zu actions named, with its usage and help, no two alike",
-	      lab->id, lab->nactions);
+	      "%s: every one of %zu actions named, with its usage and help, no two alike", lab->id,
+	      lab->nactions);
 	named = 1;
 	for (size_t i = 0; i < lab->nreadouts; i++)
 		named &= lab->readouts[i].name && lab->readouts[i].unit && lab->readouts[i].format;
@@ -91,19 +91,20 @@ static void test_dispatch(void)
 		{ &lab_gear, GEAR_ACT_UNCOUPLE, "couple; ", "", "C1 open" },
 		{ &lab_gear, GEAR_ACT_LOCK, "couple; ", "2", "2 kg on the rod at 0 deg" },
 		{ &lab_gear, GEAR_ACT_UNLOCK, "couple; lock 2; ", "", "C2 unbolted" },
-		{ &lab_gear, GEAR_ACT_TRIM, "start; ", "800", "trimming the variac for 800 rev/min" },
+		{ &lab_gear, GEAR_ACT_TRIM, "start; ", "800",
+		  "trimming the variac for 800 rev/min" },
 		{ &lab_gear, GEAR_ACT_REPLACE, "", "", "the fuse is good" },
 	};
 
 	for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
 		char *out = act(cases[k].lab, cases[k].setup, cases[k].i, cases[k].args);
 
-		check(strstr(out, cases[k].says) != NULL, "%s %s: says \"%s\" (%s)", cases[k].lab->id,
-		      cases[k].lab->actions[cases[k].i].name, cases[k].says, out);
+		check(strstr(out, cases[k].says) != NULL, "%s %s: says \"%s\" (%s)",
+		      cases[k].lab->id, cases[k].lab->actions[cases[k].i].name, cases[k].says, out);
 		free(out);
 	}
 	check(lab_free.nactions == FREE_NACTIONS && lab_forced.nactions == FORCED_NACTIONS &&
-		      lab_gear.nactions == GEAR_NACTIONS,
+		  lab_gear.nactions == GEAR_NACTIONS,
 	      "each bench's action table is as long as its enum of actions");
 }
 

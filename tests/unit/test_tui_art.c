@@ -17,7 +17,8 @@ static void *no_create(void)
 
 int main(void)
 {
-	static const lab_ops stand_in = { .id = "free", .title = "free, as a test builds it",
+	static const lab_ops stand_in = { .id = "free",
+					  .title = "free, as a test builds it",
 					  .ready = 1 };
 	static const tui_art_ops second = { .lab = &lab_free, .create = no_create };
 	static art_entry second_entry = { &second, NULL };
@@ -33,10 +34,12 @@ int main(void)
 		else
 			check(!art, "%s: a coming bench has no schematic yet", lab->id);
 	}
-	check(art_for(&stand_in) == NULL,
-	      "a table that only shares the id \"free\" gets no schematic: it is found by the table");
+	check(
+	    art_for(&stand_in) == NULL,
+	    "a table that only shares the id \"free\" gets no schematic: it is found by the table");
 	first = art_for(&lab_free);
 	art_register(&second_entry);
-	check(art_for(&lab_free) == first, "a second schematic for the free bench leaves the first");
+	check(art_for(&lab_free) == first,
+	      "a second schematic for the free bench leaves the first");
 	return check_done();
 }

@@ -19,10 +19,11 @@ static canvas cv;
 /* A switched-range voltmeter and a fixed-scale wattmeter, as a bench's
  * readouts describe them, and a display of five digits. */
 static const lab_readout volts = { "meter", "V", "%.4g", "a voltmeter", LAB_FACE_POINTER, 0, NULL };
-static const lab_readout watts = { "watts", "W", "%.0f", "a wattmeter", LAB_FACE_POINTER, 500,
-				   "W =" };
-static const lab_readout tacho = { "speed", "rev/min", "%.0f", "a tachometer", LAB_FACE_DIGITS,
-				   99999, "tachometer" };
+static const lab_readout watts = {
+	"watts", "W", "%.0f", "a wattmeter", LAB_FACE_POINTER, 500, "W ="
+};
+static const lab_readout tacho = { "speed",         "rev/min", "%.0f",      "a tachometer",
+				   LAB_FACE_DIGITS, 99999,     "tachometer" };
 
 static void fresh(void)
 {
@@ -96,11 +97,12 @@ static void test_pointer(void)
 		"+------o--------+",
 	};
 
-	check(canvas_face_width(&volts, 17) == 17 && canvas_face_width(&volts, 26) == 17 &&
-		      canvas_face_width(&volts, 31) == 27,
-	      "a switched meter takes whole divisions: 17 columns in 17 or 26, 27 in 31 (%d, %d, %d)",
-	      canvas_face_width(&volts, 17), canvas_face_width(&volts, 26),
-	      canvas_face_width(&volts, 31));
+	check(
+	    canvas_face_width(&volts, 17) == 17 && canvas_face_width(&volts, 26) == 17 &&
+		canvas_face_width(&volts, 31) == 27,
+	    "a switched meter takes whole divisions: 17 columns in 17 or 26, 27 in 31 (%d, %d, %d)",
+	    canvas_face_width(&volts, 17), canvas_face_width(&volts, 26),
+	    canvas_face_width(&volts, 31));
 	fresh();
 	canvas_face(&cv, 0, 0, 17, 0, &volts, 0.37, 1);
 	check(rows_are(at_37), "0.37 V on the 1 V range: the tip 4 divisions along, upright");
@@ -134,10 +136,10 @@ static void test_ranges(void)
 	for (size_t i = 0; i < sizeof ranges / sizeof ranges[0]; i++) {
 		fresh();
 		canvas_face(&cv, 0, 0, 17, 0, &volts, 0, ranges[i].fs);
-		check(strcmp(row(0), ranges[i].rim) == 0,
-		      "range %g V: the rim says '%s' (%s)", ranges[i].fs, ranges[i].rim, row(0));
-		check(strcmp(row(1), ranges[i].figure) == 0,
-		      "and the scale reads to '%s' (%s)", ranges[i].figure, row(1));
+		check(strcmp(row(0), ranges[i].rim) == 0, "range %g V: the rim says '%s' (%s)",
+		      ranges[i].fs, ranges[i].rim, row(0));
+		check(strcmp(row(1), ranges[i].figure) == 0, "and the scale reads to '%s' (%s)",
+		      ranges[i].figure, row(1));
 	}
 }
 
@@ -170,7 +172,8 @@ static void test_fixed(void)
 	      canvas_face_width(&watts, 18), canvas_face_width(&watts, 28));
 	fresh();
 	canvas_face(&cv, 0, 0, 18, 3, &watts, 304, 0);
-	check(rows_are(at_304), "304 W: the reading on the rim, the tip 6 divisions along, upright");
+	check(rows_are(at_304),
+	      "304 W: the reading on the rim, the tip 6 divisions along, upright");
 	fresh();
 	canvas_face(&cv, 0, 0, 18, 3, &watts, -2, 0);
 	check(rows_are(at_0), "a reading below zero shows 0, the tip at the start");
@@ -197,7 +200,7 @@ static void test_digits(void)
 		fresh();
 		canvas_face(&cv, 0, 3, 17, 0, &tacho, cases[i].v, 0);
 		check(strcmp(row(0), "   tachometer") == 0 && strncmp(row(1), "   ", 3) == 0 &&
-			      strcmp(row(1) + 3, cases[i].shows) == 0,
+			  strcmp(row(1) + 3, cases[i].shows) == 0,
 		      "%g on the display: its legend over '%s' (%s)", cases[i].v, cases[i].shows,
 		      row(1));
 	}

@@ -49,23 +49,26 @@ static void test_cases(void)
 	int cols;
 
 	cols = scope_grid(1, Y0, 0, 7, 80, cells);
-	check(cols == 1 && cells[0].y == Y0 && cells[0].x == 0 && cells[0].h == 7 && cells[0].w == 80,
+	check(cols == 1 && cells[0].y == Y0 && cells[0].x == 0 && cells[0].h == 7 &&
+		  cells[0].w == 80,
 	      "one scope at 80x24 takes the whole region, 7 rows by 80 (%d x %d at %d,%d)",
 	      cells[0].h, cells[0].w, cells[0].y, cells[0].x);
 
 	cols = scope_grid(2, Y0, 0, 7, 80, cells);
-	check(cols == 2 && cells[0].y == Y0 && cells[1].y == Y0 && cells[0].h == 7 && cells[1].h == 7,
+	check(cols == 2 && cells[0].y == Y0 && cells[1].y == Y0 && cells[0].h == 7 &&
+		  cells[1].h == 7,
 	      "two at 80x24 sit side by side, each the region's 7 rows (%d across, %d and %d rows)",
 	      cols, cells[0].h, cells[1].h);
-	check(cells[0].x == 0 && cells[1].x == cells[0].w + 1 && cells[0].w + 1 + cells[1].w == 80 &&
-		      abs(cells[0].w - cells[1].w) <= 1,
+	check(cells[0].x == 0 && cells[1].x == cells[0].w + 1 &&
+		  cells[0].w + 1 + cells[1].w == 80 && abs(cells[0].w - cells[1].w) <= 1,
 	      "sharing the 80 columns evenly, one blank between (%d and %d wide)", cells[0].w,
 	      cells[1].w);
 
 	cols = scope_grid(2, Y0, 0, 20, 80, cells);
 	check(cols == 1 && cells[0].w == 80 && cells[1].w == 80 && cells[0].h == 10 &&
-		      cells[1].y == Y0 + 10 && cells[1].h == 10,
-	      "two in 20 rows (a 40-row terminal) stack at full width, 10 rows each (%d across)", cols);
+		  cells[1].y == Y0 + 10 && cells[1].h == 10,
+	      "two in 20 rows (a 40-row terminal) stack at full width, 10 rows each (%d across)",
+	      cols);
 
 	cols = scope_grid(4, Y0, 0, 7, 80, cells);
 	check(cols == 4, "four at 80x24 go side by side, 7 rows each (%d across)", cols);
@@ -84,12 +87,12 @@ static void test_cases(void)
 	      "three at 80x24: side by side, the last reaching the right edge (%d across)", cols);
 	cols = scope_grid(3, 15, 0, 20, 120, cells);
 	check(cols == 1 && cells[0].h == 6 && cells[1].h == 6 && cells[2].h == 8 &&
-		      cells[2].y + cells[2].h == 35,
+		  cells[2].y + cells[2].h == 35,
 	      "three in 20 rows of 120 stack, the spare rows to the last (%d, %d, %d rows)",
 	      cells[0].h, cells[1].h, cells[2].h);
 	cols = scope_grid(3, 15, 0, 14, 200, cells);
 	check(cols == 2 && cells[0].y == 15 && cells[1].y == 15 && cells[2].y == 22 &&
-		      cells[2].x == 0 && cells[2].w == 200,
+		  cells[2].x == 0 && cells[2].w == 200,
 	      "three in 14 rows of 200: two side by side above, the third below at full width "
 	      "(%d across, the third %d wide)",
 	      cols, cells[2].w);
@@ -116,7 +119,8 @@ static void test_invariants(void)
 				}
 				/* each row: same y and h, evenly shared, spanning w */
 				for (size_t first = 0; first < n; first += (size_t)cols) {
-					size_t k = n - first < (size_t)cols ? n - first : (size_t)cols;
+					size_t k =
+					    n - first < (size_t)cols ? n - first : (size_t)cols;
 					int span = 0, lo = w, hi = 0;
 
 					for (size_t i = first; i < first + k; i++) {
@@ -126,8 +130,8 @@ static void test_invariants(void)
 						lo = cells[i].w < lo ? cells[i].w : lo;
 						hi = cells[i].w > hi ? cells[i].w : hi;
 					}
-					bad_rows += span + (int)(k - 1) * SCOPE_GAP != w || hi - lo > 1 ||
-						    cells[first].x != 0;
+					bad_rows += span + (int)(k - 1) * SCOPE_GAP != w ||
+						    hi - lo > 1 || cells[first].x != 0;
 				}
 			}
 	check(bad_inside == 0, "%d regions: every scope's cell lies inside the region (%d outside)",
@@ -167,12 +171,14 @@ static void test_built_controls(void)
 		controls_fit f;
 
 		controls_fit_in(&f, lab, pane_for(lab, 24), 18, 80);
-		check(f.shown == (int)lab->nparams && f.pane_h == PANE_MIN_H &&
-			      f.ncols == benches[i].ncols && f.rows == benches[i].rows,
-		      "%s at 80x24: all %zu parameters in %d columns of %d in the 11-row pane (%d of "
-		      "%d rows)",
-		      lab->id, lab->nparams, benches[i].ncols, benches[i].rows, f.rows, f.pane_h);
-		check(f.width <= 80 - 80 / 3, "  leaving the schematic %d columns", 80 - f.width - 1);
+		check(
+		    f.shown == (int)lab->nparams && f.pane_h == PANE_MIN_H &&
+			f.ncols == benches[i].ncols && f.rows == benches[i].rows,
+		    "%s at 80x24: all %zu parameters in %d columns of %d in the 11-row pane (%d of "
+		    "%d rows)",
+		    lab->id, lab->nparams, benches[i].ncols, benches[i].rows, f.rows, f.pane_h);
+		check(f.width <= 80 - 80 / 3, "  leaving the schematic %d columns",
+		      80 - f.width - 1);
 	}
 }
 
