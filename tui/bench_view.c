@@ -7,8 +7,8 @@
 #include <string.h>
 
 #include "art.h"
-#include "scope.h"
 #include "layout.h"
+#include "scope.h"
 #include "screen.h"
 
 #define METER_HZ 4.0   /* readouts, clock and status: like a digital meter */
@@ -171,7 +171,6 @@ static void draw_title_right(bench_view *v, const eng_snapshot *s)
 static void draw_controls(bench_view *v, const eng_snapshot *s)
 {
 	const lab_ops *lab = v->lab;
-
 	const controls_fit *f = &v->ctl_fit;
 
 	for (size_t i = 0; i < lab->nparams; i++) {
