@@ -52,13 +52,60 @@ typedef struct lab_action {
 	const char *help;
 } lab_action;
 
-/* A digital readout or meter face. */
+/* How an instrument on the bench's schematic shows a readout. The screen
+ * draws every face the same way (tui/canvas.h) from what the readout says
+ * of it; a bench's drawing only says where it goes. */
+enum lab_face {
+	LAB_FACE_NONE,    /* only in the row of readouts */
+	LAB_FACE_POINTER, /* a pointer over a scale from 0 to full scale, with a
+			   * stop just past it */
+	LAB_FACE_DIGITS   /* a digital display */
+};
+
+/* A readout: a number in the row under the schematic, and an instrument's
+ * face on it when face says so. */
 typedef struct lab_readout {
 	const char *name;
 	const char *unit;
 	const char *format; /* printf format for the value, "%+.2f" */
 	const char *help;
+	enum lab_face face;
+	/* POINTER: the scale's end, in unit; 0 for a meter with switched
+	 * ranges, whose full scale is the range it is on (the drawing passes
+	 * it). DIGITS: the largest value the display shows, which sets how
+	 * many digits it has (99999: five). */
+	double full_scale;
+	/* What the face is labelled: over a display ("tachometer"), or before
+	 * the reading on a meter's rim ("W ="). NULL: the readout's name. A
+	 * meter with switched ranges shows its range there instead. */
+	const char *legend;
 } lab_readout;
+
+/*
+ * The runner's arrays are fixed, so that a view is a plain value the engine
+ * thread copies whole to the screen without allocating: a bench has at most
+ * LAB_MAX_PARAMS parameters, LAB_MAX_READOUTS readouts and LAB_MAX_SCOPES
+ * scopes. A bench gives its lab_ops the sizes of its tables through
+ * LAB_COUNT and LAB_FIT, which refuse at build time a bench that outgrows
+ * them: nothing is ever cut short at run time. Raise a ceiling here when a
+ * bench needs more (the modal rig's 30 parameters, the servo's four
+ * recorder channels fit).
+ */
+#define LAB_MAX_PARAMS 48
+#define LAB_MAX_READOUTS 16
+#define LAB_MAX_SCOPES 4
+
+/* 0, or a build error saying msg when cond (a constant) is false: a static
+ * assertion that can stand inside an initialiser. */
+#define LAB_ZERO_UNLESS(cond, msg) (0 * sizeof(struct { _Static_assert(cond, msg); char c; }))
+/* n, where n (a constant) must not be more than max. */
+#define LAB_FIT(n, max) ((size_t)(n) + LAB_ZERO_UNLESS((n) <= (max), #n " is more than " #max))
+/* The entries of table (an array whose size is known here), which must not
+ * be more than max: .nparams = LAB_COUNT(free_params, LAB_MAX_PARAMS). */
+#define LAB_COUNT(table, max)                      \
+	(sizeof(table) / sizeof((table)[0]) +      \
+	 LAB_ZERO_UNLESS(sizeof(table) / sizeof((table)[0]) <= (max), \
+			 #table " has more entries than " #max))
 
 /*
  * A scope is any instrument that draws y against x: a drum of paper, a CRO,
@@ -66,7 +113,6 @@ typedef struct lab_readout {
  * dense trace reads as the band a pen leaves on paper, at any screen width.
  */
 #define LAB_SCOPE_BINS 320
-#define LAB_MAX_SCOPES 2
 typedef struct lab_scope {
 	const char *title;
 	const char *xunit, *yunit;
@@ -80,18 +126,46 @@ typedef struct lab_scope {
 	float lo[LAB_SCOPE_BINS], hi[LAB_SCOPE_BINS];
 } lab_scope;
 
-#define LAB_MAX_PARAMS 24
-#define LAB_MAX_READOUTS 12
-#define LAB_MAX_ART 16
+/*
+ * What a bench's schematic is drawn from: a struct of the lab's own,
+ * declared in its header (labs/NAME.h: free_art) beside what each field
+ * means, filled by its view() and read by its drawing (tui/NAME_art.c). The
+ * view keeps it as bytes, so that it stays a plain value of fixed size that
+ * the engine thread copies whole; lab_art_put and lab_art_get copy the
+ * struct in and out, and refuse at build time one larger than LAB_ART_MAX.
+ */
+#define LAB_ART_MAX 512
+typedef struct lab_art {
+	size_t size; /* sizeof the struct put, 0 for none */
+	union {
+		max_align_t align;
+		unsigned char bytes[LAB_ART_MAX];
+	} u;
+} lab_art;
 
 /* Everything the screen needs of a model at one instant. */
 typedef struct lab_view {
-	double readouts[LAB_MAX_READOUTS];
-	size_t nscopes;
-	lab_scope scopes[LAB_MAX_SCOPES];
-	double art[LAB_MAX_ART]; /* the schematic's numbers: see the lab's header */
-	char status[160];        /* one line on what the bench is doing */
+	double readouts[LAB_MAX_READOUTS]; /* lab_ops.nreadouts of them */
+	lab_scope scopes[LAB_MAX_SCOPES];  /* lab_ops.nscopes of them */
+	lab_art art;                       /* the schematic's struct */
+	char status[160];                  /* one line on what the bench is doing */
 } lab_view;
+
+/* Puts the lab's struct *p into view v. p may be a compound literal,
+ * lab_art_put(v, &(free_art){ .tip = ... }): the macro takes it whole. */
+#define lab_art_put(v, ...)                                                                  \
+	lab_art_copy_in(&(v)->art, (__VA_ARGS__),                                              \
+			sizeof *(__VA_ARGS__) +                                                    \
+				LAB_ZERO_UNLESS(sizeof *(__VA_ARGS__) <= LAB_ART_MAX,              \
+						"the schematic's struct is larger than LAB_ART_MAX"))
+/* Takes it out of v into *p: 0, or -1 with *p zeroed when v holds none of
+ * that size (a view of another bench, or of one that puts none). */
+#define lab_art_get(v, p)                                                                    \
+	lab_art_copy_out(&(v)->art, (p),                                                       \
+			 sizeof *(p) + LAB_ZERO_UNLESS(sizeof *(p) <= LAB_ART_MAX,                 \
+						       "the schematic's struct is larger than LAB_ART_MAX"))
+void lab_art_copy_in(lab_art *a, const void *p, size_t size);
+int lab_art_copy_out(const lab_art *a, void *p, size_t size);
 
 typedef struct lab_model lab_model; /* each lab defines its own */
 struct eng_session;
@@ -101,12 +175,14 @@ typedef struct lab_ops {
 	const char *title;
 	int ready; /* 0: listed in the chooser as coming, nothing else works */
 
+	/* The tables, each sized by LAB_COUNT (or LAB_FIT) against its ceiling. */
 	const lab_param *params;
 	size_t nparams;
 	const lab_action *actions;
 	size_t nactions;
 	const lab_readout *readouts;
 	size_t nreadouts;
+	size_t nscopes; /* the scopes view() fills, lab_view.scopes[0 ..] */
 	const char *sheet; /* the lab sheet: objective, procedure, analysis */
 
 	/* params holds nparams values, already in range. NULL on failure. */
@@ -133,6 +209,8 @@ typedef struct lab_ops {
 	void (*notices)(lab_model *m, strbuf *out);
 	/* Fills a reading of every instrument now. */
 	int (*record)(lab_model *m, lab_reading *r, strbuf *out, char **cause);
+	/* Fills v (zeroed): its nreadouts readouts and nscopes scopes, its
+	 * schematic's struct (lab_art_put) and the status line. */
 	void (*view)(const lab_model *m, lab_view *v);
 	/* The mechanical energy stored in what moves now, J: kinetic plus
 	 * the springs'. Without input it must never grow; the tests hold

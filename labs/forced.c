@@ -105,16 +105,21 @@ struct lab_model {
 static const char *const state_names[] = { "theta_rad", "omega_rad/s", "disc_rad",
 					   "disc_rad/s" };
 
-static const lab_action forced_actions[] = {
-	{ "start", "", 0, 0, "start the exciter motor at the speed knob's setting" },
-	{ "stop", "", 0, 0, "stop the motor" },
-	{ "strobe", "on|off", 1, 1, "the stroboscope: with it on, readings keep the phase" },
-	{ "repair", "", 0, 0, "the instructor straightens a bent voltmeter pointer" },
+static const lab_action forced_actions[FORCED_NACTIONS] = {
+	[FORCED_ACT_START] = { "start", "", 0, 0,
+			       "start the exciter motor at the speed knob's setting" },
+	[FORCED_ACT_STOP] = { "stop", "", 0, 0, "stop the motor" },
+	[FORCED_ACT_STROBE] = { "strobe", "on|off", 1, 1,
+				"the stroboscope: with it on, readings keep the phase" },
+	[FORCED_ACT_REPAIR] = { "repair", "", 0, 0,
+				"the instructor straightens a bent voltmeter pointer" },
 };
 
 static const lab_readout forced_readouts[] = {
-	[FORCED_RO_SPEED] = { "speed", "rev/min", "%.0f", "motor speed display" },
-	[FORCED_RO_METER] = { "meter", "V", "%.4g", "voltmeter pointer" },
+	[FORCED_RO_SPEED] = { "speed", "rev/min", "%.0f", "motor speed display", LAB_FACE_DIGITS,
+			      99999, "speed control" },
+	[FORCED_RO_METER] = { "meter", "V", "%.4g", "voltmeter pointer", LAB_FACE_POINTER,
+			      0 /* switched: the range */, NULL },
 	[FORCED_RO_RANGE] = { "range", "V", "%g", "voltmeter full scale" },
 	[FORCED_RO_PHASE] = { "phase", "deg", "%.0f", "stroboscope: displacement lag" },
 };
@@ -374,51 +379,72 @@ static double shown_speed(const lab_model *m)
 	return m->ideal ? rpm : 5 * round(rpm / 5);
 }
 
+static int act_motor(lab_model *m, int on, strbuf *out)
+{
+	if (m->running == on) {
+		sb_add(out, on ? "the motor is already running" : "the motor is already stopped");
+		return 0;
+	}
+	cut(m);
+	m->running = on;
+	restart(m);
+	if (on)
+		sb_printf(out, "motor started: the knob is at %g rev/min (the disc turns at half)",
+			  m->p[FORCED_SPEED]);
+	else
+		sb_add(out, "motor stopped");
+	return 0;
+}
+
+static int act_strobe(lab_model *m, const char *word, strbuf *out, char **cause)
+{
+	int on = strcmp(word, "on") == 0;
+
+	if (!on && strcmp(word, "off")) {
+		*cause = xasprintf("strobe takes on or off, not '%.40s'", word);
+		return -1;
+	}
+	if (m->strobe == on) {
+		sb_printf(out, "the stroboscope is already %s", word);
+		return 0;
+	}
+	m->strobe = on;
+	sb_printf(out, "stroboscope %s", word);
+	return 0;
+}
+
+static int act_repair(lab_model *m, strbuf *out)
+{
+	if (!m->damaged) {
+		sb_add(out, "the voltmeter is not damaged");
+		return 0;
+	}
+	m->damaged = 0;
+	m->needle = 0;
+	m->over_ticks = 0;
+	/* A reading looks back over the pointer's history: not past the
+	 * repair, to the bent pointer. */
+	m->nring = 0;
+	sb_add(out, "the voltmeter's pointer is straightened; choose a safe range");
+	return 0;
+}
+
 static int forced_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, char **cause)
 {
 	(void)argc;
-	switch (i) {
-	case 0: /* start */
-	case 1: /* stop */
-		if (m->running == (i == 0)) {
-			sb_add(out, i == 0 ? "the motor is already running" : "the motor is already stopped");
-			return 0;
-		}
-		cut(m);
-		m->running = i == 0;
-		restart(m);
-		if (i == 0)
-			sb_printf(out, "motor started: the knob is at %g rev/min (the disc turns at half)",
-				  m->p[FORCED_SPEED]);
-		else
-			sb_add(out, "motor stopped");
-		return 0;
-	case 2: /* strobe */
-		if (strcmp(argv[0], "on") && strcmp(argv[0], "off")) {
-			*cause = xasprintf("strobe takes on or off, not '%.40s'", argv[0]);
-			return -1;
-		}
-		if (m->strobe == (argv[0][1] == 'n')) {
-			sb_printf(out, "the stroboscope is already %s", argv[0]);
-			return 0;
-		}
-		m->strobe = argv[0][1] == 'n';
-		sb_printf(out, "stroboscope %s", argv[0]);
-		return 0;
-	default: /* repair */
-		if (!m->damaged) {
-			sb_add(out, "the voltmeter is not damaged");
-			return 0;
-		}
-		m->damaged = 0;
-		m->needle = 0;
-		m->over_ticks = 0;
-		/* A reading looks back over the pointer's history: not past the
-		 * repair, to the bent pointer. */
-		m->nring = 0;
-		sb_add(out, "the voltmeter's pointer is straightened; choose a safe range");
-		return 0;
+	switch ((enum forced_action)i) {
+	case FORCED_ACT_START:
+	case FORCED_ACT_STOP:
+		return act_motor(m, i == FORCED_ACT_START, out);
+	case FORCED_ACT_STROBE:
+		return act_strobe(m, argv[0], out, cause);
+	case FORCED_ACT_REPAIR:
+		return act_repair(m, out);
+	case FORCED_NACTIONS:
+		break;
 	}
+	*cause = xasprintf("the forced bench has no action %zu", i);
+	return -1;
 }
 
 static void cro_sample(lab_model *m, double v)
@@ -645,7 +671,6 @@ static int forced_record(lab_model *m, lab_reading *r, strbuf *out, char **cause
 
 static void forced_view(const lab_model *m, lab_view *v)
 {
-	double frac = m->damaged ? 1.2 : pointer(m, m->needle * (1 + m->jitter)) / m->p[FORCED_RANGE];
 	double needle_v, phase;
 
 	averages(m, &needle_v, &phase);
@@ -653,24 +678,22 @@ static void forced_view(const lab_model *m, lab_view *v)
 	v->readouts[FORCED_RO_METER] = m->damaged ? NAN : pointer(m, m->needle * (1 + m->jitter));
 	v->readouts[FORCED_RO_RANGE] = m->p[FORCED_RANGE];
 	v->readouts[FORCED_RO_PHASE] = m->strobe && m->running ? phase : NAN;
-	v->nscopes = 1;
-	v->scopes[0] = m->cro;
-	v->art[FORCED_ART_TIP] = 1000 * m->p[FORCED_DP] * m->y[0];
-	v->art[FORCED_ART_SWING] = m->swing;
-	v->art[FORCED_ART_FREQ] = m->y[3] / (2 * M_PI);
-	v->art[FORCED_ART_DISC] = fmod(m->y[2], 2 * M_PI);
-	v->art[FORCED_ART_RUNNING] = m->running;
-	v->art[FORCED_ART_SPEED] = shown_speed(m);
-	v->art[FORCED_ART_NEEDLE] = frac > 1.2 ? 1.2 : frac < 0 ? 0 : frac;
-	v->art[FORCED_ART_DAMAGED] = m->damaged;
-	v->art[FORCED_ART_STROBE] = m->strobe;
-	v->art[FORCED_ART_PHASE] = phase;
-	v->art[FORCED_ART_OIL] = m->custom ? 3 : m->p[FORCED_OIL];
-	v->art[FORCED_ART_RANGE] = m->p[FORCED_RANGE];
-	v->art[FORCED_ART_DEX] = m->p[FORCED_DEX] / m->p[FORCED_L];
-	v->art[FORCED_ART_A] = m->p[FORCED_A] / m->p[FORCED_L];
-	v->art[FORCED_ART_DC] = m->p[FORCED_DC] / m->p[FORCED_L];
-	v->art[FORCED_ART_DP] = m->p[FORCED_DP] / m->p[FORCED_L];
+	v->scopes[FORCED_SCOPE_CRO] = m->cro;
+	lab_art_put(v, &(forced_art){
+			.tip = 1000 * m->p[FORCED_DP] * m->y[0],
+			.swing = m->swing,
+			.freq = m->y[3] / (2 * M_PI),
+			.disc = fmod(m->y[2], 2 * M_PI),
+			.phase = phase,
+			.dex = m->p[FORCED_DEX] / m->p[FORCED_L],
+			.a = m->p[FORCED_A] / m->p[FORCED_L],
+			.dc = m->p[FORCED_DC] / m->p[FORCED_L],
+			.dp = m->p[FORCED_DP] / m->p[FORCED_L],
+			.running = m->running,
+			.damaged = m->damaged,
+			.strobe = m->strobe,
+			.oil = m->custom ? FORCED_OIL_CUSTOM : (int)m->p[FORCED_OIL],
+		       });
 	if (m->damaged)
 		snprintf(v->status, sizeof v->status,
 			 "VOLTMETER DAMAGED: the pointer is bent (repair, then a safer range)");
@@ -694,11 +717,12 @@ const lab_ops lab_forced = {
 	.title = "Forced vibration: out-of-balance exciter, oil dashpot, resonance",
 	.ready = 1,
 	.params = forced_params,
-	.nparams = FORCED_NPARAMS,
+	.nparams = LAB_COUNT(forced_params, LAB_MAX_PARAMS),
 	.actions = forced_actions,
-	.nactions = sizeof forced_actions / sizeof forced_actions[0],
+	.nactions = FORCED_NACTIONS,
 	.readouts = forced_readouts,
-	.nreadouts = sizeof forced_readouts / sizeof forced_readouts[0],
+	.nreadouts = LAB_COUNT(forced_readouts, LAB_MAX_READOUTS),
+	.nscopes = LAB_FIT(FORCED_NSCOPES, LAB_MAX_SCOPES),
 	.sheet = forced_sheet,
 	.create = forced_create,
 	.destroy = forced_destroy,

@@ -79,10 +79,12 @@ struct lab_model {
 
 static const char *const state_names[] = { "theta_rad", "omega_rad/s" };
 
-static const lab_action free_actions[] = {
-	{ "release", "MM", 1, 1,
-	  "pull the bar end down MM mm (negative: up) and let go; starts a new trace" },
-	{ "hang", "KG", 1, 1, "spring test: hang KG on the hanger (0 takes it off)" },
+static const lab_action free_actions[FREE_NACTIONS] = {
+	[FREE_ACT_RELEASE] = { "release", "MM", 1, 1,
+			       "pull the bar end down MM mm (negative: up) and let go; starts a "
+			       "new trace" },
+	[FREE_ACT_HANG] = { "hang", "KG", 1, 1,
+			    "spring test: hang KG on the hanger (0 takes it off)" },
 };
 
 static const lab_readout free_readouts[] = {
@@ -384,17 +386,8 @@ static int act_release(lab_model *m, double mm, strbuf *out, char **cause)
 	return 0;
 }
 
-static int free_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, char **cause)
+static int act_hang(lab_model *m, double v, strbuf *out, char **cause)
 {
-	double v;
-
-	(void)argc;
-	if (parse_double(argv[0], &v)) {
-		*cause = xasprintf("%s takes a number, not '%.40s'", free_actions[i].name, argv[0]);
-		return -1;
-	}
-	if (i == 0)
-		return act_release(m, v, out, cause);
 	if (v < 0 || v > 5) {
 		*cause = xasprintf("the hanger takes 0 to 5 kg, not %g", v);
 		return -1;
@@ -406,6 +399,31 @@ static int free_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, 
 	else
 		sb_printf(out, "hanger %.2f kg: the scale reads %.1f mm", v, m->ext);
 	return 0;
+}
+
+/* Both actions take one number. */
+static int free_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, char **cause)
+{
+	double v;
+
+	(void)argc;
+	if (i >= FREE_NACTIONS) {
+		*cause = xasprintf("the free bench has no action %zu", i);
+		return -1;
+	}
+	if (parse_double(argv[0], &v)) {
+		*cause = xasprintf("%s takes a number, not '%.40s'", free_actions[i].name, argv[0]);
+		return -1;
+	}
+	switch ((enum free_action)i) {
+	case FREE_ACT_RELEASE:
+		return act_release(m, v, out, cause);
+	case FREE_ACT_HANG:
+		return act_hang(m, v, out, cause);
+	case FREE_NACTIONS:
+		break;
+	}
+	return -1;
 }
 
 /* x to the nearest multiple of 1/TRACE_RES, in two additions: adding 1.5
@@ -555,19 +573,20 @@ static void free_view(const lab_model *m, lab_view *v)
 	v->readouts[FREE_RO_PAPER] = m->released ? m->paper : 0;
 	v->readouts[FREE_RO_LOAD] = m->load;
 	v->readouts[FREE_RO_EXT] = m->ext;
-	v->nscopes = 1;
-	v->scopes[0] = m->scope;
-	v->art[FREE_ART_TIP] = m->tip;
-	v->art[FREE_ART_SWING] = m->swing;
-	v->art[FREE_ART_FREQ] = m->wn / (2 * M_PI);
-	v->art[FREE_ART_A] = m->p[FREE_A] / m->p[FREE_L];
-	v->art[FREE_ART_B] = m->p[FREE_B] / m->p[FREE_L];
-	v->art[FREE_ART_M] = m->p[FREE_M];
-	v->art[FREE_ART_DRUM_POS] = m->drum_pos;
-	v->art[FREE_ART_BURNING] = m->burning;
-	v->art[FREE_ART_LOAD] = m->load;
-	v->art[FREE_ART_EXT] = m->ext;
-	v->art[FREE_ART_STUCK] = m->mode == 0;
+	v->scopes[FREE_SCOPE_DRUM] = m->scope;
+	lab_art_put(v, &(free_art){
+			.tip = m->tip,
+			.swing = m->swing,
+			.freq = m->wn / (2 * M_PI),
+			.a = m->p[FREE_A] / m->p[FREE_L],
+			.b = m->p[FREE_B] / m->p[FREE_L],
+			.m = m->p[FREE_M],
+			.drum_pos = m->drum_pos,
+			.load = m->load,
+			.ext = m->ext,
+			.burning = m->burning,
+			.stuck = m->mode == 0,
+		       });
 	if (!m->released)
 		snprintf(v->status, sizeof v->status, "bar at rest: release MM to set it swinging");
 	else if (m->burning)
@@ -595,11 +614,12 @@ const lab_ops lab_free = {
 	.title = "Free vibration of a pinned bar: log decrement, damping ratio",
 	.ready = 1,
 	.params = free_params,
-	.nparams = FREE_NPARAMS,
+	.nparams = LAB_COUNT(free_params, LAB_MAX_PARAMS),
 	.actions = free_actions,
-	.nactions = sizeof free_actions / sizeof free_actions[0],
+	.nactions = FREE_NACTIONS,
 	.readouts = free_readouts,
-	.nreadouts = sizeof free_readouts / sizeof free_readouts[0],
+	.nreadouts = LAB_COUNT(free_readouts, LAB_MAX_READOUTS),
+	.nscopes = LAB_FIT(FREE_NSCOPES, LAB_MAX_SCOPES),
 	.sheet = free_sheet,
 	.create = free_create,
 	.destroy = free_destroy,

@@ -1,12 +1,13 @@
 /*
- * tui/forced_art.c - the forced-vibration bench drawn from lab_view.art
+ * tui/forced_art.c - the forced-vibration bench drawn from its forced_art
  * (labs/forced.h). Above: the bar pinned at the left, the spring from the
  * frame at a, the exciter box at dex with its out-of-balance disc (a mark
  * going round), the dashpot at dc (a cylinder whose oil shows by a level
  * mark, a fill and a letter: T tellus, V vitrea, C a custom damper, none
  * when empty) and the velocity pickup. Below: the speed-control unit's
  * display, the stroboscope's phase, and the voltmeter's face with its
- * pointer, range and stop.
+ * pointer, range and stop; the display and the voltmeter are the shared
+ * faces of tui/canvas.h, drawn from the bench's readouts.
  *
  * At 80x24, near resonance with Tellus in the dashpot and the strobe on:
  *
@@ -58,33 +59,20 @@
 #define METER_HZ    5.0  /* the pointer and the digits */
 #define LEFT_W      16   /* the speed display's and strobe's column */
 #define FACE_MAX_W  31
-#define OIL_CUSTOM  3 /* FORCED_ART_OIL for a damper whose c was set by hand */
 
-/* Glyphs of this drawing's own, beyond screen.h's: the meter's scale (a
- * ruler with its ticks, middle and ends), the stop peg, the oils' fills
- * and the piston. */
-enum local_glyph {
-	LG_RULE,
-	LG_RULE_TICK,
-	LG_RULE_MID,
-	LG_RULE_L,
-	LG_RULE_R,
-	LG_STOP,
-	LG_OIL_LIGHT,
-	LG_OIL_HEAVY,
-	LG_PISTON,
-	LG_N
-};
+/* Glyphs of this drawing's own, beyond screen.h's and the faces': the
+ * oils' fills and the piston. */
+enum local_glyph { LG_OIL_LIGHT, LG_OIL_HEAVY, LG_PISTON, LG_N };
 
 static const char *const lg_utf8[LG_N] = {
-	[LG_RULE] = "\u2500",      [LG_RULE_TICK] = "\u2534", [LG_RULE_MID] = "\u253c",
-	[LG_RULE_L] = "\u251c",    [LG_RULE_R] = "\u2524",    [LG_STOP] = "\u2503",
-	[LG_OIL_LIGHT] = "\u2591", [LG_OIL_HEAVY] = "\u2593", [LG_PISTON] = "\u2534",
+	[LG_OIL_LIGHT] = "\u2591",
+	[LG_OIL_HEAVY] = "\u2593",
+	[LG_PISTON] = "\u2534",
 };
 static const char *const lg_ascii[LG_N] = {
-	[LG_RULE] = "-",      [LG_RULE_TICK] = "'", [LG_RULE_MID] = "+",
-	[LG_RULE_L] = "|",    [LG_RULE_R] = "|",    [LG_STOP] = "]",
-	[LG_OIL_LIGHT] = ":", [LG_OIL_HEAVY] = "#", [LG_PISTON] = "=",
+	[LG_OIL_LIGHT] = ":",
+	[LG_OIL_HEAVY] = "#",
+	[LG_PISTON] = "=",
 };
 
 typedef struct forced_pic {
@@ -99,7 +87,8 @@ typedef struct forced_pic {
 	/* The instruments as last sampled. */
 	long frame;
 	int have_meter;
-	double needle, speed, phase, range;
+	double ro[LAB_MAX_READOUTS]; /* the view's readouts */
+	double phase;
 	int running, damaged, strobe;
 } forced_pic;
 
@@ -210,7 +199,7 @@ static void draw_dashpot(forced_pic *a, const bar_geom *g, double cf, int oil)
 					      : 0;
 	const char *letter = oil == FORCED_OIL_TELLUS   ? "T"
 			     : oil == FORCED_OIL_VITREA ? "V"
-			     : oil == OIL_CUSTOM        ? "C"
+			     : oil == FORCED_OIL_CUSTOM        ? "C"
 							: NULL;
 
 	for (int r = REST + 1; r <= REST + 2; r++) {
@@ -299,19 +288,14 @@ static void draw_bar(forced_pic *a, const bar_geom *g)
 	}
 }
 
-/* The speed-control unit's display, the stroboscope, and the warning. */
+/* The speed-control unit's display (OFF with the motor off), the
+ * stroboscope, and the warning. */
 static void draw_left(forced_pic *a)
 {
 	char buf[32];
 
-	canvas_text(&a->cv, INSTR, 0, EL_NORMAL, "speed control");
-	if (a->running)
-		snprintf(buf, sizeof buf, "%5.0f", a->speed);
-	else
-		snprintf(buf, sizeof buf, "  OFF");
-	canvas_text(&a->cv, INSTR + 1, 0, EL_FRAME, "[");
-	canvas_text(&a->cv, INSTR + 1, 1, EL_VALUE, buf);
-	canvas_text(&a->cv, INSTR + 1, 6, EL_FRAME, "]rev/min");
+	canvas_face(&a->cv, INSTR, 0, LEFT_W, 0, &lab_forced.readouts[FORCED_RO_SPEED],
+		    a->running ? a->ro[FORCED_RO_SPEED] : NAN, 0);
 	if (a->strobe) {
 		/* no flashes while the disc stands still */
 		if (a->running)
@@ -324,114 +308,19 @@ static void draw_left(forced_pic *a)
 		canvas_text(&a->cv, INSTR + 3, 0, EL_ERROR, "DAMAGED: repair");
 }
 
-static void range_text(double v, char *buf, size_t n)
-{
-	if (v < 1)
-		snprintf(buf, n, "%.3g mV", v * 1000);
-	else
-		snprintf(buf, n, "%.3g V", v);
-}
-
-/* The scale's right-hand figure: 1-3-10 ranges read on a 0-10 or 0-3
- * scale. */
-static void scale_text(double v, char *buf, size_t n)
-{
-	double m = v > 0 ? v / pow(10, floor(log10(v) + 1e-9)) : 1;
-
-	if (fabs(m - 1) < 1e-6)
-		snprintf(buf, n, "10");
-	else
-		snprintf(buf, n, "%.2g", m);
-}
-
-/* The voltmeter: range on the rim, a scale from 0 to full scale, the
- * pointer's tip under it, its pivot at the bottom and the stop peg just
- * past full scale. Beyond full scale it pins against the peg; bent, it
- * lies over to the peg with a kink. */
+/* The voltmeter, at the right, on the range it is switched to. */
 static void draw_meter(forced_pic *a)
 {
-	int mw = a->cv.dw - LEFT_W, mx, iw, s0, s1, stop, pc, tc, span, per;
-	char buf[48], lab[24];
+	const lab_readout *ro = &lab_forced.readouts[FORCED_RO_METER];
+	int w = a->cv.dw - LEFT_W, mw;
 
-	if (mw > FACE_MAX_W)
-		mw = FACE_MAX_W;
-	/* Inside the rim: "0", a scale of ten divisions, the column the
-	 * pointer pins in, and the figure over the peg. */
-	per = (mw - 7) / 10;
-	if (per < 1)
-		per = 1;
-	span = 10 * per;
-	mw = span + 7;
-	mx = a->cv.dw - mw;
-	iw = mw - 2;
-	s0 = mx + 2;
-	s1 = s0 + span;
-	stop = s1 + 1;
-	pc = s0 + span / 2;
-
-	/* the rim */
-	canvas_put(&a->cv, INSTR, mx, EL_FRAME, GLYPH(GL_TL));
-	canvas_put(&a->cv, INSTR, mx + mw - 1, EL_FRAME, GLYPH(GL_TR));
-	canvas_put(&a->cv, INSTR + 3, mx, EL_FRAME, GLYPH(GL_BL));
-	canvas_put(&a->cv, INSTR + 3, mx + mw - 1, EL_FRAME, GLYPH(GL_BR));
-	for (int c = mx + 1; c < mx + mw - 1; c++) {
-		canvas_put(&a->cv, INSTR, c, EL_FRAME, GLYPH(GL_HLINE));
-		canvas_put(&a->cv, INSTR + 3, c, EL_FRAME, GLYPH(GL_HLINE));
-	}
-	for (int r = INSTR + 1; r < INSTR + 3; r++) {
-		canvas_put(&a->cv, r, mx, EL_FRAME, GLYPH(GL_VLINE));
-		canvas_put(&a->cv, r, mx + mw - 1, EL_FRAME, GLYPH(GL_VLINE));
-	}
-	range_text(a->range, lab, sizeof lab);
-	snprintf(buf, sizeof buf, " range %s ", lab);
-	if ((int)strlen(buf) > iw - 2)
-		snprintf(buf, sizeof buf, " %s ", lab);
-	canvas_text(&a->cv, INSTR, mx + 2, EL_NORMAL, buf);
-
-	/* the scale: a ruler */
-	canvas_put(&a->cv, INSTR + 1, mx + 1, EL_NORMAL, '0');
-	for (int c = s0; c <= s1; c++) {
-		int i = c - s0, g = LG_RULE;
-
-		if (i == 0)
-			g = LG_RULE_L;
-		else if (i == span)
-			g = LG_RULE_R;
-		else if (2 * i == span)
-			g = LG_RULE_MID;
-		else if (i % per == 0)
-			g = LG_RULE_TICK;
-		canvas_put(&a->cv, INSTR + 1, c, EL_NORMAL, LOCAL(g));
-	}
-	scale_text(a->range, lab, sizeof lab);
-	canvas_text(&a->cv, INSTR + 1, s1 + 2, EL_NORMAL, lab);
-
-	/* the pointer, its pivot and the stop */
-	canvas_put(&a->cv, INSTR + 3, pc, EL_FRAME, 'o');
-	canvas_put(&a->cv, INSTR + 2, stop + 1, EL_FRAME, LOCAL(LG_STOP));
-	if (a->damaged) {
-		canvas_put(&a->cv, INSTR + 2, pc + 1, EL_VALUE, GLYPH(GL_COIL_B));
-		for (int c = pc + 2; c <= stop; c++)
-			canvas_put(&a->cv, INSTR + 2, c, EL_VALUE, '~');
-		return;
-	}
-	{
-		double f = a->needle;
-
-		if (f < 0)
-			f = 0;
-		tc = s0 + (int)lround(f * span);
-		if (tc > stop)
-			tc = stop;
-	}
-	canvas_put(&a->cv, INSTR + 2, tc, EL_VALUE,
-		   tc < pc - 1   ? GLYPH(GL_COIL_A)
-		   : tc > pc + 1 ? GLYPH(GL_COIL_B)
-				 : GLYPH(GL_VLINE));
+	mw = canvas_face_width(ro, w < FACE_MAX_W ? w : FACE_MAX_W);
+	canvas_face(&a->cv, INSTR, a->cv.dw - mw, mw, 0, ro, a->ro[FORCED_RO_METER],
+		    a->ro[FORCED_RO_RANGE]);
 }
 
 /* Takes the instruments' readings a few times a second. */
-static void sample_meter(forced_pic *a, const double *art, int fps)
+static void sample_meter(forced_pic *a, const lab_view *v, const forced_art *art, int fps)
 {
 	long every = lround(fps / METER_HZ);
 
@@ -439,20 +328,18 @@ static void sample_meter(forced_pic *a, const double *art, int fps)
 		every = 1;
 	if (a->have_meter && a->frame % every != 0)
 		return;
-	a->needle = art[FORCED_ART_NEEDLE];
-	a->speed = art[FORCED_ART_SPEED];
-	a->phase = art[FORCED_ART_PHASE];
-	a->range = art[FORCED_ART_RANGE];
-	a->running = art[FORCED_ART_RUNNING] != 0;
-	a->damaged = art[FORCED_ART_DAMAGED] != 0;
-	a->strobe = art[FORCED_ART_STROBE] != 0;
+	memcpy(a->ro, v->readouts, sizeof a->ro);
+	a->phase = art->phase;
+	a->running = art->running;
+	a->damaged = art->damaged;
+	a->strobe = art->strobe;
 	a->have_meter = 1;
 }
 
 /* 1 when the bar is to be drawn as a blur: its motion (at the disc's
  * frequency, or at its own when it rings on after the motor stops) is too
  * fast for single positions. */
-static int bar_blurred(forced_pic *a, const double *art, const art_clock *clk, double swing)
+static int bar_blurred(forced_pic *a, const forced_art *art, const art_clock *clk, double swing)
 {
 	int fast;
 
@@ -460,9 +347,9 @@ static int bar_blurred(forced_pic *a, const double *art, const art_clock *clk, d
 		a->blurred = 0;
 		return 0;
 	}
-	fast = art_too_fast(clk, art[FORCED_ART_FREQ]) ||
-	       crosses_fast(a, art[FORCED_ART_TIP], swing, clk->fps);
-	if (!fast && a->blurred && art[FORCED_ART_RUNNING] == 0 && clk->scale >= a->blur_scale &&
+	fast = art_too_fast(clk, art->freq) ||
+	       crosses_fast(a, art->tip, swing, clk->fps);
+	if (!fast && a->blurred && !art->running && clk->scale >= a->blur_scale &&
 	    swing >= SHAKE_MM)
 		fast = 1;
 	if (fast && !a->blurred)
@@ -473,30 +360,32 @@ static int bar_blurred(forced_pic *a, const double *art, const art_clock *clk, d
 
 static void compose(forced_pic *a, const lab_view *v, const art_clock *clk)
 {
-	const double *art = v->art;
+	forced_art fa;
+	const forced_art *art = &fa;
 	int disc_blur, strobe_still;
 	double th;
 	bar_geom g;
 
+	lab_art_get(v, &fa);
 	canvas_clear(&a->cv);
-	sample_meter(a, art, clk->fps);
+	sample_meter(a, v, art, clk->fps);
 	g.xp = 2;
 	g.xt = a->cv.dw - 3;
-	g.swing_mm = hold_swing(&a->hold, art[FORCED_ART_SWING], clk->fps);
+	g.swing_mm = hold_swing(&a->hold, art->swing, clk->fps);
 	g.blur = bar_blurred(a, art, clk, g.swing_mm);
-	g.rows_fp = art[FORCED_ART_TIP] * ROWS_PER_MM;
-	g.pickup = art[FORCED_ART_DP] > 0.05 ? art[FORCED_ART_DP] : 0.05;
-	disc_blur = art_too_fast(clk, art[FORCED_ART_FREQ]);
+	g.rows_fp = art->tip * ROWS_PER_MM;
+	g.pickup = art->dp > 0.05 ? art->dp : 0.05;
+	disc_blur = art_too_fast(clk, art->freq);
 	/* Under the flash the mark is seen where it is at the flash, each
 	 * time: still, at the phase. */
-	strobe_still = disc_blur && art[FORCED_ART_STROBE] != 0;
-	th = strobe_still ? art[FORCED_ART_PHASE] * M_PI / 180 : art[FORCED_ART_DISC];
+	strobe_still = disc_blur && art->strobe;
+	th = strobe_still ? art->phase * M_PI / 180 : art->disc;
 
 	draw_pivot(a, &g);
-	draw_spring(a, &g, art[FORCED_ART_A]);
-	draw_dashpot(a, &g, art[FORCED_ART_DC], (int)lround(art[FORCED_ART_OIL]));
+	draw_spring(a, &g, art->a);
+	draw_dashpot(a, &g, art->dc, art->oil);
 	draw_pickup(a, &g);
-	draw_exciter(a, &g, art[FORCED_ART_DEX], th, disc_blur && !strobe_still);
+	draw_exciter(a, &g, art->dex, th, disc_blur && !strobe_still);
 	draw_frame(a, &g);
 	draw_bar(a, &g);
 	draw_left(a);
@@ -531,10 +420,12 @@ static void art_draw(void *p, const lab_view *v, const art_clock *clk)
 	canvas_flush(&a->cv);
 }
 
-const tui_art_ops forced_art_ops = {
-	.lab_id = "forced",
+static const tui_art_ops forced_art_ops = {
+	.lab = &lab_forced,
 	.create = art_create,
 	.destroy = free, /* the state is one allocation */
 	.place = art_place,
 	.draw = art_draw,
 };
+
+ART_REGISTER(forced_art_ops)

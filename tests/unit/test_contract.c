@@ -186,9 +186,9 @@ static int exercise(const lab_ops *lab, const double *p, const char *what)
 		printf("# %s %s: %s\n", lab->id, what, cause);
 	memset(&v, 0, sizeof v);
 	lab->view(m, &v);
-	if (v.nscopes > LAB_MAX_SCOPES || !memchr(v.status, '\0', sizeof v.status))
+	if (lab->nscopes > LAB_MAX_SCOPES || !memchr(v.status, '\0', sizeof v.status))
 		bad = 1;
-	for (size_t s = 0; s < v.nscopes && s < LAB_MAX_SCOPES; s++)
+	for (size_t s = 0; s < lab->nscopes && s < LAB_MAX_SCOPES; s++)
 		if (v.scopes[s].nbins > LAB_SCOPE_BINS ||
 		    (v.scopes[s].head > v.scopes[s].nbins) || !(v.scopes[s].xspan > 0)) {
 			printf("# %s %s: scope %zu bins %zu head %zu span %g\n", lab->id, what, s,

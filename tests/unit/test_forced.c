@@ -309,9 +309,10 @@ static void test_over_range(void)
 	      signal_rms(rpm), r ? reading_get(r, "meter_V", NAN) : NAN);
 	memset(&v, 0, sizeof v);
 	b->lab->view(b->model, &v);
-	check(v.readouts[FORCED_RO_METER] <= 1.05 && v.art[FORCED_ART_NEEDLE] <= 1.05,
-	      "the pointer shows no more than its pin, 1.05 of full scale (%.4g V, %.3f)",
-	      v.readouts[FORCED_RO_METER], v.art[FORCED_ART_NEEDLE]);
+	check(v.readouts[FORCED_RO_METER] <= 1.05 * v.readouts[FORCED_RO_RANGE],
+	      "the pointer, drawn from the meter's readout, shows no more than its pin, 1.05 of "
+	      "full scale (%.4g V on the %g V range)",
+	      v.readouts[FORCED_RO_METER], v.readouts[FORCED_RO_RANGE]);
 	run(b, "wait 2; record", &err);
 	check(strcmp(reading_word(last(b), "meter"), "damaged") == 0,
 	      "held there past a second it bends, as before");
