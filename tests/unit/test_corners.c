@@ -22,6 +22,7 @@
 #include "../../labs/free.h"
 #include "../../labs/gear.h"
 #include "check.h"
+#include "gear_losses.h"
 
 typedef struct corner {
 	char name[96];
@@ -436,7 +437,7 @@ static void gear_corner(const corner *c, int ideal)
 	if (ideal && target > 20 && v.readouts[GEAR_RO_SPEED] > 300) {
 		double N = v.readouts[GEAR_RO_SPEED];
 
-		check_rel(v.readouts[GEAR_RO_WATTS], GEAR_A0 + GEAR_A1 * N + GEAR_A2 * N * N, 5e-3,
+		check_rel(v.readouts[GEAR_RO_WATTS], md_motor_loss(N), 5e-3,
 			  "%s: settled at %.0f rev/min, the wattmeter reads the motor's no-load "
 			  "loss a0 + a1 N + a2 N^2",
 			  what, N);

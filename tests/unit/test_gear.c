@@ -1,7 +1,7 @@
 /*
  * tests/unit/test_gear.c - the gear-train bench through the command
  * language: the whole procedure as a script, trim reaching every target,
- * the ideal rig's wattmeter against the model's own losses, the real rig's
+ * the ideal rig's wattmeter against gear.md's losses, the real rig's
  * circulating power, and the refusals a technician would give.
  */
 #include <gsl/gsl_errno.h>
@@ -12,6 +12,7 @@
 #include "../../labs/gear.h"
 #include "../../saves/session_file.h"
 #include "bench_check.h"
+#include "gear_losses.h"
 
 /* The manual's procedure: motor alone at 800 ... 1800, then each mass. */
 static char *procedure(const char *head, const char *settle)
@@ -67,7 +68,9 @@ static void test_procedure(unsigned long seed)
 }
 
 /* With ideal 1 the wattmeter reads L_M alone and L_M + L_g loaded, once
- * its pointer (1 s) has settled on the trimmed speed. */
+ * its pointer (1 s) has settled on the trimmed speed: gear.md's losses with
+ * their numbers written out (tests/gear_losses.h), the oil at mu_ref, the
+ * torque m g l_r of the mass on the 0.5 m rod at 0 deg. */
 static void test_ideal_losses(void)
 {
 	eng_bench *b = new_bench(&lab_gear, 1);
@@ -78,23 +81,20 @@ static void test_ideal_losses(void)
 	for (size_t i = 0; i < b->sess->nreadings && i < 55; i++) {
 		const lab_reading *r = b->sess->readings[i];
 		double N = reading_get(r, "speed_rpm", NAN), W = reading_get(r, "watts", NAN);
-		double T = reading_get(r, "torque", 0);
+		double T = md_torque(reading_get(r, "mass", NAN), 0.5, 0);
 
 		if (i < 11) {
 			W1[i] = W;
-			worst_m = fmax(worst_m, fabs(W / gear_motor_loss(N) - 1));
+			worst_m = fmax(worst_m, fabs(W / md_motor_loss(N) - 1));
 		} else {
-			/* the closed-form loss at the torque as recorded */
-			double Lg = gear_loss_model(N, T, GEAR_T_REF);
-
-			worst_g = fmax(worst_g, fabs((W - W1[i % 11]) / Lg - 1));
+			worst_g = fmax(worst_g, fabs((W - W1[i % 11]) / md_gear_loss(N, T, 45) - 1));
 		}
 	}
 	check(b->sess->nreadings == 55, "ideal: 55 readings");
-	check(worst_m < 0.005, "ideal: motor alone, the wattmeter reads a0 + a1 N + a2 N^2 within "
-			       "0.5%% (worst %.3f%%)",
+	check(worst_m < 0.005, "ideal: motor alone, the wattmeter reads 25 + 0.03 N + 1.5e-5 N^2 W "
+			       "within 0.5%% (worst %.3f%%)",
 	      100 * worst_m);
-	check(worst_g < 0.005, "ideal: W2 - W1 is the model's churning and mesh loss within 0.5%% "
+	check(worst_g < 0.005, "ideal: W2 - W1 is gear.md's churning and mesh loss within 0.5%% "
 			       "(worst %.3f%%)",
 	      100 * worst_g);
 	free(script);

@@ -3,7 +3,7 @@
  * bench run through the manual's procedure, every table entry worked out
  * again here from the session's readings with the manual's formulas; what
  * the defaults must show (eta rising with torque, L_g with speed, kilowatts
- * circulating); the ideal rig against the model's own losses; and sessions
+ * circulating); the ideal rig against gear.md's losses; and sessions
  * with too little in them. The JSON is parsed here (a small parser of our
  * own, which also checks it is valid).
  */
@@ -15,6 +15,7 @@
 #include "../../engine/session.h"
 #include "../../labs/gear.h"
 #include "bench_check.h"
+#include "gear_losses.h"
 
 /* ------------------------------------------------------------ JSON parser */
 
@@ -539,7 +540,7 @@ static void test_defaults(unsigned long seed)
 	bench_free(b);
 }
 
-/* (c) the ideal rig: eta against the model's own losses */
+/* (c) the ideal rig: eta against gear.md's losses, warm oil (tests/gear_losses.h) */
 static void test_ideal(void)
 {
 	eng_bench *b = procedure_bench(1, "set ideal 1", "wait 6;", 4);
@@ -558,7 +559,7 @@ static void test_ideal(void)
 			const jnode *p = jat(pts, k);
 			double N = jnum_of(p, "speed_rpm"), T = jnum_of(p, "torque");
 			double Po = T * 2 * M_PI * N / 60;
-			double eta = Po / (Po + gear_loss_model(N, T, GEAR_T_REF));
+			double eta = Po / (Po + md_gear_loss(N, T, 45));
 
 			worst = fmax(worst, rel(jnum_of(p, "efficiency"), eta));
 			n++;

@@ -12,7 +12,7 @@
  *    a reading taken the moment trim returns is the one taken 10 s later;
  *  - the end of a trim is announced.
  *
- * The rig's loss coefficients are gear.md's (labs/gear.h); I0 is the
+ * The rig's losses are gear.md's (tests/gear_losses.h); I0 is the
  * no-load current of V_a I0 = L_M, V_a = k_phi w + R_a I0, solved here.
  */
 #include <gsl/gsl_errno.h>
@@ -22,6 +22,7 @@
 
 #include "../../labs/gear.h"
 #include "bench_check.h"
+#include "gear_losses.h"
 
 #define RPM (60 / (2 * M_PI))
 #define W_COULOMB (400 / RPM)
@@ -34,16 +35,12 @@ typedef struct rig {
 /* The loss torque of gear.md's losses at speed w >= W_COULOMB, N m. */
 static double loss_torque_at(const rig *r, double w)
 {
-	double N = w * RPM, L = GEAR_A0 + GEAR_A1 * N + GEAR_A2 * N * N;
+	double N = w * RPM, L = md_motor_loss(N);
 	double k = r->kphi, R = r->Ra, I0 = (-k * w + sqrt(k * k * w * w + 4 * R * L)) / (2 * R);
 	double loss = L - R * I0 * I0;
 
-	if (r->torque > 0) {
-		double mesh = 0.015 * pow(N / 1000, -0.2);
-
-		loss += (GEAR_B0 + GEAR_B1 * N) * exp(-0.028 * (r->oil - 45) / 2) +
-			2 * mesh * r->torque * w;
-	}
+	if (r->torque > 0)
+		loss += md_gear_loss(N, r->torque, r->oil);
 	return loss / w;
 }
 
