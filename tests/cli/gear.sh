@@ -123,15 +123,18 @@ ok "each of the 55 trims ends with 'trim: N rev/min held (variac V)'" awk '
 	/^reading / && open { exit 1 }
 	END { exit open || held != 55 }' run.out
 
-# The analysis: tables, two graphs and the JSON contract.
-if $B analyze gear.bts >an.txt 2>an.err; then
-	ok "analyze prints the tables and both graphs" eval '
-		grep -q "^Motor alone" an.txt && grep -q "^4 kg on the rod" an.txt &&
-		grep -q "^Graph 1: gear loss" an.txt && grep -q "^Graph 2: efficiency" an.txt'
-	$B analyze gear.bts --json >an.json; rc=$?
-	ok "analyze --json exits 0" [ $rc -eq 0 ]
-	if command -v python3 >/dev/null; then
-		ok "analyze --json: the contract's keys, 11 motor points, 4 torques of 11" python3 -c "
+# The analysis: tables, two graphs and the JSON contract. An analysis
+# that fails fails here, and every check after it with it: nothing is
+# skipped.
+$B analyze gear.bts >an.txt 2>an.err; rc=$?
+ok "analyze exits 0 and says nothing on stderr" eval '[ $rc -eq 0 ] && [ ! -s an.err ]'
+ok "analyze prints the tables and both graphs" eval '
+	grep -q "^Motor alone" an.txt && grep -q "^4 kg on the rod" an.txt &&
+	grep -q "^Graph 1: gear loss" an.txt && grep -q "^Graph 2: efficiency" an.txt'
+$B analyze gear.bts --json >an.json; rc=$?
+ok "analyze --json exits 0" [ $rc -eq 0 ]
+if command -v python3 >/dev/null; then
+	ok "analyze --json: the contract's keys, 11 motor points, 4 torques of 11" python3 -c "
 import json
 d = json.load(open('an.json'))
 assert d['lab'] == 'gear' and d['readings'] == 55, d['readings']
@@ -148,47 +151,42 @@ for t in d['torques']:
                   'power_out', 'efficiency'):
             assert k in p and p[k] is not None, (k, p)
 "
-		ok "efficiency rises with torque at 800 and at 1800 rev/min" python3 -c "
+	ok "efficiency rises with torque at 800 and at 1800 rev/min" python3 -c "
 import json
 d = json.load(open('an.json'))
 for end in (0, -1):
     e = [t['points'][end]['efficiency'] for t in d['torques']]
     assert all(0 < a < b < 1 for a, b in zip(e, e[1:])), e
 "
-	else
-		json_keys() {
-			grep -q '^{"lab":"gear",' an.json &&
-				[ "$(grep -o '"motor":\[[^]]*\]' an.json | grep -o '{"speed_rpm":[-0-9.e+]*,[^}]*"watts":[-0-9.e+]*' | wc -l)" -eq 11 ] &&
-				[ "$(grep -o '{"mass":[0-9]*,"angle_deg":[^,]*,"torque":[^,]*,"points":' an.json | wc -l)" -eq 4 ] &&
-				[ "$(grep -o '{"speed_rpm":[-0-9.e+]*,[^}]*"watts_total":[-0-9.e+]*,"watts_motor":[-0-9.e+]*,"gear_loss":[-0-9.e+]*,"power_out":[-0-9.e+]*,[^}]*"efficiency":[-0-9.e+]*' an.json | wc -l)" -eq 44 ]
-		}
-		ok "analyze --json: the contract's keys, 11 motor points, 4 torques of 11" json_keys
-		# one JSON value a line: a "mass" starts a torque's run, and its
-		# points come sorted by speed, 800 first and 1800 last
-		rising() {
-			tr ',' '\n' <an.json | awk '
-				/"mass":/ { r++ }
-				/^"efficiency":/ { sub(/^"efficiency":/, ""); e[r, ++k[r]] = $0 + 0 }
-				END {
-					if (r != 4) exit 1
-					for (i = 2; i <= 4; i++)
-						if (!(e[i, 1] > e[i - 1, 1]) || !(e[i, k[i]] > e[i - 1, k[i - 1]])) exit 1
-				}'
-		}
-		ok "efficiency rises with torque at 800 and at 1800 rev/min" rising
-	fi
 else
-	echo "note: benchtop analyze gear.bts fails ($(cat an.err)): analysis checks skipped"
+	json_keys() {
+		grep -q '^{"lab":"gear",' an.json &&
+			[ "$(grep -o '"motor":\[[^]]*\]' an.json | grep -o '{"speed_rpm":[-0-9.e+]*,[^}]*"watts":[-0-9.e+]*' | wc -l)" -eq 11 ] &&
+			[ "$(grep -o '{"mass":[0-9]*,"angle_deg":[^,]*,"torque":[^,]*,"points":' an.json | wc -l)" -eq 4 ] &&
+			[ "$(grep -o '{"speed_rpm":[-0-9.e+]*,[^}]*"watts_total":[-0-9.e+]*,"watts_motor":[-0-9.e+]*,"gear_loss":[-0-9.e+]*,"power_out":[-0-9.e+]*,[^}]*"efficiency":[-0-9.e+]*' an.json | wc -l)" -eq 44 ]
+	}
+	ok "analyze --json: the contract's keys, 11 motor points, 4 torques of 11" json_keys
+	# one JSON value a line: a "mass" starts a torque's run, and its
+	# points come sorted by speed, 800 first and 1800 last
+	rising() {
+		tr ',' '\n' <an.json | awk '
+			/"mass":/ { r++ }
+			/^"efficiency":/ { sub(/^"efficiency":/, ""); e[r, ++k[r]] = $0 + 0 }
+			END {
+				if (r != 4) exit 1
+				for (i = 2; i <= 4; i++)
+					if (!(e[i, 1] > e[i - 1, 1]) || !(e[i, k[i]] > e[i - 1, k[i - 1]])) exit 1
+			}'
+	}
+	ok "efficiency rises with torque at 800 and at 1800 rev/min" rising
 fi
 
 # The session replays exactly.
 $B script gear.bts | $B run gear -f - -o again.bts >/dev/null 2>&1; rc=$?
 ok "script | run -f - replays the session (0)" [ $rc -eq 0 ]
 ok "the replay gives the same session file" cmp -s gear.bts again.bts
-if [ -s an.txt ]; then
-	$B analyze again.bts >an2.txt 2>/dev/null
-	ok "the replay gives the same analysis" cmp -s an.txt an2.txt
-fi
+$B analyze again.bts >an2.txt 2>/dev/null
+ok "the replay gives the same analysis" eval '[ -s an.txt ] && cmp -s an.txt an2.txt'
 
 # The shell says so too, as the trim ends; and a trim that cannot reach
 # its speed says why.
