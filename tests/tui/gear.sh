@@ -17,7 +17,9 @@ check "the controls list the variac" on_screen 'variac +0 V'
 check "and the rod's arm" on_screen 'arm +0.5 m'
 check "and the oil" on_screen 'oil +20 degC'
 check "the schematic has the motor and both gearboxes" sh -c "tmux -L $SOCK capture-pane -p | grep -q 'MOTOR' && tmux -L $SOCK capture-pane -p | grep -q 'G1' && tmux -L $SOCK capture-pane -p | grep -q 'G2'"
-check "C1 is drawn open" wait_for "open"
+# C1 as drawn on the motor's shaft row, not as the status line words it:
+# its two flanges with a gap between them when open, touching when closed.
+check "C1 is drawn open: a gap between its flanges" on_screen '│MOTOR├.*╡ ╞'
 check "the tachometer reads nothing" wait_for "[    0]rev/min"
 
 tmx send-keys ':start' Enter
@@ -45,7 +47,7 @@ tmx send-keys ':set variac 0' Enter
 check "the variac goes back to 0" on_screen 'variac +0\.0 V'
 tmx send-keys ':couple' Enter
 check ":couple at rest closes C1" wait_for "C1 closed"
-check "and the gap goes" wait_gone "open" 2
+check "and the gap goes: its flanges are drawn touching" on_screen '│MOTOR├.*╡╞' 2
 tmx send-keys ':lock 2' Enter
 check ":lock 2 locks a torque in" wait_for "N m locked into the loop"
 check "the mass hangs from the rod" wait_for "[2kg]"
