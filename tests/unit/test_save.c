@@ -2,9 +2,11 @@
  * tests/unit/test_save.c - the file-system side of saving and loading:
  * save_atomic refuses what a rename would wreck (a symbolic link, a FIFO, a
  * device, a socket, a directory, a read-only file), keeps a private file
- * private, and leaves no temporary file when a signal comes in the middle
- * of a save; session_load refuses a FIFO or a device at once instead of
- * blocking on it or reading it without end.
+ * private, replaces a file whole (a new file renamed over the old one, so a
+ * reader that has the old one open keeps it, and a save that fails half-way
+ * leaves it as it was), and leaves no temporary file when a signal comes in
+ * the middle of a save; session_load refuses a FIFO or a device at once
+ * instead of blocking on it or reading it without end.
  */
 #include <dirent.h>
 #include <errno.h>
@@ -181,6 +183,92 @@ static void test_modes(void)
 	free(path);
 }
 
+/* A save over a file puts a new file in its place (the rename): another
+ * inode, and a reader that had the old one open still reads it whole. A
+ * save that wrote into the file in place would keep the inode and change
+ * what the reader sees. */
+static void test_replaces_whole(void)
+{
+	char *path = in_dir("replace.bts"), *cause = NULL, *text, got[64];
+	struct stat before, after;
+	ssize_t n = -1;
+	int fd;
+
+	put(path, "the old session\n");
+	fd = open(path, O_RDONLY);
+	memset(&before, 0, sizeof before);
+	check(fd >= 0 && fstat(fd, &before) == 0, "the old file is open for reading");
+	check(save_atomic(path, "the new session, longer\n", 24, &cause) == 0, "saved over it (%s)",
+	      cause ? cause : "ok");
+	memset(&after, 0, sizeof after);
+	stat(path, &after);
+	check(after.st_ino != before.st_ino || after.st_dev != before.st_dev,
+	      "the name is a new file: inode %llu, the old one %llu",
+	      (unsigned long long)after.st_ino, (unsigned long long)before.st_ino);
+	text = slurp(path);
+	check(text && !strcmp(text, "the new session, longer\n"), "holding the new session");
+	if (fd >= 0) {
+		n = pread(fd, got, sizeof got - 1, 0);
+		close(fd);
+	}
+	got[n > 0 ? n : 0] = '\0';
+	check(n > 0 && !strcmp(got, "the old session\n"),
+	      "the reader that had the old file open reads it whole still ('%.*s')",
+	      (int)strcspn(got, "\n"), got);
+	check(temps() == 0, "no temporary file is left (%d)", temps());
+	free(text);
+	free(cause);
+	free(path);
+}
+
+/* A save over a file that fails half-way - the file-size limit cuts the
+ * write at 4 KiB of 1 MiB, as a full disk would - leaves the old file as it
+ * was: same inode, same bytes, and no temporary file. In a child, for the
+ * limit; SIGXFSZ is a clean failure (test_sigxfsz). */
+static void test_fails_half_way(void)
+{
+	char *path = in_dir("half.bts"), *text;
+	strbuf old;
+	struct stat before, after;
+	size_t len = 1 << 20;
+	pid_t pid;
+	int status = 0;
+
+	sb_init(&old);
+	for (int i = 0; i < 60; i++)
+		sb_printf(&old, "reading %d: the session as it was handed in\n", i);
+	put(path, old.s);
+	memset(&before, 0, sizeof before);
+	stat(path, &before);
+	check(before.st_size > 1024 && before.st_size < 4096,
+	      "the old session is %lld bytes, under the limit", (long long)before.st_size);
+	pid = fork();
+	if (pid == 0) {
+		struct rlimit rl = { 4096, 4096 };
+		char *data = xmalloc(len), *cause = NULL;
+		int rc;
+
+		memset(data, 'z', len);
+		setrlimit(RLIMIT_FSIZE, &rl);
+		rc = save_atomic(path, data, len, &cause);
+		_exit(rc == -1 && cause && strstr(cause, "too large") ? 0 : 3);
+	}
+	check(pid > 0 && waitpid(pid, &status, 0) == pid, "the saving child ran");
+	check(WIFEXITED(status) && WEXITSTATUS(status) == 0,
+	      "a save cut off half-way fails, saying the file is too large (status %#x)",
+	      (unsigned)status);
+	memset(&after, 0, sizeof after);
+	stat(path, &after);
+	text = slurp(path);
+	check(text && !strcmp(text, old.s) && after.st_ino == before.st_ino,
+	      "the old file is intact: the same file, the same %lld bytes (%lld now)",
+	      (long long)before.st_size, (long long)after.st_size);
+	check(temps() == 0, "and no temporary file is left (%d)", temps());
+	free(text);
+	sb_free(&old);
+	free(path);
+}
+
 /* In a child: RLIMIT_FSIZE below the data, so the write raises SIGXFSZ,
  * whose default action ends the process. */
 static void test_sigxfsz(void)
@@ -316,6 +404,8 @@ int main(void)
 	}
 	test_refusals();
 	test_modes();
+	test_replaces_whole();
+	test_fails_half_way();
 	test_sigxfsz();
 	test_signal_mid_save();
 	test_load();
