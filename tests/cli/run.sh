@@ -8,7 +8,22 @@ cd "$T"
 $B list >list.txt
 ok "list prints six benches" [ "$(wc -l <list.txt)" -eq 6 ]
 ok "list lines are id<TAB>title" grep -q "$(printf '^free\t')" list.txt
-ok "list names the coming benches" grep -q "^servo.*(coming)" list.txt
+# Which benches are not built yet comes from the list, not from this file:
+# a test that named one would break the day it is built. run refuses
+# exactly those the list marks as coming, and runs the others.
+coming=$(awk -F'\t' '/ \(coming\)$/ { print $1; exit }' list.txt)
+marked_as_run_has_them() {
+	while IFS='	' read -r id title; do
+		$B run "$id" -o "run-$id.bts" -e quit >/dev/null 2>"run-$id.err"
+		rc=$?
+		case $title in
+		*' (coming)') [ "$rc" -eq 1 ] && grep -q "coming" "run-$id.err" || return 1 ;;
+		*) [ "$rc" -eq 0 ] || return 1 ;;
+		esac
+	done <list.txt
+	return 0
+}
+ok "list marks as coming the benches run refuses as coming, and only those" marked_as_run_has_them
 
 $B --help >help.txt; rc=$?
 ok "--help exits 0 and shows run" eval '[ $rc -eq 0 ] && grep -q "benchtop run LAB" help.txt'
@@ -16,8 +31,13 @@ ok "--version prints the version" sh -c "$B --version | grep -q '^benchtop [0-9]
 $B frobnicate 2>/dev/null; ok "an unknown bench is a usage error (2)" [ $? -eq 2 ]
 $B run 2>/dev/null; ok "run without a bench is a usage error (2)" [ $? -eq 2 ]
 $B run free --bogus 2>/dev/null; ok "run with an unknown option is a usage error (2)" [ $? -eq 2 ]
-$B run servo -e quit 2>err.txt; rc=$?
-ok "run on a coming bench fails (1) and says it is coming" eval '[ $rc -eq 1 ] && grep -q coming err.txt'
+if [ -n "$coming" ]; then
+	$B run "$coming" -e quit 2>err.txt; rc=$?
+	ok "run on a coming bench ($coming) fails (1) and says it is coming" \
+		eval '[ $rc -eq 1 ] && grep -q "the $coming bench is not built yet: it is coming" err.txt'
+else
+	echo "note: every bench is built: no coming bench to run"
+fi
 
 # A whole experiment, twice with one seed and once with another
 cat >exp.txt <<'X'

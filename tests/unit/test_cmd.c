@@ -8,6 +8,7 @@
 
 #include "../../engine/bench.h"
 #include "check.h"
+#include "coming_lab.h"
 
 static int split_is(const char *line, const char *const *want, size_t nwant)
 {
@@ -80,6 +81,7 @@ static void test_commands(void)
 {
 	char *cause = NULL, *o;
 	eng_bench *b = bench_new(lab_find("free"), 1, &cause);
+	const lab_ops *coming;
 	int rc;
 
 	o = exec(b, "params", &rc);
@@ -133,9 +135,13 @@ static void test_commands(void)
 	check(rc == 0 && b->sess->seed == 9, "seed before anything happens reseeds");
 	free(o);
 	bench_free(b);
-	check(bench_new(lab_find("servo"), 1, &cause) == NULL && strstr(cause, "coming"),
-	      "a bench that is not built yet says it is coming");
-	free(cause);
+	coming = coming_lab();
+	if (coming) {
+		cause = NULL;
+		check(bench_new(coming, 1, &cause) == NULL && cause && strstr(cause, "coming"),
+		      "a bench that is not built yet (%s) says it is coming", coming->id);
+		free(cause);
+	}
 }
 
 static void test_long_line(void)

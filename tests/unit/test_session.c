@@ -19,6 +19,7 @@
 #include <zlib.h>
 #include "../saves/session_file.h"
 #include "check.h"
+#include "coming_lab.h"
 
 #define SRC "t.bts"
 
@@ -346,6 +347,7 @@ static void test_junk(void)
 static void test_header(void)
 {
 	char *cause = NULL;
+	const lab_ops *coming;
 
 	expect_fail("benchtop-session 2.0\nlab free\n", 1, "this build of benchtop reads format 1.x only",
 		    "major version 2.0");
@@ -354,8 +356,15 @@ static void test_header(void)
 	expect_ok("benchtop-session 1.7\nlab free\nseed 1\ntime 0\nend-of-session\n",
 		  "minor version 1.7 opens");
 	expect_fail("benchtop-session 1.0\nlab nosuch\n", 2, "no bench called 'nosuch'", "unknown lab");
-	expect_fail("benchtop-session 1.0\nlab servo\n", 2, "servo bench is coming",
-		    "a coming lab");
+	coming = coming_lab();
+	if (coming) {
+		char *text = xasprintf("benchtop-session 1.0\nlab %s\n", coming->id);
+		char *want = xasprintf("%s bench is coming", coming->id);
+
+		expect_fail(text, 2, want, "a coming lab");
+		free(text);
+		free(want);
+	}
 	expect_fail("benchtop-session 1.0\nseed 1\nlab free\n", 2, "before the 'lab' line",
 		    "seed before lab");
 	expect_fail("benchtop-session 1.0\nlab free\ntime 1\n", 3, "no 'seed' line", "no seed");
