@@ -146,12 +146,17 @@ fi
 # 5 %). The half-power nu of the unbalance response reads about 2 % high for
 # these two; the meter's resolution (50 divisions, the 1 V range at 35-55 %
 # of scale for Tellus) moves it a few per cent more either way.
-key() { grep -o "\"$1\":[^,]*" an.json | sed 's/^[^:]*://'; }
-key oil >oil.txt
-key c >c.txt
-key omega_n >wn.txt
-key zeta_half_power >zhp.txt
-paste oil.txt c.txt wn.txt zhp.txt >curves.txt
+# curves JSON OUT: oil, c, omega_n and the half-power nu of each curve
+curves() {
+	key() { grep -o "\"$1\":[^,]*" "$2" | sed 's/^[^:]*://'; }
+	key oil "$1" >oil.txt
+	key c "$1" >c.txt
+	key omega_n "$1" >wn.txt
+	key zeta_half_power "$1" >zhp.txt
+	paste oil.txt c.txt wn.txt zhp.txt >"$2"
+}
+curves an.json curves.txt
+CURVES=curves.txt
 check() { # oil: wn within 1 %; and with a second word, nu h-p within 10 %
 	awk -v oil="\"$1\"" -v nu="$2" '
 		BEGIN { I = 2 * 0.8 ^ 2 / 3 + 4 * 0.4 ^ 2; ka2 = 3000 * 0.7 ^ 2; wn = sqrt(ka2 / I) }
@@ -164,7 +169,7 @@ check() { # oil: wn within 1 %; and with a second word, nu h-p within 10 %
 			e = ($4 - z) / z
 			if (e < -0.10 || e > 0.10) { print oil ": nu h-p " $4 ", theory " z; exit 1 }
 		}
-		END { if (!found) exit 1 }' curves.txt
+		END { if (!found) exit 1 }' "$CURVES"
 }
 ok "no oil: omega_n within 1 % of sqrt(K a^2 / I)" check none
 ok "Tellus: omega_n within 1 % of sqrt(K a^2 / I)" check tellus
@@ -176,6 +181,23 @@ ok "the oils' c: none 0, Tellus and Vitrea within 5 % of 236 mu" awk '
 	$1 == "\"tellus\"" && ($2 < 0.95 * 236 * 0.06 || $2 > 1.05 * 236 * 0.06) { exit 1 }
 	$1 == "\"vitrea\"" && ($2 < 0.95 * 236 * 0.25 || $2 > 1.05 * 236 * 0.25) { exit 1 }
 	END { if (NR != 3) exit 1 }' curves.txt
+
+# The same tolerances on other seeds: one that held on seed 1 alone would
+# be luck, not a tolerance.
+all_within() {
+	check none nu && check tellus nu && check vitrea
+}
+for seed in 2 3 4 5; do
+	if $B run forced -f sweep.txt -o "s$seed.bts" --seed "$seed" >/dev/null 2>&1 &&
+		$B analyze "s$seed.bts" --json >"s$seed.json"; then
+		curves "s$seed.json" "curves-$seed.txt"
+		CURVES=curves-$seed.txt
+		ok "seed $seed: omega_n within 1 % for the three oils, the half-power nu within 10 % for none and Tellus" all_within
+	else
+		fail "seed $seed: the sweep and its analysis run"
+	fi
+done
+CURVES=curves.txt
 
 # The session replays into the same analysis
 $B script forced.bts | $B run forced -f - -o again.bts >/dev/null 2>&1; rc=$?

@@ -132,16 +132,18 @@ static void test_transient(void)
 	      "1.5 s after a step to 700 rev/min the reading is %.0f%% off the settled one",
 	      100 * fabs(early / settled - 1));
 	bench_free(b);
-	/* with noise and the motor's lag the same holds */
-	b = new_bench(&lab_forced, 2);
-	run(b, "set gain 1; set range 10; set speed 600; start; wait 40; "
-	       "set speed 700; wait 1.5; record; wait 40; record",
-	    &err);
-	early = reading_get(b->sess->readings[0], "amplitude_mm", NAN);
-	settled = reading_get(b->sess->readings[1], "amplitude_mm", NAN);
-	check(fabs(early / settled - 1) > 0.2, "and on the real rig: %.0f%% off",
-	      100 * fabs(early / settled - 1));
-	bench_free(b);
+	/* with noise and the motor's lag the same holds, whatever the seed */
+	for (unsigned long seed = 1; seed <= 5; seed++) {
+		b = new_bench(&lab_forced, seed);
+		run(b, "set gain 1; set range 10; set speed 600; start; wait 40; "
+		       "set speed 700; wait 1.5; record; wait 40; record",
+		    &err);
+		early = reading_get(b->sess->readings[0], "amplitude_mm", NAN);
+		settled = reading_get(b->sess->readings[1], "amplitude_mm", NAN);
+		check(fabs(early / settled - 1) > 0.2, "and on the real rig, seed %lu: %.0f%% off", seed,
+		      100 * fabs(early / settled - 1));
+		bench_free(b);
+	}
 }
 
 static void test_overload(void)
@@ -171,6 +173,7 @@ static void test_refusals_and_states(void)
 	eng_bench *b = new_bench(&lab_forced, 1);
 	strbuf out;
 	char *err = NULL;
+	double worst = 0;
 
 	refuse(b, "set range 2", "ranges are");
 	refuse(b, "set gain 5", "1, 10 or 100");
@@ -189,10 +192,23 @@ static void test_refusals_and_states(void)
 	check(b->params[FORCED_C] == 30, "set c overrides the oil's damper");
 	run(b, "set temp 30", &err);
 	check(b->params[FORCED_C] == 30, "a custom damper ignores the oil temperature");
-	run(b, "set oil tellus; set temp 30", &err);
-	check_rel(b->params[FORCED_C], 236 * 0.06 * exp(-0.045 * 10), 0.051,
-		  "warm Tellus is thinner: c follows mu20 exp(-0.045 (T - 20)) (+-5%% oil level)");
 	bench_free(b);
+	/* Each filling's level moves c by up to 5 %, evenly: over ten seeds
+	 * each within it, and (ten draws) one at least beyond 2.5 %. */
+	for (unsigned long seed = 1; seed <= 10; seed++) {
+		double c;
+
+		b = new_bench(&lab_forced, seed);
+		run(b, "set oil tellus; set temp 30", &err);
+		c = b->params[FORCED_C];
+		check_rel(c, 236 * 0.06 * exp(-0.045 * 10), 0.05 + 1e-9,
+			  "seed %lu: warm Tellus is thinner: c follows mu20 exp(-0.045 (T - 20)) "
+			  "(+-5%% oil level)",
+			  seed);
+		worst = fmax(worst, fabs(c / (236 * 0.06 * exp(-0.045 * 10)) - 1));
+		bench_free(b);
+	}
+	check(worst > 0.025, "the oil level moves c by up to %.1f%% over ten fillings", 100 * worst);
 }
 
 static void test_determinism(void)

@@ -181,21 +181,29 @@ static void test_noisy(void)
 	}
 }
 
+/* Dry friction takes a fixed amount off each swing, so the small swings
+ * decay faster: on the ideal rig, and on the real one over five seeds (the
+ * release's jitter, the pen and the drum are random there). */
 static void test_coulomb(void)
 {
 	for (int ideal = 0; ideal <= 1; ideal++) {
-		eng_bench *b = new_bench(&lab_free, 11);
-		char *err = NULL, *script = xasprintf("set ideal %d; release 15; wait 7; record", ideal);
-		char *out = run_output(b, script, &err), *json = run_output(b, "analyze --json", &err);
-		double zl = jnum(json, "zeta_large_amplitude", 0), zs = jnum(json, "zeta_small_amplitude", 0);
+		for (unsigned long seed = 11; seed <= (ideal ? 11u : 15u); seed++) {
+			eng_bench *b = new_bench(&lab_free, seed);
+			char *err = NULL, *script = xasprintf("set ideal %d; release 15; wait 7; record",
+							      ideal);
+			char *out = run_output(b, script, &err), *json = run_output(b, "analyze --json", &err);
+			double zl = jnum(json, "zeta_large_amplitude", 0);
+			double zs = jnum(json, "zeta_small_amplitude", 0);
 
-		check(out && zl > 0 && zs > 1.3 * zl,
-		      "Tf 0.025 (ideal %d): nu from small swings %.4f is well above nu from large %.4f",
-		      ideal, zs, zl);
-		free(script);
-		free(out);
-		free(json);
-		bench_free(b);
+			check(out && zl > 0 && zs > 1.3 * zl,
+			      "Tf 0.025 (ideal %d, seed %lu): nu from small swings %.4f is well above "
+			      "nu from large %.4f",
+			      ideal, seed, zs, zl);
+			free(script);
+			free(out);
+			free(json);
+			bench_free(b);
+		}
 	}
 }
 
@@ -212,28 +220,46 @@ static void test_dead_band(void)
 	bench_free(b);
 }
 
+/* The spring test's least-squares K: exact on the ideal rig. On the real
+ * one each extension is read with the scale's scatter, 0.25 mm sd (the
+ * +-0.5 mm of free.md as two sigma), to its 0.5 mm steps: sigma_x =
+ * sqrt(0.25^2 + 0.5^2 / 12) mm, and the slope of load against extension
+ * over loads F_i = 0.5 i g, i = 1 ... 10, scatters by sigma_K / K =
+ * K sigma_x / sqrt(sum (F_i - F_mean)^2), 2.3 % at K = 3500. Each of eight
+ * seeds within 3.5 sigma, and their mean within 3.5 sigma / sqrt 8. */
 static void test_spring(void)
 {
-	for (int ideal = 0; ideal <= 1; ideal++) {
-		eng_bench *b = new_bench(&lab_free, 5);
-		strbuf s;
-		char *err = NULL, *out, *json;
+	double sxx = 0, rel, sum = 0;
 
-		sb_init(&s);
-		sb_printf(&s, "set ideal %d; set K 3500\n", ideal);
-		for (int i = 1; i <= 10; i++)
-			sb_printf(&s, "hang %.1f; record\n", 0.5 * i);
-		out = run_output(b, s.s, &err);
-		json = run_output(b, "analyze --json", &err);
-		check(out != NULL, "spring test script runs");
-		check_rel(jnum(json, "K", 0), 3500, ideal ? 1e-9 : 0.03,
-			  "spring test (ideal %d): K from the least-squares line", ideal);
-		check(jnum(json, "points", 0) == 10, "spring test: 10 points");
-		free(out);
-		free(json);
-		sb_free(&s);
-		bench_free(b);
+	for (int i = 1; i <= 10; i++)
+		sxx += pow(0.5 * 9.81 * (i - 5.5), 2);
+	rel = 3500 * 1e-3 * sqrt(0.25 * 0.25 + 0.5 * 0.5 / 12) / sqrt(sxx);
+	for (int ideal = 0; ideal <= 1; ideal++) {
+		for (unsigned long seed = 1; seed <= (ideal ? 1u : 8u); seed++) {
+			eng_bench *b = new_bench(&lab_free, seed);
+			strbuf s;
+			char *err = NULL, *out, *json;
+
+			sb_init(&s);
+			sb_printf(&s, "set ideal %d; set K 3500\n", ideal);
+			for (int i = 1; i <= 10; i++)
+				sb_printf(&s, "hang %.1f; record\n", 0.5 * i);
+			out = run_output(b, s.s, &err);
+			json = run_output(b, "analyze --json", &err);
+			check(out != NULL, "spring test script runs (seed %lu)", seed);
+			check_rel(jnum(json, "K", 0), 3500, ideal ? 1e-9 : 3.5 * rel,
+				  "spring test (ideal %d, seed %lu): K from the least-squares line",
+				  ideal, seed);
+			check(jnum(json, "points", 0) == 10, "spring test: 10 points");
+			if (!ideal)
+				sum += jnum(json, "K", 0);
+			free(out);
+			free(json);
+			sb_free(&s);
+			bench_free(b);
+		}
 	}
+	check_rel(sum / 8, 3500, 3.5 * rel / sqrt(8), "spring test: K over eight seeds, on average");
 }
 
 /* Here the label says in full what refuse() checks. */

@@ -140,23 +140,29 @@ static void test_refusals(void)
 	bench_free(b);
 }
 
+/* Half an hour's running warms the oil and thins it: the churning loss
+ * falls by more than the pointer's jitter and the mains' wander, on each of
+ * four seeds. */
 static void test_warm_up(void)
 {
-	eng_bench *b = new_bench(&lab_gear, 4);
-	char *err = NULL;
-	double w_cold, w_warm;
+	for (unsigned long seed = 4; seed <= 7; seed++) {
+		eng_bench *b = new_bench(&lab_gear, seed);
+		char *err = NULL;
+		double w_cold, w_warm;
 
-	run(b, "couple; lock 2; start; trim 1200; wait 3; record; wait 1800; trim 1200; wait 3; "
-	       "record",
-	    &err);
-	w_cold = reading_get(b->sess->readings[0], "watts", NAN);
-	w_warm = reading_get(b->sess->readings[1], "watts", NAN);
-	check(reading_get(b->sess->readings[1], "oil_C", 0) > 35,
-	      "half an hour's running warms the oil (%.1f degC)",
-	      reading_get(b->sess->readings[1], "oil_C", 0));
-	check(w_warm < w_cold - 5, "and the churning loss falls: %.0f W cold, %.0f W warm", w_cold,
-	      w_warm);
-	bench_free(b);
+		run(b, "couple; lock 2; start; trim 1200; wait 3; record; wait 1800; trim 1200; wait 3; "
+		       "record",
+		    &err);
+		w_cold = reading_get(b->sess->readings[0], "watts", NAN);
+		w_warm = reading_get(b->sess->readings[1], "watts", NAN);
+		check(reading_get(b->sess->readings[1], "oil_C", 0) > 35,
+		      "seed %lu: half an hour's running warms the oil (%.1f degC)", seed,
+		      reading_get(b->sess->readings[1], "oil_C", 0));
+		check(w_warm < w_cold - 5, "seed %lu: and the churning loss falls: %.0f W cold, %.0f W warm",
+		      seed, w_cold, w_warm);
+		free(err);
+		bench_free(b);
+	}
 }
 
 static void test_replay(void)

@@ -695,8 +695,9 @@ static void test_few(void)
 int main(void)
 {
 	gsl_set_error_handler_off();
-	test_defaults(1);
-	test_defaults(2);
+	/* what the defaults must show holds on every seed, not on a lucky one */
+	for (unsigned long seed = 1; seed <= 5; seed++)
+		test_defaults(seed);
 	test_ideal();
 	test_few();
 	return check_done();
