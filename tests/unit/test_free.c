@@ -222,7 +222,7 @@ static void test_dead_band(void)
 
 /* The spring test's least-squares K: exact on the ideal rig. On the real
  * one each extension is read with the scale's scatter, 0.25 mm sd (the
- * +-0.5 mm of free.md as two sigma), to its 0.5 mm steps: sigma_x =
+ * +-0.5 mm of labs/free.md as two sigma), to its 0.5 mm steps: sigma_x =
  * sqrt(0.25^2 + 0.5^2 / 12) mm, and the slope of load against extension
  * over loads F_i = 0.5 i g, i = 1 ... 10, scatters by sigma_K / K =
  * K sigma_x / sqrt(sum (F_i - F_mean)^2), 2.3 % at K = 3500. Each of eight

@@ -1,7 +1,7 @@
 /*
  * tests/unit/test_gear.c - the gear-train bench through the command
  * language: the whole procedure as a script, trim reaching every target,
- * the ideal rig's wattmeter against gear.md's losses, the real rig's
+ * the ideal rig's wattmeter against labs/gear.md's losses, the real rig's
  * circulating power, and the refusals a technician would give.
  */
 #include <gsl/gsl_errno.h>
@@ -68,7 +68,7 @@ static void test_procedure(unsigned long seed)
 }
 
 /* With ideal 1 the wattmeter reads L_M alone and L_M + L_g loaded, once
- * its pointer (1 s) has settled on the trimmed speed: gear.md's losses with
+ * its pointer (1 s) has settled on the trimmed speed: labs/gear.md's losses with
  * their numbers written out (tests/gear_losses.h), the oil at mu_ref, the
  * torque m g l_r of the mass on the 0.5 m rod at 0 deg. */
 static void test_ideal_losses(void)
@@ -94,7 +94,7 @@ static void test_ideal_losses(void)
 	check(worst_m < 0.005, "ideal: motor alone, the wattmeter reads 25 + 0.03 N + 1.5e-5 N^2 W "
 			       "within 0.5%% (worst %.3f%%)",
 	      100 * worst_m);
-	check(worst_g < 0.005, "ideal: W2 - W1 is gear.md's churning and mesh loss within 0.5%% "
+	check(worst_g < 0.005, "ideal: W2 - W1 is labs/gear.md's churning and mesh loss within 0.5%% "
 			       "(worst %.3f%%)",
 	      100 * worst_g);
 	free(script);

@@ -3,7 +3,7 @@
  * bench run through the manual's procedure, every table entry worked out
  * again here from the session's readings with the manual's formulas; what
  * the defaults must show (eta rising with torque, L_g with speed, kilowatts
- * circulating); the ideal rig against gear.md's losses; and sessions
+ * circulating); the ideal rig against labs/gear.md's losses; and sessions
  * with too little in them. The JSON is parsed here (a small parser of our
  * own, which also checks it is valid).
  */
@@ -540,7 +540,7 @@ static void test_defaults(unsigned long seed)
 	bench_free(b);
 }
 
-/* (c) the ideal rig: eta against gear.md's losses, warm oil (tests/gear_losses.h) */
+/* (c) the ideal rig: eta against labs/gear.md's losses, warm oil (tests/gear_losses.h) */
 static void test_ideal(void)
 {
 	eng_bench *b = procedure_bench(1, "set ideal 1", "wait 6;", 4);
