@@ -3,6 +3,9 @@
  * bench's model runs, with every 1 kHz sample computed and fed to the
  * instruments (the drum trace is written while the paper lasts).
  * Prints the median of several runs of each case.
+ *
+ *   bench_free [SIM_S [CASE]]   CASE 1-3 runs that case once, for counting
+ *                               instructions (valgrind --tool=callgrind)
  */
 #include <gsl/gsl_errno.h>
 #include <stdio.h>
@@ -72,6 +75,7 @@ int main(int argc, char **argv)
 {
 	enum { RUNS = 7 };
 	double sim = argc > 1 ? atof(argv[1]) : 600;
+	int only = argc > 2 ? atoi(argv[2]) : 0;
 	struct {
 		const char *name;
 		int ideal;
@@ -84,6 +88,13 @@ int main(int argc, char **argv)
 	};
 
 	gsl_set_error_handler_off();
+	if (only >= 1 && only <= (int)(sizeof cases / sizeof cases[0])) {
+		double x = run(cases[only - 1].ideal, cases[only - 1].tf, cases[only - 1].stiff, sim);
+
+		printf("free bench, %s: %.0f x real time (one run of %.0f s simulated)\n",
+		       cases[only - 1].name, x, sim);
+		return 0;
+	}
 	for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
 		double r[RUNS];
 
