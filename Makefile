@@ -90,10 +90,12 @@ run: all
 test: deps $(PROG) $(UNIT_BIN)
 	@sh tests/run-tests.sh "$(BUILD)" "$(PROG)"
 
-bench: all $(BUILD)/tests/bench_free
+BENCH_BIN := $(patsubst tests/bench/%.c,$(BUILD)/tests/%,$(wildcard tests/bench/bench_*.c))
+
+bench: all $(BENCH_BIN)
 	@sh tests/bench.sh "$(BUILD)" "$(PROG)"
 
-$(BUILD)/tests/bench_free: tests/bench/bench_free.c $(CORE_O)
+$(BUILD)/tests/bench_%: tests/bench/bench_%.c $(CORE_O)
 	@mkdir -p $(dir $@)
 	$(Q)$(CC) $(ALL_CFLAGS) -Itests -o $@ $< $(CORE_O) $(LIBS)
 

@@ -17,13 +17,28 @@ typedef struct lab_field {
 	char *text;   /* word fields: NULL for a number */
 } lab_field;
 
-/* A table of samples: ncols named columns, nrows rows, stored row-major. */
+/*
+ * A table of samples: ncols named columns, nrows rows.
+ *
+ * A column whose values all lie on the grid of TRACE_GRID steps a unit (a
+ * drum trace kept to 2^-13 mm, whole numbers, halves) is kept as the
+ * differences between neighbouring rows in that many steps, a byte or two
+ * each, not as doubles: a 300 mm drum trace then holds 25 KB, not 190 KB.
+ * The first value off the grid (or not finite, or -0) turns the column
+ * into plain doubles. Either way every value reads back with the bits it
+ * was pushed with, so what is written, exported and analysed is unchanged.
+ */
+#define TRACE_GRID 8192.0 /* steps a unit: 2^13, the grid sb_add_double spells exactly */
+
+typedef struct trace_col trace_col; /* how one column is kept: reading.c */
+
 typedef struct lab_trace {
 	char *name;
 	size_t ncols;
 	char **cols;
-	size_t nrows, cap;
-	double *data;
+	size_t nrows;
+	trace_col *col; /* ncols of them */
+	int trimmed;    /* its storage fits it exactly: see trace_trim */
 } lab_trace;
 
 typedef struct lab_reading {
@@ -53,9 +68,20 @@ lab_trace *trace_new(const char *name, size_t ncols, const char *const *cols);
 void trace_free(lab_trace *t);
 lab_trace *trace_copy(const lab_trace *t);
 void trace_push(lab_trace *t, const double *row);
-static inline double trace_at(const lab_trace *t, size_t row, size_t col)
-{
-	return t->data[row * t->ncols + col];
-}
+/* A row of values given as whole steps of the grid, k / TRACE_GRID each
+ * (|k| < 2^52): what a bench that rounds its points to the grid pushes,
+ * without the test each double needs. */
+void trace_push_grid(lab_trace *t, const long long *row);
+/* Gives the storage of a trace that is complete back to the allocator. */
+void trace_trim(lab_trace *t);
+/* One value. Rows are found from a mark every 64 rows, so a walk over the
+ * whole trace is better done with trace_column or trace_values. */
+double trace_at(const lab_trace *t, size_t row, size_t col);
+/* Column col, all nrows values, into out. */
+void trace_column(const lab_trace *t, size_t col, double *out);
+/* Every value, row-major (nrows x ncols), in a new array: free it. */
+double *trace_values(const lab_trace *t);
+/* Bytes the trace holds beyond its names: for the memory checks. */
+size_t trace_bytes(const lab_trace *t);
 
 #endif

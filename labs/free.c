@@ -36,7 +36,7 @@
 #define DRUM_STEADY 0.005    /* within this of its speed the drum is up to it */
 #define PEN_HALF_WIDTH 0.15  /* mm: half the 0.3 mm burnt line */
 #define PEN_STEP 0.025       /* mm of paper at least between kept trace points */
-#define TRACE_RES 8192.0     /* kept trace points per mm, both ways: 2^13 */
+#define TRACE_RES TRACE_GRID /* kept trace points per mm, both ways: 2^13 */
 #define GAP_PER_MM (1.0 / 150.0)
 #define AIR_QUADRATIC 0.01   /* N m s^2/rad^2 */
 #define RELEASE_JITTER 0.05  /* of the peak velocity */
@@ -71,7 +71,11 @@ struct lab_model {
 				   * there it stays until a set) */
 	long release_tick;
 	double last_kept, gap_left, gap_next;
-	lab_trace *trace;
+	/* the trace being written: x and y of each kept point in whole
+	 * steps of the grid, at most one per PEN_STEP of the paper; a
+	 * reading packs it (lab_trace) */
+	long long *pts;
+	size_t npts, pts_cap;
 	lab_scope scope;
 	/* spring test */
 	double load, ext;
@@ -287,7 +291,7 @@ static void free_destroy(lab_model *m)
 	noise_free(m->rng_release);
 	noise_free(m->rng_pen);
 	noise_free(m->rng_scale);
-	trace_free(m->trace);
+	free(m->pts);
 	free(m);
 }
 
@@ -364,8 +368,7 @@ static int act_release(lab_model *m, double mm, strbuf *out, char **cause)
 	m->w = y[1];
 	restart(m, y);
 
-	trace_free(m->trace);
-	m->trace = trace_new("paper", 2, (const char *const[]){ "x_mm", "y_mm" });
+	m->npts = 0;
 	m->released = m->burning = 1;
 	m->release_mm = mm;
 	m->release_tick = m->tick;
@@ -408,16 +411,16 @@ static int free_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, 
 	return 0;
 }
 
-/* x to the nearest multiple of 1/TRACE_RES, in two additions: adding 1.5
- * 2^52 leaves no bits below the units, so the sum is rounded to a whole
- * number, and taking it off again is exact. A libm call or a division here
- * costs a tenth of the bench's speed (make bench). Traces stay far under
- * 2^51. */
-static double on_grid(double x)
+/* x to the nearest multiple of 1/TRACE_RES, as the whole number of them,
+ * in two additions: adding 1.5 2^52 leaves no bits below the units, so the
+ * sum is rounded to a whole number, and taking it off again is exact. A
+ * libm call or a division here costs a tenth of the bench's speed (make
+ * bench). Traces stay far under 2^51. */
+static long long grid_steps(double x)
 {
 	const double big = 6755399441055744.0; /* 1.5 * 2^52 */
 
-	return ((x * TRACE_RES + big) - big) * (1 / TRACE_RES);
+	return (long long)((x * TRACE_RES + big) - big);
 }
 
 /* The stylus burns: keep the point, bin it for the screen. */
@@ -442,10 +445,16 @@ static void pen(lab_model *m, double y_mm, double dx)
 	if (m->last_kept < 0 || m->paper - m->last_kept >= PEN_STEP - 1e-9) {
 		/* kept to 2^-13 mm (0.12 um, a 2500th of the line's width):
 		 * the session file then writes each point as an exact
-		 * decimal without a printf conversion */
-		double row[2] = { on_grid(m->paper), on_grid(y_mm) };
-
-		trace_push(m->trace, row);
+		 * decimal without a printf conversion, and a reading keeps
+		 * it in a couple of bytes (lab_trace). Two stores a tick
+		 * here; the packing is done once, by record. */
+		if (m->npts == m->pts_cap) {
+			m->pts_cap = m->pts_cap ? 2 * m->pts_cap : 4096;
+			m->pts = xrealloc(m->pts, m->pts_cap * 2 * sizeof *m->pts);
+		}
+		m->pts[2 * m->npts] = grid_steps(m->paper);
+		m->pts[2 * m->npts + 1] = grid_steps(y_mm);
+		m->npts++;
 		m->last_kept = m->paper;
 	}
 	lab_scope_put(&m->scope, m->paper, y_mm);
@@ -517,7 +526,11 @@ static int free_record(lab_model *m, lab_reading *r, strbuf *out, char **cause)
 		reading_num(r, "load_kg", m->load);
 		reading_num(r, "ext_mm", m->ext);
 	}
-	if (m->released && m->trace && m->trace->nrows > 1) {
+	if (m->released && m->npts > 1) {
+		lab_trace *t = trace_new("paper", 2, (const char *const[]){ "x_mm", "y_mm" });
+
+		for (size_t k = 0; k < m->npts; k++)
+			trace_push_grid(t, m->pts + 2 * k);
 		reading_num(r, "release_mm", m->release_mm);
 		reading_num(r, "release_t", (double)m->release_tick / LAB_TICKS_PER_S);
 		reading_num(r, "paper_mm", m->paper);
@@ -525,12 +538,12 @@ static int free_record(lab_model *m, lab_reading *r, strbuf *out, char **cause)
 		 * getting up to speed: its x is not proportional to time. */
 		if (m->steady_mm != 0)
 			reading_num(r, "drum_steady_mm", m->steady_mm < 0 ? m->paper : m->steady_mm);
-		reading_add_trace(r, trace_copy(m->trace));
+		reading_add_trace(r, t);
 	}
 	if (!*r->label) {
 		char buf[48];
 
-		if (m->released && m->trace)
+		if (m->released)
 			snprintf(buf, sizeof buf, "M=%g kg", m->p[FREE_M]);
 		else if (m->load > 0)
 			snprintf(buf, sizeof buf, "hang %g kg", m->load);

@@ -190,10 +190,8 @@ static size_t find_extrema(const lab_trace *t, size_t cx, size_t cy, double band
 	extremum *e = NULL;
 	int state = 0, first = 1;
 
-	for (size_t i = 0; i < n; i++) {
-		x[i] = trace_at(t, i, cx);
-		y[i] = trace_at(t, i, cy);
-	}
+	trace_column(t, cx, x);
+	trace_column(t, cy, y);
 	for (size_t i = 0; i < n; i++) {
 		int now = y[i] > band ? 1 : y[i] < -band ? -1 : state;
 

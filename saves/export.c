@@ -125,6 +125,8 @@ static void readings_table(const eng_session *s, strbuf *csv)
 
 static void trace_table(const lab_trace *t, strbuf *csv)
 {
+	double *v = trace_values(t); /* the trace is kept packed: see lab_trace */
+
 	for (size_t c = 0; c < t->ncols; c++) {
 		if (c)
 			sb_addc(csv, ',');
@@ -135,10 +137,11 @@ static void trace_table(const lab_trace *t, strbuf *csv)
 		for (size_t c = 0; c < t->ncols; c++) {
 			if (c)
 				sb_addc(csv, ',');
-			csv_number(csv, trace_at(t, r, c));
+			csv_number(csv, v[r * t->ncols + c]);
 		}
 		sb_addc(csv, '\n');
 	}
+	free(v);
 }
 
 /* A trace name made safe as part of a file name. */

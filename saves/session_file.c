@@ -101,10 +101,10 @@ static void add_command(strbuf *out, const char *cmd)
 		sb_addc(out, (unsigned char)*p < ' ' || *p == 0x7f ? ' ' : *p);
 }
 
-static int row_finite(const lab_trace *t, size_t row)
+static int row_finite(const double *row, size_t ncols)
 {
-	for (size_t c = 0; c < t->ncols; c++)
-		if (!isfinite(trace_at(t, row, c)))
+	for (size_t c = 0; c < ncols; c++)
+		if (!isfinite(row[c]))
 			return 0;
 	return 1;
 }
@@ -114,10 +114,11 @@ static int row_finite(const lab_trace *t, size_t row)
  * trace with a gap. */
 static void format_trace(const lab_trace *t, strbuf *out)
 {
-	size_t rows = 0;
+	double *v = trace_values(t); /* the trace is kept packed: see lab_trace */
+	size_t rows = 0, nc = t->ncols;
 
 	for (size_t r = 0; r < t->nrows; r++)
-		rows += row_finite(t, r);
+		rows += row_finite(v + r * nc, nc);
 	sb_add(out, "trace ");
 	add_word(out, t->name);
 	sb_printf(out, " %zu %zu", t->ncols, rows);
@@ -127,15 +128,16 @@ static void format_trace(const lab_trace *t, strbuf *out)
 	}
 	sb_addc(out, '\n');
 	for (size_t r = 0; r < t->nrows; r++) {
-		if (!row_finite(t, r))
+		if (!row_finite(v + r * nc, nc))
 			continue;
 		for (size_t c = 0; c < t->ncols; c++) {
 			if (c)
 				sb_addc(out, ' ');
-			sb_add_double(out, trace_at(t, r, c));
+			sb_add_double(out, v[r * nc + c]);
 		}
 		sb_addc(out, '\n');
 	}
+	free(v);
 }
 
 static void format_reading(const lab_reading *r, size_t n, strbuf *out)

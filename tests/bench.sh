@@ -1,11 +1,12 @@
 #!/bin/sh
 # tests/bench.sh BUILD PROG - the figures `make bench` prints: the free
-# bench's model speed against real time, a whole experiment in `benchtop
-# run`, the free analysis of a session of 20000 readings, and what the
-# screen costs a remote user (start-up to the first frame, peak memory,
-# terminal bytes/s and CPU while the trace animates and while nothing
-# moves), measured with ../shared/tools/ttymeter. Medians of several runs;
-# a shared machine makes any one run noisy.
+# bench's model speed against real time, the memory a whole free lab holds,
+# a whole experiment in `benchtop run`, the free analysis of a session of
+# 20000 readings, and what the screen costs a remote user (start-up to the
+# first frame, peak memory fresh and with a lab's session open, terminal
+# bytes/s and CPU while the trace animates and while nothing moves),
+# measured with ../shared/tools/ttymeter. Medians of several runs; a shared
+# machine makes any one run noisy.
 build=${1:-build}
 prog=${2:-./benchtop}
 case $prog in /*) ;; *) prog=$(pwd)/$prog ;; esac
@@ -18,6 +19,9 @@ median() { sort -n | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 
 echo "== engine: the free bench's model (targets: 20000 x real time with 1 kHz output)"
 "$build/tests/bench_free" 600
+
+echo "== memory: a whole free lab in a bench, spring test and 100 traces (target: under 10 MB)"
+"$build/tests/bench_memory" 100
 
 echo "== benchtop run: spring test, six masses, analysis (one process each)"
 script=$tmp/exp.txt
@@ -107,6 +111,16 @@ printf '  first frame, median s: '
 sed 's/.*first_output_s=\([0-9.]*\).*/\1/' "$tmp/start.txt" | median
 printf '  peak memory, median kB: '
 sed 's/.*peak_rss_kb=\([0-9]*\).*/\1/' "$tmp/start.txt" | median
+# The session file of a lab class: 100 releases, each trace kept.
+awk 'BEGIN { for (i = 0; i < 100; i++) print "release 15; wait 6.5; record" }' >"$tmp/lab.txt"
+"$prog" run free -f "$tmp/lab.txt" -o "$tmp/lab.bts" >/dev/null
+for i in 1 2 3; do
+	rm -rf "$tmp/benchtop"
+	python3 "$meter" --seconds 1 --after 1 -- "$prog" open "$tmp/lab.bts" 2>/dev/null
+done >"$tmp/open.txt"
+printf '  peak memory with a session of 100 free traces opened, median kB: '
+sed 's/.*peak_rss_kb=\([0-9]*\).*/\1/' "$tmp/open.txt" | median
+echo "    (the file's text, $(($(wc -c <"$tmp/lab.bts") / 1024)) kB, is read whole and formatted whole by the autosave)"
 for i in 1 2 3; do
 	python3 "$meter" --seconds 5 --after 1.5 --keys ':release 15\r' -- "$prog" --new free 2>/dev/null
 done >"$tmp/anim.txt"
