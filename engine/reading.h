@@ -22,10 +22,11 @@ typedef struct lab_field {
  *
  * A column whose values all lie on the grid of TRACE_GRID steps a unit (a
  * drum trace kept to 2^-13 mm, whole numbers, halves) is kept as the
- * differences between neighbouring rows in that many steps, a byte or two
- * each, not as doubles: a 300 mm drum trace then holds 25 KB, not 190 KB.
- * The first value off the grid (or not finite, or -0) turns the column
- * into plain doubles. Either way every value reads back with the bits it
+ * differences between neighbouring rows in that many steps, two bytes
+ * each where they fit, not as doubles: a 300 mm drum trace at 50 mm/s then
+ * holds 25 kB, not the 95 kB of its doubles, and a lab of a hundred fits
+ * in a few megabytes. The first value off the grid (or not finite, or -0)
+ * turns the column into plain doubles. Either way every value reads back with the bits it
  * was pushed with, so what is written, exported and analysed is unchanged.
  */
 #define TRACE_GRID 8192.0 /* steps a unit: 2^13, the grid sb_add_double spells exactly */
@@ -72,7 +73,9 @@ void trace_push(lab_trace *t, const double *row);
  * (|k| < 2^52): what a bench that rounds its points to the grid pushes,
  * without the test each double needs. */
 void trace_push_grid(lab_trace *t, const long long *row);
-/* Gives the storage of a trace that is complete back to the allocator. */
+/* Gives the storage a trace holds beyond its rows back to the allocator
+ * (reading_add_trace does, for a trace that is complete); it may still be
+ * pushed to. */
 void trace_trim(lab_trace *t);
 /* One value. Rows are found from a mark every 64 rows, so a walk over the
  * whole trace is better done with trace_column or trace_values. */
