@@ -21,7 +21,8 @@
 struct eng_ode {
 	const eng_system *sys;
 	gsl_odeiv2_system gsys;
-	gsl_odeiv2_step *expl, *impl, *step; /* step: the one in use */
+	gsl_odeiv2_step *impl; /* GSL's bsimp, for a model with a Jacobian */
+	int stiff;             /* stepping with impl; else with cash_karp() */
 	double eps_rel;
 	double h_max, h_max_next, h; /* h: the step the control asks for next */
 	double order;                /* of the stepper in use */
@@ -33,9 +34,11 @@ struct eng_ode {
 	int ahead, pending; /* pending: the step ahead ends on an event */
 	double t1, *y1, *f1;
 	double *work, *err;
+	double *k; /* cash_karp()'s six rates and its trial state */
 	double *cubic, inv_h; /* the interpolant of the step ahead, by powers of s */
 	double inv_h_max;
 	double *mid, *fmid;   /* a stiff step's midpoint: the cubic there, a rate */
+	double *block;        /* y0 to fmid and k, in one allocation */
 	/* stiffness test: the Jacobian and its eigenvalues */
 	double *dfdy, *dfdt;
 	gsl_vector_complex *eval;
@@ -57,6 +60,25 @@ static double allowed(const eng_ode *o, size_t i, double y)
 	return o->eps_rel * (scale_of(o, i) + fabs(y));
 }
 
+/* The loops over the states are written once and compiled again for the
+ * benches' two, three and four states, which the compiler then unrolls:
+ * the loops' own counting was a sixth of the cost of the free bench's
+ * steps and ticks. The arithmetic is the same in every copy. */
+#define BY_DIM(n, call)                                                                        \
+	switch (n) {                                                                           \
+	case 2:                                                                                \
+		call(2);                                                                       \
+		break;                                                                         \
+	case 3:                                                                                \
+		call(3);                                                                       \
+		break;                                                                         \
+	case 4:                                                                                \
+		call(4);                                                                       \
+		break;                                                                         \
+	default:                                                                               \
+		call(n);                                                                       \
+	}
+
 eng_ode *eng_ode_new(const eng_system *sys, double h_max, double dt)
 {
 	eng_ode *o = xcalloc(1, sizeof *o);
@@ -64,7 +86,6 @@ eng_ode *eng_ode_new(const eng_system *sys, double h_max, double dt)
 
 	o->sys = sys;
 	o->gsys = (gsl_odeiv2_system){ sys->rhs, sys->jac, n, sys->params };
-	o->expl = gsl_odeiv2_step_alloc(gsl_odeiv2_step_rkck, n);
 	o->eps_rel = ENG_ODE_EPS_REL;
 	if (sys->jac) {
 		o->impl = gsl_odeiv2_step_alloc(gsl_odeiv2_step_bsimp, n);
@@ -73,14 +94,13 @@ eng_ode *eng_ode_new(const eng_system *sys, double h_max, double dt)
 		o->dfdy = xcalloc(n * n + n, sizeof(double));
 		o->dfdt = o->dfdy + n * n;
 	}
-	if (!o->expl || (sys->jac && (!o->impl || !o->eval || !o->eigen))) {
+	if (sys->jac && (!o->impl || !o->eval || !o->eigen)) {
 		eng_ode_free(o);
 		return NULL;
 	}
-	o->step = o->expl;
 	o->h_max = o->h_max_next = o->h = h_max;
 	o->dt = dt;
-	o->y0 = xcalloc(12 * n, sizeof(double));
+	o->y0 = o->block = xcalloc(19 * n, sizeof(double));
 	o->f0 = o->y0 + n;
 	o->y1 = o->y0 + 2 * n;
 	o->f1 = o->y0 + 3 * n;
@@ -89,6 +109,7 @@ eng_ode *eng_ode_new(const eng_system *sys, double h_max, double dt)
 	o->cubic = o->y0 + 6 * n;
 	o->mid = o->y0 + 10 * n;
 	o->fmid = o->y0 + 11 * n;
+	o->k = o->y0 + 12 * n;
 	return o;
 }
 
@@ -96,8 +117,6 @@ void eng_ode_free(eng_ode *o)
 {
 	if (!o)
 		return;
-	if (o->expl)
-		gsl_odeiv2_step_free(o->expl);
 	if (o->impl)
 		gsl_odeiv2_step_free(o->impl);
 	if (o->eval)
@@ -105,7 +124,7 @@ void eng_ode_free(eng_ode *o)
 	if (o->eigen)
 		gsl_eigen_nonsymm_free(o->eigen);
 	free(o->dfdy);
-	free(o->y0);
+	free(o->block);
 	free(o->why);
 	free(o);
 }
@@ -153,7 +172,7 @@ static void choose_stepper(eng_ode *o)
 	size_t n = o->sys->dim;
 	double fastest = 0;
 
-	o->step = o->expl;
+	o->stiff = 0;
 	if (!o->sys->jac)
 		return;
 	if (o->sys->jac(o->t0, o->y0, o->dfdy, o->dfdt, o->sys->params) != GSL_SUCCESS)
@@ -181,19 +200,97 @@ static void choose_stepper(eng_ode *o)
 		}
 	}
 	if (fastest * o->h_max > EXPLICIT_LIMIT)
-		o->step = o->impl;
+		o->stiff = 1;
+}
+
+/*
+ * The explicit step: Cash and Karp's embedded Runge-Kutta 4(5) pair (ACM
+ * TOMS 16, 1990), the fifth-order result kept and the difference of the two
+ * as its error. Written out here rather than called through GSL's rkck so
+ * that its loops are compiled for the benches' two to four states and
+ * unrolled (BY_DIM), and the copies GSL makes of the state and the rates on
+ * the way in are saved: a sixth of the cost of the free bench's steps. The
+ * arithmetic is GSL's own, operation for operation and in its order (the
+ * same coefficients, each sum left to right), so every result is the same
+ * to the last bit, as test_ode checks against GSL's stepper.
+ */
+#define CASH_KARP_ORDER 5 /* as GSL's rkck gives it for the step control */
+
+static const double ck_c[] = { 1.0 / 5.0, 0.3, 3.0 / 5.0, 1.0, 7.0 / 8.0 }; /* stage times */
+static const double ck_a2 = 1.0 / 5.0;
+static const double ck_a3[] = { 3.0 / 40.0, 9.0 / 40.0 };
+static const double ck_a4[] = { 0.3, -0.9, 1.2 };
+static const double ck_a5[] = { -11.0 / 54.0, 2.5, -70.0 / 27.0, 35.0 / 27.0 };
+static const double ck_a6[] = { 1631.0 / 55296.0, 175.0 / 512.0, 575.0 / 13824.0,
+				44275.0 / 110592.0, 253.0 / 4096.0 };
+/* the fifth-order weights (b2 and b5 are 0) */
+static const double ck_b1 = 37.0 / 378.0, ck_b3 = 250.0 / 621.0, ck_b4 = 125.0 / 594.0,
+		    ck_b6 = 512.0 / 1771.0;
+/* fifth less fourth order: the error estimate (e2 is 0) */
+static const double ck_e1 = 37.0 / 378.0 - 2825.0 / 27648.0,
+		    ck_e3 = 250.0 / 621.0 - 18575.0 / 48384.0,
+		    ck_e4 = 125.0 / 594.0 - 13525.0 / 55296.0, ck_e5 = -277.0 / 14336.0,
+		    ck_e6 = 512.0 / 1771.0 - 0.25;
+
+static inline __attribute__((always_inline)) int
+cash_karp_n(eng_ode *o, double h, double *y, double *f, const size_t n)
+{
+	const double t = o->t0, *y0 = o->y0, *k1 = o->f0;
+	double *k2 = o->k, *k3 = k2 + n, *k4 = k3 + n, *k5 = k4 + n, *k6 = k5 + n, *yt = k6 + n;
+	int (*rhs)(double, const double *, double *, void *) = o->sys->rhs;
+	void *p = o->sys->params;
+
+	for (size_t i = 0; i < n; i++)
+		yt[i] = y0[i] + ck_a2 * h * k1[i];
+	if (rhs(t + ck_c[0] * h, yt, k2, p) != GSL_SUCCESS)
+		return GSL_EBADFUNC;
+	for (size_t i = 0; i < n; i++)
+		yt[i] = y0[i] + h * (ck_a3[0] * k1[i] + ck_a3[1] * k2[i]);
+	if (rhs(t + ck_c[1] * h, yt, k3, p) != GSL_SUCCESS)
+		return GSL_EBADFUNC;
+	for (size_t i = 0; i < n; i++)
+		yt[i] = y0[i] + h * (ck_a4[0] * k1[i] + ck_a4[1] * k2[i] + ck_a4[2] * k3[i]);
+	if (rhs(t + ck_c[2] * h, yt, k4, p) != GSL_SUCCESS)
+		return GSL_EBADFUNC;
+	for (size_t i = 0; i < n; i++)
+		yt[i] = y0[i] + h * (ck_a5[0] * k1[i] + ck_a5[1] * k2[i] + ck_a5[2] * k3[i] +
+				     ck_a5[3] * k4[i]);
+	if (rhs(t + ck_c[3] * h, yt, k5, p) != GSL_SUCCESS)
+		return GSL_EBADFUNC;
+	for (size_t i = 0; i < n; i++)
+		yt[i] = y0[i] + h * (ck_a6[0] * k1[i] + ck_a6[1] * k2[i] + ck_a6[2] * k3[i] +
+				     ck_a6[3] * k4[i] + ck_a6[4] * k5[i]);
+	if (rhs(t + ck_c[4] * h, yt, k6, p) != GSL_SUCCESS)
+		return GSL_EBADFUNC;
+	for (size_t i = 0; i < n; i++)
+		y[i] = y0[i] + h * (ck_b1 * k1[i] + ck_b3 * k3[i] + ck_b4 * k4[i] + ck_b6 * k6[i]);
+	if (rhs(t + h, y, f, p) != GSL_SUCCESS)
+		return GSL_EBADFUNC;
+	for (size_t i = 0; i < n; i++)
+		o->err[i] = h * (ck_e1 * k1[i] + ck_e3 * k3[i] + ck_e4 * k4[i] + ck_e5 * k5[i] +
+				 ck_e6 * k6[i]);
+	return GSL_SUCCESS;
+}
+
+static int cash_karp(eng_ode *o, double h, double *y, double *f)
+{
+	int st = GSL_SUCCESS;
+
+#define CASH_KARP(d) st = cash_karp_n(o, h, y, f, d)
+	BY_DIM(o->sys->dim, CASH_KARP)
+#undef CASH_KARP
+	return st;
 }
 
 /* One step of length h from (t0, y0, f0) into y, f, with its error in
  * o->err. */
 static int try_step(eng_ode *o, double h, double *y, double *f)
 {
-	int st;
-
-	memcpy(y, o->y0, o->sys->dim * sizeof *y);
-	st = gsl_odeiv2_step_apply(o->step, o->t0, h, y, o->err, o->f0, f, &o->gsys);
 	o->nsteps++;
-	return st;
+	if (!o->stiff)
+		return cash_karp(o, h, y, f);
+	memcpy(y, o->y0, o->sys->dim * sizeof *y);
+	return gsl_odeiv2_step_apply(o->impl, o->t0, h, y, o->err, o->f0, f, &o->gsys);
 }
 
 static int ode_restart(eng_ode *o, double t, const double *y)
@@ -211,9 +308,13 @@ static int ode_restart(eng_ode *o, double t, const double *y)
 		return diverged(o, t, o->y0, "its equations gave no finite rate of change");
 	choose_stepper(o);
 	/* Single-step methods keep only scratch between steps; reset where
-	 * the state jumps, not on every step. */
-	gsl_odeiv2_step_reset(o->step);
-	o->order = gsl_odeiv2_step_order(o->step);
+	 * the state jumps, not on every step. cash_karp() keeps none. */
+	if (o->stiff) {
+		gsl_odeiv2_step_reset(o->impl);
+		o->order = gsl_odeiv2_step_order(o->impl);
+	} else {
+		o->order = CASH_KARP_ORDER;
+	}
 	return 0;
 }
 
@@ -248,7 +349,7 @@ unsigned long eng_ode_rejected(const eng_ode *o)
 
 int eng_ode_stiff(const eng_ode *o)
 {
-	return o->step == o->impl && o->impl;
+	return o->stiff;
 }
 
 /* The step's error against the tolerance, measured as GSL's scaled control
@@ -353,7 +454,7 @@ static int step_ahead(eng_ode *o)
 
 		if (st == GSL_SUCCESS && !isfinite(r = error_ratio(o, o->y1, h >= o->h_max)))
 			st = GSL_EBADFUNC;
-		if (st == GSL_SUCCESS && r <= 1.1 && o->step == o->impl) {
+		if (st == GSL_SUCCESS && r <= 1.1 && o->stiff) {
 			double ri = interpolation_ratio(o, h);
 
 			if (!isfinite(ri)) {
@@ -481,19 +582,35 @@ static int plan_step(eng_ode *o)
 	return 0;
 }
 
-static void emit(eng_ode *o, long upto_tick, double t_end, eng_sample_fn *sample, void *ctx)
+/* The ticks of the step ahead up to upto_tick, each from the cubic, as
+ * hermite() has it. Run every tick, so the driver's fields are read once
+ * into locals: the compiler cannot know that sample() leaves them alone. */
+static inline __attribute__((always_inline)) void
+emit_n(eng_ode *o, long upto_tick, double t_end, eng_sample_fn *sample, void *ctx, const size_t n)
 {
-	while (o->done < upto_tick) {
-		long k = o->done + 1;
-		double t = (double)k * o->dt;
+	const double *restrict c = o->cubic;
+	const double t0 = o->t0, inv_h = o->inv_h, dt = o->dt;
+	double *restrict y = o->work;
+
+	for (long k = o->done + 1; k <= upto_tick; k++) {
+		double t = (double)k * dt, s;
 
 		if (t > t_end)
 			break;
-		hermite(o, t, o->work);
+		s = (t - t0) * inv_h;
+		for (size_t i = 0; i < n; i++)
+			y[i] = c[4 * i] + s * (c[4 * i + 1] + s * (c[4 * i + 2] + s * c[4 * i + 3]));
 		o->done = k;
 		if (sample)
-			sample(ctx, k, o->work);
+			sample(ctx, k, y);
 	}
+}
+
+static void emit(eng_ode *o, long upto_tick, double t_end, eng_sample_fn *sample, void *ctx)
+{
+#define EMIT(d) emit_n(o, upto_tick, t_end, sample, ctx, d)
+	BY_DIM(o->sys->dim, EMIT)
+#undef EMIT
 }
 
 static int advance(eng_ode *o, long ticks, eng_sample_fn *sample, void *ctx)
@@ -517,10 +634,14 @@ static int advance(eng_ode *o, long ticks, eng_sample_fn *sample, void *ctx)
 				return -1;
 		} else {
 			/* Every tick of this step is out: its end is the next
-			 * grid point. */
+			 * grid point (the buffers trade places: no copy). */
+			double *y0 = o->y0, *f0 = o->f0;
+
 			o->t0 = o->t1;
-			memcpy(o->y0, o->y1, o->sys->dim * sizeof(double));
-			memcpy(o->f0, o->f1, o->sys->dim * sizeof(double));
+			o->y0 = o->y1;
+			o->f0 = o->f1;
+			o->y1 = y0;
+			o->f1 = f0;
 			o->ahead = 0;
 		}
 	}

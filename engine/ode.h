@@ -1,7 +1,7 @@
 /*
- * engine/ode.h - the one time-stepping driver every model runs on: GSL's
- * odeiv2 steppers under error control, with samples at every tick, located
- * events, and divergence reported in one place.
+ * engine/ode.h - the one time-stepping driver every model runs on:
+ * Runge-Kutta steppers under error control, with samples at every tick,
+ * located events, and divergence reported in one place.
  *
  * A model hands the driver its equations y' = f(t, y) (with a Jacobian if
  * it may be stiff), its event guard, and the longest step its inputs allow
@@ -15,8 +15,9 @@
  * step of h_max would be unstable (-Re(lambda) h_max > 3), it steps with
  * GSL's implicit Bulirsch-Stoer method (bsimp) until the next restart finds
  * the system tame again; otherwise with the explicit Runge-Kutta of Cash and
- * Karp (rkck), whose energy drift on an undamped oscillator is a sixth of
- * rkf45's at the same cost.
+ * Karp, whose energy drift on an undamped oscillator is a sixth of rkf45's
+ * at the same cost. That one is written out in ode.c, the same arithmetic
+ * as GSL's rkck to the bit, for speed.
  *
  * Samples: the instruments see the state at every tick (LAB_DT), taken from
  * the cubic Hermite interpolant of each step - a few multiplications rather

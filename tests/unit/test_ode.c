@@ -5,6 +5,7 @@
  * free fall, and a Coulomb-damped oscillator's linear decay and stop.
  */
 #include <gsl/gsl_errno.h>
+#include <gsl/gsl_odeiv2.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -454,6 +455,54 @@ static void test_energy(void)
 	eng_ode_free(ode);
 }
 
+/* A chain of n coupled, damped and driven states: y_i' = -y_{i+1} - 0.1 y_i
+ * + y_{i-1} + sin(3 t) / (i + 1), round the ring. */
+static int ring_rhs(double t, const double y[], double f[], void *p)
+{
+	size_t n = *(const size_t *)p;
+
+	for (size_t i = 0; i < n; i++)
+		f[i] = -y[(i + 1) % n] - 0.1 * y[i] + y[(i + n - 1) % n] + sin(3 * t) / (double)(i + 1);
+	return GSL_SUCCESS;
+}
+
+/* The driver's explicit step is GSL's Cash-Karp (rkck), to the bit: with
+ * steps of 5 ms, which pass the error test as they are, the state at every
+ * grid point is what GSL's own stepper gives, step after step, for two to
+ * five states (the driver's loops are compiled apart for 2, 3 and 4). */
+static void test_cash_karp_is_gsl(void)
+{
+	for (size_t n = 2; n <= 5; n++) {
+		eng_system sys = { n, ring_rhs, NULL, NULL, NULL, &n, NULL, NULL };
+		gsl_odeiv2_system gsys = { ring_rhs, NULL, n, &n };
+		gsl_odeiv2_step *ref = gsl_odeiv2_step_alloc(gsl_odeiv2_step_rkck, n);
+		eng_ode *o = eng_ode_new(&sys, 0.005, DT);
+		double y[5], yr[5], err[5], f[5], fout[5], t = 0;
+		char *cause = NULL;
+		int same = 1, k;
+
+		for (size_t i = 0; i < n; i++)
+			y[i] = yr[i] = 1.0 / (double)(i + 2);
+		eng_ode_set(o, 0, y);
+		ring_rhs(0, yr, f, &n);
+		for (k = 1; k <= 2000 && same; k++) {
+			if (eng_ode_advance(o, 5, NULL, NULL, &cause) || eng_ode_cut(o, y))
+				break;
+			gsl_odeiv2_step_apply(ref, t, 0.005, yr, err, f, fout, &gsys);
+			t += 0.005;
+			memcpy(f, fout, n * sizeof *f);
+			same = memcmp(y, yr, n * sizeof *y) == 0;
+		}
+		check(same && k == 2001 && eng_ode_steps(o) == 2000,
+		      "%zu states: 2000 steps of the driver's Cash-Karp are GSL's rkck to the bit "
+		      "(%s at step %d, %lu steps)",
+		      n, same ? "same" : "differs", k - 1, eng_ode_steps(o));
+		free(cause);
+		eng_ode_free(o);
+		gsl_odeiv2_step_free(ref);
+	}
+}
+
 int main(void)
 {
 	gsl_set_error_handler_off();
@@ -477,5 +526,6 @@ int main(void)
 	test_divergence();
 	test_nan();
 	test_energy();
+	test_cash_karp_is_gsl();
 	return check_done();
 }
