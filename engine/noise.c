@@ -5,9 +5,46 @@
 
 #include "util.h"
 
+static unsigned long taus2_get(void *state)
+{
+	return noise_next(state);
+}
+
+static double taus2_get_double(void *state)
+{
+	return noise_next(state) / 4294967296.0;
+}
+
+/* GSL's taus2 seeding: three steps of the LCG x -> 69069 x mod 2^32, each
+ * component raised past the least value it may hold (2, 8 and 16), then
+ * six draws thrown away. Seed 0 is taken as 1. */
+static void taus2_set(void *state, unsigned long seed)
+{
+	noise_state *s = state;
+	uint32_t x = seed ? (uint32_t)seed : 1;
+
+	s->s1 = 69069u * x;
+	if (s->s1 < 2)
+		s->s1 += 2;
+	s->s2 = 69069u * s->s1;
+	if (s->s2 < 8)
+		s->s2 += 8;
+	s->s3 = 69069u * s->s2;
+	if (s->s3 < 16)
+		s->s3 += 16;
+	for (int i = 0; i < 6; i++)
+		noise_next(s);
+}
+
+static const gsl_rng_type taus2_type = {
+	"benchtop-taus2", 0xffffffffUL, 0, sizeof(noise_state), taus2_set, taus2_get,
+	taus2_get_double,
+};
+const gsl_rng_type *const noise_taus2 = &taus2_type;
+
 gsl_rng *noise_new(unsigned long seed, unsigned stream)
 {
-	gsl_rng *r = gsl_rng_alloc(gsl_rng_taus2);
+	gsl_rng *r = gsl_rng_alloc(noise_taus2);
 
 	if (!r)
 		eng_fatal("out of memory (random number generator)");
@@ -23,11 +60,6 @@ gsl_rng *noise_new(unsigned long seed, unsigned stream)
 void noise_free(gsl_rng *r)
 {
 	gsl_rng_free(r);
-}
-
-double noise_uniform(gsl_rng *r, double half)
-{
-	return half * (2.0 * gsl_rng_uniform(r) - 1.0);
 }
 
 double noise_gauss(gsl_rng *r, double sd)
