@@ -111,11 +111,11 @@ static double spring_torque(const lab_model *m, double th)
 }
 
 /* Stylus height L sin th, by the same series. */
-static double tip_mm(const lab_model *m, double th)
+static inline double tip_mm(const lab_model *m, double th, const int ideal)
 {
 	double t2 = th * th;
 
-	if (m->ideal)
+	if (ideal)
 		return 1000 * m->p[FREE_L] * th;
 	return 1000 * m->p[FREE_L] * th * (1 - t2 * (1.0 / 6 - t2 * (1.0 / 120)));
 }
@@ -424,9 +424,9 @@ static long long grid_steps(double x)
 }
 
 /* The stylus burns: keep the point, bin it for the screen. */
-static void pen(lab_model *m, double y_mm, double dx)
+static inline void pen(lab_model *m, double y_mm, double dx, const int noise)
 {
-	if (m->noise) {
+	if (noise) {
 		if (m->gap_left > 0) {
 			m->gap_left -= dx;
 			return;
@@ -460,30 +460,34 @@ static void pen(lab_model *m, double y_mm, double dx)
 	lab_scope_put(&m->scope, m->paper, y_mm);
 }
 
-static void free_sample(void *ctx, long tick, const double *y)
+/* What the instruments make of the state at a tick. The bench's hottest
+ * code, so compiled three times, for ideal 1, for noise 0 and for the full
+ * rig, so that no tick asks which it is (free_advance chooses). */
+static inline __attribute__((always_inline)) void sample_as(lab_model *m, long tick,
+							    const double *y, const int ideal,
+							    const int noise)
 {
-	lab_model *m = ctx;
 	double target = m->p[FREE_DRUM], dx;
 
 	m->tick = tick;
 	m->th = y[0];
 	m->w = y[1];
-	m->tip = tip_mm(m, y[0]);
+	m->tip = tip_mm(m, y[0], ideal);
 	m->swing *= 1 - LAB_DT / SWING_TAU;
 	if (fabs(m->tip) > m->swing)
 		m->swing = fabs(m->tip);
 
-	if (m->ideal) {
+	if (ideal) {
 		m->drum_v = target;
 	} else {
 		m->drum_v += (target - m->drum_v) * (LAB_DT / DRUM_TAU);
 	}
 	/* The ripple turns once a revolution: 16 ms between updates is
 	 * smooth enough and keeps sin() out of the per-tick path. */
-	if (!m->ideal && (tick & 15) == 0)
+	if (!ideal && (tick & 15) == 0)
 		m->ripple = 1 + DRUM_RIPPLE * sin(2 * M_PI * m->drum_pos / FREE_PAPER_MM +
 						  m->drum_phase);
-	dx = m->drum_v * LAB_DT * (m->ideal ? 1 : m->ripple);
+	dx = m->drum_v * LAB_DT * (ideal ? 1 : m->ripple);
 	m->drum_pos += dx;
 	if (m->drum_pos >= FREE_PAPER_MM)
 		m->drum_pos -= FREE_PAPER_MM;
@@ -498,7 +502,7 @@ static void free_sample(void *ctx, long tick, const double *y)
 			m->settling = 0;
 		}
 	}
-	pen(m, m->tip, dx);
+	pen(m, m->tip, dx, noise);
 	m->paper += dx;
 	if (m->paper >= FREE_PAPER_MM) {
 		/* One revolution written: the stylus lifts rather than burn
@@ -508,9 +512,26 @@ static void free_sample(void *ctx, long tick, const double *y)
 	}
 }
 
+static void sample_ideal(void *ctx, long tick, const double *y)
+{
+	sample_as(ctx, tick, y, 1, 0);
+}
+
+static void sample_quiet(void *ctx, long tick, const double *y)
+{
+	sample_as(ctx, tick, y, 0, 0);
+}
+
+static void sample_real(void *ctx, long tick, const double *y)
+{
+	sample_as(ctx, tick, y, 0, 1);
+}
+
 static int free_advance(lab_model *m, long ticks, char **cause)
 {
-	return eng_ode_advance(m->ode, ticks, free_sample, m, cause);
+	eng_sample_fn *sample = m->ideal ? sample_ideal : m->noise ? sample_real : sample_quiet;
+
+	return eng_ode_advance(m->ode, ticks, sample, m, cause);
 }
 
 static int free_record(lab_model *m, lab_reading *r, strbuf *out, char **cause)
