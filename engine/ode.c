@@ -6,6 +6,7 @@
 #include <gsl/gsl_matrix.h>
 #include <gsl/gsl_odeiv2.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "util.h"
@@ -81,8 +82,12 @@ static double allowed(const eng_ode *o, size_t i, double y)
 
 eng_ode *eng_ode_new(const eng_system *sys, double h_max, double dt)
 {
-	eng_ode *o = xcalloc(1, sizeof *o);
+	eng_ode *o;
 	size_t n = sys->dim;
+
+	if (!(h_max > 0 && isfinite(h_max) && dt > 0 && isfinite(dt)) || n == 0 || !sys->rhs)
+		return NULL;
+	o = xcalloc(1, sizeof *o);
 
 	o->sys = sys;
 	o->gsys = (gsl_odeiv2_system){ sys->rhs, sys->jac, n, sys->params };
@@ -295,6 +300,13 @@ static int try_step(eng_ode *o, double h, double *y, double *f)
 
 static int ode_restart(eng_ode *o, double t, const double *y)
 {
+	if (!(o->h_max_next > 0 && isfinite(o->h_max_next))) {
+		char *what = xasprintf("its longest step, %g s, is not a positive time", o->h_max_next);
+
+		diverged(o, t, y, what);
+		free(what);
+		return -1;
+	}
 	o->t0 = t;
 	memcpy(o->y0, y, o->sys->dim * sizeof *y);
 	o->ahead = 0;
@@ -318,13 +330,18 @@ static int ode_restart(eng_ode *o, double t, const double *y)
 	return 0;
 }
 
-void eng_ode_set(eng_ode *o, long tick, const double *y)
+int eng_ode_set(eng_ode *o, long tick, const double *y)
 {
 	free(o->why);
 	o->why = NULL;
 	o->done = tick;
 	o->zero_events = 0;
-	ode_restart(o, (double)tick * o->dt, y);
+	return ode_restart(o, (double)tick * o->dt, y);
+}
+
+const char *eng_ode_failure(const eng_ode *o)
+{
+	return o->why;
 }
 
 void eng_ode_set_step(eng_ode *o, double h_max)

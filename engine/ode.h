@@ -74,21 +74,30 @@ typedef void eng_sample_fn(void *ctx, long tick, const double *y);
 
 typedef struct eng_ode eng_ode;
 
-/* h_max: the longest step, in seconds; dt: the tick. NULL if GSL cannot
- * allocate the steppers. The system (and its scale and names) is borrowed
- * and must outlive the driver. */
+/* h_max: the longest step, in seconds; dt: the tick; both finite and
+ * above 0. NULL if they are not, if the system has no states or no
+ * equations, or if GSL cannot allocate the steppers. The system (and its
+ * scale and names) is borrowed and must outlive the driver. */
 eng_ode *eng_ode_new(const eng_system *sys, double h_max, double dt);
 void eng_ode_free(eng_ode *o);
 /* The relative tolerance of each step (default ENG_ODE_EPS_REL). */
 void eng_ode_set_tolerance(eng_ode *o, double eps_rel);
-/* Starts (or restarts) at tick with state y; clears a divergence. */
-void eng_ode_set(eng_ode *o, long tick, const double *y);
+/* Starts (or restarts) at tick with state y; clears a divergence. 0, or -1
+ * when the driver cannot start there: the state or its rates are not
+ * finite, or the longest step is not a positive time. It is then stopped
+ * as by a divergence (eng_ode_failure says why, and advancing fails so)
+ * until it is set again. */
+int eng_ode_set(eng_ode *o, long tick, const double *y);
 /* Changes the longest step; takes effect at the next grid restart. */
 void eng_ode_set_step(eng_ode *o, double h_max);
 /* The exact state at the current tick, made a grid point so that the model
  * may change parameters or state and then call eng_ode_set(). -1 (and y
- * holds the last good state) if the driver has diverged. */
+ * holds the last good state) if the driver has diverged, before or in the
+ * cut itself. */
 int eng_ode_cut(eng_ode *o, double *y);
+/* Why the driver is stopped ("the model diverged at t=... s: ..."); NULL
+ * while it runs. */
+const char *eng_ode_failure(const eng_ode *o);
 /* Integrates ticks further, calling sample for each. 0, or -1 with *cause
  * (to free): "the model diverged at t=... s: ...". */
 int eng_ode_advance(eng_ode *o, long ticks, eng_sample_fn *sample, void *ctx, char **cause);

@@ -99,6 +99,7 @@ struct lab_model {
 	long sweep_start;
 	double sweep_peak, cro_prev;
 	int cro_shrink; /* sweeps in a row that wanted a smaller scale */
+	int cut_failed; /* the last cut diverged in itself: see cut() */
 };
 
 static const char *const state_names[] = { "theta_rad", "omega_rad/s", "disc_rad",
@@ -256,6 +257,8 @@ static void cro_clear(lab_model *m, double ymax)
 	m->sweep_peak = 0;
 }
 
+static void forced_destroy(lab_model *m);
+
 static lab_model *forced_create(const double *params, unsigned long seed)
 {
 	lab_model *m = xcalloc(1, sizeof *m);
@@ -275,7 +278,10 @@ static lab_model *forced_create(const double *params, unsigned long seed)
 	set_scale(m);
 	m->sys = (eng_system){ 4, forced_rhs, forced_jac, NULL, NULL, m, m->scale, state_names };
 	m->ode = eng_ode_new(&m->sys, step_for(m), LAB_DT);
-	eng_ode_set(m->ode, 0, m->y);
+	if (!m->ode || eng_ode_set(m->ode, 0, m->y)) {
+		forced_destroy(m);
+		return NULL;
+	}
 	cro_clear(m, 0.001);
 	return m;
 }
@@ -292,20 +298,32 @@ static void forced_destroy(lab_model *m)
 }
 
 /* Around a change: the exact state now (the last good one if the model had
- * diverged: a change may mend it), then the change, then on. */
-static void cut(lab_model *m)
+ * diverged before: a change may mend it), then the change, then on. -1 if
+ * the cut diverged in itself: that is news to the user, so the restart that
+ * follows is not made and advancing reports it (a change after that mends
+ * it). */
+static int cut(lab_model *m)
 {
-	eng_ode_cut(m->ode, m->y);
+	int before = eng_ode_failure(m->ode) != NULL;
+
+	m->cut_failed = eng_ode_cut(m->ode, m->y) != 0 && !before;
+	return m->cut_failed ? -1 : 0;
 }
 
-static void restart(lab_model *m)
+/* -1 if the driver cannot run from the state now, or the cut before it
+ * failed. */
+static int restart(lab_model *m)
 {
+	if (m->cut_failed) {
+		m->cut_failed = 0;
+		return -1;
+	}
 	/* With ideal 1 the motor is at its speed at once. */
 	if (m->ideal)
 		m->y[3] = disc_target(m);
 	set_scale(m);
 	eng_ode_set_step(m->ode, step_for(m));
-	eng_ode_set(m->ode, m->tick, m->y);
+	return eng_ode_set(m->ode, m->tick, m->y);
 }
 
 static int one_of(double v, const double *set, size_t n)
@@ -328,8 +346,9 @@ static int check_place(const double *p, size_t i, const char *what, char **cause
 
 static int forced_set(lab_model *m, size_t i, double v, char **cause)
 {
-	double p[FORCED_NPARAMS];
+	double p[FORCED_NPARAMS], old[FORCED_NPARAMS], y[4], oil_level;
 	static const double gains[] = { 1, 10, 100 };
+	int custom;
 
 	memcpy(p, m->p, sizeof p);
 	p[i] = v;
@@ -345,7 +364,15 @@ static int forced_set(lab_model *m, size_t i, double v, char **cause)
 				   "not %g", v);
 		return -1;
 	}
-	cut(m);
+	if (cut(m)) {
+		*cause = xstrdup(eng_ode_failure(m->ode));
+		m->cut_failed = 0;
+		return -1;
+	}
+	memcpy(old, m->p, sizeof old);
+	memcpy(y, m->y, sizeof y);
+	custom = m->custom;
+	oil_level = m->oil_level;
 	m->p[i] = v;
 	if (i == FORCED_C)
 		m->custom = 1;
@@ -355,9 +382,21 @@ static int forced_set(lab_model *m, size_t i, double v, char **cause)
 		m->oil_level = 1 + noise_uniform(m->rng_oil, OIL_LEVEL);
 	}
 	derive(m);
+	if (restart(m)) {
+		/* A value no range allows (the bench checks them), or a
+		 * diverged model that cannot run from its last good state
+		 * at the new value: refused, and the rig is as it was. */
+		*cause = xasprintf("the model cannot run so: %s", eng_ode_failure(m->ode));
+		memcpy(m->p, old, sizeof old);
+		memcpy(m->y, y, sizeof y);
+		m->custom = custom;
+		m->oil_level = oil_level;
+		derive(m);
+		restart(m);
+		return -1;
+	}
 	if (i == FORCED_TIMEBASE)
 		cro_clear(m, m->cro.ymax);
-	restart(m);
 	return 0;
 }
 

@@ -70,6 +70,7 @@ struct lab_model {
 				   * tick (it only ever closes on it, so once
 				   * there it stays until a set) */
 	long release_tick;
+	int cut_failed; /* the last cut diverged in itself: see cut() */
 	double last_kept, gap_left, gap_next;
 	/* the trace being written: x and y of each kept point in whole
 	 * steps of the grid, at most one per PEN_STEP of the paper; a
@@ -258,6 +259,8 @@ static void scope_clear(lab_scope *s, double ymax)
 	s->head = s->nbins;
 }
 
+static void free_destroy(lab_model *m);
+
 static lab_model *free_create(const double *params, unsigned long seed)
 {
 	lab_model *m = xcalloc(1, sizeof *m);
@@ -276,7 +279,10 @@ static lab_model *free_create(const double *params, unsigned long seed)
 	set_scale(m);
 	m->sys = (eng_system){ 2, free_rhs, free_jac, free_guard, free_event, m, m->scale, state_names };
 	m->ode = eng_ode_new(&m->sys, step_for(m), LAB_DT);
-	eng_ode_set(m->ode, 0, y);
+	if (!m->ode || eng_ode_set(m->ode, 0, y)) {
+		free_destroy(m);
+		return NULL;
+	}
 	m->drum_v = m->p[FREE_DRUM];
 	m->ripple = 1;
 	scope_clear(&m->scope, 10);
@@ -296,22 +302,34 @@ static void free_destroy(lab_model *m)
 }
 
 /* Makes the current tick a grid point and hands back the state there (the
- * last good one if the model had diverged: a change may mend it). */
-static void cut(lab_model *m, double *y)
+ * last good one if the model had diverged before: a change may mend it).
+ * -1 if the cut diverged in itself: that is news to the user, so the
+ * restart that follows is not made and advancing reports it (a change
+ * after that mends it). */
+static int cut(lab_model *m, double *y)
 {
-	eng_ode_cut(m->ode, y);
+	int before = eng_ode_failure(m->ode) != NULL;
+
+	m->cut_failed = eng_ode_cut(m->ode, y) != 0 && !before;
+	return m->cut_failed ? -1 : 0;
 }
 
-static void restart(lab_model *m, const double *y)
+/* -1 if the driver cannot run from y, or the cut before it failed. */
+static int restart(lab_model *m, const double *y)
 {
+	if (m->cut_failed) {
+		m->cut_failed = 0;
+		return -1;
+	}
 	set_scale(m);
 	eng_ode_set_step(m->ode, step_for(m));
-	eng_ode_set(m->ode, m->tick, y);
+	return eng_ode_set(m->ode, m->tick, y);
 }
 
 static int free_set(lab_model *m, size_t i, double v, char **cause)
 {
-	double p[FREE_NPARAMS], y[2];
+	double p[FREE_NPARAMS], old[FREE_NPARAMS], y[2];
+	int mode, settling;
 
 	memcpy(p, m->p, sizeof p);
 	p[i] = v;
@@ -325,14 +343,32 @@ static int free_set(lab_model *m, size_t i, double v, char **cause)
 				   p[FREE_B], p[FREE_L]);
 		return -1;
 	}
-	cut(m, y);
+	if (cut(m, y)) {
+		*cause = xstrdup(eng_ode_failure(m->ode));
+		m->cut_failed = 0;
+		return -1;
+	}
+	memcpy(old, m->p, sizeof old);
+	mode = m->mode;
+	settling = m->settling;
 	memcpy(m->p, p, sizeof p);
 	derive(m);
 	m->settling = 1; /* a new drum speed, or a rig that takes it otherwise */
 	/* New stiffness or friction may free a bar that friction was holding. */
 	if (m->mode == 0)
 		settle_mode(m, y[0]);
-	restart(m, y);
+	if (restart(m, y)) {
+		/* A value no range allows (the bench checks them), or a
+		 * diverged model that cannot run from its last good state
+		 * at the new value: refused, and the rig is as it was. */
+		*cause = xasprintf("the model cannot run so: %s", eng_ode_failure(m->ode));
+		memcpy(m->p, old, sizeof old);
+		m->mode = mode;
+		m->settling = settling;
+		derive(m);
+		restart(m, y);
+		return -1;
+	}
 	if (i == FREE_K)
 		m->ext = scale_reading(m);
 	return 0;

@@ -107,6 +107,7 @@ struct lab_model {
 	long note_tick;     /* ... for NOTE_S from when it did */
 	/* what the bench has to say of its own accord, for gear_notices */
 	char notices[NOTICE_MAX];
+	int cut_failed; /* the last cut diverged in itself: see cut() */
 };
 
 static const lab_action gear_actions[] = {
@@ -258,6 +259,8 @@ static void gear_event(double t, double y[], void *params)
 	settle(params, t, y);
 }
 
+static void gear_destroy(lab_model *m);
+
 static lab_model *gear_create(const double *params, unsigned long seed)
 {
 	lab_model *m = xcalloc(1, sizeof *m);
@@ -276,7 +279,10 @@ static lab_model *gear_create(const double *params, unsigned long seed)
 	m->y[1] = m->ideal ? GEAR_T_REF : params[GEAR_OIL_START];
 	m->sys = (eng_system){ 3, gear_rhs, NULL, gear_guard, gear_event, m, state_scale, state_names };
 	m->ode = eng_ode_new(&m->sys, STEP, LAB_DT);
-	eng_ode_set(m->ode, 0, m->y);
+	if (!m->ode || eng_ode_set(m->ode, 0, m->y)) {
+		gear_destroy(m);
+		return NULL;
+	}
 	return m;
 }
 
@@ -291,16 +297,27 @@ static void gear_destroy(lab_model *m)
 	free(m);
 }
 
-/* The exact state now (the last good one if the model had diverged: a
- * change may mend it). */
-static void cut(lab_model *m)
+/* The exact state now (the last good one if the model had diverged
+ * before: a change may mend it). -1 if the cut diverged in itself: that is
+ * news to the user, so the restart that follows is not made and advancing
+ * reports it (a change after that mends it). */
+static int cut(lab_model *m)
 {
-	eng_ode_cut(m->ode, m->y);
+	int before = eng_ode_failure(m->ode) != NULL;
+
+	m->cut_failed = eng_ode_cut(m->ode, m->y) != 0 && !before;
+	return m->cut_failed ? -1 : 0;
 }
 
-static void restart(lab_model *m)
+/* -1 if the driver cannot run from the state now, or the cut before it
+ * failed. */
+static int restart(lab_model *m)
 {
-	eng_ode_set(m->ode, m->tick, m->y);
+	if (m->cut_failed) {
+		m->cut_failed = 0;
+		return -1;
+	}
+	return eng_ode_set(m->ode, m->tick, m->y);
 }
 
 /* A line for the front end to show when it next looks (gear_notices); the
@@ -320,22 +337,44 @@ static int at_rest(const lab_model *m)
 	return !m->running && !m->turning;
 }
 
-static int gear_set(lab_model *m, size_t i, double v, char **cause)
+/* The switches as the parameters have them. */
+static void derive(lab_model *m)
 {
-	(void)cause;
-	cut(m);
-	m->p[i] = v;
 	m->ideal = m->p[GEAR_IDEAL] != 0;
 	m->noise = m->p[GEAR_NOISE] != 0 && !m->ideal;
+}
+
+static int gear_set(lab_model *m, size_t i, double v, char **cause)
+{
+	double old = m->p[i], y[3];
+
+	if (cut(m)) {
+		*cause = xstrdup(eng_ode_failure(m->ode));
+		m->cut_failed = 0;
+		return -1;
+	}
+	memcpy(y, m->y, sizeof y);
+	m->p[i] = v;
+	derive(m);
 	if (i == GEAR_OIL_START)
 		m->y[1] = v;
 	if (i == GEAR_IDEAL && m->ideal)
 		m->y[1] = GEAR_T_REF;
+	if (restart(m)) {
+		/* A value no range allows (the bench checks them), or a
+		 * diverged model that cannot run from its last good state
+		 * at the new value: refused, and the rig is as it was. */
+		*cause = xasprintf("the model cannot run so: %s", eng_ode_failure(m->ode));
+		m->p[i] = old;
+		derive(m);
+		memcpy(m->y, y, sizeof y);
+		restart(m);
+		return -1;
+	}
 	if (i == GEAR_VARIAC && m->trimming) {
 		m->trimming = 0;
 		tell(m, "trim stopped: the variac was set by hand");
 	}
-	restart(m);
 	return 0;
 }
 
