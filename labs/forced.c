@@ -94,6 +94,12 @@ struct lab_model {
 	double swing;
 	tick_rec ring[RING];
 	long nring;
+	/* The sums of the ring's xc and xs over every tick up to each of the
+	 * last RING + 1, by tick % (RING + 1): any window's sums in two
+	 * subtractions, so that the view's phase costs the same however much
+	 * history the window takes (forced_view; a reading adds its window up
+	 * afresh, see averages). */
+	double sum_xc[RING + 1], sum_xs[RING + 1];
 	/* CRO */
 	lab_scope cro;
 	long sweep_start;
@@ -543,6 +549,8 @@ static void forced_sample(void *ctx, long tick, const double *y)
 	r->needle = (float)pointer(m, m->needle);
 	r->xc = (float)(x * cos(y[2]));
 	r->xs = (float)(x * sin(y[2]));
+	m->sum_xc[tick % (RING + 1)] = m->sum_xc[(tick - 1) % (RING + 1)] + r->xc;
+	m->sum_xs[tick % (RING + 1)] = m->sum_xs[(tick - 1) % (RING + 1)] + r->xs;
 	m->nring++;
 	cro_sample(m, m->signal);
 }
@@ -586,6 +594,16 @@ static void averages(const lab_model *m, double *needle, double *phase)
 	/* x = A cos(phi - lag): its products with cos and sin of phi average to
 	 * A/2 cos(lag) and A/2 sin(lag). */
 	*phase = 180 / M_PI * atan2(ss, sc);
+}
+
+/* The phase over the reading window as the view shows it: averages()'s,
+ * from the running sums, equal to it to rounding. */
+static double phase_now(const lab_model *m)
+{
+	long n = window(m);
+	size_t now = (size_t)(m->tick % (RING + 1)), then = (size_t)((m->tick - n) % (RING + 1));
+
+	return 180 / M_PI * atan2(m->sum_xs[now] - m->sum_xs[then], m->sum_xc[now] - m->sum_xc[then]);
 }
 
 /* What the reading stands for at the pickup, as the student works it out. */
@@ -684,9 +702,8 @@ static int forced_record(lab_model *m, lab_reading *r, strbuf *out, char **cause
 static void forced_view(const lab_model *m, lab_view *v)
 {
 	double frac = m->damaged ? 1.2 : pointer(m, m->needle * (1 + m->jitter)) / m->p[FORCED_RANGE];
-	double needle_v, phase;
+	double phase = phase_now(m);
 
-	averages(m, &needle_v, &phase);
 	v->readouts[FORCED_RO_SPEED] = shown_speed(m);
 	v->readouts[FORCED_RO_METER] = m->damaged ? NAN : pointer(m, m->needle * (1 + m->jitter));
 	v->readouts[FORCED_RO_RANGE] = m->p[FORCED_RANGE];
