@@ -58,6 +58,8 @@
 #define READ_STEP 0.004       /* a careful eye reads a fifth of a division (of 50) */
 #define STROBE_SD 1.0         /* deg */
 #define OIL_LEVEL 0.05        /* oil level: c_d within +-5 % */
+#define CRO_MIN_V 0.005       /* V: the CRO's most sensitive range, 1 mV a division */
+#define CRO_BAND 0.1          /* of the range: the trigger arms below -CRO_BAND of it */
 #define VISC_PER_DEG 0.045    /* viscosity falls exp(-0.045 dT) */
 
 static const double ranges[] = { 0.003, 0.01, 0.03, 0.1, 0.3, 1, 3, 10 };
@@ -103,7 +105,8 @@ struct lab_model {
 	/* CRO */
 	lab_scope cro;
 	long sweep_start;
-	double sweep_peak, cro_prev;
+	double sweep_peak;
+	int cro_armed;  /* the signal has been below the trigger's band */
 	int cro_shrink; /* sweeps in a row that wanted a smaller scale */
 	int cut_failed; /* the last cut diverged in itself: see cut() */
 };
@@ -261,6 +264,7 @@ static void cro_clear(lab_model *m, double ymax)
 	s->head = 0;
 	m->sweep_start = m->tick;
 	m->sweep_peak = 0;
+	m->cro_armed = 0;
 }
 
 static void forced_destroy(lab_model *m);
@@ -288,7 +292,7 @@ static lab_model *forced_create(const double *params, unsigned long seed)
 		forced_destroy(m);
 		return NULL;
 	}
-	cro_clear(m, 0.001);
+	cro_clear(m, CRO_MIN_V);
 	return m;
 }
 
@@ -465,23 +469,36 @@ static int forced_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out
 	}
 }
 
+/*
+ * The CRO. The trigger arms when the signal goes below -CRO_BAND of the
+ * range and fires as it rises back through zero, so a steady signal draws
+ * the same trace every sweep. A sweep over, the trace is held until the
+ * trigger fires, or for a signal that never does (too slow, or one-sided),
+ * until a sweep's time has passed (auto). A signal that stays within the
+ * band - a bench at rest, whose hum and noise the range's floor, the CRO's
+ * most sensitive setting, keeps to a fraction of a row - neither triggers
+ * nor starts an auto sweep: its trace is held, and the screen stays still.
+ * The auto-set follows a growing signal at once and a shrinking one only
+ * after three sweeps, so the scale does not hunt.
+ */
 static void cro_sample(lab_model *m, double v)
 {
 	lab_scope *s = &m->cro;
-	double t = (double)(m->tick - m->sweep_start) * LAB_DT;
+	double t = (double)(m->tick - m->sweep_start) * LAB_DT, band = CRO_BAND * s->ymax;
 
+	if (v < -band)
+		m->cro_armed = 1;
 	if (t >= s->xspan) {
-		/* The sweep is over: hold the trace until the signal rises
-		 * through zero (the trigger), or a sweep's time has passed
-		 * (auto), so a steady signal draws the same trace every time.
-		 * The auto-set follows a growing signal at once and a shrinking
-		 * one only after three sweeps, so the scale does not hunt. */
-		double want = step_125(1.2 * m->sweep_peak);
-		int rising = m->cro_prev < 0 && v >= 0;
+		double want;
 
-		m->cro_prev = v;
-		if (!rising && t < 2 * s->xspan)
-			return;
+		if (!(m->cro_armed && v >= 0)) {
+			/* held: what comes meanwhile still counts for the scale */
+			if (fabs(v) > m->sweep_peak)
+				m->sweep_peak = fabs(v);
+			if (t < 2 * s->xspan || m->sweep_peak <= band)
+				return;
+		}
+		want = step_125(fmax(1.2 * m->sweep_peak, CRO_MIN_V));
 		if (want > s->ymax)
 			m->cro_shrink = 0;
 		else if (want < s->ymax && ++m->cro_shrink < 3)
@@ -491,7 +508,6 @@ static void cro_sample(lab_model *m, double v)
 		cro_clear(m, want);
 		t = 0;
 	}
-	m->cro_prev = v;
 	if (fabs(v) > m->sweep_peak)
 		m->sweep_peak = fabs(v);
 	lab_scope_put(s, t, v);

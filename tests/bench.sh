@@ -135,3 +135,8 @@ printf '  nothing moving, median bytes/s: '
 sed 's/.*bytes_per_s=\([0-9]*\).*/\1/' "$tmp/idle.txt" | median
 printf '  nothing moving, median CPU %%: '
 sed 's/.*cpu_pct=\([0-9.]*\).*/\1/' "$tmp/idle.txt" | median
+for i in 1 2 3; do
+	python3 "$meter" --seconds 5 --after 3 -- "$prog" --new forced 2>/dev/null
+done >"$tmp/still.txt"
+printf '  forced bench, motor stopped (the CRO holds its trace), median bytes/s: '
+sed 's/.*bytes_per_s=\([0-9]*\).*/\1/' "$tmp/still.txt" | median

@@ -1,0 +1,43 @@
+# tests/tui/cro.sh - the forced bench's CRO at 80x24: with the motor
+# stopped it sits on its most sensitive range, where the bench's hum and
+# noise are a fraction of a row, holds its trace and does not sweep, so its
+# part of the screen stops changing; started, it sweeps and rescales to the
+# signal again.
+. "$(dirname "$0")/lib.sh"
+have_tmux || {
+	finish
+	exit
+}
+
+# sim_at SECONDS: 0 when the title's simulated time has reached SECONDS.
+sim_at() {
+	n=200
+	while [ "$n" -gt 0 ]; do
+		t=$(screen | sed -n '1s/.* t \([0-9.]*\) s .*/\1/p')
+		[ -n "$t" ] && awk -v t="$t" -v w="$1" 'BEGIN { exit !(t >= w) }' && return 0
+		sleep 0.05
+		n=$((n - 1))
+	done
+	return 1
+}
+
+# cro FILE: the CRO's rows (its label and its trace) into FILE.
+cro() {
+	screen | awk '/ CRO[,:]/ { on = 1 } /^ speed / { on = 0 } on' >"$1"
+}
+
+bench --new forced
+check "the forced bench is on the screen" wait_for "[  OFF]rev/min"
+check "the CRO sits on its 5 mV range" wait_for "CRO, -0.005..+0.005 V"
+# the first sweep (1 s) is over by 2 s; three more have passed by 5 s
+check "two seconds of simulated time pass" sim_at 2
+cro "$T/cro1.txt"
+check "five seconds pass" sim_at 5
+cro "$T/cro2.txt"
+check "the CRO's rows are on the screen" test "$(wc -l <"$T/cro1.txt")" -ge 5
+check "and with the motor stopped they have not changed in three seconds" cmp -s "$T/cro1.txt" "$T/cro2.txt"
+
+tmx send-keys ':set gain 10; set speed 700; start' Enter
+check "started near resonance, the CRO rescales to the signal" wait_gone "CRO, -0.005..+0.005 V" 10
+tmx send-keys q
+finish
