@@ -59,6 +59,8 @@
 #define READ_STEP 0.004       /* a careful eye reads a fifth of a division (of 50) */
 #define STROBE_SD 1.0         /* deg */
 #define OIL_LEVEL 0.05        /* oil level: c_d within +-5 % */
+#define CRO_MIN_V 0.005       /* V: the CRO's most sensitive range, 1 mV a division */
+#define CRO_BAND 0.1          /* of the range: the trigger arms below -CRO_BAND of it */
 #define VISC_PER_DEG 0.045    /* viscosity falls exp(-0.045 dT) */
 
 static const double ranges[] = { 0.003, 0.01, 0.03, 0.1, 0.3, 1, 3, 10 };
@@ -95,11 +97,19 @@ struct lab_model {
 	double swing;
 	tick_rec ring[RING];
 	long nring;
+	/* The sums of the ring's xc and xs over every tick up to each of the
+	 * last RING + 1, by tick % (RING + 1): any window's sums in two
+	 * subtractions, so that the view's phase costs the same however much
+	 * history the window takes (forced_view; a reading adds its window up
+	 * afresh, see averages). */
+	double sum_xc[RING + 1], sum_xs[RING + 1];
 	/* CRO */
 	lab_scope cro;
 	long sweep_start;
-	double sweep_peak, cro_prev;
+	double sweep_peak;
+	int cro_armed;  /* the signal has been below the trigger's band */
 	int cro_shrink; /* sweeps in a row that wanted a smaller scale */
+	int cut_failed; /* the last cut diverged in itself: see cut() */
 };
 
 static const char *const state_names[] = { "theta_rad", "omega_rad/s", "disc_rad",
@@ -260,7 +270,10 @@ static void cro_clear(lab_model *m, double ymax)
 	s->head = 0;
 	m->sweep_start = m->tick;
 	m->sweep_peak = 0;
+	m->cro_armed = 0;
 }
+
+static void forced_destroy(lab_model *m);
 
 static lab_model *forced_create(const double *params, unsigned long seed)
 {
@@ -281,8 +294,11 @@ static lab_model *forced_create(const double *params, unsigned long seed)
 	set_scale(m);
 	m->sys = (eng_system){ 4, forced_rhs, forced_jac, NULL, NULL, m, m->scale, state_names };
 	m->ode = eng_ode_new(&m->sys, step_for(m), LAB_DT);
-	eng_ode_set(m->ode, 0, m->y);
-	cro_clear(m, 0.001);
+	if (!m->ode || eng_ode_set(m->ode, 0, m->y)) {
+		forced_destroy(m);
+		return NULL;
+	}
+	cro_clear(m, CRO_MIN_V);
 	return m;
 }
 
@@ -298,20 +314,32 @@ static void forced_destroy(lab_model *m)
 }
 
 /* Around a change: the exact state now (the last good one if the model had
- * diverged: a change may mend it), then the change, then on. */
-static void cut(lab_model *m)
+ * diverged before: a change may mend it), then the change, then on. -1 if
+ * the cut diverged in itself: that is news to the user, so the restart that
+ * follows is not made and advancing reports it (a change after that mends
+ * it). */
+static int cut(lab_model *m)
 {
-	eng_ode_cut(m->ode, m->y);
+	int before = eng_ode_failure(m->ode) != NULL;
+
+	m->cut_failed = eng_ode_cut(m->ode, m->y) != 0 && !before;
+	return m->cut_failed ? -1 : 0;
 }
 
-static void restart(lab_model *m)
+/* -1 if the driver cannot run from the state now, or the cut before it
+ * failed. */
+static int restart(lab_model *m)
 {
+	if (m->cut_failed) {
+		m->cut_failed = 0;
+		return -1;
+	}
 	/* With ideal 1 the motor is at its speed at once. */
 	if (m->ideal)
 		m->y[3] = disc_target(m);
 	set_scale(m);
 	eng_ode_set_step(m->ode, step_for(m));
-	eng_ode_set(m->ode, m->tick, m->y);
+	return eng_ode_set(m->ode, m->tick, m->y);
 }
 
 static int one_of(double v, const double *set, size_t n)
@@ -334,8 +362,9 @@ static int check_place(const double *p, size_t i, const char *what, char **cause
 
 static int forced_set(lab_model *m, size_t i, double v, char **cause)
 {
-	double p[FORCED_NPARAMS];
+	double p[FORCED_NPARAMS], old[FORCED_NPARAMS], y[4], oil_level;
 	static const double gains[] = { 1, 10, 100 };
+	int custom;
 
 	memcpy(p, m->p, sizeof p);
 	p[i] = v;
@@ -351,7 +380,15 @@ static int forced_set(lab_model *m, size_t i, double v, char **cause)
 				   "not %g", v);
 		return -1;
 	}
-	cut(m);
+	if (cut(m)) {
+		*cause = xstrdup(eng_ode_failure(m->ode));
+		m->cut_failed = 0;
+		return -1;
+	}
+	memcpy(old, m->p, sizeof old);
+	memcpy(y, m->y, sizeof y);
+	custom = m->custom;
+	oil_level = m->oil_level;
 	m->p[i] = v;
 	if (i == FORCED_C)
 		m->custom = 1;
@@ -361,9 +398,21 @@ static int forced_set(lab_model *m, size_t i, double v, char **cause)
 		m->oil_level = 1 + noise_uniform(m->rng_oil, OIL_LEVEL);
 	}
 	derive(m);
+	if (restart(m)) {
+		/* A value no range allows (the bench checks them), or a
+		 * diverged model that cannot run from its last good state
+		 * at the new value: refused, and the rig is as it was. */
+		*cause = xasprintf("the model cannot run so: %s", eng_ode_failure(m->ode));
+		memcpy(m->p, old, sizeof old);
+		memcpy(m->y, y, sizeof y);
+		m->custom = custom;
+		m->oil_level = oil_level;
+		derive(m);
+		restart(m);
+		return -1;
+	}
 	if (i == FORCED_TIMEBASE)
 		cro_clear(m, m->cro.ymax);
-	restart(m);
 	return 0;
 }
 
@@ -447,23 +496,36 @@ static int forced_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out
 	return -1;
 }
 
+/*
+ * The CRO. The trigger arms when the signal goes below -CRO_BAND of the
+ * range and fires as it rises back through zero, so a steady signal draws
+ * the same trace every sweep. A sweep over, the trace is held until the
+ * trigger fires, or for a signal that never does (too slow, or one-sided),
+ * until a sweep's time has passed (auto). A signal that stays within the
+ * band - a bench at rest, whose hum and noise the range's floor, the CRO's
+ * most sensitive setting, keeps to a fraction of a row - neither triggers
+ * nor starts an auto sweep: its trace is held, and the screen stays still.
+ * The auto-set follows a growing signal at once and a shrinking one only
+ * after three sweeps, so the scale does not hunt.
+ */
 static void cro_sample(lab_model *m, double v)
 {
 	lab_scope *s = &m->cro;
-	double t = (double)(m->tick - m->sweep_start) * LAB_DT;
+	double t = (double)(m->tick - m->sweep_start) * LAB_DT, band = CRO_BAND * s->ymax;
 
+	if (v < -band)
+		m->cro_armed = 1;
 	if (t >= s->xspan) {
-		/* The sweep is over: hold the trace until the signal rises
-		 * through zero (the trigger), or a sweep's time has passed
-		 * (auto), so a steady signal draws the same trace every time.
-		 * The auto-set follows a growing signal at once and a shrinking
-		 * one only after three sweeps, so the scale does not hunt. */
-		double want = step_125(1.2 * m->sweep_peak);
-		int rising = m->cro_prev < 0 && v >= 0;
+		double want;
 
-		m->cro_prev = v;
-		if (!rising && t < 2 * s->xspan)
-			return;
+		if (!(m->cro_armed && v >= 0)) {
+			/* held: what comes meanwhile still counts for the scale */
+			if (fabs(v) > m->sweep_peak)
+				m->sweep_peak = fabs(v);
+			if (t < 2 * s->xspan || m->sweep_peak <= band)
+				return;
+		}
+		want = step_125(fmax(1.2 * m->sweep_peak, CRO_MIN_V));
 		if (want > s->ymax)
 			m->cro_shrink = 0;
 		else if (want < s->ymax && ++m->cro_shrink < 3)
@@ -473,7 +535,6 @@ static void cro_sample(lab_model *m, double v)
 		cro_clear(m, want);
 		t = 0;
 	}
-	m->cro_prev = v;
 	if (fabs(v) > m->sweep_peak)
 		m->sweep_peak = fabs(v);
 	lab_scope_put(s, t, v);
@@ -531,6 +592,8 @@ static void forced_sample(void *ctx, long tick, const double *y)
 	r->needle = (float)pointer(m, m->needle);
 	r->xc = (float)(x * cos(y[2]));
 	r->xs = (float)(x * sin(y[2]));
+	m->sum_xc[tick % (RING + 1)] = m->sum_xc[(tick - 1) % (RING + 1)] + r->xc;
+	m->sum_xs[tick % (RING + 1)] = m->sum_xs[(tick - 1) % (RING + 1)] + r->xs;
 	m->nring++;
 	cro_sample(m, m->signal);
 }
@@ -574,6 +637,16 @@ static void averages(const lab_model *m, double *needle, double *phase)
 	/* x = A cos(phi - lag): its products with cos and sin of phi average to
 	 * A/2 cos(lag) and A/2 sin(lag). */
 	*phase = 180 / M_PI * atan2(ss, sc);
+}
+
+/* The phase over the reading window as the view shows it: averages()'s,
+ * from the running sums, equal to it to rounding. */
+static double phase_now(const lab_model *m)
+{
+	long n = window(m);
+	size_t now = (size_t)(m->tick % (RING + 1)), then = (size_t)((m->tick - n) % (RING + 1));
+
+	return 180 / M_PI * atan2(m->sum_xs[now] - m->sum_xs[then], m->sum_xc[now] - m->sum_xc[then]);
 }
 
 /* What the reading stands for at the pickup, as the student works it out. */
@@ -671,9 +744,8 @@ static int forced_record(lab_model *m, lab_reading *r, strbuf *out, char **cause
 
 static void forced_view(const lab_model *m, lab_view *v)
 {
-	double needle_v, phase;
+	double phase = phase_now(m);
 
-	averages(m, &needle_v, &phase);
 	v->readouts[FORCED_RO_SPEED] = shown_speed(m);
 	v->readouts[FORCED_RO_METER] = m->damaged ? NAN : pointer(m, m->needle * (1 + m->jitter));
 	v->readouts[FORCED_RO_RANGE] = m->p[FORCED_RANGE];

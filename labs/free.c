@@ -36,7 +36,6 @@
 #define DRUM_STEADY 0.005    /* within this of its speed the drum is up to it */
 #define PEN_HALF_WIDTH 0.15  /* mm: half the 0.3 mm burnt line */
 #define PEN_STEP 0.025       /* mm of paper at least between kept trace points */
-#define TRACE_RES 8192.0     /* kept trace points per mm, both ways: 2^13 */
 #define GAP_PER_MM (1.0 / 150.0)
 #define AIR_QUADRATIC 0.01   /* N m s^2/rad^2 */
 #define RELEASE_JITTER 0.05  /* of the peak velocity */
@@ -70,8 +69,13 @@ struct lab_model {
 				   * tick (it only ever closes on it, so once
 				   * there it stays until a set) */
 	long release_tick;
+	int cut_failed; /* the last cut diverged in itself: see cut() */
 	double last_kept, gap_left, gap_next;
-	lab_trace *trace;
+	/* the trace being written: x and y of each kept point in whole
+	 * steps of the grid, at most one per PEN_STEP of the paper; a
+	 * reading packs it (lab_trace) */
+	long long *pts;
+	size_t npts, pts_cap;
 	lab_scope scope;
 	/* spring test */
 	double load, ext;
@@ -109,11 +113,11 @@ static double spring_torque(const lab_model *m, double th)
 }
 
 /* Stylus height L sin th, by the same series. */
-static double tip_mm(const lab_model *m, double th)
+static inline double tip_mm(const lab_model *m, double th, const int ideal)
 {
 	double t2 = th * th;
 
-	if (m->ideal)
+	if (ideal)
 		return 1000 * m->p[FREE_L] * th;
 	return 1000 * m->p[FREE_L] * th * (1 - t2 * (1.0 / 6 - t2 * (1.0 / 120)));
 }
@@ -256,6 +260,8 @@ static void scope_clear(lab_scope *s, double ymax)
 	s->head = s->nbins;
 }
 
+static void free_destroy(lab_model *m);
+
 static lab_model *free_create(const double *params, unsigned long seed)
 {
 	lab_model *m = xcalloc(1, sizeof *m);
@@ -274,7 +280,10 @@ static lab_model *free_create(const double *params, unsigned long seed)
 	set_scale(m);
 	m->sys = (eng_system){ 2, free_rhs, free_jac, free_guard, free_event, m, m->scale, state_names };
 	m->ode = eng_ode_new(&m->sys, step_for(m), LAB_DT);
-	eng_ode_set(m->ode, 0, y);
+	if (!m->ode || eng_ode_set(m->ode, 0, y)) {
+		free_destroy(m);
+		return NULL;
+	}
 	m->drum_v = m->p[FREE_DRUM];
 	m->ripple = 1;
 	scope_clear(&m->scope, 10);
@@ -289,27 +298,39 @@ static void free_destroy(lab_model *m)
 	noise_free(m->rng_release);
 	noise_free(m->rng_pen);
 	noise_free(m->rng_scale);
-	trace_free(m->trace);
+	free(m->pts);
 	free(m);
 }
 
 /* Makes the current tick a grid point and hands back the state there (the
- * last good one if the model had diverged: a change may mend it). */
-static void cut(lab_model *m, double *y)
+ * last good one if the model had diverged before: a change may mend it).
+ * -1 if the cut diverged in itself: that is news to the user, so the
+ * restart that follows is not made and advancing reports it (a change
+ * after that mends it). */
+static int cut(lab_model *m, double *y)
 {
-	eng_ode_cut(m->ode, y);
+	int before = eng_ode_failure(m->ode) != NULL;
+
+	m->cut_failed = eng_ode_cut(m->ode, y) != 0 && !before;
+	return m->cut_failed ? -1 : 0;
 }
 
-static void restart(lab_model *m, const double *y)
+/* -1 if the driver cannot run from y, or the cut before it failed. */
+static int restart(lab_model *m, const double *y)
 {
+	if (m->cut_failed) {
+		m->cut_failed = 0;
+		return -1;
+	}
 	set_scale(m);
 	eng_ode_set_step(m->ode, step_for(m));
-	eng_ode_set(m->ode, m->tick, y);
+	return eng_ode_set(m->ode, m->tick, y);
 }
 
 static int free_set(lab_model *m, size_t i, double v, char **cause)
 {
-	double p[FREE_NPARAMS], y[2];
+	double p[FREE_NPARAMS], old[FREE_NPARAMS], y[2];
+	int mode, settling;
 
 	memcpy(p, m->p, sizeof p);
 	p[i] = v;
@@ -323,14 +344,32 @@ static int free_set(lab_model *m, size_t i, double v, char **cause)
 				   p[FREE_B], p[FREE_L]);
 		return -1;
 	}
-	cut(m, y);
+	if (cut(m, y)) {
+		*cause = xstrdup(eng_ode_failure(m->ode));
+		m->cut_failed = 0;
+		return -1;
+	}
+	memcpy(old, m->p, sizeof old);
+	mode = m->mode;
+	settling = m->settling;
 	memcpy(m->p, p, sizeof p);
 	derive(m);
 	m->settling = 1; /* a new drum speed, or a rig that takes it otherwise */
 	/* New stiffness or friction may free a bar that friction was holding. */
 	if (m->mode == 0)
 		settle_mode(m, y[0]);
-	restart(m, y);
+	if (restart(m, y)) {
+		/* A value no range allows (the bench checks them), or a
+		 * diverged model that cannot run from its last good state
+		 * at the new value: refused, and the rig is as it was. */
+		*cause = xasprintf("the model cannot run so: %s", eng_ode_failure(m->ode));
+		memcpy(m->p, old, sizeof old);
+		m->mode = mode;
+		m->settling = settling;
+		derive(m);
+		restart(m, y);
+		return -1;
+	}
 	if (i == FREE_K)
 		m->ext = scale_reading(m);
 	return 0;
@@ -366,8 +405,7 @@ static int act_release(lab_model *m, double mm, strbuf *out, char **cause)
 	m->w = y[1];
 	restart(m, y);
 
-	trace_free(m->trace);
-	m->trace = trace_new("paper", 2, (const char *const[]){ "x_mm", "y_mm" });
+	m->npts = 0;
 	m->released = m->burning = 1;
 	m->release_mm = mm;
 	m->release_tick = m->tick;
@@ -426,22 +464,22 @@ static int free_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, 
 	return -1;
 }
 
-/* x to the nearest multiple of 1/TRACE_RES, in two additions: adding 1.5
- * 2^52 leaves no bits below the units, so the sum is rounded to a whole
- * number, and taking it off again is exact. A libm call or a division here
- * costs a tenth of the bench's speed (make bench). Traces stay far under
- * 2^51. */
-static double on_grid(double x)
+/* x to the nearest multiple of 1/TRACE_GRID mm (engine/reading.h), as
+ * the whole number of them, in two additions: adding 1.5 2^52 leaves no bits below the units, so the
+ * sum is rounded to a whole number, and taking it off again is exact. A
+ * libm call or a division here costs a tenth of the bench's speed (make
+ * bench). Traces stay far under 2^51. */
+static long long grid_steps(double x)
 {
 	const double big = 6755399441055744.0; /* 1.5 * 2^52 */
 
-	return ((x * TRACE_RES + big) - big) * (1 / TRACE_RES);
+	return (long long)((x * TRACE_GRID + big) - big);
 }
 
 /* The stylus burns: keep the point, bin it for the screen. */
-static void pen(lab_model *m, double y_mm, double dx)
+static inline void pen(lab_model *m, double y_mm, double dx, const int noise)
 {
-	if (m->noise) {
+	if (noise) {
 		if (m->gap_left > 0) {
 			m->gap_left -= dx;
 			return;
@@ -460,39 +498,49 @@ static void pen(lab_model *m, double y_mm, double dx)
 	if (m->last_kept < 0 || m->paper - m->last_kept >= PEN_STEP - 1e-9) {
 		/* kept to 2^-13 mm (0.12 um, a 2500th of the line's width):
 		 * the session file then writes each point as an exact
-		 * decimal without a printf conversion */
-		double row[2] = { on_grid(m->paper), on_grid(y_mm) };
-
-		trace_push(m->trace, row);
+		 * decimal without a printf conversion, and a reading keeps
+		 * it in a couple of bytes (lab_trace). Two stores a tick
+		 * here; the packing is done once, by record. */
+		if (m->npts == m->pts_cap) {
+			m->pts_cap = m->pts_cap ? 2 * m->pts_cap : 4096;
+			m->pts = xrealloc(m->pts, m->pts_cap * 2 * sizeof *m->pts);
+		}
+		m->pts[2 * m->npts] = grid_steps(m->paper);
+		m->pts[2 * m->npts + 1] = grid_steps(y_mm);
+		m->npts++;
 		m->last_kept = m->paper;
 	}
 	lab_scope_put(&m->scope, m->paper, y_mm);
 }
 
-static void free_sample(void *ctx, long tick, const double *y)
+/* What the instruments make of the state at a tick. The bench's hottest
+ * code, so compiled three times, for ideal 1, for noise 0 and for the full
+ * rig, so that no tick asks which it is (free_advance chooses). */
+static inline __attribute__((always_inline)) void sample_as(lab_model *m, long tick,
+							    const double *y, const int ideal,
+							    const int noise)
 {
-	lab_model *m = ctx;
 	double target = m->p[FREE_DRUM], dx;
 
 	m->tick = tick;
 	m->th = y[0];
 	m->w = y[1];
-	m->tip = tip_mm(m, y[0]);
+	m->tip = tip_mm(m, y[0], ideal);
 	m->swing *= 1 - LAB_DT / SWING_TAU;
 	if (fabs(m->tip) > m->swing)
 		m->swing = fabs(m->tip);
 
-	if (m->ideal) {
+	if (ideal) {
 		m->drum_v = target;
 	} else {
 		m->drum_v += (target - m->drum_v) * (LAB_DT / DRUM_TAU);
 	}
 	/* The ripple turns once a revolution: 16 ms between updates is
 	 * smooth enough and keeps sin() out of the per-tick path. */
-	if (!m->ideal && (tick & 15) == 0)
+	if (!ideal && (tick & 15) == 0)
 		m->ripple = 1 + DRUM_RIPPLE * sin(2 * M_PI * m->drum_pos / FREE_PAPER_MM +
 						  m->drum_phase);
-	dx = m->drum_v * LAB_DT * (m->ideal ? 1 : m->ripple);
+	dx = m->drum_v * LAB_DT * (ideal ? 1 : m->ripple);
 	m->drum_pos += dx;
 	if (m->drum_pos >= FREE_PAPER_MM)
 		m->drum_pos -= FREE_PAPER_MM;
@@ -507,7 +555,7 @@ static void free_sample(void *ctx, long tick, const double *y)
 			m->settling = 0;
 		}
 	}
-	pen(m, m->tip, dx);
+	pen(m, m->tip, dx, noise);
 	m->paper += dx;
 	if (m->paper >= FREE_PAPER_MM) {
 		/* One revolution written: the stylus lifts rather than burn
@@ -517,9 +565,26 @@ static void free_sample(void *ctx, long tick, const double *y)
 	}
 }
 
+static void sample_ideal(void *ctx, long tick, const double *y)
+{
+	sample_as(ctx, tick, y, 1, 0);
+}
+
+static void sample_quiet(void *ctx, long tick, const double *y)
+{
+	sample_as(ctx, tick, y, 0, 0);
+}
+
+static void sample_real(void *ctx, long tick, const double *y)
+{
+	sample_as(ctx, tick, y, 0, 1);
+}
+
 static int free_advance(lab_model *m, long ticks, char **cause)
 {
-	return eng_ode_advance(m->ode, ticks, free_sample, m, cause);
+	eng_sample_fn *sample = m->ideal ? sample_ideal : m->noise ? sample_real : sample_quiet;
+
+	return eng_ode_advance(m->ode, ticks, sample, m, cause);
 }
 
 static int free_record(lab_model *m, lab_reading *r, strbuf *out, char **cause)
@@ -535,7 +600,11 @@ static int free_record(lab_model *m, lab_reading *r, strbuf *out, char **cause)
 		reading_num(r, "load_kg", m->load);
 		reading_num(r, "ext_mm", m->ext);
 	}
-	if (m->released && m->trace && m->trace->nrows > 1) {
+	if (m->released && m->npts > 1) {
+		lab_trace *t = trace_new("paper", 2, (const char *const[]){ "x_mm", "y_mm" });
+
+		for (size_t k = 0; k < m->npts; k++)
+			trace_push_grid(t, m->pts + 2 * k);
 		reading_num(r, "release_mm", m->release_mm);
 		reading_num(r, "release_t", (double)m->release_tick / LAB_TICKS_PER_S);
 		reading_num(r, "paper_mm", m->paper);
@@ -543,12 +612,12 @@ static int free_record(lab_model *m, lab_reading *r, strbuf *out, char **cause)
 		 * getting up to speed: its x is not proportional to time. */
 		if (m->steady_mm != 0)
 			reading_num(r, "drum_steady_mm", m->steady_mm < 0 ? m->paper : m->steady_mm);
-		reading_add_trace(r, trace_copy(m->trace));
+		reading_add_trace(r, t);
 	}
 	if (!*r->label) {
 		char buf[48];
 
-		if (m->released && m->trace)
+		if (m->released)
 			snprintf(buf, sizeof buf, "M=%g kg", m->p[FREE_M]);
 		else if (m->load > 0)
 			snprintf(buf, sizeof buf, "hang %g kg", m->load);
