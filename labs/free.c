@@ -465,10 +465,10 @@ static int free_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, 
 }
 
 /* x to the nearest multiple of 1/TRACE_GRID mm (engine/reading.h), as
- * the whole number of them, in two additions: adding 1.5 2^52 leaves no bits below the units, so the
- * sum is rounded to a whole number, and taking it off again is exact. A
- * libm call or a division here costs a tenth of the bench's speed (make
- * bench). Traces stay far under 2^51. */
+ * the whole number of them, in two additions: adding 1.5 2^52 leaves no
+ * bits below the units, so the sum is rounded to a whole number, and
+ * taking it off again is exact. A libm call or a division here costs a
+ * tenth of the bench's speed (make bench). Traces stay far under 2^51. */
 static long long grid_steps(double x)
 {
 	const double big = 6755399441055744.0; /* 1.5 * 2^52 */
