@@ -171,10 +171,36 @@ static void format_reading(const lab_reading *r, size_t n, strbuf *out)
 	sb_add(out, "end\n");
 }
 
-void session_format(const eng_session *s, strbuf *out)
+/* Where a session's text goes: all into a buffer (fd < 0), or to fd in
+ * pieces of about SINK_CHUNK, so that saving a lab of a hundred traces
+ * never holds its whole text (several times the lab's size in memory, with
+ * the buffer's doublings) at once. The CRC runs over what passes. */
+#define SINK_CHUNK (1 << 16)
+typedef struct sink {
+	strbuf *out;
+	int fd;
+	size_t start; /* where this session's text begins in out */
+	uint32_t crc; /* of the text already written to fd */
+	int failed;   /* a write to fd failed: errno says why */
+} sink;
+
+static int write_all(int fd, const char *data, size_t len);
+
+static void sink_flush(sink *k, int always)
+{
+	if (k->fd < 0 || k->failed || (!always && k->out->len < SINK_CHUNK))
+		return;
+	k->crc = (uint32_t)crc32_z(k->crc, (const Bytef *)k->out->s, k->out->len);
+	if (write_all(k->fd, k->out->s, k->out->len))
+		k->failed = 1;
+	sb_clear(k->out);
+}
+
+static void emit_session(const eng_session *s, sink *k)
 {
 	const lab_ops *lab = s->lab;
-	size_t start = out->len;
+	strbuf *out = k->out;
+	uint32_t crc;
 
 	sb_printf(out, "# benchtop session: %s, %s\n", lab->id, lab->title);
 	sb_add(out, "# the format is described in benchtop-session(5)\n");
@@ -200,12 +226,23 @@ void session_format(const eng_session *s, strbuf *out)
 		sb_addc(out, ' ');
 		add_command(out, s->log[i].cmd);
 		sb_addc(out, '\n');
+		sink_flush(k, 0);
 	}
-	for (size_t i = 0; i < s->nreadings; i++)
+	for (size_t i = 0; i < s->nreadings; i++) {
 		format_reading(s->readings[i], i + 1, out);
+		sink_flush(k, 0);
+	}
 	/* Last, so that a file cut anywhere lacks it. */
-	sb_printf(out, END_KEY " crc32 %08" PRIx32 "\n",
-		  (uint32_t)crc32_z(0, (const Bytef *)out->s + start, out->len - start));
+	crc = (uint32_t)crc32_z(k->crc, (const Bytef *)out->s + k->start, out->len - k->start);
+	sb_printf(out, END_KEY " crc32 %08" PRIx32 "\n", crc);
+	sink_flush(k, 1);
+}
+
+void session_format(const eng_session *s, strbuf *out)
+{
+	sink k = { .out = out, .fd = -1, .start = out->len, .crc = 0, .failed = 0 };
+
+	emit_session(s, &k);
 }
 
 /* ---------------------------------------------------------------- reader */
@@ -1023,7 +1060,12 @@ static void drop_signal(int sig)
 		;
 }
 
-int save_atomic(const char *path, const char *data, size_t len, char **cause)
+/* Writes the file's content to fd: 0, or -1 with errno set. */
+typedef int save_fn(int fd, const void *ctx);
+
+/* The temporary file beside path, filled by fill, synced and renamed over
+ * path: a reader sees the old file or the new one, never part of either. */
+static int save_with(const char *path, save_fn *fill, const void *ctx, char **cause)
 {
 	struct stat st;
 	sigset_t old;
@@ -1044,7 +1086,7 @@ int save_atomic(const char *path, const char *data, size_t len, char **cause)
 		fail_errno(cause, "cannot save", path);
 		goto out;
 	}
-	if (write_all(fd, data, len) || fsync(fd)) {
+	if (fill(fd, ctx) || fsync(fd)) {
 		int err = errno;
 
 		fail_errno(cause, "cannot save", path);
@@ -1072,16 +1114,43 @@ out:
 	return rc ? rc : sync_dir(path, cause);
 }
 
+typedef struct bytes {
+	const char *data;
+	size_t len;
+} bytes;
+
+static int fill_bytes(int fd, const void *ctx)
+{
+	const bytes *b = ctx;
+
+	return write_all(fd, b->data, b->len);
+}
+
+int save_atomic(const char *path, const char *data, size_t len, char **cause)
+{
+	bytes b = { data, len };
+
+	return save_with(path, fill_bytes, &b, cause);
+}
+
+static int fill_session(int fd, const void *ctx)
+{
+	strbuf chunk;
+	sink k = { .out = &chunk, .fd = fd, .start = 0, .crc = 0, .failed = 0 };
+	int err;
+
+	sb_init(&chunk);
+	emit_session(ctx, &k);
+	err = errno;
+	sb_free(&chunk);
+	errno = err;
+	return k.failed ? -1 : 0;
+}
+
+/* Streams the text to the file rather than formatting it whole first. */
 int session_save(const eng_session *s, const char *path, char **cause)
 {
-	strbuf text;
-	int rc;
-
-	sb_init(&text);
-	session_format(s, &text);
-	rc = save_atomic(path, text.s, text.len, cause);
-	sb_free(&text);
-	return rc;
+	return save_with(path, fill_session, s, cause);
 }
 
 /* Opens path for reading only when it is a regular file (session_file.h). A FIFO would

@@ -5,12 +5,15 @@
  * private, replaces a file whole (a new file renamed over the old one, so a
  * reader that has the old one open keeps it, and a save that fails half-way
  * leaves it as it was), and leaves no temporary file when a signal comes in
- * the middle of a save; session_load refuses a FIFO or a device at once
- * instead of blocking on it or reading it without end.
+ * the middle of a save; session_save streams a session to its file
+ * byte for byte as session_format spells it, without holding the whole
+ * text; session_load refuses a FIFO or a device at once instead of
+ * blocking on it or reading it without end.
  */
 #include <dirent.h>
 #include <errno.h>
 #include <fcntl.h>
+#include <malloc.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,6 +27,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "../labs/lab.h"
 #include "../saves/session_file.h"
 #include "check.h"
 
@@ -394,6 +398,96 @@ static void test_load(void)
 	free(fifo);
 }
 
+/* Resident memory now and its peak since the last reset, kB. */
+static long status_kb(const char *key)
+{
+	FILE *f = fopen("/proc/self/status", "r");
+	char line[256];
+	long v = -1;
+
+	while (f && fgets(line, sizeof line, f))
+		if (strncmp(line, key, strlen(key)) == 0)
+			v = atol(line + strlen(key));
+	if (f)
+		fclose(f);
+	return v;
+}
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define SANITIZED 1 /* their allocators keep what is freed: no peak to read */
+#else
+#define SANITIZED 0
+#endif
+
+static void test_streamed(void)
+{
+	eng_bench *b = bench_new(lab_find("free"), 5, NULL);
+	char *path = in_dir("lab.bts"), *cause = NULL, *back;
+	strbuf text, out;
+	int rc = 0, pipefd[2];
+	pid_t pid = -1;
+
+	sb_init(&out);
+	for (int i = 0; i < 20 && rc == 0; i++) {
+		const char *cmd = "release 15; wait 6.5; record";
+
+		rc = bench_run_text(b, "test", cmd, strlen(cmd), 1, &out, &cause);
+	}
+	check(rc == 0 && b->sess->nreadings == 20, "20 drum traces taken (%s)",
+	      cause ? cause : "ok");
+	sb_init(&text);
+	session_format(b->sess, &text);
+	check(session_save(b->sess, path, &cause) == 0, "the lab saves (%s)", cause ? cause : "ok");
+	back = slurp(path);
+	check(back && strlen(back) == text.len && memcmp(back, text.s, text.len) == 0,
+	      "the file holds, byte for byte, the %zu bytes session_format spells", text.len);
+	free(back);
+
+	/* The save's own peak, in a child whose peak is reset first (Linux's
+	 * clear_refs 5): formatting the text whole would add at least its
+	 * size, and with the buffer's doublings up to twice that. */
+	if (SANITIZED) {
+		printf("# the peak of a save is not measured under a sanitizer\n");
+	} else if (pipe(pipefd) == 0 && (pid = fork()) == 0) {
+		FILE *f;
+		long before, peak, add = -1;
+
+		/* Freed memory the heap kept resident would be reused unseen.
+		 * Streamed, the save holds a reading's text and trace at a time
+		 * (under 1 MB here); whole, it held all 3.8 MB and more. */
+		malloc_trim(0);
+		f = fopen("/proc/self/clear_refs", "w");
+
+		if (f && fputs("5", f) >= 0 && fclose(f) == 0) {
+			before = status_kb("VmRSS:");
+			f = NULL;
+			if (session_save(b->sess, path, &cause) == 0 &&
+			    (peak = status_kb("VmHWM:")) >= 0 && before >= 0)
+				add = peak - before;
+		}
+		if (write(pipefd[1], &add, sizeof add) != sizeof add)
+			_exit(1);
+		_exit(0);
+	} else if (pid > 0) {
+		long add = -1;
+		int st;
+
+		close(pipefd[1]);
+		if (read(pipefd[0], &add, sizeof add) != sizeof add)
+			add = -1;
+		close(pipefd[0]);
+		waitpid(pid, &st, 0);
+		check(add >= 0 && add * 1024 < (long)text.len / 2,
+		      "saving %zu kB of session text adds %ld kB to the peak, under half of it",
+		      text.len / 1024, add);
+	}
+	sb_free(&text);
+	sb_free(&out);
+	free(cause);
+	free(path);
+	bench_free(b);
+}
+
 int main(void)
 {
 	char *cmd;
@@ -409,6 +503,7 @@ int main(void)
 	test_sigxfsz();
 	test_signal_mid_save();
 	test_load();
+	test_streamed();
 	cmd = xasprintf("chmod -R u+w '%s'; rm -rf '%s'", dir, dir);
 	if (system(cmd) != 0)
 		fprintf(stderr, "could not remove %s\n", dir);
