@@ -249,7 +249,11 @@ void session_format(const eng_session *s, strbuf *out)
 
 typedef struct parser {
 	const char *source;
-	const char *p, *end; /* the text not read yet */
+	const char *p, *end; /* the text not read yet (of in, when read from fd) */
+	int fd;              /* -1: all the text is in [p, end) already */
+	int eof;             /* fd has nothing more */
+	strbuf in;           /* what has been read of fd and not yet parsed */
+	size_t total;        /* bytes read of fd */
 	long line;           /* number of the line in buf */
 	strbuf buf;          /* the current line, split in place */
 	char *cur;           /* the next word of buf */
@@ -267,6 +271,7 @@ typedef struct parser {
 } parser;
 
 static int fail(parser *ps, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static int fail_errno(char **cause, const char *what, const char *path);
 
 /* Records the first error as SOURCE:LINE: reason; returns -1 to pass up. */
 static int fail(parser *ps, const char *fmt, ...)
@@ -287,11 +292,49 @@ static int fail(parser *ps, const char *fmt, ...)
 
 /* Takes the next line into buf. 1: a line, 0: end of text, -1: error.
  * Every check on raw bytes happens here, so the rest sees only text. */
+/* Reads more of the file behind what is still unparsed. A file is read a
+ * piece at a time rather than whole, so opening a lab of a hundred traces
+ * never holds its whole text. The size is checked as it is read, not only
+ * from stat, so a file still growing cannot get past MAX_FILE. */
+static int refill(parser *ps)
+{
+	size_t keep = (size_t)(ps->end - ps->p);
+	char chunk[65536];
+	ssize_t n;
+
+	memmove(ps->in.s, ps->p, keep);
+	ps->in.len = keep;
+	ps->in.s[keep] = '\0';
+	do
+		n = read(ps->fd, chunk, sizeof chunk);
+	while (n < 0 && errno == EINTR);
+	if (n < 0) {
+		fail_errno(&ps->cause, "cannot read", ps->source);
+		return -1;
+	}
+	ps->total += (size_t)n;
+	if (ps->total > (size_t)MAX_FILE) {
+		ps->cause = xasprintf("%s is over %ld MiB: too big for a session file", ps->source,
+				      MAX_FILE >> 20);
+		return -1;
+	}
+	ps->eof = n == 0;
+	sb_addn(&ps->in, chunk, (size_t)n);
+	ps->p = ps->in.s;
+	ps->end = ps->in.s + ps->in.len;
+	return 0;
+}
+
 static int next_line(parser *ps)
 {
 	const char *nl;
 	size_t n;
 
+	/* Enough of the file for a whole line, or for knowing it is too long. */
+	while (ps->fd >= 0 && !ps->eof && !memchr(ps->p, '\n', (size_t)(ps->end - ps->p)) &&
+	       ps->end - ps->p <= MAX_LINE)
+		if (refill(ps))
+			return -1;
 	if (ps->p >= ps->end)
 		return 0;
 	ps->line++;
@@ -886,27 +929,35 @@ static int read_finish(parser *ps)
 	return 0;
 }
 
-eng_session *session_parse(const char *text, size_t len, const char *source, char **cause)
+static eng_session *parse(parser *ps, char **cause)
 {
-	parser ps = { .source = source, .p = text, .end = text + len };
 	int rc;
 
-	sb_init(&ps.buf);
-	if (read_magic(&ps) == 0) {
-		while ((rc = next_line(&ps)) == 1 && read_line(&ps) == 0)
+	if (read_magic(ps) == 0) {
+		while ((rc = next_line(ps)) == 1 && read_line(ps) == 0)
 			;
 		if (rc == 0)
-			read_finish(&ps);
+			read_finish(ps);
 	}
-	sb_free(&ps.buf);
-	trace_free(ps.t);
-	reading_free(ps.r);
-	if (ps.cause) {
-		session_free(ps.s);
-		*cause = ps.cause;
+	sb_free(&ps->buf);
+	sb_free(&ps->in);
+	trace_free(ps->t);
+	reading_free(ps->r);
+	if (ps->cause) {
+		session_free(ps->s);
+		*cause = ps->cause;
 		return NULL;
 	}
-	return ps.s;
+	return ps->s;
+}
+
+eng_session *session_parse(const char *text, size_t len, const char *source, char **cause)
+{
+	parser ps = { .source = source, .p = text, .end = text + len, .fd = -1 };
+
+	sb_init(&ps.buf);
+	sb_init(&ps.in);
+	return parse(&ps, cause);
 }
 
 /* ---------------------------------------------------------------- files */
@@ -1186,48 +1237,25 @@ int open_regular_file(const char *path, char **cause)
 	return fd;
 }
 
-/* Reads the whole of path into b, refusing more than MAX_FILE bytes. The
- * size is checked as it is read, not only from stat, so a file still
- * growing cannot get past it. */
-static int read_file(const char *path, strbuf *b, char **cause)
+eng_session *session_load(const char *path, char **cause)
 {
 	int fd = open_regular_file(path, cause);
 	struct stat st;
-	char chunk[65536];
-	ssize_t n;
+	parser ps = { .source = path, .fd = fd };
+	eng_session *s;
 
 	if (fd < 0)
-		return -1;
-	if (fstat(fd, &st) == 0 && st.st_size > MAX_FILE)
-		goto too_big;
-	while ((n = read(fd, chunk, sizeof chunk)) != 0) {
-		if (n < 0 && errno == EINTR)
-			continue;
-		if (n < 0) {
-			fail_errno(cause, "cannot read", path);
-			close(fd);
-			return -1;
-		}
-		if (b->len + (size_t)n > (size_t)MAX_FILE)
-			goto too_big;
-		sb_addn(b, chunk, (size_t)n);
+		return NULL;
+	if (fstat(fd, &st) == 0 && st.st_size > MAX_FILE) {
+		close(fd);
+		*cause = xasprintf("%s is over %ld MiB: too big for a session file", path,
+				   MAX_FILE >> 20);
+		return NULL;
 	}
+	sb_init(&ps.buf);
+	sb_init(&ps.in);
+	ps.p = ps.end = ps.in.s;
+	s = parse(&ps, cause);
 	close(fd);
-	return 0;
-too_big:
-	close(fd);
-	*cause = xasprintf("%s is over %ld MiB: too big for a session file", path, MAX_FILE >> 20);
-	return -1;
-}
-
-eng_session *session_load(const char *path, char **cause)
-{
-	strbuf text;
-	eng_session *s = NULL;
-
-	sb_init(&text);
-	if (read_file(path, &text, cause) == 0)
-		s = session_parse(text.s, text.len, path, cause);
-	sb_free(&text);
 	return s;
 }

@@ -419,13 +419,54 @@ static long status_kb(const char *key)
 #define SANITIZED 0
 #endif
 
+/* What saving s to path (load 0) or loading path (load 1) adds to the
+ * peak of resident memory, kB, measured in a child whose peak is reset
+ * first (Linux's clear_refs 5); -1 if it cannot be read. */
+static long peak_of(const eng_session *s, const char *path, int load)
+{
+	int pipefd[2], st;
+	long add = -1;
+	pid_t pid;
+
+	if (pipe(pipefd))
+		return -1;
+	pid = fork();
+	if (pid == 0) {
+		FILE *f;
+		long before;
+		char *cause = NULL;
+
+		/* Freed memory the heap kept resident would be reused unseen. */
+		malloc_trim(0);
+		f = fopen("/proc/self/clear_refs", "w");
+		if (f && fputs("5", f) >= 0 && fclose(f) == 0 &&
+		    (before = status_kb("VmRSS:")) >= 0) {
+			int ok = load ? session_load(path, &cause) != NULL
+				      : session_save(s, path, &cause) == 0;
+			long peak = status_kb("VmHWM:");
+
+			if (ok && peak >= 0)
+				add = peak - before;
+		}
+		if (write(pipefd[1], &add, sizeof add) != sizeof add)
+			_exit(1);
+		_exit(0);
+	}
+	close(pipefd[1]);
+	if (pid < 0 || read(pipefd[0], &add, sizeof add) != sizeof add)
+		add = -1;
+	close(pipefd[0]);
+	if (pid > 0)
+		waitpid(pid, &st, 0);
+	return add;
+}
+
 static void test_streamed(void)
 {
 	eng_bench *b = bench_new(lab_find("free"), 5, NULL);
 	char *path = in_dir("lab.bts"), *cause = NULL, *back;
 	strbuf text, out;
-	int rc = 0, pipefd[2];
-	pid_t pid = -1;
+	int rc = 0;
 
 	sb_init(&out);
 	for (int i = 0; i < 20 && rc == 0; i++) {
@@ -443,43 +484,21 @@ static void test_streamed(void)
 	      "the file holds, byte for byte, the %zu bytes session_format spells", text.len);
 	free(back);
 
-	/* The save's own peak, in a child whose peak is reset first (Linux's
-	 * clear_refs 5): formatting the text whole would add at least its
-	 * size, and with the buffer's doublings up to twice that. */
+	/* Formatting or reading the text whole would add at least its size
+	 * to the peak, and with the buffer's doublings up to twice that;
+	 * streamed, a save or a load holds a reading's text and trace at a
+	 * time, and a load the readings it made (under 1 MB here). */
 	if (SANITIZED) {
-		printf("# the peak of a save is not measured under a sanitizer\n");
-	} else if (pipe(pipefd) == 0 && (pid = fork()) == 0) {
-		FILE *f;
-		long before, peak, add = -1;
+		printf("# the peak of a save or a load is not measured under a sanitizer\n");
+	} else {
+		long add = peak_of(b->sess, path, 0);
 
-		/* Freed memory the heap kept resident would be reused unseen.
-		 * Streamed, the save holds a reading's text and trace at a time
-		 * (under 1 MB here); whole, it held all 3.8 MB and more. */
-		malloc_trim(0);
-		f = fopen("/proc/self/clear_refs", "w");
-
-		if (f && fputs("5", f) >= 0 && fclose(f) == 0) {
-			before = status_kb("VmRSS:");
-			f = NULL;
-			if (session_save(b->sess, path, &cause) == 0 &&
-			    (peak = status_kb("VmHWM:")) >= 0 && before >= 0)
-				add = peak - before;
-		}
-		if (write(pipefd[1], &add, sizeof add) != sizeof add)
-			_exit(1);
-		_exit(0);
-	} else if (pid > 0) {
-		long add = -1;
-		int st;
-
-		close(pipefd[1]);
-		if (read(pipefd[0], &add, sizeof add) != sizeof add)
-			add = -1;
-		close(pipefd[0]);
-		waitpid(pid, &st, 0);
 		check(add >= 0 && add * 1024 < (long)text.len / 2,
 		      "saving %zu kB of session text adds %ld kB to the peak, under half of it",
 		      text.len / 1024, add);
+		add = peak_of(b->sess, path, 1);
+		check(add >= 0 && add * 1024 < (long)text.len / 2,
+		      "loading it adds %ld kB to the peak, under half of it", add);
 	}
 	sb_free(&text);
 	sb_free(&out);
