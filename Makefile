@@ -50,6 +50,12 @@ PROG    := benchtop
 ifneq ($(BUILD),build)
   PROG  := $(BUILD)/benchtop
 endif
+# The test build: benchtop with the hooks the screen tests drive (a fault
+# in the engine thread), compiled in here only, so that the benchtop that
+# is run or installed has none of them.
+HOOKED    := engine/thread.c
+HOOKED_O  := $(HOOKED:%.c=$(BUILD)/hooks/%.o)
+TEST_PROG := $(BUILD)/benchtop-test
 
 .PHONY: all deps run test bench install uninstall clean lint format units
 
@@ -72,6 +78,15 @@ $(PROG): $(APP_O)
 	@echo "  LD      $@"
 	$(Q)$(CC) $(ALL_CFLAGS) -o $@ $(APP_O) $(LIBS)
 
+$(TEST_PROG): $(filter-out $(HOOKED:%.c=$(BUILD)/%.o),$(APP_O)) $(HOOKED_O)
+	@echo "  LD      $@"
+	$(Q)$(CC) $(ALL_CFLAGS) -o $@ $^ $(LIBS)
+
+$(BUILD)/hooks/%.o: %.c $(BUILD)/.deps-ok
+	@mkdir -p $(dir $@)
+	@echo "  CC      $< (test hooks)"
+	$(Q)$(CC) $(ALL_CFLAGS) -DBENCHTOP_TEST_HOOKS -MMD -MP -c -o $@ $<
+
 $(BUILD)/%.o: %.c $(BUILD)/.deps-ok
 	@mkdir -p $(dir $@)
 	@echo "  CC      $<"
@@ -87,7 +102,7 @@ units: $(UNIT_BIN)
 run: all
 	./$(PROG)
 
-test: deps $(PROG) $(UNIT_BIN)
+test: deps $(PROG) $(TEST_PROG) $(UNIT_BIN)
 	@sh tests/run-tests.sh "$(BUILD)" "$(PROG)"
 
 bench: all $(BUILD)/tests/bench_free
@@ -121,4 +136,4 @@ format:
 clean:
 	rm -rf build build-san build-tsan benchtop
 
--include $(APP_O:.o=.d) $(UNIT_BIN:=.d)
+-include $(APP_O:.o=.d) $(HOOKED_O:.o=.d) $(UNIT_BIN:=.d)

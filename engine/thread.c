@@ -22,6 +22,7 @@
 #include <math.h>
 #include <pthread.h>
 #include <signal.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -64,7 +65,24 @@ struct eng_thread {
 	struct timespec last;
 	double frac;    /* ticks owed but not yet whole */
 	int failed;     /* the model diverged: the clock stays stopped */
+#ifdef BENCHTOP_TEST_HOOKS
+	int fault;      /* 's' or 'f': test_fault */
+	long fault_tick;
+#endif
 };
+
+void eng_thread_signals(sigset_t *set)
+{
+	/* Every signal but the faults: those the kernel sends to the thread
+	 * that faulted, and one blocked there is not held but kills the
+	 * process at once, past the handler that gives the terminal back.
+	 * SIGABRT is abort()'s, raised on the thread that calls it. */
+	static const int faults[] = { SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGTRAP, SIGSYS, SIGABRT };
+
+	sigfillset(set);
+	for (size_t i = 0; i < sizeof faults / sizeof *faults; i++)
+		sigdelset(set, faults[i]);
+}
 
 static double clamp_scale(double s)
 {
@@ -213,6 +231,48 @@ static void publish(eng_thread *t, eng_snapshot *s)
 	t->snap = *s;
 }
 
+#ifdef BENCHTOP_TEST_HOOKS
+/*
+ * Fault injection, for tests/tui/crash.sh. It is compiled only into the
+ * test build (BUILD/benchtop-test, made with -DBENCHTOP_TEST_HOOKS), never
+ * into the benchtop that is run or installed, so no setting of a student's
+ * can reach it; in the test build it also wants BENCHTOP_TEST_FAULT set to
+ * segv@SECONDS or fpe@SECONDS. Once simulated time reaches SECONDS the
+ * thread faults for real, an invalid write or an integer division by zero,
+ * as a bug in a model would: a signal sent to it would not do, since the
+ * kernel treats a fault in a thread that blocks its signal otherwise.
+ */
+static void test_fault_setup(eng_thread *t)
+{
+	const char *v = getenv("BENCHTOP_TEST_FAULT");
+	char *end;
+	double at;
+
+	if (!v || (strncmp(v, "segv@", 5) != 0 && strncmp(v, "fpe@", 4) != 0))
+		return;
+	at = strtod(strchr(v, '@') + 1, &end);
+	if (*end || !(at >= 0))
+		return;
+	t->fault = v[0];
+	t->fault_tick = (long)(at * LAB_TICKS_PER_S);
+}
+
+static void test_fault(eng_thread *t)
+{
+	/* All volatile, or the compiler knows better: 1 / x it turns into a
+	 * comparison, with no division left to fault. */
+	volatile uintptr_t nowhere = 0;
+	volatile int one = 1, zero = 0, q;
+
+	if (!t->fault || t->b->sess->tick < t->fault_tick)
+		return;
+	if (t->fault == 's')
+		*(volatile int *)nowhere = 1;
+	q = one / zero;
+	(void)q;
+}
+#endif
+
 static void *engine_main(void *arg)
 {
 	eng_thread *t = arg;
@@ -260,6 +320,9 @@ static void *engine_main(void *arg)
 			t->call_done = t->call_seq;
 			pthread_cond_broadcast(&t->done);
 		}
+#ifdef BENCHTOP_TEST_HOOKS
+		test_fault(t);
+#endif
 		publish(t, s);
 		if (t->stop || t->call_seq != t->call_done)
 			continue;
@@ -283,7 +346,7 @@ eng_thread *eng_thread_start(eng_bench *b, char **cause)
 {
 	eng_thread *t = xcalloc(1, sizeof *t);
 	pthread_condattr_t ca;
-	sigset_t all, old;
+	sigset_t outside, old;
 	int rc;
 
 	t->b = b;
@@ -304,10 +367,13 @@ eng_thread *eng_thread_start(eng_bench *b, char **cause)
 	memcpy(t->snap.params, b->params, sizeof t->snap.params);
 	t->snap.nreadings = b->sess->nreadings;
 	b->lab->view(b->model, &t->snap.view);
+#ifdef BENCHTOP_TEST_HOOKS
+	test_fault_setup(t);
+#endif
 
-	/* The thread inherits this mask: no signal is ever run on it. */
-	sigfillset(&all);
-	pthread_sigmask(SIG_SETMASK, &all, &old);
+	/* The thread inherits this mask from its first instruction on. */
+	eng_thread_signals(&outside);
+	pthread_sigmask(SIG_BLOCK, &outside, &old);
 	rc = pthread_create(&t->tid, NULL, engine_main, t);
 	pthread_sigmask(SIG_SETMASK, &old, NULL);
 	if (rc) {

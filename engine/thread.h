@@ -11,11 +11,16 @@
  * the model's results depend only on those ticks, the session's log replays
  * exactly in a batch run however loaded the machine was.
  *
- * Signals are blocked in the thread (pthread_sigmask) so that SIGWINCH,
- * SIGHUP and SIGTERM reach the screen thread.
+ * Signals from outside (SIGINT, SIGTERM, SIGHUP, SIGWINCH, SIGTSTP,
+ * SIGCONT...) are blocked in the thread so that they all reach the screen
+ * thread, whose handlers act on them; the faults (SIGSEGV, SIGBUS, SIGFPE,
+ * SIGILL...) are not, so that a crash in a model, GSL or an analysis runs
+ * the handler that gives the terminal back, on the thread that crashed.
  */
 #ifndef ENG_THREAD_H
 #define ENG_THREAD_H
+
+#include <signal.h>
 
 #include "bench.h"
 
@@ -33,6 +38,11 @@ typedef struct eng_snapshot {
 } eng_snapshot;
 
 typedef struct eng_thread eng_thread;
+
+/* The signals a thread of benchtop's own other than the screen's blocks,
+ * from its creation (block them around pthread_create): all but the
+ * faults. */
+void eng_thread_signals(sigset_t *set);
 
 /* Starts the clock on b; the thread owns b until eng_thread_stop. */
 eng_thread *eng_thread_start(eng_bench *b, char **cause);

@@ -47,6 +47,9 @@ for t in "$build"/tests/test_*; do
 	run_one "$(basename "$t")" "$t"
 done
 export BENCHTOP="$prog"
+# the same with the test hooks compiled in (Makefile: TEST_PROG)
+export BENCHTOP_TEST="$(pwd)/$build/benchtop-test"
+case $build in /*) BENCHTOP_TEST=$build/benchtop-test ;; esac
 for t in tests/cli/*.sh tests/tui/*.sh; do
 	[ -f "$t" ] || continue
 	case $t in */lib.sh) continue ;; esac # helpers, not tests
