@@ -66,7 +66,7 @@ struct eng_thread {
 	double frac;    /* ticks owed but not yet whole */
 	int failed;     /* the model diverged: the clock stays stopped */
 #ifdef BENCHTOP_TEST_HOOKS
-	int fault;      /* 's' or 'f': test_fault */
+	enum { FAULT_NONE, FAULT_SEGV, FAULT_FPE, FAULT_STACK } fault; /* test_fault */
 	long fault_tick;
 #endif
 };
@@ -82,6 +82,33 @@ void eng_thread_signals(sigset_t *set)
 	sigfillset(set);
 	for (size_t i = 0; i < sizeof faults / sizeof *faults; i++)
 		sigdelset(set, faults[i]);
+}
+
+/* Plenty for a handler that writes a few bytes and sets the terminal's
+ * modes, with room for a sanitizer's own. */
+#define ALTSTACK_BYTES (64 * 1024)
+
+void *eng_thread_altstack(void)
+{
+	stack_t ss = { .ss_size = ALTSTACK_BYTES };
+
+	if (!(ss.ss_sp = malloc(ALTSTACK_BYTES)))
+		return NULL;
+	if (sigaltstack(&ss, NULL)) {
+		free(ss.ss_sp);
+		return NULL;
+	}
+	return ss.ss_sp;
+}
+
+void eng_thread_altstack_end(void *stack)
+{
+	stack_t off = { .ss_flags = SS_DISABLE };
+
+	if (!stack)
+		return;
+	sigaltstack(&off, NULL);
+	free(stack);
 }
 
 static double clamp_scale(double s)
@@ -237,24 +264,42 @@ static void publish(eng_thread *t, eng_snapshot *s)
  * test build (BUILD/benchtop-test, made with -DBENCHTOP_TEST_HOOKS), never
  * into the benchtop that is run or installed, so no setting of a student's
  * can reach it; in the test build it also wants BENCHTOP_TEST_FAULT set to
- * segv@SECONDS or fpe@SECONDS. Once simulated time reaches SECONDS the
- * thread faults for real, an invalid write or an integer division by zero,
- * as a bug in a model would: a signal sent to it would not do, since the
- * kernel treats a fault in a thread that blocks its signal otherwise.
+ * segv@SECONDS, fpe@SECONDS or stack@SECONDS. Once simulated time reaches
+ * SECONDS the thread faults for real, with an invalid write, an integer
+ * division by zero or a recursion without end, as a bug in a model would.
+ * A signal sent to the thread would not do: the kernel holds a SIGSEGV
+ * sent to a thread that blocks it, but kills the process at once for a
+ * real fault there, which is the case to test.
  */
 static void test_fault_setup(eng_thread *t)
 {
+	static const char *const kinds[] = { [FAULT_SEGV] = "segv@", [FAULT_FPE] = "fpe@",
+					     [FAULT_STACK] = "stack@" };
 	const char *v = getenv("BENCHTOP_TEST_FAULT");
 	char *end;
 	double at;
 
-	if (!v || (strncmp(v, "segv@", 5) != 0 && strncmp(v, "fpe@", 4) != 0))
-		return;
-	at = strtod(strchr(v, '@') + 1, &end);
-	if (*end || !(at >= 0))
-		return;
-	t->fault = v[0];
-	t->fault_tick = (long)(at * LAB_TICKS_PER_S);
+	for (int k = FAULT_SEGV; v && k <= FAULT_STACK; k++) {
+		if (strncmp(v, kinds[k], strlen(kinds[k])) != 0)
+			continue;
+		at = strtod(v + strlen(kinds[k]), &end);
+		if (*end || !(at >= 0))
+			return;
+		t->fault = k;
+		t->fault_tick = (long)(at * LAB_TICKS_PER_S);
+	}
+}
+
+/* Recurses until the thread's stack runs out (the depth never gets back
+ * to -1). */
+static int test_deeper(volatile int depth)
+{
+	volatile char frame[256];
+
+	if (depth == -1)
+		return 0;
+	frame[(unsigned)depth % sizeof frame] = (char)depth;
+	return test_deeper(depth + 1) + frame[0];
 }
 
 static void test_fault(eng_thread *t)
@@ -266,7 +311,9 @@ static void test_fault(eng_thread *t)
 
 	if (!t->fault || t->b->sess->tick < t->fault_tick)
 		return;
-	if (t->fault == 's')
+	if (t->fault == FAULT_STACK)
+		(void)test_deeper(0);
+	if (t->fault == FAULT_SEGV)
 		*(volatile int *)nowhere = 1;
 	q = one / zero;
 	(void)q;
@@ -276,6 +323,7 @@ static void test_fault(eng_thread *t)
 static void *engine_main(void *arg)
 {
 	eng_thread *t = arg;
+	void *altstack = eng_thread_altstack();
 	eng_snapshot *s = xmalloc(sizeof *s);
 	int paused, was_paused;
 	double scale;
@@ -339,6 +387,7 @@ static void *engine_main(void *arg)
 	}
 	pthread_mutex_unlock(&t->mu);
 	free(s);
+	eng_thread_altstack_end(altstack);
 	return NULL;
 }
 

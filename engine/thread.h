@@ -43,6 +43,13 @@ typedef struct eng_thread eng_thread;
  * from its creation (block them around pthread_create): all but the
  * faults. */
 void eng_thread_signals(sigset_t *set);
+/* Gives the calling thread a stack of its own for signal handlers, so that
+ * the fault handler runs even when the fault is this thread's stack
+ * overflowing (the handler must be set with SA_ONSTACK). Returns what
+ * eng_thread_altstack_end takes back at the thread's end; NULL when none
+ * could be set, which only loses that case. */
+void *eng_thread_altstack(void);
+void eng_thread_altstack_end(void *stack);
 
 /* Starts the clock on b; the thread owns b until eng_thread_stop. */
 eng_thread *eng_thread_start(eng_bench *b, char **cause);

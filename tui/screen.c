@@ -4,10 +4,13 @@
  *
  * The terminal must come back sane on every way out: a normal quit, a
  * hang-up or kill (the handlers only set a flag; the main loop then leaves
- * through screen_end), memory exhaustion in either thread (eng_fatal_hook)
+ * through screen_end), memory exhaustion in any thread (eng_fatal_hook)
  * and a crash. The last two cannot call curses safely, so they write the
  * terminal's own reset strings and the saved terminal modes directly, with
- * nothing but async-signal-safe calls.
+ * nothing but async-signal-safe calls. A crash is handled on the thread
+ * that faulted, whichever it is (the other threads block only the signals
+ * from outside: engine/thread.h), and on a stack of the thread's own, so
+ * that a stack overflow is handled too.
  */
 #include "screen.h"
 
@@ -24,6 +27,7 @@
 #include <wchar.h>
 
 #include "../engine/text.h"
+#include "../engine/thread.h"
 #include "../engine/util.h"
 
 /* Long enough for a multibyte sequence to arrive whole over a slow link,
@@ -34,6 +38,7 @@ screen_info screen;
 volatile sig_atomic_t screen_signal;
 
 static SCREEN *term;
+static void *altstack; /* the screen thread's, for on_crash */
 static struct termios saved_modes;
 static int have_modes;
 static char reset_seq[256];
@@ -131,7 +136,9 @@ static void set_signals(void)
 		sigaction(quit_signals[i], &sa, NULL);
 	}
 	sa.sa_handler = on_crash;
-	sa.sa_flags = SA_RESETHAND | SA_NODEFER;
+	sa.sa_flags = SA_RESETHAND | SA_NODEFER | SA_ONSTACK;
+	if (!altstack)
+		altstack = eng_thread_altstack();
 	for (size_t i = 0; i < sizeof crash_signals / sizeof *crash_signals; i++)
 		sigaction(crash_signals[i], &sa, NULL);
 }

@@ -26,8 +26,8 @@ crash_at() {
 # pane FORMAT: a tmux format of the pane, e.g. #{alternate_on}
 pane() { tmx display-message -p "$1"; }
 
-for fault in segv fpe; do
-	case $fault in segv) sig=11 ;; fpe) sig=8 ;; esac
+for fault in segv fpe stack; do
+	case $fault in segv | stack) sig=11 ;; fpe) sig=8 ;; esac
 	crash_at "$fault@1.5"
 	check "$fault: the bench comes up" wait_for "controls (:set NAME VALUE)"
 	check "$fault: on the alternate screen, the cursor hidden" \
