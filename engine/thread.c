@@ -15,6 +15,16 @@
  * it; the time before it is counted at the old rate. A stall (a suspended
  * process, a swapped-out machine) is not caught up beyond CATCHUP_S, so the
  * bench does not spend seconds integrating while the screen freezes.
+ *
+ * Waking: only while time runs does the thread wake on a timer (WAKE_NS).
+ * Paused, or stopped by a diverged model, it sleeps on its condition until
+ * something is asked of it (a line, a call, a pause or speed change, a stop;
+ * each bumps kicks, so that none is missed between a look and the wait),
+ * since with no ticks nothing on the bench can change by itself. A hundred
+ * paused benches on a class server then cost nothing. And a snapshot's view
+ * is computed again only when the bench did change (ticks ran, a statement
+ * ran; a call only reads): a wake that only sees a pause or answers an
+ * autosave's call makes no view.
  */
 #include "thread.h"
 
@@ -27,6 +37,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
 
 #define WAKE_NS 10000000L  /* 10 ms between wakes */
 #define CATCHUP_S 0.5      /* most wall time one wake makes up for */
@@ -60,11 +73,14 @@ struct eng_thread {
 	void *call_ctx;
 	int call_rc;
 	unsigned long call_seq, call_done; /* calls asked for, answered */
+	unsigned long kicks;  /* bumped by everything that wakes the thread */
+	unsigned long wakes, views; /* eng_thread_counts */
 
 	/* the engine thread's own */
 	struct timespec last;
 	double frac;    /* ticks owed but not yet whole */
 	int failed;     /* the model diverged: the clock stays stopped */
+	int changed;    /* the bench changed since the last view was made */
 #ifdef BENCHTOP_TEST_HOOKS
 	enum { FAULT_NONE, FAULT_SEGV, FAULT_FPE, FAULT_STACK } fault; /* test_fault */
 	long fault_tick;
@@ -99,6 +115,17 @@ void *eng_thread_altstack(void)
 		return NULL;
 	}
 	return ss.ss_sp;
+}
+
+void eng_thread_name(const char *name)
+{
+#ifdef __linux__
+	/* What top -H and /proc/PID/task/TID/comm show: on a class server,
+	 * which of a benchtop's threads is busy; the tests count on it. */
+	prctl(PR_SET_NAME, name, 0, 0, 0);
+#else
+	(void)name;
+#endif
 }
 
 void eng_thread_altstack_end(void *stack)
@@ -185,6 +212,7 @@ static void run_ready(eng_thread *t)
 		pthread_mutex_unlock(&t->mu);
 		rc = bench_exec(t->b, stmt, &out, &cause);
 		pthread_mutex_lock(&t->mu);
+		t->changed = 1;
 		push_output(t, out.s, 0);
 		sb_clear(&out);
 		if (rc) {
@@ -222,6 +250,7 @@ static void advance(eng_thread *t, long n)
 		/* a trim that has just ended says so on the message line */
 		bench_notices(b, &said);
 		pthread_mutex_lock(&t->mu);
+		t->changed = 1;
 		push_output(t, said.s, 0);
 		sb_clear(&said);
 		if (rc) {
@@ -237,16 +266,33 @@ static void advance(eng_thread *t, long n)
 	sb_free(&said);
 }
 
-/* Fills the snapshot outside the lock, then swaps it in. mu is held. */
+/* When the bench changed, fills a new snapshot outside the lock and swaps
+ * it in; otherwise brings the clock's fields of the one published up to
+ * date, which costs no view. Either way the serial grows only when what
+ * the screen would draw did. mu is held. */
 static void publish(eng_thread *t, eng_snapshot *s)
 {
 	eng_bench *b = t->b;
 
+	if (!t->changed) {
+		eng_snapshot *p = &t->snap;
+
+		if (p->paused != t->paused || p->scale != t->scale || p->pending != t->nq) {
+			p->paused = t->paused;
+			p->scale = t->scale;
+			p->pending = t->nq;
+			p->serial++;
+		}
+		return;
+	}
+	t->changed = 0;
+	t->views++;
 	pthread_mutex_unlock(&t->mu);
 	memset(&s->view, 0, sizeof s->view);
 	b->lab->view(b->model, &s->view);
 	s->tick = b->sess->tick;
 	memcpy(s->params, b->params, sizeof s->params);
+	s->nlog = b->sess->nlog;
 	s->nreadings = b->sess->nreadings;
 	s->quit = b->quit;
 	s->failed = t->failed;
@@ -256,6 +302,37 @@ static void publish(eng_thread *t, eng_snapshot *s)
 	s->scale = t->scale;
 	s->pending = t->nq;
 	t->snap = *s;
+}
+
+/* Caller holds mu: whatever it changed, the thread looks again. */
+static void kick(eng_thread *t)
+{
+	t->kicks++;
+	pthread_cond_signal(&t->wake);
+}
+
+/* Sleeps until the next wake is due: WAKE_NS after now while time runs,
+ * else until kicked; in both, at once for a call or a stop, and for a
+ * statement that may run. mu is held. */
+static void sleep_until_due(eng_thread *t, const struct timespec *now)
+{
+	unsigned long seen = t->kicks;
+	struct timespec until = *now;
+
+	if (t->paused || t->failed) {
+		while (!t->stop && t->call_seq == t->call_done && t->kicks == seen)
+			pthread_cond_wait(&t->wake, &t->mu);
+		return;
+	}
+	until.tv_nsec += WAKE_NS;
+	if (until.tv_nsec >= 1000000000L) {
+		until.tv_sec++;
+		until.tv_nsec -= 1000000000L;
+	}
+	while (!t->stop && t->call_seq == t->call_done &&
+	       pthread_cond_timedwait(&t->wake, &t->mu, &until) != ETIMEDOUT)
+		if (t->nq && ready(t))
+			break; /* a line typed: run it now, not in 10 ms */
 }
 
 #ifdef BENCHTOP_TEST_HOOKS
@@ -328,14 +405,16 @@ static void *engine_main(void *arg)
 	int paused, was_paused;
 	double scale;
 
+	eng_thread_name("bt-engine");
 	pthread_mutex_lock(&t->mu);
 	paused = was_paused = t->paused;
 	scale = t->scale;
 	while (!t->stop) {
-		struct timespec now, until;
+		struct timespec now;
 		double dt;
 		long n;
 
+		t->wakes++;
 		clock_gettime(CLOCK_MONOTONIC, &now);
 		dt = elapsed_s(&t->last, &now);
 		t->last = now;
@@ -374,16 +453,7 @@ static void *engine_main(void *arg)
 		publish(t, s);
 		if (t->stop || t->call_seq != t->call_done)
 			continue;
-		until = now;
-		until.tv_nsec += WAKE_NS;
-		if (until.tv_nsec >= 1000000000L) {
-			until.tv_sec++;
-			until.tv_nsec -= 1000000000L;
-		}
-		while (!t->stop && t->call_seq == t->call_done &&
-		       pthread_cond_timedwait(&t->wake, &t->mu, &until) != ETIMEDOUT)
-			if (t->nq && ready(t))
-				break; /* a line typed: run it now, not in 10 ms */
+		sleep_until_due(t, &now);
 	}
 	pthread_mutex_unlock(&t->mu);
 	free(s);
@@ -414,6 +484,7 @@ eng_thread *eng_thread_start(eng_bench *b, char **cause)
 	t->snap.scale = t->scale;
 	t->snap.tick = b->sess->tick;
 	memcpy(t->snap.params, b->params, sizeof t->snap.params);
+	t->snap.nlog = b->sess->nlog;
 	t->snap.nreadings = b->sess->nreadings;
 	b->lab->view(b->model, &t->snap.view);
 #ifdef BENCHTOP_TEST_HOOKS
@@ -445,7 +516,7 @@ eng_bench *eng_thread_stop(eng_thread *t)
 		return NULL;
 	pthread_mutex_lock(&t->mu);
 	t->stop = 1;
-	pthread_cond_signal(&t->wake);
+	kick(t);
 	pthread_mutex_unlock(&t->mu);
 	pthread_join(t->tid, NULL);
 	b = t->b;
@@ -522,7 +593,8 @@ void eng_thread_submit(eng_thread *t, const char *line)
 	/* Counted at once, so a caller that waits for pending to reach 0 does
 	 * not see an old snapshot and think the line already ran. */
 	t->snap.pending = t->nq;
-	pthread_cond_signal(&t->wake);
+	t->snap.serial++;
+	kick(t);
 	pthread_mutex_unlock(&t->mu);
 	free(st);
 }
@@ -536,6 +608,24 @@ unsigned long eng_thread_snapshot(eng_thread *t, eng_snapshot *snap)
 	serial = snap->serial;
 	pthread_mutex_unlock(&t->mu);
 	return serial;
+}
+
+unsigned long eng_thread_serial(eng_thread *t)
+{
+	unsigned long serial;
+
+	pthread_mutex_lock(&t->mu);
+	serial = t->snap.serial;
+	pthread_mutex_unlock(&t->mu);
+	return serial;
+}
+
+void eng_thread_sizes(eng_thread *t, size_t *nlog, size_t *nreadings)
+{
+	pthread_mutex_lock(&t->mu);
+	*nlog = t->snap.nlog;
+	*nreadings = t->snap.nreadings;
+	pthread_mutex_unlock(&t->mu);
 }
 
 char *eng_thread_output(eng_thread *t, int *error, int *longest)
@@ -578,7 +668,8 @@ void eng_thread_pause(eng_thread *t, int paused)
 	pthread_mutex_lock(&t->mu);
 	t->paused = paused != 0;
 	t->snap.paused = t->paused;
-	pthread_cond_signal(&t->wake);
+	t->snap.serial++;
+	kick(t);
 	pthread_mutex_unlock(&t->mu);
 }
 
@@ -597,7 +688,16 @@ void eng_thread_set_scale(eng_thread *t, double scale)
 	pthread_mutex_lock(&t->mu);
 	t->scale = clamp_scale(scale);
 	t->snap.scale = t->scale;
-	pthread_cond_signal(&t->wake);
+	t->snap.serial++;
+	kick(t);
+	pthread_mutex_unlock(&t->mu);
+}
+
+void eng_thread_counts(eng_thread *t, unsigned long *wakes, unsigned long *views)
+{
+	pthread_mutex_lock(&t->mu);
+	*wakes = t->wakes;
+	*views = t->views;
 	pthread_mutex_unlock(&t->mu);
 }
 
@@ -623,7 +723,7 @@ int eng_thread_call(eng_thread *t, int (*fn)(eng_bench *b, void *ctx), void *ctx
 	t->call_fn = fn;
 	t->call_ctx = ctx;
 	mine = ++t->call_seq;
-	pthread_cond_signal(&t->wake);
+	kick(t);
 	while (t->call_done != mine)
 		pthread_cond_wait(&t->done, &t->mu);
 	rc = t->call_rc;

@@ -2,10 +2,11 @@
  * engine/thread.h - the real-time engine thread behind the TUI.
  *
  * DESIGN
- * The thread owns the bench. It wakes every few milliseconds, turns the wall
- * time since its last wake into ticks (times the time scale; none while
- * paused), advances the model, runs queued statements whose time has come,
- * and publishes a snapshot. The screen thread never integrates and never
+ * The thread owns the bench. While time runs it wakes every few
+ * milliseconds, turns the wall time since its last wake into ticks (times
+ * the time scale), advances the model, runs queued statements whose time
+ * has come, and publishes a snapshot; paused, it sleeps until it is asked
+ * something. The screen thread never integrates and never
  * touches the bench: it copies the newest snapshot at its own frame rate and
  * submits lines. Commands therefore take effect on a tick boundary, and since
  * the model's results depend only on those ticks, the session's log replays
@@ -30,7 +31,7 @@ typedef struct eng_snapshot {
 	int paused;
 	double scale;
 	double params[LAB_MAX_PARAMS];
-	size_t nreadings;
+	size_t nlog, nreadings;
 	size_t pending;  /* statements still queued (held by wait or busy) */
 	int quit;        /* the bench ran `quit` */
 	int failed;      /* the model diverged; the clock stopped */
@@ -50,6 +51,8 @@ void eng_thread_signals(sigset_t *set);
  * could be set, which only loses that case. */
 void *eng_thread_altstack(void);
 void eng_thread_altstack_end(void *stack);
+/* Names the calling thread (at most 15 bytes), bt-SOMETHING by custom. */
+void eng_thread_name(const char *name);
 
 /* Starts the clock on b; the thread owns b until eng_thread_stop. */
 eng_thread *eng_thread_start(eng_bench *b, char **cause);
@@ -62,6 +65,11 @@ eng_bench *eng_thread_stop(eng_thread *t);
 void eng_thread_submit(eng_thread *t, const char *line);
 /* Copies the newest snapshot; returns its serial. */
 unsigned long eng_thread_snapshot(eng_thread *t, eng_snapshot *snap);
+/* The newest snapshot's serial, without copying it: the screen draws
+ * nothing new while it stays put. */
+unsigned long eng_thread_serial(eng_thread *t);
+/* The session's log and readings counts as of the newest snapshot. */
+void eng_thread_sizes(eng_thread *t, size_t *nlog, size_t *nreadings);
 /* What commands printed since the last call, or NULL. *error is set when the
  * text is an error message; *longest (may be NULL) to the most lines any one
  * statement printed, so that a table is told from a few acknowledgements.
@@ -72,8 +80,12 @@ int eng_thread_paused(eng_thread *t);
 /* Time scale, clamped to 0.1 .. 10. */
 void eng_thread_set_scale(eng_thread *t, double scale);
 double eng_thread_scale(eng_thread *t);
+/* How many times the thread has woken, and how many of those made a new
+ * view, since it started: paused, it does neither until asked something. */
+void eng_thread_counts(eng_thread *t, unsigned long *wakes, unsigned long *views);
 /* Runs fn(bench, ctx) inside the engine thread between ticks and waits for
- * it: the way to read the session consistently (autosave, analysis). */
+ * it: the way to read the session consistently (autosave, analysis). fn
+ * only reads: the snapshot is not made again after it. */
 int eng_thread_call(eng_thread *t, int (*fn)(eng_bench *b, void *ctx), void *ctx);
 
 #endif

@@ -1,11 +1,13 @@
 #!/bin/sh
 # tests/bench.sh BUILD PROG - the figures `make bench` prints: the free
 # bench's model speed against real time, a whole experiment in `benchtop
-# run`, the free analysis of a session of 20000 readings, and what the
-# screen costs a remote user (start-up to the first frame, peak memory,
-# terminal bytes/s and CPU while the trace animates and while nothing
-# moves), measured with ../shared/tools/ttymeter. Medians of several runs;
-# a shared machine makes any one run noisy.
+# run`, the free analysis of a session of 20000 readings, what a paused
+# bench costs and how long the screen stalls while it autosaves a big
+# session (tests/bench/screen_probe.py), and what the screen costs a remote
+# user (start-up to the first frame, peak memory, terminal bytes/s and CPU
+# while the trace animates and while nothing moves), measured with
+# ../shared/tools/ttymeter. Medians of several runs; a shared machine makes
+# any one run noisy.
 build=${1:-build}
 prog=${2:-./benchtop}
 case $prog in /*) ;; *) prog=$(pwd)/$prog ;; esac
@@ -93,6 +95,23 @@ gms=$(cat "$tmp/gear.ms")
 echo "  55 readings, $gsim s simulated: median ms = $gms" \
 	"($(awk -v s="$gsim" -v m="$gms" 'BEGIN { printf "%.0f", s / (m / 1000) }') x real time," \
 	"process start and analysis included)"
+
+# verdict VALUE LIMIT: whether a figure keeps its target (at most LIMIT)
+verdict() { awk -v v="$1" -v l="$2" 'BEGIN { print (v + 0 <= l + 0) ? "ok" : "MISSED (target " l ")" }'; }
+probe=$(dirname "$0")/bench/screen_probe.py
+
+echo "== a paused bench over 10 s, all its threads (targets: 10 ms of CPU, 3 wake-ups/s;"
+echo "   an engine that woke every 10 ms took some 100 ms and 118 wake-ups/s)"
+for lab in free forced; do
+	case $lab in free) act=':release 15\r' ;; forced) act=':start\r' ;; esac
+	for i in 1 2 3; do
+		python3 "$probe" idle 10 --first "$act" 3 -- "$prog" --new "$lab" 2>/dev/null
+	done >"$tmp/idle-$lab.txt"
+	cpu=$(sed 's/.*cpu_ms=\([0-9]*\).*/\1/' "$tmp/idle-$lab.txt" | median)
+	wps=$(sed 's/.*wakeups_per_s=\([0-9.]*\).*/\1/' "$tmp/idle-$lab.txt" | median)
+	echo "  $lab, paused after running: median CPU ms = $cpu $(verdict "$cpu" 10)," \
+		"median wake-ups/s = $wps $(verdict "$wps" 3)"
+done
 
 if [ ! -x "$meter" ] && [ ! -f "$meter" ]; then
 	echo "== screen: skipped ($meter not found; set TTYMETER)"

@@ -283,6 +283,7 @@ static int format_session(eng_bench *b, void *ctx)
 int saver_save(tui_saver *s, eng_thread *t, int force, char **cause)
 {
 	struct format_job j = { .nlog = s->nlog, .nreadings = s->nreadings, .force = force };
+	size_t nlog, nreadings;
 	int rc = 0;
 
 	if (!s->slot.path) {
@@ -291,6 +292,12 @@ int saver_save(tui_saver *s, eng_thread *t, int force, char **cause)
 			*cause = xstrdup(s->why ? s->why : "no data directory");
 		return force ? -1 : 0;
 	}
+	/* The newest snapshot's sizes tell, without waking the engine
+	 * thread, that nothing is new; one that lags a statement behind is
+	 * caught at the next autosave. */
+	eng_thread_sizes(t, &nlog, &nreadings);
+	if (!force && nlog == s->nlog && nreadings == s->nreadings)
+		return 0;
 	sb_init(&j.text);
 	eng_thread_call(t, format_session, &j);
 	if (j.wrote) {

@@ -5,9 +5,17 @@
  * DESIGN
  * The loop waits in getch for at most the time to the next frame, so keys
  * are handled the moment they come and a signal (whose handler only sets a
- * flag) is seen within one frame. A frame copies the engine's newest
- * snapshot and draws what changed; the screen thread never integrates and
- * never touches the bench except through eng_thread_call.
+ * flag) is seen at once: the screen's is the only thread that takes
+ * signals from outside, so a signal cuts getch's wait short. A frame
+ * copies the engine's newest snapshot and draws what changed; the screen
+ * thread never integrates and never touches the bench except through
+ * eng_thread_call.
+ *
+ * A still screen costs nothing: a frame is drawn only when the snapshot's
+ * serial moved, a key came or a message changed, and for SETTLE_S after
+ * (the readouts follow their snapshot at a meter's pace). A bench paused
+ * with nothing queued cannot change until a key comes, so the loop then
+ * waits IDLE_MS in getch instead of a frame period.
  */
 #include "tui.h"
 
@@ -30,6 +38,8 @@
 #define AUTOSAVE_S 10.0 /* wall seconds between autosaves while things change */
 #define DEFAULT_FPS 20
 #define PANE_LINES 3    /* a statement printing more lines than this opens a pane */
+#define SETTLE_S 1.0    /* frames go on this long after the last change */
+#define IDLE_MS 1000    /* longest wait in getch of a paused, settled screen */
 
 static const double speed_steps[] = { 0.1, 0.2, 0.5, 1, 2, 5, 10 };
 #define NSTEPS (sizeof speed_steps / sizeof *speed_steps)
@@ -116,7 +126,9 @@ typedef struct session_ui {
 	tui_saver saver;
 	eng_snapshot snap;
 	int quit;
-	int full; /* clear and draw everything at the next frame */
+	int full;           /* clear and draw everything at the next frame */
+	int drawn;          /* a frame has drawn snap */
+	double last_change; /* when a key, a message or a new snapshot came */
 } session_ui;
 
 static void bench_key(session_ui *u, int ch)
@@ -232,7 +244,11 @@ static void take_output(session_ui *u)
 
 static void frame(session_ui *u, double now)
 {
-	eng_thread_snapshot(u->t, &u->snap);
+	unsigned long was = u->snap.serial;
+
+	if (eng_thread_snapshot(u->t, &u->snap) != was || !u->drawn)
+		u->last_change = now;
+	u->drawn = 1;
 	take_output(u);
 	if (u->snap.quit)
 		u->quit = 1;
@@ -262,17 +278,27 @@ static void frame(session_ui *u, double now)
 	screen_flush();
 }
 
-static void autosave(session_ui *u, int force)
+static void autosave(session_ui *u, double now)
 {
 	char *cause = NULL;
 
-	if (saver_save(&u->saver, u->t, force, &cause)) {
+	if (saver_save(&u->saver, u->t, 0, &cause)) {
 		char *msg = xasprintf("autosave failed: %s", cause);
 
 		bench_view_message(u->v, msg, 1);
+		u->last_change = now;
 		free(msg);
 		free(cause);
 	}
+}
+
+/* Nothing can change on the screen until a key or a signal comes: the
+ * bench is paused (or stopped by a diverged model) with nothing queued,
+ * and the last change is drawn and settled. */
+static int settled(session_ui *u, double now)
+{
+	return !u->full && u->drawn && (u->snap.paused || u->snap.failed) && !u->snap.pending &&
+	       now - u->last_change >= SETTLE_S && eng_thread_serial(u->t) == u->snap.serial;
 }
 
 static int run_bench(session_ui *u, int fps, char **cause)
@@ -286,10 +312,13 @@ static int run_bench(session_ui *u, int fps, char **cause)
 		double t = now_s();
 		int ms = (int)ceil((next - t) * 1000), ch;
 
+		if (settled(u, t))
+			ms = IDLE_MS;
 		ch = screen_getch(ms < 0 ? 0 : ms);
 		if (screen_signal)
 			break;
 		if (ch != ERR) {
+			u->last_change = now_s();
 			handle_key(u, ch);
 			if (cmdline_active() || u->pane) {
 				/* Echo typing now, not at the next frame. */
@@ -303,13 +332,17 @@ static int run_bench(session_ui *u, int fps, char **cause)
 		}
 		t = now_s();
 		if (t >= next || u->full) {
-			frame(u, t);
+			/* A still screen is not built again: it would send
+			 * nothing, but building it costs the CPU. */
+			if (u->full || t - u->last_change < SETTLE_S ||
+			    eng_thread_serial(u->t) != u->snap.serial)
+				frame(u, t);
 			next += interval;
 			if (next < t)
 				next = t + interval;
 		}
 		if (t >= next_save) {
-			autosave(u, 0);
+			autosave(u, t);
 			next_save = t + AUTOSAVE_S;
 		}
 	}

@@ -54,6 +54,48 @@ static int one_reading(const eng_snapshot *s)
 	return s->nreadings >= 1 && s->pending == 0;
 }
 
+/* Paused, the thread sleeps until it is asked something: no wakes and no
+ * new views meanwhile (a hundred paused benches on a class server cost
+ * nothing); a kick that changes nothing wakes it once and makes no view;
+ * a statement makes one. The thread is paused on entry. */
+static void asleep_while_paused(eng_thread *t)
+{
+	unsigned long w0, v0, w1, v1;
+	eng_snapshot s;
+	int settled = 0;
+	double end = now_s() + 2.0;
+
+	/* It has gone to sleep when its count of wakes stops moving. */
+	eng_thread_counts(t, &w0, &v0);
+	while (!settled && now_s() < end) {
+		sleep_s(0.02);
+		eng_thread_counts(t, &w1, &v1);
+		settled = w1 == w0;
+		w0 = w1;
+		v0 = v1;
+	}
+	check(settled, "paused, the thread goes to sleep");
+	sleep_s(0.3);
+	eng_thread_counts(t, &w1, &v1);
+	check(w1 == w0, "and stays asleep: %lu wakes in 0.3 s (want 0)", w1 - w0);
+	check(v1 == v0, "no view is made meanwhile: %lu (want 0)", v1 - v0);
+
+	eng_thread_pause(t, 1); /* a kick that changes nothing */
+	end = now_s() + 2.0;
+	do {
+		sleep_s(0.01);
+		eng_thread_counts(t, &w1, &v1);
+	} while (w1 == w0 && now_s() < end);
+	check(w1 > w0, "asked something, it wakes");
+	check(v1 == v0, "and a pause that was there makes no new view (%lu)", v1 - v0);
+
+	eng_thread_submit(t, "get M");
+	check(wait_for(t, &s, idle, 2.0), "a statement runs while paused");
+	eng_thread_counts(t, &w0, &v0);
+	check(v0 == v1 + 1, "and makes one new view (%lu)", v0 - v1);
+	free(eng_thread_output(t, &(int){ 0 }, NULL));
+}
+
 static int count_log(eng_bench *b, void *ctx)
 {
 	*(size_t *)ctx = b->sess->nlog;
@@ -100,6 +142,7 @@ int main(void)
 	eng_thread_snapshot(t, &s);
 	check(s.tick == t0, "paused: the clock stays at %ld (now %ld)", t0, s.tick);
 	check(s.paused == 1, "the snapshot says paused");
+	asleep_while_paused(t);
 
 	/* Statements run while paused, but a wait holds the rest. */
 	eng_thread_submit(t, "set M 0.4");
