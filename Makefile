@@ -51,9 +51,10 @@ ifneq ($(BUILD),build)
   PROG  := $(BUILD)/benchtop
 endif
 # The test build: benchtop with the hooks the screen tests drive (a fault
-# in the engine thread), compiled in here only, so that the benchtop that
-# is run or installed has none of them.
-HOOKED    := engine/thread.c
+# in the engine thread, an autosave held half-way, a short autosave
+# period), compiled in here only, so that the benchtop that is run or
+# installed has none of them.
+HOOKED    := engine/thread.c saves/autosave_writer.c tui/tui.c
 HOOKED_O  := $(HOOKED:%.c=$(BUILD)/hooks/%.o)
 TEST_PROG := $(BUILD)/benchtop-test
 

@@ -33,7 +33,9 @@ typedef struct eng_session {
 eng_session *session_new(const lab_ops *lab, unsigned long seed);
 void session_free(eng_session *s);
 void session_log(eng_session *s, long tick, const char *cmd);
-/* Appends r (the session owns it afterwards). */
+/* Appends r (the session owns it afterwards). A reading is never changed
+ * or freed once it is in a session, until session_free: the screen's
+ * autosave shares it with a thread of its own (saves/autosave_writer.h). */
 void session_add_reading(eng_session *s, lab_reading *r);
 
 #endif

@@ -113,6 +113,22 @@ for lab in free forced; do
 		"median wake-ups/s = $wps $(verdict "$wps" 3)"
 done
 
+echo "== the screen while it autosaves a big session (target: no key waits longer than"
+echo "   a frame, 50 ms; formatting on the screen's path took 300 to 700 ms)"
+bscript=$tmp/big.txt
+awk 'BEGIN { for (i = 0; i < 100; i++) print "release 15; wait 6; record" }' >"$bscript"
+"$prog" run free -f "$bscript" -o "$tmp/big.bts" >/dev/null
+for i in 1 2 3; do
+	d=$tmp/stall$i
+	mkdir -p "$d"
+	XDG_DATA_HOME=$d python3 "$probe" stall 12 -- "$prog" open "$tmp/big.bts" 2>/dev/null
+done >"$tmp/stall.txt"
+longest=$(sed 's/.*longest_ms=\([0-9]*\).*/\1/' "$tmp/stall.txt" | median)
+saves=$(sed 's/.*autosaves_in_window=\([0-9]*\).*/\1/' "$tmp/stall.txt" | median)
+echo "  $(($(wc -c <"$tmp/big.bts") / 1000000)) MB session, 101 readings, 12 s with $saves autosave (median):" \
+	"median longest wait for a key's echo, ms = $longest $(verdict "$longest" 50)"
+rm -f "$tmp/big.bts"
+
 if [ ! -x "$meter" ] && [ ! -f "$meter" ]; then
 	echo "== screen: skipped ($meter not found; set TTYMETER)"
 	exit 0

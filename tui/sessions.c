@@ -236,7 +236,10 @@ void saver_init(tui_saver *s, const char *lab_id, strbuf *note)
 	char *said = NULL;
 
 	memset(s, 0, sizeof *s);
-	if (autosave_claim(lab_id, &s->slot, &said, &s->why)) {
+	if (autosave_claim(lab_id, &s->slot, &said, &s->why) ||
+	    !(s->writer = autosave_writer_start(s->slot.path, &s->why))) {
+		/* Without its writer the slot is still held, and its autosave
+		 * still offered back, but nothing is saved to it. */
 		if (note->len)
 			sb_add(note, "; ");
 		sb_printf(note, "no autosave: %s", s->why);
@@ -250,6 +253,8 @@ void saver_init(tui_saver *s, const char *lab_id, strbuf *note)
 
 void saver_free(tui_saver *s)
 {
+	autosave_writer_stop(s->writer);
+	s->writer = NULL;
 	autosave_release(&s->slot);
 	free(s->why);
 	s->why = NULL;
@@ -260,54 +265,69 @@ const char *saver_path(const tui_saver *s)
 	return s->slot.path;
 }
 
-struct format_job {
-	strbuf text;
-	size_t nlog, nreadings; /* in: as last saved; out: as formatted */
-	int force, wrote;
+struct copy_job {
+	autosave_copy *copy;
+	size_t nlog, nreadings; /* in: as last handed over; out: as copied */
+	int force;
 };
 
-/* In the engine thread: the session as it is between two ticks. */
-static int format_session(eng_bench *b, void *ctx)
+/* In the engine thread: the session as it is between two ticks, copied
+ * in time proportional to its log and its count of readings only. */
+static int copy_session(eng_bench *b, void *ctx)
 {
-	struct format_job *j = ctx;
+	struct copy_job *j = ctx;
 
 	if (!j->force && b->sess->nlog == j->nlog && b->sess->nreadings == j->nreadings)
 		return 0;
-	session_format(b->sess, &j->text);
+	j->copy = autosave_copy_of(b->sess);
 	j->nlog = b->sess->nlog;
 	j->nreadings = b->sess->nreadings;
-	j->wrote = 1;
 	return 0;
+}
+
+int saver_failed(tui_saver *s, char **cause)
+{
+	if (!s->writer || !autosave_writer_failed(s->writer, cause))
+		return 0;
+	/* Whatever was handed over since is not known to be on disk either:
+	 * hand the session over again next time, changed or not. */
+	s->nlog = s->nreadings = (size_t)-1;
+	return 1;
 }
 
 int saver_save(tui_saver *s, eng_thread *t, int force, char **cause)
 {
-	struct format_job j = { .nlog = s->nlog, .nreadings = s->nreadings, .force = force };
+	struct copy_job j = { .nlog = s->nlog, .nreadings = s->nreadings, .force = force };
 	size_t nlog, nreadings;
 	int rc = 0;
 
-	if (!s->slot.path) {
+	if (!s->slot.path || !s->writer) {
 		/* Nothing can be kept: only the last save says so. */
 		if (force)
 			*cause = xstrdup(s->why ? s->why : "no data directory");
 		return force ? -1 : 0;
 	}
+	if (!force && saver_failed(s, cause)) {
+		rc = -1;
+		j.nlog = j.nreadings = (size_t)-1;
+	}
 	/* The newest snapshot's sizes tell, without waking the engine
 	 * thread, that nothing is new; one that lags a statement behind is
 	 * caught at the next autosave. */
 	eng_thread_sizes(t, &nlog, &nreadings);
-	if (!force && nlog == s->nlog && nreadings == s->nreadings)
-		return 0;
-	sb_init(&j.text);
-	eng_thread_call(t, format_session, &j);
-	if (j.wrote) {
-		rc = save_atomic(s->slot.path, j.text.s, j.text.len, cause);
-		if (rc == 0) {
-			s->nlog = j.nlog;
-			s->nreadings = j.nreadings;
-			s->saved = 1;
-		}
+	if (force || nlog != j.nlog || nreadings != j.nreadings)
+		eng_thread_call(t, copy_session, &j);
+	if (j.copy) {
+		autosave_writer_put(s->writer, j.copy);
+		s->nlog = j.nlog;
+		s->nreadings = j.nreadings;
 	}
-	sb_free(&j.text);
+	if (force) {
+		rc = autosave_writer_wait(s->writer, cause);
+		if (rc == 0)
+			s->saved = 1;
+		else
+			s->nlog = s->nreadings = (size_t)-1;
+	}
 	return rc;
 }

@@ -16,6 +16,11 @@
  * (the readouts follow their snapshot at a meter's pace). A bench paused
  * with nothing queued cannot change until a key comes, so the loop then
  * waits IDLE_MS in getch instead of a frame period.
+ *
+ * Autosaves take a copy of the session and leave the formatting and the
+ * writing to a thread of their own (saves/autosave_writer.h): however big
+ * the session, no frame waits for it. A failed write is told on the message
+ * line as soon as the loop sees it.
  */
 #include "tui.h"
 
@@ -278,18 +283,24 @@ static void frame(session_ui *u, double now)
 	screen_flush();
 }
 
+static void autosave_failed(session_ui *u, char *cause, double now)
+{
+	char *msg = xasprintf("autosave failed: %s", cause);
+
+	bench_view_message(u->v, msg, 1);
+	u->last_change = now;
+	free(msg);
+	free(cause);
+}
+
+/* Hands the session to the autosave writer when it changed; never waits
+ * for the writing. */
 static void autosave(session_ui *u, double now)
 {
 	char *cause = NULL;
 
-	if (saver_save(&u->saver, u->t, 0, &cause)) {
-		char *msg = xasprintf("autosave failed: %s", cause);
-
-		bench_view_message(u->v, msg, 1);
-		u->last_change = now;
-		free(msg);
-		free(cause);
-	}
+	if (saver_save(&u->saver, u->t, 0, &cause))
+		autosave_failed(u, cause, now);
 }
 
 /* Nothing can change on the screen until a key or a signal comes: the
@@ -301,10 +312,26 @@ static int settled(session_ui *u, double now)
 	       now - u->last_change >= SETTLE_S && eng_thread_serial(u->t) == u->snap.serial;
 }
 
+/* The seconds between autosaves; a test build may shorten it. */
+static double autosave_period(void)
+{
+#ifdef BENCHTOP_TEST_HOOKS
+	/* BUILD/benchtop-test only (engine/thread.c says why): so that the
+	 * screen tests need not wait ten seconds for an autosave. */
+	const char *v = getenv("BENCHTOP_TEST_AUTOSAVE_S");
+	double s = v ? atof(v) : 0;
+
+	if (s > 0)
+		return s;
+#endif
+	return AUTOSAVE_S;
+}
+
 static int run_bench(session_ui *u, int fps, char **cause)
 {
 	char *err = NULL;
-	double interval = 1.0 / fps, next = now_s(), next_save = next + AUTOSAVE_S;
+	double interval = 1.0 / fps, period = autosave_period(), next = now_s(),
+	       next_save = next + period;
 	int rc = 0;
 
 	u->full = 1;
@@ -331,6 +358,9 @@ static int run_bench(session_ui *u, int fps, char **cause)
 			}
 		}
 		t = now_s();
+		if (saver_failed(&u->saver, &err))
+			autosave_failed(u, err, t);
+		err = NULL;
 		if (t >= next || u->full) {
 			/* A still screen is not built again: it would send
 			 * nothing, but building it costs the CPU. */
@@ -343,7 +373,7 @@ static int run_bench(session_ui *u, int fps, char **cause)
 		}
 		if (t >= next_save) {
 			autosave(u, t);
-			next_save = t + AUTOSAVE_S;
+			next_save = t + period;
 		}
 	}
 	/* The last autosave decides the exit status. The screen is about to
@@ -392,11 +422,14 @@ static int bench_session(const lab_ops *lab, const eng_session *resume, const ch
 	bench_view_message(u.v, note.len ? note.s : "", 0);
 	sb_free(&note);
 	rc = run_bench(&u, fps, cause);
-	bench_free(eng_thread_stop(u.t));
+	b = eng_thread_stop(u.t);
+	/* The autosave writer may hold the session's readings: it goes
+	 * before the bench. */
+	saver_free(&u.saver);
+	bench_free(b);
 	cmdline_end();
 	sheet_free(u.pane);
 	bench_view_free(u.v);
-	saver_free(&u.saver);
 	return rc;
 }
 

@@ -13,6 +13,7 @@
 #include "../engine/thread.h"
 #include "../labs/free.h"
 #include "check.h"
+#include "thread_mask.h"
 
 static void sleep_s(double s)
 {
@@ -119,6 +120,17 @@ int main(void)
 	if (!check(t != NULL, "the thread starts"))
 		return check_done();
 	check(b->clock == BENCH_REALTIME, "the thread puts the bench on the real-time clock");
+	{
+		unsigned long long m = 0;
+
+		check(thread_mask_wait("bt-engine", &m), "the engine thread is there, named bt-engine");
+		check(blocked(m, SIGHUP) && blocked(m, SIGTERM) && blocked(m, SIGINT) &&
+			      blocked(m, SIGWINCH) && blocked(m, SIGTSTP) && blocked(m, SIGCONT),
+		      "it blocks the signals from outside, so they reach the screen (SigBlk %llx)", m);
+		check(!blocked(m, SIGSEGV) && !blocked(m, SIGBUS) && !blocked(m, SIGFPE) &&
+			      !blocked(m, SIGILL) && !blocked(m, SIGABRT),
+		      "and none of the faults, so that a crash in a model gives the terminal back");
+	}
 
 	/* Real time, roughly. */
 	eng_thread_snapshot(t, &s);
