@@ -44,7 +44,10 @@ static int have_modes;
 static char reset_seq[256];
 static size_t reset_len;
 
-static const int quit_signals[] = { SIGHUP, SIGTERM, SIGINT };
+/* SIGQUIT too: Ctrl-\ in the terminal is a student's way out as much as
+ * Ctrl-C, and its default, a core dump, would leave the terminal in curses
+ * mode and the session unsaved. */
+static const int quit_signals[] = { SIGHUP, SIGTERM, SIGINT, SIGQUIT };
 static const int crash_signals[] = { SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT };
 
 static const char *const glyph_ascii[GL_N] = {

@@ -58,8 +58,8 @@ typedef struct screen_info {
 } screen_info;
 extern screen_info screen;
 
-/* Set by the HUP, TERM and INT handlers: the main loop sees it within a
- * frame, autosaves, gives the terminal back and exits 128 + it. */
+/* Set by the HUP, TERM, INT and QUIT handlers: the main loop sees it at
+ * once, autosaves, gives the terminal back and exits 128 + it. */
 extern volatile sig_atomic_t screen_signal;
 
 /* Initialises curses on the controlling terminal. 0, or -1 and *cause. */

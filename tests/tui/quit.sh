@@ -42,4 +42,17 @@ check "Ctrl-C leaves too" wait_for "EXITED"
 check "with status 130 (SIGINT)" grep -qx 130 "$T/status"
 check "the terminal restored after it" sh -c "diff -q $T/stty-before.txt $T/stty.txt >/dev/null"
 check "and the session autosaved first" grep -q '^log .* hang 1$' "$AUTOSAVE"
+
+# Ctrl-\ (SIGQUIT) the same way, not with a core dump and the terminal
+# left in curses mode
+start "sh -c 'trap : QUIT; stty -a >$T/stty-before.txt; env $BT_ENV $BENCHTOP --new free; echo \$? >$T/status; stty -a >$T/stty.txt; echo EXITED; sleep 30'"
+check "a bench for Ctrl-\\" wait_for "controls (:set NAME VALUE)"
+tmx send-keys ':hang 2' Enter
+wait_for "hanger 2.00 kg" >/dev/null
+tmx send-keys 'C-\'
+check "Ctrl-\\ leaves" wait_for "EXITED"
+check "with status 131 (SIGQUIT)" grep -qx 131 "$T/status"
+check "the terminal restored after it" sh -c "diff -q $T/stty-before.txt $T/stty.txt >/dev/null"
+check "the alternate screen left" [ "$(tmx display-message -p '#{alternate_on}')" = 0 ]
+check "and the session autosaved first" grep -q '^log .* hang 2$' "$AUTOSAVE"
 finish
