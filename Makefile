@@ -54,6 +54,13 @@ PROG    := benchtop
 ifneq ($(BUILD),build)
   PROG  := $(BUILD)/benchtop
 endif
+# The test build: benchtop with the hooks the screen tests drive (a fault
+# in the engine thread, an autosave held half-way, a short autosave
+# period), compiled in here only, so that the benchtop that is run or
+# installed has none of them.
+HOOKED    := engine/thread.c saves/autosave_writer.c tui/tui.c
+HOOKED_O  := $(HOOKED:%.c=$(BUILD)/hooks/%.o)
+TEST_PROG := $(BUILD)/benchtop-test
 
 .PHONY: all deps run test bench install uninstall clean lint format units
 
@@ -75,6 +82,15 @@ Q := $(if $(V),,@)
 $(PROG): $(APP_O)
 	@echo "  LD      $@"
 	$(Q)$(CC) $(ALL_CFLAGS) -o $@ $(APP_O) $(LIBS)
+
+$(TEST_PROG): $(filter-out $(HOOKED:%.c=$(BUILD)/%.o),$(APP_O)) $(HOOKED_O)
+	@echo "  LD      $@"
+	$(Q)$(CC) $(ALL_CFLAGS) -o $@ $^ $(LIBS)
+
+$(BUILD)/hooks/%.o: %.c $(BUILD)/.deps-ok
+	@mkdir -p $(dir $@)
+	@echo "  CC      $< (test hooks)"
+	$(Q)$(CC) $(ALL_CFLAGS) -DBENCHTOP_TEST_HOOKS -MMD -MP -c -o $@ $<
 
 $(BUILD)/%.o: %.c $(BUILD)/.deps-ok
 	@mkdir -p $(dir $@)
@@ -102,7 +118,7 @@ run: all
 # The test tools are checked after the build, not beside it: under -j2 a
 # `deps` prerequisite ran next to .deps-ok's and the two apt-gets fought
 # over dpkg's lock.
-test: $(PROG) $(UNIT_BIN)
+test: $(PROG) $(TEST_PROG) $(UNIT_BIN)
 	@sh tests/deps.sh "$(DEB_BUILD)" "$(DEB_TEST)"
 	@sh tests/run-tests.sh "$(BUILD)" "$(PROG)"
 
@@ -143,4 +159,4 @@ format:
 clean:
 	rm -rf build build-san build-tsan benchtop
 
--include $(APP_O:.o=.d) $(UNIT_BIN:=.d)
+-include $(APP_O:.o=.d) $(HOOKED_O:.o=.d) $(UNIT_BIN:=.d)

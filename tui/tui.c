@@ -5,9 +5,22 @@
  * DESIGN
  * The loop waits in getch for at most the time to the next frame, so keys
  * are handled the moment they come and a signal (whose handler only sets a
- * flag) is seen within one frame. A frame copies the engine's newest
- * snapshot and draws what changed; the screen thread never integrates and
- * never touches the bench except through eng_thread_call.
+ * flag) is seen at once: the screen's is the only thread that takes
+ * signals from outside, so a signal cuts getch's wait short. A frame
+ * copies the engine's newest snapshot and draws what changed; the screen
+ * thread never integrates and never touches the bench except through
+ * eng_thread_call.
+ *
+ * A still screen costs nothing: a frame is drawn only when the snapshot's
+ * serial moved, a key came or a message changed, and for SETTLE_S after
+ * (the readouts follow their snapshot at a meter's pace). A bench paused
+ * with nothing queued cannot change until a key comes, so the loop then
+ * waits IDLE_MS in getch instead of a frame period.
+ *
+ * Autosaves take a copy of the session and leave the formatting and the
+ * writing to a thread of their own (saves/autosave_writer.h): however big
+ * the session, no frame waits for it. A failed write is told on the message
+ * line as soon as the loop sees it.
  */
 #include "tui.h"
 
@@ -30,6 +43,8 @@
 #define AUTOSAVE_S 10.0 /* wall seconds between autosaves while things change */
 #define DEFAULT_FPS 20
 #define PANE_LINES 3    /* a statement printing more lines than this opens a pane */
+#define SETTLE_S 1.0    /* frames go on this long after the last change */
+#define IDLE_MS 1000    /* longest wait in getch of a paused, settled screen */
 
 /* The + and - keys' steps, across the range `speed` takes. */
 static const double speed_steps[] = { BENCH_SCALE_MIN, 0.2, 0.5, 1, 2, 5, BENCH_SCALE_MAX };
@@ -117,7 +132,9 @@ typedef struct session_ui {
 	tui_saver saver;
 	eng_snapshot snap;
 	int quit;
-	int full; /* clear and draw everything at the next frame */
+	int full;           /* clear and draw everything at the next frame */
+	int drawn;          /* a frame has drawn snap */
+	double last_change; /* when a key, a message or a new snapshot came */
 } session_ui;
 
 static void bench_key(session_ui *u, int ch)
@@ -233,7 +250,11 @@ static void take_output(session_ui *u)
 
 static void frame(session_ui *u, double now)
 {
-	eng_thread_snapshot(u->t, &u->snap);
+	unsigned long was = u->snap.serial;
+
+	if (eng_thread_snapshot(u->t, &u->snap) != was || !u->drawn)
+		u->last_change = now;
+	u->drawn = 1;
 	take_output(u);
 	if (u->snap.quit)
 		u->quit = 1;
@@ -263,23 +284,55 @@ static void frame(session_ui *u, double now)
 	screen_flush();
 }
 
-static void autosave(session_ui *u, int force)
+static void autosave_failed(session_ui *u, char *cause, double now)
+{
+	char *msg = xasprintf("autosave failed: %s", cause);
+
+	bench_view_message(u->v, msg, 1);
+	u->last_change = now;
+	free(msg);
+	free(cause);
+}
+
+/* Hands the session to the autosave writer when it changed; never waits
+ * for the writing. */
+static void autosave(session_ui *u, double now)
 {
 	char *cause = NULL;
 
-	if (saver_save(&u->saver, u->t, force, &cause)) {
-		char *msg = xasprintf("autosave failed: %s", cause);
+	if (saver_save(&u->saver, u->t, 0, &cause))
+		autosave_failed(u, cause, now);
+}
 
-		bench_view_message(u->v, msg, 1);
-		free(msg);
-		free(cause);
-	}
+/* Nothing can change on the screen until a key or a signal comes: the
+ * bench is paused (or stopped by a diverged model) with nothing queued,
+ * and the last change is drawn and settled. */
+static int settled(session_ui *u, double now)
+{
+	return !u->full && u->drawn && (u->snap.paused || u->snap.failed) && !u->snap.pending &&
+	       now - u->last_change >= SETTLE_S && eng_thread_serial(u->t) == u->snap.serial;
+}
+
+/* The seconds between autosaves; a test build may shorten it. */
+static double autosave_period(void)
+{
+#ifdef BENCHTOP_TEST_HOOKS
+	/* BUILD/benchtop-test only (engine/thread.c says why): so that the
+	 * screen tests need not wait ten seconds for an autosave. */
+	const char *v = getenv("BENCHTOP_TEST_AUTOSAVE_S");
+	double s = v ? atof(v) : 0;
+
+	if (s > 0)
+		return s;
+#endif
+	return AUTOSAVE_S;
 }
 
 static int run_bench(session_ui *u, int fps, char **cause)
 {
 	char *err = NULL;
-	double interval = 1.0 / fps, next = now_s(), next_save = next + AUTOSAVE_S;
+	double interval = 1.0 / fps, period = autosave_period(), next = now_s(),
+	       next_save = next + period;
 	int rc = 0;
 
 	u->full = 1;
@@ -287,10 +340,13 @@ static int run_bench(session_ui *u, int fps, char **cause)
 		double t = now_s();
 		int ms = (int)ceil((next - t) * 1000), ch;
 
+		if (settled(u, t))
+			ms = IDLE_MS;
 		ch = screen_getch(ms < 0 ? 0 : ms);
 		if (screen_signal)
 			break;
 		if (ch != ERR) {
+			u->last_change = now_s();
 			handle_key(u, ch);
 			if (cmdline_active() || u->pane) {
 				/* Echo typing now, not at the next frame. */
@@ -303,15 +359,22 @@ static int run_bench(session_ui *u, int fps, char **cause)
 			}
 		}
 		t = now_s();
+		if (saver_failed(&u->saver, &err))
+			autosave_failed(u, err, t);
+		err = NULL;
 		if (t >= next || u->full) {
-			frame(u, t);
+			/* A still screen is not built again: it would send
+			 * nothing, but building it costs the CPU. */
+			if (u->full || t - u->last_change < SETTLE_S ||
+			    eng_thread_serial(u->t) != u->snap.serial)
+				frame(u, t);
 			next += interval;
 			if (next < t)
 				next = t + interval;
 		}
 		if (t >= next_save) {
-			autosave(u, 0);
-			next_save = t + AUTOSAVE_S;
+			autosave(u, t);
+			next_save = t + period;
 		}
 	}
 	/* The last autosave decides the exit status. The screen is about to
@@ -360,11 +423,14 @@ static int bench_session(const lab_ops *lab, const eng_session *resume, const ch
 	bench_view_message(u.v, note.len ? note.s : "", 0);
 	sb_free(&note);
 	rc = run_bench(&u, fps, cause);
-	bench_free(eng_thread_stop(u.t));
+	b = eng_thread_stop(u.t);
+	/* The autosave writer may hold the session's readings: it goes
+	 * before the bench. */
+	saver_free(&u.saver);
+	bench_free(b);
 	cmdline_end();
 	sheet_free(u.pane);
 	bench_view_free(u.v);
-	saver_free(&u.saver);
 	return rc;
 }
 

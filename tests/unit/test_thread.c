@@ -13,6 +13,7 @@
 #include "../engine/thread.h"
 #include "../labs/free.h"
 #include "check.h"
+#include "thread_mask.h"
 
 static void sleep_s(double s)
 {
@@ -71,6 +72,48 @@ static char *script_refusal(const char *stmt)
 	return cause;
 }
 
+/* Paused, the thread sleeps until it is asked something: no wakes and no
+ * new views meanwhile (a hundred paused benches on a class server cost
+ * nothing); a kick that changes nothing wakes it once and makes no view;
+ * a statement makes one. The thread is paused on entry. */
+static void asleep_while_paused(eng_thread *t)
+{
+	unsigned long w0, v0, w1, v1;
+	eng_snapshot s;
+	int settled = 0;
+	double end = now_s() + 2.0;
+
+	/* It has gone to sleep when its count of wakes stops moving. */
+	eng_thread_counts(t, &w0, &v0);
+	while (!settled && now_s() < end) {
+		sleep_s(0.02);
+		eng_thread_counts(t, &w1, &v1);
+		settled = w1 == w0;
+		w0 = w1;
+		v0 = v1;
+	}
+	check(settled, "paused, the thread goes to sleep");
+	sleep_s(0.3);
+	eng_thread_counts(t, &w1, &v1);
+	check(w1 == w0, "and stays asleep: %lu wakes in 0.3 s (want 0)", w1 - w0);
+	check(v1 == v0, "no view is made meanwhile: %lu (want 0)", v1 - v0);
+
+	eng_thread_pause(t, 1); /* a kick that changes nothing */
+	end = now_s() + 2.0;
+	do {
+		sleep_s(0.01);
+		eng_thread_counts(t, &w1, &v1);
+	} while (w1 == w0 && now_s() < end);
+	check(w1 > w0, "asked something, it wakes");
+	check(v1 == v0, "and a pause that was there makes no new view (%lu)", v1 - v0);
+
+	eng_thread_submit(t, "get M");
+	check(wait_for(t, &s, idle, 2.0), "a statement runs while paused");
+	eng_thread_counts(t, &w0, &v0);
+	check(v0 == v1 + 1, "and makes one new view (%lu)", v0 - v1);
+	free(eng_thread_output(t, &(int){ 0 }, NULL));
+}
+
 static int count_log(eng_bench *b, void *ctx)
 {
 	*(size_t *)ctx = b->sess->nlog;
@@ -94,6 +137,17 @@ int main(void)
 	if (!check(t != NULL, "the thread starts"))
 		return check_done();
 	check(b->clock == BENCH_REALTIME, "the thread puts the bench on the real-time clock");
+	{
+		unsigned long long m = 0;
+
+		check(thread_mask_wait("bt-engine", &m), "the engine thread is there, named bt-engine");
+		check(blocked(m, SIGHUP) && blocked(m, SIGTERM) && blocked(m, SIGINT) &&
+			      blocked(m, SIGWINCH) && blocked(m, SIGTSTP) && blocked(m, SIGCONT),
+		      "it blocks the signals from outside, so they reach the screen (SigBlk %llx)", m);
+		check(!blocked(m, SIGSEGV) && !blocked(m, SIGBUS) && !blocked(m, SIGFPE) &&
+			      !blocked(m, SIGILL) && !blocked(m, SIGABRT),
+		      "and none of the faults, so that a crash in a model gives the terminal back");
+	}
 
 	/* Real time, roughly. */
 	eng_thread_snapshot(t, &s);
@@ -117,6 +171,7 @@ int main(void)
 	eng_thread_snapshot(t, &s);
 	check(s.tick == t0, "paused: the clock stays at %ld (now %ld)", t0, s.tick);
 	check(s.paused == 1, "the snapshot says paused");
+	asleep_while_paused(t);
 
 	/* Statements run while paused, but a wait holds the rest. */
 	eng_thread_submit(t, "set M 0.4");
