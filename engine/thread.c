@@ -16,7 +16,12 @@
  * process, a swapped-out machine) is not caught up beyond CATCHUP_S, so the
  * bench does not spend seconds integrating while the screen freezes.
  *
- * Waking: only while time runs does the thread wake on a timer (WAKE_NS).
+ * Waking: only while time runs does the thread wake on a timer, every
+ * WAKE_NS unless the front end sets its pace (eng_thread_pace): the screen
+ * sets its frame period, since a view nobody draws is work for nothing and
+ * each wake costs a remote class server more than the ticks it runs.
+ * Statements held by a `wait` still run at their own tick, inside the
+ * advance, whatever the pace.
  * Paused, or stopped by a diverged model, it sleeps on its condition until
  * something is asked of it (a line, a call, a pause or speed change, a stop;
  * each bumps kicks, so that none is missed between a look and the wait),
@@ -41,7 +46,7 @@
 #include <sys/prctl.h>
 #endif
 
-#define WAKE_NS 10000000L  /* 10 ms between wakes */
+#define WAKE_NS 10000000L  /* 10 ms between wakes, unless paced */
 #define CATCHUP_S 0.5      /* most wall time one wake makes up for */
 #define OUTPUT_KEEP 256    /* unread messages kept; older ones go */
 
@@ -52,6 +57,7 @@ struct outmsg {
 
 struct eng_thread {
 	pthread_t tid;
+	long wake_ns; /* between timed wakes while time runs */
 	pthread_mutex_t mu;
 	pthread_cond_t wake; /* the engine: a line, a call, a stop */
 	pthread_cond_t done; /* a caller of eng_thread_call */
@@ -309,7 +315,7 @@ static void kick(eng_thread *t)
 	pthread_cond_signal(&t->wake);
 }
 
-/* Sleeps until the next wake is due: WAKE_NS after now while time runs,
+/* Sleeps until the next wake is due: wake_ns after now while time runs,
  * else until kicked; in both, at once for a call or a stop, and for a
  * statement that may run. mu is held. */
 static void sleep_until_due(eng_thread *t, const struct timespec *now)
@@ -322,15 +328,17 @@ static void sleep_until_due(eng_thread *t, const struct timespec *now)
 			pthread_cond_wait(&t->wake, &t->mu);
 		return;
 	}
-	until.tv_nsec += WAKE_NS;
+	until.tv_nsec += t->wake_ns;
 	if (until.tv_nsec >= 1000000000L) {
 		until.tv_sec++;
 		until.tv_nsec -= 1000000000L;
 	}
-	while (!t->stop && t->call_seq == t->call_done &&
+	/* A line typed, a pause, a new speed or pace: now, not at the next
+	 * frame, so that a pause stops the clock where it was asked. */
+	while (!t->stop && t->call_seq == t->call_done && t->kicks == seen &&
 	       pthread_cond_timedwait(&t->wake, &t->mu, &until) != ETIMEDOUT)
 		if (t->nq && ready(t))
-			break; /* a line typed: run it now, not in 10 ms */
+			break;
 }
 
 #ifdef BENCHTOP_TEST_HOOKS
@@ -470,6 +478,7 @@ eng_thread *eng_thread_start(eng_bench *b, char **cause)
 	t->old_clock = b->clock;
 	b->clock = BENCH_REALTIME;
 	t->scale = 1.0;
+	t->wake_ns = WAKE_NS;
 	pthread_mutex_init(&t->mu, NULL);
 	pthread_condattr_init(&ca);
 	pthread_condattr_setclock(&ca, CLOCK_MONOTONIC);
@@ -504,6 +513,22 @@ eng_thread *eng_thread_start(eng_bench *b, char **cause)
 		return NULL;
 	}
 	return t;
+}
+
+void eng_thread_pace(eng_thread *t, double seconds)
+{
+	long ns = (long)(seconds * 1e9);
+
+	/* 1 ms to 1 s: finer is no use to anyone's eye, coarser makes `wait`
+	 * and the clock's display lag. */
+	if (!(ns >= 1000000L))
+		ns = 1000000L;
+	if (ns > 1000000000L)
+		ns = 1000000000L;
+	pthread_mutex_lock(&t->mu);
+	t->wake_ns = ns;
+	kick(t);
+	pthread_mutex_unlock(&t->mu);
 }
 
 eng_bench *eng_thread_stop(eng_thread *t)

@@ -56,6 +56,10 @@ void eng_thread_name(const char *name);
 
 /* Starts the clock on b; the thread owns b until eng_thread_stop. */
 eng_thread *eng_thread_start(eng_bench *b, char **cause);
+/* While time runs, wake every `seconds` (1 ms to 1 s; 10 ms until set):
+ * the screen gives its frame period, so that it is woken no more often
+ * than it draws. Statements a `wait` holds run at their own tick anyway. */
+void eng_thread_pace(eng_thread *t, double seconds);
 /* Stops the thread and hands the bench back. */
 eng_bench *eng_thread_stop(eng_thread *t);
 

@@ -418,6 +418,7 @@ static int bench_session(const lab_ops *lab, const eng_session *resume, const ch
 		sb_free(&note);
 		return 1;
 	}
+	eng_thread_pace(u.t, 1.0 / fps);
 	cmdline_start(lab);
 	u.v = bench_view_new(lab, fps);
 	bench_view_message(u.v, note.len ? note.s : "", 0);

@@ -161,6 +161,30 @@ int main(void)
 	      "%.2f s of wall moved the clock %ld ticks (want 100..2000)", w1 - w0, t1 - t0);
 	check(!s.paused && s.scale == 1.0, "running at 1x to start with");
 
+	/* Paced to a screen's frame period, it wakes no more often than that
+	 * while time runs (a loaded machine only makes it wake less), and the
+	 * clock still keeps real time. */
+	{
+		unsigned long wk0, wk1, v;
+		double pw0, pw1;
+
+		eng_thread_pace(t, 0.1);
+		sleep_s(0.15); /* past the wake that was due at 10 ms pace */
+		eng_thread_counts(t, &wk0, &v);
+		eng_thread_snapshot(t, &s);
+		t0 = s.tick;
+		pw0 = now_s();
+		sleep_s(0.6);
+		eng_thread_counts(t, &wk1, &v);
+		eng_thread_snapshot(t, &s);
+		pw1 = now_s();
+		check(wk1 - wk0 <= (unsigned long)((pw1 - pw0) / 0.1) + 2,
+		      "paced at 0.1 s, it woke %lu times in %.2f s", wk1 - wk0, pw1 - pw0);
+		check(s.tick - t0 >= 300 && s.tick - t0 <= 2000,
+		      "and the clock moved %ld ticks meanwhile (want 300..2000)", s.tick - t0);
+		eng_thread_pace(t, 0.01);
+	}
+
 	/* Pause holds the clock still. */
 	eng_thread_pause(t, 1);
 	check(eng_thread_paused(t) == 1, "eng_thread_paused says paused");
