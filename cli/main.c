@@ -156,6 +156,8 @@ static int dispatch(int argc, char **argv)
 				free(cause);
 				return 1;
 			}
+			/* The screen rebuilds every reading by replaying the log. */
+			session_drop_readings(s);
 			rc = screen_or_shell(s->lab, s, argv[2], &opt);
 			session_free(s);
 			return rc;

@@ -39,6 +39,13 @@ void session_free(eng_session *s)
 	free(s);
 }
 
+void session_drop_readings(eng_session *s)
+{
+	for (size_t i = 0; i < s->nreadings; i++)
+		reading_free(s->readings[i]);
+	s->nreadings = 0;
+}
+
 void session_log(eng_session *s, long tick, const char *cmd)
 {
 	if (s->nlog == s->caplog) {

@@ -32,6 +32,11 @@ typedef struct eng_session {
 /* A new session on lab's defaults. */
 eng_session *session_new(const lab_ops *lab, unsigned long seed);
 void session_free(eng_session *s);
+/* Frees the readings and keeps the rest. A session read only to be
+ * replayed needs no readings: bench_from_session takes every one again
+ * from the model, and keeping the file's as well would hold a lab twice
+ * while it replays. */
+void session_drop_readings(eng_session *s);
 void session_log(eng_session *s, long tick, const char *cmd);
 /* Appends r (the session owns it afterwards). A reading is never changed
  * or freed once it is in a session, until session_free: the screen's

@@ -143,7 +143,7 @@ static eng_bench *resume_session(const eng_session *resume, const char *resume_p
 		if (note->len)
 			sb_add(note, "; ");
 		sb_printf(note, "resumed %s: ", resume_path ? base_name(resume_path) : "the session");
-		describe(resume, note);
+		describe(b->sess, note);
 	}
 	return b;
 }
@@ -197,12 +197,13 @@ eng_bench *sessions_open(const lab_ops *lab, const eng_session *resume, const ch
 			int ans = ask_recover(lab, path, s, opt->recover);
 
 			if (ans == 'r') {
+				session_drop_readings(s); /* the replay takes them again */
 				b = replay(s, &err);
 				if (b) {
 					if (note->len)
 						sb_add(note, "; ");
 					sb_add(note, "recovered the autosaved session: ");
-					describe(s, note);
+					describe(b->sess, note);
 				} else if (screen_signal) {
 					/* Stopped, not broken: the autosave stays as it is. */
 					*cause = xasprintf("%s: %s", path, err);
