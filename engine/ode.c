@@ -20,6 +20,7 @@
 #define MAX_TRIES 200
 
 struct eng_ode {
+	int cut_failed; /* the last cut diverged in itself: the set after it is refused */
 	const eng_system *sys;
 	gsl_odeiv2_system gsys;
 	gsl_odeiv2_step *impl; /* GSL's bsimp, for a model with a Jacobian */
@@ -332,6 +333,13 @@ static int ode_restart(eng_ode *o, double t, const double *y)
 
 int eng_ode_set(eng_ode *o, long tick, const double *y)
 {
+	/* A cut that diverged in itself is news to the user: the change after
+	 * it is not made, and advancing reports the divergence (a change after
+	 * that, from the last good state, may mend it). */
+	if (o->cut_failed) {
+		o->cut_failed = 0;
+		return -1;
+	}
 	free(o->why);
 	o->why = NULL;
 	o->done = tick;
@@ -677,9 +685,10 @@ int eng_ode_cut(eng_ode *o, double *y)
 {
 	double t = (double)o->done * o->dt;
 
+	o->cut_failed = 0;
 	if (o->why) {
 		memcpy(y, o->y0, o->sys->dim * sizeof *y);
-		return -1;
+		return 1;
 	}
 	if (fabs(t - o->t0) < 1e-12) {
 		memcpy(y, o->y0, o->sys->dim * sizeof *y);
@@ -689,6 +698,7 @@ int eng_ode_cut(eng_ode *o, double *y)
 	if (try_step(o, t - o->t0, y, o->f1) != GSL_SUCCESS || blown_up(o, y)) {
 		diverged(o, o->t0, o->y0, "the state is no longer finite");
 		memcpy(y, o->y0, o->sys->dim * sizeof *y);
+		o->cut_failed = 1;
 		return -1;
 	}
 	return ode_restart(o, t, y);

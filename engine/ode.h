@@ -83,17 +83,20 @@ void eng_ode_free(eng_ode *o);
 /* The relative tolerance of each step (default ENG_ODE_EPS_REL). */
 void eng_ode_set_tolerance(eng_ode *o, double eps_rel);
 /* Starts (or restarts) at tick with state y; clears a divergence. 0, or -1
- * when the driver cannot start there: the state or its rates are not
- * finite, or the longest step is not a positive time. It is then stopped
+ * after a cut that diverged in itself (see eng_ode_cut), or when the driver
+ * cannot start there: the state or its rates are not finite, or the longest
+ * step is not a positive time. It is then stopped
  * as by a divergence (eng_ode_failure says why, and advancing fails so)
  * until it is set again. */
 int eng_ode_set(eng_ode *o, long tick, const double *y);
 /* Changes the longest step; takes effect at the next grid restart. */
 void eng_ode_set_step(eng_ode *o, double h_max);
 /* The exact state at the current tick, made a grid point so that the model
- * may change parameters or state and then call eng_ode_set(). -1 (and y
- * holds the last good state) if the driver has diverged, before or in the
- * cut itself. */
+ * may change parameters or state and then call eng_ode_set(). 0; 1 when
+ * the driver had diverged before (y holds the last good state, from which
+ * a change may mend it); -1 when the cut itself diverged (y holds the last
+ * good state, eng_ode_failure says why, and the eng_ode_set after it is
+ * refused once, so that advancing reports the divergence). */
 int eng_ode_cut(eng_ode *o, double *y);
 /* Why the driver is stopped ("the model diverged at t=... s: ..."); NULL
  * while it runs. */

@@ -109,7 +109,6 @@ struct lab_model {
 	double sweep_peak;
 	int cro_armed;  /* the signal has been below the trigger's band */
 	int cro_shrink; /* sweeps in a row that wanted a smaller scale */
-	int cut_failed; /* the last cut diverged in itself: see cut() */
 };
 
 static const char *const state_names[] = { "theta_rad", "omega_rad/s", "disc_rad",
@@ -313,27 +312,19 @@ static void forced_destroy(lab_model *m)
 	free(m);
 }
 
-/* Around a change: the exact state now (the last good one if the model had
- * diverged before: a change may mend it), then the change, then on. -1 if
- * the cut diverged in itself: that is news to the user, so the restart that
- * follows is not made and advancing reports it (a change after that mends
- * it). */
+/* The exact state now, as eng_ode_cut gives it: -1 only when the cut
+ * itself diverged, which the driver then reports (it refuses the restart
+ * that follows); a model that had diverged before hands back its last
+ * good state, from which a change may mend it. */
 static int cut(lab_model *m)
 {
-	int before = eng_ode_failure(m->ode) != NULL;
-
-	m->cut_failed = eng_ode_cut(m->ode, m->y) != 0 && !before;
-	return m->cut_failed ? -1 : 0;
+	return eng_ode_cut(m->ode, m->y) < 0 ? -1 : 0;
 }
 
 /* -1 if the driver cannot run from the state now, or the cut before it
- * failed. */
+ * diverged. */
 static int restart(lab_model *m)
 {
-	if (m->cut_failed) {
-		m->cut_failed = 0;
-		return -1;
-	}
 	/* With ideal 1 the motor is at its speed at once. */
 	if (m->ideal)
 		m->y[3] = disc_target(m);
@@ -382,7 +373,6 @@ static int forced_set(lab_model *m, size_t i, double v, char **cause)
 	}
 	if (cut(m)) {
 		*cause = xstrdup(eng_ode_failure(m->ode));
-		m->cut_failed = 0;
 		return -1;
 	}
 	memcpy(old, m->p, sizeof old);

@@ -69,7 +69,6 @@ struct lab_model {
 				   * tick (it only ever closes on it, so once
 				   * there it stays until a set) */
 	long release_tick;
-	int cut_failed; /* the last cut diverged in itself: see cut() */
 	double last_kept, gap_left, gap_next;
 	/* the trace being written: x and y of each kept point in whole
 	 * steps of the grid, at most one per PEN_STEP of the paper; a
@@ -302,26 +301,18 @@ static void free_destroy(lab_model *m)
 	free(m);
 }
 
-/* Makes the current tick a grid point and hands back the state there (the
- * last good one if the model had diverged before: a change may mend it).
- * -1 if the cut diverged in itself: that is news to the user, so the
- * restart that follows is not made and advancing reports it (a change
- * after that mends it). */
+/* The exact state now, as eng_ode_cut gives it: -1 only when the cut
+ * itself diverged, which the driver then reports (it refuses the restart
+ * that follows); a model that had diverged before hands back its last
+ * good state, from which a change may mend it. */
 static int cut(lab_model *m, double *y)
 {
-	int before = eng_ode_failure(m->ode) != NULL;
-
-	m->cut_failed = eng_ode_cut(m->ode, y) != 0 && !before;
-	return m->cut_failed ? -1 : 0;
+	return eng_ode_cut(m->ode, y) < 0 ? -1 : 0;
 }
 
-/* -1 if the driver cannot run from y, or the cut before it failed. */
+/* -1 if the driver cannot run from y, or the cut before it diverged. */
 static int restart(lab_model *m, const double *y)
 {
-	if (m->cut_failed) {
-		m->cut_failed = 0;
-		return -1;
-	}
 	set_scale(m);
 	eng_ode_set_step(m->ode, step_for(m));
 	return eng_ode_set(m->ode, m->tick, y);
@@ -346,7 +337,6 @@ static int free_set(lab_model *m, size_t i, double v, char **cause)
 	}
 	if (cut(m, y)) {
 		*cause = xstrdup(eng_ode_failure(m->ode));
-		m->cut_failed = 0;
 		return -1;
 	}
 	memcpy(old, m->p, sizeof old);

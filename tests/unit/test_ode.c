@@ -382,7 +382,7 @@ static void test_divergence(void)
 	rc = eng_ode_advance(o, 10, NULL, NULL, &again);
 	check(rc == -1 && again && strcmp(again, cause) == 0,
 	      "advancing again fails with the same message until the model restarts");
-	check(eng_ode_cut(o, y) == -1 && isfinite(y[0]), "a cut fails too and gives back the last "
+	check(eng_ode_cut(o, y) == 1 && isfinite(y[0]), "a cut fails too and gives back the last "
 							 "finite state");
 	y[0] = 1;
 	eng_ode_set(o, eng_ode_tick(o), y);
