@@ -5,16 +5,10 @@
 # division by zero, made by the test build's hook (BENCHTOP_TEST_FAULT,
 # engine/thread.c), which the benchtop that is run or installed lacks.
 . "$(dirname "$0")/lib.sh"
-have_tmux || {
+have_tmux && have_test_build || {
 	finish
 	exit
 }
-TEST_BT=${BENCHTOP_TEST:-$(dirname "$BENCHTOP")/build/benchtop-test}
-if [ ! -x "$TEST_BT" ]; then
-	fail "no test build at $TEST_BT (make builds it with make test)"
-	finish
-	exit
-fi
 
 # crash_at FAULT: the test build on a new free bench, faulting as FAULT
 # says, in a shell that keeps the terminal's modes before and after.

@@ -31,6 +31,15 @@ have_tmux() {
 	return 1
 }
 
+# have_test_build: sets TEST_BT to the test build (BUILD/benchtop-test,
+# with the hooks the tests drive), or fails the test for want of it.
+have_test_build() {
+	TEST_BT=${BENCHTOP_TEST:-$(dirname "$BENCHTOP")/build/benchtop-test}
+	[ -x "$TEST_BT" ] && return 0
+	fail "no test build at $TEST_BT (make builds it with make test)"
+	return 1
+}
+
 # start COMMAND: runs COMMAND in a new 80x24 session, the only one. A
 # server just killed may still hold the socket for a moment: try again.
 start() {

@@ -9,16 +9,10 @@
 # being written" is a condition to wait for, not a time to guess; and
 # BENCHTOP_TEST_AUTOSAVE_S shortens the autosave period.
 . "$(dirname "$0")/lib.sh"
-have_tmux || {
+have_tmux && have_test_build || {
 	finish
 	exit
 }
-TEST_BT=${BENCHTOP_TEST:-$(dirname "$BENCHTOP")/build/benchtop-test}
-if [ ! -x "$TEST_BT" ]; then
-	fail "no test build at $TEST_BT (make builds it with make test)"
-	finish
-	exit
-fi
 
 awk 'BEGIN { for (i = 0; i < 100; i++) print "release 15; wait 6; record" }' >"$T/big.txt"
 "$BENCHTOP" run free -f "$T/big.txt" -o "$T/big.bts" >/dev/null

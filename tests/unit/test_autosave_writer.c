@@ -18,26 +18,10 @@
 #include "../saves/autosave_writer.h"
 #include "../saves/session_file.h"
 #include "check.h"
+#include "read_file.h"
 #include "thread_mask.h"
 
 static char dir[] = "/tmp/benchtop-bgsave.XXXXXX";
-
-static char *slurp(const char *path)
-{
-	FILE *f = fopen(path, "rb");
-	strbuf b;
-	char buf[4096];
-	size_t n;
-
-	if (!f)
-		return NULL;
-	sb_init(&b);
-	while ((n = fread(buf, 1, sizeof buf, f)) > 0)
-		for (size_t i = 0; i < n; i++)
-			sb_addc(&b, buf[i]);
-	fclose(f);
-	return sb_take(&b);
-}
 
 static char *formatted(const eng_session *s)
 {

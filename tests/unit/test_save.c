@@ -30,6 +30,7 @@
 #include "../labs/lab.h"
 #include "../saves/session_file.h"
 #include "check.h"
+#include "read_file.h"
 
 static char dir[] = "/tmp/benchtop-save.XXXXXX";
 
@@ -54,22 +55,6 @@ static int temps(void)
 			n++;
 	closedir(d);
 	return n;
-}
-
-static char *slurp(const char *path)
-{
-	FILE *f = fopen(path, "rb");
-	strbuf b;
-	char buf[4096];
-	size_t n;
-
-	if (!f)
-		return NULL;
-	sb_init(&b);
-	while ((n = fread(buf, 1, sizeof buf, f)) > 0)
-		sb_addn(&b, buf, n);
-	fclose(f);
-	return sb_take(&b);
 }
 
 static void put(const char *path, const char *text)
