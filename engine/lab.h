@@ -167,6 +167,19 @@ typedef struct lab_view {
 void lab_art_copy_in(lab_art *a, const void *p, size_t size);
 int lab_art_copy_out(const lab_art *a, void *p, size_t size);
 
+/*
+ * A peak or trough of a recorded trace, as a student marks it on the paper
+ * with a rule: where it lies, and the cycle it belongs to. The `peaks`
+ * command lists them, the paper view marks them and the analysis reads its
+ * amplitudes from them, so all three see the same peaks.
+ */
+typedef struct lab_peak {
+	size_t row;  /* the trace row nearest the extreme */
+	double x, y; /* along the trace and the extreme, in the scope's units */
+	int sign;    /* +1 a peak (largest y), -1 a trough */
+	int cycle;   /* from 1; a peak and the trough after it share one */
+} lab_peak;
+
 typedef struct lab_model lab_model; /* each lab defines its own */
 struct eng_session;
 
@@ -218,6 +231,10 @@ typedef struct lab_ops {
 	double (*energy)(const lab_model *m);
 	/* The analysis of a session's readings, as text or as one JSON object. */
 	int (*analyze)(const struct eng_session *s, int json, strbuf *out, char **cause);
+	/* The peaks and troughs of trace k of reading r, in order along it:
+	 * up to max of them into out, and how many there are (which may be
+	 * more than max). May be NULL: the bench has no trace read so. */
+	size_t (*peaks)(const lab_reading *r, size_t k, lab_peak *out, size_t max);
 } lab_ops;
 
 /* Writes y at x (0 .. xspan) into the scope's bins, widening the bin's band,
