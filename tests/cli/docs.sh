@@ -23,7 +23,8 @@
 . "$(dirname "$0")/lib.sh"
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
-DOCS="man/benchtop.1 man/benchtop-session.5 README.md"
+# the man pages first: the README tells the reader to save their scripts
+DOCS="$(cd "$root" && ls man/*.[1-9]) README.md"
 case $BENCHTOP in /*) ;; *) BENCHTOP=$(pwd)/$BENCHTOP ;; esac
 mkdir -p "$T/bin" "$T/files"
 ln -s "$BENCHTOP" "$T/bin/benchtop"
@@ -59,7 +60,8 @@ not_run() {
 }
 
 upto=""
-complete() { sh -n -c "$1" 2>/dev/null; }
+# whole COMMAND: is it a whole command for sh, no quote left open?
+whole() { sh -n -c "$1" 2>/dev/null; }
 
 # run_cmd: runs $cmd (from $doc line $at) in $work and compares what it
 # prints with $T/shown
@@ -108,7 +110,7 @@ session() {
 			cmd="$cmd
 $l"
 			shown_at=$(($2 + k + 1))
-			complete "$cmd" && open=0
+			whole "$cmd" && open=0
 		else
 			case $l in
 			'$ '*)
@@ -117,7 +119,7 @@ $l"
 				at=$(($2 + k))
 				shown_at=$((at + 1))
 				: >"$T/shown"
-				complete "$cmd" || open=1
+				whole "$cmd" || open=1
 				;;
 			*) printf '%s\n' "$l" >>"$T/shown" ;;
 			esac
@@ -188,9 +190,28 @@ done <"$T/not-run"
 
 # make test's count changes with every test: the README gives the form of
 # its last line, not a number that drifts.
+# shellcheck disable=SC2016 # the backquotes are markdown's
 ok "README.md gives the form of make test's last line (N passed, 0 failed)" \
 	grep -q '`N passed, 0 failed`' "$root/README.md"
 ok "and no count of tests" sh -c "! grep -En '[0-9]+ passed' '$root/README.md'"
+
+# The reader of displays knows the forms new examples may take: a man
+# page's one-line .Dl, and fenced blocks in markdown.
+printf '%s\n' '.Sh DESCRIPTION' '.Bd -literal' 'x = 1' '.Ed' '.Sh EXAMPLES' \
+	'.Dl $ benchtop list' '.Pa a.txt :' '.Bd -literal' '\&.a' '.Ed' \
+	'.Bd -literal' 'b' '.Ed' '.Sh SEE ALSO' >"$T/forms.1"
+mkdir -p "$T/forms"
+awk -v out="$T/forms" -v doc=forms.1 -v man=1 -f "$here/docs_displays.awk" "$T/forms.1" |
+	cut -f 2,4 | tr '\t\n' ' ;' >"$T/forms.txt"
+ok "a man page's .Dl, .Pa NAME : and other displays are told apart ($(cat "$T/forms.txt"))" \
+	[ "$(cat "$T/forms.txt")" = "session ;file a.txt;other ;" ]
+ok "and the file's text is unescaped" [ "$(cat "$T/forms/2")" = .a ]
+printf '%s\n' 'In `c.txt`:' '' '```' 'c' '```' '' '```console' '$ benchtop list' \
+	'free ...' '```' 'Text.' '' '    d' >"$T/forms.md"
+awk -v out="$T/forms" -v doc=forms.md -v man=0 -f "$here/docs_displays.awk" "$T/forms.md" |
+	cut -f 2,4 | tr '\t\n' ' ;' >"$T/forms.txt"
+ok "so are markdown's fenced and indented blocks ($(cat "$T/forms.txt"))" \
+	[ "$(cat "$T/forms.txt")" = "file c.txt;session ;other ;" ]
 
 # The check itself: the README with one figure of the program's output
 # changed (the last digit of the first line with a digit that a command was

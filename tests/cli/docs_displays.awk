@@ -1,6 +1,7 @@
 # tests/cli/docs_displays.awk - the displays (code blocks) of a document, for
 # tests/cli/docs.sh: README.md's indented and fenced blocks, or the
-# .Bd -literal displays under a man page's EXAMPLES (roff escapes undone).
+# .Bd -literal and .Dl displays under a man page's EXAMPLES (roff escapes
+# undone).
 #
 #   awk -v out=DIR -v doc=NAME -v man=0|1 -f docs_displays.awk FILE
 #
@@ -64,7 +65,9 @@ man && /^\.Bd -literal/ {
 	if (prev ~ /^\.Pa [^ ]+ :$/) { split(prev, w, " "); pname = w[2] }
 	next
 }
-man && lit && /^\.Ed/ { emit("", pname); lit = 0; next }
+man && lit && /^\.Ed/ { emit("", pname); lit = 0; prev = ""; next }
+# a one-line display
+man && /^\.Dl / { add(unroff(substr($0, 5))); emit("", ""); prev = ""; next }
 man && lit {
 	if ($0 ~ /^[.']/) bad = "a roff request in the display: " $0
 	add(unroff($0))
@@ -75,11 +78,11 @@ man { prev = $0; next }
 # markdown: fenced blocks, and blocks indented by four spaces after a
 # blank line (the README has no list item indented that deep)
 !man && fence {
-	if ($0 ~ /^ {0,3}```/) { emit("", fname); fence = 0 }
+	if ($0 ~ /^ ? ? ?```/) { emit("", fname); fence = 0 }
 	else add($0)
 	next
 }
-!man && /^ {0,3}```/ { fence = 1; nl = 0; fname = name_of(prev); next }
+!man && /^ ? ? ?```/ { fence = 1; nl = 0; fname = name_of(prev); next }
 !man && ind && /^[ \t]*$/ { add(""); next }
 !man && ind && /^(    |\t)/ { sub(/^(    |\t)/, ""); add($0); next }
 !man && ind { emit("", iname); ind = 0 }
