@@ -36,6 +36,7 @@
 #include "bench_view.h"
 #include "chooser.h"
 #include "cmdline.h"
+#include "paper.h"
 #include "screen.h"
 #include "sessions.h"
 #include "sheet.h"
@@ -129,6 +130,7 @@ typedef struct session_ui {
 	eng_thread *t;
 	bench_view *v;
 	sheet *pane;
+	paper *paper; /* the paper view, over the bench while open */
 	tui_saver saver;
 	eng_snapshot snap;
 	int quit;
@@ -136,6 +138,16 @@ typedef struct session_ui {
 	int drawn;          /* a frame has drawn snap */
 	double last_change; /* when a key, a message or a new snapshot came */
 } session_ui;
+
+static void open_paper(session_ui *u)
+{
+	const char *why = "";
+
+	u->paper = paper_open(u->lab, u->t, &u->snap, &why);
+	if (!u->paper)
+		bench_view_message(u->v, why, 1);
+	u->full = 1;
+}
 
 static void bench_key(session_ui *u, int ch)
 {
@@ -155,6 +167,9 @@ static void bench_key(session_ui *u, int ch)
 		break;
 	case 'r':
 		eng_thread_submit(u->t, "record");
+		break;
+	case 'p':
+		open_paper(u);
 		break;
 	case ' ':
 		eng_thread_pause(u->t, !eng_thread_paused(u->t));
@@ -192,6 +207,14 @@ static void handle_key(session_ui *u, int ch)
 		if (ch == '?' || ch == KEY_F(1) || ch == 'a' || sheet_key(u->pane, ch)) {
 			sheet_free(u->pane);
 			u->pane = NULL;
+			u->full = 1;
+		}
+		return;
+	}
+	if (u->paper) {
+		if (paper_key(u->paper, ch)) {
+			paper_free(u->paper);
+			u->paper = NULL;
 			u->full = 1;
 		}
 		return;
@@ -274,6 +297,8 @@ static void frame(session_ui *u, double now)
 		if (u->full)
 			erase();
 		sheet_draw(u->pane, 0, LINES, COLS);
+	} else if (u->paper) {
+		paper_draw(u->paper, u->full);
 	} else {
 		bench_view_draw(u->v, &u->snap, now);
 		if (u->full)
@@ -431,6 +456,7 @@ static int bench_session(const lab_ops *lab, const eng_session *resume, const ch
 	bench_free(b);
 	cmdline_end();
 	sheet_free(u.pane);
+	paper_free(u.paper);
 	bench_view_free(u.v);
 	return rc;
 }
