@@ -255,8 +255,8 @@ static void draw_status(bench_view *v, const eng_snapshot *s)
 }
 
 static const char *const hint_text[] = {
-	[HINTS_BENCH] = " \1:\1 command  \1?\1 sheet  \1a\1 analysis  \1r\1 record  "
-			"\1Space\1 pause  \1+\1/\1-\1 speed  \1q\1 quit  \1^L\1 redraw",
+	[HINTS_BENCH] = " \1:\1 command  \1?\1 sheet  \1a\1 analyse  \1r\1 record  \1p\1 paper  "
+			"\1Space\1 pause  \1+\1/\1-\1 time  \1q\1 quit  \1^L\1 redraw",
 	[HINTS_CMDLINE] = " \1Enter\1 run  \1Esc\1 cancel  \1Tab\1 complete  "
 			  "\1Up\1/\1Down\1 history  (help lists the commands)",
 };

@@ -140,7 +140,7 @@ static void measure(paper *p)
 	p->rows = LINES;
 	p->cols = COLS;
 	p->plot_h = LINES - 1 - FOOT_ROWS;
-	p->plot_w = COLS - MARGIN_W - 1;
+	p->plot_w = COLS - MARGIN_W;
 	if (p->plot_h < 2)
 		p->plot_h = 2;
 	if (p->plot_w < 8)
