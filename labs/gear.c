@@ -261,9 +261,18 @@ static void settle(lab_model *m, double t, double *y)
 	m->turning = m->p[GEAR_KPHI] * armature_current(m, t, 0) > loss_torque(m, 0, y[1]);
 }
 
+static void tell(lab_model *m, const char *line);
+
+/* A run-down that ends at rest is said on every front end: C1 and C2 wait
+ * for it, and line mode shows no tachometer to watch. */
 static void gear_event(double t, double y[], void *params)
 {
-	settle(params, t, y);
+	lab_model *m = params;
+	int was = m->turning;
+
+	settle(m, t, y);
+	if (was && !m->turning && !m->running)
+		tell(m, "the shaft has stopped: C1 and C2 can be worked");
 }
 
 static void gear_destroy(lab_model *m);
