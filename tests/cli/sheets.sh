@@ -1,33 +1,184 @@
-# tests/cli/sheets.sh - what a lab sheet tells the student to type works on
-# the default rig. The forced sheet's first step names the speed, gain and
-# range to start at: followed as written, with the wait of its second step,
-# the reading must be whole and in the upper part of the scale, as the sheet
-# promises - not past full scale, where the pointer bends.
+# tests/cli/sheets.sh - every lab sheet works as written. The commands of
+# each sheet's procedure (the lines that begin with "  > ", as `help sheet`
+# prints them to the student) are run as they stand in `benchtop run`:
+# every one must be taken (exit 0, nothing on stderr), no meter may bend or
+# go off its scale, no fuse blow and no trim give up; then `analyze` on the
+# saved session must give the analysis, and its key figures must agree with
+# the closed forms of each bench's reference (labs/free.md, "Model";
+# labs/forced.md, "Model"; labs/gear.md, "Constants"), worked out here from
+# the rig's parameters as `params` lists them.
 . "$(dirname "$0")/lib.sh"
+ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 
-"$BENCHTOP" run forced -e 'help sheet' >"$T/forced.sheet" 2>&1
-# the first number after each command in the sheet's procedure
-first() {
-	sed -n '/^PROCEDURE/,/^ANALYSIS/p' "$T/forced.sheet" |
-		grep -oE "$1 [0-9.]+" | head -n 1 | sed 's/.* //'
+SEED=7
+
+# procedure LAB: LAB's sheet to $T/LAB.sheet and its commands, one line of
+# the student's typing a line, to $T/LAB.cmds.
+procedure() {
+	"$BENCHTOP" run "$1" -e 'help sheet' >"$T/$1.sheet" 2>&1
+	sed -n '/^PROCEDURE/,/^ANALYSIS/p' "$T/$1.sheet" | sed -n 's/^  > //p' >"$T/$1.cmds"
 }
-speed=$(first 'set speed')
-gain=$(first 'set gain')
-range=$(first 'set range')
-wait_s=$(first 'wait')
-all_set() { for v; do [ -n "$v" ] || return 1; done; }
-ok "the forced sheet's procedure names a speed, gain, range and wait" \
-	all_set "$speed" "$gain" "$range" "$wait_s"
 
-# Step 1 as the sheet orders it: the speed, start, then gain and range.
-"$BENCHTOP" run forced -e 'set oil none' -e "set speed $speed" -e start \
-	-e "set gain $gain" -e "set range $range" -e "wait $wait_s" -e record \
-	>"$T/forced.out" 2>&1
-meter=$(sed -n 's/.*meter \([0-9.e+-]*\) V on the .* range.*/\1/p' "$T/forced.out")
-ok "the sheet's first settings give a meter reading (speed $speed, gain $gain, range $range)" \
-	[ -n "$meter" ]
-ok "in the upper part of the scale, not past it (reads ${meter:-nothing} V of $range V)" \
-	awk -v m="${meter:-0}" -v r="$range" 'BEGIN { exit !(m >= r / 3 && m <= r) }'
-grep -q 'meter=damaged\|voltmeter is damaged' "$T/forced.out" &&
-	sed 's/^/    /' "$T/forced.out"
+# param LAB NAME: the default of parameter NAME, from `params`.
+param() {
+	awk -v n="$2" '$1 == n { print $2 }' "$T/$1.params"
+}
+
+# run_sheet LAB [PROBE]: the sheet's commands, then PROBE (a command that
+# says something of the state the sheet left), saved to $T/LAB.bts.
+run_sheet() {
+	{ cat "$T/$1.cmds"; [ -z "$2" ] || echo "$2"; } >"$T/$1.run"
+	"$BENCHTOP" run "$1" --seed "$SEED" -f "$T/$1.run" -o "$T/$1.bts" \
+		>"$T/$1.out" 2>"$T/$1.err"
+	echo $? >"$T/$1.rc"
+	"$BENCHTOP" run "$1" -e params >"$T/$1.params" 2>&1
+	"$BENCHTOP" analyze "$T/$1.bts" >"$T/$1.an" 2>"$T/$1.an.err"
+	echo $? >"$T/$1.an.rc"
+}
+
+taken() { [ "$(cat "$T/$1.rc")" -eq 0 ] && [ ! -s "$T/$1.err" ]; }
+analysed() { [ "$(cat "$T/$1.an.rc")" -eq 0 ] && [ ! -s "$T/$1.an.err" ]; }
+none_of() { # LAB PATTERN: no line of the run's output matches
+	! grep -qiE "$2" "$T/$1.out"
+}
+# check DESCRIPTION COMMAND...: ok, and fails when the command does
+check() {
+	desc=$1
+	shift
+	if "$@"; then pass "$desc"; else fail "$desc"; return 1; fi
+}
+show() { # on a failure, what the student would have seen
+	for f; do [ -s "$f" ] && sed 's/^/    /' "$f" | tail -n 15; done
+	return 0
+}
+
+for lab in free forced gear; do
+	procedure "$lab"
+	check "$lab: the sheet's procedure gives the commands to type (lines '  > ')" \
+		grep -q record "$T/$lab.cmds"
+	check "$lab: the sheet's head says how its commands are marked" \
+		grep -q "^Lines marked > in the procedure are what you type" "$T/$lab.sheet"
+	check "$lab: the sheet is 80 columns wide at most" \
+		awk 'length > 80 { exit 1 }' "$T/$lab.sheet"
+	# the bench's reference, its "Procedure", lists the sheet's commands,
+	# indented by 4
+	sed -n '/^## Procedure/,/^## Analysis/p' "$ROOT/labs/$lab.md" | sed -n 's/^    //p' \
+		>"$T/$lab.md.cmds"
+	check "$lab: the reference's Procedure gives the sheet's commands" \
+		cmp -s "$T/$lab.cmds" "$T/$lab.md.cmds" || diff "$T/$lab.cmds" "$T/$lab.md.cmds"
+done
+
+# --- free: the spring test, then six masses released ---------------------
+run_sheet free
+check "free: every command of the sheet is taken" taken free || show "$T/free.err"
+check "free: the analysis comes out" analysed free || show "$T/free.an.err"
+# the results table: case M I wn_calc fd delta nu wn_meas diff
+awk '/^case / { s = 1 } s && /^$/ { exit } s && /^M=/' "$T/free.an" >"$T/free.rows"
+check "free: six traces, of 0 to 1 kg, analysed" \
+	[ "$(awk '{ printf "%s ", $3 }' "$T/free.rows")" = "0.00 0.20 0.40 0.60 0.80 1.00 " ]
+K=$(param free K)
+# the spring test's K: the scale is read to its divisions, the fit near K
+check "free: the spring test's K is the rig's spring, $K N/m, within 2 %" \
+	awk -v K="$K" '/^Spring test: K = / {
+		k = $5; n++
+		if (k < 0.98 * K || k > 1.02 * K) { print "K = " k; exit 1 }
+	} END { exit n != 1 }' "$T/free.an" || show "$T/free.an"
+# fd against sqrt(K a^2 / I) / 2 pi, I = mbar L^2/3 + M b^2 + mstylus L^2 +
+# mspring a^2/3 (labs/free.md, "Model"); the damping moves it by 1e-4.
+check "free: each fd is the closed form sqrt(K a^2 / I) / 2 pi within 1 %" \
+	awk -v K="$K" -v a="$(param free a)" -v b="$(param free b)" \
+	-v L="$(param free L)" -v mbar="$(param free mbar)" \
+	-v ms="$(param free mstylus)" -v msp="$(param free mspring)" '
+	/^M=[0-9.]+ kg / {
+		M = $3; fd = $6; nu = $8; n++
+		I = mbar * L * L / 3 + M * b * b + ms * L * L + msp * a * a / 3
+		f = sqrt(K * a * a / I) / (2 * 3.14159265358979)
+		if (fd < 0.99 * f || fd > 1.01 * f || nu <= 0 || nu > 0.05) {
+			print "M " M ": fd " fd " for " f ", nu " nu; bad = 1
+		}
+	} END { exit bad || n != 6 }' "$T/free.rows" || show "$T/free.an"
+
+# --- forced: three dampings swept through resonance ----------------------
+# The probe after the sheet: repair says whether the pointer was ever bent.
+run_sheet forced repair
+check "forced: every command of the sheet is taken" taken forced || show "$T/forced.err"
+check "forced: the pointer is never bent" \
+	grep -q '^the voltmeter is not damaged' "$T/forced.out" || show "$T/forced.out"
+check "forced: no reading has the pointer off the scale or bent" \
+	none_of forced 'off the scale|voltmeter is damaged'
+check "forced: every reading is a whole one, on the scale" eval '
+	[ "$(grep -c "^reading " "$T/forced.bts")" -gt 40 ] &&
+	[ "$(grep -c "^word meter ok" "$T/forced.bts")" -eq "$(grep -c "^reading " "$T/forced.bts")" ]'
+check "forced: the analysis comes out" analysed forced || show "$T/forced.an.err"
+# The summary: damper c wn by w1 w2 nu_hp nu_peak nu_fit. p = sqrt(K a^2 / I),
+# I = mbar L^2/3 + Mex dex^2, and nu = (C_air + c dc^2) / (2 I p) with
+# C_air = 4.75 N s/m at 0.5 m (labs/forced.md, "Model" and "Constants").
+check "forced: wn is sqrt(K a^2 / I) within 1 % (motor at about 709 rev/min), w1 < wn < w2, nu as C / (2 I p) within 10 %, for none, tellus, vitrea" \
+	awk -v K="$(param forced K)" -v a="$(param forced a)" \
+	-v L="$(param forced L)" -v mbar="$(param forced mbar)" \
+	-v Mex="$(param forced Mex)" -v dex="$(param forced dex)" \
+	-v dc="$(param forced dc)" '
+	BEGIN { I = mbar * L * L / 3 + Mex * dex * dex; p = sqrt(K * a * a / I) }
+	/^Summary/ { s = 1; next }
+	s && /^(none|tellus|vitrea) / {
+		split("none tellus vitrea", order)
+		want = order[n + 1]
+		c = $2; wn = $3; w1 = $5; w2 = $6; nu = $9; n++
+		z = (4.75 * 0.25 + c * dc * dc) / (2 * I * p)
+		if ($1 != want || wn < 0.99 * p || wn > 1.01 * p || !(w1 < wn && wn < w2) ||
+		    nu < 0.9 * z || nu > 1.1 * z || nu <= last) {
+			print $1 ": wn " wn " for " p ", nu " nu " for " z; bad = 1
+		}
+		last = nu
+	}
+	s && /^$/ && n { exit }
+	END { exit bad || n != 3 }' "$T/forced.an" || show "$T/forced.an"
+
+# --- gear: the motor alone, a warm-up, four torques ----------------------
+run_sheet gear
+check "gear: every command of the sheet is taken" taken gear || show "$T/gear.err"
+check "gear: no fuse blows and the wattmeter never pegs" \
+	none_of gear 'fuse has blown|pegged'
+check "gear: every trim holds its speed" eval '
+	n=$(grep -c "^trimming the variac for " "$T/gear.out")
+	[ "$n" -gt 20 ] && [ "$(grep -cE "^trim: [0-9]+ rev/min held" "$T/gear.out")" -eq "$n" ]'
+check "gear: the shaft stops before every change at C1 or C2 (the bench says so)" \
+	eval '[ "$(grep -c "^motor off" "$T/gear.out")" -ge 4 ] &&
+	[ "$(grep -c "^the shaft has stopped" "$T/gear.out")" -eq "$(grep -c "^motor off" "$T/gear.out")" ]'
+check "gear: the analysis comes out" analysed gear || show "$T/gear.an.err"
+# W1 is the motor's loss L_M = 25 + 0.03 N + 1.5e-5 N^2 W (GEAR_A0, A1,
+# A2 of labs/gear.md, "Constants"), read to 1 W with 1 W of ripple and
+# 0.5 W of scatter.
+check "gear: the motor alone reads L_M(N) within 4 W at 6 speeds or more" \
+	awk '/^Motor alone/ { s = 1; next }
+	s && /^ +[0-9]/ {
+		N = $1; W = $3; n++
+		L = 25 + 0.03 * N + 1.5e-5 * N * N
+		if (W < L - 4 || W > L + 4) { print N ": W1 " W " for " L; bad = 1 }
+	}
+	s && /^$/ && n { exit }
+	END { exit bad || n < 6 }' "$T/gear.an" || show "$T/gear.an"
+# Per torque the rows are N W2 W1 L_g P_O P_i eta oil; the same speeds for
+# each torque, so eta at row i must rise from 1 to 4 kg.
+check "gear: for 1, 2, 3 and 4 kg eta is between 0 and 1 and rises with torque at every speed, the oil warm (40 to 52 degC)" \
+	awk '/^[1-4] kg on the rod/ { k = $1; rows[k] = 0; next }
+	k && /^ +[0-9]/ {
+		i = ++rows[k]; eta[k, i] = $7; oil = $8
+		if ($7 <= 0 || $7 >= 100 || oil < 40 || oil > 52) {
+			print k " kg row " i ": eta " $7 " oil " oil; bad = 1
+		}
+		next
+	}
+	k && /^$/ { k = 0 }
+	END {
+		if (bad || rows[1] < 6) exit 1
+		for (m = 2; m <= 4; m++) {
+			if (rows[m] != rows[1]) exit 1
+			for (i = 1; i <= rows[1]; i++)
+				if (eta[m, i] <= eta[m - 1, i]) {
+					print m " kg row " i ": eta " eta[m, i] " after " eta[m - 1, i]; bad = 1
+				}
+		}
+		exit bad
+	}' "$T/gear.an" || show "$T/gear.an"
 finish
