@@ -145,6 +145,21 @@ check "gear: every trim holds its speed" eval '
 check "gear: the shaft stops before every change at C1 or C2 (the bench says so)" \
 	eval '[ "$(grep -c "^motor off" "$T/gear.out")" -ge 4 ] &&
 	[ "$(grep -c "^the shaft has stopped" "$T/gear.out")" -eq "$(grep -c "^motor off" "$T/gear.out")" ]'
+# The sheet tells the student to wait until the bench says the shaft has
+# stopped: it says so when it has, not before (5 s after stop from 1800
+# rev/min the shaft still turns, and C1 is refused), and then C1 is taken.
+"$BENCHTOP" run gear --seed "$SEED" -e start -e 'trim 1800' -e stop -e 'wait 5' \
+	-e couple >"$T/rundown.out" 2>&1
+check "gear: 5 s into the run-down the bench does not say the shaft has stopped, and refuses C1" \
+	eval '! grep -q "shaft has stopped" "$T/rundown.out" &&
+	grep -q "wait for the shaft to stop before you close C1" "$T/rundown.out"' ||
+	show "$T/rundown.out"
+"$BENCHTOP" run gear --seed "$SEED" -e start -e 'trim 1800' -e stop -e 'wait 25' \
+	-e couple >"$T/rundown.out" 2>&1
+check "gear: by 25 s it says so once, and C1 closes" eval '
+	[ "$(grep -c "^the shaft has stopped" "$T/rundown.out")" -eq 1 ] &&
+	[ "$(sed -n "\$p" "$T/rundown.out")" = "C1 closed: the motor drives the gear loop" ]' ||
+	show "$T/rundown.out"
 check "gear: the analysis comes out" analysed gear || show "$T/gear.an.err"
 # W1 is the motor's loss L_M = 25 + 0.03 N + 1.5e-5 N^2 W (GEAR_A0, A1,
 # A2 of labs/gear.md, "Constants"), read to 1 W with 1 W of ripple and
