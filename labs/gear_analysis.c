@@ -448,14 +448,16 @@ static void ga_text(const ga_result *res, strbuf *out)
 		rp_wrap(out,
 			"No motor-alone readings yet (C1 open, motor running): W1, and so the "
 			"gear loss L_g = W2 - W1 and the efficiency, cannot be worked out. "
-			"Uncouple, start, trim to each speed and record.",
+			"Stop, set variac 0 and wait 25 for the shaft to stop; then uncouple, "
+			"start, trim to each speed and record.",
 			GA_COLUMNS, 0);
 	else
 		ga_text_motor(res, out);
 	if (res->nruns == 0) {
 		rp_wrap(out,
-			"No torque runs yet: stop, couple, lock 1 (kg), start, then trim to each "
-			"speed and record; repeat with 2, 3 and 4 kg.",
+			"No torque runs yet: stop, set variac 0 and wait 25 for the shaft to "
+			"stop (C1 and C2 are worked only at rest); then couple, lock 1 (kg), "
+			"start, trim to each speed and record; repeat with 2, 3 and 4 kg.",
 			GA_COLUMNS, 0);
 		return;
 	}

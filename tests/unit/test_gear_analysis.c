@@ -604,6 +604,10 @@ static void test_few(void)
 	check(strstr(text, "No torque runs yet") && strstr(text, "Motor alone") &&
 		  !strstr(text, "Graph 1") && longest_line(text) <= 78,
 	      "motor readings only: the motor table and a sentence, no graphs");
+	/* the sentence leads to a torque run the bench takes: C1 and C2 are
+	 * refused until the variac is at 0 and the shaft has run down */
+	check(strstr(text, "set variac 0") && strstr(text, "wait 25"),
+	      "motor readings only: the way to a torque run sets the variac to 0 and waits for the shaft");
 	check_tables(b->sess, j, "motor only");
 	jfree(j);
 	free(json);
