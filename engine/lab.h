@@ -177,8 +177,23 @@ typedef struct lab_peak {
 	size_t row;  /* the trace row nearest the extreme */
 	double x, y; /* along the trace and the extreme, in the scope's units */
 	int sign;    /* +1 a peak (largest y), -1 a trough */
-	int cycle;   /* from 1; a peak and the trough after it share one */
+	int cycle;   /* from 1 at the first peak; a peak and the trough after
+		      * it share one, so a trough before the first peak is in
+		      * cycle 0. A cycle whose peak or trough was not read is
+		      * skipped in the numbering, not closed up. */
 } lab_peak;
+
+/*
+ * What a student reads a bench's recorded traces with, for the `peaks`
+ * command: the unit of x and y along a trace, the rule's resolution in it
+ * (values are listed to it, as read), and what to do to get a trace to
+ * read. A bench with peaks gives one.
+ */
+typedef struct lab_rule {
+	const char *unit; /* "mm" */
+	double step;      /* the resolution, in unit: 0.1 */
+	const char *how;  /* "release MM, let the drum turn, then record" */
+} lab_rule;
 
 typedef struct lab_model lab_model; /* each lab defines its own */
 struct eng_session;
@@ -235,6 +250,8 @@ typedef struct lab_ops {
 	 * up to max of them into out, and how many there are (which may be
 	 * more than max). May be NULL: the bench has no trace read so. */
 	size_t (*peaks)(const lab_reading *r, size_t k, lab_peak *out, size_t max);
+	/* With peaks: what its traces are read with. */
+	const lab_rule *rule;
 } lab_ops;
 
 /* Writes y at x (0 .. xspan) into the scope's bins, widening the bin's band,

@@ -20,6 +20,7 @@
  * from where on it was (drum_steady_mm) and the analysis starts there.
  */
 #include "free.h"
+#include "free_peaks.h"
 
 #include <gsl/gsl_errno.h>
 #include <math.h>
@@ -668,6 +669,9 @@ static double free_energy(const lab_model *m)
 
 int free_analyze(const struct eng_session *s, int json, strbuf *out, char **cause);
 
+static const lab_rule free_rule = { "mm", FREE_RULE_MM,
+				    "release MM, let the drum turn (wait 6), then record" };
+
 const lab_ops lab_free = {
 	.id = "free",
 	.title = "Free vibration of a pinned bar: log decrement, damping ratio",
@@ -690,4 +694,6 @@ const lab_ops lab_free = {
 	.view = free_view,
 	.energy = free_energy,
 	.analyze = free_analyze,
+	.peaks = free_peaks,
+	.rule = &free_rule,
 };

@@ -4,36 +4,26 @@
  *
  *  - spring stiffness: least-squares line of load (N) against extension (m)
  *    from the static readings; K is its slope;
- *  - for every recorded trace: the peaks and troughs, found between
- *    crossings of the rest line (with a band as wide as the pen line, so
- *    the pen's scatter does not make false crossings) and placed by a
- *    least-squares parabola through the points near each (at least the
- *    three around the extreme sample, so that a fast bar on a slow drum,
- *    with only a few points a cycle, is still placed between them), which
- *    averages the line width out; the first half cycle (the hand release),
- *    a half cycle cut by the end of the paper and what was written while
- *    the drum was still speeding up (its x is not proportional to time)
- *    are skipped;
+ *  - for every recorded trace: the peaks and troughs as labs/free_peaks.c
+ *    reads them, the same ones the `peaks` command lists (lab_free.peaks);
  *  - the damped wavelength on the paper is the slope of extremum position
- *    against half-cycle number, each extremum numbered from the one before
- *    by the gap between them, so a peak lost in a burn gap costs nothing;
- *    fd = v / s with the drum speed as set, as the student knows it; with
- *    fewer than FEW_POINTS points a cycle the swings cannot be placed and
- *    the case says so;
+ *    against half-cycle number, which the reader fits; fd = v / s with the
+ *    drum speed as set, as the student knows it; a trace the reader cannot
+ *    read (too few swings, too few points a cycle) is a case that says why;
  *  - the log decrement is minus the slope of ln(peak-to-peak amplitude)
  *    against cycle number (peak-to-peak needs no rest line, which dry
  *    friction shifts), over all cycles and separately over the
  *    large-amplitude and small-amplitude halves.
  */
-#include <gsl/gsl_sort.h>
-#include <gsl/gsl_statistics_double.h>
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "../engine/session.h"
 #include "free.h"
+#include "free_peaks.h"
 #include "report.h"
 
 #define G_ACC 9.81
@@ -45,10 +35,6 @@ typedef struct spring_fit {
 	double K, r2;
 } spring_fit;
 
-/* Fewer points of the trace than this a cycle and a parabola cannot place
- * a swing: the case says why rather than give a frequency. */
-#define FEW_POINTS 3.0
-
 typedef struct free_case {
 	const char *label;
 	double M, b, I, K, wn_theory;
@@ -57,11 +43,6 @@ typedef struct free_case {
 	const char *why;  /* when the trace could not be read */
 	char remark[120]; /* read, but with something left out: say what */
 } free_case;
-
-typedef struct extremum {
-	double x, y;
-	int sign; /* +1 peak, -1 trough */
-} extremum;
 
 static spring_fit fit_spring(const eng_session *s)
 {
@@ -90,145 +71,6 @@ static spring_fit fit_spring(const eng_session *s)
 	return f;
 }
 
-/* Peak (or trough) of the samples [lo, hi) of x, y (n samples in all) by a
- * parabola through the points within w of the extreme sample, and at least
- * through the extreme sample and its two neighbours, which may lie just
- * outside the half cycle: with a few points a cycle, the peak falls
- * between samples and only the curve through them places it. */
-static int place_extremum(const double *x, const double *y, size_t n_all, size_t lo, size_t hi,
-			  int sign, extremum *e)
-{
-	size_t best = lo, n = 0, from, to;
-	double w, X[4096], Y[4096], c0, c1, c2;
-
-	for (size_t i = lo; i < hi; i++)
-		if (sign * y[i] > sign * y[best])
-			best = i;
-	e->x = x[best];
-	e->y = y[best];
-	e->sign = sign;
-	if (best == 0 || best + 1 >= n_all)
-		return 0; /* the end of the trace: no curve through it */
-	w = 0.15 * (x[hi - 1] - x[lo]);
-	w = fmax(w, fmax(x[best] - x[best - 1], x[best + 1] - x[best]));
-	from = best;
-	while (from > 0 && x[best] - x[from - 1] <= w)
-		from--;
-	to = best + 1;
-	while (to < n_all && x[to] - x[best] <= w)
-		to++;
-	for (size_t i = from; i < to && n < 4096; i++) {
-		X[n] = x[i] - x[best];
-		Y[n] = y[i];
-		n++;
-	}
-	if (n < 3)
-		return 0;
-	{
-		/* normal equations of y = c0 + c1 X + c2 X^2 */
-		double s0 = (double)n, s1 = 0, s2 = 0, s3 = 0, s4 = 0, t0 = 0, t1 = 0, t2 = 0, det;
-
-		for (size_t i = 0; i < n; i++) {
-			double p = X[i], p2 = p * p;
-
-			s1 += p;
-			s2 += p2;
-			s3 += p2 * p;
-			s4 += p2 * p2;
-			t0 += Y[i];
-			t1 += Y[i] * p;
-			t2 += Y[i] * p2;
-		}
-		det = s0 * (s2 * s4 - s3 * s3) - s1 * (s1 * s4 - s3 * s2) + s2 * (s1 * s3 - s2 * s2);
-		if (fabs(det) < 1e-300)
-			return 0;
-		c0 = (t0 * (s2 * s4 - s3 * s3) - s1 * (t1 * s4 - s3 * t2) + s2 * (t1 * s3 - s2 * t2)) /
-		     det;
-		c1 = (s0 * (t1 * s4 - t2 * s3) - t0 * (s1 * s4 - s3 * s2) + s2 * (s1 * t2 - t1 * s2)) /
-		     det;
-		c2 = (s0 * (s2 * t2 - s3 * t1) - s1 * (s1 * t2 - s3 * t0) + t0 * (s1 * s3 - s2 * s2)) /
-		     det;
-		if (sign * c2 >= 0 || fabs(c1 / (2 * c2)) > w)
-			return 0; /* no vertex near the sample: keep the sample */
-		e->x = x[best] - c1 / (2 * c2);
-		e->y = c0 - c1 * c1 / (4 * c2);
-		return 0;
-	}
-}
-
-/* The columns of a paper trace: x_mm and y_mm by name, else the first two.
- * -1 when it has no two columns to read. */
-static int trace_columns(const lab_trace *t, size_t *cx, size_t *cy)
-{
-	int fx = -1, fy = -1;
-
-	for (size_t c = 0; c < t->ncols; c++) {
-		if (fx < 0 && strcmp(t->cols[c], "x_mm") == 0)
-			fx = (int)c;
-		if (fy < 0 && strcmp(t->cols[c], "y_mm") == 0)
-			fy = (int)c;
-	}
-	if (fx < 0 || fy < 0) {
-		if (t->ncols < 2)
-			return -1;
-		fx = 0;
-		fy = 1;
-	}
-	*cx = (size_t)fx;
-	*cy = (size_t)fy;
-	return 0;
-}
-
-/* Splits the trace at crossings of the rest line and places one extremum in
- * every whole half cycle that starts at x_from or later. Returns how many;
- * *spacing is the median distance between neighbouring points. */
-static size_t find_extrema(const lab_trace *t, size_t cx, size_t cy, double band, double floor_mm,
-			   double x_from, extremum **out, double *spacing)
-{
-	size_t n = t->nrows, ne = 0, cap = 0, start = 0;
-	double *x = xmalloc(n * sizeof *x + 1), *y = xmalloc(n * sizeof *y + 1);
-	extremum *e = NULL;
-	int state = 0, first = 1;
-
-	trace_column(t, cx, x);
-	trace_column(t, cy, y);
-	for (size_t i = 0; i < n; i++) {
-		int now = y[i] > band ? 1 : y[i] < -band ? -1 : state;
-
-		if (now != state) {
-			if (state != 0 && !first && x[start] >= x_from) {
-				extremum ex;
-
-				if (place_extremum(x, y, n, start, i, state, &ex) == 0 &&
-				    fabs(ex.y) > floor_mm) {
-					if (ne == cap) {
-						cap = cap ? 2 * cap : 64;
-						e = xrealloc(e, cap * sizeof *e);
-					}
-					e[ne++] = ex;
-				}
-			}
-			if (state != 0)
-				first = 0; /* the release's half cycle is behind us */
-			state = now;
-			start = i;
-		}
-	}
-	/* the last half cycle is cut by the end of the paper: not used */
-	*spacing = NAN;
-	if (n >= 2) {
-		/* x is no longer needed: its gaps, sorted, give the median */
-		for (size_t i = 0; i + 1 < n; i++)
-			x[i] = x[i + 1] - x[i];
-		gsl_sort(x, 1, n - 1);
-		*spacing = gsl_stats_median_from_sorted_data(x, 1, n - 1);
-	}
-	free(x);
-	free(y);
-	*out = e;
-	return ne;
-}
-
 static double zeta_of(double delta)
 {
 	return delta / sqrt(4 * M_PI * M_PI + delta * delta);
@@ -250,75 +92,38 @@ static double decrement(const double *c, const double *a, size_t n)
 	return rc ? NAN : -slope;
 }
 
+/* The case's frequency and decrement from the peaks the reader gives,
+ * which are the ones lab_free.peaks lists: the frequency from the paper a
+ * half cycle, the decrement from each peak and the trough after it. */
 static void read_trace(const lab_reading *r, const lab_trace *t, free_case *fc)
 {
-	int noisy = reading_get(r, "noise", 0) != 0 && reading_get(r, "ideal", 0) == 0;
 	double v = reading_get(r, "drum", NAN), steady = reading_get(r, "drum_steady_mm", 0);
-	double band = noisy ? 0.3 : 1e-4, floor_mm = noisy ? 0.5 : 0.01, spacing;
-	extremum *e = NULL;
-	size_t ne, na = 0, cx, cy;
-	double *pos, *half, *amp, *cyc, s0, a0, slope;
+	free_read fr;
+	size_t na = 0;
+	double *amp, *cyc;
 
 	fc->cycles = 0;
-	if (trace_columns(t, &cx, &cy)) {
-		fc->why = "the trace has one column: it needs x_mm and y_mm";
-		return;
-	}
-	if (!(v > 0)) {
-		fc->why = "the drum was not turning";
-		return;
-	}
-	if (!(steady >= 0))
-		steady = 0;
-	ne = find_extrema(t, cx, cy, band, floor_mm, steady, &e, &spacing);
-	if (ne < 3) {
-		fc->why = steady > 0 ? "too few swings on the paper once the drum was up to speed"
-				     : "too few swings on the paper to measure";
-		free(e);
+	free_read_trace(r, t, &fr);
+	if (fr.why) {
+		fc->why = fr.why;
 		return;
 	}
 	if (steady > 0)
 		snprintf(fc->remark, sizeof fc->remark,
 			 "the drum was still speeding up for the first %.0f mm: not used", steady);
-	/* Half-cycle numbers, each from the one before by the gap between
-	 * them in units of the median gap: a peak lost in a burn gap counts
-	 * two, and the median need only be right to a quarter of a half
-	 * cycle, not to a fraction of the whole trace. */
-	pos = xmalloc(ne * sizeof *pos);
-	half = xmalloc(ne * sizeof *half);
-	for (size_t i = 0; i + 1 < ne; i++)
-		pos[i] = e[i + 1].x - e[i].x;
-	gsl_sort(pos, 1, ne - 1);
-	s0 = gsl_stats_median_from_sorted_data(pos, 1, ne - 1);
-	half[0] = 0;
-	for (size_t i = 0; i < ne; i++) {
-		if (i > 0)
-			half[i] = half[i - 1] + fmax(1, round((e[i].x - e[i - 1].x) / s0));
-		pos[i] = e[i].x;
-	}
-	if (!(s0 > 0) || rp_line_fit(half, pos, ne, &a0, &slope, NULL) || !(slope > 0)) {
-		fc->why = "the swings on the paper are not evenly spaced";
-		goto done;
-	}
-	if (2 * slope < FEW_POINTS * spacing) {
-		/* a period of a few points: no curve places a peak between them */
-		fc->why = "fewer than 3 points of the trace a cycle: run the drum faster";
-		goto done;
-	}
-	fc->wd = 2 * M_PI * v / (2 * slope);
+	fc->wd = 2 * M_PI * v / (2 * fr.half_mm);
 	/* Peak-to-peak amplitude of each peak with the trough after it. */
-	amp = xmalloc(ne * sizeof *amp);
-	cyc = xmalloc(ne * sizeof *cyc);
-	for (size_t i = 0; i + 1 < ne; i++)
-		if (e[i].sign > 0 && e[i + 1].sign < 0 && half[i + 1] - half[i] == 1) {
-			amp[na] = e[i].y - e[i + 1].y;
-			cyc[na] = half[i] / 2;
+	amp = xmalloc(fr.n * sizeof *amp);
+	cyc = xmalloc(fr.n * sizeof *cyc);
+	for (size_t i = 0; i + 1 < fr.n; i++)
+		if (fr.peaks[i].sign > 0 && fr.peaks[i + 1].sign < 0 &&
+		    fr.peaks[i].cycle == fr.peaks[i + 1].cycle) {
+			amp[na] = fr.peaks[i].y - fr.peaks[i + 1].y;
+			cyc[na] = fr.peaks[i].cycle;
 			na++;
 		}
 	if (na < 2) {
 		fc->why = "fewer than two whole cycles";
-		free(amp);
-		free(cyc);
 		goto done;
 	}
 	fc->delta = decrement(cyc, amp, na);
@@ -331,12 +136,10 @@ static void read_trace(const lab_reading *r, const lab_trace *t, free_case *fc)
 		fc->zeta_large = zeta_of(decrement(cyc, amp, h));
 		fc->zeta_small = zeta_of(decrement(cyc + h, amp + h, na - h));
 	}
+done:
 	free(amp);
 	free(cyc);
-done:
-	free(pos);
-	free(half);
-	free(e);
+	free(fr.peaks);
 }
 
 /* Which trace readings a later one of the same release stands for: a
