@@ -11,8 +11,9 @@
 #include "lab.h"
 
 /* What a student reads the paper to: a steel rule's half-millimetre
- * divisions under a magnifier, a fifth of a division by eye (labs/free.md,
- * "Analysis"). The `peaks` command rounds to it; the analysis does not. */
+ * divisions under a magnifier, a fifth of a division by eye
+ * (labs/free.md, "Reading the peaks"). The `peaks` command rounds to it;
+ * the analysis does not. */
 #define FREE_RULE_MM 0.1
 
 typedef struct free_read {
