@@ -752,7 +752,7 @@ const bench_cmd bench_cmds[] = {
 	{ "readings", NULL, "", 0, 0, 0, BENCH_COMPLETE_NOTHING, "list the readings taken so far",
 	  cmd_readings },
 	{ "peaks", NULL, "[N]", 0, 1, 0, BENCH_COMPLETE_NOTHING,
-	  "the peaks of reading N's trace (or the latest), read to the rule", bench_cmd_peaks },
+	  "list a trace's cycles as a rule reads them", bench_cmd_peaks },
 	{ "save", NULL, "FILE", 1, 1, OUTSIDE, BENCH_COMPLETE_NOTHING,
 	  "write the whole session to FILE", cmd_save },
 	{ "analyze", "analyse", "[--json]", 0, 1, 0, BENCH_COMPLETE_OPTION,
