@@ -50,8 +50,14 @@ check "finer than 1 mm a column" wait_for ": 0.5 mm a column"
 tmx send-keys y y
 check "y zooms about the trace under the cursor" on_screen 'a column, 0\.[0-9]+ mm a half-row'
 if [ "$have_peaks" = 1 ]; then
-	tmx send-keys 0 n
-	check "n: the cursor on the first cycle's peak or trough" on_screen 'cycle 1 (peak|trough) [-+][0-9]'
+	# after a pull-down the first extreme is the lone trough of the swing
+	# back (cycle 0, labs/free_peaks.h); the next is cycle 1's peak
+	tmx send-keys 0 g n
+	check "n: the cursor on the first extreme, cycle 0's trough" on_screen 'cycle 0 trough [-+][0-9]'
+	tmx send-keys n
+	check "n again: cycle 1's peak" on_screen 'cycle 1 peak [-+][0-9]'
+	tmx send-keys N
+	check "N: back to cycle 0's trough" on_screen 'cycle 0 trough [-+][0-9]'
 else
 	pass "no cycle to go to: this build's free bench has no peaks hook (benchtop run -e peaks lists none)"
 fi
