@@ -27,9 +27,10 @@ trim 1600; record
 trim 1700; record
 trim 1800; record
 # 2. Stop, turn the variac to 0 (the zero-start interlock) and let
-# the shaft stop; then close C1 and lock 1 kg in: W2 = L_M + L_g.
+# the shaft stop; then close C1, lock 1 kg in and warm the oil up for
+# 45 minutes at 1800 rev/min before reading W2 = L_M + L_g.
 stop; set variac 0; wait 25
-couple; lock 1; start
+couple; lock 1; start; trim 1800; wait 2700
 trim 800; record
 trim 900; record
 trim 1000; record
@@ -114,14 +115,15 @@ ok "11 readings with the motor alone, then 11 at each of 1, 2, 3 and 4 kg" awk '
 	}' gear.bts
 ok "the wattmeter is never pegged" sh -c "! grep -q 'pegged' run.out"
 # every trim says how it ended, after its own line and before the reading
-ok "each of the 55 trims ends with 'trim: N rev/min held (variac V)'" awk '
+# (and the warm-up's trim, with no reading after it)
+ok "each of the 56 trims ends with 'trim: N rev/min held (variac V)'" awk '
 	/^trimming the variac for / { want = $5; open = 1; next }
 	/^trim: [0-9]+ rev\/min held \(variac [0-9.]+ V\)$/ {
 		if (!open || $2 != want) exit 1
 		open = 0; held++; next
 	}
 	/^reading / && open { exit 1 }
-	END { exit open || held != 55 }' run.out
+	END { exit open || held != 56 }' run.out
 
 # The analysis: tables, two graphs and the JSON contract. An analysis
 # that fails fails here, and every check after it with it: nothing is
