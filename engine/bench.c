@@ -209,6 +209,9 @@ eng_bench *bench_from_session(const eng_session *s, char **cause)
 	}
 	if (replay_to(b, s->tick, s->tick, cause))
 		goto fail;
+	/* What the lab said while it replayed was said when it happened: it
+	 * is not news to the front end that takes the bench now. */
+	bench_notices(b, &out);
 	b->replaying = 0;
 	sb_free(&out);
 	return b;

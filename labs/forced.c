@@ -93,6 +93,8 @@ struct lab_model {
 	double jitter;         /* pointer wander, fraction */
 	long over_ticks;
 	int damaged, damages;
+	int damages_told; /* of damages, those forced_notices has said */
+	long damage_tick; /* when the pointer last bent */
 	int strobe;
 	double swing;
 	tick_rec ring[RING];
@@ -574,6 +576,7 @@ static void forced_sample(void *ctx, long tick, const double *y)
 		if (m->over_ticks >= (long)(OVERLOAD_S * LAB_TICKS_PER_S)) {
 			m->damaged = 1;
 			m->damages++;
+			m->damage_tick = tick;
 		}
 	}
 	if (m->noise && (tick & 63) == 0)
@@ -768,6 +771,19 @@ static void forced_view(const lab_model *m, lab_view *v)
 			 shown_speed(m), m->y[3] / (2 * M_PI), oil_word(m));
 }
 
+/* A pointer bent while a script or the screen waited is said when it
+ * happens, not only when a reading finds the meter dead. */
+static void forced_notices(lab_model *m, strbuf *out)
+{
+	if (m->damages == m->damages_told)
+		return;
+	m->damages_told = m->damages;
+	sb_printf(out,
+		  "VOLTMETER DAMAGED at t=%.3f s: over %.0f %% of the %g V range for %g s bent "
+		  "the pointer; it reads nothing until repair\n",
+		  (double)m->damage_tick / LAB_TICKS_PER_S, OVERLOAD * 100, m->p[FORCED_RANGE], OVERLOAD_S);
+}
+
 /* The bar's kinetic and spring energy; the disc's is the motor's input. */
 static double forced_energy(const lab_model *m)
 {
@@ -793,6 +809,7 @@ const lab_ops lab_forced = {
 	.advance = forced_advance,
 	.get = forced_get,
 	.busy = NULL,
+	.notices = forced_notices,
 	.record = forced_record,
 	.view = forced_view,
 	.energy = forced_energy,
