@@ -70,6 +70,7 @@ struct eng_thread {
 	double scale;
 	char **q; /* statements waiting to run, oldest first */
 	size_t nq, capq;
+	int cancel; /* eng_thread_cancel asked: the engine ends the hold */
 	struct outmsg *out;
 	size_t nout, capout;
 	eng_snapshot snap;
@@ -188,11 +189,44 @@ static void clear_queue(eng_thread *t)
 	t->nq = 0;
 }
 
+/* The screen cancelled what was queued: the hold of a `wait` ends too, so
+ * that the next line typed is not held by it. b->hold is the engine
+ * thread's (bench_exec sets it with mu released), so the screen only asks
+ * and the engine ends it here, on its own thread. Caller holds mu. */
+static void take_cancel(eng_thread *t)
+{
+	if (!t->cancel)
+		return;
+	t->cancel = 0;
+	if (t->b->hold > t->b->sess->tick)
+		t->b->hold = t->b->sess->tick;
+	t->changed = 1;
+}
+
+/* The queued statements as the status line shows them, into buf (n
+ * bytes): whole statements while they fit, then "...". Caller holds mu. */
+static void queued_text(eng_thread *t, char *buf, size_t n)
+{
+	size_t len = 0;
+
+	buf[0] = '\0';
+	for (size_t i = 0; i < t->nq; i++) {
+		size_t need = strlen(t->q[i]) + (i ? 2 : 0);
+
+		if (len + need + 4 >= n) {
+			snprintf(buf + len, n - len, "%s...", i ? "; " : "");
+			return;
+		}
+		len += (size_t)snprintf(buf + len, n - len, "%s%s", i ? "; " : "", t->q[i]);
+	}
+}
+
 /* Whether the next queued statement may run now; the caller holds mu. */
 static int ready(eng_thread *t)
 {
 	eng_bench *b = t->b;
 
+	take_cancel(t);
 	if (!t->nq)
 		return 0;
 	if (b->sess->tick < b->hold)
@@ -278,6 +312,7 @@ static void publish(eng_thread *t, eng_snapshot *s)
 {
 	eng_bench *b = t->b;
 
+	take_cancel(t);
 	if (!t->changed) {
 		eng_snapshot *p = &t->snap;
 
@@ -285,6 +320,7 @@ static void publish(eng_thread *t, eng_snapshot *s)
 			p->paused = t->paused;
 			p->scale = t->scale;
 			p->pending = t->nq;
+			queued_text(t, p->queued, sizeof p->queued);
 			p->serial++;
 		}
 		return;
@@ -300,11 +336,15 @@ static void publish(eng_thread *t, eng_snapshot *s)
 	s->nreadings = b->sess->nreadings;
 	s->quit = b->quit;
 	s->failed = t->failed;
+	s->hold = b->hold > b->sess->tick ? b->hold - b->sess->tick : 0;
+	s->held_busy = b->lab->busy && b->lab->busy(b->model);
 	pthread_mutex_lock(&t->mu);
 	s->serial = t->snap.serial + 1;
 	s->paused = t->paused;
 	s->scale = t->scale;
 	s->pending = t->nq;
+	s->held_busy = s->held_busy && t->nq && !s->hold;
+	queued_text(t, s->queued, sizeof s->queued);
 	t->snap = *s;
 }
 
@@ -608,10 +648,32 @@ void eng_thread_submit(eng_thread *t, const char *line)
 	/* Counted at once, so a caller that waits for pending to reach 0 does
 	 * not see an old snapshot and think the line already ran. */
 	t->snap.pending = t->nq;
+	queued_text(t, t->snap.queued, sizeof t->snap.queued);
 	t->snap.serial++;
 	kick(t);
 	pthread_mutex_unlock(&t->mu);
 	free(st);
+}
+
+size_t eng_thread_cancel(eng_thread *t, long *hold)
+{
+	size_t n;
+
+	pthread_mutex_lock(&t->mu);
+	n = t->nq;
+	if (hold)
+		*hold = t->snap.hold;
+	clear_queue(t);
+	t->cancel = 1;
+	/* Shown at once; the engine's next snapshot agrees. */
+	t->snap.pending = 0;
+	t->snap.hold = 0;
+	t->snap.held_busy = 0;
+	t->snap.queued[0] = '\0';
+	t->snap.serial++;
+	kick(t);
+	pthread_mutex_unlock(&t->mu);
+	return n;
 }
 
 unsigned long eng_thread_snapshot(eng_thread *t, eng_snapshot *snap)

@@ -33,6 +33,12 @@ typedef struct eng_snapshot {
 	double params[LAB_MAX_PARAMS];
 	size_t nlog, nreadings;
 	size_t pending;  /* statements still queued (held by wait or busy) */
+	long hold;       /* ticks a `wait` still holds back what is typed after it;
+			  * 0: none */
+	int held_busy;   /* the next queued statement waits for an action under
+			  * way (a trim) to end */
+	char queued[200]; /* the queued statements, "; " between them, cut short
+			   * when they do not fit */
 	int quit;        /* the bench ran `quit` */
 	int failed;      /* the model diverged; the clock stopped */
 	lab_view view;
@@ -68,6 +74,11 @@ eng_bench *eng_thread_stop(eng_thread *t);
  * speed X act at once, by the rules a script has (bench_clock_exec); one
  * refused drops the statements after it. */
 void eng_thread_submit(eng_thread *t, const char *line);
+/* Drops every statement queued and ends the hold of a `wait`, so that
+ * what is typed next runs at once (a statement already running finishes).
+ * Returns how many statements were dropped; *hold (may be NULL) the ticks
+ * the wait still had to run. */
+size_t eng_thread_cancel(eng_thread *t, long *hold);
 /* Copies the newest snapshot; returns its serial. */
 unsigned long eng_thread_snapshot(eng_thread *t, eng_snapshot *snap);
 /* The newest snapshot's serial, without copying it: the screen draws
