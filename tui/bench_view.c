@@ -8,12 +8,16 @@
 
 #include "art.h"
 #include "layout.h"
+#include "messages.h"
+#include "queue.h"
 #include "scope.h"
 #include "screen.h"
 
 #define METER_HZ 4.0   /* readouts, clock and status: like a digital meter */
 #define LINE_MAX 512
 #define TITLE_RIGHT_W 26 /* the clock and run state, right of the title */
+#define MSG_ROWS_MAX 3   /* a long message wraps onto this many rows at most */
+#define MSG_MAX 2048     /* bytes of a message kept for the message rows */
 
 /* Text the screen shows in one place, kept to skip redrawing it unchanged. */
 typedef struct shown_text {
@@ -37,7 +41,7 @@ struct bench_view {
 	int scope_y, scope_h, ro_y, status_y, msg_y, hint_y, cmd_y;
 
 	/* what is on the screen */
-	shown_text title_right, readouts, status, message, hints;
+	shown_text title_right, readouts, status, message[MSG_ROWS_MAX], hints;
 	shown_text ctl[LAB_MAX_PARAMS];
 	int ro_width[LAB_MAX_READOUTS]; /* widest value seen: the row does not jitter */
 	double next_meter;
@@ -45,8 +49,11 @@ struct bench_view {
 	lab_view meter;   /* readouts and status as last sampled */
 	int have_meter;
 
-	char msg[LINE_MAX];
+	char msg[MSG_MAX];
 	int msg_error;
+	int msg_rows; /* rows the message takes, 1 .. MSG_ROWS_MAX */
+	size_t msg_off[MSG_ROWS_MAX], msg_len[MSG_ROWS_MAX]; /* its rows, wrapped at */
+	int msg_nrows, msg_cols;                              /* ... that many, at COLS */
 	enum bench_hints hint_mode;
 };
 
@@ -106,25 +113,48 @@ static void place_scopes(bench_view *v)
 		scope_place(&v->scope[i], cells[i].y, cells[i].x, cells[i].h, cells[i].w);
 }
 
+/* The layout with a one-row message: the schematic's pane, and the rows
+ * left to the scopes, which is where a longer message takes its rows. */
+static int base_layout(const bench_view *v, controls_fit *fit)
+{
+	int n = (int)v->lab->nparams, mid = LINES - 6; /* rows between the title and the readouts */
+	int pane_h = mid / 2;
+
+	if (pane_h > n + 1)
+		pane_h = n + 1;
+	if (pane_h < PANE_MIN_H)
+		pane_h = PANE_MIN_H;
+	controls_fit_in(fit, v->lab, pane_h, mid, COLS);
+	return LINES - 5 - (1 + fit->pane_h);
+}
+
+/* The rows a message may take here: the scopes keep SCOPE_MIN_H. */
+static int msg_room(const bench_view *v)
+{
+	controls_fit fit;
+	int room = 1 + base_layout(v, &fit) - SCOPE_MIN_H;
+
+	return room < 1 ? 1 : room > MSG_ROWS_MAX ? MSG_ROWS_MAX : room;
+}
+
 static void layout(bench_view *v)
 {
-	int mid, n = (int)v->lab->nparams;
+	int extra;
 
 	v->rows = LINES;
 	v->cols = COLS;
+	if (v->msg_rows > msg_room(v))
+		v->msg_rows = msg_room(v);
+	if (v->msg_rows < 1)
+		v->msg_rows = 1;
+	extra = v->msg_rows - 1;
 	v->cmd_y = LINES - 1;
 	v->hint_y = LINES - 2;
-	v->msg_y = LINES - 3;
-	v->status_y = LINES - 4;
-	v->ro_y = LINES - 5;
-	mid = LINES - 6; /* rows between the title and the readouts */
+	v->msg_y = LINES - 3 - extra;
+	v->status_y = LINES - 4 - extra;
+	v->ro_y = LINES - 5 - extra;
 	v->pane_y = 1;
-	v->pane_h = mid / 2;
-	if (v->pane_h > n + 1)
-		v->pane_h = n + 1;
-	if (v->pane_h < PANE_MIN_H)
-		v->pane_h = PANE_MIN_H;
-	controls_fit_in(&v->ctl_fit, v->lab, v->pane_h, mid, COLS);
+	base_layout(v, &v->ctl_fit);
 	v->pane_h = v->ctl_fit.pane_h;
 	v->ctl_x = COLS - v->ctl_fit.width - 1;
 	v->scope_y = v->pane_y + v->pane_h;
@@ -240,15 +270,15 @@ static void draw_readouts(bench_view *v)
 
 static void draw_status(bench_view *v, const eng_snapshot *s)
 {
-	char line[LINE_MAX];
+	char line[LINE_MAX], held[LINE_MAX / 2];
 
+	queue_status(s, held, sizeof held);
 	if (s->failed)
 		snprintf(line, sizeof line,
 			 " the model diverged and the clock stopped: check the parameters, "
 			 "then quit and start again");
-	else if (s->pending)
-		snprintf(line, sizeof line, " %s; %zu statement%s waiting", v->meter.status,
-			 s->pending, s->pending == 1 ? "" : "s");
+	else if (*held) /* what the student must know to get out first */
+		snprintf(line, sizeof line, " %s | %s", held, v->meter.status);
 	else
 		snprintf(line, sizeof line, " %s", v->meter.status);
 	show(&v->status, v->status_y, 0, COLS, line, s->failed ? EL_ERROR : EL_NORMAL);
@@ -256,7 +286,7 @@ static void draw_status(bench_view *v, const eng_snapshot *s)
 
 static const char *const hint_text[] = {
 	[HINTS_BENCH] = " \1:\1 command  \1?\1 sheet  \1a\1 analysis  \1r\1 record  "
-			"\1Space\1 pause  \1+\1/\1-\1 speed  \1q\1 quit  \1^L\1 redraw",
+			"\1Space\1 pause  \1+\1/\1-\1 speed  \1q\1 quit  \1m\1 messages  \1^L\1 redraw",
 	[HINTS_CMDLINE] = " \1Enter\1 run  \1Esc\1 cancel  \1Tab\1 complete  "
 			  "\1Up\1/\1Down\1 history  (help lists the commands)",
 };
@@ -283,7 +313,28 @@ static void draw_hints(bench_view *v)
 	show_marked(&v->hints, v->hint_y, COLS, h);
 }
 
-void bench_view_draw(bench_view *v, const eng_snapshot *s, double now)
+/* The message, wrapped onto its rows after a one-column margin. */
+static void draw_message(bench_view *v)
+{
+	enum screen_el el = v->msg_error ? EL_ERROR : EL_NORMAL;
+	int n;
+
+	/* Wrapped once for each message and width, not every frame. */
+	if (v->msg_cols != COLS) {
+		v->msg_nrows = messages_wrap(v->msg, COLS - 1, v->msg_off, v->msg_len, MSG_ROWS_MAX);
+		v->msg_cols = COLS;
+	}
+	n = v->msg_nrows;
+	for (int r = 0; r < v->msg_rows; r++) {
+		char row[LINE_MAX];
+
+		snprintf(row, sizeof row, " %.*s", r < n ? (int)v->msg_len[r] : 0,
+			 r < n ? v->msg + v->msg_off[r] : "");
+		show(&v->message[r], v->msg_y + r, 0, COLS, row, el);
+	}
+}
+
+int bench_view_draw(bench_view *v, const eng_snapshot *s, double now)
 {
 	art_clock clk = { s->scale, s->paused || s->failed, v->fps };
 	int full = !v->valid || v->rows != LINES || v->cols != COLS;
@@ -293,7 +344,9 @@ void bench_view_draw(bench_view *v, const eng_snapshot *s, double now)
 		layout(v);
 		draw_static(v);
 		v->title_right.valid = v->readouts.valid = v->status.valid = 0;
-		v->message.valid = v->hints.valid = 0;
+		v->hints.valid = 0;
+		for (int r = 0; r < MSG_ROWS_MAX; r++)
+			v->message[r].valid = 0;
 		for (size_t i = 0; i < LAB_MAX_PARAMS; i++)
 			v->ctl[i].valid = 0;
 		for (size_t i = 0; i < v->lab->nscopes; i++)
@@ -319,20 +372,33 @@ void bench_view_draw(bench_view *v, const eng_snapshot *s, double now)
 	}
 	draw_readouts(v);
 	draw_status(v, s);
-	show(&v->message, v->msg_y, 0, COLS, v->msg, v->msg_error ? EL_ERROR : EL_NORMAL);
+	draw_message(v);
 	draw_hints(v);
+	return full;
 }
 
-void bench_view_message(bench_view *v, const char *text, int error)
+int bench_view_message(bench_view *v, const char *text, int error)
 {
 	size_t len = strcspn(text, "\n");
+	int rows;
 
-	if (len > sizeof v->msg - 2)
-		len = sizeof v->msg - 2;
-	v->msg[0] = ' ';
-	memcpy(v->msg + 1, text, len);
-	v->msg[len + 1] = '\0';
+	if (len > sizeof v->msg - 1)
+		len = sizeof v->msg - 1;
+	memcpy(v->msg, text, len);
+	v->msg[len] = '\0';
 	v->msg_error = error;
+	v->msg_cols = 0;
+	rows = messages_wrap(v->msg, COLS - 1, NULL, NULL, 0);
+	if (len < strlen(text) || rows > msg_room(v)) {
+		v->msg[0] = '\0';
+		rows = 1;
+	}
+	/* Rows taken from the scopes or given back: the screen is laid out
+	 * again. */
+	if (rows != v->msg_rows)
+		v->valid = 0;
+	v->msg_rows = rows;
+	return v->msg[0] || !*text ? 0 : -1;
 }
 
 void bench_view_hints(bench_view *v, enum bench_hints h)

@@ -24,11 +24,15 @@ void bench_view_free(bench_view *v);
 /* Lays the screen out for its size and draws everything at the next frame
  * (after a resize, a closed pane, Ctrl-L). */
 void bench_view_invalidate(bench_view *v);
-/* Draws a frame from s at wall time now (seconds). */
-void bench_view_draw(bench_view *v, const eng_snapshot *s, double now);
+/* Draws a frame from s at wall time now (seconds); 1 when it cleared and
+ * drew everything (the command line is then drawn again). */
+int bench_view_draw(bench_view *v, const eng_snapshot *s, double now);
 /* The message line: a command's output or error, or completions (the
- * first line of text). */
-void bench_view_message(bench_view *v, const char *text, int error);
+ * first line of text). A message longer than the line wraps onto up to
+ * three rows, taken from the scopes while it shows. -1 when it does not
+ * fit even so: the line is then left empty, for the caller to show it
+ * whole elsewhere (a pane). */
+int bench_view_message(bench_view *v, const char *text, int error);
 void bench_view_hints(bench_view *v, enum bench_hints h);
 /* The bottom row, where the command line goes. */
 int bench_view_cmd_row(const bench_view *v);

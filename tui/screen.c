@@ -434,22 +434,54 @@ void screen_put_marked(int y, int x, int w, const char *s, enum screen_el el, en
 	sb_free(&v);
 }
 
+static char small_note[256];
+
+void screen_too_small_note(const char *note)
+{
+	snprintf(small_note, sizeof small_note, "%s", note ? note : "");
+}
+
 int screen_too_small(int draw)
 {
-	char msg[96];
-	int len;
+	char msg[96 + sizeof small_note];
+	const char *p;
+	int n = 0, y, w = COLS > 2 ? COLS - 2 : COLS;
 
 	if (COLS >= SCREEN_MIN_COLS && LINES >= SCREEN_MIN_ROWS)
 		return 0;
 	if (!draw)
 		return 1;
 	erase();
-	snprintf(msg, sizeof msg, "benchtop needs %dx%d; this terminal is %dx%d", SCREEN_MIN_COLS,
-		 SCREEN_MIN_ROWS, COLS, LINES);
-	len = (int)strlen(msg);
-	if (len > COLS)
-		len = COLS;
-	screen_put(LINES / 2, (COLS - len) / 2, len, msg, EL_NORMAL);
+	snprintf(msg, sizeof msg, "benchtop needs %dx%d; this terminal is %dx%d.%s%s",
+		 SCREEN_MIN_COLS, SCREEN_MIN_ROWS, COLS, LINES, *small_note ? " " : "", small_note);
+	/* Wrapped at spaces, never cut at the edge: the notice is ASCII. */
+	for (int pass = 0; pass < 2; pass++) {
+		y = (LINES - n) / 2;
+		if (y < 0)
+			y = 0;
+		n = 0;
+		for (p = msg; *p;) {
+			int len = (int)strlen(p), cut = len;
+
+			if (len > w) {
+				cut = w;
+				while (cut > 0 && p[cut] != ' ')
+					cut--;
+				if (cut == 0)
+					cut = w;
+			}
+			if (pass) {
+				char line[sizeof msg];
+
+				snprintf(line, sizeof line, "%.*s", cut, p);
+				screen_put(y + n, (COLS - cut) / 2, cut, line, EL_NORMAL);
+			}
+			n++;
+			p += cut;
+			while (*p == ' ')
+				p++;
+		}
+	}
 	return 1;
 }
 

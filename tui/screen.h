@@ -91,6 +91,8 @@ void screen_put_marked(int y, int x, int w, const char *s, enum screen_el el, en
 /* 1 when the terminal is smaller than 80x24; with draw, the screen is then
  * cleared to a centred notice saying so (call it once per resize). */
 int screen_too_small(int draw);
+/* More for that notice to say (what the bench did about it), or NULL. */
+void screen_too_small_note(const char *note);
 /* Pushes the frame to the terminal: once per frame. */
 void screen_flush(void);
 

@@ -23,6 +23,7 @@ struct sheet {
 	int drawn_y, drawn_h, drawn_w;
 	size_t drawn_top;
 	int valid;
+	int at_end; /* show the last page at the next draw */
 };
 
 sheet *sheet_new(const char *title, const char *text)
@@ -45,6 +46,11 @@ void sheet_free(sheet *p)
 	free(p->text);
 	free(p->lines);
 	free(p);
+}
+
+void sheet_scroll_end(sheet *p)
+{
+	p->at_end = 1;
 }
 
 void sheet_invalidate(sheet *p)
@@ -170,6 +176,10 @@ void sheet_draw(sheet *p, int y, int h, int w)
 	if (p->wrap_w != w - 2)
 		wrap(p, w - 2);
 	p->page = h - 1;
+	if (p->at_end) {
+		p->top = max_top(p);
+		p->at_end = 0;
+	}
 	if (p->top > max_top(p))
 		p->top = max_top(p);
 	for (int r = 0; r < h - 1; r++) {

@@ -15,5 +15,7 @@ int sheet_key(sheet *p, int ch);
  * only when it scrolled, changed size or was invalidated. */
 void sheet_draw(sheet *p, int y, int h, int w);
 void sheet_invalidate(sheet *p);
+/* Opens at the end (the newest of a history) when next drawn. */
+void sheet_scroll_end(sheet *p);
 
 #endif

@@ -36,6 +36,8 @@
 #include "bench_view.h"
 #include "chooser.h"
 #include "cmdline.h"
+#include "messages.h"
+#include "queue.h"
 #include "screen.h"
 #include "sessions.h"
 #include "sheet.h"
@@ -135,7 +137,100 @@ typedef struct session_ui {
 	int full;           /* clear and draw everything at the next frame */
 	int drawn;          /* a frame has drawn snap */
 	double last_change; /* when a key, a message or a new snapshot came */
+	messages *msgs;     /* what the message line has said, for the m key */
+	int small_paused;   /* a terminal too small paused the clock */
+	long small_tick;    /* the time the too-small notice shows */
 } session_ui;
+
+/* Opens the message history, the newest at the bottom. */
+static void history_pane(session_ui *u)
+{
+	char *text = messages_text(u->msgs);
+
+	u->pane = sheet_new("messages", text);
+	sheet_scroll_end(u->pane);
+	u->full = 1;
+	free(text);
+}
+
+enum shown {
+	MSG_NEW,  /* a message: into the history, then shown */
+	MSG_KEPT, /* one the history has already */
+	MSG_LIST  /* completions: not a message, but a list in a pane of its own */
+};
+
+/* Shows text on the message line, wrapped over a few rows when it is long;
+ * one longer still opens the history (where it is the last entry), or a
+ * pane of its own for a list. */
+static void show_message(session_ui *u, const char *text, int error, enum shown how)
+{
+	if (how == MSG_NEW)
+		messages_add(u->msgs, u->snap.tick, text, error);
+	if (bench_view_message(u->v, text, error) == 0)
+		return;
+	if (u->pane) {
+		bench_view_message(u->v, "a message too long for this line came: m shows it", error);
+		return;
+	}
+	if (how == MSG_LIST) {
+		u->pane = sheet_new("completions", text);
+		u->full = 1;
+		bench_view_message(u->v, "", 0);
+		return;
+	}
+	history_pane(u);
+	bench_view_message(u->v, "the whole message is the last in the history (m)", error);
+}
+
+/* Esc, or a first Ctrl-C: drops what a wait holds back, and says what. */
+static int cancel_queue(session_ui *u, const char *after)
+{
+	char *msg = queue_cancel(u->t), *said;
+
+	if (!msg)
+		return 0;
+	said = xasprintf("%s%s", msg, after);
+	show_message(u, said, 0, MSG_NEW);
+	free(said);
+	free(msg);
+	return 1;
+}
+
+/* A Ctrl-C while something is held cancels it, as Esc does, and the
+ * screen carries on; with nothing held (a second Ctrl-C) it quits. */
+static int interrupt_cancels(session_ui *u)
+{
+	if (screen_signal != SIGINT || !cancel_queue(u, "; Ctrl-C again quits"))
+		return 0;
+	screen_signal = 0;
+	eng_interrupted = 0;
+	u->last_change = now_s();
+	return 1;
+}
+
+/* A terminal too small to show the bench pauses the clock, so that nothing
+ * happens unseen, and the size it needs back runs it again (unless the
+ * student had paused it). */
+static void small_clock(session_ui *u)
+{
+	int small = screen_too_small(0);
+	char note[128];
+
+	if (small && !u->small_paused && !eng_thread_paused(u->t)) {
+		eng_thread_pause(u->t, 1);
+		u->small_paused = 1;
+	} else if (!small && u->small_paused) {
+		eng_thread_pause(u->t, 0);
+		u->small_paused = 0;
+	}
+	if (small && u->snap.tick != u->small_tick) {
+		u->small_tick = u->snap.tick;
+		u->full = 1;
+	}
+	snprintf(note, sizeof note, "The clock is paused at t %.1f s until it is larger. q quits.",
+		 (double)u->snap.tick / LAB_TICKS_PER_S);
+	screen_too_small_note(note);
+}
 
 static void bench_key(session_ui *u, int ch)
 {
@@ -167,6 +262,14 @@ static void bench_key(session_ui *u, int ch)
 	case '_':
 		eng_thread_set_scale(u->t, step_speed(eng_thread_scale(u->t), -1));
 		break;
+	case 'm':
+	case '~': /* tmux's key for its messages */
+		history_pane(u);
+		break;
+	case 27: /* Esc: as in vim, out of whatever is under way */
+		if (!cancel_queue(u, ""))
+			show_message(u, "nothing is queued or waiting", 0, MSG_LIST);
+		break;
 	case 'q':
 		u->quit = 1;
 		break;
@@ -186,10 +289,14 @@ static void handle_key(session_ui *u, int ch)
 		u->full = 1;
 		return;
 	}
-	if (screen_too_small(0))
-		return; /* nothing shows; keys would act unseen */
+	if (screen_too_small(0)) {
+		/* Nothing shows, so keys would act unseen: all but the way out. */
+		if (ch == 'q')
+			u->quit = 1;
+		return;
+	}
 	if (u->pane) {
-		if (ch == '?' || ch == KEY_F(1) || ch == 'a' || sheet_key(u->pane, ch)) {
+		if (ch == '?' || ch == KEY_F(1) || ch == 'a' || ch == 'm' || sheet_key(u->pane, ch)) {
 			sheet_free(u->pane);
 			u->pane = NULL;
 			u->full = 1;
@@ -222,28 +329,45 @@ static void take_output(session_ui *u)
 	char *out = eng_thread_output(u->t, &error, &longest), *m;
 
 	if (out) {
+		char *last = strrchr(out, '\n');
+
 		if (!error && longest > PANE_LINES && !u->pane) {
+			messages_add(u->msgs, u->snap.tick, out, 0);
 			u->pane = sheet_new("output", out);
 			u->full = 1;
 			bench_view_message(u->v, "", 0);
 		} else if (error) {
-			bench_view_message(u->v, strrchr(out, '\n') ? strrchr(out, '\n') + 1 : out, 1);
+			/* What ran before the error is kept too. */
+			if (last) {
+				*last = '\0';
+				messages_add(u->msgs, u->snap.tick, out, 0);
+			}
+			show_message(u, last ? last + 1 : out, 1, MSG_NEW);
 		} else {
 			strbuf one;
+			const char *p = out;
 
 			sb_init(&one);
-			for (const char *p = out; *p; p++)
-				if (*p == '\n')
-					sb_add(&one, "; ");
-				else
-					sb_addc(&one, *p);
-			bench_view_message(u->v, one.s, 0);
+			for (;;) {
+				size_t n = strcspn(p, "\n");
+				char *line = xmalloc(n + 1);
+
+				memcpy(line, p, n);
+				line[n] = '\0';
+				messages_add(u->msgs, u->snap.tick, line, 0);
+				sb_printf(&one, "%s%s", one.len ? "; " : "", line);
+				free(line);
+				if (!p[n])
+					break;
+				p += n + 1;
+			}
+			show_message(u, one.s, 0, MSG_KEPT);
 			sb_free(&one);
 		}
 		free(out);
 	}
 	if ((m = cmdline_message())) {
-		bench_view_message(u->v, m, 0);
+		show_message(u, m, 0, MSG_LIST);
 		free(m);
 	}
 }
@@ -258,6 +382,7 @@ static void frame(session_ui *u, double now)
 	take_output(u);
 	if (u->snap.quit)
 		u->quit = 1;
+	small_clock(u);
 	if (screen_too_small(0)) {
 		if (u->full)
 			screen_too_small(1);
@@ -275,8 +400,7 @@ static void frame(session_ui *u, double now)
 			erase();
 		sheet_draw(u->pane, 0, LINES, COLS);
 	} else {
-		bench_view_draw(u->v, &u->snap, now);
-		if (u->full)
+		if (bench_view_draw(u->v, &u->snap, now) || u->full)
 			cmdline_redraw(bench_view_cmd_row(u->v), COLS);
 	}
 	u->full = 0;
@@ -336,13 +460,21 @@ static int run_bench(session_ui *u, int fps, char **cause)
 	int rc = 0;
 
 	u->full = 1;
-	while (!u->quit && !screen_signal) {
-		double t = now_s();
-		int ms = (int)ceil((next - t) * 1000), ch;
+	while (!u->quit) {
+		double t;
+		int ms, ch;
 
+		if (interrupt_cancels(u))
+			u->full = 1;
+		if (screen_signal)
+			break;
+		t = now_s();
+		ms = (int)ceil((next - t) * 1000);
 		if (settled(u, t))
 			ms = IDLE_MS;
 		ch = screen_getch(ms < 0 ? 0 : ms);
+		if (interrupt_cancels(u))
+			u->full = 1;
 		if (screen_signal)
 			break;
 		if (ch != ERR) {
@@ -390,6 +522,49 @@ static int run_bench(session_ui *u, int fps, char **cause)
 	return rc;
 }
 
+/* What quitting prints once the screen is gone: where the session is and
+ * the command that takes it up again. */
+static char *quit_note;
+
+/* path quoted for a POSIX shell when it must be. */
+static void add_shell_word(strbuf *b, const char *path)
+{
+	if (!strpbrk(path, " \t\n'\"\\$`!*?[]{}()<>|&;#~")) {
+		sb_add(b, path);
+		return;
+	}
+	sb_addc(b, '\'');
+	for (const char *p = path; *p; p++)
+		if (*p == '\'')
+			sb_add(b, "'\\''");
+		else
+			sb_addc(b, *p);
+	sb_addc(b, '\'');
+}
+
+static char *resume_note(const lab_ops *lab, const char *path)
+{
+	const char *base = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
+	char *own = xasprintf("autosave-%s.bts", lab->id);
+	strbuf b;
+
+	sb_init(&b);
+	sb_printf(&b, "benchtop: the %s session is saved in ", lab->id);
+	add_shell_word(&b, path);
+	sb_add(&b, "\nbenchtop: to take it up again: ");
+	/* --recover takes the bench's first slot; a session that autosaved
+	 * to another (a second benchtop was open) is opened by its name. */
+	if (strcmp(base, own) == 0) {
+		sb_printf(&b, "benchtop --recover %s\n", lab->id);
+	} else {
+		sb_add(&b, "benchtop open ");
+		add_shell_word(&b, path);
+		sb_addc(&b, '\n');
+	}
+	free(own);
+	return sb_take(&b);
+}
+
 static int bench_session(const lab_ops *lab, const eng_session *resume, const char *resume_path,
 			 const tui_options *opt, char **cause)
 {
@@ -423,7 +598,12 @@ static int bench_session(const lab_ops *lab, const eng_session *resume, const ch
 	u.v = bench_view_new(lab, fps);
 	bench_view_message(u.v, note.len ? note.s : "", 0);
 	sb_free(&note);
+	u.msgs = messages_new();
 	rc = run_bench(&u, fps, cause);
+	/* A hung-up terminal has nobody to tell. */
+	if (!*cause && saver_path(&u.saver) && screen_signal != SIGHUP)
+		quit_note = resume_note(lab, saver_path(&u.saver));
+	screen_too_small_note(NULL);
 	b = eng_thread_stop(u.t);
 	/* The autosave writer may hold the session's readings: it goes
 	 * before the bench. */
@@ -432,6 +612,7 @@ static int bench_session(const lab_ops *lab, const eng_session *resume, const ch
 	cmdline_end();
 	sheet_free(u.pane);
 	bench_view_free(u.v);
+	messages_free(u.msgs);
 	return rc;
 }
 
@@ -457,6 +638,11 @@ int tui_main(const lab_ops *lab, const eng_session *resume, const char *resume_p
 	}
 	rc = bench_session(lab, resume, resume_path, opt, &cause);
 	screen_end();
+	if (quit_note) {
+		out_puts(quit_note);
+		free(quit_note);
+		quit_note = NULL;
+	}
 	if (cause) {
 		out_error("benchtop: %s\n", cause);
 		free(cause);
