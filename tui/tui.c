@@ -228,7 +228,8 @@ static void small_clock(session_ui *u)
 		u->full = 1;
 	}
 	snprintf(note, sizeof note, "The clock is paused at t %.1f s until it is larger. q quits.",
-		 (double)u->snap.tick / LAB_TICKS_PER_S);
+		 /* to the tenth below, as the title row shows it */
+		 floor((double)u->snap.tick / (LAB_TICKS_PER_S / 10)) / 10);
 	screen_too_small_note(note);
 }
 

@@ -161,3 +161,11 @@ quit_gives_terminal_back() {
 	check "the terminal modes are as they were" sh -c "diff -q $T/stty-before.txt $T/stty.txt >/dev/null"
 	check "and the screen is the shell's again" wait_gone "controls (:set NAME VALUE)" 2
 }
+
+# bench_trap [ARGS]: bench ARGS in a shell that outlives a Ctrl-C (sent to
+# the whole foreground group) to report: its status, the terminal's modes
+# before ($T/stty-before.txt) and after ($T/stty.txt), and EXITED.
+bench_trap() {
+	rm -f "$T/status" "$T/sh.pid"
+	start "sh -c 'echo \$\$ >$T/sh.pid; trap : INT; stty -a >$T/stty-before.txt; env $BT_ENV $BENCHTOP $*; echo \$? >$T/status; stty -a >$T/stty.txt; echo EXITED; sleep 30'"
+}

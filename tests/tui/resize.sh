@@ -9,8 +9,8 @@ tmx send-keys ':release 15' Enter
 wait_for "stylus writing" >/dev/null
 tmx resize-window -x 60 -y 20
 check "at 60x20 a notice says what it needs" wait_for "benchtop needs 80x24; this terminal is 60x20"
-check "and nothing else is on the screen" \
-	sh -c "[ \$(tmux -L $SOCK capture-pane -p | grep -c '[^ ]') -eq 1 ]"
+check "and nothing but the notice is on the screen" \
+	sh -c "! tmux -L $SOCK capture-pane -p | grep '[^ ]' | grep -qv -e 'benchtop needs' -e 'paused at t'"
 tmx resize-window -x 79 -y 30
 check "one column short is still too small" wait_for "this terminal is 79x30"
 tmx resize-window -x 80 -y 24
