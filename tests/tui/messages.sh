@@ -64,4 +64,17 @@ check "the gear bench comes up" wait_for "motor off, C1 open"
 tmx send-keys ':start; set variac 200; wait 60; record' Enter
 check "a fuse blowing is said during the wait" wait_for "the armature fuse has blown" 15
 check "  while the wait still holds the record" wait_for "1 queued: record"
+
+# A session whose pointer bent is opened again: the replay does not say
+# the bend again, as news, on the screen that takes it up.
+"$BENCHTOP" run forced -e 'set speed 100; set gain 100; set range 0.01; start; wait 5' \
+	-o "$T/bent.bts" >/dev/null 2>&1
+bench open "$T/bent.bts"
+check "a session with a bent meter opens" wait_for "resumed bent.bts"
+tmx send-keys ':get range' Enter
+check "  and runs a command" wait_for "range = 0.01 V"
+tmx send-keys m
+check "  its history" wait_for "messages  lines"
+check "  has no bend in it: that was said when it happened" \
+	sh -c "! tmux -L $SOCK capture-pane -p | grep -q 'VOLTMETER DAMAGED at'"
 finish
