@@ -164,9 +164,21 @@ enum shown {
  * pane of its own for a list. */
 static void show_message(session_ui *u, const char *text, int error, enum shown how)
 {
+	strbuf one;
+	int fits;
+
 	if (how == MSG_NEW)
 		messages_add(u->msgs, u->snap.tick, text, error);
-	if (bench_view_message(u->v, text, error) == 0)
+	/* The lines of a note, one after another on the message rows. */
+	sb_init(&one);
+	for (const char *p = text; *p; p++)
+		if (*p == '\n')
+			sb_add(&one, p[1] ? "; " : "");
+		else
+			sb_addc(&one, *p);
+	fits = bench_view_message(u->v, one.len ? one.s : "", error) == 0;
+	sb_free(&one);
+	if (fits)
 		return;
 	if (u->pane) {
 		bench_view_message(u->v, "a message too long for this line came: m shows it", error);
@@ -597,9 +609,10 @@ static int bench_session(const lab_ops *lab, const eng_session *resume, const ch
 	eng_thread_pace(u.t, 1.0 / fps);
 	cmdline_start(lab);
 	u.v = bench_view_new(lab, fps);
-	bench_view_message(u.v, note.len ? note.s : "", 0);
-	sb_free(&note);
 	u.msgs = messages_new();
+	if (note.len)
+		show_message(&u, note.s, 0, MSG_NEW);
+	sb_free(&note);
 	rc = run_bench(&u, fps, cause);
 	/* A hung-up terminal has nobody to tell. */
 	if (!*cause && saver_path(&u.saver) && screen_signal != SIGHUP)

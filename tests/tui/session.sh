@@ -24,8 +24,10 @@ check "and writes nothing" [ ! -e "$T/pwned" ]
 mkdir -p "$XDG_DATA_HOME/benchtop"
 cp "$T/evil.bts" "$AUTOSAVE"
 bench_trap --recover free
-check "--recover does not take it up: a new session starts" wait_for "controls (:set NAME VALUE)"
-check "saying why" wait_for "unreadable autosave"
+# The reason is longer than the message rows: it opens the messages pane.
+check "--recover does not take it up, saying why" wait_for "unreadable autosave"
+tmx send-keys q
+check "a new session starts" wait_for "controls (:set NAME VALUE)"
 check "and nothing is written by its log" [ ! -e "$T/pwned" ]
 tmx send-keys q
 check "q quits" wait_for "EXITED"

@@ -29,7 +29,7 @@ check "a wait alone says it holds what is typed next" \
 	wait_for "what you type now runs after it (Esc cancels)"
 tmx send-keys C-c
 check "a first Ctrl-C cancels the wait, as Esc does" \
-	on_screen "cancelled: the wait \(29[0-9]\.[0-9] s to go\); what you type now runs at once"
+	on_screen "cancelled: the wait \((29[0-9]|300)\.[0-9] s to go\); what you type now runs at once"
 check "  and says a second one quits" on_screen "Ctrl-C ?$|again quits"
 check "  and the bench carries on" sh -c "[ ! -s $T/status ]"
 tmx send-keys ':hang 1' Enter
