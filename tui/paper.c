@@ -574,7 +574,10 @@ static void draw_title(paper *p)
 	char t[256];
 
 	if (p->live)
-		snprintf(t, sizeof t, " %s, live%s: %.3g %s a column, %.3g %s a half-row", p->title,
+		/* paused is said here and not only by Space's message, which the
+		 * next key replaces: a student must know whether the trace holds */
+		snprintf(t, sizeof t, " %s, live%s%s: %.3g %s a column, %.3g %s a half-row",
+			 p->title, p->snap->paused ? ", paused" : "",
 			 p->has_trace ? " (t: the recorded trace)" : "", p->st.x.step, p->xunit,
 			 p->st.y.step, p->yunit);
 	else

@@ -93,7 +93,7 @@ check "the forced bench is on the screen" wait_for "[  OFF]rev/min" 10
 tmx send-keys ':set gain 10; set speed 700; start' Enter
 check "started near resonance, the CRO rescales to the signal" wait_gone "CRO, -0.005..+0.005 V" 10
 tmx send-keys p
-check "p opens the CRO live" wait_for "CRO, live: "
+check "p opens the CRO live, running" wait_for "CRO, live: "
 tmx send-keys Space
 check "Space pauses the clock, to hold the trace" wait_for "paused: Space runs the clock again"
 # The sweep is written from the left: paused before it reached the 12th
@@ -101,15 +101,21 @@ check "Space pauses the clock, to hold the trace" wait_for "paused: Space runs t
 tmx send-keys g l l l l l l l l l l l
 n=20
 while [ "$n" -gt 0 ] && ! on_screen 'cursor x [0-9.]+ s  y ' 1; do
+	# each toggle waits for the message it gives, which replaces the
+	# other's: a loaded machine must not leave the clock running
 	tmx send-keys Space
-	wait_for "running" 2
+	wait_for "running" 10
 	tmx send-keys Space
-	wait_for "paused" 2
+	wait_for "paused: Space runs the clock again" 10
 	n=$((n - 1))
 done
+check "the title says the live trace is paused" wait_for "CRO, live, paused: "
+check "the trace reaches the cursor, with the clock paused" \
+	sh -c "tmux -L $SOCK capture-pane -p | grep -q 'CRO, live, paused: ' &&
+		tmux -L $SOCK capture-pane -p | grep -Eq 'cursor x [0-9.]+ s  y '"
 tmx send-keys h h h h h h h h h h m
 check "m marks the cursor" wait_for "marked: the readout gives dx"
-step=$(screen | sed -n '1s/.*live: \([0-9.e-]*\) s a column.*/\1/p')
+step=$(screen | sed -n '1s/.*live, paused: \([0-9.e-]*\) s a column.*/\1/p')
 tmx send-keys l l l l l l l l l l
 want=$(awk -v s="$step" 'BEGIN { printf "dx %+.3f s", 10 * s }')
 check "ten columns on, the readout says $want from the mark" wait_for "$want"
