@@ -15,12 +15,6 @@ have_tmux || {
 cd "$T" || exit 1
 "$BENCHTOP" run free -e "release 10; wait 8; record" -o lab.bts >run.out 2>&1
 ok "a free session with a 300 mm trace" grep -q "trace of 300 mm kept" run.out
-# The peaks hook is there when the peaks command lists some.
-have_peaks=0
-if "$BENCHTOP" run free -e "release 10" -e "wait 8" -e record -e peaks >peaks.out 2>&1 &&
-	grep -Eq '^ *1 ' peaks.out; then
-	have_peaks=1
-fi
 
 # paper_on LOCALE: the session opened in LOCALE, the paper view open on
 # its reading.
@@ -49,18 +43,14 @@ tmx send-keys +
 check "finer than 1 mm a column" wait_for ": 0.5 mm a column"
 tmx send-keys y y
 check "y zooms about the trace under the cursor" on_screen 'a column, 0\.[0-9]+ mm a half-row'
-if [ "$have_peaks" = 1 ]; then
-	# after a pull-down the first extreme is the lone trough of the swing
-	# back (cycle 0, labs/free_peaks.h); the next is cycle 1's peak
-	tmx send-keys 0 g n
-	check "n: the cursor on the first extreme, cycle 0's trough" on_screen 'cycle 0 trough [-+][0-9]'
-	tmx send-keys n
-	check "n again: cycle 1's peak" on_screen 'cycle 1 peak [-+][0-9]'
-	tmx send-keys N
-	check "N: back to cycle 0's trough" on_screen 'cycle 0 trough [-+][0-9]'
-else
-	pass "no cycle to go to: this build's free bench has no peaks hook (benchtop run -e peaks lists none)"
-fi
+# after a pull-down the first extreme is the lone trough of the swing
+# back (cycle 0, labs/free_peaks.h); the next is cycle 1's peak
+tmx send-keys 0 g n
+check "n: the cursor on the first extreme, cycle 0's trough" on_screen 'cycle 0 trough [-+][0-9]'
+tmx send-keys n
+check "n again: cycle 1's peak" on_screen 'cycle 1 peak [-+][0-9]'
+tmx send-keys N
+check "N: back to cycle 0's trough" on_screen 'cycle 0 trough [-+][0-9]'
 tmx send-keys q
 check "q closes it, back to the bench" wait_for "p paper"
 
@@ -70,18 +60,15 @@ tmx send-keys + +
 check "in ASCII, 1 mm a column" wait_for ": 1 mm a column"
 check "the same rule" on_screen "\\|''''\\+''''\\|''''\\+''''\\|"
 check "and nothing but ASCII on the screen" sh -c "! tmux -L $SOCK capture-pane -p | LC_ALL=C grep -q '[^ -~]'"
-# plot_digits: 0 when a digit is on the plot (rows 2-19 past the margin):
-# the trace's glyphs have none, so it is a cycle's number.
-plot_digits() {
-	screen | sed -n '2,19p' | cut -c9- | grep -q '[0-9]'
+# plot_cycles: the numbers on the plot (rows 2-19 past the margin): the
+# trace's glyphs have no digit, so they are the cycles' numbers. The first
+# 80 mm of paper at 1 mm a column hold cycles 0 to 8 (a cycle 8.7 mm long).
+plot_cycles() {
+	screen | sed -n '2,19p' | cut -c9- | grep -oE '[0-9]+' | sort -n | uniq | tr '\n' ' '
 }
-no_plot_digits() { ! plot_digits; }
-if [ "$have_peaks" = 1 ]; then
-	check "the cycles are numbered on the paper" plot_digits
-else
-	check "no peaks hook: no cycle numbers on the paper" no_plot_digits
-	pass "cycle marks not checked: this build's free bench has no peaks hook"
-fi
+cycles=$(plot_cycles)
+check "the cycles are numbered on the paper, 1 to 7 among them (${cycles:-none})" \
+	sh -c "for c in 1 2 3 4 5 6 7; do echo ' $cycles' | grep -q \" \$c \" || exit 1; done"
 tmx send-keys Escape
 check "Esc closes it" wait_for "p paper"
 tmx send-keys q
@@ -99,6 +86,24 @@ check "Space pauses the clock, to hold the trace" wait_for "paused: Space runs t
 # The sweep is written from the left: paused before it reached the 12th
 # column, run a moment more (Space twice) until it has.
 tmx send-keys g l l l l l l l l l l l
+# the eleven moves taken (the cursor at the 12th column) before the loop
+# asks whether the trace is under it
+step=$(screen | sed -n '1s/.*live, paused: \([0-9.e-]*\) s a column.*/\1/p')
+cursor_past() {
+	x=$(screen | sed -n 's/.*cursor x \([0-9.]*\) s .*/\1/p')
+	awk -v x="$x" -v s="$step" 'BEGIN { exit !(x != "" && s != "" && x > 11 * s) }'
+}
+# poll FN SECONDS: FN true within SECONDS
+poll() {
+	n=$(($2 * 20))
+	while [ "$n" -gt 0 ]; do
+		"$1" && return 0
+		sleep 0.05
+		n=$((n - 1))
+	done
+	return 1
+}
+check "the cursor at the 12th column" poll cursor_past 10
 n=20
 while [ "$n" -gt 0 ] && ! on_screen 'cursor x [0-9.]+ s  y ' 1; do
 	# each toggle waits for the message it gives, which replaces the
