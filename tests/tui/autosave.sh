@@ -19,7 +19,7 @@ run_in() {
 	shift
 	rm -f "$T/$name.status" "$T/$name.sh"
 	tmx kill-session -t "$name" >/dev/null 2>&1
-	tmx new-session -d -s "$name" -x 80 -y 24 \
+	tmux_new -s "$name" -x 80 -y 24 \
 		"sh -c 'echo \$\$ >$T/$name.sh; env $BT_ENV $BENCHTOP $*; echo \$? >$T/$name.status; sleep 60'"
 	case " ${names:-} " in *" $name "*) ;; *) names="${names:-} $name" ;; esac
 }
@@ -42,10 +42,10 @@ cleanup() {
 	for name in ${names:-}; do
 		[ -s "$T/$name.sh" ] && pids="$pids $(pgrep -P "$(cat "$T/$name.sh")")"
 	done
-	tmx kill-server >/dev/null 2>&1
+	stop_server
 	for p in $pids; do
-		n=60
-		while kill -0 "$p" 2>/dev/null && [ "$n" -gt 0 ]; do
+		n=200
+		while alive "$p" && [ "$n" -gt 0 ]; do
 			sleep 0.05
 			n=$((n - 1))
 		done
@@ -69,7 +69,7 @@ ended() {
 	wait_file "$T/$1.status" && [ "$(cat "$T/$1.status")" = "$2" ]
 }
 
-tmx kill-server >/dev/null 2>&1
+stop_server
 run_in one --new free
 ok "the first screen comes up" see one "controls (:set NAME VALUE)"
 tmx send-keys -t one ':release 10' Enter

@@ -25,9 +25,10 @@ check "and K is unchanged" sh -c "tmux -L $SOCK capture-pane -p | grep -q 'K  *2
 tmx send-keys ':release 15' Enter
 check "release says what it did" wait_for "released the bar end from +15.0 mm"
 check "the stylus starts writing" wait_for "stylus writing"
-sleep 0.6
+# two looks 1.2 s apart on the bench's clock, however slow the machine
+sim_wait 0.6
 s1=$(screen)
-sleep 1.2
+sim_wait 1.2
 s2=$(screen)
 trace1=$(echo "$s1" | sed -n 13,18p)
 trace2=$(echo "$s2" | sed -n 13,18p)

@@ -9,18 +9,6 @@ have_tmux || {
 	exit
 }
 
-# sim_at SECONDS: 0 when the title's simulated time has reached SECONDS.
-sim_at() {
-	n=200
-	while [ "$n" -gt 0 ]; do
-		t=$(screen | sed -n '1s/.* t \([0-9.]*\) s .*/\1/p')
-		[ -n "$t" ] && awk -v t="$t" -v w="$1" 'BEGIN { exit !(t >= w) }' && return 0
-		sleep 0.05
-		n=$((n - 1))
-	done
-	return 1
-}
-
 # cro FILE: the CRO's rows (its label and its trace) into FILE.
 cro() {
 	screen | awk '/ CRO[,:]/ { on = 1 } /^ speed / { on = 0 } on' >"$1"
@@ -30,9 +18,9 @@ bench --new forced
 check "the forced bench is on the screen" wait_for "[  OFF]rev/min"
 check "the CRO sits on its 5 mV range" wait_for "CRO, -0.005..+0.005 V"
 # the first sweep (1 s) is over by 2 s; three more have passed by 5 s
-check "two seconds of simulated time pass" sim_at 2
+check "two seconds of simulated time pass" sim_past 2
 cro "$T/cro1.txt"
-check "five seconds pass" sim_at 5
+check "five seconds pass" sim_past 5
 cro "$T/cro2.txt"
 check "the CRO's rows are on the screen" test "$(wc -l <"$T/cro1.txt")" -ge 5
 check "and with the motor stopped they have not changed in three seconds" cmp -s "$T/cro1.txt" "$T/cro2.txt"

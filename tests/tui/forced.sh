@@ -44,7 +44,8 @@ check "back on the 10 V range" wait_for "range 10 V"
 tmx send-keys ':repair' Enter
 check ":repair straightens the pointer" wait_for "pointer is straightened"
 check "the damage notice goes" wait_gone "DAMAGED: repair"
-sleep 1.5
+# over-range bends the pointer after a second: give it two on the clock
+check "two seconds pass on the bench's clock" sim_wait 2
 check "and stays gone on a safe range" sh -c "! tmux -L $SOCK capture-pane -p | grep -q 'DAMAGED'"
 check "the meter reads again" on_screen 'meter +[0-9.]+ V'
 

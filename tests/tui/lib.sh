@@ -6,13 +6,19 @@
 # Sourced by the scripts here; the runner does not run it on its own.
 . "$(dirname "$0")/../cli/lib.sh"
 SOCK=bt$$
+# tmux's socket in the test's own directory: tests run side by side (make
+# test runs several at once, other checkouts run theirs) never share a
+# server, and none is left behind in /tmp.
+export TMUX_TMPDIR="$T"
 # Killing the server hangs up on benchtop, which autosaves as it goes: wait
-# for it before the data directory is removed under it.
+# for it before the data directory is removed under it (10 s: a loaded
+# machine and a sanitizer build are slow, and the wait costs nothing
+# when it has gone).
 cleanup() {
 	[ -s "$T/sh.pid" ] && p=$(pgrep -P "$(cat "$T/sh.pid")" | head -n 1)
-	tmux -L "$SOCK" kill-server >/dev/null 2>&1
-	n=60
-	while [ -n "${p:-}" ] && kill -0 "$p" 2>/dev/null && [ "$n" -gt 0 ]; do
+	stop_server
+	n=200
+	while [ -n "${p:-}" ] && alive "$p" && [ "$n" -gt 0 ]; do
 		sleep 0.05
 		n=$((n - 1))
 	done
@@ -40,16 +46,48 @@ have_test_build() {
 	return 1
 }
 
-# start COMMAND: runs COMMAND in a new 80x24 session, the only one. A
-# server just killed may still hold the socket for a moment: try again.
-start() {
+# alive PID: 0 while PID runs (a zombie waiting to be reaped has ended).
+alive() {
+	st=$(ps -o stat= -p "$1" 2>/dev/null) && case $st in Z*) return 1 ;; esac
+}
+
+# stop_server: ends this test's tmux server, if there is one, and returns
+# once it has gone. kill-server returns before the server has ended, and a
+# client that comes meanwhile reaches the dying server and is told "server
+# exited unexpectedly" (one start in 16 on a busy machine): so wait on its
+# pid, not for a while.
+stop_server() {
+	sp=$(tmx display-message -p '#{pid}' 2>/dev/null)
 	tmx kill-server >/dev/null 2>&1
-	for i in 1 2 3 4 5; do
-		tmx new-session -d -x 80 -y 24 "$1" 2>/dev/null && return 0
+	[ -n "$sp" ] || return 0
+	n=200
+	while alive "$sp" && [ "$n" -gt 0 ]; do
+		sleep 0.05
+		n=$((n - 1))
+	done
+}
+
+# tmux_new ARGS...: tmux new-session -d ARGS. Should tmux fail (a loaded
+# machine), it is tried again, TMUX_TRIES times in all, and then the test
+# fails saying what tmux said.
+TMUX_TRIES=${TMUX_TRIES:-10}
+tmux_new() {
+	i=1
+	until err=$(tmx new-session -d "$@" 2>&1); do
+		if [ "$i" -ge "$TMUX_TRIES" ]; then
+			fail "tmux would not start a session in $TMUX_TRIES tries: ${err:-no message}"
+			return 1
+		fi
+		i=$((i + 1))
 		sleep 0.2
 	done
-	fail "tmux would not start a session"
-	return 1
+}
+
+# start COMMAND: runs COMMAND in a new 80x24 session, the only one, on a
+# server of its own.
+start() {
+	stop_server
+	tmux_new -x 80 -y 24 "$1"
 }
 
 # bench [ARGS]: benchtop ARGS on the screen, in the test's own data
@@ -130,12 +168,37 @@ wait_file() {
 	return 1
 }
 
-# gone: 0 when the benchtop started by bench has ended (within 5 s).
-gone() {
-	wait_file "$T/status"
+# sim_t: the simulated time the title shows, in seconds.
+sim_t() { screen | sed -n '1s/.* t \([0-9.]*\) s .*/\1/p'; }
+
+# sim_past SECONDS [WAIT]: 0 once the title's simulated time is SECONDS or
+# later (within WAIT seconds of the wall clock, 10).
+sim_past() {
+	n=$((${2:-10} * 20))
+	while [ "$n" -gt 0 ]; do
+		t=$(sim_t)
+		[ -n "$t" ] && awk -v t="$t" -v w="$1" 'BEGIN { exit !(t >= w) }' && return 0
+		sleep 0.05
+		n=$((n - 1))
+	done
+	return 1
 }
 
-# exited STATUS: 0 when it ended with STATUS (within 5 s).
+# sim_wait SECONDS: lets the bench's clock run SECONDS on from what the
+# title shows now; a wait on the simulated clock, which a busy machine
+# does not shorten, not on the wall clock.
+sim_wait() {
+	t=$(sim_t)
+	sim_past "$(awk -v t="${t:-0}" -v d="$1" 'BEGIN { print t + d }')"
+}
+
+# gone: 0 when the benchtop started by bench has ended (within 20 s: it
+# autosaves first, slowly on a loaded machine under a sanitizer).
+gone() {
+	wait_file "$T/status" 20
+}
+
+# exited STATUS: 0 when it ended with STATUS (within 20 s).
 exited() {
 	gone && [ "$(cat "$T/status")" = "$1" ]
 }

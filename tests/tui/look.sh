@@ -14,7 +14,7 @@ show_all() {
 	wait_for "controls" >/dev/null
 	tmx send-keys ':hang 2; release 15' Enter
 	wait_for "stylus writing" >/dev/null
-	sleep 0.3
+	sim_wait 0.3
 	tmx capture-pane -p -e >"$1"
 }
 

@@ -9,7 +9,7 @@ bench --new free
 check "the bench comes up" wait_for "controls (:set NAME VALUE)"
 tmx send-keys ':release 12' Enter
 check "a release" wait_for "stylus writing"
-sleep 0.7
+sim_wait 0.7
 tmx send-keys r
 check "a reading on the swing" wait_for "reading 1"
 tmx send-keys ':set M 0.3; hang 1.5; release -9; wait 0.35; record' Enter

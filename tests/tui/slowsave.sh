@@ -36,6 +36,11 @@ within() {
 	done
 	return 1
 }
+# hup_taken PID: 0 once no SIGHUP is pending on PID (bit 0 of the masks)
+hup_taken() {
+	awk '/^(SigPnd|ShdPnd):/ { if (substr($2, length($2)) ~ /[13579bdf]/) p = 1 }
+	     END { exit p }' "/proc/$1/status"
+}
 clock_moved() { [ "$(t_now)" != "$1" ]; }
 written_whole() {
 	[ "$(grep -c '^reading ' "$AUTOSAVE" 2>/dev/null)" = "$1" ] &&
@@ -75,9 +80,15 @@ check "a command" wait_for "hanger 2.00 kg"
 check "its autosave is held half-way" within 10 [ -e "$T/gate.held" ]
 tmx send-keys ':set M 0.6' Enter
 check "another command meanwhile" wait_for "M = 0.6 kg"
-kill -HUP "$(bench_pid)"
+bp=$(bench_pid)
+kill -HUP "$bp"
+# Leaving is something that must not happen, so there is no condition to
+# wait for: wait for the hang-up to reach benchtop (no longer pending on
+# it), then give it half a second to leave, which it would take well
+# within that were it not waiting for the autosave.
+check "the hang-up reaches benchtop" within 10 hup_taken "$bp"
 check "hung up on, it has not left with the autosave held" \
-	sh -c "sleep 0.5; [ ! -s '$T/status' ]"
+	sh -c "sleep 0.5; [ ! -s '$T/status' ] && kill -0 $bp"
 echo go >"$T/gate"
 check "let go, it ends (129)" exited 129
 check "with the session on disk whole, the command after the held copy too" \
