@@ -1,26 +1,76 @@
 #!/bin/sh
 # tests/run-tests.sh BUILD PROG - every test: the C unit programs in
-# BUILD/tests, then the command-line scripts in tests/cli and the screen
-# scripts in tests/tui. Each prints PASS:/FAIL: lines; this counts them,
+# BUILD/tests, then the command-line scripts in tests/cli, the screen
+# scripts in tests/tui and the whole labs on the screen in tests/expect. Each prints PASS:/FAIL: lines; this counts them,
 # keeps the output of anything that failed in BUILD/test-logs, and ends with
 # "N passed, N failed".
+#
+# JOBS tests run at once (3 unless set; JOBS=1 runs them one by one). Most
+# of a screen test's time is spent waiting for the bench's clock, not on a
+# processor, so three fit on two cores. Each test has its own directory,
+# HOME, data directory and tmux server (tests/cli/lib.sh, tests/tui/lib.sh),
+# so they cannot meet. The lines are printed in the same order as ever,
+# each as soon as its test and those before it have ended.
 build=${1:-build}
 prog=${2:-./benchtop}
 case $prog in /*) ;; *) prog=$(pwd)/$prog ;; esac
 logs=$build/test-logs
+jobs=${JOBS:-3}
+case $jobs in '' | *[!0-9]* | 0) jobs=3 ;; esac
+
+# run-tests.sh --one LOGS NAME FILE: run one test, a script or a program
+# (a worker, started by the runner below), with its output in
+# LOGS/NAME.log, and then write its exit status and seconds to LOGS/NAME.rc,
+# which tells the runner it is over.
+if [ "$1" = --one ]; then
+	logs=$2 name=$3 file=$4
+	t0=$(date +%s)
+	case $file in
+	*.sh) sh "$file" ;;
+	*.exp) sh tests/expect/run.sh "$file" ;;
+	*) "$file" ;;
+	esac >"$logs/$name.log" 2>&1 </dev/null
+	rc=$?
+	echo "$rc $(($(date +%s) - t0))" >"$logs/$name.rc.tmp"
+	mv "$logs/$name.rc.tmp" "$logs/$name.rc"
+	exit 0
+fi
+
 rm -rf "$logs"
 mkdir -p "$logs"
 passed=0
 failed=0
+export BENCHTOP="$prog"
+# the same with the test hooks compiled in (Makefile: TEST_PROG)
+export BENCHTOP_TEST="$(pwd)/$build/benchtop-test"
+case $build in /*) BENCHTOP_TEST=$build/benchtop-test ;; esac
 
-run_one() {
+# The list, one test a line: its name and its file.
+list=$logs/list
+for t in "$build"/tests/test_*; do
+	[ -x "$t" ] || continue
+	printf '%s %s\n' "$(basename "$t")" "$t"
+done >"$list"
+for t in tests/cli/*.sh tests/tui/*.sh tests/expect/*.exp; do
+	[ -f "$t" ] || continue
+	case $t in */lib.sh) continue ;; esac # helpers, not tests
+	# cli/forced and tui/forced keep separate logs
+	printf '%s %s\n' "$(basename "$(dirname "$t")")-$(basename "${t%.*}")" "$t"
+done >>"$list"
+
+# The workers: JOBS at a time. The long ones (whole labs, then screens)
+# start first, so that the run does not end on one of them alone.
+awk '$2 ~ /^tests\/expect\// { print }' "$list" >"$list.order"
+awk '$2 ~ /^tests\/tui\// { print }' "$list" >>"$list.order"
+awk '$2 !~ /^tests\/(expect|tui)\// { print }' "$list" >>"$list.order"
+xargs -n 2 -P "$jobs" sh "$0" --one "$logs" <"$list.order" &
+workers=$!
+
+# report NAME: the test's line, from its log and its status.
+report() {
 	name=$1
-	shift
 	log=$logs/$name.log
-	t0=$(date +%s)
-	"$@" >"$log" 2>&1
-	rc=$?
-	secs=$(($(date +%s) - t0))
+	read -r rc secs <"$logs/$name.rc"
 	p=$(grep -c '^PASS' "$log")
 	f=$(grep -c '^FAIL' "$log")
 	if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then
@@ -40,21 +90,23 @@ run_one() {
 		printf '%-28s %4d passed %4ds\n' "$name" "$p" "$secs"
 		rm -f "$log"
 	fi
+	rm -f "$logs/$name.rc"
 }
 
-for t in "$build"/tests/test_*; do
-	[ -x "$t" ] || continue
-	run_one "$(basename "$t")" "$t"
-done
-export BENCHTOP="$prog"
-# the same with the test hooks compiled in (Makefile: TEST_PROG)
-export BENCHTOP_TEST="$(pwd)/$build/benchtop-test"
-case $build in /*) BENCHTOP_TEST=$build/benchtop-test ;; esac
-for t in tests/cli/*.sh tests/tui/*.sh; do
-	[ -f "$t" ] || continue
-	case $t in */lib.sh) continue ;; esac # helpers, not tests
-	# cli/forced and tui/forced keep separate logs
-	run_one "$(basename "$(dirname "$t")")-$(basename "$t" .sh)" sh "$t"
-done
+# Each test's line in order, once it is over. Should the workers be gone
+# without a test's status (killed), that test is a failure, not a hang.
+while read -r name _; do
+	while [ ! -f "$logs/$name.rc" ]; do
+		if ! kill -0 "$workers" 2>/dev/null && [ ! -f "$logs/$name.rc" ]; then
+			echo "FAIL: $name did not finish (its runner ended)" >>"$logs/$name.log"
+			echo "1 0" >"$logs/$name.rc"
+			break
+		fi
+		sleep 0.1
+	done
+	report "$name"
+done <"$list"
+wait "$workers"
+rm -f "$list" "$list.order"
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]
