@@ -10,17 +10,43 @@
 #ifndef CLI_H
 #define CLI_H
 
+#include "../engine/session.h"
 #include "../labs/lab.h"
 
 /* Exit statuses: 0 fine, 1 a command or file failed, 2 usage. */
 #define EXIT_USAGE 2
 
 int cli_run(int argc, char **argv);
-int cli_shell(const lab_ops *lab, int argc, char **argv);
+/* benchtop shell [--recover|--new] [--seed N] [LAB|FILE]. */
+int cli_shell(int argc, char **argv);
+
+/* How a line-mode session starts: the screen's options, where the screen
+ * cannot run (cli/main.c falls back to the shell with them). */
+typedef struct shell_start {
+	const lab_ops *lab;        /* NULL: ask, unless resume says */
+	const eng_session *resume; /* a session read from a file, to replay */
+	const char *resume_path;   /* its path, for messages */
+	int recover;               /* 1: take up the autosave, -1: set it aside */
+	unsigned long seed;        /* used when seed_set; else 1 */
+	int seed_set;
+} shell_start;
+int cli_shell_start(const shell_start *st);
 int cli_analyze(int argc, char **argv);
 int cli_export(int argc, char **argv);
 int cli_script(int argc, char **argv);
 /* Reads a whole file ("-" is standard input). NULL and *cause on error. */
 char *cli_slurp(const char *path, size_t *len, char **cause);
+
+/* cli/args.c. A path as typed, with a leading ~ or ~user expanded to the
+ * home directory (from $HOME, then the password file); anything else, and
+ * a ~user with no such user, as it was. Caller frees. Every path a user
+ * types goes through it. */
+char *cli_path(const char *typed);
+/* bench_save_hook: session_save to cli_path(typed). */
+int cli_save(const eng_session *s, const char *typed, char **cause);
+/* "benchtop: WHY" (printf-style) and the usage on standard error;
+ * returns EXIT_USAGE. */
+int cli_usage_error(const char *usage, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
 
 #endif

@@ -14,17 +14,23 @@
 #include "cli.h"
 #include "../tui/output.h"
 
-static eng_session *load(const char *path)
+/* The session in the file typed (~ expanded), or NULL after saying why. */
+static eng_session *load(const char *typed)
 {
-	char *cause = NULL;
+	char *cause = NULL, *path = cli_path(typed);
 	eng_session *s = session_load(path, &cause);
 
 	if (!s) {
 		out_error("benchtop: %s\n", cause);
 		free(cause);
 	}
+	free(path);
 	return s;
 }
+
+static const char analyze_usage[] = "usage: benchtop analyze FILE [--json]\n";
+static const char export_usage[] = "usage: benchtop export FILE [-d DIR]\n";
+static const char script_usage[] = "usage: benchtop script FILE\n";
 
 int cli_analyze(int argc, char **argv)
 {
@@ -37,15 +43,17 @@ int cli_analyze(int argc, char **argv)
 	for (int i = 0; i < argc; i++) {
 		if (strcmp(argv[i], "--json") == 0)
 			json = 1;
-		else if (!path && argv[i][0] != '-')
-			path = argv[i];
+		else if (argv[i][0] == '-' && argv[i][1])
+			return cli_usage_error(analyze_usage, "analyze: unknown option %s", argv[i]);
+		else if (path)
+			return cli_usage_error(analyze_usage,
+					       "analyze takes one FILE, got '%s' and '%s'", path,
+					       argv[i]);
 		else
-			path = NULL, i = argc;
+			path = argv[i];
 	}
-	if (!path) {
-		fputs("usage: benchtop analyze FILE [--json]\n", stderr);
-		return EXIT_USAGE;
-	}
+	if (!path)
+		return cli_usage_error(analyze_usage, "analyze needs a session FILE");
 	if (!(s = load(path)))
 		return 1;
 	sb_init(&out);
@@ -70,27 +78,33 @@ int cli_export(int argc, char **argv)
 	const char *path = NULL, *dir = ".";
 	eng_session *s;
 	strbuf out;
-	char *cause = NULL;
+	char *cause = NULL, *dirpath;
 	int rc;
 
 	for (int i = 0; i < argc; i++) {
-		if (strcmp(argv[i], "-d") == 0 && i + 1 < argc)
+		if (strcmp(argv[i], "-d") == 0) {
+			if (i + 1 >= argc)
+				return cli_usage_error(export_usage,
+						       "export: -d needs the DIR to write to");
 			dir = argv[++i];
-		else if (!path && argv[i][0] != '-')
+		} else if (argv[i][0] == '-' && argv[i][1]) {
+			return cli_usage_error(export_usage, "export: unknown option %s", argv[i]);
+		} else if (path) {
+			return cli_usage_error(export_usage,
+					       "export takes one FILE, got '%s' and '%s'", path,
+					       argv[i]);
+		} else {
 			path = argv[i];
-		else {
-			path = NULL;
-			break;
 		}
 	}
-	if (!path) {
-		fputs("usage: benchtop export FILE [-d DIR]\n", stderr);
-		return EXIT_USAGE;
-	}
+	if (!path)
+		return cli_usage_error(export_usage, "export needs a session FILE");
 	if (!(s = load(path)))
 		return 1;
 	sb_init(&out);
-	rc = export_csv(s, dir, &out, &cause);
+	dirpath = cli_path(dir);
+	rc = export_csv(s, dirpath, &out, &cause);
+	free(dirpath);
 	out_print(stdout, out.s, out.len);
 	if (rc) {
 		out_error("benchtop: %s\n", cause);
@@ -112,10 +126,11 @@ int cli_script(int argc, char **argv)
 	strbuf out;
 	char *name;
 
-	if (argc != 1) {
-		fputs("usage: benchtop script FILE\n", stderr);
-		return EXIT_USAGE;
-	}
+	if (argc == 0)
+		return cli_usage_error(script_usage, "script needs a session FILE");
+	if (argc > 1)
+		return cli_usage_error(script_usage, "script takes one FILE, got '%s' and '%s'",
+				       argv[0], argv[1]);
 	if (!(s = load(argv[0])))
 		return 1;
 	lab = s->lab;

@@ -22,7 +22,7 @@
 static const char usage_text[] =
 	"usage: benchtop [--fps N] [--seed N] [--recover|--new] [LAB]\n"
 	"       benchtop open FILE\n"
-	"       benchtop shell [LAB] [--seed N]\n"
+	"       benchtop shell [--recover|--new] [--seed N] [LAB|FILE]\n"
 	"       benchtop run LAB [-e COMMANDS]... [-f SCRIPT]... [-o FILE] [--seed N]\n"
 	"       benchtop analyze FILE [--json]\n"
 	"       benchtop export FILE [-d DIR]\n"
@@ -39,7 +39,8 @@ static void help(void)
 	      "\n"
 	      "  LAB              open that bench on the screen (benchtop list shows them)\n"
 	      "  open FILE        resume a saved session on the screen\n"
-	      "  shell [LAB]      the command language line by line, no screen\n"
+	      "  shell [LAB|FILE] the command language line by line, no screen; a FILE\n"
+	      "                   (or, with --recover, LAB's autosave) is taken up\n"
 	      "  run LAB ...      run commands on a virtual clock as fast as possible\n"
 	      "  analyze FILE     print the analysis of a saved session\n"
 	      "  export FILE      write its readings and traces as CSV\n"
@@ -52,27 +53,23 @@ static void help(void)
 	      stdout);
 }
 
-static int usage(void)
-{
-	fputs(usage_text, stderr);
-	return EXIT_USAGE;
-}
-
-/* No usable terminal: say why and carry on in line mode. */
+/* No usable terminal: say why and carry on in line mode, with what the
+ * screen was asked for - the session file, --recover, --new, --seed. */
 static int screen_or_shell(const lab_ops *lab, const eng_session *resume, const char *path,
 			   const tui_options *opt)
 {
 	const char *why = NULL;
+	shell_start st = { .lab = lab,
+			   .resume = resume,
+			   .resume_path = path,
+			   .recover = opt->recover,
+			   .seed = opt->seed,
+			   .seed_set = opt->seed_set };
 
 	if (tui_usable(&why))
 		return tui_main(lab, resume, path, opt);
 	out_error("benchtop: %s; starting line mode (benchtop shell)\n", why);
-	if (resume) {
-		fputs("benchtop: a saved session opens only on the screen; use benchtop analyze\n",
-		      stderr);
-		return 1;
-	}
-	return cli_shell(lab, 0, NULL);
+	return cli_shell_start(&st);
 }
 
 static int dispatch(int argc, char **argv)
@@ -95,7 +92,8 @@ static int dispatch(int argc, char **argv)
 		}
 		if (!strcmp(cmd, "list")) {
 			if (argc != 2)
-				return usage();
+				return cli_usage_error(usage_text, "list takes nothing more, got '%s'",
+						       argv[2]);
 			for (size_t k = 0; k < lab_count; k++)
 				printf("%s\t%s%s\n", lab_all[k]->id, lab_all[k]->title,
 				       lab_all[k]->ready ? "" : " (coming)");
@@ -105,11 +103,16 @@ static int dispatch(int argc, char **argv)
 			const lab_ops *lab = argc == 3 ? lab_find(argv[2]) : NULL;
 			strbuf out;
 
-			if (argc > 3 || (argc == 3 && !lab)) {
-				if (argc == 3)
-					out_error("benchtop: no bench called '%s'\n", argv[2]);
-				return usage();
-			}
+			if (argc > 3)
+				return cli_usage_error(usage_text,
+						       "commands takes at most one bench, got '%s' "
+						       "and '%s'",
+						       argv[2], argv[3]);
+			if (argc == 3 && !lab)
+				return cli_usage_error(usage_text,
+						       "no bench called '%s' (benchtop list shows "
+						       "them)",
+						       argv[2]);
 			sb_init(&out);
 			bench_list_commands(lab, &out);
 			out_puts(out.s);
@@ -124,42 +127,32 @@ static int dispatch(int argc, char **argv)
 			return cli_export(argc - 2, argv + 2);
 		if (!strcmp(cmd, "script"))
 			return cli_script(argc - 2, argv + 2);
-		if (!strcmp(cmd, "shell")) {
-			const lab_ops *lab = NULL;
-			int k = 2;
-
-			if (argc > 2 && argv[2][0] != '-') {
-				lab = lab_find(argv[2]);
-				if (!lab || !lab->ready) {
-					if (lab)
-						out_error("benchtop: the %s bench is coming, not "
-							  "built yet\n",
-							  lab->id);
-					else
-						out_error("benchtop: no bench called '%s'\n", argv[2]);
-					return lab ? 1 : EXIT_USAGE;
-				}
-				k = 3;
-			}
-			return cli_shell(lab, argc - k, argv + k);
-		}
+		if (!strcmp(cmd, "shell"))
+			return cli_shell(argc - 2, argv + 2);
 		if (!strcmp(cmd, "open")) {
-			char *cause = NULL;
+			char *cause = NULL, *path;
 			eng_session *s;
 			int rc;
 
-			if (argc != 3)
-				return usage();
-			s = session_load(argv[2], &cause);
+			if (argc < 3)
+				return cli_usage_error(usage_text, "open needs a session FILE");
+			if (argc > 3)
+				return cli_usage_error(usage_text,
+						       "open takes one FILE, got '%s' and '%s'",
+						       argv[2], argv[3]);
+			path = cli_path(argv[2]);
+			s = session_load(path, &cause);
 			if (!s) {
 				out_error("benchtop: %s\n", cause);
 				free(cause);
+				free(path);
 				return 1;
 			}
 			/* The screen rebuilds every reading by replaying the log. */
 			session_drop_readings(s);
-			rc = screen_or_shell(s->lab, s, argv[2], &opt);
+			rc = screen_or_shell(s->lab, s, path, &opt);
 			session_free(s);
+			free(path);
 			return rc;
 		}
 	}
@@ -167,32 +160,38 @@ static int dispatch(int argc, char **argv)
 	for (; i < argc; i++) {
 		long v;
 
-		if (!strcmp(argv[i], "--fps") && i + 1 < argc) {
-			if (parse_long(argv[++i], &v) || v < 1 || v > 60) {
-				fputs("benchtop: --fps takes 1 to 60\n", stderr);
-				return EXIT_USAGE;
-			}
+		if (!strcmp(argv[i], "--fps")) {
+			if (i + 1 >= argc)
+				return cli_usage_error(usage_text, "--fps needs a number from 1 to 60");
+			if (parse_long(argv[++i], &v) || v < 1 || v > 60)
+				return cli_usage_error(usage_text,
+						       "--fps needs a number from 1 to 60, got '%s'",
+						       argv[i]);
 			opt.fps = (int)v;
-		} else if (!strcmp(argv[i], "--seed") && i + 1 < argc) {
-			if (parse_seed(argv[++i], &opt.seed)) {
-				fprintf(stderr, "benchtop: --seed takes a whole number from 0 to %ld\n",
-					ENG_SEED_MAX);
-				return EXIT_USAGE;
-			}
+		} else if (!strcmp(argv[i], "--seed")) {
+			if (i + 1 >= argc)
+				return cli_usage_error(usage_text,
+						       "--seed needs a whole number from 0 to %ld",
+						       ENG_SEED_MAX);
+			if (parse_seed(argv[++i], &opt.seed))
+				return cli_usage_error(usage_text,
+						       "--seed needs a whole number from 0 to %ld, "
+						       "got '%s'",
+						       ENG_SEED_MAX, argv[i]);
 			opt.seed_set = 1;
 		} else if (!strcmp(argv[i], "--recover")) {
 			opt.recover = 1;
 		} else if (!strcmp(argv[i], "--new")) {
 			opt.recover = -1;
 		} else if (argv[i][0] == '-') {
-			out_error("benchtop: unknown option '%s'\n", argv[i]);
-			return usage();
+			return cli_usage_error(usage_text, "unknown option %s", argv[i]);
 		} else {
 			break;
 		}
 	}
 	if (i < argc - 1)
-		return usage();
+		return cli_usage_error(usage_text, "one bench at a time, got '%s' and '%s'", argv[i],
+				       argv[i + 1]);
 	if (i == argc - 1) {
 		const lab_ops *lab = lab_find(argv[i]);
 
@@ -214,6 +213,8 @@ int main(int argc, char **argv)
 	/* Every front end's output is checked at the very end, so that
 	 * `benchtop analyze lab.bts >/dev/full` does not report success. */
 	out_guard_fds();
-	bench_save_hook = session_save;
+	/* save ~/lab.bts: the paths typed in commands expand as those on
+	 * the command line do. */
+	bench_save_hook = cli_save;
 	return out_finish(dispatch(argc, argv));
 }

@@ -65,17 +65,14 @@ char *cli_slurp(const char *path, size_t *len, char **cause)
 	return sb_take(&b);
 }
 
-static int usage(void)
-{
-	fputs("usage: benchtop run LAB [-e COMMANDS]... [-f SCRIPT]... [-o FILE] [--seed N]\n",
-	      stderr);
-	return EXIT_USAGE;
-}
+static const char run_usage[] =
+    "usage: benchtop run LAB [-e COMMANDS]... [-f SCRIPT]... [-o FILE] [--seed N]\n";
 
 int cli_run(int argc, char **argv)
 {
 	const lab_ops *lab;
-	const char *outpath = NULL;
+	const char *outarg = NULL;
+	char *outpath;
 	unsigned long seed = 1;
 	eng_bench *b;
 	char *cause = NULL;
@@ -83,7 +80,7 @@ int cli_run(int argc, char **argv)
 	strbuf out;
 
 	if (argc < 1)
-		return usage();
+		return cli_usage_error(run_usage, "run needs a bench (benchtop list shows them)");
 	lab = lab_find(argv[0]);
 	if (!lab) {
 		out_error("benchtop: no bench called '%s' (benchtop list shows them)\n", argv[0]);
@@ -94,20 +91,26 @@ int cli_run(int argc, char **argv)
 		if (strcmp(argv[i], "-o") == 0 || strcmp(argv[i], "-e") == 0 ||
 		    strcmp(argv[i], "-f") == 0) {
 			if (i + 1 >= argc)
-				return usage();
+				return cli_usage_error(run_usage, "run: %s needs %s", argv[i],
+						       argv[i][1] == 'o'   ? "a FILE to save to"
+						       : argv[i][1] == 'e' ? "COMMANDS"
+									   : "a SCRIPT file");
 			if (argv[i][1] == 'o')
-				outpath = argv[i + 1];
+				outarg = argv[i + 1];
 			i++;
 		} else if (strcmp(argv[i], "--seed") == 0) {
-			if (i + 1 >= argc || parse_seed(argv[i + 1], &seed)) {
-				fprintf(stderr, "benchtop: --seed takes a whole number from 0 to %ld\n",
-					ENG_SEED_MAX);
-				return EXIT_USAGE;
-			}
+			if (i + 1 >= argc)
+				return cli_usage_error(run_usage,
+						       "run: --seed needs a whole number from 0 to %ld",
+						       ENG_SEED_MAX);
+			if (parse_seed(argv[i + 1], &seed))
+				return cli_usage_error(run_usage,
+						       "run: --seed needs a whole number from 0 to "
+						       "%ld, got '%s'",
+						       ENG_SEED_MAX, argv[i + 1]);
 			i++;
 		} else {
-			out_error("benchtop: run: unknown option '%s'\n", argv[i]);
-			return usage();
+			return cli_usage_error(run_usage, "run: unknown option %s", argv[i]);
 		}
 	}
 	b = bench_new(lab, seed, &cause);
@@ -116,6 +119,7 @@ int cli_run(int argc, char **argv)
 		free(cause);
 		return 1;
 	}
+	outpath = outarg ? cli_path(outarg) : NULL;
 	sb_init(&out);
 	for (int i = 1; i < argc && !rc && !b->quit; i++) {
 		char *text = NULL;
@@ -127,8 +131,12 @@ int cli_run(int argc, char **argv)
 			len = strlen(text);
 			source = "-e";
 		} else if (strcmp(argv[i], "-f") == 0) {
-			source = argv[++i];
-			text = cli_slurp(source, &len, &cause);
+			char *path = cli_path(argv[++i]);
+
+			/* Messages name the script as typed. */
+			source = argv[i];
+			text = cli_slurp(path, &len, &cause);
+			free(path);
 			if (strcmp(source, "-") == 0)
 				source = "stdin";
 			if (!text) {
@@ -163,6 +171,7 @@ int cli_run(int argc, char **argv)
 		}
 	}
 	sb_free(&out);
+	free(outpath);
 	bench_free(b);
 	return rc;
 }

@@ -1,6 +1,10 @@
 /*
- * cli/shell.c - `benchtop shell [LAB]`: the command language one line at a
- * time, with no curses - for screen readers, dumb terminals and pipes.
+ * cli/shell.c - `benchtop shell [--recover|--new] [--seed N] [LAB|FILE]`: the
+ * command language one line at a time, with no curses - for screen
+ * readers, dumb terminals and pipes. It takes a session up as the screen
+ * does: the bench's autosave with --recover, a saved file by naming it
+ * (replayed, then autosaved to the bench's slot; the file itself is
+ * written only by a save).
  *
  * Time moves only when a command asks (wait, at), as in `benchtop run`, so a
  * shell session reads like a script and replays like one. On a terminal the
@@ -102,12 +106,62 @@ static int autosave(const eng_bench *b, const autosave_slot *slot, const char *w
 	return -1;
 }
 
-/* Claims the autosave slot (the screen's too, so whatever is in it now is
- * kept aside first) and says where this shell autosaves when another
- * benchtop has the bench open. */
-static void start_autosave(const lab_ops *lab, autosave_slot *slot, char **why)
+/* A note for the student: on a terminal, a line of the session; from a
+ * pipe, on standard error, so that standard output stays what the
+ * commands printed. */
+static void say(int tty, const char *msg)
 {
-	char *note = NULL, *cause = NULL, *aside;
+	if (tty) {
+		out_puts(msg);
+		out_puts("\n");
+	} else {
+		out_error("benchtop: %s\n", msg);
+	}
+}
+
+static const char *base_name(const char *path)
+{
+	const char *s = strrchr(path, '/');
+
+	return s ? s + 1 : path;
+}
+
+static int same_file(const char *a, const char *b)
+{
+	char ra[PATH_MAX], rb[PATH_MAX];
+
+	return realpath(a, ra) && realpath(b, rb) && strcmp(ra, rb) == 0;
+}
+
+static char *describe(const eng_session *s)
+{
+	return xasprintf("%zu reading%s, t=%.1f s", s->nreadings, s->nreadings == 1 ? "" : "s",
+			 (double)s->tick / LAB_TICKS_PER_S);
+}
+
+/* Moves the autosave at path out of the way, after what led to it, and
+ * says where to and how to take it up again: nothing is overwritten. */
+static void set_aside(int tty, const lab_ops *lab, const char *path, const char *what)
+{
+	char *cause = NULL, *aside = autosave_set_aside_path(path, &cause), *msg;
+
+	if (aside)
+		msg = xasprintf("%s%sthe last autosaved %s session is kept as %s (benchtop shell "
+				"%s takes it up)",
+				what ? what : "", what ? "; " : "", lab->id, aside, aside);
+	else
+		msg = xasprintf("%s%s%s", what ? what : "", what ? "; " : "", cause);
+	say(tty, msg);
+	free(msg);
+	free(aside);
+	free(cause);
+}
+
+/* Claims the autosave slot (the screen's too) and says where this shell
+ * autosaves when another benchtop has the bench open. */
+static void claim_slot(const lab_ops *lab, autosave_slot *slot, char **why)
+{
+	char *note = NULL;
 
 	if (autosave_claim(lab->id, slot, &note, why)) {
 		out_error("benchtop: no autosave: %s\n", *why);
@@ -118,57 +172,214 @@ static void start_autosave(const lab_ops *lab, autosave_slot *slot, char **why)
 		out_puts("\n");
 		free(note);
 	}
-	if (access(slot->path, F_OK) != 0)
-		return;
-	aside = autosave_set_aside_path(slot->path, &cause);
-	if (aside) {
-		char *msg = xasprintf("the last autosaved %s session is kept as %s (benchtop open "
-				      "reopens it)\n",
-				      lab->id, aside);
-
-		out_puts(msg);
-		free(msg);
-	} else {
-		out_error("benchtop: %s\n", cause);
-	}
-	free(aside);
-	free(cause);
 }
 
-int cli_shell(const lab_ops *lab, int argc, char **argv)
+/* The bench the autosave at path holds, replayed, as the screen's
+ * --recover takes it; NULL when there is none to take up, after saying
+ * why (an autosave that cannot be taken up is set aside on a terminal,
+ * where this session will autosave over it). */
+static eng_bench *recover(int tty, const lab_ops *lab, const char *path)
+{
+	char *err = NULL, *msg;
+	eng_session *s;
+	eng_bench *b = NULL;
+
+	if (!path || access(path, F_OK) != 0) {
+		msg = xasprintf("no autosaved %s session to recover%s%s: a new session", lab->id,
+				path ? " in " : "", path ? path : "");
+		say(tty, msg);
+		free(msg);
+		return NULL;
+	}
+	s = session_load(path, &err);
+	if (!s) {
+		msg = xasprintf("the autosave cannot be read (%s)", err);
+	} else if (s->lab != lab) {
+		msg = xasprintf("the autosave in %s was of the %s bench", base_name(path),
+				s->lab->id);
+	} else if (!s->nlog && !s->nreadings) {
+		session_free(s);
+		msg = xasprintf("the autosaved %s session is empty: a new session", lab->id);
+		say(tty, msg);
+		free(msg);
+		return NULL;
+	} else {
+		session_drop_readings(s); /* the replay takes them again */
+		b = bench_from_session(s, &err);
+		if (b) {
+			char *what = describe(b->sess);
+
+			msg = xasprintf("recovered the autosaved %s session: %s", lab->id, what);
+			free(what);
+			say(tty, msg);
+			free(msg);
+			session_free(s);
+			return b;
+		}
+		msg = xasprintf("the autosave would not replay (%s)", err);
+	}
+	session_free(s);
+	free(err);
+	if (tty)
+		set_aside(tty, lab, path, msg);
+	else
+		say(tty, msg);
+	free(msg);
+	return NULL;
+}
+
+/* The bench a session file holds, replayed as the screen's open does; on
+ * a terminal this session autosaves to the slot, so an autosave already
+ * there that is not that file is set aside first. */
+static eng_bench *resume(int tty, const shell_start *st, const char *slot)
+{
+	char *err = NULL, *what, *msg;
+	const char *name = st->resume_path ? st->resume_path : "the session";
+	eng_bench *b = bench_from_session(st->resume, &err);
+
+	if (!b) {
+		out_error("benchtop: %s: %s\n", name, err);
+		free(err);
+		return NULL;
+	}
+	what = describe(b->sess);
+	msg = xasprintf("resumed %s: %s", name, what);
+	say(tty, msg);
+	free(msg);
+	free(what);
+	if (tty && slot && access(slot, F_OK) == 0 &&
+	    !(st->resume_path && same_file(slot, st->resume_path)))
+		set_aside(tty, b->lab, slot, NULL);
+	return b;
+}
+
+static const char shell_usage[] = "usage: benchtop shell [--recover|--new] [--seed N] [LAB|FILE]\n";
+
+int cli_shell(int argc, char **argv)
+{
+	shell_start st = { 0 };
+	const char *word = NULL;
+	eng_session *s;
+	char *path, *cause = NULL;
+	int rc;
+
+	for (int i = 0; i < argc; i++) {
+		if (strcmp(argv[i], "--seed") == 0) {
+			if (i + 1 >= argc)
+				return cli_usage_error(shell_usage,
+						       "--seed needs a whole number from 0 to %ld",
+						       ENG_SEED_MAX);
+			if (parse_seed(argv[++i], &st.seed))
+				return cli_usage_error(shell_usage,
+						       "--seed needs a whole number from 0 to %ld, "
+						       "got '%s'",
+						       ENG_SEED_MAX, argv[i]);
+			st.seed_set = 1;
+		} else if (strcmp(argv[i], "--recover") == 0) {
+			st.recover = 1;
+		} else if (strcmp(argv[i], "--new") == 0) {
+			st.recover = -1;
+		} else if (argv[i][0] == '-' && argv[i][1]) {
+			return cli_usage_error(shell_usage, "unknown option %s", argv[i]);
+		} else if (word) {
+			return cli_usage_error(shell_usage,
+					       "shell takes one bench or one file, not '%s' and '%s'",
+					       word, argv[i]);
+		} else {
+			word = argv[i];
+		}
+	}
+	if (word && (st.lab = lab_find(word)) != NULL) {
+		if (!st.lab->ready) {
+			out_error("benchtop: the %s bench is coming, not built yet\n", st.lab->id);
+			return 1;
+		}
+		return cli_shell_start(&st);
+	}
+	if (!word)
+		return cli_shell_start(&st);
+	/* Not a bench: a session file, as the screen's open takes one. A
+	 * bare word that names no file is more likely a mistyped bench. */
+	path = cli_path(word);
+	if (!strchr(word, '/') && !strstr(word, ".bts") && access(path, F_OK) != 0) {
+		free(path);
+		out_error("benchtop: no bench called '%s' and no file of that name (benchtop list "
+			  "shows the benches)\n",
+			  word);
+		return EXIT_USAGE;
+	}
+	if (st.recover || st.seed_set) {
+		free(path);
+		return cli_usage_error(shell_usage,
+				       "%s is for a bench, not a saved session: %s has its own %s",
+				       st.seed_set ? "--seed" : st.recover > 0 ? "--recover" : "--new",
+				       word, st.seed_set ? "seed" : "log");
+	}
+	s = session_load(path, &cause);
+	if (!s) {
+		out_error("benchtop: %s\n", cause);
+		free(cause);
+		free(path);
+		return 1;
+	}
+	session_drop_readings(s); /* the replay takes them again */
+	st.resume = s;
+	st.resume_path = path;
+	rc = cli_shell_start(&st);
+	session_free(s);
+	free(path);
+	return rc;
+}
+
+int cli_shell_start(const shell_start *st)
 {
 	int tty = isatty(STDIN_FILENO) && isatty(STDOUT_FILENO);
-	unsigned long seed = 1;
-	eng_bench *b;
+	const lab_ops *lab = st->resume ? st->resume->lab : st->lab;
+	eng_bench *b = NULL;
 	char *cause = NULL, *prompt, *line, *why = NULL;
 	size_t len;
 	int lineno = 0, failed = 0, lost = 0;
 	autosave_slot slot = { .path = NULL, .fd = -1 };
 	strbuf out;
 
-	for (int i = 0; i < argc; i++) {
-		if (strcmp(argv[i], "--seed") == 0 && i + 1 < argc && !parse_seed(argv[i + 1], &seed)) {
-			i++;
-		} else {
-			fprintf(stderr, "usage: benchtop shell [LAB] [--seed N]\n");
-			return EXIT_USAGE;
-		}
-	}
 	if (!lab && !(lab = ask_lab(tty)))
 		return 1;
-	b = bench_new(lab, seed, &cause);
-	if (!b) {
-		out_error("benchtop: %s\n", cause);
-		free(cause);
-		return 1;
-	}
-	if (tty) {
-		start_autosave(lab, &slot, &why);
-		lineedit_init(lab);
-		lineedit_history_load();
+	if (tty)
 		printf("benchtop %s: %s\n'help' lists the commands, 'help sheet' shows the lab "
 		       "sheet, 'quit' leaves.\n",
 		       lab->id, lab->title);
+	/* The slot first, as on the screen: with another benchtop on this
+	 * bench, the autosave to take up or set aside is this slot's. */
+	if (tty)
+		claim_slot(lab, &slot, &why);
+	if (st->resume) {
+		if (!(b = resume(tty, st, slot.path))) {
+			autosave_release(&slot);
+			free(why);
+			return 1;
+		}
+	} else if (st->recover > 0) {
+		/* From a pipe nothing is autosaved, so no slot is held: the
+		 * autosave is only read. */
+		char *path = tty ? NULL : autosave_path(lab->id, &cause);
+
+		b = recover(tty, lab, tty ? slot.path : path);
+		free(path);
+		free(cause);
+		cause = NULL;
+	} else if (tty && slot.path && access(slot.path, F_OK) == 0) {
+		set_aside(tty, lab, slot.path, NULL);
+	}
+	if (!b && !(b = bench_new(lab, st->seed_set ? st->seed : 1, &cause))) {
+		out_error("benchtop: %s\n", cause);
+		free(cause);
+		autosave_release(&slot);
+		free(why);
+		return 1;
+	}
+	if (tty) {
+		lineedit_init(lab);
+		lineedit_history_load();
 	}
 	prompt = xasprintf("%s> ", lab->id);
 	sb_init(&out);
