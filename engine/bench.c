@@ -628,14 +628,32 @@ static int wait_or_at(const bench_call *c, int at)
 	eng_bench *b = c->b;
 	double v;
 
+	double now = (double)b->sess->tick / LAB_TICKS_PER_S;
+
+	/* Each refusal names what was typed and what is taken. */
 	if (parse_double(c->argv[1], &v)) {
-		*c->cause =
-		    xasprintf("%s takes a number of seconds, not '%.40s'", c->argv[0], c->argv[1]);
+		if (at)
+			*c->cause = xasprintf("at takes a time in seconds from t=%.3f (now) to %ld, "
+					      "not '%.40s'",
+					      now, BENCH_MAX_S, c->argv[1]);
+		else
+			*c->cause = xasprintf("wait takes a number of seconds from 0 to %ld, not "
+					      "'%.40s'",
+					      BENCH_MAX_S, c->argv[1]);
 		return -1;
 	}
 	if (at && lround(v * LAB_TICKS_PER_S) < b->sess->tick) {
-		*c->cause = xasprintf("it is already t=%.3f s, past %s",
-				      (double)b->sess->tick / LAB_TICKS_PER_S, c->argv[1]);
+		*c->cause = xasprintf("it is already t=%.3f s, past %.40s: at takes a time from "
+				      "%.3f to %ld s",
+				      now, c->argv[1], now, BENCH_MAX_S);
+		return -1;
+	}
+	if (at ? v > BENCH_MAX_S : !(v >= 0) || v > BENCH_MAX_S) {
+		*c->cause = at ? xasprintf("at takes a time from %.3f to %ld s of simulated time, "
+					   "not %.40s",
+					   now, BENCH_MAX_S, c->argv[1])
+			       : xasprintf("wait takes 0 to %ld seconds of simulated time, not %.40s",
+					   BENCH_MAX_S, c->argv[1]);
 		return -1;
 	}
 	return wait_ticks(b, at ? v - (double)b->sess->tick / LAB_TICKS_PER_S : v, c->argv[0],

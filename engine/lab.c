@@ -105,9 +105,10 @@ int lab_param_parse(const lab_param *p, const char *text, double *value, char **
 		sb_free(&names);
 		return -1;
 	}
+	/* A dimensionless value has no unit to print, nor a space for it. */
 	if (parse_double(text, &v)) {
-		*cause = xasprintf("%s takes a number from %g to %g %s, not '%.40s'", p->name, p->min,
-				   p->max, p->unit, text);
+		*cause = xasprintf("%s takes a number from %g to %g%s%s, not '%.40s'", p->name, p->min,
+				   p->max, *p->unit ? " " : "", p->unit, text);
 		return -1;
 	}
 	if (p->kind == LAB_SWITCH && v != 0 && v != 1) {
@@ -115,8 +116,8 @@ int lab_param_parse(const lab_param *p, const char *text, double *value, char **
 		return -1;
 	}
 	if (v < p->min || v > p->max) {
-		*cause = xasprintf("%s must be from %g to %g %s; %.40s is out of range", p->name,
-				   p->min, p->max, p->unit, text);
+		*cause = xasprintf("%s must be from %g to %g%s%s; %.40s is out of range", p->name,
+				   p->min, p->max, *p->unit ? " " : "", p->unit, text);
 		return -1;
 	}
 	*value = v;

@@ -373,13 +373,27 @@ static int drum_steady(const lab_model *m)
 	return fabs(m->drum_v - target) <= DRUM_STEADY * (target > 1 ? target : 1);
 }
 
+/* The largest pull-down either way, in mm: the stops are at 6 % of L. */
+static double release_limit(const lab_model *m)
+{
+	return 0.06 * m->p[FREE_L] * 1000;
+}
+
 static int act_release(lab_model *m, double mm, strbuf *out, char **cause)
 {
-	double y[2], limit = 0.06 * m->p[FREE_L] * 1000;
+	double y[2], limit = release_limit(m);
 
-	if (mm == 0 || fabs(mm) > limit) {
-		*cause = xasprintf("release takes a pull-down from -%.0f to %.0f mm, not 0 "
-				   "(the bar end stops there)", limit, limit);
+	/* The message gives the value refused and the range taken, which
+	 * hangs on L. */
+	if (mm == 0) {
+		*cause = xasprintf("release: 0 mm lets nothing go, the bar end rests there; release "
+				   "takes -%.0f to %.0f mm, 0 excepted", limit, limit);
+		return -1;
+	}
+	if (fabs(mm) > limit) {
+		*cause = xasprintf("release: %g mm is past the bar end's stop at %.0f mm; release "
+				   "takes -%.0f to %.0f mm, 0 excepted",
+				   mm, copysign(limit, mm), limit, limit);
 		return -1;
 	}
 	cut(m, y);
@@ -417,7 +431,7 @@ static int act_release(lab_model *m, double mm, strbuf *out, char **cause)
 static int act_hang(lab_model *m, double v, strbuf *out, char **cause)
 {
 	if (v < 0 || v > 5) {
-		*cause = xasprintf("the hanger takes 0 to 5 kg, not %g", v);
+		*cause = xasprintf("hang: the hanger takes 0 to 5 kg, not %g", v);
 		return -1;
 	}
 	m->load = v;
@@ -440,7 +454,12 @@ static int free_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, 
 		return -1;
 	}
 	if (parse_double(argv[0], &v)) {
-		*cause = xasprintf("%s takes a number, not '%.40s'", free_actions[i].name, argv[0]);
+		if (i == FREE_ACT_RELEASE)
+			*cause = xasprintf("release takes a number of mm, -%.0f to %.0f, 0 "
+					   "excepted, not '%.40s'",
+					   release_limit(m), release_limit(m), argv[0]);
+		else
+			*cause = xasprintf("hang takes a number of kg, 0 to 5, not '%.40s'", argv[0]);
 		return -1;
 	}
 	switch ((enum free_action)i) {

@@ -428,7 +428,7 @@ static int act_lock(lab_model *m, int argc, char **argv, strbuf *out, char **cau
 	int ok = 0;
 
 	if (parse_double(argv[0], &kg)) {
-		*cause = xasprintf("lock takes a mass in kg, not '%.40s'", argv[0]);
+		*cause = xasprintf("lock takes a mass of 1, 2, 3 or 4 kg, not '%.40s'", argv[0]);
 		return -1;
 	}
 	for (size_t k = 0; k < sizeof masses / sizeof masses[0]; k++)

@@ -29,10 +29,10 @@ refused "speed fast" "speed takes a time scale from 0.1 to 10, not 'fast'"
 refused "speed" "usage: speed X - time scale, 0.1 to 10 (live screen only)"
 refused "pause now" "usage: pause - stop the clock (live screen only)"
 refused "resume 1" "usage: resume - start the clock again (live screen only)"
-refused "wait soon" "wait takes a number of seconds, not 'soon'"
+refused "wait soon" "wait takes a number of seconds from 0 to 86400, not 'soon'"
 refused "wait 0.5; wait 86400" \
 	"a session holds at most 86400 s (a day) of simulated time, and this one is at t=0.500 s: save it and start a new one"
-refused "wait 1; at 0.5" "it is already t=1.000 s, past 0.5"
+refused "wait 1; at 0.5" "it is already t=1.000 s, past 0.5: at takes a time from 1.000 to 86400 s"
 
 # What the screen takes, a script takes too: a note, no error.
 for good in "speed 0.1" "speed 10" "speed 2.5" "pause" "resume"; do
