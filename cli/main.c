@@ -75,6 +75,7 @@ static int screen_or_shell(const lab_ops *lab, const eng_session *resume, const 
 static int dispatch(int argc, char **argv)
 {
 	tui_options opt = { .fps = 20 };
+	const char *word = NULL;
 	int i = 1;
 
 	/* GSL's default handler aborts; every caller checks the status. */
@@ -156,7 +157,7 @@ static int dispatch(int argc, char **argv)
 			return rc;
 		}
 	}
-	/* benchtop [options] [LAB] */
+	/* benchtop [options] [LAB], the options before or after LAB. */
 	for (; i < argc; i++) {
 		long v;
 
@@ -185,18 +186,18 @@ static int dispatch(int argc, char **argv)
 			opt.recover = -1;
 		} else if (argv[i][0] == '-') {
 			return cli_usage_error(usage_text, "unknown option %s", argv[i]);
+		} else if (word) {
+			return cli_usage_error(usage_text, "one bench at a time, got '%s' and '%s'",
+					       word, argv[i]);
 		} else {
-			break;
+			word = argv[i];
 		}
 	}
-	if (i < argc - 1)
-		return cli_usage_error(usage_text, "one bench at a time, got '%s' and '%s'", argv[i],
-				       argv[i + 1]);
-	if (i == argc - 1) {
-		const lab_ops *lab = lab_find(argv[i]);
+	if (word) {
+		const lab_ops *lab = lab_find(word);
 
 		if (!lab) {
-			out_error("benchtop: no bench called '%s' (benchtop list shows them)\n", argv[i]);
+			out_error("benchtop: no bench called '%s' (benchtop list shows them)\n", word);
 			return EXIT_USAGE;
 		}
 		if (!lab->ready) {
