@@ -220,10 +220,14 @@ static eng_bench *recover(int tty, const lab_ops *lab, const char *path)
 	}
 	session_free(s);
 	free(err);
-	if (tty)
+	if (tty) {
 		set_aside(tty, lab, path, msg);
-	else
-		say(tty, msg);
+	} else {
+		char *said = xasprintf("%s: a new session", msg);
+
+		say(tty, said);
+		free(said);
+	}
 	free(msg);
 	return NULL;
 }

@@ -81,13 +81,21 @@ static void refresh_params(eng_bench *b)
 			b->params[i] = b->lab->get(b->model, i);
 }
 
+/* Why the session cannot run on to target_s: the time asked for, then the
+ * most a session holds and where it is now, in the same words for wait
+ * and at, on either clock. */
+static char *past_day(const eng_bench *b, double target_s)
+{
+	return xasprintf("t=%.10g s is past what a session holds: at most %ld s (a day) of "
+			 "simulated time, and this one is at t=%.3f s: save it and start a new one",
+			 target_s, BENCH_MAX_S, (double)b->sess->tick / LAB_TICKS_PER_S);
+}
+
 /* 0 when the session has room for ticks more of simulated time. */
 static int room_for(const eng_bench *b, long ticks, char **cause)
 {
 	if (ticks > BENCH_MAX_TICKS - b->sess->tick) {
-		*cause = xasprintf("a session holds at most %ld s (a day) of simulated time, and "
-				   "this one is at t=%.3f s: save it and start a new one",
-				   BENCH_MAX_S, (double)b->sess->tick / LAB_TICKS_PER_S);
+		*cause = past_day(b, ((double)b->sess->tick + (double)ticks) / LAB_TICKS_PER_S);
 		return -1;
 	}
 	return 0;
@@ -648,12 +656,13 @@ static int wait_or_at(const bench_call *c, int at)
 				      now, c->argv[1], now, BENCH_MAX_S);
 		return -1;
 	}
-	if (at ? v > BENCH_MAX_S : !(v >= 0) || v > BENCH_MAX_S) {
-		*c->cause = at ? xasprintf("at takes a time from %.3f to %ld s of simulated time, "
-					   "not %.40s",
-					   now, BENCH_MAX_S, c->argv[1])
-			       : xasprintf("wait takes 0 to %ld seconds of simulated time, not %.40s",
-					   BENCH_MAX_S, c->argv[1]);
+	if (at && v > BENCH_MAX_S) {
+		*c->cause = past_day(b, v);
+		return -1;
+	}
+	if (!at && (!(v >= 0) || v > BENCH_MAX_S)) {
+		*c->cause = xasprintf("wait takes 0 to %ld seconds of simulated time, not %.40s",
+				      BENCH_MAX_S, c->argv[1]);
 		return -1;
 	}
 	return wait_ticks(b, at ? v - (double)b->sess->tick / LAB_TICKS_PER_S : v, c->argv[0],

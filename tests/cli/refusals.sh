@@ -69,7 +69,7 @@ EOF2
 	ok "$lab: params lists parameters to try" [ "$n" -gt 5 ]
 done
 
-# free.md: the pull-down is anything but zero up to 6 % of L either way;
+# labs/free.md: the pull-down is anything but zero up to 6 % of L either way;
 # the hanger takes up to 5 kg.
 lim=$(awk 'BEGIN { printf "%.0f", 0.06 * 0.75 * 1000 }')
 names free "release 100" "release" "100" "-$lim" "$lim"
@@ -81,7 +81,7 @@ names free "set L 1.5; release 100" "release" "100" "-$lim" "$lim"
 names free "hang 6" "hang" "6" "0" "5"
 names free "hang -1" "hang" "-1" "0" "5"
 names free "hang x" "hang" "'x'" "0" "5"
-# gear.md: masses of 1 to 4 kg, the protractor 0 to 30 degrees, trim 200
+# labs/gear.md: masses of 1 to 4 kg, the protractor 0 to 30 degrees, trim 200
 # to 2200 rev/min.
 names gear "lock 5" "5" "1" "4" "kg"
 names gear "lock 0" "0" "1" "4" "kg"
@@ -90,7 +90,7 @@ names gear "lock 2 31" "31" "0" "30" "degrees"
 names gear "lock 2 -1" "-1" "0" "30" "degrees"
 names gear "trim 100" "trim" "100" "200" "2200"
 names gear "trim 3000" "trim" "3000" "200" "2200"
-# forced.md: the amplifier's gains and the voltmeter's ranges.
+# labs/forced.md: the amplifier's gains and the voltmeter's ranges.
 names forced "set gain 5" "gain" "5" "1, 10 or 100"
 names forced "set range 5" "range" "5" "0.003" "10"
 names forced "strobe maybe" "strobe" "maybe" "on" "off"
@@ -99,7 +99,8 @@ names free "wait -1" "wait" "-1" "0" "86400"
 names free "wait 100000" "wait" "100000" "0" "86400"
 names free "wait soon" "wait" "soon" "0" "86400"
 names free "wait 5; at 2" "at" "2" "5.000" "86400"
-names free "at 100000" "at" "100000" "0.000" "86400"
+names free "at 100000" "t=100000 s" "0.000" "86400"
+names free "wait 2; wait 86400" "t=86402 s" "2.000" "86400"
 names free "at soon" "at" "soon" "0.000" "86400"
 names free "speed 100" "speed" "100" "0.1" "10"
 names free "seed -1" "seed" "-1" "0" "9223372036854775807"
