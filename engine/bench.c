@@ -81,14 +81,14 @@ static void refresh_params(eng_bench *b)
 			b->params[i] = b->lab->get(b->model, i);
 }
 
-/* Why the session cannot run on to target_s: the time asked for, then the
- * most a session holds and where it is now, in the same words for wait
- * and at, on either clock. */
+/* Why the session cannot run on to target_s: the most a session holds,
+ * the time asked for and where it is now, in the same words for wait and
+ * at, on either clock (the screen's test compares the constant start). */
 static char *past_day(const eng_bench *b, double target_s)
 {
-	return xasprintf("t=%.10g s is past what a session holds: at most %ld s (a day) of "
-			 "simulated time, and this one is at t=%.3f s: save it and start a new one",
-			 target_s, BENCH_MAX_S, (double)b->sess->tick / LAB_TICKS_PER_S);
+	return xasprintf("a session holds at most %ld s (a day) of simulated time: t=%.10g s is "
+			 "past it, and this one is at t=%.3f s: save it and start a new one",
+			 BENCH_MAX_S, target_s, (double)b->sess->tick / LAB_TICKS_PER_S);
 }
 
 /* 0 when the session has room for ticks more of simulated time. */

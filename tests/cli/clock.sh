@@ -31,7 +31,7 @@ refused "pause now" "usage: pause - stop the clock (live screen only)"
 refused "resume 1" "usage: resume - start the clock again (live screen only)"
 refused "wait soon" "wait takes a number of seconds from 0 to 86400, not 'soon'"
 refused "wait 0.5; wait 86400" \
-	"t=86400.5 s is past what a session holds: at most 86400 s (a day) of simulated time, and this one is at t=0.500 s: save it and start a new one"
+	"a session holds at most 86400 s (a day) of simulated time: t=86400.5 s is past it, and this one is at t=0.500 s: save it and start a new one"
 refused "wait 1; at 0.5" "it is already t=1.000 s, past 0.5: at takes a time from 1.000 to 86400 s"
 
 # What the screen takes, a script takes too: a note, no error.
