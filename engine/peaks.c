@@ -25,7 +25,7 @@ static int decimals(double step)
 }
 
 /* v read to the rule's step, as text in cell of width w ("-" for none). */
-static void cell(strbuf *out, int w, double v, double step, int d)
+static void rule_cell(strbuf *out, int w, double v, double step, int d)
 {
 	if (!isfinite(v)) {
 		sb_printf(out, "%*s", w, "-");
@@ -68,12 +68,12 @@ static int list_trace(const eng_bench *b, size_t i, const lab_reading *r, size_t
 				tr = &p[j];
 		}
 		sb_printf(out, "%5d", cyc);
-		cell(out, 9, pk ? pk->x : NAN, rule->step, d);
-		cell(out, 10, tr ? tr->x : NAN, rule->step, d);
+		rule_cell(out, 9, pk ? pk->x : NAN, rule->step, d);
+		rule_cell(out, 10, tr ? tr->x : NAN, rule->step, d);
 		if (pk && tr) {
 			double pp = round((pk->y - tr->y) / rule->step) * rule->step;
 
-			cell(out, 14, pp, rule->step, d);
+			rule_cell(out, 14, pp, rule->step, d);
 			if (pp > 0)
 				sb_printf(out, "  %6.3f", log(pp));
 			else
