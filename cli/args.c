@@ -3,6 +3,7 @@
  * commands: paths that start with ~, and usage errors that say what was
  * wrong before they show the usage.
  */
+#include <limits.h>
 #include <pwd.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -81,4 +82,17 @@ int cli_usage_error(const char *usage, const char *fmt, ...)
 	free(why);
 	fputs(usage, stderr);
 	return EXIT_USAGE;
+}
+
+int cli_seed_arg(const char *usage, const char *who, int argc, char **argv, int *i,
+		 unsigned long *seed)
+{
+	if (*i + 1 >= argc)
+		return cli_usage_error(usage, "%s--seed needs a whole number from 0 to %ld", who,
+				       ENG_SEED_MAX);
+	if (parse_seed(argv[*i + 1], seed))
+		return cli_usage_error(usage, "%s--seed needs a whole number from 0 to %ld, got '%s'",
+				       who, ENG_SEED_MAX, argv[*i + 1]);
+	++*i;
+	return 0;
 }

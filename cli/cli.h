@@ -48,5 +48,9 @@ int cli_save(const eng_session *s, const char *typed, char **cause);
  * returns EXIT_USAGE. */
 int cli_usage_error(const char *usage, const char *fmt, ...)
     __attribute__((format(printf, 2, 3)));
+/* The seed after the --seed at argv[*i] into *seed, *i moved past it: 0, or
+ * cli_usage_error's status with why ("run: " or "" first, as who says). */
+int cli_seed_arg(const char *usage, const char *who, int argc, char **argv, int *i,
+		 unsigned long *seed);
 
 #endif

@@ -170,15 +170,10 @@ static int dispatch(int argc, char **argv)
 						       argv[i]);
 			opt.fps = (int)v;
 		} else if (!strcmp(argv[i], "--seed")) {
-			if (i + 1 >= argc)
-				return cli_usage_error(usage_text,
-						       "--seed needs a whole number from 0 to %ld",
-						       ENG_SEED_MAX);
-			if (parse_seed(argv[++i], &opt.seed))
-				return cli_usage_error(usage_text,
-						       "--seed needs a whole number from 0 to %ld, "
-						       "got '%s'",
-						       ENG_SEED_MAX, argv[i]);
+			int bad = cli_seed_arg(usage_text, "", argc, argv, &i, &opt.seed);
+
+			if (bad)
+				return bad;
 			opt.seed_set = 1;
 		} else if (!strcmp(argv[i], "--recover")) {
 			opt.recover = 1;

@@ -99,16 +99,10 @@ int cli_run(int argc, char **argv)
 				outarg = argv[i + 1];
 			i++;
 		} else if (strcmp(argv[i], "--seed") == 0) {
-			if (i + 1 >= argc)
-				return cli_usage_error(run_usage,
-						       "run: --seed needs a whole number from 0 to %ld",
-						       ENG_SEED_MAX);
-			if (parse_seed(argv[i + 1], &seed))
-				return cli_usage_error(run_usage,
-						       "run: --seed needs a whole number from 0 to "
-						       "%ld, got '%s'",
-						       ENG_SEED_MAX, argv[i + 1]);
-			i++;
+			int bad = cli_seed_arg(run_usage, "run: ", argc, argv, &i, &seed);
+
+			if (bad)
+				return bad;
 		} else {
 			return cli_usage_error(run_usage, "run: unknown option %s", argv[i]);
 		}

@@ -269,15 +269,10 @@ int cli_shell(int argc, char **argv)
 
 	for (int i = 0; i < argc; i++) {
 		if (strcmp(argv[i], "--seed") == 0) {
-			if (i + 1 >= argc)
-				return cli_usage_error(shell_usage,
-						       "--seed needs a whole number from 0 to %ld",
-						       ENG_SEED_MAX);
-			if (parse_seed(argv[++i], &st.seed))
-				return cli_usage_error(shell_usage,
-						       "--seed needs a whole number from 0 to %ld, "
-						       "got '%s'",
-						       ENG_SEED_MAX, argv[i]);
+			int bad = cli_seed_arg(shell_usage, "", argc, argv, &i, &st.seed);
+
+			if (bad)
+				return bad;
 			st.seed_set = 1;
 		} else if (strcmp(argv[i], "--recover") == 0) {
 			st.recover = 1;

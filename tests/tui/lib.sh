@@ -123,6 +123,17 @@ bench_pid() {
 
 screen() { tmx capture-pane -p; }
 
+# within SECONDS COMMAND...: 0 once COMMAND succeeds, looking every 50 ms
+within() {
+	n=$(($1 * 20))
+	shift
+	while [ "$n" -gt 0 ]; do
+		"$@" && return 0
+		sleep 0.05
+		n=$((n - 1))
+	done
+	return 1
+}
 # wait_for TEXT [SECONDS]: 0 when TEXT is on the screen within SECONDS (5).
 wait_for() {
 	n=$((${2:-5} * 20))

@@ -93,17 +93,7 @@ cursor_past() {
 	x=$(screen | sed -n 's/.*cursor x \([0-9.]*\) s .*/\1/p')
 	awk -v x="$x" -v s="$step" 'BEGIN { exit !(x != "" && s != "" && x > 11 * s) }'
 }
-# poll FN SECONDS: FN true within SECONDS
-poll() {
-	n=$(($2 * 20))
-	while [ "$n" -gt 0 ]; do
-		"$1" && return 0
-		sleep 0.05
-		n=$((n - 1))
-	done
-	return 1
-}
-check "the cursor at the 12th column" poll cursor_past 10
+check "the cursor at the 12th column" within 10 cursor_past
 n=20
 while [ "$n" -gt 0 ] && ! on_screen 'cursor x [0-9.]+ s  y ' 1; do
 	# each toggle waits for the message it gives, which replaces the

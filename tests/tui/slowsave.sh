@@ -25,17 +25,6 @@ trap 'release_gate; cleanup' EXIT
 
 # t_now: the simulated time the title shows
 t_now() { screen | sed -n 's/.* t \([0-9.]*\) s .*/\1/p' | head -n 1; }
-# within SECONDS COMMAND...: 0 once COMMAND succeeds, looking every 50 ms
-within() {
-	n=$(($1 * 20))
-	shift
-	while [ "$n" -gt 0 ]; do
-		"$@" && return 0
-		sleep 0.05
-		n=$((n - 1))
-	done
-	return 1
-}
 # hup_taken PID: 0 once no SIGHUP is pending on PID (bit 0 of the masks)
 hup_taken() {
 	awk '/^(SigPnd|ShdPnd):/ { if (substr($2, length($2)) ~ /[13579bdf]/) p = 1 }
