@@ -413,6 +413,13 @@ int cli_shell_start(const shell_start *st)
 			putchar('\n');
 		/* The exit status says whether the session is kept. */
 		lost = autosave(b, &slot, why, 1) != 0;
+		if (!lost) {
+			/* as the screen does when it quits: where, and how back */
+			char *note = autosave_resume_note(lab->id, slot.path, 1);
+
+			out_error("%s", note);
+			free(note);
+		}
 		lineedit_history_save();
 	}
 	autosave_release(&slot);

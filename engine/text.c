@@ -160,3 +160,18 @@ void sb_add_json_string(strbuf *out, const char *s, size_t len)
 	}
 	sb_addc(out, '"');
 }
+
+void sb_add_shell_word(strbuf *out, const char *word)
+{
+	if (*word && !strpbrk(word, " \t\n'\"\\$`!*?[]{}()<>|&;#~")) {
+		sb_add(out, word);
+		return;
+	}
+	sb_addc(out, '\'');
+	for (const char *p = word; *p; p++)
+		if (*p == '\'')
+			sb_add(out, "'\\''");
+		else
+			sb_addc(out, *p);
+	sb_addc(out, '\'');
+}

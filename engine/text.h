@@ -42,6 +42,10 @@ char *text_visible(const char *s, int flags);
 /* 1 when sb_add_visible would change s[0..len). */
 int text_needs_escape(const char *s, size_t len, int flags);
 
+/* Appends word to out as a POSIX shell reads it back: as it is, or in
+ * single quotes when it holds anything the shell would act on. */
+void sb_add_shell_word(strbuf *out, const char *word);
+
 /* Appends s[0..len) to out as a JSON string, quotes included. */
 void sb_add_json_string(strbuf *out, const char *s, size_t len);
 

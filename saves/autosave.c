@@ -13,6 +13,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "../engine/text.h"
 #include "../engine/util.h"
 
 /* The XDG base directory spec asks for 0700 on base directories it has to
@@ -262,4 +263,27 @@ void autosave_release(autosave_slot *slot)
 	slot->fd = -1;
 	free(slot->path);
 	slot->path = NULL;
+}
+
+char *autosave_resume_note(const char *lab_id, const char *path, int shell)
+{
+	const char *base = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
+	char *own = xasprintf("autosave-%s.bts", lab_id);
+	strbuf b;
+
+	sb_init(&b);
+	sb_printf(&b, "benchtop: the %s session is saved in ", lab_id);
+	sb_add_shell_word(&b, path);
+	sb_add(&b, "\nbenchtop: to take it up again: ");
+	/* --recover takes the bench's first slot; a session that autosaved
+	 * to another (a second benchtop was open) is opened by its name. */
+	if (strcmp(base, own) == 0) {
+		sb_printf(&b, "benchtop %s--recover %s\n", shell ? "shell " : "", lab_id);
+	} else {
+		sb_add(&b, shell ? "benchtop shell " : "benchtop open ");
+		sb_add_shell_word(&b, path);
+		sb_addc(&b, '\n');
+	}
+	free(own);
+	return sb_take(&b);
 }

@@ -41,4 +41,11 @@ int autosave_claim(const char *lab_id, autosave_slot *slot, char **note, char **
  * claimed after a failed claim. */
 void autosave_release(autosave_slot *slot);
 
+/* What a front end says as it ends, on two lines: where the session of
+ * lab_id was autosaved (path) and the command that takes it up again -
+ * FRONT --recover LAB for the bench's first slot, else FRONT's way to open
+ * the file (front "benchtop" for the screen, "benchtop shell" for line
+ * mode). Caller frees. */
+char *autosave_resume_note(const char *lab_id, const char *path, int shell);
+
 #endif

@@ -33,6 +33,7 @@
 
 #include "output.h"
 #include "../engine/thread.h"
+#include "../saves/autosave.h"
 #include "bench_view.h"
 #include "chooser.h"
 #include "cmdline.h"
@@ -564,45 +565,6 @@ static int run_bench(session_ui *u, int fps, char **cause)
  * the command that takes it up again. */
 static char *quit_note;
 
-/* path quoted for a POSIX shell when it must be. */
-static void add_shell_word(strbuf *b, const char *path)
-{
-	if (!strpbrk(path, " \t\n'\"\\$`!*?[]{}()<>|&;#~")) {
-		sb_add(b, path);
-		return;
-	}
-	sb_addc(b, '\'');
-	for (const char *p = path; *p; p++)
-		if (*p == '\'')
-			sb_add(b, "'\\''");
-		else
-			sb_addc(b, *p);
-	sb_addc(b, '\'');
-}
-
-static char *resume_note(const lab_ops *lab, const char *path)
-{
-	const char *base = strrchr(path, '/') ? strrchr(path, '/') + 1 : path;
-	char *own = xasprintf("autosave-%s.bts", lab->id);
-	strbuf b;
-
-	sb_init(&b);
-	sb_printf(&b, "benchtop: the %s session is saved in ", lab->id);
-	add_shell_word(&b, path);
-	sb_add(&b, "\nbenchtop: to take it up again: ");
-	/* --recover takes the bench's first slot; a session that autosaved
-	 * to another (a second benchtop was open) is opened by its name. */
-	if (strcmp(base, own) == 0) {
-		sb_printf(&b, "benchtop --recover %s\n", lab->id);
-	} else {
-		sb_add(&b, "benchtop open ");
-		add_shell_word(&b, path);
-		sb_addc(&b, '\n');
-	}
-	free(own);
-	return sb_take(&b);
-}
-
 static int bench_session(const lab_ops *lab, const eng_session *resume, const char *resume_path,
 			 const tui_options *opt, char **cause)
 {
@@ -641,7 +603,7 @@ static int bench_session(const lab_ops *lab, const eng_session *resume, const ch
 	rc = run_bench(&u, fps, cause);
 	/* A hung-up terminal has nobody to tell. */
 	if (!*cause && saver_path(&u.saver) && screen_signal != SIGHUP)
-		quit_note = resume_note(lab, saver_path(&u.saver));
+		quit_note = autosave_resume_note(lab->id, saver_path(&u.saver), 0);
 	screen_too_small_note(NULL);
 	b = eng_thread_stop(u.t);
 	/* The autosave writer may hold the session's readings: it goes

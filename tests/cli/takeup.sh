@@ -37,8 +37,11 @@ send "release 10; wait 1; record first\r"
 expect "reading 1"
 expect "free> "
 send "quit\r"
+expect "to take it up again: benchtop shell --recover free"
 EOF2
 ok "an interactive shell leaves an autosave" grep -q '^log 0.000 release 10$' "$AUTO"
+ok "  and, quitting, says where" grep -qF "benchtop: the free session is saved in $AUTO" "$T/make.log"
+ok "  and the command that takes it up (run next)" got make "to take it up again: benchtop shell --recover free"
 
 session recover "$BENCHTOP" shell --recover free <<'EOF2'
 expect "recovered the autosaved free session: 1 reading"
