@@ -61,6 +61,18 @@ char *cli_path(const char *typed)
 	return xasprintf("%s%s", home, rest ? rest : "");
 }
 
+eng_session *cli_load(const char *path)
+{
+	char *cause = NULL;
+	eng_session *s = session_load(path, &cause);
+
+	if (!s) {
+		out_error("benchtop: %s\n", cause);
+		free(cause);
+	}
+	return s;
+}
+
 int cli_save(const eng_session *s, const char *typed, char **cause)
 {
 	char *path = cli_path(typed);

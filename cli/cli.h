@@ -42,6 +42,9 @@ char *cli_slurp(const char *path, size_t *len, char **cause);
  * a ~user with no such user, as it was. Caller frees. Every path a user
  * types goes through it. */
 char *cli_path(const char *typed);
+/* The session in the file at path (already through cli_path), or NULL
+ * after saying why on standard error. */
+eng_session *cli_load(const char *path);
 /* bench_save_hook: session_save to cli_path(typed). */
 int cli_save(const eng_session *s, const char *typed, char **cause);
 /* "benchtop: WHY" (printf-style) and the usage on standard error;

@@ -17,13 +17,9 @@
 /* The session in the file typed (~ expanded), or NULL after saying why. */
 static eng_session *load(const char *typed)
 {
-	char *cause = NULL, *path = cli_path(typed);
-	eng_session *s = session_load(path, &cause);
+	char *path = cli_path(typed);
+	eng_session *s = cli_load(path);
 
-	if (!s) {
-		out_error("benchtop: %s\n", cause);
-		free(cause);
-	}
 	free(path);
 	return s;
 }

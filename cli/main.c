@@ -131,7 +131,7 @@ static int dispatch(int argc, char **argv)
 		if (!strcmp(cmd, "shell"))
 			return cli_shell(argc - 2, argv + 2);
 		if (!strcmp(cmd, "open")) {
-			char *cause = NULL, *path;
+			char *path;
 			eng_session *s;
 			int rc;
 
@@ -142,10 +142,8 @@ static int dispatch(int argc, char **argv)
 						       "open takes one FILE, got '%s' and '%s'",
 						       argv[2], argv[3]);
 			path = cli_path(argv[2]);
-			s = session_load(path, &cause);
+			s = cli_load(path);
 			if (!s) {
-				out_error("benchtop: %s\n", cause);
-				free(cause);
 				free(path);
 				return 1;
 			}

@@ -264,7 +264,7 @@ int cli_shell(int argc, char **argv)
 	shell_start st = { 0 };
 	const char *word = NULL;
 	eng_session *s;
-	char *path, *cause = NULL;
+	char *path;
 	int rc;
 
 	for (int i = 0; i < argc; i++) {
@@ -314,10 +314,8 @@ int cli_shell(int argc, char **argv)
 				       st.seed_set ? "--seed" : st.recover > 0 ? "--recover" : "--new",
 				       word, st.seed_set ? "seed" : "log");
 	}
-	s = session_load(path, &cause);
+	s = cli_load(path);
 	if (!s) {
-		out_error("benchtop: %s\n", cause);
-		free(cause);
 		free(path);
 		return 1;
 	}
