@@ -1,6 +1,7 @@
 # tests/cli/docs.sh - every example in README.md and in the man pages'
-# EXAMPLES runs, and prints what the document shows, so that the documents
-# cannot drift from the program.
+# EXAMPLES, and every session shown elsewhere in a man page (a command
+# under COMMANDS), runs and prints what the document shows, so that the
+# documents cannot drift from the program.
 #
 # The convention the documents follow (README.md, "Reading the examples",
 # says it for their readers):
@@ -16,7 +17,8 @@
 #   into the scratch directory, where the commands after it find it. One
 #   with "..." lines is an excerpt: its lines must be in that file (given in
 #   full by this or an earlier document), in order.
-# - Any other display in README.md, or under a man page's EXAMPLES, fails.
+# - Any other display in README.md, or under a man page's EXAMPLES, fails;
+#   elsewhere in a man page it is not an example (the model's equations).
 # Each document runs in a scratch directory of its own, its examples in
 # order; the directory starts with the files the documents before it gave
 # (README.md tells the reader to save the man page's scripts).
@@ -197,15 +199,16 @@ ok "and no count of tests" sh -c "! grep -En '[0-9]+ passed' '$root/README.md'"
 
 # The reader of displays knows the forms new examples may take: a man
 # page's one-line .Dl, and fenced blocks in markdown.
-printf '%s\n' '.Sh DESCRIPTION' '.Bd -literal' 'x = 1' '.Ed' '.Sh EXAMPLES' \
+printf '%s\n' '.Sh DESCRIPTION' '.Bd -literal' 'x = 1' '.Ed' '.Bd -literal' '$ benchtop list' \
+	'.Ed' '.Sh EXAMPLES' \
 	'.Dl $ benchtop list' '.Pa a.txt :' '.Bd -literal' '\&.a' '.Ed' \
 	'.Bd -literal' 'b' '.Ed' '.Sh SEE ALSO' >"$T/forms.1"
 mkdir -p "$T/forms"
 awk -v out="$T/forms" -v doc=forms.1 -v man=1 -f "$here/docs_displays.awk" "$T/forms.1" |
 	cut -f 2,4 | tr '\t\n' ' ;' >"$T/forms.txt"
-ok "a man page's .Dl, .Pa NAME : and other displays are told apart ($(cat "$T/forms.txt"))" \
-	[ "$(cat "$T/forms.txt")" = "session ;file a.txt;other ;" ]
-ok "and the file's text is unescaped" [ "$(cat "$T/forms/2")" = .a ]
+ok "a man page's .Dl, .Pa NAME : and other displays are told apart, and a session outside EXAMPLES is taken, an equation not ($(cat "$T/forms.txt"))" \
+	[ "$(cat "$T/forms.txt")" = "session ;session ;file a.txt;other ;" ]
+ok "and the file's text is unescaped" [ "$(cat "$T/forms/3")" = .a ]
 printf '%s\n' 'In `c.txt`:' '' '```' 'c' '```' '' '```console' '$ benchtop list' \
 	'free ...' '```' 'Text.' '' '    d' >"$T/forms.md"
 awk -v out="$T/forms" -v doc=forms.md -v man=0 -f "$here/docs_displays.awk" "$T/forms.md" |

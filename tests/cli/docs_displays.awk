@@ -1,7 +1,7 @@
 # tests/cli/docs_displays.awk - the displays (code blocks) of a document, for
 # tests/cli/docs.sh: README.md's indented and fenced blocks, or the
-# .Bd -literal and .Dl displays under a man page's EXAMPLES (roff escapes
-# undone).
+# .Bd -literal and .Dl displays under a man page's EXAMPLES, and those
+# elsewhere in it whose first line is a command (roff escapes undone).
 #
 #   awk -v out=DIR -v doc=NAME -v man=0|1 -f docs_displays.awk FILE
 #
@@ -19,6 +19,7 @@ function emit(kind, name) {
 	if (nl == 0) return
 	# a blank line before the next paragraph is not the display's
 	while (nl > 0 && body[nl] ~ /^[ \t]*$/) nl--
+	if (man && !ex && body[1] !~ /^\$ /) { nl = 0; bad = ""; return }
 	n++
 	f = out "/" n
 	printf "" >f
@@ -56,9 +57,10 @@ function add(s) {
 	body[++nl] = s
 }
 
-# man: only the EXAMPLES section; the equations elsewhere are not examples
+# man: every display of the EXAMPLES section, and elsewhere those that are
+# sessions (a command under COMMANDS, with what it prints); the equations
+# elsewhere are not examples
 man && /^\.Sh / { ex = ($0 == ".Sh EXAMPLES"); next }
-man && !ex { next }
 man && /^\.Bd -literal/ {
 	lit = 1
 	pname = ""
