@@ -80,6 +80,7 @@ struct eng_thread {
 	unsigned long call_seq, call_done; /* calls asked for, answered */
 	unsigned long kicks;  /* bumped by everything that wakes the thread */
 	unsigned long wakes, views; /* eng_thread_counts */
+	int asleep;                 /* in the untimed wait of a paused bench */
 
 	/* the engine thread's own */
 	struct timespec last;
@@ -364,8 +365,10 @@ static void sleep_until_due(eng_thread *t, const struct timespec *now)
 	struct timespec until = *now;
 
 	if (t->paused || t->failed) {
+		t->asleep = 1;
 		while (!t->stop && t->call_seq == t->call_done && t->kicks == seen)
 			pthread_cond_wait(&t->wake, &t->mu);
+		t->asleep = 0;
 		return;
 	}
 	until.tv_nsec += t->wake_ns;
@@ -748,6 +751,16 @@ void eng_thread_pause(eng_thread *t, int paused)
 	t->snap.serial++;
 	kick(t);
 	pthread_mutex_unlock(&t->mu);
+}
+
+int eng_thread_asleep(eng_thread *t)
+{
+	int a;
+
+	pthread_mutex_lock(&t->mu);
+	a = t->asleep;
+	pthread_mutex_unlock(&t->mu);
+	return a;
 }
 
 int eng_thread_paused(eng_thread *t)

@@ -100,6 +100,10 @@ double eng_thread_scale(eng_thread *t);
 /* How many times the thread has woken, and how many of those made a new
  * view, since it started: paused, it does neither until asked something. */
 void eng_thread_counts(eng_thread *t, unsigned long *wakes, unsigned long *views);
+/* 1 while the thread of a paused (or stopped by a failure) bench waits,
+ * untimed, to be asked something: what a test waits for before it counts
+ * wakes, since a thread held off the CPU also stops counting them. */
+int eng_thread_asleep(eng_thread *t);
 /* Runs fn(bench, ctx) inside the engine thread between ticks and waits for
  * it: the way to read the session consistently (autosave, analysis). fn
  * only reads: the snapshot is not made again after it. */

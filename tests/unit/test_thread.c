@@ -83,15 +83,12 @@ static void asleep_while_paused(eng_thread *t)
 	int settled = 0;
 	double end = now_s() + 2.0;
 
-	/* It has gone to sleep when its count of wakes stops moving. */
+	/* It has gone to sleep when it waits untimed: a count of wakes that
+	 * stops moving would also be a thread the loaded machine holds off
+	 * the CPU half-way through a wake, whose view then comes late. */
+	while (!(settled = eng_thread_asleep(t)) && now_s() < end)
+		sleep_s(0.01);
 	eng_thread_counts(t, &w0, &v0);
-	while (!settled && now_s() < end) {
-		sleep_s(0.02);
-		eng_thread_counts(t, &w1, &v1);
-		settled = w1 == w0;
-		w0 = w1;
-		v0 = v1;
-	}
 	check(settled, "paused, the thread goes to sleep");
 	sleep_s(0.3);
 	eng_thread_counts(t, &w1, &v1);
@@ -188,7 +185,9 @@ int main(void)
 	/* Pause holds the clock still. */
 	eng_thread_pause(t, 1);
 	check(eng_thread_paused(t) == 1, "eng_thread_paused says paused");
-	sleep_s(0.05); /* let a wake see it */
+	/* the pause taken: the thread asleep, its last wake's ticks done */
+	for (double end = now_s() + 5.0; !eng_thread_asleep(t) && now_s() < end;)
+		sleep_s(0.01);
 	eng_thread_snapshot(t, &s);
 	t0 = s.tick;
 	sleep_s(0.25);
