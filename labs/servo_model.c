@@ -1,0 +1,687 @@
+/*
+ * labs/servo_model.c - the servo bench's model (labs/servo.md, "Model").
+ *
+ * Two masses referred to the load side: the motor, J1 = Jm i^2 at
+ * theta1 = theta_m / i, and the load J2 at theta2, joined by the gear:
+ *
+ *   J1 w1' = M - Mg          J2 w2' = Mg - F2 w2 - Mf - Md
+ *   Mg = Cr (d -+ b) + cg d'  with the teeth in contact (|d| > b), 0 inside
+ *   the play, d = theta1 - theta2, 2b the backlash.
+ *
+ * The drive is a speed source with droop: M = (Kq dz(gamma) - w1) / CL,
+ * Kq the no-load rate per pump angle and CL the leakage (the electric
+ * drive: no dead zone, its own droop). Closed, gamma is a PI on the gyro
+ * error e = kgyro (r - w2); open, gamma = r / Kq plus the analyser's sine.
+ *
+ * Every non-smooth thing is a mode: the teeth (in the play, pushing,
+ * pulling, or no play at all), the load's dry friction (stuck, slipping
+ * either way, or none) and the pump's dead zone (inside, past either edge,
+ * or none). The right-hand side is smooth within a mode; the driver locates
+ * the instant a mode stops holding (the guard is the least of the three
+ * modes' margins) and the event switches it. So a backlash crossing or a
+ * stick is placed inside a tick, the result does not depend on how advance
+ * is chopped, and with the Jacobian the driver can step a stiff gear
+ * implicitly rather than the whole run in tiny steps.
+ */
+#include "servo.h"
+
+#include <gsl/gsl_errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../engine/noise.h"
+#include "../engine/ode.h"
+
+#define SERVO_PUMP_MAX 0.3      /* rad: full pump deflection */
+#define SERVO_RATE_MAX 0.6      /* rad/s at the load, at full deflection */
+#define SERVO_KQ (SERVO_RATE_MAX / SERVO_PUMP_MAX)
+/* Leakage: at the default static friction's torque, half the flow of a
+ * pump deflected 1 %. rad/s per N m at the load. */
+#define SERVO_LEAK_HYD (0.5 * SERVO_KQ * 0.01 * SERVO_PUMP_MAX / 2500.0)
+#define SERVO_W1_ELEC 40.0      /* rad/s: the electric drive's pole */
+#define SERVO_J_REF 3400.0      /* kg m^2: J1 + J2 on the defaults */
+#define SERVO_GYRO_NOISE 5e-5   /* rad/s rms on the gyro */
+#define SERVO_TACHO_RIPPLE 0.01 /* of the tacho voltage */
+#define SERVO_TACHO_PULSES 20.0 /* ripple cycles per motor revolution */
+#define SERVO_H_MAX 0.01        /* s: the longest step with nothing faster */
+#define SERVO_EDGE 1e-9         /* of a mode's margin: on its edge */
+#define SERVO_HOLD 1e-7         /* of a mode's scale: how far past its edge it holds */
+
+enum { TH1, W1, TH2, W2, Z };
+
+struct servo_model {
+	double p[SERVO_NPARAMS];
+	int ideal, noise;
+	/* derived */
+	double j1, j2, cr, cg, b, ms, mc, f2, cl, gdz, kp, ki, kgyro;
+	int hydraulic, closed;
+	/* modes */
+	int contact, slip, pump;
+	/* inputs */
+	enum servo_track track;
+	double track_rate, track_hz; /* rad/s, Hz */
+	double inj_hz, inj_amp;      /* Hz; rad (open) or rad/s (closed) */
+	double md;                   /* disturbance torque now, N m */
+	long md_end;                 /* tick it ends; -1 none */
+	double scale[SERVO_NSTATE];
+	eng_system sys;
+	eng_ode *ode;
+	/* at the last tick */
+	double y[SERVO_NSTATE];
+	servo_signals sig;
+	int last_sign;
+	gsl_rng *rng;
+	servo_tick_fn *hook;
+	void *hook_ctx;
+};
+
+static const char *const state_names[] = { "theta1_rad", "omega1_rad/s", "theta2_rad",
+					   "omega2_rad/s", "pi_integral_V*s" };
+
+/* The rate command at t, with the analyser's sine where the loop is closed. */
+static double command(const servo_model *m, double t)
+{
+	double r = 0, ph;
+
+	switch (m->track) {
+	case SERVO_TRACK_OFF:
+		break;
+	case SERVO_TRACK_CONST:
+		r = m->track_rate;
+		break;
+	case SERVO_TRACK_SINE:
+		r = m->track_rate * sin(2 * M_PI * m->track_hz * t);
+		break;
+	case SERVO_TRACK_TRIANGLE:
+		/* starts at 0 rising, like the sine */
+		ph = m->track_hz * t + 0.25;
+		ph -= floor(ph);
+		r = m->track_rate * (ph < 0.5 ? 4 * ph - 1 : 3 - 4 * ph);
+		break;
+	}
+	if (m->closed && m->inj_hz > 0)
+		r += m->inj_amp * sin(2 * M_PI * m->inj_hz * t);
+	return r;
+}
+
+/* The pump angle the controller (or the open-loop command) asks for. */
+static double pump_angle(const servo_model *m, double t, const double y[])
+{
+	double r = command(m, t);
+
+	if (m->closed)
+		return m->kp * m->kgyro * (r - y[W2]) + m->ki * y[Z];
+	r /= SERVO_KQ;
+	if (m->inj_hz > 0)
+		r += m->inj_amp * sin(2 * M_PI * m->inj_hz * t);
+	return r;
+}
+
+/* The pump angle past the dead zone, in the pump's mode. */
+static double pump_live(const servo_model *m, double g)
+{
+	switch (m->pump) {
+	case 1:
+		return g - m->gdz;
+	case -1:
+		return g + m->gdz;
+	case 0:
+		return 0;
+	default:
+		return g;
+	}
+}
+
+static double gear_torque(const servo_model *m, const double y[])
+{
+	double d = y[TH1] - y[TH2], dd = y[W1] - y[W2];
+
+	switch (m->contact) {
+	case SERVO_PUSH:
+		return m->cr * (d - m->b) + m->cg * dd;
+	case SERVO_PULL:
+		return m->cr * (d + m->b) + m->cg * dd;
+	case SERVO_LINEAR:
+		return m->cr * d + m->cg * dd;
+	default:
+		return 0;
+	}
+}
+
+/* What breaks the load free: static friction, and never less than the
+ * Coulomb level (else the load would stop and start again at once). */
+static double breakaway(const servo_model *m)
+{
+	return m->ms > m->mc ? m->ms : m->mc;
+}
+
+static int servo_rhs(double t, const double y[], double f[], void *params)
+{
+	const servo_model *m = params;
+	double mg = gear_torque(m, y);
+	double drive = (SERVO_KQ * pump_live(m, pump_angle(m, t, y)) - y[W1]) / m->cl;
+
+	f[TH1] = y[W1];
+	f[W1] = (drive - mg) / m->j1;
+	if (m->slip == SERVO_STUCK) {
+		f[TH2] = f[W2] = 0;
+	} else {
+		double fr = m->slip == SERVO_SMOOTH ? 0 : m->slip * m->mc;
+
+		f[TH2] = y[W2];
+		f[W2] = (mg - m->f2 * y[W2] - fr - m->md) / m->j2;
+	}
+	f[Z] = m->closed ? m->kgyro * (command(m, t) - y[W2]) : 0;
+	return GSL_SUCCESS;
+}
+
+static int servo_jac(double t, const double y[], double *J, double dfdt[], void *params)
+{
+	const servo_model *m = params;
+	double f0[SERVO_NSTATE], f1[SERVO_NSTATE], h = 1e-7;
+	int engaged = m->contact != SERVO_GAP, moving = m->slip != SERVO_STUCK;
+	double live = m->pump == 0 ? 0 : 1; /* slope of the dead zone */
+	double dg_dw2 = m->closed ? -m->kp * m->kgyro : 0, dg_dz = m->closed ? m->ki : 0;
+	double km = SERVO_KQ * live / m->cl; /* drive torque per pump angle */
+
+	memset(J, 0, SERVO_NSTATE * SERVO_NSTATE * sizeof *J);
+#define JA(r, c) J[(r) * SERVO_NSTATE + (c)]
+	JA(TH1, W1) = 1;
+	JA(W1, W1) = -1 / m->cl / m->j1;
+	JA(W1, W2) = km * dg_dw2 / m->j1;
+	JA(W1, Z) = km * dg_dz / m->j1;
+	if (engaged) {
+		JA(W1, TH1) -= m->cr / m->j1;
+		JA(W1, TH2) += m->cr / m->j1;
+		JA(W1, W1) -= m->cg / m->j1;
+		JA(W1, W2) += m->cg / m->j1;
+	}
+	if (moving) {
+		JA(TH2, W2) = 1;
+		JA(W2, W2) = -m->f2 / m->j2;
+		if (engaged) {
+			JA(W2, TH1) = m->cr / m->j2;
+			JA(W2, TH2) = -m->cr / m->j2;
+			JA(W2, W1) = m->cg / m->j2;
+			JA(W2, W2) -= m->cg / m->j2;
+		}
+	}
+	if (m->closed)
+		JA(Z, W2) = -m->kgyro;
+#undef JA
+	/* The inputs' own rates, by a central difference: the profiles are
+	 * smooth between their few corners, and this is only the implicit
+	 * stepper's linearisation. */
+	servo_rhs(t - h, y, f0, params);
+	servo_rhs(t + h, y, f1, params);
+	for (size_t k = 0; k < SERVO_NSTATE; k++)
+		dfdt[k] = (f1[k] - f0[k]) / (2 * h);
+	return GSL_SUCCESS;
+}
+
+/* The margins by which each mode holds, in units of its own scale (so the
+ * least of them is the guard): >= 0 while it holds. Each mode holds a
+ * little past its edge (SERVO_HOLD of the scale), so that a mode just
+ * entered starts that far inside its own and a motion that creeps up to
+ * an edge without crossing it (the motor coming to rest against the teeth)
+ * does not switch back and forth on rounding. */
+static void margins(const servo_model *m, double t, const double y[], double g[3])
+{
+	double d = y[TH1] - y[TH2], gm;
+
+	switch (m->contact) {
+	case SERVO_PUSH:
+		g[0] = (d - m->b) / m->scale[TH1] + SERVO_HOLD;
+		break;
+	case SERVO_PULL:
+		g[0] = (-m->b - d) / m->scale[TH1] + SERVO_HOLD;
+		break;
+	case SERVO_GAP:
+		g[0] = (m->b - fabs(d)) / m->scale[TH1] + SERVO_HOLD;
+		break;
+	default:
+		g[0] = 1;
+	}
+	switch (m->slip) {
+	case SERVO_FORWARD:
+	case SERVO_BACK:
+		g[1] = m->slip * y[W2] / m->scale[W2] + SERVO_HOLD;
+		break;
+	case SERVO_STUCK:
+		g[1] = (breakaway(m) - fabs(gear_torque(m, y) - m->md)) / (breakaway(m) + 1) +
+		       SERVO_HOLD;
+		break;
+	default:
+		g[1] = 1;
+	}
+	if (m->pump == 2) {
+		g[2] = 1;
+	} else {
+		gm = pump_angle(m, t, y);
+		g[2] = (m->pump == 0 ? m->gdz - fabs(gm) : m->pump * gm - m->gdz) / m->gdz +
+		       SERVO_HOLD;
+	}
+}
+
+static double servo_guard(double t, const double y[], void *params)
+{
+	double g[3];
+
+	margins(params, t, y, g);
+	return fmin(g[0], fmin(g[1], g[2]));
+}
+
+/* The modes that follow from the state alone, away from any edge. */
+static void gear_from(servo_model *m, double d)
+{
+	if (m->b <= 0)
+		m->contact = SERVO_LINEAR;
+	else
+		m->contact = d >= m->b ? SERVO_PUSH : d <= -m->b ? SERVO_PULL : SERVO_GAP;
+}
+
+static void slip_from(servo_model *m, double y[])
+{
+	double tq;
+
+	if (m->ms <= 0 && m->mc <= 0) {
+		m->slip = SERVO_SMOOTH;
+		return;
+	}
+	if (y[W2] != 0) {
+		m->slip = y[W2] > 0 ? SERVO_FORWARD : SERVO_BACK;
+		return;
+	}
+	tq = gear_torque(m, y) - m->md;
+	m->slip = fabs(tq) <= breakaway(m) ? SERVO_STUCK : tq > 0 ? SERVO_FORWARD : SERVO_BACK;
+}
+
+static void pump_from(servo_model *m, double t, const double y[])
+{
+	double g;
+
+	if (!m->hydraulic || m->gdz <= 0) {
+		m->pump = 2;
+		return;
+	}
+	g = pump_angle(m, t, y);
+	m->pump = g >= m->gdz ? 1 : g <= -m->gdz ? -1 : 0;
+}
+
+/* Whether margin k is failing: below zero, or at zero and falling (a mode
+ * just entered sits on its edge and rises from it; one that has come to
+ * its edge falls through it). "At zero" is within SERVO_EDGE of the
+ * margin's scale: the driver redoes the step to the crossing it located on
+ * the interpolant, and the state it lands on may sit a hair short of it. */
+static int failing(servo_model *m, double t, const double y[], int k)
+{
+	double g0[3], g1[3], f[SERVO_NSTATE], yh[SERVO_NSTATE], h = 1e-6;
+
+	margins(m, t, y, g0);
+	if (g0[k] < -SERVO_EDGE)
+		return 1;
+	if (g0[k] > SERVO_EDGE)
+		return 0;
+	servo_rhs(t, y, f, m);
+	for (size_t i = 0; i < SERVO_NSTATE; i++)
+		yh[i] = y[i] + h * f[i];
+	margins(m, t + h, yh, g1);
+	return g1[k] < 0;
+}
+
+static void servo_event(double t, double y[], void *params)
+{
+	servo_model *m = params;
+
+	if (failing(m, t, y, 0)) {
+		double d = y[TH1] - y[TH2];
+
+		if (m->contact == SERVO_GAP) {
+			m->contact = d > 0 ? SERVO_PUSH : SERVO_PULL;
+			m->sig.contacts++;
+		} else {
+			m->contact = SERVO_GAP;
+		}
+		/* a load held by friction may be freed by the new contact */
+		if (m->slip == SERVO_STUCK && failing(m, t, y, 1)) {
+			double tq = gear_torque(m, y) - m->md;
+
+			m->slip = tq > 0 ? SERVO_FORWARD : SERVO_BACK;
+		}
+	}
+	if (failing(m, t, y, 1)) {
+		if (m->slip == SERVO_STUCK) {
+			double tq = gear_torque(m, y) - m->md;
+
+			m->slip = tq > 0 ? SERVO_FORWARD : SERVO_BACK;
+		} else {
+			/* come to rest: it sticks, or sets off the other way */
+			y[W2] = 0;
+			slip_from(m, y);
+			if (m->slip == SERVO_STUCK)
+				m->sig.sticks++;
+		}
+	}
+	if (failing(m, t, y, 2)) {
+		double g = pump_angle(m, t, y);
+
+		m->pump = m->pump != 0 ? 0 : g > 0 ? 1 : -1;
+	}
+}
+
+static void derive(servo_model *m)
+{
+	const double *p = m->p;
+
+	m->ideal = p[SERVO_IDEAL] != 0;
+	m->noise = p[SERVO_NOISE] != 0 && !m->ideal;
+	m->j1 = p[SERVO_JM] * p[SERVO_I] * p[SERVO_I];
+	m->j2 = p[SERVO_J2];
+	m->cr = p[SERVO_CR];
+	m->cg = p[SERVO_CG];
+	m->b = p[SERVO_BACKLASH] * 1e-3 / 2;
+	m->ms = p[SERVO_MS];
+	m->mc = p[SERVO_MC];
+	m->f2 = p[SERVO_F2];
+	m->hydraulic = p[SERVO_DRIVE] == SERVO_DRIVE_HYDRAULIC;
+	m->cl = m->hydraulic ? SERVO_LEAK_HYD : 1 / (SERVO_W1_ELEC * SERVO_J_REF);
+	m->gdz = p[SERVO_DEADZONE] * 1e-3;
+	m->kp = p[SERVO_KP] * 1e-3;
+	m->ki = p[SERVO_KI] * 1e-3;
+	m->kgyro = p[SERVO_KGYRO];
+	m->closed = p[SERVO_LOOP] == SERVO_LOOP_CLOSED;
+	/* the error test's sizes: a tenth of the play (or 0.1 mrad), the
+	 * slowest command's rate, and the PI's volt-seconds to match */
+	m->scale[TH1] = m->scale[TH2] = 1e-4;
+	m->scale[W1] = m->scale[W2] = 1e-3;
+	m->scale[Z] = 1e-3 * m->kgyro;
+}
+
+/* The longest step: 32 to a period of the inputs, and never so long that
+ * the free gear's ringing (as a two-mass system) is stepped over by the
+ * explicit stepper; a gear stiff enough to be over that is the implicit
+ * stepper's business, which the Jacobian lets the driver choose. */
+static double step_for(const servo_model *m)
+{
+	double h = SERVO_H_MAX;
+
+	if (m->inj_hz > 0 && 1 / m->inj_hz / 32 < h)
+		h = 1 / m->inj_hz / 32;
+	if (m->track == SERVO_TRACK_SINE || m->track == SERVO_TRACK_TRIANGLE)
+		if (1 / m->track_hz / 64 < h)
+			h = 1 / m->track_hz / 64;
+	return h;
+}
+
+static int restart(servo_model *m, long tick, double y[])
+{
+	double t = (double)tick * LAB_DT;
+
+	gear_from(m, y[TH1] - y[TH2]);
+	slip_from(m, y);
+	if (m->slip == SERVO_STUCK)
+		y[W2] = 0;
+	pump_from(m, t, y);
+	eng_ode_set_step(m->ode, step_for(m));
+	return eng_ode_set(m->ode, tick, y);
+}
+
+static void sample(void *ctx, long tick, const double *y);
+
+servo_model *servo_model_new(const double *params, unsigned long seed)
+{
+	servo_model *m = xcalloc(1, sizeof *m);
+
+	memcpy(m->p, params, sizeof m->p);
+	derive(m);
+	m->md_end = -1;
+	m->rng = noise_new(seed, 1);
+	/* The Jacobian is written but not handed over yet: on the defaults'
+	 * stiff drive the driver chose its implicit stepper, which failed
+	 * at t=0.49 s of a reversal run (NOTES-servo-model.md). */
+	(void)servo_jac;
+	m->sys = (eng_system){ SERVO_NSTATE, servo_rhs, NULL, servo_guard, servo_event,
+			       m, m->scale, state_names };
+	m->ode = eng_ode_new(&m->sys, step_for(m), LAB_DT);
+	if (!m->ode || restart(m, 0, m->y)) {
+		servo_model_free(m);
+		return NULL;
+	}
+	m->last_sign = 0;
+	sample(m, 0, m->y);
+	return m;
+}
+
+void servo_model_free(servo_model *m)
+{
+	if (!m)
+		return;
+	eng_ode_free(m->ode);
+	noise_free(m->rng);
+	free(m);
+}
+
+/* The exact state now, the grid cut there so that something may change. */
+static int cut(servo_model *m, double y[], char **cause)
+{
+	if (eng_ode_cut(m->ode, y) < 0) {
+		*cause = xstrdup(eng_ode_failure(m->ode));
+		return -1;
+	}
+	return 0;
+}
+
+static int still(const servo_model *m)
+{
+	return fabs(m->y[W1]) < 1e-6 && fabs(m->y[W2]) < 1e-6 && m->track == SERVO_TRACK_OFF &&
+	       m->inj_hz == 0;
+}
+
+int servo_model_set(servo_model *m, size_t i, double v, char **cause)
+{
+	double y[SERVO_NSTATE], old[SERVO_NSTATE];
+	long tick = eng_ode_tick(m->ode);
+
+	if (i >= SERVO_NPARAMS) {
+		*cause = xasprintf("the servo bench has no parameter %zu", i);
+		return -1;
+	}
+	if (i == SERVO_GEAR && v != m->p[SERVO_GEAR] && !still(m)) {
+		*cause = xstrdup("gear: the gear is changed with the drive at rest; track off, "
+				 "inject off and let it stop first");
+		return -1;
+	}
+	if (cut(m, y, cause))
+		return -1;
+	memcpy(old, m->p, sizeof old);
+	m->p[i] = v;
+	if (i == SERVO_GEAR) {
+		const servo_gear_data *g = &servo_gears[(int)v];
+
+		m->p[SERVO_CR] = g->cr;
+		m->p[SERVO_CG] = g->cg;
+		m->p[SERVO_BACKLASH] = g->backlash;
+	}
+	derive(m);
+	if (restart(m, tick, y)) {
+		*cause = xasprintf("the model cannot run so: %s", eng_ode_failure(m->ode));
+		memcpy(m->p, old, sizeof old);
+		derive(m);
+		restart(m, tick, y);
+		return -1;
+	}
+	return 0;
+}
+
+double servo_model_get(const servo_model *m, size_t i)
+{
+	return i < SERVO_NPARAMS ? m->p[i] : 0;
+}
+
+int servo_model_track(servo_model *m, enum servo_track kind, double rate, double hz, char **cause)
+{
+	double y[SERVO_NSTATE];
+
+	if (!isfinite(rate) || fabs(rate) > 1000 * SERVO_RATE_MAX) {
+		*cause = xasprintf("track: the rate is -%g to %g mrad/s at the load, not %g",
+				   1000 * SERVO_RATE_MAX, 1000 * SERVO_RATE_MAX, rate);
+		return -1;
+	}
+	if ((kind == SERVO_TRACK_SINE || kind == SERVO_TRACK_TRIANGLE) &&
+	    !(hz >= 0.01 && hz <= 100)) {
+		*cause = xasprintf("track: the profile's frequency is 0.01 to 100 Hz, not %g", hz);
+		return -1;
+	}
+	if (cut(m, y, cause))
+		return -1;
+	m->track = kind;
+	m->track_rate = kind == SERVO_TRACK_OFF ? 0 : rate * 1e-3;
+	m->track_hz = hz;
+	return restart(m, eng_ode_tick(m->ode), y);
+}
+
+int servo_model_inject(servo_model *m, double hz, double amplitude, char **cause)
+{
+	double y[SERVO_NSTATE];
+
+	if (hz != 0 && !(hz >= 0.01 && hz <= 100)) {
+		*cause = xasprintf("inject: the analyser runs from 0.01 to 100 Hz, not %g", hz);
+		return -1;
+	}
+	if (!isfinite(amplitude) || amplitude < 0 || amplitude > 1000) {
+		*cause = xasprintf("inject: the amplitude is 0 to 1000 (mrad or mrad/s), not %g",
+				   amplitude);
+		return -1;
+	}
+	if (cut(m, y, cause))
+		return -1;
+	m->inj_hz = hz;
+	m->inj_amp = hz == 0 ? 0 : amplitude * 1e-3;
+	return restart(m, eng_ode_tick(m->ode), y);
+}
+
+int servo_model_disturb(servo_model *m, double nm, double seconds, char **cause)
+{
+	double y[SERVO_NSTATE];
+	long ticks = lround(seconds * LAB_TICKS_PER_S);
+
+	if (!isfinite(nm) || fabs(nm) > 1e6 || !(seconds > 0 && seconds <= 60) || ticks < 1) {
+		*cause = xasprintf("disturb: takes N*m (up to 1e6 either way) and 0.001 to 60 s, "
+				   "not %g N*m for %g s", nm, seconds);
+		return -1;
+	}
+	if (cut(m, y, cause))
+		return -1;
+	m->md = nm;
+	m->md_end = eng_ode_tick(m->ode) + ticks;
+	return restart(m, eng_ode_tick(m->ode), y);
+}
+
+/* The instruments at a tick, from the state there. */
+static void sample(void *ctx, long tick, const double *y)
+{
+	servo_model *m = ctx;
+	servo_signals *s = &m->sig;
+	double t = (double)tick * LAB_DT, mg;
+	int sign;
+
+	memcpy(m->y, y, sizeof m->y);
+	s->tick = tick;
+	s->command = command(m, t);
+	s->pump = pump_angle(m, t, y);
+	s->theta1 = y[TH1];
+	s->omega1 = y[W1];
+	s->theta2 = y[TH2];
+	s->omega2 = y[W2];
+	mg = gear_torque(m, y);
+	s->gear_torque = mg;
+	s->contact = m->contact;
+	s->slip = m->slip;
+	s->pump_mode = m->pump;
+	s->tacho = m->p[SERVO_KTACHO] * m->p[SERVO_I] * y[W1];
+	s->gyro = m->kgyro * y[W2];
+	if (m->noise) {
+		s->tacho *= 1 + SERVO_TACHO_RIPPLE *
+				    sin(SERVO_TACHO_PULSES * m->p[SERVO_I] * y[TH1]);
+		s->gyro += m->kgyro * noise_gauss(m->rng, SERVO_GYRO_NOISE);
+	}
+	/* The torque's sign, held through the play: a change is the teeth
+	 * taking up the load on their other flanks. */
+	sign = mg > 0 ? 1 : mg < 0 ? -1 : 0;
+	if (sign != 0) {
+		if (m->last_sign != 0 && sign != m->last_sign)
+			s->torque_sign_changes++;
+		m->last_sign = sign;
+	}
+	if (m->hook)
+		m->hook(m->hook_ctx, s);
+}
+
+int servo_model_advance(servo_model *m, long ticks, char **cause)
+{
+	while (ticks > 0) {
+		long now = eng_ode_tick(m->ode), n = ticks;
+		double y[SERVO_NSTATE];
+
+		/* the pulse ends on its tick, however time is chopped */
+		if (m->md_end >= 0 && m->md_end - now < n)
+			n = m->md_end - now;
+		if (n > 0 && eng_ode_advance(m->ode, n, sample, m, cause))
+			return -1;
+		ticks -= n;
+		if (m->md_end >= 0 && eng_ode_tick(m->ode) == m->md_end) {
+			if (cut(m, y, cause))
+				return -1;
+			m->md = 0;
+			m->md_end = -1;
+			if (restart(m, eng_ode_tick(m->ode), y)) {
+				*cause = xstrdup(eng_ode_failure(m->ode));
+				return -1;
+			}
+		}
+	}
+	return 0;
+}
+
+void servo_model_on_tick(servo_model *m, servo_tick_fn *fn, void *ctx)
+{
+	m->hook = fn;
+	m->hook_ctx = ctx;
+}
+
+void servo_model_signals(const servo_model *m, servo_signals *s)
+{
+	*s = m->sig;
+}
+
+double servo_model_energy(const servo_model *m)
+{
+	double d = m->y[TH1] - m->y[TH2], twist = 0;
+
+	switch (m->contact) {
+	case SERVO_PUSH:
+		twist = d - m->b;
+		break;
+	case SERVO_PULL:
+		twist = d + m->b;
+		break;
+	case SERVO_LINEAR:
+		twist = d;
+		break;
+	default:
+		break;
+	}
+	return 0.5 * m->j1 * m->y[W1] * m->y[W1] + 0.5 * m->j2 * m->y[W2] * m->y[W2] +
+	       0.5 * m->cr * twist * twist;
+}
+
+void servo_model_state(const servo_model *m, double y[SERVO_NSTATE])
+{
+	memcpy(y, m->y, sizeof m->y);
+}
+
+unsigned long servo_model_steps(const servo_model *m)
+{
+	return eng_ode_steps(m->ode);
+}

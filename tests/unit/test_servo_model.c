@@ -1,0 +1,308 @@
+/*
+ * tests/unit/test_servo_model.c - the servo bench's model (labs/servo.h)
+ * against what it must hold: the gear's tacho-to-gyro response in closed
+ * form, results that do not depend on how advance is chopped through a
+ * backlash crossing and a stick-slip switch, energy that never grows
+ * without input, and the stall at a slow reversal that backlash and
+ * friction make.
+ */
+#include <complex.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../../labs/servo.h"
+#include "check.h"
+
+static void defaults(double *p)
+{
+	for (size_t i = 0; i < SERVO_NPARAMS; i++)
+		p[i] = servo_params[i].def;
+}
+
+static servo_model *make(const double *p)
+{
+	servo_model *m = servo_model_new(p, 7);
+
+	if (!m) {
+		check(0, "the model starts");
+		exit(check_done());
+	}
+	return m;
+}
+
+static void run(servo_model *m, long ticks)
+{
+	char *cause = NULL;
+
+	if (servo_model_advance(m, ticks, &cause)) {
+		check(0, "advance: %s", cause);
+		free(cause);
+		exit(check_done());
+	}
+}
+
+/* The DFT at one frequency of tacho and gyro over whole periods. */
+typedef struct dft {
+	double w; /* rad/s */
+	long from, to;
+	double complex tacho, gyro;
+} dft;
+
+static void dft_tick(void *ctx, const servo_signals *s)
+{
+	dft *d = ctx;
+	double t = s->tick * LAB_DT;
+	double complex e = cexp(-I * d->w * t);
+
+	if (s->tick <= d->from || s->tick > d->to)
+		return;
+	d->tacho += s->tacho * e;
+	d->gyro += s->gyro * e;
+}
+
+/* (1) gyro/tacho in closed form, on a rig other than the defaults. */
+static void test_response(void)
+{
+	double p[SERVO_NPARAMS];
+	static const double freqs[] = { 0.5, 1, 2, 5, 10, 12.5, 20, 25, 40, 50 };
+
+	defaults(p);
+	p[SERVO_I] = 200;
+	p[SERVO_JM] = 0.02;
+	p[SERVO_J2] = 1800;
+	p[SERVO_CR] = 3e7;
+	p[SERVO_CG] = 6e4;
+	p[SERVO_F2] = 900;
+	p[SERVO_KTACHO] = 0.08;
+	p[SERVO_KGYRO] = 6;
+	p[SERVO_BACKLASH] = 0;
+	p[SERVO_MS] = 0;
+	p[SERVO_MC] = 0;
+	p[SERVO_LOOP] = SERVO_LOOP_OPEN;
+	p[SERVO_IDEAL] = 1;
+	for (size_t k = 0; k < sizeof freqs / sizeof freqs[0]; k++) {
+		double f = freqs[k], w = 2 * M_PI * f;
+		long period = lround(1000 / f), settle = 3000;
+		int n = f < 2 ? 2 : 5;
+		servo_model *m = make(p);
+		dft d = { w, settle, settle + n * period, 0, 0 };
+		double complex s = I * w, want, got;
+		char *cause = NULL;
+		double db, deg;
+
+		/* a bias past the dead zone keeps the pump out of it */
+		if (servo_model_track(m, SERVO_TRACK_CONST, 20, 0, &cause) ||
+		    servo_model_inject(m, f, 10, &cause)) {
+			check(0, "inject %g Hz: %s", f, cause);
+			free(cause);
+			servo_model_free(m);
+			continue;
+		}
+		servo_model_on_tick(m, dft_tick, &d);
+		run(m, d.to);
+		want = (p[SERVO_KGYRO] / (p[SERVO_KTACHO] * p[SERVO_I])) *
+		       (p[SERVO_CG] * s + p[SERVO_CR]) /
+		       (p[SERVO_J2] * s * s + (p[SERVO_CG] + p[SERVO_F2]) * s + p[SERVO_CR]);
+		got = d.gyro / d.tacho;
+		db = 20 * log10(cabs(got) / cabs(want));
+		deg = carg(got / want) * 180 / M_PI;
+		check(fabs(db) < 0.1 && fabs(deg) < 1,
+		      "gyro/tacho at %g Hz: %.3f dB %.2f deg, closed form %.3f dB %.2f deg", f,
+		      20 * log10(cabs(got)), carg(got) * 180 / M_PI, 20 * log10(cabs(want)),
+		      carg(want) * 180 / M_PI);
+		servo_model_free(m);
+	}
+}
+
+/* Counts what the run went through. */
+typedef struct tally {
+	int contact0, slip0, started;
+	unsigned long contact_changes, slip_changes;
+} tally;
+
+static void tally_tick(void *ctx, const servo_signals *s)
+{
+	tally *t = ctx;
+
+	if (t->started) {
+		t->contact_changes += s->contact != t->contact0;
+		t->slip_changes += s->slip != t->slip0;
+	}
+	t->started = 1;
+	t->contact0 = s->contact;
+	t->slip0 = s->slip;
+}
+
+/* (2) the same run in 1-tick steps and in large uneven chunks. */
+static void test_chopping(void)
+{
+	double p[SERVO_NPARAMS], a[SERVO_NSTATE], b[SERVO_NSTATE];
+	long total = 30000;
+	servo_model *one, *big;
+	tally t = { 0 };
+	char *cause = NULL;
+	double worst = 0;
+	static const long chunks[] = { 997, 4096, 1, 12345, 3 };
+
+	defaults(p);
+	p[SERVO_NOISE] = 0;
+	one = make(p);
+	big = make(p);
+	servo_model_on_tick(one, tally_tick, &t);
+	if (servo_model_track(one, SERVO_TRACK_SINE, 2, 0.05, &cause) ||
+	    servo_model_track(big, SERVO_TRACK_SINE, 2, 0.05, &cause)) {
+		check(0, "track: %s", cause);
+		free(cause);
+		return;
+	}
+	for (long k = 0; k < total; k++)
+		run(one, 1);
+	for (long done = 0, c = 0; done < total; c++) {
+		long n = chunks[c % 5];
+
+		if (n > total - done)
+			n = total - done;
+		run(big, n);
+		done += n;
+	}
+	servo_model_state(one, a);
+	servo_model_state(big, b);
+	for (size_t i = 0; i < SERVO_NSTATE; i++) {
+		double e = fabs(a[i] - b[i]) / (fabs(a[i]) + 1e-9);
+
+		if (e > worst)
+			worst = e;
+	}
+	check(t.contact_changes >= 2, "the run crosses the backlash (%lu contact changes)",
+	      t.contact_changes);
+	check(t.slip_changes >= 2, "the run sticks and slips (%lu changes)", t.slip_changes);
+	check(worst < 1e-12, "1-tick steps and large chunks give the same state (worst %.3g)",
+	      worst);
+	servo_model_free(one);
+	servo_model_free(big);
+}
+
+typedef struct energy_watch {
+	servo_model *m;
+	long from;
+	double last, worst_rise, first;
+	int contact_changes, sticks, prev_contact;
+} energy_watch;
+
+static void energy_tick(void *ctx, const servo_signals *s)
+{
+	energy_watch *e = ctx;
+	double en = servo_model_energy(e->m);
+
+	if (s->tick < e->from)
+		return;
+	if (s->tick == e->from) {
+		e->first = e->last = en;
+		e->prev_contact = s->contact;
+		return;
+	}
+	if (en - e->last > e->worst_rise)
+		e->worst_rise = en - e->last;
+	e->contact_changes += s->contact != e->prev_contact;
+	e->prev_contact = s->contact;
+	e->sticks += s->slip == SERVO_STUCK;
+	e->last = en;
+}
+
+/* (3) no input after a knock: energy falls, through the play and sticking. */
+static void test_energy(void)
+{
+	double p[SERVO_NPARAMS];
+	energy_watch e = { 0 };
+	char *cause = NULL;
+
+	defaults(p);
+	p[SERVO_LOOP] = SERVO_LOOP_OPEN;
+	p[SERVO_NOISE] = 0;
+	e.m = make(p);
+	if (servo_model_disturb(e.m, 2e5, 0.02, &cause)) {
+		check(0, "disturb: %s", cause);
+		free(cause);
+		return;
+	}
+	e.from = 20;
+	servo_model_on_tick(e.m, energy_tick, &e);
+	run(e.m, 5000);
+	check(e.first > 1, "the knock leaves the rig moving (%.3g J)", e.first);
+	check(e.contact_changes >= 2 && e.sticks > 0,
+	      "it rattles through the play and sticks (%d contact changes, %d ticks stuck)",
+	      e.contact_changes, e.sticks);
+	check(e.worst_rise <= 1e-9 * e.first, "energy never grows without input (worst rise %.3g J of %.3g)",
+	      e.worst_rise, e.first);
+	check(e.last < 1e-3 * e.first, "and it comes to rest (%.3g J left)", e.last);
+	servo_model_free(e.m);
+}
+
+/* Time at each reversal in which the load stands while the command does not. */
+typedef struct stall {
+	double amp; /* rad/s */
+	long from;
+	long stalled;
+	double overshoot; /* largest w2 past the command, rad/s */
+} stall;
+
+static void stall_tick(void *ctx, const servo_signals *s)
+{
+	stall *st = ctx;
+	double over;
+
+	if (s->tick < st->from)
+		return;
+	if (fabs(s->command) > 0.25 * st->amp && fabs(s->omega2) < 0.05 * st->amp)
+		st->stalled++;
+	over = s->command > 0 ? s->omega2 - s->command : s->command - s->omega2;
+	if (fabs(s->command) > 0.25 * st->amp && over > st->overshoot)
+		st->overshoot = over;
+}
+
+static stall reversal(double backlash, double ms, double mc)
+{
+	double p[SERVO_NPARAMS];
+	stall st = { 2e-3, 20000, 0, 0 };
+	servo_model *m;
+	char *cause = NULL;
+
+	defaults(p);
+	p[SERVO_NOISE] = 0;
+	p[SERVO_BACKLASH] = backlash;
+	p[SERVO_MS] = ms;
+	p[SERVO_MC] = mc;
+	m = make(p);
+	if (servo_model_track(m, SERVO_TRACK_SINE, 2, 0.05, &cause)) {
+		check(0, "track: %s", cause);
+		free(cause);
+	}
+	servo_model_on_tick(m, stall_tick, &st);
+	run(m, 80000); /* a period to settle, three to watch: six reversals */
+	servo_model_free(m);
+	return st;
+}
+
+/* (4) the stall at a slow reversal, and its absence without play and
+ * friction. */
+static void test_reversal(void)
+{
+	stall with = reversal(1.0, 2500, 1800), without = reversal(0, 0, 0);
+	double per_with = with.stalled * LAB_DT / 6, per_without = without.stalled * LAB_DT / 6;
+
+	check(per_with > 0.2, "defaults: the load stands %.2f s at each reversal", per_with);
+	check(per_without < 0.02, "no play, no friction: it stands %.3f s", per_without);
+	check(with.overshoot > 5 * without.overshoot + 1e-5,
+	      "the breakaway overshoots (%.3f mrad/s past the command, %.4f without)",
+	      1e3 * with.overshoot, 1e3 * without.overshoot);
+}
+
+int main(void)
+{
+	test_response();
+	test_chopping();
+	test_energy();
+	test_reversal();
+	return check_done();
+}
