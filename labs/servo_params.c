@@ -6,8 +6,8 @@
  * hydraulic motor; the normal gear's Cr and cg put the load's resonance at
  * 144 rad/s with a damping ratio of 0.176; 1 mrad of play; 2500 N m static
  * and 1800 N m Coulomb friction. The PI gains give a rate loop crossing
- * over at about 10 rad/s. Where each default comes from: labs/servo.md,
- * "Defaults"; change one here and there together.
+ * over at about 10 rad/s. Where each default comes from:
+ * labs/servo.md, "Defaults"; change one here and there together.
  */
 #include "servo.h"
 
