@@ -14,7 +14,8 @@
  *  - the gain and phase margins of K/(s (1 + s/a)(1 + s/b)) are the closed
  *    forms: phase crossover at sqrt(a b), gain margin (a + b)/K, phase
  *    margin 90 - atan(wc/a) - atan(wc/b) at the gain crossover wc solved
- *    here; and none where the loop has no crossover;
+ *    here; the smallest of several margins on a loop with a delay; and
+ *    none where the loop has no crossover;
  *  - a pure delay's phase, wrapped, unwraps across many turns, and a lag
  *    read a turn up reads negative;
  *  - the spline's peak of a second-order factor is M_r = 1/(2 zeta
@@ -347,6 +348,74 @@ static void test_margins(void)
 	}
 }
 
+/* L = K e^(-sT) (1 + s/a)^2 / s (K 0.5, a 2 rad/s, T 0.5 s) crosses 0 dB
+ * twice, the smaller phase margin at the higher crossover, and -180 - k 360
+ * more than once, with a gain that rises past w = a: the margin given is the
+ * smallest of all, worked out here by a scan and bisection of the closed
+ * form. */
+static double delay_gain_db(double w)
+{
+	return 20 * log10(0.5 * (1 + w * w / 4) / w);
+}
+
+static double delay_phase_deg(double w)
+{
+	return -90 + (2 * atan(w / 2) - 0.5 * w) * 180 / M_PI;
+}
+
+static double bisect(double (*f)(double), double level, double lo, double hi)
+{
+	int up = f(hi) > f(lo);
+
+	for (int it = 0; it < 200; it++) {
+		double mid = (lo + hi) / 2;
+
+		if ((f(mid) < level) == up)
+			lo = mid;
+		else
+			hi = mid;
+	}
+	return (lo + hi) / 2;
+}
+
+static void test_many_crossings(void)
+{
+	static sf_point pt[NMAX];
+	const size_t n = NMAX;
+	double gm = INFINITY, pm = INFINITY, w0 = TWO_PI * 0.01, w1 = TWO_PI * 5;
+	int ngain = 0, nphase = 0;
+	sf_margins m;
+	const char *why = NULL;
+
+	for (size_t i = 0; i < n; i++) {
+		double f = 0.01 * pow(500, (double)i / (n - 1)), w = TWO_PI * f;
+		double ph = delay_phase_deg(w) * M_PI / 180;
+
+		pt[i] = (sf_point){ f, delay_gain_db(w), carg(cexp(I * ph)) * 180 / M_PI };
+	}
+	for (int k = 0; k < 20000; k++) {
+		double a = w0 * pow(w1 / w0, k / 20000.0), b = w0 * pow(w1 / w0, (k + 1) / 20000.0);
+
+		if ((delay_gain_db(a) > 0) != (delay_gain_db(b) > 0)) {
+			double w = bisect(delay_gain_db, 0, a, b);
+
+			pm = fmin(pm, remainder(180 + delay_phase_deg(w), 360));
+			ngain++;
+		}
+		for (double t = -180; t > -1800; t -= 360)
+			if ((delay_phase_deg(a) > t) != (delay_phase_deg(b) > t)) {
+				gm = fmin(gm, -delay_gain_db(bisect(delay_phase_deg, t, a, b)));
+				nphase++;
+			}
+	}
+	check(ngain == 2 && nphase >= 2, "the delayed loop crosses 0 dB %d times and -180 mod 360 %d times",
+	      ngain, nphase);
+	if (check(sf_margins_of(pt, n, &m, &why) == 0, "delayed loop: margins")) {
+		check_abs(m.gain_margin_db, gm, 0.02, "delayed loop: the smallest gain margin dB");
+		check_abs(m.phase_margin_deg, pm, 0.05, "delayed loop: the smallest phase margin deg");
+	}
+}
+
 static void test_unwrap(void)
 {
 	const size_t n = 200;
@@ -547,6 +616,7 @@ int main(void)
 	test_optimum();
 	test_far_zero();
 	test_margins();
+	test_many_crossings();
 	test_unwrap();
 	test_peak();
 	test_phase_poly();
