@@ -102,15 +102,30 @@ static int room_for(const eng_bench *b, long ticks, char **cause)
 	return 0;
 }
 
+/* The readings the lab took by itself in an advance (a sweep's points):
+ * kept even when the advance then diverged, as a reading taken is. */
+static void take_readings(eng_bench *b)
+{
+	lab_reading *r;
+
+	if (!b->lab->taken)
+		return;
+	while ((r = b->lab->taken(b->model)) != NULL)
+		session_add_reading(b->sess, r);
+}
+
 int bench_advance(eng_bench *b, long ticks, char **cause)
 {
 	if (ticks <= 0)
 		return 0;
 	if (room_for(b, ticks, cause))
 		return -1;
-	if (b->lab->advance(b->model, ticks, cause))
+	if (b->lab->advance(b->model, ticks, cause)) {
+		take_readings(b);
 		return -1;
+	}
 	b->sess->tick += ticks;
+	take_readings(b);
 	/* a trim turns the variac as time goes */
 	refresh_params(b);
 	return 0;

@@ -235,6 +235,13 @@ typedef struct lab_ops {
 	 * engine asks after every command and every advance, so each front end
 	 * shows them as they happen. May be NULL. */
 	void (*notices)(lab_model *m, strbuf *out);
+	/* A reading the bench took by itself since the last call (an
+	 * analyser's sweep recording each point as it ends), made by the lab
+	 * with reading_new at the tick it was taken, or NULL when there is no
+	 * more. The engine adds each to the session after every advance; a
+	 * replay of the action that takes them takes them again, so they are
+	 * not logged. May be NULL. */
+	lab_reading *(*taken)(lab_model *m);
 	/* Fills a reading of every instrument now. */
 	int (*record)(lab_model *m, lab_reading *r, strbuf *out, char **cause);
 	/* Fills v (zeroed): its nreadouts readouts and nscopes scopes, its

@@ -8,11 +8,11 @@
 #include "free.h"
 #include "gear.h"
 #include "lab.h"
+#include "servo.h"
 
 #define COMING(ident, name) \
 	static const lab_ops lab_##ident = { .id = #ident, .title = name, .ready = 0 }
 
-COMING(servo, "Geared servomechanism: backlash, gear elasticity, friction");
 COMING(modal, "Nonlinear modal identification of a 3-DOF cubic-stiffness system");
 COMING(forklift, "Fork-lift mast: rigid bodies, elastic beam, parameter identification");
 

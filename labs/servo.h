@@ -106,4 +106,86 @@ void servo_model_state(const servo_model *m, double y[SERVO_NSTATE]);
 /* Steps taken by the driver, for make bench. */
 unsigned long servo_model_steps(const servo_model *m);
 
+/* ---- The bench around the model (labs/servo.c) ---- */
+
+extern const lab_ops lab_servo;
+
+/* Actions: the index of each in servo_actions[], which servo_act switches
+ * on. */
+enum servo_action { SERVO_ACT_TRACK, SERVO_ACT_INJECT, SERVO_ACT_SWEEP, SERVO_ACT_DISTURB,
+		    SERVO_NACTIONS };
+
+/* Readouts, in the order of servo_readouts[]. The analyser's three are
+ * gyro/pump (the open loop's plant) at its frequency, 0 until it has read
+ * a whole window. */
+enum servo_readout {
+	SERVO_RO_COMMAND, /* mrad/s at the load */
+	SERVO_RO_LOAD,    /* mrad/s, the gyro's voltage over kgyro */
+	SERVO_RO_PUMP,    /* mrad */
+	SERVO_RO_TACHO,   /* V */
+	SERVO_RO_GYRO,    /* V */
+	SERVO_RO_SIGNS,   /* torque sign changes since the bench was made */
+	SERVO_RO_AN_HZ,
+	SERVO_RO_AN_DB,
+	SERVO_RO_AN_DEG,
+	SERVO_NREADOUTS
+};
+
+/* The scopes: the recorder's four channels, one scope each. */
+enum servo_scope { SERVO_SC_COMMAND, SERVO_SC_PUMP, SERVO_SC_TACHO, SERVO_SC_GYRO, SERVO_NSCOPES };
+
+/* The analyser and the recorder (labs/servo.md, "Constants"). */
+#define SERVO_AN_MIN_HZ 0.01  /* the analyser's range */
+#define SERVO_AN_MAX_HZ 100.0
+#define SERVO_SWEEP_MAX_POINTS 200
+#define SERVO_SETTLE_S 1.0    /* s at least, and a period, before a point is read */
+#define SERVO_WINDOW_S 1.0    /* s at least, in whole periods, of a point's DFT */
+#define SERVO_SWEEP_MAX_S 3000.0 /* s of simulated time a sweep may take (scripts
+				  * wait an hour at most for an action) */
+#define SERVO_INJECT_DEF 10.0 /* mrad (open) or mrad/s (closed): a sweep's sine
+			       * until an inject says otherwise */
+#define SERVO_REC_S 20.0      /* s the recorder keeps, and record writes */
+#define SERVO_REC_EVERY 5     /* ticks between the recorder's samples (5 ms) */
+
+/*
+ * A reading keeps (numbers unless marked word), both kinds:
+ *   every real and switch parameter under its own name (i, Jm, J2, Cr, cg,
+ *   backlash, Ms, Mc, F2, deadzone, kp, ki, ktacho, kgyro, noise, ideal);
+ *   words gear, loop, drive.
+ * An analyser point (each point of a sweep, taken by the bench itself; or a
+ * `record` while `inject` runs and the analyser has read a window) adds:
+ *   freq_hz (the frequency injected: the nearest to the one asked for with
+ *   whole periods in whole milliseconds), gyro_tacho_db, gyro_tacho_deg,
+ *   tacho_pump_db, tacho_pump_deg, gyro_pump_db, gyro_pump_deg: gains
+ *   20 log10 |Y/X| of V/V, V/mrad and V/mrad (the pump angle in mrad), and
+ *   phases arg(Y/X) in degrees in (-180, 180] (a lag negative; the
+ *   analysis unwraps them along a sweep); inject_amp (mrad open, mrad/s
+ *   closed).
+ * A plain `record` adds, over the recorder's last SERVO_REC_S (or all of
+ * it, if shorter):
+ *   torque_sign_changes (of the gear torque), reversals (sign changes of
+ *   the rate command), stall_s (total time the load stood, |w2| < 5 % of
+ *   the command's peak, while |command| > 25 % of it), overshoot (mrad/s:
+ *   the largest load rate past the command, in the command's direction,
+ *   while |command| > 25 % of its peak), rec_s (the window's length);
+ *   and a trace "recorder" with columns t_s (session time), command
+ *   (mrad/s), pump (mrad), tacho (V), gyro (V), one row every
+ *   SERVO_REC_EVERY ticks. stall_s and overshoot use the load's true rate,
+ *   not the noisy gyro, as the counter uses the true torque.
+ */
+
+/* What the schematic (tui/servo_art.c, not written yet) is drawn from, in
+ * lab_view.art. Angles at the load. */
+typedef struct servo_art {
+	double play;       /* mrad: total play 2b */
+	double mesh;       /* mrad: theta1 - theta2, the teeth's position in it */
+	int contact;       /* enum servo_contact: which flanks touch */
+	int stuck;         /* 1: static friction holds the load */
+	double load_angle; /* rad, theta2 */
+	double motor_angle; /* rad, of the motor shaft (i theta1) */
+	double pump;       /* mrad */
+	int pump_dead;     /* 1: the pump angle is inside the dead zone */
+	int sweeping;      /* the analyser is running a sweep */
+} servo_art;
+
 #endif
