@@ -106,4 +106,10 @@ void servo_model_state(const servo_model *m, double y[SERVO_NSTATE]);
 /* Steps taken by the driver, for make bench. */
 unsigned long servo_model_steps(const servo_model *m);
 
+/* The analysis of a session's readings (labs/servo_analysis.c): the
+ * analyser's frequency responses, the reversal table and the limit cycles,
+ * as text or as the issue's JSON. lab_ops.analyze. */
+struct eng_session;
+int servo_analyze(const struct eng_session *s, int json, strbuf *out, char **cause);
+
 #endif
