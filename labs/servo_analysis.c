@@ -734,11 +734,11 @@ static void sa_text_cycles(const sa_result *res, strbuf *out)
 		const sa_cycle *c = &res->cyc[i];
 
 		if (c->found)
-			sa_wrapf(out, 6, "   %s: a limit cycle of %.2f mrad/s at %.3f Hz (swing "
+			sa_wrapf(out, 2, "- %s: a limit cycle of %.2f mrad/s at %.3f Hz (swing "
 					 "%.0f %% of the first half's).",
 				 c->label, c->amp, c->hz, 100 * c->ratio);
 		else
-			sa_wrapf(out, 6, "   %s: none (%s).", c->label, c->why);
+			sa_wrapf(out, 2, "- %s: none (%s).", c->label, c->why);
 	}
 	sb_addc(out, '\n');
 }
@@ -759,8 +759,9 @@ static void sa_text_discussion(const sa_result *res, strbuf *out)
 			sa_wrapf(out, 2,
 				 "- R%zu: the gear's zero Cr/cg = %.0f rad/s is within %d x "
 				 "sqrt(Cr/J2) = %.0f rad/s; eq (5) has no zero, so its omega_n "
-				 "(%.0f rad/s) moves away from sqrt(Cr/J2).",
-				 i + 1, cr / cg, SA_FAR_ZERO, wn, u->fit.g.omega_n);
+				 "(%.0f rad/s, %+.1f %%) need not be sqrt(Cr/J2).",
+				 i + 1, cr / cg, SA_FAR_ZERO, wn, u->fit.g.omega_n,
+				 100 * (u->fit.g.omega_n / wn - 1));
 		else
 			sa_wrapf(out, 2,
 				 "- R%zu: the gear's zero is far above the resonance, and the "
@@ -772,8 +773,9 @@ static void sa_text_discussion(const sa_result *res, strbuf *out)
 		double want = sqrt(u->cfg[SERVO_CR] / u->cfg[SERVO_J2] /
 				   (a->cfg[SERVO_CR] / a->cfg[SERVO_J2]));
 
+		/* only where the gear or the load differs */
 		if (!u->curved || !a->curved || !isfinite(u->gt.peak_hz) ||
-		    !isfinite(a->gt.peak_hz))
+		    !isfinite(a->gt.peak_hz) || !isfinite(want) || want == 1)
 			continue;
 		sa_wrapf(out, 2,
 			 "- R%zu against R1: the resonance moves by x %.3f; a softer gear or a "
