@@ -143,7 +143,7 @@ static double steady(double t, double amp, double hz)
 
 static double decaying(double t, double amp, double hz)
 {
-	return amp * exp(-0.4 * t) * sin(2 * M_PI * hz * t);
+	return amp * exp(-0.1 * t) * sin(2 * M_PI * hz * t);
 }
 
 /* A plain reading whose recorder holds the command at 0 for 10 s and the
