@@ -751,9 +751,10 @@ static double servo_energy(const lab_model *m)
 	return servo_model_energy(m->sm);
 }
 
-/* Not ready: the lab sheet (labs/servo_sheet.c) and the analysis
- * (labs/servo_analysis.c) are written on other branches; with them, set
- * .sheet, .analyze and .ready = 1 (NOTES-servo-bench.md). */
+/* Not ready: the lab sheet (labs/servo_sheet.c) is not written, the model
+ * diverges at three range ends, and the analysis's margins assume gyro/pump
+ * per rad where the bench records it per mrad (NOTES-servo-bench.md,
+ * NOTES-servo-analysis.md); with those mended, set .sheet and .ready = 1. */
 const lab_ops lab_servo = {
 	.id = "servo",
 	.title = "Geared servomechanism: backlash, gear elasticity, friction",
@@ -777,4 +778,5 @@ const lab_ops lab_servo = {
 	.record = servo_record,
 	.view = servo_view,
 	.energy = servo_energy,
+	.analyze = servo_analyze,
 };

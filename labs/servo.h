@@ -188,4 +188,10 @@ typedef struct servo_art {
 	int sweeping;      /* the analyser is running a sweep */
 } servo_art;
 
+/* The analysis of a session's readings (labs/servo_analysis.c): the
+ * analyser's frequency responses, the reversal table and the limit cycles,
+ * as text or as the issue's JSON. lab_ops.analyze. */
+struct eng_session;
+int servo_analyze(const struct eng_session *s, int json, strbuf *out, char **cause);
+
 #endif
