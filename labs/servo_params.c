@@ -24,12 +24,12 @@ const servo_gear_data servo_gears[3] = {
 };
 
 const lab_param servo_params[SERVO_NPARAMS] = {
-	[SERVO_I] = { "i", "", 10, 1000, 300, LAB_REAL, NULL, "gear ratio, motor to load" },
-	[SERVO_JM] = { "Jm", "kg*m^2", 1e-4, 1, 0.01, LAB_REAL, NULL, "motor inertia" },
+	[SERVO_I] = { "i", "", 10, 500, 300, LAB_REAL, NULL, "gear ratio, motor to load" },
+	[SERVO_JM] = { "Jm", "kg*m^2", 1e-4, 0.03, 0.01, LAB_REAL, NULL, "motor inertia" },
 	[SERVO_J2] = { "J2", "kg*m^2", 100, 20000, 2500, LAB_REAL, NULL, "load (gun tube) inertia" },
 	[SERVO_GEAR] = { "gear", "", 0, 2, SERVO_GEAR_NORMAL, LAB_CHOICE, gears,
 			 "gear: normal, split (anti-backlash) or hardened; sets Cr, cg, backlash" },
-	[SERVO_CR] = { "Cr", "N*m/rad", 1e5, 1e10, 5.2e7, LAB_REAL, NULL,
+	[SERVO_CR] = { "Cr", "N*m/rad", 1e5, 1.5e8, 5.2e7, LAB_REAL, NULL,
 		       "gear stiffness at the load (the gear sets it)" },
 	[SERVO_CG] = { "cg", "N*m*s/rad", 0, 1e7, 1.27e5, LAB_REAL, NULL,
 		       "gear damping (the gear sets it)" },

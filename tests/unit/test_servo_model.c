@@ -298,11 +298,52 @@ static void test_reversal(void)
 	      1e3 * with.overshoot, 1e3 * without.overshoot);
 }
 
+/* Stirred as the contract stirs a bench: a rate, the analyser's sine, a
+ * knock; then seconds more. 0, or -1 with *cause, as advance says. */
+static int stir(servo_model *m, double seconds, char **cause)
+{
+	if (servo_model_track(m, SERVO_TRACK_CONST, 1, 0, cause) ||
+	    servo_model_inject(m, 1, 10, cause) || servo_model_advance(m, 400, cause) ||
+	    servo_model_disturb(m, 1, 1, cause))
+		return -1;
+	return servo_model_advance(m, lround(seconds * LAB_TICKS_PER_S), cause);
+}
+
+/* (5) Each of i, Jm and Cr at the top of its range holds a bounded motion:
+ * above those, with the default gains, the gyro loop drives the gear's
+ * resonance unstable (labs/servo.md, "Ranges"). The bound is independent:
+ * a stable loop tracking 1 mrad/s plus a 10 mrad/s sine keeps the motor
+ * under the pump's full-stroke rate. */
+static void test_range_ends(void)
+{
+	static const size_t which[] = { SERVO_I, SERVO_JM, SERVO_CR };
+
+	for (size_t k = 0; k < sizeof which / sizeof which[0]; k++) {
+		double p[SERVO_NPARAMS], peak = 0, y[SERVO_NSTATE];
+		char *cause = NULL;
+		servo_model *m;
+		int bad;
+
+		defaults(p);
+		p[which[k]] = servo_params[which[k]].max;
+		m = make(p);
+		bad = stir(m, 4, &cause);
+		servo_model_state(m, y);
+		peak = fabs(y[1]);
+		check(!bad && peak < 0.6, "%s=%g: runs 4 s and the motor stays under 0.6 rad/s "
+		      "(%g)%s%s", servo_params[which[k]].name, p[which[k]], peak,
+		      cause ? ": " : "", cause ? cause : "");
+		free(cause);
+		servo_model_free(m);
+	}
+}
+
 int main(void)
 {
 	test_response();
 	test_chopping();
 	test_energy();
 	test_reversal();
+	test_range_ends();
 	return check_done();
 }
