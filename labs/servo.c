@@ -751,10 +751,8 @@ static double servo_energy(const lab_model *m)
 	return servo_model_energy(m->sm);
 }
 
-/* Not ready: the lab sheet (labs/servo_sheet.c) is not written, the model
- * diverges at three range ends, and the analysis's margins assume gyro/pump
- * per rad where the bench records it per mrad (NOTES-servo-bench.md,
- * NOTES-servo-analysis.md); with those mended, set .sheet and .ready = 1. */
+/* Not ready: the model diverges at three range ends (NOTES-servo-bench.md);
+ * with those mended, set .ready = 1. */
 const lab_ops lab_servo = {
 	.id = "servo",
 	.title = "Geared servomechanism: backlash, gear elasticity, friction",

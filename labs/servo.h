@@ -160,7 +160,9 @@ enum servo_scope { SERVO_SC_COMMAND, SERVO_SC_PUMP, SERVO_SC_TACHO, SERVO_SC_GYR
  *   20 log10 |Y/X| of V/V, V/mrad and V/mrad (the pump angle in mrad), and
  *   phases arg(Y/X) in degrees in (-180, 180] (a lag negative; the
  *   analysis unwraps them along a sweep); inject_amp (mrad open, mrad/s
- *   closed).
+ *   closed). V/mrad is the unit both sides hold to: the analysis closes
+ *   the loop as (kp + ki/s) x gyro/pump, kp in mrad/V, with no factor
+ *   (tests/unit/test_servo_loop.c).
  * A plain `record` adds, over the recorder's last SERVO_REC_S (or all of
  * it, if shorter):
  *   torque_sign_changes (of the gear torque), reversals (sign changes of

@@ -17,10 +17,11 @@
  *    gain: the seed's Table 1 ratio, the load against the motor, where
  *    the gear's resonance stands without the drive's pole;
  *  - with the loop closed, the margins of the loop it closes:
- *    L(jw) = 1e-3 (kp + ki/(jw)) x gyro/pump, kp in mrad/V and ki in
- *    mrad/(V s) (the PI acts on the gyro's volts and moves the pump angle,
- *    in rad; gyro/pump is read in V per rad). With the loop open there is
- *    no loop to have margins: null;
+ *    L(jw) = (kp + ki/(jw)) x gyro/pump, kp in mrad/V and ki in
+ *    mrad/(V s) (the PI acts on the gyro's volts and moves the pump angle)
+ *    and gyro/pump in V per mrad, as the bench records it (labs/servo.h,
+ *    the reading comment): the product has no unit. With the loop open
+ *    there is no loop to have margins: null;
  *  - the design check: omega_n of the fit at least SF_DESIGN_RATIO times
  *    the loop's cut-off (the 0 dB crossing of L);
  *  - a plain reading with reversals is a row of the reversal table;
@@ -247,10 +248,11 @@ static void sa_group(const eng_session *s, sa_result *res)
 	}
 }
 
-/* The loop's open-loop points, gyro/pump times the PI. -1: no PI. */
+/* The loop's open-loop points, gyro/pump [V/mrad] times the PI [mrad/V].
+ * -1: no PI. */
 static int sa_loop_points(const sa_response *u, sf_point *lp)
 {
-	double kp = u->cfg[SERVO_KP] * 1e-3, ki = u->cfg[SERVO_KI] * 1e-3;
+	double kp = u->cfg[SERVO_KP], ki = u->cfg[SERVO_KI];
 
 	if (!(kp > 0 || ki > 0) || !isfinite(kp) || !isfinite(ki))
 		return -1;
@@ -587,7 +589,7 @@ static void sa_text_response(const sa_response *u, strbuf *out)
 		sa_text_table(u, out);
 	if (u->fitted)
 		sa_wrapf(out, 4,
-			 "eq (5) fitted to gyro/pump: K = %.4g V/rad, omega_1 = %.4g rad/s, "
+			 "eq (5) fitted to gyro/pump: K = %.4g V/mrad, omega_1 = %.4g rad/s, "
 			 "zeta = %.3f, omega_n = %.4g rad/s; rms %.3f dB, %.2f deg from the "
 			 "points.",
 			 u->fit.g.K, u->fit.g.omega_1, u->fit.g.zeta, u->fit.g.omega_n,

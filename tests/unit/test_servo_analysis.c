@@ -40,7 +40,7 @@ typedef struct rig {
 
 static rig rig_default(enum servo_gear gear, enum servo_loop loop)
 {
-	rig r = { .K = 18, .w1 = 40, .zeta = 0.2 };
+	rig r = { .K = 0.018, .w1 = 40, .zeta = 0.2 }; /* V/mrad: kgyro Kq / 1000 */
 
 	for (size_t k = 0; k < SERVO_NPARAMS; k++)
 		r.p[k] = servo_params[k].def;
@@ -239,11 +239,11 @@ static void true_peak(const rig *r, double *hz, double *db)
 	*db = best;
 }
 
-/* The loop's L(f) = 1e-3 (kp + ki/(jw)) gyro/pump: gain dB and continuous
- * phase in degrees. */
+/* The loop's L(f) = (kp + ki/(jw)) gyro/pump, mrad/V times V/mrad: gain dB
+ * and continuous phase in degrees. */
 static void loop_at(const rig *r, double f, double *db, double *deg)
 {
-	double w = 2 * M_PI * f, kp = r->p[SERVO_KP] * 1e-3, ki = r->p[SERVO_KI] * 1e-3;
+	double w = 2 * M_PI * f, kp = r->p[SERVO_KP], ki = r->p[SERVO_KI];
 	double complex c = kp - I * ki / w;
 
 	*db = 20 * log10(cabs(c * gyro_pump(r, f)));
