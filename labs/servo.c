@@ -757,6 +757,7 @@ const lab_ops lab_servo = {
 	.id = "servo",
 	.title = "Geared servomechanism: backlash, gear elasticity, friction",
 	.ready = 0,
+	.sheet = servo_sheet,
 	.params = servo_params,
 	.nparams = LAB_COUNT(servo_params, LAB_MAX_PARAMS),
 	.actions = servo_actions,

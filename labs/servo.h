@@ -109,6 +109,8 @@ unsigned long servo_model_steps(const servo_model *m);
 /* ---- The bench around the model (labs/servo.c) ---- */
 
 extern const lab_ops lab_servo;
+/* The lab sheet (labs/servo_sheet.c): lab_ops.sheet. */
+extern const char servo_sheet[];
 
 /* Actions: the index of each in servo_actions[], which servo_act switches
  * on. */
