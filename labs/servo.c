@@ -751,14 +751,13 @@ static double servo_energy(const lab_model *m)
 	return servo_model_energy(m->sm);
 }
 
-/* Not ready: the lab sheet (labs/servo_sheet.c) is not written, the model
- * diverges at three range ends, and the analysis's margins assume gyro/pump
- * per rad where the bench records it per mrad (NOTES-servo-bench.md,
- * NOTES-servo-analysis.md); with those mended, set .sheet and .ready = 1. */
+/* Not ready: the model diverges at three range ends (NOTES-servo-bench.md);
+ * with those mended, set .ready = 1. */
 const lab_ops lab_servo = {
 	.id = "servo",
 	.title = "Geared servomechanism: backlash, gear elasticity, friction",
 	.ready = 0,
+	.sheet = servo_sheet,
 	.params = servo_params,
 	.nparams = LAB_COUNT(servo_params, LAB_MAX_PARAMS),
 	.actions = servo_actions,
