@@ -756,7 +756,7 @@ static double servo_energy(const lab_model *m)
 const lab_ops lab_servo = {
 	.id = "servo",
 	.title = "Geared servomechanism: backlash, gear elasticity, friction",
-	.ready = 0,
+	.ready = 1,
 	.sheet = servo_sheet,
 	.params = servo_params,
 	.nparams = LAB_COUNT(servo_params, LAB_MAX_PARAMS),

@@ -89,12 +89,14 @@ rows() {
 }
 
 # Arithmetic on #define values and on the references' value cells: numbers,
-# + - * / and brackets, M_PI, and the names the defines in DEFS give.
+# + - * / and brackets, C casts to a number type (dropped), M_PI, the
+# spine's LAB_TICKS_PER_S, and the names the defines in DEFS give.
 # Prints "ok", or what it could not evaluate or which did not match.
 EVAL='
 function skip() { while (substr(S, P, 1) ~ /[ \t]/) P++ }
 function ev(s, depth,   sS, sP, v) {
 	if (depth > 20) { ERR = "a #define refers to itself"; return 0 }
+	gsub(/\((size_t|int|long|unsigned|double)\)/, "", s)
 	sS = S; sP = P; S = s; P = 1
 	v = expr(depth); skip()
 	if (P <= length(S)) ERR = "cannot evaluate \"" S "\""
@@ -139,6 +141,7 @@ function factor(depth,   c, t, v, name) {
 		name = substr(t, 1, RLENGTH); P += RLENGTH
 		if (name == "M_PI") return 3.14159265358979323846
 		if (name == "M_SQRT2") return 1.41421356237309504880
+		if (name == "LAB_TICKS_PER_S") return '"$(awk '$1 == "#define" && $2 == "LAB_TICKS_PER_S" { sub(/L$/, "", $3); print $3 }' engine/lab.h)"'
 		if (!(name in def)) { ERR = "unknown name " name; return 0 }
 		return ev(def[name], depth + 1)
 	}
