@@ -751,8 +751,6 @@ static double servo_energy(const lab_model *m)
 	return servo_model_energy(m->sm);
 }
 
-/* Not ready: the model diverges at three range ends (NOTES-servo-bench.md);
- * with those mended, set .ready = 1. */
 const lab_ops lab_servo = {
 	.id = "servo",
 	.title = "Geared servomechanism: backlash, gear elasticity, friction",
