@@ -375,7 +375,9 @@ static int wait_ticks(eng_bench *b, double seconds, const char *what, char **cau
  * until it ends, so the log's next entry is no earlier than that anyway,
  * and a session saved while the action was under way (the screen's
  * autosave, mid-trim) ends before it ends. */
-static int wait_busy(eng_bench *b, char **cause)
+/* Runs the clock while the lab is busy (a sweep), passing on what it says
+ * as it goes: a bench need not hold a long action's lines until it ends. */
+static int wait_busy(eng_bench *b, strbuf *out, char **cause)
 {
 	long waited = 0;
 
@@ -389,6 +391,7 @@ static int wait_busy(eng_bench *b, char **cause)
 		}
 		if (bench_advance(b, 10, cause))
 			return -1;
+		bench_notices(b, out);
 		waited += 10;
 	}
 	return 0;
@@ -585,7 +588,7 @@ static int do_action(eng_bench *b, int a, int n, char **w, strbuf *out, char **c
 	if (said.len)
 		sb_printf(out, "%s\n", said.s);
 	sb_free(&said);
-	if (wait_busy(b, cause)) {
+	if (wait_busy(b, out, cause)) {
 		undo_action(b, nlog, tick, saved, cause);
 		return -1;
 	}

@@ -25,7 +25,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define NOTICE_MAX 1024 /* bytes of notices kept for the front end */
 #define REC_N ((size_t)(SERVO_REC_S * LAB_TICKS_PER_S / SERVO_REC_EVERY))
 #define FINE_N ((size_t)(SERVO_REC_S * LAB_TICKS_PER_S))
 #define MAX_TAKEN 4     /* sweep readings waiting for the engine (one an advance
@@ -75,7 +74,7 @@ struct lab_model {
 	/* the rate command, for the status line */
 	enum servo_track track;
 	double track_rate, track_hz;
-	char notices[NOTICE_MAX];
+	strbuf said; /* lines for the front end, until it takes them */
 };
 
 static const lab_action servo_actions[SERVO_NACTIONS] = {
@@ -106,13 +105,11 @@ static const lab_readout servo_readouts[SERVO_NREADOUTS] = {
 	[SERVO_RO_AN_DEG] = { "an_deg", "deg", "%+.1f", "analyser: gyro/pump phase" },
 };
 
-/* A line for the front end (servo_notices). */
+/* A line for the front end (servo_notices). Kept whole however many come
+ * before it looks: a sweep says a line a point. */
 static void tell(lab_model *m, const char *line)
 {
-	size_t have = strlen(m->notices);
-
-	if (have + strlen(line) + 2 <= sizeof m->notices)
-		snprintf(m->notices + have, sizeof m->notices - have, "%s\n", line);
+	sb_printf(&m->said, "%s\n", line);
 }
 
 /* The analyser's window at about hz: P whole periods in N whole ticks, at
@@ -282,6 +279,7 @@ static lab_model *servo_create(const double *params, unsigned long seed)
 {
 	lab_model *m = xcalloc(1, sizeof *m);
 
+	sb_init(&m->said);
 	memcpy(m->p, params, sizeof m->p);
 	m->rec = xcalloc(REC_N, sizeof *m->rec);
 	m->fine = xcalloc(FINE_N, sizeof *m->fine);
@@ -305,6 +303,7 @@ static void servo_destroy(lab_model *m)
 		reading_free(m->taken[k]);
 	free(m->rec);
 	free(m->fine);
+	sb_free(&m->said);
 	free(m);
 }
 
@@ -574,8 +573,9 @@ static int servo_busy(const lab_model *m)
 
 static void servo_notices(lab_model *m, strbuf *out)
 {
-	sb_add(out, m->notices);
-	m->notices[0] = '\0';
+	if (m->said.len)
+		sb_add(out, m->said.s);
+	sb_clear(&m->said);
 }
 
 static lab_reading *servo_taken(lab_model *m)
