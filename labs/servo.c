@@ -60,6 +60,10 @@ struct lab_model {
 	size_t rec_head, rec_n;
 	fine_row *fine;
 	size_t fine_head, fine_n;
+	/* the recorder's pens (command, pump, tacho, gyro): where each stands,
+	 * the signal a tick ago, and whether they lag (ideal 0) */
+	double pen[4], pen_was[4];
+	int pen_live;
 	/* the analyser: on while inj_hz > 0 */
 	double inj_hz, inj_amp; /* Hz (the frequency used), mrad or mrad/s */
 	long an_settle;         /* tick the first window starts */
@@ -152,11 +156,33 @@ static void ratio(const double *acc, int a, int b, double *re, double *im)
 	*im = (ai * br - ar * bi) / d;
 }
 
+/* The pens through one tick: a first-order lag of SERVO_PEN_HZ, solved
+ * exactly for a signal that runs straight from was to now over the tick
+ * (so that a 10 Hz sine, 100 ticks a period, is lagged as the continuous
+ * pen lags it, to a few parts in a million). With ideal 1 the pens follow
+ * at once; turned on, they start where the signal is. */
+static void pens(lab_model *m, const double now[4])
+{
+	double wc = 2 * M_PI * SERVO_PEN_HZ, a = exp(-wc * LAB_DT);
+	double ramp = (1 - a) / (wc * LAB_DT) - a; /* the lag behind a ramp */
+	int live = m->p[SERVO_IDEAL] == 0;
+
+	for (int c = 0; c < 4; c++) {
+		if (live && m->pen_live)
+			m->pen[c] = a * m->pen[c] + (1 - a) * now[c] - ramp * (now[c] - m->pen_was[c]);
+		else
+			m->pen[c] = now[c];
+		m->pen_was[c] = now[c];
+	}
+	m->pen_live = live;
+}
+
 static void on_tick(void *ctx, const servo_signals *s)
 {
 	lab_model *m = ctx;
 
 	m->sig = *s;
+	pens(m, (const double[4]){ 1e3 * s->command, 1e3 * s->pump, s->tacho, s->gyro });
 	m->fine[m->fine_head] = (fine_row){ (float)(1e3 * s->command), (float)(1e3 * s->omega2) };
 	m->fine_head = (m->fine_head + 1) % FINE_N;
 	if (m->fine_n < FINE_N)
@@ -164,11 +190,13 @@ static void on_tick(void *ctx, const servo_signals *s)
 	if (s->tick % SERVO_REC_EVERY == 0) {
 		rec_row *r = &m->rec[m->rec_head];
 
+		/* what the pens wrote; the analyser below reads the signals
+		 * themselves, electrically */
 		r->tick = s->tick;
-		r->command = 1e3 * s->command;
-		r->pump = 1e3 * s->pump;
-		r->tacho = s->tacho;
-		r->gyro = s->gyro;
+		r->command = m->pen[0];
+		r->pump = m->pen[1];
+		r->tacho = m->pen[2];
+		r->gyro = m->pen[3];
 		r->signs = s->torque_sign_changes;
 		m->rec_head = (m->rec_head + 1) % REC_N;
 		if (m->rec_n < REC_N)

@@ -148,6 +148,13 @@ enum servo_scope { SERVO_SC_COMMAND, SERVO_SC_PUMP, SERVO_SC_TACHO, SERVO_SC_GYR
 			       * until an inject says otherwise */
 #define SERVO_REC_S 20.0      /* s the recorder keeps, and record writes */
 #define SERVO_REC_EVERY 5     /* ticks between the recorder's samples (5 ms) */
+/* The instruments beyond the textbook (labs/servo.md, "Beyond the textbook"):
+ * with ideal 0 the recorder's pens follow through a first-order lag of this
+ * bandwidth; with ideal 0 and noise 1 the gyro's zero drifts at this rate
+ * (rad/s per s, either way as the seed draws) on the signal the recorder
+ * and the analyser read: it moves by the gyro noise's rms in ten minutes. */
+#define SERVO_PEN_HZ 20.0
+#define SERVO_GYRO_DRIFT (0.05e-3 / 600.0)
 
 /*
  * A reading keeps (numbers unless marked word), both kinds:

@@ -72,12 +72,25 @@ struct servo_model {
 	servo_signals sig;
 	int last_sign;
 	gsl_rng *rng;
+	/* the gyro's zero: drifts at drift (rad/s per s, its sign the seed's)
+	 * from drift_t0 on, while noise is on */
+	double drift, drift_t0;
 	servo_tick_fn *hook;
 	void *hook_ctx;
 };
 
 static const char *const state_names[] = { "theta1_rad", "omega1_rad/s", "theta2_rad",
 					   "omega2_rad/s", "pi_integral_V*s" };
+
+/* The gyro signal's zero at t, rad/s: off with ideal 1 or noise 0 (its
+ * way is random), else a steady drift from when it was last turned on. On
+ * the signal the recorder and the analyser read, not in the loop: the
+ * loop's zero is held by the stabiliser's drift trim (labs/servo.md,
+ * "Beyond the textbook", says why). */
+static double gyro_zero(const servo_model *m, double t)
+{
+	return m->noise ? m->drift * (t - m->drift_t0) : 0;
+}
 
 /* The rate command at t, with the analyser's sine where the loop is closed. */
 static double command(const servo_model *m, double t)
@@ -429,6 +442,17 @@ static int restart(servo_model *m, long tick, double y[])
 
 static void sample(void *ctx, long tick, const double *y);
 
+/* Which way the gyro's zero drifts for this seed, +1 or -1: a stream of its
+ * own, so that the gyro noise's draws are as they were. */
+static double drift_way(unsigned long seed)
+{
+	gsl_rng *r = noise_new(seed, 2);
+	double way = noise_u01(r) < 0.5 ? -1 : 1;
+
+	noise_free(r);
+	return way;
+}
+
 servo_model *servo_model_new(const double *params, unsigned long seed)
 {
 	servo_model *m = xcalloc(1, sizeof *m);
@@ -437,6 +461,7 @@ servo_model *servo_model_new(const double *params, unsigned long seed)
 	derive(m);
 	m->md_end = -1;
 	m->rng = noise_new(seed, 1);
+	m->drift = SERVO_GYRO_DRIFT * drift_way(seed);
 	/* The Jacobian is written but not handed over yet: on the defaults'
 	 * stiff drive the driver chose its implicit stepper, which failed
 	 * at t=0.49 s of a reversal run (NOTES-servo-model.md). */
@@ -480,8 +505,9 @@ static int still(const servo_model *m)
 
 int servo_model_set(servo_model *m, size_t i, double v, char **cause)
 {
-	double y[SERVO_NSTATE], old[SERVO_NSTATE];
+	double y[SERVO_NSTATE], old[SERVO_NSTATE], old_t0 = m->drift_t0;
 	long tick = eng_ode_tick(m->ode);
+	int was_noisy;
 
 	if (i >= SERVO_NPARAMS) {
 		*cause = xasprintf("the servo bench has no parameter %zu", i);
@@ -495,6 +521,7 @@ int servo_model_set(servo_model *m, size_t i, double v, char **cause)
 	if (cut(m, y, cause))
 		return -1;
 	memcpy(old, m->p, sizeof old);
+	was_noisy = m->noise;
 	m->p[i] = v;
 	if (i == SERVO_GEAR) {
 		const servo_gear_data *g = &servo_gears[(int)v];
@@ -504,9 +531,13 @@ int servo_model_set(servo_model *m, size_t i, double v, char **cause)
 		m->p[SERVO_BACKLASH] = g->backlash;
 	}
 	derive(m);
+	/* a gyro's drift turned on starts from a zero of 0 now */
+	if (m->noise && !was_noisy)
+		m->drift_t0 = (double)tick * LAB_DT;
 	if (restart(m, tick, y)) {
 		*cause = xasprintf("the model cannot run so: %s", eng_ode_failure(m->ode));
 		memcpy(m->p, old, sizeof old);
+		m->drift_t0 = old_t0;
 		derive(m);
 		restart(m, tick, y);
 		return -1;
@@ -600,7 +631,7 @@ static void sample(void *ctx, long tick, const double *y)
 	s->slip = m->slip;
 	s->pump_mode = m->pump;
 	s->tacho = m->p[SERVO_KTACHO] * m->p[SERVO_I] * y[W1];
-	s->gyro = m->kgyro * y[W2];
+	s->gyro = m->kgyro * (y[W2] + gyro_zero(m, t));
 	if (m->noise) {
 		s->tacho *= 1 + SERVO_TACHO_RIPPLE *
 				    sin(SERVO_TACHO_PULSES * m->p[SERVO_I] * y[TH1]);
