@@ -158,9 +158,10 @@ static void ratio(const double *acc, int a, int b, double *re, double *im)
 
 /* The pens through one tick: a first-order lag of SERVO_PEN_HZ, solved
  * exactly for a signal that runs straight from was to now over the tick
- * (so that a 10 Hz sine, 100 ticks a period, is lagged as the continuous
- * pen lags it, to a few parts in a million). With ideal 1 the pens follow
- * at once; turned on, they start where the signal is. */
+ * (a 10 Hz sine, 100 ticks a period, comes out as the continuous pen
+ * draws it to 3 parts in 10^4: the straight lines between ticks). With
+ * ideal 1 the pens follow at once; turned on, they start where the signal
+ * is. */
 static void pens(lab_model *m, const double now[4])
 {
 	double wc = 2 * M_PI * SERVO_PEN_HZ, a = exp(-wc * LAB_DT);

@@ -32,11 +32,14 @@ static double complex gyro_tacho(double f, double i, double j2, double cr, doubl
 	return kg / (kt * i) * (cg * s + cr) / (j2 * s * s + (cg + f2) * s + cr);
 }
 
-static const char rig[] = "set ideal 1; set backlash 0; set Ms 0; set Mc 0; set i 200; "
+static const char rig[] = "set backlash 0; set Ms 0; set Mc 0; set i 200; "
 			  "set J2 4000; set Cr 2e7; set cg 6e4; set F2 2000; set ktacho 0.08; "
 			  "set kgyro 5";
 
-static void test_sweep_closed_form(const char *loop)
+/* instruments: "set ideal 1", or ideal 0 with noise 0, where the pens lag
+ * (and nothing random is on): the analyser reads the signals themselves,
+ * and its ratios hold to the closed form all the same. */
+static void test_sweep_closed_form(const char *loop, const char *instruments)
 {
 	eng_bench *b = new_bench(&ready_servo, 3);
 	char *err = NULL, script[600];
@@ -44,7 +47,8 @@ static void test_sweep_closed_form(const char *loop)
 	int whole = 1;
 	size_t n;
 
-	snprintf(script, sizeof script, "%s; set loop %s; sweep 0.5 50 9\n", rig, loop);
+	snprintf(script, sizeof script, "%s; %s; set loop %s; sweep 0.5 50 9\n", instruments, rig,
+		 loop);
 	check(run(b, script, &err) == 0, "%s loop: the sweep runs as a script (%s)", loop,
 	      err ? err : "ok");
 	free(err);
@@ -73,8 +77,8 @@ static void test_sweep_closed_form(const char *loop)
 	check(whole, "%s loop: every point has freq_hz (log-spaced 0.5..50), the six gains and "
 		     "phases, the parameters and the words gear, loop, drive", loop);
 	check(n == 9 && worst_db < 0.1 && worst_deg < 1,
-	      "%s loop: gyro/tacho within 0.1 dB and 1 deg of the closed form (worst %.4f dB, "
-	      "%.4f deg)", loop, worst_db, worst_deg);
+	      "%s loop, %s: gyro/tacho within 0.1 dB and 1 deg of the closed form (worst %.4f "
+	      "dB, %.4f deg)", loop, instruments, worst_db, worst_deg);
 	bench_free(b);
 }
 
@@ -298,12 +302,108 @@ static void test_inject_record(void)
 	bench_free(b);
 }
 
+/* The phasor of a trace column over the rows after from_s, against
+ * sin(2 pi f t): A e^{j phi} for a column A sin(2 pi f t + phi), when the
+ * rows are whole periods. */
+static double complex trace_phasor(const lab_trace *t, size_t col, double f, double from_s)
+{
+	double complex sum = 0;
+	size_t n = 0;
+
+	for (size_t k = 0; k < t->nrows; k++) {
+		double ts = trace_at(t, k, 0);
+
+		if (ts <= from_s + 1e-9)
+			continue;
+		sum += trace_at(t, k, col) * cexp(-I * 2 * M_PI * f * ts);
+		n++;
+	}
+	return n ? I * 2 * sum / (double)n : NAN;
+}
+
+/* The analyser's ratio from its reading, as a complex number. */
+static double complex point_ratio(const lab_reading *r, const char *name)
+{
+	char db[32], deg[32];
+
+	snprintf(db, sizeof db, "%s_db", name);
+	snprintf(deg, sizeof deg, "%s_deg", name);
+	return pow(10, reading_get(r, db, NAN) / 20) *
+	       cexp(I * reading_get(r, deg, NAN) * M_PI / 180);
+}
+
+/* The recorder's pens: a 10 Hz sine of 1 through the analyser, the loop
+ * open (into the pump angle, no dead zone to swallow it) and closed (into
+ * the rate command); the last
+ * 1 s of record's trace, ten whole periods, against a first-order lag of
+ * 20 Hz: gain 1 / sqrt(1 + (f/20)^2), phase -atan(f/20). The tacho and
+ * gyro pens against their signals, which the analyser reads unlagged:
+ * trace / (the analyser's ratio x the pump's sine). With ideal 1 the pens
+ * follow at once. */
+static void test_pens(void)
+{
+	static const struct {
+		const char *setup;
+		size_t col;
+		const char *name;
+	} runs[] = {
+		{ "set ideal 0; set noise 0; set loop open", 2, "pump (loop open)" },
+		{ "set ideal 0; set noise 0; set loop closed", 1, "command (loop closed)" },
+		{ "set ideal 1; set loop open", 2, "pump, ideal 1" },
+	};
+	double f = 10, want_gain = 1 / sqrt(1 + (f / 20) * (f / 20)), want_deg = -atan(f / 20) * 180 / M_PI;
+
+	for (size_t k = 0; k < sizeof runs / sizeof runs[0]; k++) {
+		eng_bench *b = new_bench(&ready_servo, 11);
+		char *err = NULL, script[300];
+		const lab_reading *r;
+		const lab_trace *t;
+		int ideal = strstr(runs[k].setup, "ideal 1") != NULL;
+		double wg = ideal ? 1 : want_gain, wd = ideal ? 0 : want_deg;
+		double complex h;
+
+		snprintf(script, sizeof script, "%s; set backlash 0; set Ms 0; set Mc 0; set deadzone 0; "
+			 "inject 10 1; "
+			 "wait 5; record\n", runs[k].setup);
+		check(run(b, script, &err) == 0, "pens, %s (%s)", runs[k].name, err ? err : "ok");
+		free(err);
+		r = last(b);
+		t = r ? reading_trace(r, "recorder") : NULL;
+		if (!t) {
+			check(0, "pens, %s: a recorder trace", runs[k].name);
+			bench_free(b);
+			continue;
+		}
+		h = trace_phasor(t, runs[k].col, f, 4.0);
+		check(fabs(cabs(h) / wg - 1) < 1e-3 && fabs(carg(h) * 180 / M_PI - wd) < 0.05,
+		      "%s pen at 10 Hz: gain %.5f, phase %.3f deg (a 20 Hz first-order lag: %.5f, "
+		      "%.3f)", runs[k].name, cabs(h), carg(h) * 180 / M_PI, wg, wd);
+		if (strstr(runs[k].name, "loop open")) {
+			/* the pump's sine is 1 mrad exactly: each of tacho and
+			 * gyro is the analyser's ratio to it */
+			double complex ht = trace_phasor(t, 3, f, 4.0) / point_ratio(r, "tacho_pump");
+			double complex hg = trace_phasor(t, 4, f, 4.0) / point_ratio(r, "gyro_pump");
+
+			check(fabs(cabs(ht) / wg - 1) < 2e-3 && fabs(carg(ht) * 180 / M_PI - wd) < 0.1 &&
+				      fabs(cabs(hg) / wg - 1) < 2e-3 &&
+				      fabs(carg(hg) * 180 / M_PI - wd) < 0.1,
+			      "tacho and gyro pens against the signals the analyser reads: %.5f "
+			      "%.3f deg, %.5f %.3f deg (%.5f, %.3f)", cabs(ht), carg(ht) * 180 / M_PI,
+			      cabs(hg), carg(hg) * 180 / M_PI, wg, wd);
+		}
+		bench_free(b);
+	}
+}
+
 int main(void)
 {
 	ready_servo = lab_servo;
 	ready_servo.ready = 1;
-	test_sweep_closed_form("closed");
-	test_sweep_closed_form("open");
+	test_sweep_closed_form("closed", "set ideal 1");
+	test_sweep_closed_form("open", "set ideal 1");
+	test_sweep_closed_form("closed", "set ideal 0; set noise 0");
+	test_sweep_closed_form("open", "set ideal 0; set noise 0");
+	test_pens();
 	test_open_loop_plant();
 	test_chopping();
 	test_record();

@@ -338,6 +338,98 @@ static void test_range_ends(void)
 	}
 }
 
+/* The gyro's zero, watched at every tick: a least-squares line through
+ * (t, gyro / kgyro - w2), the zero in rad/s, and the largest |w2|. */
+typedef struct zero_fit {
+	double kgyro;
+	double n, st, sz, stt, stz, worst_w2, worst_zero;
+} zero_fit;
+
+static void zero_tick(void *ctx, const servo_signals *s)
+{
+	zero_fit *z = ctx;
+	double t = s->tick * LAB_DT, zero = s->gyro / z->kgyro - s->omega2;
+
+	z->n++;
+	z->st += t;
+	z->sz += zero;
+	z->stt += t * t;
+	z->stz += t * zero;
+	z->worst_w2 = fmax(z->worst_w2, fabs(s->omega2));
+	z->worst_zero = fmax(z->worst_zero, fabs(zero));
+}
+
+static double zero_slope(const zero_fit *z)
+{
+	return (z->n * z->stz - z->st * z->sz) / (z->n * z->stt - z->st * z->st);
+}
+
+/* The rig at rest, closed loop, no friction (a load the loop alone holds)
+ * with ideal and noise as given, watched for seconds from seed. */
+static zero_fit drift_run(unsigned long seed, double ideal, double noise, double seconds)
+{
+	double p[SERVO_NPARAMS];
+	zero_fit z = { 0 };
+	servo_model *m;
+	char *cause = NULL;
+
+	defaults(p);
+	p[SERVO_MS] = p[SERVO_MC] = 0;
+	p[SERVO_IDEAL] = ideal;
+	p[SERVO_NOISE] = noise;
+	z.kgyro = p[SERVO_KGYRO];
+	m = servo_model_new(p, seed);
+	if (!m) {
+		check(0, "the model starts (seed %lu)", seed);
+		return z;
+	}
+	servo_model_on_tick(m, zero_tick, &z);
+	if (servo_model_advance(m, lround(seconds * LAB_TICKS_PER_S), &cause)) {
+		check(0, "advance: %s", cause);
+		free(cause);
+	}
+	servo_model_free(m);
+	return z;
+}
+
+/* (6) The gyro's drift: its zero in the signal moves at SERVO_GYRO_DRIFT
+ * (rad/s per s) one way or the other, the same way for the same seed, and
+ * both ways among seeds; not at all with ideal 1 or with noise 0; and the
+ * loop does not close on it (the load stays at rest while the zero moves). */
+static void test_drift(void)
+{
+	zero_fit a = drift_run(7, 0, 1, 1200), b = drift_run(7, 0, 1, 1200);
+	zero_fit off_ideal = drift_run(7, 1, 1, 100), off_noise = drift_run(7, 0, 0, 100);
+	double slope = zero_slope(&a);
+	int ups = 0, downs = 0;
+
+	/* the gyro noise (0.05 mrad/s rms a tick) puts some 0.2 % of
+	 * scatter on a 20-minute line's slope */
+	check(fabs(fabs(slope) / SERVO_GYRO_DRIFT - 1) < 0.01,
+	      "ideal 0, noise 1: the gyro's zero drifts at %.4g rad/s per s (%.4g either way)",
+	      slope, SERVO_GYRO_DRIFT);
+	check(fabs(a.sz / a.n - slope * a.st / a.n) < 1e-6,
+	      "it starts from a zero of 0 (the line's intercept %.3g rad/s)",
+	      a.sz / a.n - slope * a.st / a.n);
+	check(memcmp(&a, &b, sizeof a) == 0, "the same seed drifts the same way, bit for bit");
+	for (unsigned long seed = 1; seed <= 8; seed++) {
+		zero_fit z = drift_run(seed, 0, 1, 60);
+		double k = zero_slope(&z) / SERVO_GYRO_DRIFT;
+
+		ups += fabs(k - 1) < 0.5;
+		downs += fabs(k + 1) < 0.5;
+	}
+	check(ups > 0 && downs > 0 && ups + downs == 8,
+	      "over seeds 1 to 8 the zero drifts up %d times and down %d (one way or the "
+	      "other, each seed)", ups, downs);
+	check(a.worst_w2 < 1e-3 * fabs(slope) * 1200,
+	      "the loop does not close on the drift: the load stays within %.3g rad/s while "
+	      "the zero moves %.3g", a.worst_w2, fabs(slope) * 1200);
+	check(off_ideal.worst_zero == 0 && off_noise.worst_zero == 0,
+	      "no drift with ideal 1 (zero at most %g) nor with noise 0 (%g): gyro = kgyro w2",
+	      off_ideal.worst_zero, off_noise.worst_zero);
+}
+
 int main(void)
 {
 	test_response();
@@ -345,5 +437,6 @@ int main(void)
 	test_energy();
 	test_reversal();
 	test_range_ends();
+	test_drift();
 	return check_done();
 }
