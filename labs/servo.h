@@ -181,7 +181,8 @@ enum servo_scope { SERVO_SC_COMMAND, SERVO_SC_PUMP, SERVO_SC_TACHO, SERVO_SC_GYR
  *   while |command| > 25 % of its peak), rec_s (the window's length);
  *   and a trace "recorder" with columns t_s (session time), command
  *   (mrad/s), pump (mrad), tacho (V), gyro (V), one row every
- *   SERVO_REC_EVERY ticks. stall_s and overshoot use the load's true rate,
+ *   SERVO_REC_EVERY ticks, as the pens drew them (with ideal 0, a lag of
+ *   SERVO_PEN_HZ; the analyser's fields read the signals unlagged). stall_s and overshoot use the load's true rate,
  *   not the noisy gyro, as the counter uses the true torque.
  */
 

@@ -84,9 +84,9 @@ static const char *const state_names[] = { "theta1_rad", "omega1_rad/s", "theta2
 
 /* The gyro signal's zero at t, rad/s: off with ideal 1 or noise 0 (its
  * way is random), else a steady drift from when it was last turned on. On
- * the signal the recorder and the analyser read, not in the loop: the
- * loop's zero is held by the stabiliser's drift trim (labs/servo.md,
- * "Beyond the textbook", says why). */
+ * the signal the recorder and the analyser read, not in the loop, whose
+ * zero the stabiliser's drift trim holds: why, in
+ * labs/servo.md, "Beyond the textbook". */
 static double gyro_zero(const servo_model *m, double t)
 {
 	return m->noise ? m->drift * (t - m->drift_t0) : 0;
