@@ -2,7 +2,10 @@
 # tests/bench.sh BUILD PROG - the figures `make bench` prints: the free
 # bench's model speed against real time, the memory a whole free lab holds,
 # a whole experiment in `benchtop run`, the free analysis of a session of
-# 20000 readings, what a paused bench costs and how long the screen stalls
+# 20000 readings, the servo bench's speed against real time with backlash
+# and friction on (tests/bench/bench_servo.c), its 40-point sweep and 60 s
+# reversal test in `benchtop run` and its screen with the scopes running,
+# what a paused bench costs and how long the screen stalls
 # while it autosaves a big session (tests/bench/screen_probe.py), and what
 # the screen costs a remote user (start-up to the first frame, peak memory
 # fresh and with a lab's session open, terminal bytes/s and CPU while the
@@ -104,6 +107,68 @@ echo "  55 readings, $gsim s simulated: median ms = $gms" \
 verdict() { awk -v v="$1" -v l="$2" 'BEGIN { print (v + 0 <= l + 0) ? "ok" : "MISSED (target " l ")" }'; }
 probe=$(dirname "$0")/bench/screen_probe.py
 
+echo "== engine: the servo bench, backlash and friction on (the defaults), the whole bench"
+echo "   (model, recorder and analyser at every 1 ms tick) against real time"
+"$build/tests/bench_servo" 600
+
+# ratio VALUE LIMIT: VALUE as a fraction of its target and the verdict
+ratio() {
+	awk -v v="$1" -v l="$2" 'BEGIN { printf "%.2f of the target", v / l }'
+	echo ": $(verdict "$1" "$2")"
+}
+# servo_run SCRIPT: the median wall ms of 7 runs of `benchtop run servo`, or
+# the reason it stopped (the figure of a run that failed means nothing)
+servo_run() {
+	: >"$tmp/servo.ms"
+	for i in 1 2 3 4 5 6 7; do
+		s=$(date +%s%N)
+		if ! "$prog" run servo -f "$1" -o "$tmp/servo.bts" >/dev/null 2>"$tmp/servo.err"; then
+			echo "stopped: $(tail -n 1 "$tmp/servo.err")"
+			return
+		fi
+		e=$(date +%s%N)
+		echo $(((e - s) / 1000000)) >>"$tmp/servo.ms"
+	done
+	median <"$tmp/servo.ms"
+}
+# servo_line WHAT MS: the figure, simulated time against wall, and the target
+servo_line() {
+	case $2 in
+	stopped*) echo "  $1: NOT MEASURED, the model $2" ;;
+	*)
+		ssim=$(sed -n 's/^time \([0-9.]*\)$/\1/p' "$tmp/servo.bts")
+		echo "  $1, $ssim s simulated: median ms = $2" \
+			"($(awk -v s="$ssim" -v m="$2" 'BEGIN { printf "%.0f", s / (m / 1000) }') x real time," \
+			"process start and analysis included; $(ratio "$2" 2000))"
+		;;
+	esac
+}
+
+echo "== benchtop run: the servo bench's 40-point sweep 0.1..50 Hz and 60 s reversal test"
+echo "   (target: each under 2 s, 2000 ms)"
+# A sweep on the plain defaults stops the model today ("events fire over and
+# over": NOTES-servo-sheet.md), so by default the sweep runs at the lab
+# sheet's working point (labs/servo_sheet.c): a steady 20 mrad/s keeps the
+# teeth on one flank and the pump out of its dead zone, with a 1 mrad/s sine.
+# SERVO_SWEEP=plain measures the defaults (10 mrad/s sine, no bias) instead;
+# make that the default once labs/servo_model.c runs it.
+case ${SERVO_SWEEP:-sheet} in
+plain)
+	sweep_how="plain defaults, no bias, 10 mrad/s sine"
+	echo "sweep 0.1 50 40" >"$tmp/sweep.txt"
+	;;
+*)
+	sweep_how="lab sheet's bias: track const 20, 1 mrad/s sine"
+	echo "track const 20; inject 1 1; inject off; wait 10" >"$tmp/sweep.txt"
+	echo "sweep 0.1 50 40" >>"$tmp/sweep.txt"
+	;;
+esac
+echo "analyze" >>"$tmp/sweep.txt"
+servo_line "sweep, 40 points ($sweep_how)" "$(servo_run "$tmp/sweep.txt")"
+printf 'track triangle 2 0.05; wait 60; record\nanalyze\n' >"$tmp/reversal.txt"
+servo_line "reversal test (track triangle 2 0.05; wait 60; record), defaults' backlash and friction" \
+	"$(servo_run "$tmp/reversal.txt")"
+
 echo "== a paused bench over 10 s, all its threads (targets: 10 ms of CPU, 3 wake-ups/s;"
 echo "   an engine that woke every 10 ms took some 100 ms and 118 wake-ups/s)"
 for lab in free forced; do
@@ -175,3 +240,20 @@ for i in 1 2 3; do
 done >"$tmp/still.txt"
 printf '  forced bench, motor stopped (the CRO holds its trace), median bytes/s: '
 sed 's/.*bytes_per_s=\([0-9]*\).*/\1/' "$tmp/still.txt" | median
+echo "== screen: the servo bench at 80x24 over a pseudo-terminal, its four recorder scopes"
+echo "   running (track triangle 2 0.05); the same targets"
+for i in 1 2 3 4 5; do
+	python3 "$meter" --seconds 1 --after 0.5 -- "$prog" --new servo 2>/dev/null
+done >"$tmp/servo-start.txt"
+sfirst=$(sed 's/.*first_output_s=\([0-9.]*\).*/\1/' "$tmp/servo-start.txt" | median)
+echo "  first frame, median s: $sfirst $(verdict "$sfirst" 0.05)"
+for i in 1 2 3; do
+	python3 "$meter" --seconds 5 --after 1.5 --keys ':track triangle 2 0.05\r' \
+		-- "$prog" --new servo 2>/dev/null
+done >"$tmp/servo-anim.txt"
+sbytes=$(sed 's/.*bytes_per_s=\([0-9]*\).*/\1/' "$tmp/servo-anim.txt" | median)
+scpu=$(sed 's/.*cpu_pct=\([0-9.]*\).*/\1/' "$tmp/servo-anim.txt" | median)
+srss=$(sed 's/.*peak_rss_kb=\([0-9]*\).*/\1/' "$tmp/servo-anim.txt" | median)
+echo "  scopes running, median bytes/s: $sbytes $(verdict "$sbytes" 2500)"
+echo "  scopes running, median CPU %: $scpu $(verdict "$scpu" 1)"
+echo "  scopes running, median peak memory kB: $srss $(verdict "$srss" 10000)"
