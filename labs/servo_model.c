@@ -505,7 +505,7 @@ static int still(const servo_model *m)
 
 int servo_model_set(servo_model *m, size_t i, double v, char **cause)
 {
-	double y[SERVO_NSTATE], old[SERVO_NSTATE], old_t0 = m->drift_t0;
+	double y[SERVO_NSTATE], old[SERVO_NPARAMS], old_t0 = m->drift_t0;
 	long tick = eng_ode_tick(m->ode);
 	int was_noisy;
 
