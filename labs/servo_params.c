@@ -5,8 +5,10 @@
  * A 2500 kg m^2 gun tube driven through a 300:1 gear by a 0.01 kg m^2
  * hydraulic motor; the normal gear's Cr and cg put the load's resonance at
  * 144 rad/s with a damping ratio of 0.176; 1 mrad of play; 2500 N m static
- * and 1800 N m Coulomb friction. The PI gains give a rate loop crossing
- * over at about 10 rad/s. Where each default comes from:
+ * and 1800 N m Coulomb friction. The PI is nearly an integral: the drive
+ * is a rate source, so ki alone sets the cut-off, kgyro Kq ki = 10 rad/s,
+ * and kp is kept small so that the loop is below 0 dB at the gear's
+ * resonance (labs/servo.md, "Rate loop"). Where each default comes from:
  * labs/servo.md, "Defaults"; change one here and there together.
  */
 #include "servo.h"
@@ -42,9 +44,9 @@ const lab_param servo_params[SERVO_NPARAMS] = {
 			  "drive: hydraulic (dead zone, leakage) or electric" },
 	[SERVO_DEADZONE] = { "deadzone", "mrad", 0, 50, 3, LAB_REAL, NULL,
 			     "pump dead zone, +- this of pump angle" },
-	[SERVO_KP] = { "kp", "mrad/V", 0, 5000, 556, LAB_REAL, NULL,
+	[SERVO_KP] = { "kp", "mrad/V", 0, 5000, 1, LAB_REAL, NULL,
 		       "rate loop: pump angle per volt of gyro error" },
-	[SERVO_KI] = { "ki", "mrad/(V*s)", 0, 50000, 2222, LAB_REAL, NULL,
+	[SERVO_KI] = { "ki", "mrad/(V*s)", 0, 4000, 556, LAB_REAL, NULL,
 		       "rate loop: pump angle per volt-second of gyro error" },
 	[SERVO_LOOP] = { "loop", "", 0, 1, SERVO_LOOP_CLOSED, LAB_CHOICE, loops,
 			 "closed: PI on the gyro; open: the command drives the pump angle" },

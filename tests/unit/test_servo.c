@@ -32,8 +32,12 @@ static double complex gyro_tacho(double f, double i, double j2, double cr, doubl
 	return kg / (kt * i) * (cg * s + cr) / (j2 * s * s + (cg + f2) * s + cr);
 }
 
-static const char rig[] = "set ideal 1; set backlash 0; set Ms 0; set Mc 0; set i 200; "
-			  "set J2 4000; set Cr 2e7; set cg 6e4; set F2 2000; set ktacho 0.08; "
+/* No dead zone either: with the default PI's 10 rad/s cut-off, the closed
+ * loop's sine moves the pump angle far less than the 3 mrad dead zone at the
+ * higher frequencies, so the motor would not move at all and there would be
+ * no ratio to read (labs/servo.md, "Defaults", kp and ki). */
+static const char rig[] = "set ideal 1; set backlash 0; set Ms 0; set Mc 0; set deadzone 0; "
+			  "set i 200; set J2 4000; set Cr 2e7; set cg 6e4; set F2 2000; set ktacho 0.08; "
 			  "set kgyro 5";
 
 static void test_sweep_closed_form(const char *loop)
@@ -170,7 +174,10 @@ static void test_record(void)
 {
 	eng_bench *b1 = new_bench(&ready_servo, 6), *b2 = new_bench(&ready_servo, 6);
 	const lab_reading *with = reversal_run(b1, "set backlash 1");
-	const lab_reading *without = reversal_run(b2, "set backlash 0; set Ms 0; set Mc 0");
+	/* without: no play, no dry friction and no dead zone, the three things
+	 * that stall a 10 rad/s loop at a reversal (labs/servo.md, "Procedure") */
+	const lab_reading *without =
+		reversal_run(b2, "set backlash 0; set Ms 0; set Mc 0; set deadzone 0");
 	const lab_trace *t = with ? reading_trace(with, "recorder") : NULL;
 	static const char *const cols[] = { "t_s", "command", "pump", "tacho", "gyro" };
 	int cols_ok = t && t->ncols == 5;

@@ -261,7 +261,7 @@ static void stall_tick(void *ctx, const servo_signals *s)
 		st->overshoot = over;
 }
 
-static stall reversal(double backlash, double ms, double mc)
+static stall reversal(double backlash, double ms, double mc, double deadzone)
 {
 	double p[SERVO_NPARAMS];
 	stall st = { 2e-3, 20000, 0, 0 };
@@ -273,6 +273,7 @@ static stall reversal(double backlash, double ms, double mc)
 	p[SERVO_BACKLASH] = backlash;
 	p[SERVO_MS] = ms;
 	p[SERVO_MC] = mc;
+	p[SERVO_DEADZONE] = deadzone;
 	m = make(p);
 	if (servo_model_track(m, SERVO_TRACK_SINE, 2, 0.05, &cause)) {
 		check(0, "track: %s", cause);
@@ -284,15 +285,16 @@ static stall reversal(double backlash, double ms, double mc)
 	return st;
 }
 
-/* (4) the stall at a slow reversal, and its absence without play and
- * friction. */
+/* (4) the stall at a slow reversal, and its absence without play,
+ * friction and the pump's dead zone (a 10 rad/s loop takes seconds to wind
+ * the pump across a 3 mrad dead zone: labs/servo.md, "Procedure"). */
 static void test_reversal(void)
 {
-	stall with = reversal(1.0, 2500, 1800), without = reversal(0, 0, 0);
+	stall with = reversal(1.0, 2500, 1800, 3), without = reversal(0, 0, 0, 0);
 	double per_with = with.stalled * LAB_DT / 6, per_without = without.stalled * LAB_DT / 6;
 
 	check(per_with > 0.2, "defaults: the load stands %.2f s at each reversal", per_with);
-	check(per_without < 0.02, "no play, no friction: it stands %.3f s", per_without);
+	check(per_without < 0.02, "no play, no friction, no dead zone: it stands %.3f s", per_without);
 	check(with.overshoot > 5 * without.overshoot + 1e-5,
 	      "the breakaway overshoots (%.3f mrad/s past the command, %.4f without)",
 	      1e3 * with.overshoot, 1e3 * without.overshoot);

@@ -48,28 +48,52 @@ static int count_of(const char *s, const char *what)
 	return n;
 }
 
-/* What the sheet says of the session its procedure leaves, from the
- * analysis's JSON, against the reference's closed forms: the resonance
- * ratios of the two-mass gear (sqrt(Cr/J2): Cr 25 times softer, J2 1.5 times
- * heavier), the gear's zero near the resonance (Cr/cg = 409 rad/s against
- * 144), the reversal stall and the limit cycle with play only. */
-static void check_json(const char *json)
+/* The n-th number after "what" in the text analysis (NAN if none). */
+static double text_nth(const char *text, const char *what, int n)
 {
-	double wn = sqrt(5.2e7 / 2500), res[4], fit_wn;
-	double stall1 = json_nth(json, "stall_s", 0), stall2 = json_nth(json, "stall_s", 1);
-	double over1 = json_nth(json, "overshoot", 0), over2 = json_nth(json, "overshoot", 1);
-	const char *lc;
+	const char *p = text;
 
-	check(count_of(json, "\"fit\":") == 4 && count_of(json, "\"stall_s\":") == 2 &&
+	for (int i = 0; i <= n; i++) {
+		p = strstr(p, what);
+		if (!p)
+			return NAN;
+		p += strlen(what);
+	}
+	return strtod(p, NULL);
+}
+
+/* What the sheet says of the session its procedure leaves, from the
+ * analysis's JSON and text, against the reference's closed forms: the
+ * resonance ratios of the two-mass gear (sqrt(Cr/J2): Cr 25 times softer, J2
+ * 1.5 times heavier), the gear's zero near the resonance (Cr/cg = 409 rad/s
+ * against 144), the loop's cut-off kgyro Kq ki (the drive a rate source of
+ * Kq = 2 mrad/s per mrad of pump angle, the PI's integral dominant), the
+ * reversal stall with play, friction and dead zone, and the limit cycle
+ * with play only. */
+static void check_json(const char *json, const char *text)
+{
+	double wn = sqrt(5.2e7 / 2500), res[4], fit_wn, gm[4];
+	double st[3], ov[3], cutoff = 2 * M_PI * text_nth(text, "at the cut-off ", 0);
+	const char *lc, *d;
+	char verdict[4][8] = { "", "", "", "" };
+
+	for (int k = 0; k < 3; k++) {
+		st[k] = json_nth(json, "stall_s", k);
+		ov[k] = json_nth(json, "overshoot", k);
+	}
+	check(count_of(json, "\"fit\":") == 4 && count_of(json, "\"stall_s\":") == 3 &&
 		      count_of(json, "\"amplitude_mrad_s\":") == 1,
-	      "four responses, two reversal rows, one limit cycle (the one with play)");
-	check(stall1 > 5 * stall2 &&
-		      over1 > 5 * over2,
-	      "steps 1 and 2: the stall (%.3f s against %.3f) and the overshoot (%.3f against "
-	      "%.3f mrad/s) go with the play and the friction", stall1, stall2, over1, over2);
+	      "four responses, three reversal rows, one limit cycle (the one with play)");
+	check(st[0] > 0.5 && st[2] < 0.02 && ov[0] > 5 * ov[2],
+	      "steps 1 and 3: the stall (%.3f s against %.3f) and the overshoot (%.3f against "
+	      "%.3f mrad/s) go with the play, the friction and the dead zone", st[0], st[2], ov[0],
+	      ov[2]);
+	check(st[1] > 0.5 && ov[0] > 5 * ov[1],
+	      "step 2: with the dead zone alone the load still stands (%.3f s) but does not "
+	      "overshoot (%.3f mrad/s)", st[1], ov[1]);
 	lc = strstr(json, "\"limit_cycles\":");
 	check(lc && json_nth(lc, "amplitude_mrad_s", 0) > 0.5 && json_nth(lc, "freq_hz", 0) > 0,
-	      "step 3: the limit cycle swings %.2f mrad/s at %.2f Hz",
+	      "step 4: the limit cycle swings %.2f mrad/s at %.2f Hz",
 	      lc ? json_nth(lc, "amplitude_mrad_s", 0) : NAN, lc ? json_nth(lc, "freq_hz", 0) : NAN);
 	for (int k = 0; k < 4; k++) {
 		const char *p = json;
@@ -78,10 +102,11 @@ static void check_json(const char *json)
 			if ((p = strstr(p, "\"resonance\":{\"freq_hz\":")))
 				p += strlen("\"resonance\":{\"freq_hz\":");
 		res[k] = p ? strtod(p, NULL) * 2 * M_PI : NAN;
+		gm[k] = json_nth(json, "gain_margin_db", k);
 	}
-	check(fabs(res[0] / wn - 1) < 0.1,
+	check(fabs(res[0] / wn - 1) < 0.05,
 	      "normal gear: the resonance %.1f rad/s is near sqrt(Cr/J2) = %.1f", res[0], wn);
-	check(fabs(res[1] / res[0] - 0.2) < 0.03,
+	check(fabs(res[1] / res[0] - 0.2) < 0.02,
 	      "split gear: the resonance falls to about a fifth (%.3f)", res[1] / res[0]);
 	check(res[2] > res[0], "hardened gear: the resonance rises (%.1f rad/s)", res[2]);
 	check(fabs(res[0] / res[3] / sqrt(1.5) - 1) < 0.02,
@@ -91,9 +116,27 @@ static void check_json(const char *json)
 	check(fabs(fit_wn / wn - 1) > 0.02 && 5.2e7 / 1.27e5 < 20 * wn,
 	      "normal gear: with the zero at Cr/cg = %.0f rad/s near, the fitted omega_n %.1f "
 	      "rad/s is away from %.1f, as the sheet says", 5.2e7 / 1.27e5, fit_wn, wn);
-	check(isfinite(json_nth(json, "phase_margin_deg", 0)),
-	      "normal gear: the closed loop's phase margin is inside the sweep (%.1f deg)",
-	      json_nth(json, "phase_margin_deg", 0));
+	check(fabs(cutoff / (9 * 2e-3 * 556) - 1) < 0.05,
+	      "normal gear: the loop cuts off at %.2f rad/s, kgyro Kq ki = %.2f", cutoff,
+	      9 * 2e-3 * 556);
+	check(isfinite(gm[0]) && gm[0] > 10 && isfinite(gm[2]) && gm[2] > 10,
+	      "normal and hardened gears: a comfortable gain margin (%.1f, %.1f dB)", gm[0], gm[2]);
+	check(!(gm[1] >= gm[0] - 6),
+	      "split gear: the gain margin is smaller, %.1f dB against %.1f (null: gone)", gm[1],
+	      gm[0]);
+	d = text;
+	for (int k = 0; k < 4 && d; k++)
+		if ((d = strstr(d, "Design check: omega_n = "))) {
+			d = strchr(d, ':');
+			d = d ? strchr(d + 1, ':') : NULL;
+			if (d)
+				sscanf(d + 1, "%7s", verdict[k]);
+		}
+	check(strcmp(verdict[0], "meets") == 0 && strcmp(verdict[1], "FAILS") == 0 &&
+		      strcmp(verdict[2], "meets") == 0 && strcmp(verdict[3], "meets") == 0,
+	      "design check: normal %s, split %s, hardened %s, J2 x 1.5 %s (the split gear's "
+	      "resonance in the pass band fails it)", verdict[0], verdict[1], verdict[2],
+	      verdict[3]);
 }
 
 int main(void)
@@ -149,7 +192,7 @@ int main(void)
 		      servo_analyze(b->sess, 0, &text, &cause) == 0,
 	      "the session the sheet leaves is analysed (%s)", cause ? cause : "ok");
 	free(cause);
-	check_json(json.s);
+	check_json(json.s, text.s);
 	if (getenv("SERVO_SHEET_SHOW"))
 		printf("%s\n", text.s);
 	sb_free(&json);
