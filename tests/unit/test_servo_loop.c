@@ -9,6 +9,12 @@
  * The rig: no play, no friction, no noise, the electric drive (its pole
  * gives the loop a phase crossover inside the sweep) and a lightly damped
  * gear, so both margins fall between 2 and 50 Hz.
+ *
+ * Then the defaults' loop (labs/servo.md, "Rate loop"): the hydraulic drive
+ * and the default PI cut off near 10 rad/s, with a gain margin inside
+ * 0.1..50 Hz, the gear's resonance 5 times the cut-off or more; and a real
+ * sweep of the defaults (biased out of the dead zone, as the lab sheet
+ * does) gives the margins of that closed form.
  */
 #include <complex.h>
 #include <math.h>
@@ -39,19 +45,32 @@ static const char rig[] = "set ideal 1; set backlash 0; set Ms 0; set Mc 0; set 
 			  "set i 200; set J2 4000; set Cr 2e7; set cg 1e4; set F2 2000; "
 			  "set kgyro 5; set kp 556; set ki 2222";
 
-/* The loop L(jw) = C(jw) G(jw): G the gyro's volts per mrad of pump angle
- * from the linear equations of motor and load,
+/* The hydraulic drive's droop (labs/servo.md, "Constants", SERVO_LEAK_HYD):
+ * half the flow of a pump deflected 1 % at 2500 N m. */
+#define CL_HYD (0.5 * KQ * 0.01 * 0.3 / 2500)
+
+/* A linear rig: what the loop's closed form needs. */
+typedef struct linear_rig {
+	double i, jm, j2, cr, cg, f2, kgyro, kp, ki, cl;
+} linear_rig;
+
+static const linear_rig electric = { I_GEAR, JM, J2, CR, CG, F2, KGYRO, KP, KI, CL };
+static linear_rig loop_rig;
+
+/* The loop L(jw) = C(jw) G(jw) of loop_rig: G the gyro's volts per mrad of
+ * pump angle from the linear equations of motor and load,
  *   (Kq p - w1)/CL = J1 s w1 + Z (w1 - w2),  J2 s w2 = Z (w1 - w2) - F2 w2,
  * Z = Cr/s + cg, J1 = Jm i^2; C = kp + ki/s in mrad per volt. */
 static double complex loop_of(double f)
 {
-	double complex s = I * 2 * M_PI * f, z = CR / s + CG;
-	double complex a = (J2 * s + F2 + z) / z; /* w1 = a w2 */
-	double j1 = JM * I_GEAR * I_GEAR;
-	double complex w2_per_rad = KQ / CL / (a * (j1 * s + 1 / CL + z) - z);
-	double complex g = KGYRO * w2_per_rad * 1e-3;
+	const linear_rig *r = &loop_rig;
+	double complex s = I * 2 * M_PI * f, z = r->cr / s + r->cg;
+	double complex a = (r->j2 * s + r->f2 + z) / z; /* w1 = a w2 */
+	double j1 = r->jm * r->i * r->i;
+	double complex w2_per_rad = KQ / r->cl / (a * (j1 * s + 1 / r->cl + z) - z);
+	double complex g = r->kgyro * w2_per_rad * 1e-3;
 
-	return (KP + KI / s) * g;
+	return (r->kp + r->ki / s) * g;
 }
 
 /* The margins of loop_of over lo..hi Hz, by a fine log scan and bisection
@@ -117,6 +136,7 @@ static void test_margins(void)
 	double gm, pm, fg, fp, got_gm, got_pm;
 	strbuf out;
 
+	loop_rig = electric;
 	true_margins(2, 50, &gm, &pm, &fg, &fp);
 	check(isfinite(gm) && isfinite(pm) && gm > 3 && pm > 10,
 	      "the rig's loop has both margins inside 2..50 Hz (gain %.2f dB at %.2f Hz, phase "
@@ -153,10 +173,54 @@ static void test_margins(void)
 	bench_free(b);
 }
 
+/* The default PI on the default (hydraulic) rig. */
+static void test_defaults(void)
+{
+	eng_bench *b = new_bench(&ready_servo, 7);
+	char *err = NULL, *cause = NULL;
+	double gm, pm, fg, fp, got_gm, got_pm, cut;
+	strbuf out;
+
+	loop_rig = (linear_rig){ servo_params[SERVO_I].def,  servo_params[SERVO_JM].def,
+			  servo_params[SERVO_J2].def, servo_params[SERVO_CR].def,
+			  servo_params[SERVO_CG].def, servo_params[SERVO_F2].def,
+			  servo_params[SERVO_KGYRO].def, servo_params[SERVO_KP].def,
+			  servo_params[SERVO_KI].def, CL_HYD };
+	true_margins(0.1, 50, &gm, &pm, &fg, &fp);
+	cut = 2 * M_PI * fg;
+	check(fabs(cut / 10 - 1) < 0.1,
+	      "defaults: the rate loop cuts off at %.2f rad/s, about 10 (kp %g, ki %g)", cut,
+	      loop_rig.kp, loop_rig.ki);
+	check(isfinite(gm) && gm > 10 && pm > 45,
+	      "defaults: a comfortable gain margin inside 0.1..50 Hz (%.2f dB at %.2f Hz), "
+	      "phase margin %.1f deg", gm, fp, pm);
+	check(sqrt(loop_rig.cr / loop_rig.j2) >= 5 * cut,
+	      "defaults: the gear's resonance sqrt(Cr/J2) = %.0f rad/s is 5 x the cut-off or "
+	      "more (%.1f x)", sqrt(loop_rig.cr / loop_rig.j2),
+	      sqrt(loop_rig.cr / loop_rig.j2) / cut);
+
+	check(run(b, "set ideal 1; track const 60; inject 1 10; inject off; wait 10; "
+		     "sweep 0.1 50 40\n", &err) == 0,
+	      "the defaults' sweep runs (%s)", err ? err : "ok");
+	free(err);
+	sb_init(&out);
+	check(servo_analyze(b->sess, 1, &out, &cause) == 0, "servo_analyze on it (%s)",
+	      cause ? cause : "ok");
+	free(cause);
+	got_gm = json_num(out.s, "gain_margin_db");
+	got_pm = json_num(out.s, "phase_margin_deg");
+	check(fabs(got_gm - gm) < 0.5 && fabs(got_pm - pm) < 2,
+	      "defaults: the sweep's margins %.2f dB and %.1f deg, the closed form's %.2f dB and "
+	      "%.1f deg", got_gm, got_pm, gm, pm);
+	sb_free(&out);
+	bench_free(b);
+}
+
 int main(void)
 {
 	ready_servo = lab_servo;
 	ready_servo.ready = 1;
 	test_margins();
+	test_defaults();
 	return check_done();
 }
