@@ -5,8 +5,9 @@
 # go off its scale, no fuse blow and no trim give up; then `analyze` on the
 # saved session must give the analysis, and its key figures must agree with
 # the closed forms of each bench's reference (labs/free.md, "Model";
-# labs/forced.md, "Model"; labs/gear.md, "Constants"), worked out here from
-# the rig's parameters as `params` lists them.
+# labs/forced.md, "Model"; labs/gear.md, "Constants"; labs/servo.md,
+# "Model" and "Rate loop"), worked out here from the rig's parameters as
+# `params` lists them.
 . "$(dirname "$0")/lib.sh"
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 
@@ -52,7 +53,7 @@ show() { # on a failure, what the student would have seen
 	return 0
 }
 
-for lab in free forced gear; do
+for lab in free forced gear servo; do
 	procedure "$lab"
 	check "$lab: the sheet's procedure gives the commands to type (lines '  > ')" \
 		grep -q record "$T/$lab.cmds"
@@ -196,4 +197,57 @@ check "gear: for 1, 2, 3 and 4 kg eta is between 0 and 1 and rises with torque a
 		}
 		exit bad
 	}' "$T/gear.an" || show "$T/gear.an"
+# --- servo: reversals, a limit cycle, four closed-loop sweeps -------------
+run_sheet servo
+check "servo: every command of the sheet is taken" taken servo || show "$T/servo.err"
+check "servo: the analysis comes out" analysed servo || show "$T/servo.an.err"
+"$BENCHTOP" analyze --json "$T/servo.bts" >"$T/servo.json" 2>&1
+# jnum KEY: every value of KEY in the JSON, one a line, in order ("null"
+# stays "null")
+jnum() { grep -o "\"$1\":[^,}]*" "$T/servo.json" | sed 's/.*://'; }
+jnum 'resonance":{"freq_hz' >"$T/servo.res"
+# each a positive number, so that no check below passes on a NaN
+check "servo: each response has a resonance, a positive frequency" \
+	awk '!($1 ~ /^[0-9.e+-]+$/ && $1 + 0 > 0) { bad = 1 } END { exit bad || NR != 4 }' \
+	"$T/servo.res" || show "$T/servo.res"
+jnum gain_margin_db >"$T/servo.gm"
+jnum stall_s >"$T/servo.stall"
+# The two-mass gear (labs/servo.md, "Model"): gyro/tacho peaks near
+# sqrt(Cr/J2), a little below it with the gear's damping; split Cr / 25
+# puts it at sqrt(1/25); J2 x 1.5 at 1/sqrt(1.5).
+check "servo: the normal gear's resonance is sqrt(Cr/J2)/(2 pi) within 5 %" \
+	awk -v Cr="$(param servo Cr)" -v J2="$(param servo J2)" 'NR == 1 {
+		f = sqrt(Cr / J2) / (2 * 3.14159265358979)
+		if ($1 < 0.95 * f || $1 > 1.05 * f) { print $1 " Hz for " f; exit 1 }
+		ok = 1
+	} END { exit !ok }' "$T/servo.res" || show "$T/servo.res"
+check "servo: the split gear's resonance is sqrt(1/25) of the normal's within 0.02" \
+	awk 'NR == 1 { a = $1 } NR == 2 { r = $1 / a; if (r < 0.18 || r > 0.22) { print r; exit 1 }; ok = 1 }
+	END { exit !ok }' "$T/servo.res" || show "$T/servo.res"
+check "servo: J2 x 1.5 lowers the resonance by sqrt(1.5) within 2 %" \
+	awk 'NR == 1 { a = $1 } NR == 4 { r = a / $1 / sqrt(1.5); if (r < 0.98 || r > 1.02) { print r; exit 1 }; ok = 1 }
+	END { exit !ok }' "$T/servo.res" || show "$T/servo.res"
+check "servo: the split gear's gain margin is smaller than the normal gear's (or gone)" \
+	awk 'NR == 1 { a = $1 } NR == 2 { b = $1 }
+	END { exit !(a != "null" && a > 10 && (b == "null" || b + 0 < a - 6)) }' "$T/servo.gm" ||
+	show "$T/servo.gm"
+# The design check: the normal gear's loop cuts off at kgyro Kq ki (Kq 2
+# mrad/s per mrad of pump angle: labs/servo.md, "Rate loop"), and its
+# resonance is 5 x that or more.
+check "servo: the normal gear's cut-off is kgyro Kq ki within 5 % and the design check meets" \
+	awk -v kg="$(param servo kgyro)" -v ki="$(param servo ki)" '
+	/^Margins of the closed loop/ && !n { m = 1 }
+	m && /at the cut-off/ {
+		s = $0; sub(/.*at the cut-off /, "", s); w = 2 * 3.14159265358979 * s
+		c = kg * 2e-3 * ki; n = 1; m = 0
+		if (w < 0.95 * c || w > 1.05 * c) { print w " rad/s for " c; bad = 1 }
+	}
+	/^Design check:/ && !d { d = 1; t = $0; getline; t = t $0
+		if (t !~ /meets/) { print t; bad = 1 } }
+	END { exit bad || !n || !d }' "$T/servo.an" || show "$T/servo.an"
+check "servo: a limit cycle is found (play and gain), one only (no play settles)" \
+	[ "$(grep -o '"amplitude_mrad_s"' "$T/servo.json" | wc -l)" -eq 1 ] || show "$T/servo.an"
+check "servo: the reversal stall is there with play and friction and gone without (nor a dead zone)" \
+	awk 'NR == 1 { a = $1 } NR == 3 { b = $1 } END { exit !(NR == 3 && a > 0.5 && b < 0.02) }' \
+	"$T/servo.stall" || show "$T/servo.stall"
 finish
