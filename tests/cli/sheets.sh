@@ -5,9 +5,9 @@
 # go off its scale, no fuse blow and no trim give up; then `analyze` on the
 # saved session must give the analysis, and its key figures must agree with
 # the closed forms of each bench's reference (labs/free.md, "Model";
-# labs/forced.md, "Model"; labs/gear.md, "Constants"; labs/servo.md,
-# "Model" and "Rate loop"), worked out here from the rig's parameters as
-# `params` lists them.
+# labs/forced.md, "Model"; labs/gear.md, "Constants";
+# labs/servo.md, "Model" and "Rate loop"), worked out here from the rig's
+# parameters as `params` lists them.
 . "$(dirname "$0")/lib.sh"
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 
