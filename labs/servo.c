@@ -25,7 +25,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define NOTICE_MAX 1024 /* bytes of notices kept for the front end */
+/* Bytes of notices kept for the front end: a script's sweep runs to its end
+ * within one statement, so the buffer holds a line (sweep_step's 160 bytes
+ * at most) for every point and the end, or the last points and "sweep
+ * done" would be lost. */
+#define NOTICE_MAX ((SERVO_SWEEP_MAX_POINTS + 1) * 160)
 #define REC_N ((size_t)(SERVO_REC_S * LAB_TICKS_PER_S / SERVO_REC_EVERY))
 #define FINE_N ((size_t)(SERVO_REC_S * LAB_TICKS_PER_S))
 #define MAX_TAKEN 4     /* sweep readings waiting for the engine (one an advance
