@@ -44,6 +44,7 @@ benchtop	opens the chooser on the screen, which needs a terminal; tests/tui/choo
 benchtop free	opens the screen, which needs a terminal; tests/tui drive it in tmux
 benchtop forced	opens the screen, which needs a terminal; tests/tui drive it in tmux
 benchtop gear	opens the screen, which needs a terminal; tests/tui drive it in tmux
+benchtop servo	opens the screen, which needs a terminal; tests/tui drive it in tmux
 benchtop --recover *	opens the screen, which needs a terminal; tests/tui/session.sh and hangup.sh drive it in tmux
 EOF
 : >"$T/not-run.used"
