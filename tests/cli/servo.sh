@@ -103,9 +103,9 @@ ok "sweep off at the same moment is taken (the bench was busy, not broken)" \
 
 # --- A script waits on a sweep -------------------------------------------
 # At 1, 2 and 4 Hz a window of SERVO_WINDOW_S = 1 s is whole periods on the
-# 1 ms grid, and each point settles SERVO_SETTLE_S = 1 s first (labs/servo.md,
-# "Constants"): a sweep of them started at t = 2 s reads its points at 4, 6
-# and 8 s, and the bench is busy until then.
+# 1 ms grid, and each point settles SERVO_SETTLE_S = 1 s first
+# (labs/servo.md, "Constants"): a sweep of them started at t = 2 s reads its
+# points at 4, 6 and 8 s, and the bench is busy until then.
 "$B" run servo --seed 3 -o busy.bts -e \
 	'set noise 0; track const 20; inject 1 1; inject off; wait 2; sweep 1 4 3; record; inject 2 1' \
 	>busy.txt 2>busy.err
@@ -136,8 +136,9 @@ ok "a 24-point sweep tells all 24 points ($(grep -c '^sweep point' long.txt))" \
 ok "and its end" grep -qx 'sweep done: 24 points recorded' long.txt
 
 # --- record: the fields and the recorder's trace in a saved session ------
-# The rate command is 2 sin(2 pi 0.05 t) mrad/s (servo.md: a sine starts at
-# 0 rising); record at 45 s keeps the last SERVO_REC_S = 20 s at 5 ms.
+# The rate command is 2 sin(2 pi 0.05 t) mrad/s (a sine starts at 0 rising,
+# as benchtop(1) says); record at 45 s keeps the last SERVO_REC_S = 20 s at
+# 5 ms.
 "$B" run servo --seed 7 -o rev.bts -e \
 	'track sine 2 0.05; wait 45; record; track off; wait 10; set backlash 0; set Ms 0; set Mc 0; track sine 2 0.05; wait 45; record' \
 	>rev.txt
