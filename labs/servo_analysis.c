@@ -56,6 +56,7 @@
 #define SA_LC_MIN_MRAD_S 0.5 /* amplitude of a limit cycle: 10 x the gyro noise */
 #define SA_LC_HYST 0.25      /* of the amplitude: the crossings' hysteresis */
 #define SA_FAR_ZERO 20       /* the gear zero is far when Cr/cg > this x sqrt(Cr/J2) */
+#define SA_FAR_POLE 10       /* omega_1 past this x the sweep's top is not in it */
 
 /* The three ratios the analyser reads, in the order of the JSON. */
 enum { SA_GT, SA_TP, SA_GP, SA_NRATIOS };
@@ -74,6 +75,7 @@ typedef struct sa_response {
 	sa_point *pt;
 	int fitted; /* fit holds */
 	sf_fit fit;
+	char fit_why[160]; /* why not, when it does not */
 	int curved; /* gt holds (gyro/tacho's spline and polynomial) */
 	sf_curves gt;
 	int closed;
@@ -283,7 +285,12 @@ static void sa_analyse(sa_response *u)
 	}
 	for (size_t i = 0; i < u->n; i++)
 		sp[i] = (sf_point){ u->pt[i].f, u->pt[i].db[SA_GP], u->pt[i].deg[SA_GP] };
+	why = "";
 	u->fitted = u->n >= SF_MIN_POINTS && sf_fit_eq5(sp, u->n, &u->fit, &why) == 0;
+	if (u->n < SF_MIN_POINTS)
+		snprintf(u->fit_why, sizeof u->fit_why, "it needs %d points or more", SF_MIN_POINTS);
+	else if (!u->fitted)
+		snprintf(u->fit_why, sizeof u->fit_why, "%s", why);
 	for (size_t i = 0; i < u->n; i++)
 		sp[i] = (sf_point){ u->pt[i].f, u->pt[i].db[SA_GT], u->pt[i].deg[SA_GT] };
 	u->curved = u->n >= 3 && sf_curves_build(sp, u->n, &u->gt, &why) == 0;
@@ -587,15 +594,23 @@ static void sa_text_response(const sa_response *u, strbuf *out)
 			 u->skipped, u->skipped == 1 ? "" : "s");
 	if (u->n)
 		sa_text_table(u, out);
-	if (u->fitted)
+	if (u->fitted) {
+		/* A drive with no pole in the sweep lets omega_1 run off to any
+		 * size: the number is then only "far above", and is said so. */
+		double top = 2 * M_PI * u->pt[u->n - 1].f;
+
 		sa_wrapf(out, 4,
-			 "eq (5) fitted to gyro/pump: K = %.4g V/mrad, omega_1 = %.4g rad/s, "
+			 "eq (5) fitted to gyro/pump: K = %.4g V/mrad, omega_1 = %.4g rad/s%s, "
 			 "zeta = %.3f, omega_n = %.4g rad/s; rms %.3f dB, %.2f deg from the "
 			 "points.",
-			 u->fit.g.K, u->fit.g.omega_1, u->fit.g.zeta, u->fit.g.omega_n,
-			 u->fit.rms_db, u->fit.rms_deg);
-	else
-		sa_wrapf(out, 4, "eq (5) not fitted: it needs %d points or more.", SF_MIN_POINTS);
+			 u->fit.g.K, u->fit.g.omega_1,
+			 u->fit.g.omega_1 > SA_FAR_POLE * top
+				 ? " (far above the sweep: no first-order pole within it)"
+				 : "",
+			 u->fit.g.zeta, u->fit.g.omega_n, u->fit.rms_db, u->fit.rms_deg);
+	} else {
+		sa_wrapf(out, 4, "eq (5) not fitted: %s.", u->fit_why);
+	}
 	if (u->curved && isfinite(u->gt.peak_hz))
 		sa_wrapf(out, 4,
 			 "Resonance (peak of gyro/tacho's spline): %.3f Hz (%.1f rad/s), "

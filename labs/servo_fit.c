@@ -275,14 +275,19 @@ static int sf_solve(sf_data *d, const sf_eq5 *g0, sf_eq5 *out, double *cost)
 	if (status == GSL_SUCCESS)
 		status = gsl_multifit_nlinear_driver(SF_FIT_ITER, 1e-14, 1e-14, 0, NULL, NULL, &info,
 						     ws);
-	if (status == GSL_SUCCESS) {
+	/* Where the points hold no first-order pole (a stiff drive), the
+	 * best fit lies at omega_1 = infinity and ln omega_1 walks off towards
+	 * it until the iterations run out or stop gaining: the position then
+	 * reached is as good as the limit, and is kept (the text says that
+	 * omega_1 is past the sweep). */
+	if (status == GSL_SUCCESS || status == GSL_EMAXITER || status == GSL_ENOPROG) {
 		const gsl_vector *f = gsl_multifit_nlinear_residual(ws);
 		double c;
 
 		gsl_blas_ddot(f, f, &c);
 		*out = sf_eq5_of(gsl_multifit_nlinear_position(ws));
 		*cost = c;
-		rc = isfinite(c) && isfinite(out->K) && isfinite(out->omega_n) ? 0 : -1;
+		rc = isfinite(c) && isfinite(out->K) && isfinite(out->omega_n) && out->omega_1 > 0 ? 0 : -1;
 	}
 	gsl_multifit_nlinear_free(ws);
 	return rc;

@@ -103,20 +103,20 @@ ok "sweep off at the same moment is taken (the bench was busy, not broken)" \
 
 # --- A script waits on a sweep -------------------------------------------
 # At 1, 2 and 4 Hz a window of SERVO_WINDOW_S = 1 s is whole periods on the
-# 1 ms grid, and each point settles SERVO_SETTLE_S = 1 s first
+# 1 ms grid, and each point settles SERVO_SETTLE_S = 3 s first
 # (labs/servo.md, "Constants"): a sweep of them started at t = 2 s reads its
-# points at 4, 6 and 8 s, and the bench is busy until then.
+# points at 6, 10 and 14 s, and the bench is busy until then.
 "$B" run servo --seed 3 -o busy.bts -e \
 	'set noise 0; track const 20; inject 1 1; inject off; wait 2; sweep 1 4 3; record; inject 2 1' \
 	>busy.txt 2>busy.err
 ok "a script with a sweep runs (exit 0, nothing on stderr)" [ $? -eq 0 -a ! -s busy.err ]
 grep '^reading ' busy.bts | cut -d ' ' -f 2- >busy-readings.txt
-ok "the sweep records its 3 points by itself, at 4, 6 and 8 s ($(tr '\n' ';' <busy-readings.txt))" \
-	[ "$(head -n 3 busy-readings.txt)" = '1 4.000 "sweep 1 Hz"
-2 6.000 "sweep 2 Hz"
-3 8.000 "sweep 4 Hz"' ]
-ok "the record after it waited for the sweep to end (t = 8 s)" grep -qx 'log 8.000 record ""' busy.bts
-ok "and so did inject, which a running sweep refuses" grep -qx 'log 8.000 inject 2 1' busy.bts
+ok "the sweep records its 3 points by itself, at 6, 10 and 14 s ($(tr '\n' ';' <busy-readings.txt))" \
+	[ "$(head -n 3 busy-readings.txt)" = '1 6.000 "sweep 1 Hz"
+2 10.000 "sweep 2 Hz"
+3 14.000 "sweep 4 Hz"' ]
+ok "the record after it waited for the sweep to end (t = 14 s)" grep -qx 'log 14.000 record ""' busy.bts
+ok "and so did inject, which a running sweep refuses" grep -qx 'log 14.000 inject 2 1' busy.bts
 ok "the sweep's points are not logged: a replay takes them again" \
 	[ "$(grep -c '^log .*record' busy.bts)" -eq 1 ]
 ok "the script was told each point and the end" \
@@ -140,7 +140,7 @@ ok "and its end" grep -qx 'sweep done: 24 points recorded' long.txt
 # as benchtop(1) says); record at 45 s keeps the last SERVO_REC_S = 20 s at
 # 5 ms.
 "$B" run servo --seed 7 -o rev.bts -e \
-	'track sine 2 0.05; wait 45; record; track off; wait 10; set backlash 0; set Ms 0; set Mc 0; track sine 2 0.05; wait 45; record' \
+	'track sine 2 0.05; wait 45; record; track off; wait 10; set backlash 0; set Ms 0; set Mc 0; set deadzone 0; track sine 2 0.05; wait 45; record' \
 	>rev.txt
 ok "record says what the recorder holds" \
 	grep -q '^reading 1 "" at t=45.000 s: recorder 20.0 s: 2 reversals, [0-9]* torque sign changes, stall [0-9.]* s, overshoot [0-9.]* mrad/s$' rev.txt
@@ -159,17 +159,22 @@ ok "the trace is the recorder: 5 columns, 4000 rows (20 s at 5 ms)" \
 awk '$1 == "trace" { on = $4; next } on > 0 { print; on-- }' rev.bts | head -n 4000 >trace1.txt
 ok "its rows run from 25.005 to 45 s" \
 	[ "$(head -n 1 trace1.txt | cut -d ' ' -f 1) $(tail -n 1 trace1.txt | cut -d ' ' -f 1)" = "25.005 45" ]
-ok "its command column is 2 sin(2 pi 0.05 t) mrad/s at every row" awk '
-	{ e = $2 - 2 * sin(2 * 3.141592653589793 * 0.05 * $1); if (e < 0) e = -e; if (e > m) m = e }
+# The recorder's pens lag as a first order of SERVO_PEN_HZ = 20 Hz
+# (labs/servo.md, "Beyond the textbook"): 2 sin(w t) is drawn as
+# 2 sin(w t - atan(f/20)) / sqrt(1 + (f/20)^2), the start long gone.
+ok "its command column is 2 sin(2 pi 0.05 t) mrad/s through the 20 Hz pen, at every row" awk '
+	{ e = $2 - 2 / sqrt(1 + (0.05 / 20)^2) * sin(2 * 3.141592653589793 * 0.05 * $1 - atan2(0.05, 20))
+	  if (e < 0) e = -e; if (e > m) m = e }
 	END { exit !(NR == 4000 && m < 1e-6) }' trace1.txt
 # reversals: the command's sign changes in (25, 45], counted here
 rev=$(awk 'function s(x) { return x > 0 ? 1 : x < 0 ? -1 : 0 }
 	{ t = $1; c = 2 * sin(2 * 3.141592653589793 * 0.05 * t); k = s(c)
 	  if (k) { if (last && k != last) n++; last = k } } END { print n + 0 }' trace1.txt)
 ok "reversals is the command's sign changes over the window ($rev)" [ "$(field 1 reversals)" = "$rev" ]
-ok "the load's rate is on the gyro column: it follows the command (peak within 30 %)" awk -v kg=9 '
-	{ g = $5 / kg * 1000; if (g > m) m = g } END { exit !(m > 1.4 && m < 2.6) }' trace1.txt
-ok "with the defaults' play and friction the load stalls at reversals longer than without" \
+ok "the load's rate is on the gyro column: away from the reversals (|command| > 1.5 mrad/s) it follows the command within 30 %" awk -v kg=9 '
+	$2 > 1.5 || $2 < -1.5 { n++; r = $5 / kg * 1000 / $2; if (r < 0.7 || r > 1.3) bad++ }
+	END { exit !(n > 1000 && !bad) }' trace1.txt
+ok "with the defaults' play, friction and dead zone the load stalls at reversals longer than without" \
 	awk -v a="$(field 1 stall_s)" -v b="$(field 2 stall_s)" 'BEGIN { exit !(a > 0.1 && a > 4 * b) }'
 ok "and overshoots more" \
 	awk -v a="$(field 1 overshoot)" -v b="$(field 2 overshoot)" 'BEGIN { exit !(a > 2 * b) }'

@@ -267,6 +267,98 @@ static void test_optimum(void)
 	}
 }
 
+/* A drive with no first-order pole in the sweep (the bench's stiff
+ * hydraulic drive): the best eq (5) lies at omega_1 = infinity, and the
+ * fit must still come back, with omega_1 far past the sweep and the rest
+ * recovered; with a gear zero near the resonance (the split gear's, Cr/cg
+ * = 82 rad/s against 29) it must come back all the same, however poor. */
+static void test_no_pole(void)
+{
+	sf_point pt[NMAX];
+	const model set[] = { { 0.018, INFINITY, 0.5, 30, 0 }, { 0.018, INFINITY, 0.18, 29, 82 },
+			      { 0.018, INFINITY, 0.176, 144, 409 } };
+
+	for (size_t k = 0; k < sizeof set / sizeof *set; k++) {
+		sf_fit fit;
+		const char *why = NULL;
+
+		points(&set[k], 30, 0.5, 100, 0, 0, pt);
+		if (!check(sf_fit_eq5(pt, 30, &fit, &why) == 0, "no pole, set %zu: fitted (%s)", k,
+			   why ? why : "ok"))
+			continue;
+		check(fit.g.omega_1 > 10 * TWO_PI * 100,
+		      "no pole, set %zu: omega_1 %.3g rad/s is far past the sweep's 628 rad/s", k,
+		      fit.g.omega_1);
+		if (set[k].zero == 0) {
+			check_rel(fit.g.zeta, set[k].zeta, 1e-4, "no pole, set %zu: zeta", k);
+			check_rel(fit.g.omega_n, set[k].wn, 1e-4, "no pole, set %zu: omega_n", k);
+		}
+	}
+}
+
+/* The split gear's gyro/pump as the bench read it (README's example,
+ * seed 7: closed loop, 0.5 to 100 Hz): a gear zero near the resonance and
+ * the drive's own lag, which eq (5) cannot follow. GSL's driver ran out of
+ * iterations on it with omega_1 walking off, and the fit was refused; the
+ * fit must come back, and be an optimum Gauss-Newton cannot better. */
+static const sf_point split_read[] = {
+	{ 0.5, -34.7974, -0.81 },
+	{ 0.60024, -34.7519, -0.99 },
+	{ 0.720461, -34.6866, -1.22 },
+	{ 0.865052, -34.5907, -1.52 },
+	{ 1.03842, -34.4529, -1.92 },
+	{ 1.24688, -34.2495, -2.48 },
+	{ 1.49589, -33.9545, -3.29 },
+	{ 1.79695, -33.5147, -4.55 },
+	{ 2.15672, -32.8573, -6.59 },
+	{ 2.58844, -31.8630, -10.25 },
+	{ 3.108, -30.3586, -17.49 },
+	{ 3.73134, -28.2699, -33.92 },
+	{ 4.48029, -27.2096, -69.88 },
+	{ 5.37634, -30.6607, -107.66 },
+	{ 6.45161, -35.5677, -124.73 },
+	{ 7.74443, -39.9055, -130.82 },
+	{ 9.30233, -43.6159, -132.27 },
+	{ 11.1628, -46.8364, -131.55 },
+	{ 13.3971, -49.7098, -129.68 },
+	{ 16.0833, -52.3025, -127.41 },
+	{ 19.3237, -54.6848, -125.03 },
+	{ 23.1884, -56.8741, -122.94 },
+	{ 27.833, -58.9271, -121.30 },
+	{ 33.3988, -60.8796, -120.26 },
+	{ 40.1174, -62.7848, -119.94 },
+	{ 48.1336, -64.6504, -120.39 },
+	{ 57.8265, -66.5301, -121.63 },
+	{ 69.3756, -68.4280, -123.59 },
+	{ 83.3333, -70.3974, -126.33 },
+	{ 100, -72.4448, -129.70 }
+};
+
+static void test_split_read(void)
+{
+	size_t n = sizeof split_read / sizeof *split_read;
+	double code[4], mine, theirs;
+	sf_fit fit;
+	const char *why = NULL;
+
+	if (!check(sf_fit_eq5(split_read, n, &fit, &why) == 0, "split gear as read: fitted (%s)",
+		   why ? why : "ok"))
+		return;
+	code[0] = log(fit.g.K);
+	code[1] = log(fit.g.omega_1);
+	code[2] = log(fit.g.zeta);
+	code[3] = log(fit.g.omega_n);
+	theirs = cost_of(code, split_read, n);
+	check_rel(fit.cost, theirs, 1e-9, "split gear as read: the cost is its parameters' cost");
+	mine = gauss_newton(code, split_read, n);
+	check(mine >= theirs * (1 - 1e-6),
+	      "split gear as read: Gauss-Newton from the fit finds no lower cost (%.10g against "
+	      "%.10g)",
+	      mine, theirs);
+	check(fit.g.omega_1 > 10 * TWO_PI * 100,
+	      "split gear as read: omega_1 %.3g rad/s lies far past the sweep", fit.g.omega_1);
+}
+
 static void test_far_zero(void)
 {
 	sf_point pt[NMAX];
@@ -615,6 +707,8 @@ int main(void)
 	test_recovery();
 	test_optimum();
 	test_far_zero();
+	test_no_pole();
+	test_split_read();
 	test_margins();
 	test_many_crossings();
 	test_unwrap();
