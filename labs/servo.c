@@ -66,6 +66,8 @@ struct lab_model {
 	long an_window;         /* ticks a window */
 	double acc[6];          /* re, im of pump, tacho, gyro over the window */
 	an_result last;
+	an_result shown; /* the last window read, kept past the next point's
+			  * start for the screen to show */
 	/* the sweep */
 	int sweeping, sw_k, sw_n;
 	double sw_from, sw_to;
@@ -192,6 +194,7 @@ static void on_tick(void *ctx, const servo_signals *s)
 			ratio(m->acc, 2, 1, &a->gt_re, &a->gt_im);
 			ratio(m->acc, 1, 0, &a->tp_re, &a->tp_im);
 			ratio(m->acc, 2, 0, &a->gp_re, &a->gp_im);
+			m->shown = *a;
 			memset(m->acc, 0, sizeof m->acc);
 		}
 	}
@@ -700,10 +703,56 @@ static void scopes(const lab_model *m, lab_view *v)
 	}
 }
 
+/* The schematic's struct: the drive's state, and where the analyser is in
+ * its settling or its window, which the status line words and the
+ * schematic shows as it goes. */
+static void art(const lab_model *m, lab_view *v)
+{
+	const servo_signals *s = &m->sig;
+	double gdz = m->p[SERVO_DEADZONE] * 1e-3, left = 0, done = 0;
+	int settling = m->inj_hz > 0 && s->tick <= m->an_settle;
+
+	if (settling) {
+		long all = settle_for(m->inj_hz);
+
+		left = (double)(m->an_settle - s->tick) * LAB_DT;
+		done = all > 0 ? 1 - (double)(m->an_settle - s->tick) / (double)all : 1;
+	} else if (m->inj_hz > 0 && m->an_window > 0) {
+		long into = (s->tick - m->an_settle) % m->an_window;
+
+		left = (double)(m->an_window - into) * LAB_DT;
+		done = (double)into / (double)m->an_window;
+	}
+	lab_art_put(v, &(servo_art){
+			.play = m->p[SERVO_BACKLASH],
+			.mesh = 1e3 * (s->theta1 - s->theta2),
+			.contact = s->contact,
+			.stuck = s->slip == SERVO_STUCK,
+			.load_angle = s->theta2,
+			.motor_angle = m->p[SERVO_I] * s->theta1,
+			.motor_hz = m->p[SERVO_I] * s->omega1 / (2 * M_PI),
+			.drive_hz = m->inj_hz > 0 ? m->inj_hz
+				    : m->track == SERVO_TRACK_TRIANGLE || m->track == SERVO_TRACK_SINE
+					? m->track_hz : 0,
+			.pump = 1e3 * s->pump,
+			.pump_dead = m->p[SERVO_DRIVE] == SERVO_DRIVE_HYDRAULIC && fabs(s->pump) < gdz,
+			.sweeping = m->sweeping,
+			.an_hz = m->inj_hz,
+			.sweep_k = m->sweeping ? m->sw_k + 1 : 0,
+			.sweep_n = m->sweeping ? m->sw_n : 0,
+			.settling = settling,
+			.an_left_s = left,
+			.an_done = done,
+			.last_valid = m->shown.valid,
+			.last_hz = m->shown.hz,
+			.last_db = db_of(m->shown.gp_re, m->shown.gp_im),
+			.last_deg = deg_of(m->shown.gp_re, m->shown.gp_im),
+		       });
+}
+
 static void servo_view(const lab_model *m, lab_view *v)
 {
 	const servo_signals *s = &m->sig;
-	double gdz = m->p[SERVO_DEADZONE] * 1e-3;
 
 	v->readouts[SERVO_RO_COMMAND] = 1e3 * s->command;
 	v->readouts[SERVO_RO_LOAD] = 1e3 * s->gyro / m->p[SERVO_KGYRO];
@@ -717,17 +766,7 @@ static void servo_view(const lab_model *m, lab_view *v)
 		v->readouts[SERVO_RO_AN_DEG] = deg_of(m->last.gp_re, m->last.gp_im);
 	}
 	scopes(m, v);
-	lab_art_put(v, &(servo_art){
-			.play = m->p[SERVO_BACKLASH],
-			.mesh = 1e3 * (s->theta1 - s->theta2),
-			.contact = s->contact,
-			.stuck = s->slip == SERVO_STUCK,
-			.load_angle = s->theta2,
-			.motor_angle = m->p[SERVO_I] * s->theta1,
-			.pump = 1e3 * s->pump,
-			.pump_dead = m->p[SERVO_DRIVE] == SERVO_DRIVE_HYDRAULIC && fabs(s->pump) < gdz,
-			.sweeping = m->sweeping,
-		       });
+	art(m, v);
 	if (m->sweeping)
 		snprintf(v->status, sizeof v->status, "sweep point %d of %d at %.4g Hz: %s",
 			 m->sw_k + 1, m->sw_n, m->inj_hz,

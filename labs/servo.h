@@ -178,18 +178,33 @@ enum servo_scope { SERVO_SC_COMMAND, SERVO_SC_PUMP, SERVO_SC_TACHO, SERVO_SC_GYR
  *   not the noisy gyro, as the counter uses the true torque.
  */
 
-/* What the schematic (tui/servo_art.c, not written yet) is drawn from, in
- * lab_view.art. Angles at the load. */
+/* What the schematic (tui/servo_art.c) is drawn from, in lab_view.art.
+ * Angles at the load. */
 typedef struct servo_art {
-	double play;       /* mrad: total play 2b */
+	double play;       /* mrad: total play 2b (0: none, the split gear) */
 	double mesh;       /* mrad: theta1 - theta2, the teeth's position in it */
 	int contact;       /* enum servo_contact: which flanks touch */
 	int stuck;         /* 1: static friction holds the load */
 	double load_angle; /* rad, theta2 */
 	double motor_angle; /* rad, of the motor shaft (i theta1) */
+	double motor_hz;   /* rev/s of the motor shaft (i omega1 / 2 pi) */
+	double drive_hz;   /* Hz of what drives the rig back and forth: the
+			    * analyser's sine if on, else the rate command's
+			    * profile (0: constant or none) */
 	double pump;       /* mrad */
 	int pump_dead;     /* 1: the pump angle is inside the dead zone */
 	int sweeping;      /* the analyser is running a sweep */
+	/* The analyser: its sine (an_hz 0: off), a sweep's point k of n (n 0:
+	 * no sweep), whether it is settling or averaging over its window, the
+	 * seconds that part has left and the fraction of it done. */
+	double an_hz;
+	int sweep_k, sweep_n;
+	int settling;
+	double an_left_s, an_done;
+	/* The last window it read (valid 0: none since the bench was made):
+	 * gyro/pump at last_hz. */
+	int last_valid;
+	double last_hz, last_db, last_deg;
 } servo_art;
 
 /* The analysis of a session's readings (labs/servo_analysis.c): the

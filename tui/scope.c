@@ -109,36 +109,63 @@ static void draw_column(const tui_scope *c, int col, short lo, short hi)
 	}
 }
 
+/* A short label for a scope too narrow for the others: its title and its
+ * scale's half-range, or as much of that as fits in w. */
+static void short_label(const lab_scope *s, int w, char *label, size_t n)
+{
+	const char *pm = screen_glyph(GL_PLUSMINUS);
+
+	if (s->ymin == -s->ymax) {
+		snprintf(label, n, " %s %s%.3g %s ", s->title, pm, s->ymax, s->yunit);
+		if (screen_width(label) <= w)
+			return;
+		snprintf(label, n, " %s %s%.3g ", s->title, pm, s->ymax);
+	} else {
+		snprintf(label, n, " %s %+.3g..%+.3g ", s->title, s->ymin, s->ymax);
+	}
+	if (screen_width(label) > w)
+		snprintf(label, n, " %s ", s->title);
+}
+
 /* The label row: what the scope is and its scale, ruled across, with the
  * pen marker over the column being written. */
 static void draw_label(const tui_scope *c, const lab_scope *s)
 {
 	char label[160];
-	int len, lx;
+	int len, lx, half = (c->w - 6) / 2;
 
 	/* At most half the width, so that one end is always clear of the
 	 * marker: the long form where there is room. */
 	snprintf(label, sizeof label, " %s: %g %s across, %+.3g to %+.3g %s, %.3g %s a column ",
 		 s->title, s->xspan, s->xunit, s->ymin, s->ymax, s->yunit, s->xspan / c->cols,
 		 s->xunit);
-	if (screen_width(label) > (c->w - 6) / 2)
+	if (screen_width(label) > half)
 		snprintf(label, sizeof label, " %s, %+.3g..%+.3g %s, %.3g %s/col ", s->title,
 			 s->ymin, s->ymax, s->yunit, s->xspan / c->cols, s->xunit);
+	/* A scope too narrow for that (four side by side at 80 columns)
+	 * still says what it is: a short form across most of the row, which
+	 * the marker passes over rather than the title being cut to a few
+	 * letters. */
+	if (screen_width(label) > half)
+		short_label(s, c->w - 4, label, sizeof label);
 	move(c->y, c->x);
 	attrset(screen_attr(EL_FRAME));
 	for (int i = 0; i < c->w; i++)
 		addstr(screen_glyph(GL_HLINE));
 	len = screen_width(label);
-	if (len > (c->w - 6) / 2)
-		len = (c->w - 6) / 2;
-	/* The label gets out of the pen marker's way: to the other end. */
+	if (len > c->w - 4)
+		len = c->w - 4;
+	/* The label gets out of the pen marker's way: to the other end,
+	 * where there is one clear of it. */
 	lx = c->x + 2;
-	if (c->head >= 0 && c->x0 + c->head >= lx - 1 && c->x0 + c->head <= lx + len)
+	if (len <= half && c->head >= 0 && c->x0 + c->head >= lx - 1 && c->x0 + c->head <= lx + len)
 		lx = c->x + c->w - len - 2;
 	screen_put(c->y, lx, len, label, EL_HEADING);
 	/* The marker moves a dozen times a second: a glyph of its own, but
-	 * no attribute, whose on and off would cost more than the move. */
-	if (c->head >= 0)
+	 * no attribute, whose on and off would cost more than the move. Under
+	 * a label with no clear end it is left out while it passes (the
+	 * trace shows where the pen is) rather than blotting out a letter. */
+	if (c->head >= 0 && !(len > half && c->x0 + c->head >= lx && c->x0 + c->head < lx + len))
 		mvaddstr(c->y, c->x0 + c->head, screen_glyph(GL_HEAD));
 }
 

@@ -55,7 +55,7 @@ static const char *const glyph_ascii[GL_N] = {
 	[GL_HLINE] = "-",  [GL_VLINE] = "|",   [GL_TL] = "+",        [GL_TR] = "+",
 	[GL_BL] = "+",     [GL_BR] = "+",      [GL_HEAD] = "v",      [GL_BAR] = "=",
 	[GL_BLUR] = ":",   [GL_SHAKE] = "~",   [GL_COIL_A] = "\\",   [GL_COIL_B] = "/",
-	[GL_HATCH] = "/",  [GL_ELLIPSIS] = "...",
+	[GL_HATCH] = "/",  [GL_ELLIPSIS] = "...", [GL_PLUSMINUS] = "+-",
 };
 
 static const char *const glyph_utf8[GL_N] = {
@@ -64,7 +64,7 @@ static const char *const glyph_utf8[GL_N] = {
 	[GL_TL] = "\u256d",     [GL_TR] = "\u256e",      [GL_BL] = "\u2570",
 	[GL_BR] = "\u256f",     [GL_HEAD] = "\u25bc",    [GL_BAR] = "\u2550",
 	[GL_BLUR] = "\u2591",   [GL_SHAKE] = "\u2248",   [GL_COIL_A] = "\u2572",
-	[GL_COIL_B] = "\u2571", [GL_HATCH] = "\u2592",   [GL_ELLIPSIS] = "\u2026",
+	[GL_COIL_B] = "\u2571", [GL_HATCH] = "\u2592",   [GL_ELLIPSIS] = "\u2026", [GL_PLUSMINUS] = "\u00b1",
 };
 
 /* The attribute-only form of each element; colour goes on top. Elements

@@ -49,6 +49,7 @@ enum screen_glyph {
 	GL_COIL_A, GL_COIL_B,
 	GL_HATCH,     /* fixed ground or frame */
 	GL_ELLIPSIS,
+	GL_PLUSMINUS,  /* a symmetric scale's half-range */
 	GL_N
 };
 
