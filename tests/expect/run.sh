@@ -16,6 +16,7 @@ case $lab in
 free) readings=9 result='through 6 points' ;;
 forced) readings=14 result='^tellus +[0-9.]+ +[0-9.]+ +phase ' ;;
 gear) readings=4 result='^Circulating power: with 1 kg' ;;
+servo) readings=7 result='^Resonance \(peak of gyro/tacho' ;;
 *) readings=1 result=. ;;
 esac
 # expect ends a lab that hangs: every wait in it is bounded, so this is
