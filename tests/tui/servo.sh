@@ -54,13 +54,17 @@ bench_stty --new servo
 
 check "the title names the servo bench" wait_for "servo: Geared servomechanism"
 check "the schematic draws the pump, the oil lines and the motor" on_screen '^│ . ├≈≈┤ M ├'
-check "the mesh with its play of 1 mrad" sh -c "tmux -L $SOCK capture-pane -p | grep -q 'play 1' && tmux -L $SOCK capture-pane -p | grep -q '$MESH_RE'"
+mesh_with_play() { screen | grep -q 'play 1' && screen | grep -q "$MESH_RE"; }
+check "the mesh with its play of 1 mrad" within 5 mesh_with_play
 check "between teeth with room to cross (a gap in the mesh)" on_screen '▐ *█ +▌|▐ +█ *▌'
 check "and the load's rim" on_screen '^load [┴┼]+'
+# A label is ruled on either side, or has the pen's marker (▼) just before
+# it as the pen passes.
 for ch in 'command ±' 'pump ±' 'tacho ±' 'gyro ±'; do
-	check "the recorder's channel \"${ch% ±}\" is labelled with its scale" wait_for "── $ch"
+	check "the recorder's channel \"${ch% ±}\" is labelled with its scale" on_screen "[─▼]{2} $ch"
 done
-check "the torque sign-change counter is drawn, at 0" sh -c "tmux -L $SOCK capture-pane -p | grep -q 'torque reversals' && tmux -L $SOCK capture-pane -p | grep -q '^\[    0\]'"
+counter_at_0() { screen | grep -q '^torque reversals' && screen | grep -q '^\[    0\]'; }
+check "the torque sign-change counter is drawn, at 0" within 5 counter_at_0
 check "the analyser is off" wait_for "analyser off"
 
 # The triangle reverses every 10 s: at 10x its reversals come within a few
@@ -72,7 +76,7 @@ angle=$(load_angle)
 rim0=$(rim)
 tmx send-keys ':track triangle 2 0.05' Enter
 check "track triangle 2 0.05 moves the command's trace off it, both ways" within 15 command_swings
-check "the command's scale follows it" wait_for "── command ±2 "
+check "the command's scale follows it" on_screen "[─▼]{2} command ±2 "
 check "and turns the load: its angle and its rim's marks" within 10 load_turned "$angle" "$rim0"
 check "the counter counts the torque's sign changes at the reversals" on_screen '^\[ +[1-9][0-9]*\]' 20
 
@@ -100,14 +104,16 @@ check "showing the first point's gain and phase" on_screen '^2Hz [+-][0-9.]+dB [
 check "and its third" on_screen '^sweep 3/3 10 Hz' 20
 check "until it is done" wait_for "sweep done: 3 points recorded" 20
 check "then the command runs" on_screen 'kp +500 mrad/V' 5
-check "and the analyser is off again, with the last point read" sh -c "tmux -L $SOCK capture-pane -p | grep -q 'analyser off' && tmux -L $SOCK capture-pane -p | grep -Eq '^10Hz [+-]'"
+# (the schematic's readout follows a few times a second, like a meter)
+analyser_done() { screen | grep -q '^analyser off' && screen | grep -Eq '^10Hz [+-]'; }
+check "and the analyser is off again, with the last point read" within 5 analyser_done
 
 tmx resize-window -x 110 -y 30
 check "at 110x30 the analyser stands beside the counter" on_screen '^torque reversals +analyser off'
 check "and the schematic is drawn whole" on_screen '^│ . ├≈≈┤ M ├'
 tmx resize-window -x 80 -y 24
 check "back at 80x24 it goes under it again" on_screen '^analyser off'
-check "and the recorder's four channels are labelled again" sh -c "tmux -L $SOCK capture-pane -p | grep -q '── command ±' && tmux -L $SOCK capture-pane -p | grep -q '── gyro ±'"
+check "and the recorder's four channels are labelled again" on_screen '[─▼]{2} command ±.*[─▼]{2} pump ±.*[─▼]{2} tacho ±.*[─▼]{2} gyro ±'
 
 quit_gives_terminal_back
 
@@ -122,7 +128,7 @@ check "the split gear: no play" wait_for "no play"
 tmx send-keys ':inject 5 5' Enter
 check "the analyser runs" on_screen '^analyser 5 Hz'
 check "the split gear's mesh stays closed" stays '|#|=' 1
-check "the channels are labelled in ASCII" wait_for "-- command +-"
+check "the channels are labelled in ASCII" on_screen '[-v]{2} command \+-[0-9.]+ .*[-v]{2} gyro \+-'
 check "in pure ASCII (no byte above 127)" sh -c "! tmux -L $SOCK capture-pane -p | LC_ALL=C grep -q '[^ -~]'"
 tmx send-keys q
 check "and quits" exited 0
