@@ -80,13 +80,15 @@ check "the command's scale follows it" on_screen "[─▼]{2} command ±2 "
 check "and turns the load: its angle and its rim's marks" within 10 load_turned "$angle" "$rim0"
 check "the counter counts the torque's sign changes at the reversals" on_screen '^\[ +[1-9][0-9]*\]' 20
 
-# Slowed to a fifth, the 5 Hz sine is seen: the tooth crosses the play.
-tmx send-keys ':track off; speed 0.2; inject 5 5' Enter
-check "inject 5 5 starts the analyser" on_screen '^analyser 5 Hz'
+# Slowed to a fifth, the 1 Hz sine is seen: the tooth crosses the play.
+# (1 Hz lies inside the rate loop's 1.6 Hz pass band, so the motor swings
+# some 0.8 mrad either way; a 5 Hz command the loop hardly passes.)
+tmx send-keys ':track off; speed 0.2; inject 1 5' Enter
+check "inject 1 5 starts the analyser" on_screen '^analyser 1 Hz'
 check "which says it is settling or averaging" on_screen '^(settling [0-9.]+ s|averaging [0-9]+%)'
 first=$(mesh)
 check "the pinion's tooth moves in the play between two screens" within 15 moved_from "$first"
-check "the analyser reads a window: gain and phase at 5 Hz" on_screen '^5Hz [+-][0-9.]+dB [+-][0-9]+deg' 20
+check "the analyser reads a window: gain and phase at 1 Hz" on_screen '^1Hz [+-][0-9.]+dB [+-][0-9]+deg' 60
 tmx send-keys ':speed 10' Enter
 check "at 10x the tooth is too fast to see: its travel is a blur" on_screen '▐ *░+ *▌' 10
 tmx send-keys ':speed 1; set backlash 0' Enter
