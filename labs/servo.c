@@ -782,6 +782,7 @@ static void art(const lab_model *m, lab_view *v)
 static void servo_view(const lab_model *m, lab_view *v)
 {
 	const servo_signals *s = &m->sig;
+	char hz[32] = "";
 
 	v->readouts[SERVO_RO_COMMAND] = 1e3 * s->command;
 	v->readouts[SERVO_RO_LOAD] = 1e3 * s->gyro / m->p[SERVO_KGYRO];
@@ -806,12 +807,16 @@ static void servo_view(const lab_model *m, lab_view *v)
 	else if (m->track == SERVO_TRACK_OFF)
 		snprintf(v->status, sizeof v->status, "no rate command; loop %s",
 			 m->p[SERVO_LOOP] == SERVO_LOOP_OPEN ? "open" : "closed");
-	else
+	else {
+		if (m->track != SERVO_TRACK_CONST)
+			snprintf(hz, sizeof hz, " at %g Hz", m->track_hz);
 		snprintf(v->status, sizeof v->status, "tracking: %s %g mrad/s%s; loop %s",
 			 m->track == SERVO_TRACK_CONST ? "constant" : m->track == SERVO_TRACK_SINE
-									  ? "sine" : "triangle",
-			 m->track_rate, m->track == SERVO_TRACK_CONST ? "" : " at the profile's Hz",
+									  ? "a sine of"
+									  : "a triangle of",
+			 m->track_rate, hz,
 			 m->p[SERVO_LOOP] == SERVO_LOOP_OPEN ? "open" : "closed");
+	}
 }
 
 static double servo_energy(const lab_model *m)

@@ -79,6 +79,7 @@ check "track triangle 2 0.05 moves the command's trace off it, both ways" within
 check "the command's scale follows it" on_screen "[─▼]{2} command ±2 "
 check "and turns the load: its angle and its rim's marks" within 10 load_turned "$angle" "$rim0"
 check "the counter counts the torque's sign changes at the reversals" on_screen '^\[ +[1-9][0-9]*\]' 20
+check "the status line says what the command is" on_screen 'tracking: a triangle of 2 mrad/s at 0.05 Hz; loop closed'
 
 # Slowed to a fifth, the 1 Hz sine is seen: the tooth crosses the play.
 # (1 Hz lies inside the rate loop's 1.6 Hz pass band, so the motor swings
