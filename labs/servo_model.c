@@ -46,6 +46,7 @@
 #define SERVO_TACHO_PULSES 20.0 /* ripple cycles per motor revolution */
 #define SERVO_H_MAX 0.01        /* s: the longest step with nothing faster */
 #define SERVO_EDGE 1e-9         /* of a mode's margin: on its edge */
+#define SERVO_EDGE_S 1e-9       /* s: a margin that crosses zero this soon is on its edge */
 #define SERVO_HOLD 1e-7         /* of a mode's scale: how far past its edge it holds */
 
 enum { TH1, W1, TH2, W2, Z };
@@ -58,6 +59,9 @@ struct servo_model {
 	int hydraulic, closed;
 	/* modes */
 	int contact, slip, pump;
+	/* how far past its edge each mode holds (margins' units): set as
+	 * it is entered (hold_on) */
+	double hold[3];
 	/* inputs */
 	enum servo_track track;
 	double track_rate, track_hz; /* rad/s, Hz */
@@ -222,23 +226,24 @@ static int servo_jac(double t, const double y[], double *J, double dfdt[], void 
 
 /* The margins by which each mode holds, in units of its own scale (so the
  * least of them is the guard): >= 0 while it holds. Each mode holds a
- * little past its edge (SERVO_HOLD of the scale), so that a mode just
- * entered starts that far inside its own and a motion that creeps up to
- * an edge without crossing it (the motor coming to rest against the teeth)
- * does not switch back and forth on rounding. */
+ * little past its edge (m->hold: SERVO_HOLD of the scale at least; more
+ * for a margin moving fast, hold_on), so that a mode just entered starts
+ * that far inside its own and a motion that creeps up to an edge without
+ * crossing it (the motor coming to rest against the teeth) does not switch
+ * back and forth on rounding. */
 static void margins(const servo_model *m, double t, const double y[], double g[3])
 {
 	double d = y[TH1] - y[TH2], gm;
 
 	switch (m->contact) {
 	case SERVO_PUSH:
-		g[0] = (d - m->b) / m->scale[TH1] + SERVO_HOLD;
+		g[0] = (d - m->b) / m->scale[TH1] + m->hold[0];
 		break;
 	case SERVO_PULL:
-		g[0] = (-m->b - d) / m->scale[TH1] + SERVO_HOLD;
+		g[0] = (-m->b - d) / m->scale[TH1] + m->hold[0];
 		break;
 	case SERVO_GAP:
-		g[0] = (m->b - fabs(d)) / m->scale[TH1] + SERVO_HOLD;
+		g[0] = (m->b - fabs(d)) / m->scale[TH1] + m->hold[0];
 		break;
 	default:
 		g[0] = 1;
@@ -246,11 +251,11 @@ static void margins(const servo_model *m, double t, const double y[], double g[3
 	switch (m->slip) {
 	case SERVO_FORWARD:
 	case SERVO_BACK:
-		g[1] = m->slip * y[W2] / m->scale[W2] + SERVO_HOLD;
+		g[1] = m->slip * y[W2] / m->scale[W2] + m->hold[1];
 		break;
 	case SERVO_STUCK:
 		g[1] = (breakaway(m) - fabs(gear_torque(m, y) - m->md)) / (breakaway(m) + 1) +
-		       SERVO_HOLD;
+		       m->hold[1];
 		break;
 	default:
 		g[1] = 1;
@@ -260,7 +265,7 @@ static void margins(const servo_model *m, double t, const double y[], double g[3
 	} else {
 		gm = pump_angle(m, t, y);
 		g[2] = (m->pump == 0 ? m->gdz - fabs(gm) : m->pump * gm - m->gdz) / m->gdz +
-		       SERVO_HOLD;
+		       m->hold[2];
 	}
 }
 
@@ -309,25 +314,63 @@ static void pump_from(servo_model *m, double t, const double y[])
 	m->pump = g >= m->gdz ? 1 : g <= -m->gdz ? -1 : 0;
 }
 
+/* The margins a time h on from (t, y), by an Euler step in the modes now. */
+static void margins_ahead(const servo_model *m, double t, const double y[], double h, double g[3])
+{
+	double f[SERVO_NSTATE], yh[SERVO_NSTATE];
+
+	servo_rhs(t, y, f, (void *)m);
+	for (size_t i = 0; i < SERVO_NSTATE; i++)
+		yh[i] = y[i] + h * f[i];
+	margins(m, t + h, yh, g);
+}
+
 /* Whether margin k is failing: below zero, or at zero and falling (a mode
  * just entered sits on its edge and rises from it; one that has come to
  * its edge falls through it). "At zero" is within SERVO_EDGE of the
  * margin's scale: the driver redoes the step to the crossing it located on
- * the interpolant, and the state it lands on may sit a hair short of it. */
-static int failing(servo_model *m, double t, const double y[], int k)
+ * the interpolant, and the state it lands on may sit a hair short of it.
+ * A margin above that which crosses zero within SERVO_EDGE_S fails too:
+ * the driver does not step a time that short (ode.c takes an event within
+ * 1e-12 s of the grid as now), so a margin falling fast enough (a pump
+ * angle sweeping a small dead zone, a load decelerating hard) is on its
+ * edge in time while not yet in value, and a model that waited for the
+ * value would be handed the same instant over and over. */
+static int failing(const servo_model *m, double t, const double y[], int k)
 {
-	double g0[3], g1[3], f[SERVO_NSTATE], yh[SERVO_NSTATE], h = 1e-6;
+	double g0[3], g1[3];
 
 	margins(m, t, y, g0);
 	if (g0[k] < -SERVO_EDGE)
 		return 1;
-	if (g0[k] > SERVO_EDGE)
-		return 0;
-	servo_rhs(t, y, f, m);
-	for (size_t i = 0; i < SERVO_NSTATE; i++)
-		yh[i] = y[i] + h * f[i];
-	margins(m, t + h, yh, g1);
+	margins_ahead(m, t, y, g0[k] > SERVO_EDGE ? SERVO_EDGE_S : 1e-6, g1);
 	return g1[k] < 0;
+}
+
+/* The hold band of mode k, just entered at (t, y): at least SERVO_HOLD,
+ * and at least what the margin moves in 2 SERVO_EDGE_S, from wherever the
+ * state sits now. A mode may be left up to SERVO_EDGE_S early (failing),
+ * which puts the state that far short of the next mode's edge, outside it;
+ * a fixed band smaller than that would fail the new mode at once and hand
+ * the instant back (a Zeno cycle between the two). With the band sized to
+ * the rate, the new mode starts inside its own margin and rising. */
+static void hold_on(servo_model *m, double t, const double y[], int k)
+{
+	double g0[3], g1[3], rate, want;
+
+	m->hold[k] = 0;
+	margins(m, t, y, g0);
+	margins_ahead(m, t, y, SERVO_EDGE_S, g1);
+	rate = fabs(g1[k] - g0[k]) / SERVO_EDGE_S;
+	want = fmax(SERVO_HOLD, 2 * rate * SERVO_EDGE_S);
+	m->hold[k] = want - fmin(g0[k], 0);
+}
+
+/* The load sets off the way the torque on it pushes. */
+static void break_free(servo_model *m, double t, const double y[])
+{
+	m->slip = gear_torque(m, y) - m->md > 0 ? SERVO_FORWARD : SERVO_BACK;
+	hold_on(m, t, y, 1);
 }
 
 static void servo_event(double t, double y[], void *params)
@@ -343,30 +386,28 @@ static void servo_event(double t, double y[], void *params)
 		} else {
 			m->contact = SERVO_GAP;
 		}
+		hold_on(m, t, y, 0);
 		/* a load held by friction may be freed by the new contact */
-		if (m->slip == SERVO_STUCK && failing(m, t, y, 1)) {
-			double tq = gear_torque(m, y) - m->md;
-
-			m->slip = tq > 0 ? SERVO_FORWARD : SERVO_BACK;
-		}
+		if (m->slip == SERVO_STUCK && failing(m, t, y, 1))
+			break_free(m, t, y);
 	}
 	if (failing(m, t, y, 1)) {
 		if (m->slip == SERVO_STUCK) {
-			double tq = gear_torque(m, y) - m->md;
-
-			m->slip = tq > 0 ? SERVO_FORWARD : SERVO_BACK;
+			break_free(m, t, y);
 		} else {
 			/* come to rest: it sticks, or sets off the other way */
 			y[W2] = 0;
 			slip_from(m, y);
 			if (m->slip == SERVO_STUCK)
 				m->sig.sticks++;
+			hold_on(m, t, y, 1);
 		}
 	}
 	if (failing(m, t, y, 2)) {
 		double g = pump_angle(m, t, y);
 
 		m->pump = m->pump != 0 ? 0 : g > 0 ? 1 : -1;
+		hold_on(m, t, y, 2);
 	}
 }
 
@@ -418,6 +459,8 @@ static int restart(servo_model *m, long tick, double y[])
 {
 	double t = (double)tick * LAB_DT;
 
+	/* a mode found from the state is inside its own, away from the edge */
+	m->hold[0] = m->hold[1] = m->hold[2] = SERVO_HOLD;
 	gear_from(m, y[TH1] - y[TH2]);
 	slip_from(m, y);
 	if (m->slip == SERVO_STUCK)

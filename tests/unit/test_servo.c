@@ -298,6 +298,29 @@ static void test_inject_record(void)
 	bench_free(b);
 }
 
+/* A sweep on the defaults with no bias (the issue's own experiment): the
+ * 10 mrad/s sine crosses the play and the pump's dead zone. It once
+ * stopped the model at ~130 s with "events fire over and over without time
+ * moving" (a Zeno cycle between the modes' edges); it must run to its end,
+ * with every point's gains and phases finite. */
+static void test_default_sweep(void)
+{
+	eng_bench *b = new_bench(&ready_servo, 3);
+	char *err = NULL;
+	int whole = 1;
+	size_t n;
+
+	check(run(b, "sweep 0.1 50 30\n", &err) == 0, "defaults: sweep 0.1 50 30 runs (%s)",
+	      err ? err : "ok");
+	free(err);
+	n = b->sess->nreadings;
+	for (size_t k = 0; k < n; k++)
+		for (size_t q = 0; q < sizeof point_fields / sizeof point_fields[0]; q++)
+			whole = whole && isfinite(reading_get(b->sess->readings[k], point_fields[q], NAN));
+	check(n == 30 && whole, "defaults: all 30 points taken, each finite (%zu)", n);
+	bench_free(b);
+}
+
 int main(void)
 {
 	ready_servo = lab_servo;
@@ -309,5 +332,6 @@ int main(void)
 	test_record();
 	test_refusals();
 	test_inject_record();
+	test_default_sweep();
 	return check_done();
 }

@@ -338,6 +338,61 @@ static void test_range_ends(void)
 	}
 }
 
+/* (6) The analyser's sine stepped through a default sweep's 30 frequencies,
+ * 0.1 to 50 Hz, 10 mrad/s on the rate command with no bias: the teeth cross
+ * the play and the pump angle its dead zone many times a second, fast.
+ * Each corner ran into a Zeno cycle once ("events fire over and over
+ * without time moving"): a margin falling faster than the driver steps
+ * (1e-12 s) was not yet at its edge in value, and a mode left early was
+ * handed back by the next one's hold band. Each point must run out its
+ * settling and window (as the bench's: a second or a period, whichever is
+ * longer, each) with the state finite. */
+static void test_sweep_corners(void)
+{
+	static const struct {
+		const char *what;
+		double backlash, deadzone, ms, mc;
+	} corners[] = {
+		{ "defaults", 1.0, 3, 2500, 1800 },
+		{ "no friction", 1.0, 3, 0, 0 },
+		{ "dead zone 0.01 mrad", 1.0, 0.01, 2500, 1800 },
+		{ "dead zone 0.01, backlash 0, no friction", 0, 0.01, 0, 0 },
+		{ "backlash 0.01 mrad, no friction", 0.01, 3, 0, 0 },
+		{ "backlash 10, dead zone 0.01, Ms 20000", 10, 0.01, 20000, 15000 },
+	};
+
+	for (size_t c = 0; c < sizeof corners / sizeof corners[0]; c++) {
+		double p[SERVO_NPARAMS], y[SERVO_NSTATE];
+		servo_model *m;
+		char *cause = NULL;
+		int points = 0, finite = 1;
+
+		defaults(p);
+		p[SERVO_NOISE] = 0;
+		p[SERVO_BACKLASH] = corners[c].backlash;
+		p[SERVO_DEADZONE] = corners[c].deadzone;
+		p[SERVO_MS] = corners[c].ms;
+		p[SERVO_MC] = corners[c].mc;
+		m = make(p);
+		for (int k = 0; k < 30; k++) {
+			double f = 0.1 * pow(500, k / 29.0);
+			long each = lround(1000 * fmax(1, 1 / f));
+
+			if (servo_model_inject(m, f, 10, &cause) ||
+			    servo_model_advance(m, 2 * each, &cause))
+				break;
+			servo_model_state(m, y);
+			for (size_t i = 0; i < SERVO_NSTATE; i++)
+				finite = finite && isfinite(y[i]);
+			points++;
+		}
+		check(points == 30 && finite, "%s: a sweep without bias runs all 30 points (%d)%s%s",
+		      corners[c].what, points, cause ? ": " : "", cause ? cause : "");
+		free(cause);
+		servo_model_free(m);
+	}
+}
+
 int main(void)
 {
 	test_response();
@@ -345,5 +400,6 @@ int main(void)
 	test_energy();
 	test_reversal();
 	test_range_ends();
+	test_sweep_corners();
 	return check_done();
 }
