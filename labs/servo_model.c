@@ -48,6 +48,13 @@
 #define SERVO_EDGE 1e-9         /* of a mode's margin: on its edge */
 #define SERVO_EDGE_S 1e-9       /* s: a margin that crosses zero this soon is on its edge */
 #define SERVO_HOLD 1e-7         /* of a mode's scale: how far past its edge it holds */
+/* A rate past this, at the motor or the load, is a runaway: a hundred
+ * times what the pump gives at full stroke. No stable motion of the rig
+ * reaches it (the hardest knock, 1e6 N m on the lightest load, open or
+ * closed, either drive, 10 mrad of play, does not), and an unstable loop
+ * passes it in a few e-foldings, long before its numbers fail. */
+#define SERVO_RUNAWAY (100 * SERVO_RATE_MAX)
+#define NMARGINS 4 /* the teeth, the load's friction, the dead zone, the runaway */
 
 enum { TH1, W1, TH2, W2, Z };
 
@@ -62,6 +69,10 @@ struct servo_model {
 	/* how far past its edge each mode holds (margins' units): set as
 	 * it is entered (hold_on) */
 	double hold[3];
+	/* the runaway: the rate bound now (SERVO_RUNAWAY, or twice the rate a
+	 * restart starts from), and why the model stopped, once it has */
+	double bound;
+	char *why;
 	/* inputs */
 	enum servo_track track;
 	double track_rate, track_hz; /* rad/s, Hz */
@@ -177,7 +188,9 @@ static int servo_rhs(double t, const double y[], double f[], void *params)
 		f[W2] = (mg - m->f2 * y[W2] - fr - m->md) / m->j2;
 	}
 	f[Z] = m->closed ? m->kgyro * (command(m, t) - y[W2]) : 0;
-	return GSL_SUCCESS;
+	/* after a runaway the equations give nothing: that is how the event
+	 * stops the driver (ode.c fails its restart, keeping the state there) */
+	return m->why ? GSL_EBADFUNC : GSL_SUCCESS;
 }
 
 static int servo_jac(double t, const double y[], double *J, double dfdt[], void *params)
@@ -231,7 +244,7 @@ static int servo_jac(double t, const double y[], double *J, double dfdt[], void 
  * that far inside its own and a motion that creeps up to an edge without
  * crossing it (the motor coming to rest against the teeth) does not switch
  * back and forth on rounding. */
-static void margins(const servo_model *m, double t, const double y[], double g[3])
+static void margins(const servo_model *m, double t, const double y[], double g[NMARGINS])
 {
 	double d = y[TH1] - y[TH2], gm;
 
@@ -267,14 +280,15 @@ static void margins(const servo_model *m, double t, const double y[], double g[3
 		g[2] = (m->pump == 0 ? m->gdz - fabs(gm) : m->pump * gm - m->gdz) / m->gdz +
 		       m->hold[2];
 	}
+	g[3] = 1 - fmax(fabs(y[W1]), fabs(y[W2])) / m->bound;
 }
 
 static double servo_guard(double t, const double y[], void *params)
 {
-	double g[3];
+	double g[NMARGINS];
 
 	margins(params, t, y, g);
-	return fmin(g[0], fmin(g[1], g[2]));
+	return fmin(fmin(g[0], g[1]), fmin(g[2], g[3]));
 }
 
 /* The modes that follow from the state alone, away from any edge. */
@@ -315,7 +329,8 @@ static void pump_from(servo_model *m, double t, const double y[])
 }
 
 /* The margins a time h on from (t, y), by an Euler step in the modes now. */
-static void margins_ahead(const servo_model *m, double t, const double y[], double h, double g[3])
+static void margins_ahead(const servo_model *m, double t, const double y[], double h,
+			  double g[NMARGINS])
 {
 	double f[SERVO_NSTATE], yh[SERVO_NSTATE];
 
@@ -338,7 +353,7 @@ static void margins_ahead(const servo_model *m, double t, const double y[], doub
  * value would be handed the same instant over and over. */
 static int failing(const servo_model *m, double t, const double y[], int k)
 {
-	double g0[3], g1[3];
+	double g0[NMARGINS], g1[NMARGINS];
 
 	margins(m, t, y, g0);
 	if (g0[k] < -SERVO_EDGE)
@@ -356,7 +371,7 @@ static int failing(const servo_model *m, double t, const double y[], int k)
  * the rate, the new mode starts inside its own margin and rising. */
 static void hold_on(servo_model *m, double t, const double y[], int k)
 {
-	double g0[3], g1[3], rate, want;
+	double g0[NMARGINS], g1[NMARGINS], rate, want;
 
 	m->hold[k] = 0;
 	margins(m, t, y, g0);
@@ -371,6 +386,28 @@ static void break_free(servo_model *m, double t, const double y[])
 {
 	m->slip = gear_torque(m, y) - m->md > 0 ? SERVO_FORWARD : SERVO_BACK;
 	hold_on(m, t, y, 1);
+}
+
+/* The rig has run away: the reason, naming what to change
+ * (labs/servo.md, "Ranges"). Closed, that is the loop pumping the gear's resonance; open,
+ * nothing but the inputs can drive it so. */
+static void runaway(servo_model *m, double t, const double y[])
+{
+	int motor = fabs(y[W1]) >= fabs(y[W2]);
+	const char *who = motor ? "the motor's" : "the load's";
+	double w = motor ? y[W1] : y[W2];
+
+	if (m->closed)
+		m->why = xasprintf("the loop is unstable: at t=%.3f s %s rate (at the load, "
+				   "%.3g rad/s) passed %g rad/s, %g times what the pump gives at "
+				   "full stroke; lower kp or ki, or the motor's inertia at the load, "
+				   "Jm i^2 (lower i or Jm)", t, who, w, m->bound,
+				   m->bound / SERVO_RATE_MAX);
+	else
+		m->why = xasprintf("the rig ran away: at t=%.3f s %s rate (at the load, "
+				   "%.3g rad/s) passed %g rad/s, %g times what the pump gives at "
+				   "full stroke; lower the injection or the disturbance", t, who, w,
+				   m->bound, m->bound / SERVO_RATE_MAX);
 }
 
 static void servo_event(double t, double y[], void *params)
@@ -409,6 +446,8 @@ static void servo_event(double t, double y[], void *params)
 		m->pump = m->pump != 0 ? 0 : g > 0 ? 1 : -1;
 		hold_on(m, t, y, 2);
 	}
+	if (failing(m, t, y, 3))
+		runaway(m, t, y);
 }
 
 static void derive(servo_model *m)
@@ -461,6 +500,11 @@ static int restart(servo_model *m, long tick, double y[])
 
 	/* a mode found from the state is inside its own, away from the edge */
 	m->hold[0] = m->hold[1] = m->hold[2] = SERVO_HOLD;
+	/* a change after a runaway goes on from where it stopped: it may mend
+	 * it, and has room to show so before the bound trips again */
+	free(m->why);
+	m->why = NULL;
+	m->bound = fmax(SERVO_RUNAWAY, 2 * fmax(fabs(y[W1]), fabs(y[W2])));
 	gear_from(m, y[TH1] - y[TH2]);
 	slip_from(m, y);
 	if (m->slip == SERVO_STUCK)
@@ -502,6 +546,7 @@ void servo_model_free(servo_model *m)
 		return;
 	eng_ode_free(m->ode);
 	noise_free(m->rng);
+	free(m->why);
 	free(m);
 }
 
@@ -670,8 +715,14 @@ int servo_model_advance(servo_model *m, long ticks, char **cause)
 		/* the pulse ends on its tick, however time is chopped */
 		if (m->md_end >= 0 && m->md_end - now < n)
 			n = m->md_end - now;
-		if (n > 0 && eng_ode_advance(m->ode, n, sample, m, cause))
+		if (n > 0 && eng_ode_advance(m->ode, n, sample, m, cause)) {
+			/* the driver stopped on the model's word: say the model's */
+			if (m->why) {
+				free(*cause);
+				*cause = xstrdup(m->why);
+			}
 			return -1;
+		}
 		ticks -= n;
 		if (m->md_end >= 0 && eng_ode_tick(m->ode) == m->md_end) {
 			if (cut(m, y, cause))

@@ -309,15 +309,38 @@ static void test_default_sweep(void)
 	char *err = NULL;
 	int whole = 1;
 	size_t n;
+	int rc = run(b, "sweep 0.1 50 30\n", &err);
 
-	check(run(b, "sweep 0.1 50 30\n", &err) == 0, "defaults: sweep 0.1 50 30 runs (%s)",
-	      err ? err : "ok");
+	check(rc == 0, "defaults: sweep 0.1 50 30 runs (%s)", err ? err : "ok");
 	free(err);
 	n = b->sess->nreadings;
 	for (size_t k = 0; k < n; k++)
 		for (size_t q = 0; q < sizeof point_fields / sizeof point_fields[0]; q++)
 			whole = whole && isfinite(reading_get(b->sess->readings[k], point_fields[q], NAN));
 	check(n == 30 && whole, "defaults: all 30 points taken, each finite (%zu)", n);
+	bench_free(b);
+}
+
+/* An unstable loop through the bench: the clock stops with the model's
+ * reason, and the reading taken before stays. The analyser's sine keeps
+ * the pump out of its dead zone (inside it the loop has no gain, and the
+ * swing stays as small as the dead zone). */
+static void test_unstable(void)
+{
+	eng_bench *b = new_bench(&ready_servo, 3);
+	char *err = NULL;
+	int rc;
+
+	rc = run(b, "track const 1; wait 2; record\n", &err);
+	check(rc == 0 && b->sess->nreadings == 1,
+	      "a reading first (%s)", err ? err : "ok");
+	free(err);
+	err = NULL;
+	rc = run(b, "set i 500; set Jm 0.03; inject 1 10; wait 30\n", &err);
+	check(rc != 0 && err && strstr(err, "the loop is unstable") && strstr(err, "lower kp or ki"),
+	      "i=500 Jm=0.03: the clock stops and says why (%s)", err ? err : "no stop");
+	check(b->sess->nreadings == 1, "the reading taken before stays (%zu)", b->sess->nreadings);
+	free(err);
 	bench_free(b);
 }
 
@@ -333,5 +356,6 @@ int main(void)
 	test_refusals();
 	test_inject_record();
 	test_default_sweep();
+	test_unstable();
 	return check_done();
 }

@@ -393,6 +393,54 @@ static void test_sweep_corners(void)
 	}
 }
 
+/* (7) A loop that diverges stops the clock with the reason and what to
+ * change; one near it that is stable runs on. i = 500 with Jm = 0.03 is
+ * J1 = 7500 kg m^2, past the default gains' stability limit near 3500
+ * (labs/servo.md, "Ranges"); Jm = 0.012 is J1 = 3000, inside it. The
+ * unstable one once ran to ~1e7 rad/s and ended in "events fire over and
+ * over". After the stop, advancing keeps saying why, and the state kept is
+ * the finite one where it stopped. */
+static void test_diverging(void)
+{
+	double p[SERVO_NPARAMS], y[SERVO_NSTATE], peak = 0;
+	servo_model *m;
+	char *cause = NULL, *again = NULL;
+	int rc;
+	long ticks = 0;
+
+	defaults(p);
+	p[SERVO_I] = 500;
+	p[SERVO_JM] = 0.03;
+	m = make(p);
+	rc = stir(m, 30, &cause);
+	check(rc == -1 && cause && strstr(cause, "the loop is unstable") &&
+		      strstr(cause, "lower kp or ki") && strstr(cause, "60 rad/s"),
+	      "i=500 Jm=0.03: the clock stops with the reason (%s)", cause ? cause : "no stop");
+	rc = servo_model_advance(m, 10, &again);
+	check(rc == -1 && again && cause && strcmp(again, cause) == 0,
+	      "advancing again says the same (%s)", again ? again : "no stop");
+	servo_model_state(m, y);
+	check(isfinite(y[1]) && fabs(y[1]) <= 60.001 && fabs(y[1]) > 1,
+	      "the state kept is where it stopped (motor %g rad/s)", y[1]);
+	free(cause);
+	free(again);
+	servo_model_free(m);
+
+	p[SERVO_JM] = 0.012;
+	m = make(p);
+	cause = NULL;
+	rc = stir(m, 1, &cause);
+	for (; rc == 0 && ticks < 30000; ticks += 10) {
+		rc = servo_model_advance(m, 10, &cause);
+		servo_model_state(m, y);
+		peak = fmax(peak, fabs(y[1]));
+	}
+	check(rc == 0 && peak < 0.6, "i=500 Jm=0.012: stable, runs 30 s more with the motor "
+	      "under 0.6 rad/s (%g)%s%s", peak, cause ? ": " : "", cause ? cause : "");
+	free(cause);
+	servo_model_free(m);
+}
+
 int main(void)
 {
 	test_response();
@@ -401,5 +449,6 @@ int main(void)
 	test_reversal();
 	test_range_ends();
 	test_sweep_corners();
+	test_diverging();
 	return check_done();
 }
