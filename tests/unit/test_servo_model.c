@@ -441,6 +441,48 @@ static void test_diverging(void)
 	servo_model_free(m);
 }
 
+/* Steps per simulated second over 10 s after the contract's stir. */
+static double steps_per_s(size_t k1, double v1, size_t k2, double v2)
+{
+	double p[SERVO_NPARAMS];
+	servo_model *m;
+	char *cause = NULL;
+	unsigned long before;
+	double r;
+
+	defaults(p);
+	p[k1] = v1;
+	p[k2] = v2;
+	m = make(p);
+	if (stir(m, 1, &cause)) {
+		check(0, "stir: %s", cause);
+		free(cause);
+	}
+	before = servo_model_steps(m);
+	run(m, 10000);
+	r = (servo_model_steps(m) - before) / 10.0;
+	servo_model_free(m);
+	return r;
+}
+
+/* (8) A stiff gear does not force the whole bench onto tiny steps: with the
+ * explicit stepper, Cr at its top costs under 2 times the default's steps
+ * a second (1.45 measured), cg at its top under 8 times (6.2), the
+ * hardened gear under 1.5 times. The figures are in labs/servo.md,
+ * "Decisions" (and what is left: a light motor's drive pole). */
+static void test_step_cost(void)
+{
+	double def = steps_per_s(SERVO_I, 300, SERVO_JM, 0.01);
+	double cr = steps_per_s(SERVO_CR, 1.5e8, SERVO_CG, 1.27e5);
+	double cg = steps_per_s(SERVO_CR, 5.2e7, SERVO_CG, 1e7);
+	double hard = steps_per_s(SERVO_CR, 1.04e8, SERVO_CG, 1.8e5);
+
+	check(def > 0 && def < 2000, "defaults: %.0f steps a simulated second", def);
+	check(cr < 2 * def, "Cr 1.5e8: %.0f steps/s, %.2f times the default's", cr, cr / def);
+	check(cg < 8 * def, "cg 1e7: %.0f steps/s, %.2f times the default's", cg, cg / def);
+	check(hard < 1.5 * def, "hardened Cr and cg: %.0f steps/s, %.2f times", hard, hard / def);
+}
+
 int main(void)
 {
 	test_response();
@@ -450,5 +492,6 @@ int main(void)
 	test_range_ends();
 	test_sweep_corners();
 	test_diverging();
+	test_step_cost();
 	return check_done();
 }
