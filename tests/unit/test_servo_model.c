@@ -468,8 +468,8 @@ static double steps_per_s(size_t k1, double v1, size_t k2, double v2)
 /* (8) A stiff gear does not force the whole bench onto tiny steps: with the
  * explicit stepper, Cr at its top costs under 2 times the default's steps
  * a second (1.45 measured), cg at its top under 8 times (6.2), the
- * hardened gear under 1.5 times. The figures are in labs/servo.md,
- * "Decisions" (and what is left: a light motor's drive pole). */
+ * hardened gear under 1.5 times. The figures, and what is left (a light
+ * motor's drive pole), are in labs/servo.md, "Decisions". */
 static void test_step_cost(void)
 {
 	double def = steps_per_s(SERVO_I, 300, SERVO_JM, 0.01);
