@@ -46,7 +46,15 @@
 #define SERVO_TACHO_PULSES 20.0 /* ripple cycles per motor revolution */
 #define SERVO_H_MAX 0.01        /* s: the longest step with nothing faster */
 #define SERVO_EDGE 1e-9         /* of a mode's margin: on its edge */
+#define SERVO_EDGE_S 1e-9       /* s: a margin that crosses zero this soon is on its edge */
 #define SERVO_HOLD 1e-7         /* of a mode's scale: how far past its edge it holds */
+/* A rate past this, at the motor or the load, is a runaway: a hundred
+ * times what the pump gives at full stroke. No stable motion of the rig
+ * reaches it (the hardest knock, 1e6 N m on the lightest load, open or
+ * closed, either drive, 10 mrad of play, does not), and an unstable loop
+ * passes it in a few e-foldings, long before its numbers fail. */
+#define SERVO_RUNAWAY (100 * SERVO_RATE_MAX)
+#define NMARGINS 4 /* the teeth, the load's friction, the dead zone, the runaway */
 
 enum { TH1, W1, TH2, W2, Z };
 
@@ -58,6 +66,13 @@ struct servo_model {
 	int hydraulic, closed;
 	/* modes */
 	int contact, slip, pump;
+	/* how far past its edge each mode holds (margins' units): set as
+	 * it is entered (hold_on) */
+	double hold[3];
+	/* the runaway: the rate bound now (SERVO_RUNAWAY, or twice the rate a
+	 * restart starts from), and why the model stopped, once it has */
+	double bound;
+	char *why;
 	/* inputs */
 	enum servo_track track;
 	double track_rate, track_hz; /* rad/s, Hz */
@@ -186,7 +201,9 @@ static int servo_rhs(double t, const double y[], double f[], void *params)
 		f[W2] = (mg - m->f2 * y[W2] - fr - m->md) / m->j2;
 	}
 	f[Z] = m->closed ? m->kgyro * (command(m, t) - y[W2]) : 0;
-	return GSL_SUCCESS;
+	/* after a runaway the equations give nothing: that is how the event
+	 * stops the driver (ode.c fails its restart, keeping the state there) */
+	return m->why ? GSL_EBADFUNC : GSL_SUCCESS;
 }
 
 static int servo_jac(double t, const double y[], double *J, double dfdt[], void *params)
@@ -235,23 +252,24 @@ static int servo_jac(double t, const double y[], double *J, double dfdt[], void 
 
 /* The margins by which each mode holds, in units of its own scale (so the
  * least of them is the guard): >= 0 while it holds. Each mode holds a
- * little past its edge (SERVO_HOLD of the scale), so that a mode just
- * entered starts that far inside its own and a motion that creeps up to
- * an edge without crossing it (the motor coming to rest against the teeth)
- * does not switch back and forth on rounding. */
-static void margins(const servo_model *m, double t, const double y[], double g[3])
+ * little past its edge (m->hold: SERVO_HOLD of the scale at least; more
+ * for a margin moving fast, hold_on), so that a mode just entered starts
+ * that far inside its own and a motion that creeps up to an edge without
+ * crossing it (the motor coming to rest against the teeth) does not switch
+ * back and forth on rounding. */
+static void margins(const servo_model *m, double t, const double y[], double g[NMARGINS])
 {
 	double d = y[TH1] - y[TH2], gm;
 
 	switch (m->contact) {
 	case SERVO_PUSH:
-		g[0] = (d - m->b) / m->scale[TH1] + SERVO_HOLD;
+		g[0] = (d - m->b) / m->scale[TH1] + m->hold[0];
 		break;
 	case SERVO_PULL:
-		g[0] = (-m->b - d) / m->scale[TH1] + SERVO_HOLD;
+		g[0] = (-m->b - d) / m->scale[TH1] + m->hold[0];
 		break;
 	case SERVO_GAP:
-		g[0] = (m->b - fabs(d)) / m->scale[TH1] + SERVO_HOLD;
+		g[0] = (m->b - fabs(d)) / m->scale[TH1] + m->hold[0];
 		break;
 	default:
 		g[0] = 1;
@@ -259,11 +277,11 @@ static void margins(const servo_model *m, double t, const double y[], double g[3
 	switch (m->slip) {
 	case SERVO_FORWARD:
 	case SERVO_BACK:
-		g[1] = m->slip * y[W2] / m->scale[W2] + SERVO_HOLD;
+		g[1] = m->slip * y[W2] / m->scale[W2] + m->hold[1];
 		break;
 	case SERVO_STUCK:
 		g[1] = (breakaway(m) - fabs(gear_torque(m, y) - m->md)) / (breakaway(m) + 1) +
-		       SERVO_HOLD;
+		       m->hold[1];
 		break;
 	default:
 		g[1] = 1;
@@ -273,16 +291,17 @@ static void margins(const servo_model *m, double t, const double y[], double g[3
 	} else {
 		gm = pump_angle(m, t, y);
 		g[2] = (m->pump == 0 ? m->gdz - fabs(gm) : m->pump * gm - m->gdz) / m->gdz +
-		       SERVO_HOLD;
+		       m->hold[2];
 	}
+	g[3] = 1 - fmax(fabs(y[W1]), fabs(y[W2])) / m->bound;
 }
 
 static double servo_guard(double t, const double y[], void *params)
 {
-	double g[3];
+	double g[NMARGINS];
 
 	margins(params, t, y, g);
-	return fmin(g[0], fmin(g[1], g[2]));
+	return fmin(fmin(g[0], g[1]), fmin(g[2], g[3]));
 }
 
 /* The modes that follow from the state alone, away from any edge. */
@@ -322,25 +341,86 @@ static void pump_from(servo_model *m, double t, const double y[])
 	m->pump = g >= m->gdz ? 1 : g <= -m->gdz ? -1 : 0;
 }
 
+/* The margins a time h on from (t, y), by an Euler step in the modes now. */
+static void margins_ahead(const servo_model *m, double t, const double y[], double h,
+			  double g[NMARGINS])
+{
+	double f[SERVO_NSTATE], yh[SERVO_NSTATE];
+
+	servo_rhs(t, y, f, (void *)m);
+	for (size_t i = 0; i < SERVO_NSTATE; i++)
+		yh[i] = y[i] + h * f[i];
+	margins(m, t + h, yh, g);
+}
+
 /* Whether margin k is failing: below zero, or at zero and falling (a mode
  * just entered sits on its edge and rises from it; one that has come to
  * its edge falls through it). "At zero" is within SERVO_EDGE of the
  * margin's scale: the driver redoes the step to the crossing it located on
- * the interpolant, and the state it lands on may sit a hair short of it. */
-static int failing(servo_model *m, double t, const double y[], int k)
+ * the interpolant, and the state it lands on may sit a hair short of it.
+ * A margin above that which crosses zero within SERVO_EDGE_S fails too:
+ * the driver does not step a time that short (ode.c takes an event within
+ * 1e-12 s of the grid as now), so a margin falling fast enough (a pump
+ * angle sweeping a small dead zone, a load decelerating hard) is on its
+ * edge in time while not yet in value, and a model that waited for the
+ * value would be handed the same instant over and over. */
+static int failing(const servo_model *m, double t, const double y[], int k)
 {
-	double g0[3], g1[3], f[SERVO_NSTATE], yh[SERVO_NSTATE], h = 1e-6;
+	double g0[NMARGINS], g1[NMARGINS];
 
 	margins(m, t, y, g0);
 	if (g0[k] < -SERVO_EDGE)
 		return 1;
-	if (g0[k] > SERVO_EDGE)
-		return 0;
-	servo_rhs(t, y, f, m);
-	for (size_t i = 0; i < SERVO_NSTATE; i++)
-		yh[i] = y[i] + h * f[i];
-	margins(m, t + h, yh, g1);
+	margins_ahead(m, t, y, g0[k] > SERVO_EDGE ? SERVO_EDGE_S : 1e-6, g1);
 	return g1[k] < 0;
+}
+
+/* The hold band of mode k, just entered at (t, y): at least SERVO_HOLD,
+ * and at least what the margin moves in 2 SERVO_EDGE_S, from wherever the
+ * state sits now. A mode may be left up to SERVO_EDGE_S early (failing),
+ * which puts the state that far short of the next mode's edge, outside it;
+ * a fixed band smaller than that would fail the new mode at once and hand
+ * the instant back (a Zeno cycle between the two). With the band sized to
+ * the rate, the new mode starts inside its own margin and rising. */
+static void hold_on(servo_model *m, double t, const double y[], int k)
+{
+	double g0[NMARGINS], g1[NMARGINS], rate, want;
+
+	m->hold[k] = 0;
+	margins(m, t, y, g0);
+	margins_ahead(m, t, y, SERVO_EDGE_S, g1);
+	rate = fabs(g1[k] - g0[k]) / SERVO_EDGE_S;
+	want = fmax(SERVO_HOLD, 2 * rate * SERVO_EDGE_S);
+	m->hold[k] = want - fmin(g0[k], 0);
+}
+
+/* The load sets off the way the torque on it pushes. */
+static void break_free(servo_model *m, double t, const double y[])
+{
+	m->slip = gear_torque(m, y) - m->md > 0 ? SERVO_FORWARD : SERVO_BACK;
+	hold_on(m, t, y, 1);
+}
+
+/* The rig has run away: the reason, naming what to change
+ * (labs/servo.md, "Ranges"). Closed, that is the loop pumping the gear's resonance; open,
+ * nothing but the inputs can drive it so. */
+static void runaway(servo_model *m, double t, const double y[])
+{
+	int motor = fabs(y[W1]) >= fabs(y[W2]);
+	const char *who = motor ? "the motor's" : "the load's";
+	double w = motor ? y[W1] : y[W2];
+
+	if (m->closed)
+		m->why = xasprintf("the loop is unstable: at t=%.3f s %s rate (at the load, "
+				   "%.3g rad/s) passed %g rad/s, %g times what the pump gives at "
+				   "full stroke; lower kp or ki, or the motor's inertia at the load, "
+				   "Jm i^2 (lower i or Jm)", t, who, w, m->bound,
+				   m->bound / SERVO_RATE_MAX);
+	else
+		m->why = xasprintf("the rig ran away: at t=%.3f s %s rate (at the load, "
+				   "%.3g rad/s) passed %g rad/s, %g times what the pump gives at "
+				   "full stroke; lower the injection or the disturbance", t, who, w,
+				   m->bound, m->bound / SERVO_RATE_MAX);
 }
 
 static void servo_event(double t, double y[], void *params)
@@ -356,31 +436,31 @@ static void servo_event(double t, double y[], void *params)
 		} else {
 			m->contact = SERVO_GAP;
 		}
+		hold_on(m, t, y, 0);
 		/* a load held by friction may be freed by the new contact */
-		if (m->slip == SERVO_STUCK && failing(m, t, y, 1)) {
-			double tq = gear_torque(m, y) - m->md;
-
-			m->slip = tq > 0 ? SERVO_FORWARD : SERVO_BACK;
-		}
+		if (m->slip == SERVO_STUCK && failing(m, t, y, 1))
+			break_free(m, t, y);
 	}
 	if (failing(m, t, y, 1)) {
 		if (m->slip == SERVO_STUCK) {
-			double tq = gear_torque(m, y) - m->md;
-
-			m->slip = tq > 0 ? SERVO_FORWARD : SERVO_BACK;
+			break_free(m, t, y);
 		} else {
 			/* come to rest: it sticks, or sets off the other way */
 			y[W2] = 0;
 			slip_from(m, y);
 			if (m->slip == SERVO_STUCK)
 				m->sig.sticks++;
+			hold_on(m, t, y, 1);
 		}
 	}
 	if (failing(m, t, y, 2)) {
 		double g = pump_angle(m, t, y);
 
 		m->pump = m->pump != 0 ? 0 : g > 0 ? 1 : -1;
+		hold_on(m, t, y, 2);
 	}
+	if (failing(m, t, y, 3))
+		runaway(m, t, y);
 }
 
 static void derive(servo_model *m)
@@ -431,6 +511,13 @@ static int restart(servo_model *m, long tick, double y[])
 {
 	double t = (double)tick * LAB_DT;
 
+	/* a mode found from the state is inside its own, away from the edge */
+	m->hold[0] = m->hold[1] = m->hold[2] = SERVO_HOLD;
+	/* a change after a runaway goes on from where it stopped: it may mend
+	 * it, and has room to show so before the bound trips again */
+	free(m->why);
+	m->why = NULL;
+	m->bound = fmax(SERVO_RUNAWAY, 2 * fmax(fabs(y[W1]), fabs(y[W2])));
 	gear_from(m, y[TH1] - y[TH2]);
 	slip_from(m, y);
 	if (m->slip == SERVO_STUCK)
@@ -484,6 +571,7 @@ void servo_model_free(servo_model *m)
 		return;
 	eng_ode_free(m->ode);
 	noise_free(m->rng);
+	free(m->why);
 	free(m);
 }
 
@@ -658,8 +746,14 @@ int servo_model_advance(servo_model *m, long ticks, char **cause)
 		/* the pulse ends on its tick, however time is chopped */
 		if (m->md_end >= 0 && m->md_end - now < n)
 			n = m->md_end - now;
-		if (n > 0 && eng_ode_advance(m->ode, n, sample, m, cause))
+		if (n > 0 && eng_ode_advance(m->ode, n, sample, m, cause)) {
+			/* the driver stopped on the model's word: say the model's */
+			if (m->why) {
+				free(*cause);
+				*cause = xstrdup(m->why);
+			}
 			return -1;
+		}
 		ticks -= n;
 		if (m->md_end >= 0 && eng_ode_tick(m->ode) == m->md_end) {
 			if (cut(m, y, cause))

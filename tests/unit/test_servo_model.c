@@ -430,6 +430,149 @@ static void test_drift(void)
 	check(off_ideal.worst_zero == 0 && off_noise.worst_zero == 0,
 	      "no drift with ideal 1 (zero at most %g) nor with noise 0 (%g): gyro = kgyro w2",
 	      off_ideal.worst_zero, off_noise.worst_zero);
+/* (6) The analyser's sine stepped through a default sweep's 30 frequencies,
+ * 0.1 to 50 Hz, 10 mrad/s on the rate command with no bias: the teeth cross
+ * the play and the pump angle its dead zone many times a second, fast.
+ * Each corner ran into a Zeno cycle once ("events fire over and over
+ * without time moving"): a margin falling faster than the driver steps
+ * (1e-12 s) was not yet at its edge in value, and a mode left early was
+ * handed back by the next one's hold band. Each point must run out its
+ * settling and window (as the bench's: a second or a period, whichever is
+ * longer, each) with the state finite. */
+static void test_sweep_corners(void)
+{
+	static const struct {
+		const char *what;
+		double backlash, deadzone, ms, mc;
+	} corners[] = {
+		{ "defaults", 1.0, 3, 2500, 1800 },
+		{ "no friction", 1.0, 3, 0, 0 },
+		{ "dead zone 0.01 mrad", 1.0, 0.01, 2500, 1800 },
+		{ "dead zone 0.01, backlash 0, no friction", 0, 0.01, 0, 0 },
+		{ "backlash 0.01 mrad, no friction", 0.01, 3, 0, 0 },
+		{ "backlash 10, dead zone 0.01, Ms 20000", 10, 0.01, 20000, 15000 },
+	};
+
+	for (size_t c = 0; c < sizeof corners / sizeof corners[0]; c++) {
+		double p[SERVO_NPARAMS], y[SERVO_NSTATE];
+		servo_model *m;
+		char *cause = NULL;
+		int points = 0, finite = 1;
+
+		defaults(p);
+		p[SERVO_NOISE] = 0;
+		p[SERVO_BACKLASH] = corners[c].backlash;
+		p[SERVO_DEADZONE] = corners[c].deadzone;
+		p[SERVO_MS] = corners[c].ms;
+		p[SERVO_MC] = corners[c].mc;
+		m = make(p);
+		for (int k = 0; k < 30; k++) {
+			double f = 0.1 * pow(500, k / 29.0);
+			long each = lround(1000 * fmax(1, 1 / f));
+
+			if (servo_model_inject(m, f, 10, &cause) ||
+			    servo_model_advance(m, 2 * each, &cause))
+				break;
+			servo_model_state(m, y);
+			for (size_t i = 0; i < SERVO_NSTATE; i++)
+				finite = finite && isfinite(y[i]);
+			points++;
+		}
+		check(points == 30 && finite, "%s: a sweep without bias runs all 30 points (%d)%s%s",
+		      corners[c].what, points, cause ? ": " : "", cause ? cause : "");
+		free(cause);
+		servo_model_free(m);
+	}
+}
+
+/* (7) A loop that diverges stops the clock with the reason and what to
+ * change; one near it that is stable runs on. i = 500 with Jm = 0.03 is
+ * J1 = 7500 kg m^2, past the default gains' stability limit near 3500
+ * (labs/servo.md, "Ranges"); Jm = 0.012 is J1 = 3000, inside it. The
+ * unstable one once ran to ~1e7 rad/s and ended in "events fire over and
+ * over". After the stop, advancing keeps saying why, and the state kept is
+ * the finite one where it stopped. */
+static void test_diverging(void)
+{
+	double p[SERVO_NPARAMS], y[SERVO_NSTATE], peak = 0;
+	servo_model *m;
+	char *cause = NULL, *again = NULL;
+	int rc;
+	long ticks = 0;
+
+	defaults(p);
+	p[SERVO_I] = 500;
+	p[SERVO_JM] = 0.03;
+	m = make(p);
+	rc = stir(m, 30, &cause);
+	check(rc == -1 && cause && strstr(cause, "the loop is unstable") &&
+		      strstr(cause, "lower kp or ki") && strstr(cause, "60 rad/s"),
+	      "i=500 Jm=0.03: the clock stops with the reason (%s)", cause ? cause : "no stop");
+	rc = servo_model_advance(m, 10, &again);
+	check(rc == -1 && again && cause && strcmp(again, cause) == 0,
+	      "advancing again says the same (%s)", again ? again : "no stop");
+	servo_model_state(m, y);
+	check(isfinite(y[1]) && fabs(y[1]) <= 60.001 && fabs(y[1]) > 1,
+	      "the state kept is where it stopped (motor %g rad/s)", y[1]);
+	free(cause);
+	free(again);
+	servo_model_free(m);
+
+	p[SERVO_JM] = 0.012;
+	m = make(p);
+	cause = NULL;
+	rc = stir(m, 1, &cause);
+	for (; rc == 0 && ticks < 30000; ticks += 10) {
+		rc = servo_model_advance(m, 10, &cause);
+		servo_model_state(m, y);
+		peak = fmax(peak, fabs(y[1]));
+	}
+	check(rc == 0 && peak < 0.6, "i=500 Jm=0.012: stable, runs 30 s more with the motor "
+	      "under 0.6 rad/s (%g)%s%s", peak, cause ? ": " : "", cause ? cause : "");
+	free(cause);
+	servo_model_free(m);
+}
+
+/* Steps per simulated second over 10 s after the contract's stir. */
+static double steps_per_s(size_t k1, double v1, size_t k2, double v2)
+{
+	double p[SERVO_NPARAMS];
+	servo_model *m;
+	char *cause = NULL;
+	unsigned long before;
+	double r;
+
+	defaults(p);
+	p[k1] = v1;
+	p[k2] = v2;
+	m = make(p);
+	if (stir(m, 1, &cause)) {
+		check(0, "stir: %s", cause);
+		free(cause);
+	}
+	before = servo_model_steps(m);
+	run(m, 10000);
+	r = (servo_model_steps(m) - before) / 10.0;
+	servo_model_free(m);
+	return r;
+}
+
+/* (8) A stiff gear does not force the whole bench onto tiny steps: with the
+ * explicit stepper, Cr at its top costs under 2 times the default's steps
+ * a second (1.45 measured), cg at its top under 8 times (6.2), the
+ * hardened gear under 1.5 times. The figures, and what is left (a light
+ * motor's drive pole), are in labs/servo.md, "Decisions". */
+static void test_step_cost(void)
+{
+	double def = steps_per_s(SERVO_I, 300, SERVO_JM, 0.01);
+	double cr = steps_per_s(SERVO_CR, 1.5e8, SERVO_CG, 1.27e5);
+	double cg = steps_per_s(SERVO_CR, 5.2e7, SERVO_CG, 1e7);
+	double hard = steps_per_s(SERVO_CR, 1.04e8, SERVO_CG, 1.8e5);
+
+	check(def > 0 && def < 2000, "defaults: %.0f steps a simulated second", def);
+	check(cr < 2 * def, "Cr 1.5e8: %.0f steps/s, %.2f times the default's", cr, cr / def);
+	check(cg < 8 * def, "cg 1e7: %.0f steps/s, %.2f times the default's", cg, cg / def);
+	check(hard < 1.5 * def, "hardened Cr and cg: %.0f steps/s, %.2f times", hard, hard / def);
 }
 
 int main(void)
@@ -440,5 +583,8 @@ int main(void)
 	test_reversal();
 	test_range_ends();
 	test_drift();
+	test_sweep_corners();
+	test_diverging();
+	test_step_cost();
 	return check_done();
 }
