@@ -146,21 +146,20 @@ servo_line() {
 
 echo "== benchtop run: the servo bench's 40-point sweep 0.1..50 Hz and 60 s reversal test"
 echo "   (target: each under 2 s, 2000 ms)"
-# A sweep on the plain defaults stops the model today ("events fire over and
-# over": NOTES-servo-sheet.md), so by default the sweep runs at the lab
-# sheet's working point (labs/servo_sheet.c): a steady 20 mrad/s keeps the
-# teeth on one flank and the pump out of its dead zone, with a 1 mrad/s sine.
-# SERVO_SWEEP=plain measures the defaults (10 mrad/s sine, no bias) instead;
-# make that the default once labs/servo_model.c runs it.
-case ${SERVO_SWEEP:-sheet} in
-plain)
-	sweep_how="plain defaults, no bias, 10 mrad/s sine"
-	echo "sweep 0.1 50 40" >"$tmp/sweep.txt"
+# By default the sweep runs on the plain defaults: a 10 mrad/s sine and no
+# bias, so the teeth cross the play and the load sticks at every swing, the
+# dearest case for the located events. SERVO_SWEEP=sheet measures the lab
+# sheet's working point instead (labs/servo_sheet.c: a steady 60 mrad/s
+# keeps the teeth on one flank, with a 10 mrad/s sine).
+case ${SERVO_SWEEP:-plain} in
+sheet)
+	sweep_how="lab sheet's bias: track const 60, 10 mrad/s sine"
+	echo "track const 60; inject 1 10; inject off; wait 10" >"$tmp/sweep.txt"
+	echo "sweep 0.1 50 40" >>"$tmp/sweep.txt"
 	;;
 *)
-	sweep_how="lab sheet's bias: track const 20, 1 mrad/s sine"
-	echo "track const 20; inject 1 1; inject off; wait 10" >"$tmp/sweep.txt"
-	echo "sweep 0.1 50 40" >>"$tmp/sweep.txt"
+	sweep_how="plain defaults, no bias, 10 mrad/s sine"
+	echo "sweep 0.1 50 40" >"$tmp/sweep.txt"
 	;;
 esac
 echo "analyze" >>"$tmp/sweep.txt"
