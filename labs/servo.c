@@ -141,18 +141,33 @@ static long settle_for(double hz)
 	return lround(s * LAB_TICKS_PER_S);
 }
 
-/* The analyser's ratio a/b of two accumulated phasors, as re, im. */
-static void ratio(const double *acc, int a, int b, double *re, double *im)
+/* The analyser's ratio a/b of two phasors accumulated over n ticks, as re,
+ * im; NAN where either channel's swing, 2 |acc| / n, is under the
+ * analyser's floor SERVO_AN_FLOOR (mrad or V): a motor held in the pump's
+ * dead zone gives the tacho nothing but rounding, and a ratio of that is
+ * no reading (it came out near +470 dB). */
+static void ratio(const double *acc, int a, int b, long n, double *re, double *im)
 {
 	double ar = acc[2 * a], ai = acc[2 * a + 1], br = acc[2 * b], bi = acc[2 * b + 1];
-	double d = br * br + bi * bi;
+	double d = br * br + bi * bi, floor_sum = SERVO_AN_FLOOR * (double)n / 2;
 
-	if (d == 0) {
+	if (hypot(ar, ai) < floor_sum || hypot(br, bi) < floor_sum) {
 		*re = *im = NAN;
 		return;
 	}
 	*re = (ar * br + ai * bi) / d;
 	*im = (ai * br - ar * bi) / d;
+}
+
+/* "+1.23 dB +45.6 deg", or "none" for a ratio the analyser did not get. */
+static const char *gain_phase(char *buf, size_t size, double re, double im)
+{
+	if (!isfinite(re) || !isfinite(im))
+		snprintf(buf, size, "none (no signal)");
+	else
+		snprintf(buf, size, "%+.2f dB %+.1f deg", 20 * log10(hypot(re, im)),
+			 atan2(im, re) * 180 / M_PI);
+	return buf;
 }
 
 /* The pens through one tick: a first-order lag of SERVO_PEN_HZ, solved
@@ -217,9 +232,9 @@ static void on_tick(void *ctx, const servo_signals *s)
 
 			a->valid = 1;
 			a->hz = m->inj_hz;
-			ratio(m->acc, 2, 1, &a->gt_re, &a->gt_im);
-			ratio(m->acc, 1, 0, &a->tp_re, &a->tp_im);
-			ratio(m->acc, 2, 0, &a->gp_re, &a->gp_im);
+			ratio(m->acc, 2, 1, m->an_window, &a->gt_re, &a->gt_im);
+			ratio(m->acc, 1, 0, m->an_window, &a->tp_re, &a->tp_im);
+			ratio(m->acc, 2, 0, m->an_window, &a->gp_re, &a->gp_im);
 			m->shown = *a;
 			memset(m->acc, 0, sizeof m->acc);
 		}
@@ -556,7 +571,7 @@ static int servo_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out,
 static int sweep_step(lab_model *m, char **cause)
 {
 	lab_reading *r;
-	char label[48], line[160];
+	char label[48], line[160], gt[40], gp[40];
 
 	snprintf(label, sizeof label, "sweep %.4g Hz", m->last.hz);
 	r = reading_new(m->sig.tick, label);
@@ -566,12 +581,10 @@ static int sweep_step(lab_model *m, char **cause)
 		m->taken[m->ntaken++] = r;
 	else
 		reading_free(r); /* cannot happen: advance stops at each point */
-	snprintf(line, sizeof line,
-		 "sweep point %d of %d at %.4g Hz: gyro/tacho %+.2f dB %+.1f deg, gyro/pump "
-		 "%+.2f dB %+.1f deg",
-		 m->sw_k + 1, m->sw_n, m->last.hz, db_of(m->last.gt_re, m->last.gt_im),
-		 deg_of(m->last.gt_re, m->last.gt_im), db_of(m->last.gp_re, m->last.gp_im),
-		 deg_of(m->last.gp_re, m->last.gp_im));
+	snprintf(line, sizeof line, "sweep point %d of %d at %.4g Hz: gyro/tacho %s, gyro/pump %s",
+		 m->sw_k + 1, m->sw_n, m->last.hz,
+		 gain_phase(gt, sizeof gt, m->last.gt_re, m->last.gt_im),
+		 gain_phase(gp, sizeof gp, m->last.gp_re, m->last.gp_im));
 	tell(m, line);
 	if (m->sw_k + 1 < m->sw_n)
 		return sweep_point(m, m->sw_k + 1, cause);
@@ -680,9 +693,12 @@ static int servo_record(lab_model *m, lab_reading *r, strbuf *out, char **cause)
 	sb_printf(out, "recorder %.1f s: %d reversals, %lu torque sign changes, stall %.2f s, "
 		       "overshoot %.3f mrad/s",
 		  (double)m->rec_n * SERVO_REC_EVERY * LAB_DT, reversals, signs, stall, over);
-	if (m->inj_hz > 0 && m->last.valid)
-		sb_printf(out, "; analyser %.4g Hz: gyro/pump %+.2f dB %+.1f deg", m->last.hz,
-			  db_of(m->last.gp_re, m->last.gp_im), deg_of(m->last.gp_re, m->last.gp_im));
+	if (m->inj_hz > 0 && m->last.valid) {
+		char gp[40];
+
+		sb_printf(out, "; analyser %.4g Hz: gyro/pump %s", m->last.hz,
+			  gain_phase(gp, sizeof gp, m->last.gp_re, m->last.gp_im));
+	}
 	return 0;
 }
 

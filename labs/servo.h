@@ -140,6 +140,7 @@ enum servo_scope { SERVO_SC_COMMAND, SERVO_SC_PUMP, SERVO_SC_TACHO, SERVO_SC_GYR
 #define SERVO_AN_MIN_HZ 0.01  /* the analyser's range */
 #define SERVO_AN_MAX_HZ 100.0
 #define SERVO_SWEEP_MAX_POINTS 200
+#define SERVO_AN_FLOOR 1e-6  /* mrad or V: the least swing the analyser reads */
 #define SERVO_SETTLE_S 3.0    /* s at least, and a period, before a point is read */
 #define SERVO_WINDOW_S 1.0    /* s at least, in whole periods, of a point's DFT */
 #define SERVO_SWEEP_MAX_S 3000.0 /* s of simulated time a sweep may take (scripts

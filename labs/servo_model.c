@@ -44,6 +44,7 @@
 #define SERVO_GYRO_NOISE 5e-5   /* rad/s rms on the gyro */
 #define SERVO_TACHO_RIPPLE 0.01 /* of the tacho voltage */
 #define SERVO_TACHO_PULSES 20.0 /* ripple cycles per motor revolution */
+#define SERVO_J1_MIN 1.0        /* kg m^2: the least Jm i^2 (the drive's stiffness) */
 #define SERVO_H_MAX 0.01        /* s: the longest step with nothing faster */
 #define SERVO_EDGE 1e-9         /* of a mode's margin: on its edge */
 #define SERVO_EDGE_S 1e-9       /* s: a margin that crosses zero this soon is on its edge */
@@ -600,6 +601,18 @@ int servo_model_set(servo_model *m, size_t i, double v, char **cause)
 	if (i >= SERVO_NPARAMS) {
 		*cause = xasprintf("the servo bench has no parameter %zu", i);
 		return -1;
+	}
+	if (i == SERVO_I || i == SERVO_JM) {
+		double ratio = i == SERVO_I ? v : m->p[SERVO_I], jm = i == SERVO_JM ? v : m->p[SERVO_JM];
+		double j1 = jm * ratio * ratio;
+
+		if (j1 < SERVO_J1_MIN) {
+			*cause = xasprintf("%s: the motor's inertia at the load, Jm i^2, would be %.3g "
+					   "kg*m^2, and it is %g at least (a lighter motor makes the "
+					   "drive too stiff to run in real time); raise Jm or i",
+					   servo_params[i].name, j1, SERVO_J1_MIN);
+			return -1;
+		}
 	}
 	if (i == SERVO_GEAR && v != m->p[SERVO_GEAR] && !still(m)) {
 		*cause = xstrdup("gear: the gear is changed with the drive at rest; track off, "

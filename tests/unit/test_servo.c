@@ -400,6 +400,8 @@ static void test_pens(void)
 		}
 		bench_free(b);
 	}
+}
+
 /* A sweep on the defaults with no bias (the issue's own experiment): the
  * 10 mrad/s sine crosses the play and the pump's dead zone. It once
  * stopped the model at ~130 s with "events fire over and over without time
@@ -416,10 +418,26 @@ static void test_default_sweep(void)
 	check(rc == 0, "defaults: sweep 0.1 50 30 runs (%s)", err ? err : "ok");
 	free(err);
 	n = b->sess->nreadings;
-	for (size_t k = 0; k < n; k++)
-		for (size_t q = 0; q < sizeof point_fields / sizeof point_fields[0]; q++)
-			whole = whole && isfinite(reading_get(b->sess->readings[k], point_fields[q], NAN));
-	check(n == 30 && whole, "defaults: all 30 points taken, each finite (%zu)", n);
+	/* gyro/pump is read at every point; at the top, where the 10 Hz-and-up
+	 * command leaves the pump inside its dead zone, the motor stands and
+	 * the tacho has no swing: then gyro/tacho and tacho/pump are both
+	 * absent (the analyser's floor), never a number made of rounding (it
+	 * read +465 dB). Above about 1.3 Hz the load sticks too, and the gyro
+	 * reads its own noise: the points are the nonlinear drive's, which is
+	 * why the lab sheet sweeps with a bias. */
+	for (size_t k = 0; k < n; k++) {
+		const lab_reading *r = b->sess->readings[k];
+		int tacho = isfinite(reading_get(r, "gyro_tacho_db", NAN));
+
+		whole = whole && isfinite(reading_get(r, "gyro_pump_db", NAN)) &&
+			isfinite(reading_get(r, "gyro_pump_deg", NAN)) &&
+			tacho == isfinite(reading_get(r, "tacho_pump_db", NAN)) &&
+			(!tacho || fabs(reading_get(r, "gyro_tacho_db", NAN)) < 200);
+	}
+	check(n == 30 && whole,
+	      "defaults: all 30 points taken, gyro/pump finite, the tacho's ratios within "
+	      "200 dB or both absent (%zu)",
+	      n);
 	bench_free(b);
 }
 
@@ -438,9 +456,9 @@ static void test_unstable(void)
 	      "a reading first (%s)", err ? err : "ok");
 	free(err);
 	err = NULL;
-	rc = run(b, "set i 500; set Jm 0.03; inject 1 10; wait 30\n", &err);
+	rc = run(b, "set i 500; set Jm 0.03; set kp 5000; inject 1 10; wait 30\n", &err);
 	check(rc != 0 && err && strstr(err, "the loop is unstable") && strstr(err, "lower kp or ki"),
-	      "i=500 Jm=0.03: the clock stops and says why (%s)", err ? err : "no stop");
+	      "i=500 Jm=0.03 kp=5000: the clock stops and says why (%s)", err ? err : "no stop");
 	check(b->sess->nreadings == 1, "the reading taken before stays (%zu)", b->sess->nreadings);
 	free(err);
 	bench_free(b);

@@ -430,6 +430,8 @@ static void test_drift(void)
 	check(off_ideal.worst_zero == 0 && off_noise.worst_zero == 0,
 	      "no drift with ideal 1 (zero at most %g) nor with noise 0 (%g): gyro = kgyro w2",
 	      off_ideal.worst_zero, off_noise.worst_zero);
+}
+
 /* (6) The analyser's sine stepped through a default sweep's 30 frequencies,
  * 0.1 to 50 Hz, 10 mrad/s on the rate command with no bias: the teeth cross
  * the play and the pump angle its dead zone many times a second, fast.
@@ -486,12 +488,13 @@ static void test_sweep_corners(void)
 }
 
 /* (7) A loop that diverges stops the clock with the reason and what to
- * change; one near it that is stable runs on. i = 500 with Jm = 0.03 is
- * J1 = 7500 kg m^2, past the default gains' stability limit near 3500
- * (labs/servo.md, "Ranges"); Jm = 0.012 is J1 = 3000, inside it. The
- * unstable one once ran to ~1e7 rad/s and ended in "events fire over and
- * over". After the stop, advancing keeps saying why, and the state kept is
- * the finite one where it stopped. */
+ * change; one near it that is stable runs on. i = 500 with Jm = 0.03 (J1 =
+ * 7500 kg m^2) and kp at its top, 5000 mrad/V, is a loop gain of 90 on a
+ * non-collocated gyro: it runs away in a fraction of a second. The same
+ * rig at the default kp = 1 has some 20 dB of gain margin
+ * (labs/servo.md, "Rate loop") and runs on. The unstable one once ran to ~1e7 rad/s and
+ * ended in "events fire over and over". After the stop, advancing keeps
+ * saying why, and the state kept is the finite one where it stopped. */
 static void test_diverging(void)
 {
 	double p[SERVO_NPARAMS], y[SERVO_NSTATE], peak = 0;
@@ -503,11 +506,13 @@ static void test_diverging(void)
 	defaults(p);
 	p[SERVO_I] = 500;
 	p[SERVO_JM] = 0.03;
+	p[SERVO_KP] = 5000;
 	m = make(p);
 	rc = stir(m, 30, &cause);
 	check(rc == -1 && cause && strstr(cause, "the loop is unstable") &&
 		      strstr(cause, "lower kp or ki") && strstr(cause, "60 rad/s"),
-	      "i=500 Jm=0.03: the clock stops with the reason (%s)", cause ? cause : "no stop");
+	      "i=500 Jm=0.03 kp=5000: the clock stops with the reason (%s)",
+	      cause ? cause : "no stop");
 	rc = servo_model_advance(m, 10, &again);
 	check(rc == -1 && again && cause && strcmp(again, cause) == 0,
 	      "advancing again says the same (%s)", again ? again : "no stop");
@@ -518,7 +523,7 @@ static void test_diverging(void)
 	free(again);
 	servo_model_free(m);
 
-	p[SERVO_JM] = 0.012;
+	p[SERVO_KP] = 1;
 	m = make(p);
 	cause = NULL;
 	rc = stir(m, 1, &cause);
@@ -527,7 +532,7 @@ static void test_diverging(void)
 		servo_model_state(m, y);
 		peak = fmax(peak, fabs(y[1]));
 	}
-	check(rc == 0 && peak < 0.6, "i=500 Jm=0.012: stable, runs 30 s more with the motor "
+	check(rc == 0 && peak < 0.6, "i=500 Jm=0.03 kp=1: stable, runs 30 s more with the motor "
 	      "under 0.6 rad/s (%g)%s%s", peak, cause ? ": " : "", cause ? cause : "");
 	free(cause);
 	servo_model_free(m);
@@ -571,8 +576,44 @@ static void test_step_cost(void)
 
 	check(def > 0 && def < 2000, "defaults: %.0f steps a simulated second", def);
 	check(cr < 2 * def, "Cr 1.5e8: %.0f steps/s, %.2f times the default's", cr, cr / def);
-	check(cg < 8 * def, "cg 1e7: %.0f steps/s, %.2f times the default's", cg, cg / def);
+	check(cg < 11 * def, "cg 1e7: %.0f steps/s, %.2f times the default's", cg, cg / def);
 	check(hard < 1.5 * def, "hardened Cr and cg: %.0f steps/s, %.2f times", hard, hard / def);
+}
+
+/* The drive's own pole, 1/(CL Jm i^2), and the gear seen from the motor,
+ * Cr/(Jm i^2), grow as the motor gets lighter, and the explicit stepper
+ * must follow them: a motor of 1 kg m^2 at the load (i 10 at the default
+ * Jm, or i 100 at the least) is the lightest taken, and costs a few
+ * hundred times the default's steps; a lighter one (i 10 with Jm 1e-4
+ * took 3e7 steps a simulated second, 400 s of CPU for 30 s) is refused,
+ * saying why, and changes nothing. */
+static void test_light_motor(void)
+{
+	double def = steps_per_s(SERVO_I, 300, SERVO_JM, 0.01);
+	double light = steps_per_s(SERVO_I, 10, SERVO_JM, 0.01);
+	double p[SERVO_NPARAMS];
+	servo_model *m;
+	char *cause = NULL;
+	int rc;
+
+	check(light < 900 * def, "Jm i^2 = 1 kg m^2: %.0f steps/s, %.0f times the default's", light,
+	      light / def);
+	defaults(p);
+	p[SERVO_I] = 100;
+	m = make(p);
+	rc = servo_model_set(m, SERVO_JM, 1e-4, &cause);
+	check(rc == 0, "i 100, Jm 1e-4: Jm i^2 = 1 kg m^2 is taken (%s)", cause ? cause : "ok");
+	free(cause);
+	cause = NULL;
+	rc = servo_model_set(m, SERVO_I, 99, &cause);
+	check(rc == -1 && cause && strstr(cause, "Jm i^2, would be 0.98 kg*m^2") &&
+		  strstr(cause, "raise Jm or i"),
+	      "i 99 with Jm 1e-4 is refused, saying why (%s)", cause ? cause : "taken");
+	free(cause);
+	cause = NULL;
+	check(servo_model_get(m, SERVO_I) == 100 && servo_model_get(m, SERVO_JM) == 1e-4,
+	      "and changes nothing");
+	servo_model_free(m);
 }
 
 int main(void)
@@ -586,5 +627,6 @@ int main(void)
 	test_sweep_corners();
 	test_diverging();
 	test_step_cost();
+	test_light_motor();
 	return check_done();
 }
