@@ -411,6 +411,23 @@ for k in bad:
 sys.exit(1 if bad or len(man) < 19 else 0)
 "
 
+# --- eq (5) where it holds: a far zero and a stiff drive -----------------
+# With cg 1e4 the gear's zero Cr/cg = 5200 rad/s lies above 20 sqrt(Cr/J2)
+# = 2884, and at i 100 the motor's inertia at the load (Jm i^2 = 100 kg m^2,
+# a 25th of J2) leaves the load on a drive that holds its speed: the
+# fitted omega_n must come within 2 % of sqrt(Cr/J2) (issue 10). At the
+# default i 300 (J1 = 900) the drive's droop moves it some 2.6 % away.
+"$B" run servo --seed 7 -o far.bts -e \
+	'set noise 0; set backlash 0; set Ms 0; set Mc 0; set cg 10000; set i 100; set loop open; track const 20; wait 5; sweep 2 60 30' \
+	>far.out 2>far.err
+ok "the far-zero sweep runs (exit 0, nothing on stderr)" [ $? -eq 0 -a ! -s far.err ]
+"$B" analyze --json far.bts >far.json
+params_after "set cg 10000; set i 100"
+wn=$(awk '$1 == "Cr" { cr = $2 } $1 == "J2" { j2 = $2 } END { printf "%.6f", sqrt(cr / j2) }' params.txt)
+fit_wn=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["responses"][0]["fit"]["omega_n"])' far.json 2>/dev/null)
+ok "far zero, stiff drive: the fitted omega_n $fit_wn rad/s is within 2 % of sqrt(Cr/J2) = $wn" \
+	awk -v a="$fit_wn" -v b="$wn" 'BEGIN { d = a / b - 1; exit !(b > 100 && a > 0 && d < 0.02 && d > -0.02) }'
+
 # --- export --------------------------------------------------------------
 "$B" export rev.bts -d csv >export.txt
 ok "export writes readings.csv and each reading's recorder trace" \
