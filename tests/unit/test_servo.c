@@ -43,7 +43,7 @@ static const char rig[] = "set backlash 0; set Ms 0; set Mc 0; set deadzone 0; "
 /* instruments: "set ideal 1", or ideal 0 with noise 0, where the pens lag
  * (and nothing random is on): the analyser reads the signals themselves,
  * and its ratios hold to the closed form all the same. */
-static void test_sweep_closed_form(const char *loop, const char *instruments)
+static void test_sweep_closed_form(const char *loop, const char *instruments, const char *extra)
 {
 	eng_bench *b = new_bench(&ready_servo, 3);
 	char *err = NULL, script[600];
@@ -51,8 +51,8 @@ static void test_sweep_closed_form(const char *loop, const char *instruments)
 	int whole = 1;
 	size_t n;
 
-	snprintf(script, sizeof script, "%s; %s; set loop %s; sweep 0.5 50 9\n", instruments, rig,
-		 loop);
+	snprintf(script, sizeof script, "%s; %s; %s; set loop %s; sweep 0.5 50 9\n", instruments,
+		 rig, extra, loop);
 	check(run(b, script, &err) == 0, "%s loop: the sweep runs as a script (%s)", loop,
 	      err ? err : "ok");
 	free(err);
@@ -81,8 +81,9 @@ static void test_sweep_closed_form(const char *loop, const char *instruments)
 	check(whole, "%s loop: every point has freq_hz (log-spaced 0.5..50), the six gains and "
 		     "phases, the parameters and the words gear, loop, drive", loop);
 	check(n == 9 && worst_db < 0.1 && worst_deg < 1,
-	      "%s loop, %s: gyro/tacho within 0.1 dB and 1 deg of the closed form (worst %.4f "
-	      "dB, %.4f deg)", loop, instruments, worst_db, worst_deg);
+	      "%s loop, %s%s%s: gyro/tacho within 0.1 dB and 1 deg of the closed form (worst "
+	      "%.4f dB, %.4f deg)", loop, instruments, *extra ? "; " : "", extra, worst_db,
+	      worst_deg);
 	bench_free(b);
 }
 
@@ -468,10 +469,15 @@ int main(void)
 {
 	ready_servo = lab_servo;
 	ready_servo.ready = 1;
-	test_sweep_closed_form("closed", "set ideal 1");
-	test_sweep_closed_form("open", "set ideal 1");
-	test_sweep_closed_form("closed", "set ideal 0; set noise 0");
-	test_sweep_closed_form("open", "set ideal 0; set noise 0");
+	test_sweep_closed_form("closed", "set ideal 1", "");
+	test_sweep_closed_form("open", "set ideal 1", "");
+	test_sweep_closed_form("closed", "set ideal 0; set noise 0", "");
+	test_sweep_closed_form("open", "set ideal 0; set noise 0", "");
+	/* The issue's own conditions leave the pump's dead zone in: gyro/tacho
+	 * is the gear's alone, so a motor moved through the dead zone (open
+	 * loop, a 10 mrad sine on the pump against its 3 mrad) still reads it,
+	 * the harmonics the dead zone makes falling out of the window. */
+	test_sweep_closed_form("open", "set ideal 1", "set deadzone 3; inject 1 10; inject off");
 	test_pens();
 	test_open_loop_plant();
 	test_chopping();
