@@ -656,6 +656,22 @@ static int servo_record(lab_model *m, lab_reading *r, strbuf *out, char **cause)
 
 	(void)cause;
 	put_params(m, r);
+	if (!*r->label) {
+		/* what was commanded and how much play: what tells two reversal
+		 * records apart in the analysis's table */
+		char buf[64];
+
+		if (m->track == SERVO_TRACK_OFF)
+			snprintf(buf, sizeof buf, "no command, play %g", m->p[SERVO_BACKLASH]);
+		else
+			snprintf(buf, sizeof buf, "%s %g, play %g",
+				 m->track == SERVO_TRACK_CONST	  ? "const"
+				 : m->track == SERVO_TRACK_SINE ? "sine"
+								: "triangle",
+				 m->track_rate, m->p[SERVO_BACKLASH]);
+		free(r->label);
+		r->label = xstrdup(buf);
+	}
 	for (size_t k = 0; k < m->rec_n; k++) {
 		const rec_row *q = rec_at(m, k);
 		double row[5] = { (double)q->tick * LAB_DT, q->command, q->pump, q->tacho, q->gyro };

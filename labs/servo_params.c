@@ -54,7 +54,7 @@ const lab_param servo_params[SERVO_NPARAMS] = {
 			   "tachometer on the motor shaft" },
 	[SERVO_KGYRO] = { "kgyro", "V*s/rad", 0.1, 100, 9, LAB_REAL, NULL, "rate gyro on the load" },
 	[SERVO_NOISE] = { "noise", "", 0, 1, 1, LAB_SWITCH, lab_off_on,
-			  "gyro noise and tacho ripple on the signals (0: none)" },
+			  "gyro noise and drift, tacho ripple on the signals (0: none)" },
 	[SERVO_IDEAL] = { "ideal", "", 0, 1, 0, LAB_SWITCH, lab_off_on,
-			  "1: no noise, no ripple" },
+			  "1: no noise, ripple or drift, and pens that follow at once" },
 };

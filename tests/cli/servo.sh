@@ -115,7 +115,7 @@ ok "the sweep records its 3 points by itself, at 6, 10 and 14 s ($(tr '\n' ';' <
 	[ "$(head -n 3 busy-readings.txt)" = '1 6.000 "sweep 1 Hz"
 2 10.000 "sweep 2 Hz"
 3 14.000 "sweep 4 Hz"' ]
-ok "the record after it waited for the sweep to end (t = 14 s)" grep -qx 'log 14.000 record ""' busy.bts
+ok "the record after it waited for the sweep to end (t = 14 s)" grep -qx 'log 14.000 record "const 20, play 1"' busy.bts
 ok "and so did inject, which a running sweep refuses" grep -qx 'log 14.000 inject 2 1' busy.bts
 ok "the sweep's points are not logged: a replay takes them again" \
 	[ "$(grep -c '^log .*record' busy.bts)" -eq 1 ]
@@ -143,7 +143,7 @@ ok "and its end" grep -qx 'sweep done: 24 points recorded' long.txt
 	'track sine 2 0.05; wait 45; record; track off; wait 10; set backlash 0; set Ms 0; set Mc 0; set deadzone 0; track sine 2 0.05; wait 45; record' \
 	>rev.txt
 ok "record says what the recorder holds" \
-	grep -q '^reading 1 "" at t=45.000 s: recorder 20.0 s: 2 reversals, [0-9]* torque sign changes, stall [0-9.]* s, overshoot [0-9.]* mrad/s$' rev.txt
+	grep -q '^reading 1 "sine 2, play 1" at t=45.000 s: recorder 20.0 s: 2 reversals, [0-9]* torque sign changes, stall [0-9.]* s, overshoot [0-9.]* mrad/s$' rev.txt
 # reading K's fields, one "kind name value" a line, and its trace rows
 awk '$1 == "reading" { n = $2 } n == 1 && $1 ~ /^(num|word)$/ { print $1, $2, $3 }' rev.bts >fields1.txt
 for f in "num torque_sign_changes" "num reversals" "num stall_s" "num overshoot" "num rec_s" \
