@@ -825,10 +825,13 @@ static void sa_text(const sa_result *res, strbuf *out)
 	sb_add(out, "SERVO DRIVE: ANALYSIS OF THE READINGS\n\n");
 	if (res->nresp == 0 && res->nrev == 0 && res->ncyc == 0) {
 		rp_wrap(out,
-			"No usable readings yet. For a frequency response: sweep 0.5 50 30 "
-			"(the analyser records each point; set loop open first for the "
-			"plant alone). For the reversals: track triangle 5 0.1, wait 30 and "
-			"record. For a limit cycle: track const 0, raise kp, wait and record.",
+			"No usable readings yet. For the reversals: track sine 2 0.05; wait "
+			"45; record. For a frequency response: track const 60; inject 1 10; "
+			"inject off; wait 10; sweep 0.1 50 80 (the steady rate keeps the "
+			"teeth on one flank, so the analyser reads the linear drive; the "
+			"sweep records each point). For a limit cycle: no friction (set Ms "
+			"0; set Mc 0), set ki 1000, then track const 2; wait 5; track off; "
+			"wait 40; record. help sheet gives the whole procedure.",
 			SA_COLUMNS, 0);
 		return;
 	}

@@ -428,6 +428,43 @@ fit_wn=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["respo
 ok "far zero, stiff drive: the fitted omega_n $fit_wn rad/s is within 2 % of sqrt(Cr/J2) = $wn" \
 	awk -v a="$fit_wn" -v b="$wn" 'BEGIN { d = a / b - 1; exit !(b > 100 && a > 0 && d < 0.02 && d > -0.02) }'
 
+# --- What analyze says to do on an empty session works ------------------
+# Its three recipes, taken from its own words, each run on a fresh bench:
+# the reversals give a reversal row, the response one response whose
+# resonance lies near sqrt(Cr/J2), the limit cycle a limit cycle.
+"$B" run servo -o empty.bts -e 'params' >/dev/null 2>&1
+"$B" analyze empty.bts | tr '\n' ' ' | tr -s ' ' >hint.txt
+python3 - hint.txt >hint-cmds.txt <<'X'
+import re, sys
+t = open(sys.argv[1]).read()
+rev = re.search(r"For the reversals: (.*?)\. For a frequency", t)
+resp = re.search(r"For a frequency response: (.*?) \(", t)
+lc = re.search(r"For a limit cycle: no friction \((.*?)\), (.*?), then (.*?)\. help", t)
+if rev and resp and lc:
+    print(rev.group(1))
+    print(resp.group(1))
+    print("; ".join(lc.groups()))
+X
+ok "analyze on an empty session names its three recipes ($(wc -l <hint-cmds.txt) found)" \
+	[ "$(wc -l <hint-cmds.txt)" -eq 3 ]
+"$B" run servo --seed 7 -o hint-rev.bts -e "$(sed -n 1p hint-cmds.txt)" >/dev/null 2>&1
+"$B" run servo --seed 7 -o hint-resp.bts -e "$(sed -n 2p hint-cmds.txt)" >/dev/null 2>&1
+"$B" run servo --seed 7 -o hint-lc.bts -e "$(sed -n 3p hint-cmds.txt)" >/dev/null 2>&1
+for k in rev resp lc; do "$B" analyze --json hint-$k.bts >hint-$k.json 2>/dev/null; done
+ok "the reversal recipe gives a reversal row with a stall" python3 -c '
+import json, sys
+d = json.load(open("hint-rev.json"))
+sys.exit(not (len(d["reversals"]) == 1 and d["reversals"][0]["stall_s"] > 0.1))'
+ok "the response recipe gives a response with its resonance within 5 % of sqrt(Cr/J2)" python3 -c '
+import json, math, sys
+d = json.load(open("hint-resp.json"))
+f = d["responses"][0]["resonance"]["freq_hz"] if d["responses"] else None
+sys.exit(not (f and abs(2 * math.pi * f / math.sqrt(5.2e7 / 2500) - 1) < 0.05))'
+ok "the limit-cycle recipe gives a limit cycle" python3 -c '
+import json, sys
+d = json.load(open("hint-lc.json"))
+sys.exit(not (len(d["limit_cycles"]) == 1 and d["limit_cycles"][0]["amplitude_mrad_s"] > 0.5))'
+
 # --- export --------------------------------------------------------------
 "$B" export rev.bts -d csv >export.txt
 ok "export writes readings.csv and each reading's recorder trace" \
