@@ -1,10 +1,10 @@
 /*
- * labs/servo.h - the servo bench's model, as far as it is built: a
- * hydraulic (or electric) drive turning a load through an elastic gear with
- * backlash, against static, Coulomb and viscous friction, under a PI rate
- * loop on a gyro (labs/servo.md: the physics, and where every number comes
- * from). The bench around it (its lab_ops, actions, record, view) is not
- * written yet: NOTES-servo-model.md says what remains.
+ * labs/servo.h - the servo bench: a hydraulic (or electric) drive turning
+ * a load through an elastic gear with backlash, against static, Coulomb
+ * and viscous friction, under a PI rate loop on a gyro (labs/servo.md: the
+ * physics, and where every number comes from). The model
+ * (labs/servo_model.c), the bench around it (labs/servo.c), its analysis
+ * (labs/servo_analysis.c) and the drawing's data (servo_art) meet here.
  */
 #ifndef LAB_SERVO_H
 #define LAB_SERVO_H

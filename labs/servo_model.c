@@ -552,7 +552,7 @@ servo_model *servo_model_new(const double *params, unsigned long seed)
 	m->drift = SERVO_GYRO_DRIFT * drift_way(seed);
 	/* The Jacobian is written but not handed over yet: on the defaults'
 	 * stiff drive the driver chose its implicit stepper, which failed
-	 * at t=0.49 s of a reversal run (NOTES-servo-model.md). */
+	 * on a state at rest on the play's edge (labs/servo.md, "Decisions"). */
 	(void)servo_jac;
 	m->sys = (eng_system){ SERVO_NSTATE, servo_rhs, NULL, servo_guard, servo_event,
 			       m, m->scale, state_names };
