@@ -807,10 +807,11 @@ static void sa_text_discussion(const sa_result *res, strbuf *out)
 	}
 	if (res->nrev)
 		rp_wrap(out,
-			"- At each reversal the load stalls while the teeth cross the play and "
-			"the friction breaks away, then overshoots as the loop's built-up "
-			"command lets it go: with no play and no dry friction both vanish. "
-			"Fewer torque sign changes, fewer such kicks.",
+			"- At each reversal the load stalls while the pump crosses its dead "
+			"zone, the teeth the play and the friction breaks away, then "
+			"overshoots as the loop's built-up command lets it go: with no play, "
+			"no dry friction and no dead zone both vanish. Fewer torque sign "
+			"changes, fewer such kicks.",
 			SA_COLUMNS, 2);
 	if (sa_found_cycles(res))
 		rp_wrap(out,
