@@ -158,6 +158,16 @@ static const char *jstr(const char *json, const char *key, int n, char *buf, siz
 	return buf;
 }
 
+/* How many times what stands in text. */
+static size_t count(const char *text, const char *what)
+{
+	size_t n = 0;
+
+	for (const char *p = strstr(text, what); p; p = strstr(p + 1, what))
+		n++;
+	return n;
+}
+
 /* The width of the longest line of text. */
 static size_t longest_line(const char *text)
 {

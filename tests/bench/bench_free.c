@@ -13,21 +13,7 @@
 #include <time.h>
 
 #include "../../labs/free.h"
-
-static double now(void)
-{
-	struct timespec ts;
-
-	clock_gettime(CLOCK_MONOTONIC, &ts);
-	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp(const void *a, const void *b)
-{
-	double x = *(const double *)a, y = *(const double *)b;
-
-	return (x > y) - (x < y);
-}
+#include "bench_clock.h"
 
 /* Simulated seconds per wall second for one release followed by sim_s of
  * free vibration, re-released every 6 s so the trace is always being

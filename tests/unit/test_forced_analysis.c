@@ -193,15 +193,6 @@ static char *analyze(const eng_session *s, int json)
 	return run_analysis(forced_analyze, "forced_analyze", s, json);
 }
 
-static size_t count(const char *text, const char *what)
-{
-	size_t n = 0;
-
-	for (const char *p = strstr(text, what); p; p = strstr(p + 1, what))
-		n++;
-	return n;
-}
-
 static void test_omega_n(int flags, const char *how)
 {
 	eng_session *s = build(flags, 0, 1);

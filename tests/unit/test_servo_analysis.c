@@ -190,15 +190,6 @@ static char *analyze(const eng_session *s, int json)
 	return run_analysis(servo_analyze, "servo_analyze", s, json);
 }
 
-static size_t count(const char *text, const char *what)
-{
-	size_t n = 0;
-
-	for (const char *p = strstr(text, what); p; p = strstr(p + 1, what))
-		n++;
-	return n;
-}
-
 /* The text of response k's JSON object (from its "label" to the next). */
 static char *response_json(const char *json, int k)
 {
