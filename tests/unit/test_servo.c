@@ -465,6 +465,57 @@ static void test_unstable(void)
 	bench_free(b);
 }
 
+/* The limit cycle (issue 10): with the play, no dry friction and ki 1000,
+ * the load swings on after the command has gone to 0, 20 s and 40 s
+ * later alike (the swing of the two recorder windows, 5..25 s and 25..45 s
+ * after the command stopped, within 20 % of each other, well over the
+ * gyro's resolution); the same gain with no play settles to nothing. The
+ * gyro column is the load's rate times kgyro (9 V s/rad), through the 20 Hz
+ * pen, which a 2.5 Hz swing passes whole. */
+static double swing_mrad_s(const lab_reading *r)
+{
+	const lab_trace *t = r ? reading_trace(r, "recorder") : NULL;
+	double lo = INFINITY, hi = -INFINITY;
+
+	if (!t)
+		return NAN;
+	for (size_t k = 0; k < t->nrows; k++) {
+		double g = trace_at(t, k, 4) / 9 * 1e3;
+
+		lo = fmin(lo, g);
+		hi = fmax(hi, g);
+	}
+	return (hi - lo) / 2;
+}
+
+static void test_limit_cycle(void)
+{
+	static const char *const play[] = { "1", "0" };
+	double first[2], second[2];
+
+	for (int k = 0; k < 2; k++) {
+		eng_bench *b = new_bench(&ready_servo, 5);
+		char *err = NULL, script[300];
+
+		snprintf(script, sizeof script,
+			 "set noise 0; set Ms 0; set Mc 0; set ki 1000; set backlash %s; "
+			 "track const 2; wait 5; track off; wait 25; record; wait 20; record\n",
+			 play[k]);
+		check(run(b, script, &err) == 0, "limit cycle, backlash %s: runs (%s)", play[k],
+		      err ? err : "ok");
+		free(err);
+		first[k] = b->sess->nreadings == 2 ? swing_mrad_s(b->sess->readings[0]) : NAN;
+		second[k] = b->sess->nreadings == 2 ? swing_mrad_s(b->sess->readings[1]) : NAN;
+		bench_free(b);
+	}
+	check(first[0] > 1 && second[0] > 1 && fabs(second[0] / first[0] - 1) < 0.2,
+	      "backlash 1: the swing persists, %.3f mrad/s 5..25 s and %.3f 25..45 s after the "
+	      "command stopped",
+	      first[0], second[0]);
+	check(second[1] < 0.01 * second[0],
+	      "backlash 0, the same gain: it settles (%.2g mrad/s 25..45 s after)", second[1]);
+}
+
 int main(void)
 {
 	ready_servo = lab_servo;
@@ -479,6 +530,7 @@ int main(void)
 	 * the harmonics the dead zone makes falling out of the window. */
 	test_sweep_closed_form("open", "set ideal 1", "set deadzone 3; inject 1 10; inject off");
 	test_pens();
+	test_limit_cycle();
 	test_open_loop_plant();
 	test_chopping();
 	test_record();
