@@ -91,9 +91,10 @@ static const lab_action servo_actions[SERVO_NACTIONS] = {
 			       "the analyser's sine: into the pump angle (mrad) with the loop "
 			       "open, into the rate command (mrad/s) closed; it reads gain and "
 			       "phase as it runs" },
-	[SERVO_ACT_SWEEP] = { "sweep", "FROM_HZ TO_HZ POINTS | off", 1, 3,
+	[SERVO_ACT_SWEEP] = { "sweep", "FROM_HZ TO_HZ POINTS [AMPLITUDE] | off", 1, 4,
 			      "the analyser steps log-spaced from FROM_HZ to TO_HZ, reading and "
-			      "recording each point by itself (at the last inject's amplitude)" },
+			      "recording each point by itself, at AMPLITUDE (mrad open, mrad/s "
+			      "closed; without it the last one used)" },
 	[SERVO_ACT_DISTURB] = { "disturb", "NM SECONDS", 2, 2,
 				"a torque pulse of NM on the load for SECONDS (the hull pitching)" },
 };
@@ -421,6 +422,16 @@ static int act_track(lab_model *m, int argc, char **argv, strbuf *out, char **ca
 	return 0;
 }
 
+/* An analyser amplitude out of range: -1 with why, for inject and sweep. */
+static int amplitude_bad(const char *who, double amp, char **cause)
+{
+	if (amp > 0 && amp <= SERVO_INJECT_MAX)
+		return 0;
+	*cause = xasprintf("%s: the amplitude is more than 0 and up to %g (mrad or mrad/s), not %g",
+			   who, SERVO_INJECT_MAX, amp);
+	return -1;
+}
+
 static int act_inject(lab_model *m, int argc, char **argv, strbuf *out, char **cause)
 {
 	double hz, amp = m->inj_amp, f;
@@ -447,11 +458,8 @@ static int act_inject(lab_model *m, int argc, char **argv, strbuf *out, char **c
 				   SERVO_AN_MIN_HZ, SERVO_AN_MAX_HZ, hz);
 		return -1;
 	}
-	if (!(amp > 0 && amp <= 1000)) {
-		*cause = xasprintf("inject: the amplitude is more than 0 and up to 1000 (mrad or "
-				   "mrad/s), not %g", amp);
+	if (amplitude_bad("inject", amp, cause))
 		return -1;
-	}
 	if (analyser_on(m, hz, amp, &f, cause))
 		return -1;
 	sb_printf(out, "analyser: %.6g Hz, %g %s into the %s", f, amp,
@@ -478,7 +486,7 @@ static double sweep_seconds(double from, double to, int n)
 
 static int act_sweep(lab_model *m, int argc, char **argv, strbuf *out, char **cause)
 {
-	double from, to, pts, secs;
+	double from, to, pts, secs, amp = m->inj_amp;
 
 	if (strcmp(argv[0], "off") == 0 && argc == 1) {
 		if (!m->sweeping) {
@@ -491,8 +499,8 @@ static int act_sweep(lab_model *m, int argc, char **argv, strbuf *out, char **ca
 		sb_printf(out, "sweep stopped after %d of %d points", m->sw_k, m->sw_n);
 		return 0;
 	}
-	if (argc != 3) {
-		*cause = xstrdup("sweep takes FROM_HZ TO_HZ POINTS, or off");
+	if (argc != 3 && argc != 4) {
+		*cause = xstrdup("sweep takes FROM_HZ TO_HZ POINTS [AMPLITUDE], or off");
 		return -1;
 	}
 	if (m->sweeping) {
@@ -501,7 +509,10 @@ static int act_sweep(lab_model *m, int argc, char **argv, strbuf *out, char **ca
 	}
 	if (number("sweep's FROM_HZ", argv[0], &from, cause) ||
 	    number("sweep's TO_HZ", argv[1], &to, cause) ||
-	    number("sweep's POINTS", argv[2], &pts, cause))
+	    number("sweep's POINTS", argv[2], &pts, cause) ||
+	    (argc == 4 && number("sweep's AMPLITUDE", argv[3], &amp, cause)))
+		return -1;
+	if (argc == 4 && amplitude_bad("sweep", amp, cause))
 		return -1;
 	if (!(from >= SERVO_AN_MIN_HZ && from <= SERVO_AN_MAX_HZ && to >= SERVO_AN_MIN_HZ &&
 	      to <= SERVO_AN_MAX_HZ)) {
@@ -528,6 +539,7 @@ static int act_sweep(lab_model *m, int argc, char **argv, strbuf *out, char **ca
 	m->sw_from = from;
 	m->sw_to = to;
 	m->sw_n = (int)pts;
+	m->inj_amp = amp;
 	if (sweep_point(m, 0, cause))
 		return -1;
 	m->sweeping = 1;

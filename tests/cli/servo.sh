@@ -59,6 +59,10 @@ refused "sweep below 0.01 Hz" "track const 20" "sweep 0.005 10 3" \
 	"sweep: the analyser runs from 0.01 to 100 Hz, not 0.005 to 10"
 refused "sweep above 100 Hz" "track const 20" "sweep 1 150 3" \
 	"sweep: the analyser runs from 0.01 to 100 Hz, not 1 to 150"
+refused "a sweep's amplitude of 0" "track const 20" "sweep 1 10 3 0" \
+	"sweep: the amplitude is more than 0 and up to 1000 (mrad or mrad/s), not 0"
+refused "a sweep's amplitude over 1000" "track const 20" "sweep 1 10 3 5000" \
+	"sweep: the amplitude is more than 0 and up to 1000 (mrad or mrad/s), not 5000"
 refused "inject above 100 Hz" "track const 20" "inject 101 1" \
 	"inject: the analyser runs from 0.01 to 100 Hz, not 101"
 refused "inject below 0.01 Hz" "track const 20" "inject 0.005" \
@@ -128,6 +132,12 @@ ok "the session replays to the same file byte for byte" cmp -s busy.bts again.bt
 echo readings | "$B" shell busy.bts >out.txt 2>err.txt
 ok "opened, it holds its 4 readings, not the sweep's twice" grep -q 'resumed busy.bts: 4 readings' err.txt
 
+# A sweep's own amplitude is the one its points are read at, and stays
+# the analyser's after it.
+"$B" run servo -o amp.bts -e 'track const 20; wait 2; sweep 1 4 3 7; record' >amp.txt 2>amp.err
+ok "sweep 1 4 3 7 says its 7 mrad/s" grep -qx 'sweep: 3 points from 1 to 4 Hz, 7 mrad/s, about 12 s' amp.txt
+ok "and each point was read at it" \
+	[ "$(awk '$1 == "reading" { r = $2 } $1 == "num" && $2 == "inject_amp" && $3 == 7 { n++ } END { print n + 0 }' amp.bts)" -eq 3 ]
 # A long sweep tells every point and its end to a script: the bench keeps
 # what it has to say until the statement is done, a whole sweep.
 "$B" run servo -e 'set noise 0; track const 20; inject 1 1; inject off; wait 2; sweep 1 50 24' >long.txt
