@@ -154,8 +154,8 @@ echo "   (target: each under 2 s, 2000 ms)"
 case ${SERVO_SWEEP:-plain} in
 sheet)
 	sweep_how="lab sheet's bias: track const 60, 10 mrad/s sine"
-	echo "track const 60; inject 1 10; inject off; wait 10" >"$tmp/sweep.txt"
-	echo "sweep 0.1 50 40" >>"$tmp/sweep.txt"
+	echo "track const 60; wait 10" >"$tmp/sweep.txt"
+	echo "sweep 0.1 50 40 10" >>"$tmp/sweep.txt"
 	;;
 *)
 	sweep_how="plain defaults, no bias, 10 mrad/s sine"
