@@ -8,6 +8,11 @@
  *   Mg = Cr (d -+ b) + cg d'  with the teeth in contact (|d| > b), 0 inside
  *   the play, d = theta1 - theta2, 2b the backlash.
  *
+ * With ideal 0 the gear is a real one: its mesh stiffness ripples at the
+ * tooth pass, Cr (1 + r sin(N theta2)), and its play varies with the
+ * wheel's eccentricity, b(theta2) = b0 (1 + e sin theta2); both enter
+ * through the mesh's energy (gear_torques), so they never make energy.
+ *
  * The drive is a speed source with droop: M = (Kq dz(gamma) - w1) / CL,
  * Kq the no-load rate per pump angle and CL the leakage (the electric
  * drive: no dead zone, its own droop). Closed, gamma is a PI on the gyro
@@ -56,6 +61,13 @@
  * passes it in a few e-foldings, long before its numbers fail. */
 #define SERVO_RUNAWAY (100 * SERVO_RATE_MAX)
 #define NMARGINS 4 /* the teeth, the load's friction, the dead zone, the runaway */
+/* The rig's gear imperfections, on with ideal 0 (labs/servo.md, "Beyond
+ * the textbook"): the mesh stiffness ripples at the tooth-pass frequency,
+ * teeth x the load's angle, and the play varies once a load revolution
+ * with the wheel's eccentricity. */
+#define SERVO_MESH_TEETH 160.0  /* teeth on the load's wheel */
+#define SERVO_MESH_RIPPLE 0.01  /* of the mesh stiffness, either way */
+#define SERVO_ECCENTRIC 0.2     /* of the half-play, either way, once a revolution */
 
 enum { TH1, W1, TH2, W2, Z };
 
@@ -64,6 +76,7 @@ struct servo_model {
 	int ideal, noise;
 	/* derived */
 	double j1, j2, cr, cg, b, ms, mc, f2, cl, gdz, kp, ki, kgyro;
+	double ripple, ecc; /* SERVO_MESH_RIPPLE and SERVO_ECCENTRIC, or 0 with ideal 1 */
 	int hydraulic, closed;
 	/* modes */
 	int contact, slip, pump;
@@ -162,20 +175,62 @@ static double pump_live(const servo_model *m, double g)
 	}
 }
 
+/* The half-play at the load's angle th2, rad: b0 (1 + e sin th2), so that
+ * the rig starts (th2 = 0) with the play it is set to. */
+static double play(const servo_model *m, double th2)
+{
+	return m->b * (1 + m->ecc * sin(th2));
+}
+
+/* Which flank is in contact: +1 pushing, -1 pulling, 0 none or no play. */
+static int flank(const servo_model *m)
+{
+	return m->contact == SERVO_PUSH ? 1 : m->contact == SERVO_PULL ? -1 : 0;
+}
+
+/* The mesh's elastic twist, past the play at the load's angle. */
+static double twist(const servo_model *m, const double y[])
+{
+	return y[TH1] - y[TH2] - flank(m) * play(m, y[TH2]);
+}
+
+/* The gear's torques with the teeth in contact, from the mesh's energy
+ * V = k(th2) tw^2 / 2 and its dissipation cg tw'^2 / 2, where tw = d - s
+ * b(th2) is the twist (s the flank) and k = Cr (1 + r sin(N th2)) the
+ * mesh stiffness rippling at the tooth pass. On the motor, what it
+ * transmits, k tw + cg tw'; on the load, that times d tw / d th2 (the
+ * eccentric play turns the contact a little) less the stiffness's own
+ * gradient, k' tw^2 / 2. Derived from V so that the imperfections store
+ * and give back energy but never make it: with no input it cannot grow
+ * (test_servo_model's energy test holds V in the total). Both are 0 in
+ * the play. */
+static void gear_torques(const servo_model *m, const double y[], double *on_motor,
+			 double *on_load)
+{
+	int s = flank(m);
+	double th2 = y[TH2], tw, n = SERVO_MESH_TEETH;
+	double db = m->b * m->ecc * cos(th2); /* b'(th2) */
+	double k = m->cr * (1 + m->ripple * sin(n * th2));
+	double dk = m->cr * m->ripple * n * cos(n * th2);
+	double geo = 1 + s * db, mg;
+
+	if (m->contact == SERVO_GAP) {
+		*on_motor = *on_load = 0;
+		return;
+	}
+	tw = twist(m, y);
+	mg = k * tw + m->cg * (y[W1] - geo * y[W2]);
+	*on_motor = mg;
+	*on_load = mg * geo - 0.5 * dk * tw * tw;
+}
+
+/* The gear's torque on the load. */
 static double gear_torque(const servo_model *m, const double y[])
 {
-	double d = y[TH1] - y[TH2], dd = y[W1] - y[W2];
+	double on_motor, on_load;
 
-	switch (m->contact) {
-	case SERVO_PUSH:
-		return m->cr * (d - m->b) + m->cg * dd;
-	case SERVO_PULL:
-		return m->cr * (d + m->b) + m->cg * dd;
-	case SERVO_LINEAR:
-		return m->cr * d + m->cg * dd;
-	default:
-		return 0;
-	}
+	gear_torques(m, y, &on_motor, &on_load);
+	return on_load;
 }
 
 /* What breaks the load free: static friction, and never less than the
@@ -188,11 +243,12 @@ static double breakaway(const servo_model *m)
 static int servo_rhs(double t, const double y[], double f[], void *params)
 {
 	const servo_model *m = params;
-	double mg = gear_torque(m, y);
+	double mg, mg1;
 	double drive = (SERVO_KQ * pump_live(m, pump_angle(m, t, y)) - y[W1]) / m->cl;
 
+	gear_torques(m, y, &mg1, &mg);
 	f[TH1] = y[W1];
-	f[W1] = (drive - mg) / m->j1;
+	f[W1] = (drive - mg1) / m->j1;
 	if (m->slip == SERVO_STUCK) {
 		f[TH2] = f[W2] = 0;
 	} else {
@@ -207,6 +263,9 @@ static int servo_rhs(double t, const double y[], double f[], void *params)
 	return m->why ? GSL_EBADFUNC : GSL_SUCCESS;
 }
 
+/* The ideal gear's Jacobian (no mesh ripple, no eccentric play: their
+ * terms are a few per cent of Cr and would have to be added before it is
+ * wired). */
 static int servo_jac(double t, const double y[], double *J, double dfdt[], void *params)
 {
 	const servo_model *m = params;
@@ -260,17 +319,19 @@ static int servo_jac(double t, const double y[], double *J, double dfdt[], void 
  * back and forth on rounding. */
 static void margins(const servo_model *m, double t, const double y[], double g[NMARGINS])
 {
-	double d = y[TH1] - y[TH2], gm;
+	double d = y[TH1] - y[TH2], b = play(m, y[TH2]), gm;
 
+	/* with the eccentric play b(theta2) smooth, each stays a smooth
+	 * function of the state, and the driver locates its crossing */
 	switch (m->contact) {
 	case SERVO_PUSH:
-		g[0] = (d - m->b) / m->scale[TH1] + m->hold[0];
+		g[0] = (d - b) / m->scale[TH1] + m->hold[0];
 		break;
 	case SERVO_PULL:
-		g[0] = (-m->b - d) / m->scale[TH1] + m->hold[0];
+		g[0] = (-b - d) / m->scale[TH1] + m->hold[0];
 		break;
 	case SERVO_GAP:
-		g[0] = (m->b - fabs(d)) / m->scale[TH1] + m->hold[0];
+		g[0] = (b - fabs(d)) / m->scale[TH1] + m->hold[0];
 		break;
 	default:
 		g[0] = 1;
@@ -306,12 +367,14 @@ static double servo_guard(double t, const double y[], void *params)
 }
 
 /* The modes that follow from the state alone, away from any edge. */
-static void gear_from(servo_model *m, double d)
+static void gear_from(servo_model *m, const double y[])
 {
+	double d = y[TH1] - y[TH2], b = play(m, y[TH2]);
+
 	if (m->b <= 0)
 		m->contact = SERVO_LINEAR;
 	else
-		m->contact = d >= m->b ? SERVO_PUSH : d <= -m->b ? SERVO_PULL : SERVO_GAP;
+		m->contact = d >= b ? SERVO_PUSH : d <= -b ? SERVO_PULL : SERVO_GAP;
 }
 
 static void slip_from(servo_model *m, double y[])
@@ -475,6 +538,8 @@ static void derive(servo_model *m)
 	m->cr = p[SERVO_CR];
 	m->cg = p[SERVO_CG];
 	m->b = p[SERVO_BACKLASH] * 1e-3 / 2;
+	m->ripple = m->ideal ? 0 : SERVO_MESH_RIPPLE;
+	m->ecc = m->ideal ? 0 : SERVO_ECCENTRIC;
 	m->ms = p[SERVO_MS];
 	m->mc = p[SERVO_MC];
 	m->f2 = p[SERVO_F2];
@@ -519,7 +584,7 @@ static int restart(servo_model *m, long tick, double y[])
 	free(m->why);
 	m->why = NULL;
 	m->bound = fmax(SERVO_RUNAWAY, 2 * fmax(fabs(y[W1]), fabs(y[W2])));
-	gear_from(m, y[TH1] - y[TH2]);
+	gear_from(m, y);
 	slip_from(m, y);
 	if (m->slip == SERVO_STUCK)
 		y[W2] = 0;
@@ -795,23 +860,11 @@ void servo_model_signals(const servo_model *m, servo_signals *s)
 
 double servo_model_energy(const servo_model *m)
 {
-	double d = m->y[TH1] - m->y[TH2], twist = 0;
+	double tw = m->contact == SERVO_GAP ? 0 : twist(m, m->y);
+	double k = m->cr * (1 + m->ripple * sin(SERVO_MESH_TEETH * m->y[TH2]));
 
-	switch (m->contact) {
-	case SERVO_PUSH:
-		twist = d - m->b;
-		break;
-	case SERVO_PULL:
-		twist = d + m->b;
-		break;
-	case SERVO_LINEAR:
-		twist = d;
-		break;
-	default:
-		break;
-	}
 	return 0.5 * m->j1 * m->y[W1] * m->y[W1] + 0.5 * m->j2 * m->y[W2] * m->y[W2] +
-	       0.5 * m->cr * twist * twist;
+	       0.5 * k * tw * tw;
 }
 
 void servo_model_state(const servo_model *m, double y[SERVO_NSTATE])

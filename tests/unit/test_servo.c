@@ -42,7 +42,11 @@ static const char rig[] = "set backlash 0; set Ms 0; set Mc 0; set deadzone 0; "
 
 /* instruments: "set ideal 1", or ideal 0 with noise 0, where the pens lag
  * (and nothing random is on): the analyser reads the signals themselves,
- * and its ratios hold to the closed form all the same. */
+ * and its ratios hold to the closed form all the same. With ideal 0 the
+ * gear's 1 % mesh-stiffness ripple is on too (the play is 0 here, so its
+ * eccentricity is not): it smears the resonance a little, worst 0.065 dB
+ * open and 0.035 closed, inside the 0.1 dB the ideal gear's closed form is
+ * held to. */
 static void test_sweep_closed_form(const char *loop, const char *instruments, const char *extra)
 {
 	eng_bench *b = new_bench(&ready_servo, 3);
