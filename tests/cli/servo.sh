@@ -181,14 +181,16 @@ ok "and overshoots more" \
 
 # --- analyze --json on real sweeps ---------------------------------------
 # A bias of 20 mrad/s keeps the teeth on one flank, the load slipping and
-# the pump out of its dead zone (labs/servo.md, "Procedure"); noise 0 takes
+# the pump out of its dead zone (labs/servo.md, "Procedure"); ideal 1 takes
 # the tacho's ripple out (at 20 mrad/s it lies near 19 Hz, by the
-# resonance). Four responses: closed loop (a broad sweep and a finer one
+# resonance), and the gear's mesh ripple and eccentric play: the closed
+# forms below are the ideal gear's (with ideal 0 the mesh ripple, at 0.5 Hz
+# at this bias, bent the split gear's gyro/tacho 0.2 dB off). Four responses: closed loop (a broad sweep and a finer one
 # about the resonance, one configuration: one response), open loop, the
 # split gear, and J2 x 1.5; and one more, open with little gear damping,
 # whose gyro/pump phase goes past -180 degrees.
 cat >swept.txt <<'X'
-set noise 0
+set ideal 1
 track const 20; inject 1 1; inject off; wait 10
 sweep 0.5 100 16
 sweep 16 30 6
@@ -205,7 +207,7 @@ X
 ok "the swept session runs (exit 0, nothing on stderr)" [ $? -eq 0 -a ! -s swept.err ]
 "$B" analyze --json swept.bts >swept.json
 ok "analyze --json exits 0" [ $? -eq 0 ]
-params_after "set noise 0"
+params_after "set ideal 1"
 cp params.txt p-normal.txt
 params_after "set gear split"
 cp params.txt p-split.txt
