@@ -25,10 +25,11 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define REC_N ((size_t)(SERVO_REC_S * LAB_TICKS_PER_S / SERVO_REC_EVERY))
+#define REC_N  ((size_t)(SERVO_REC_S * LAB_TICKS_PER_S / SERVO_REC_EVERY))
 #define FINE_N ((size_t)(SERVO_REC_S * LAB_TICKS_PER_S))
-#define MAX_TAKEN 4     /* sweep readings waiting for the engine (one an advance
-			 * in practice: advance stops at each point's end) */
+#define MAX_TAKEN                                                                                  \
+	4 /* sweep readings waiting for the engine (one an advance                                 \
+	   * in practice: advance stops at each point's end) */
 
 /* One sample of the recorder. */
 typedef struct rec_row {
@@ -96,7 +97,8 @@ static const lab_action servo_actions[SERVO_NACTIONS] = {
 			      "recording each point by itself, at AMPLITUDE (mrad open, mrad/s "
 			      "closed; without it the last one used)" },
 	[SERVO_ACT_DISTURB] = { "disturb", "NM SECONDS", 2, 2,
-				"a torque pulse of NM on the load for SECONDS (the hull pitching)" },
+				"a torque pulse of NM on the load for SECONDS (the hull "
+				"pitching)" },
 };
 
 static const lab_readout servo_readouts[SERVO_NREADOUTS] = {
@@ -185,7 +187,8 @@ static void pens(lab_model *m, const double now[4])
 
 	for (int c = 0; c < 4; c++) {
 		if (live && m->pen_live)
-			m->pen[c] = a * m->pen[c] + (1 - a) * now[c] - ramp * (now[c] - m->pen_was[c]);
+			m->pen[c] =
+			    a * m->pen[c] + (1 - a) * now[c] - ramp * (now[c] - m->pen_was[c]);
 		else
 			m->pen[c] = now[c];
 		m->pen_was[c] = now[c];
@@ -221,7 +224,8 @@ static void on_tick(void *ctx, const servo_signals *s)
 	if (m->inj_hz > 0 && s->tick > m->an_settle) {
 		/* e^{-j w t}: a phasor's argument is the signal's phase
 		 * against the injected sine's */
-		double ph = 2 * M_PI * m->inj_hz * (double)s->tick * LAB_DT, c = cos(ph), sn = -sin(ph);
+		double ph = 2 * M_PI * m->inj_hz * (double)s->tick * LAB_DT, c = cos(ph),
+		       sn = -sin(ph);
 		double x[3] = { 1e3 * s->pump, s->tacho, s->gyro };
 
 		for (int k = 0; k < 3; k++) {
@@ -393,15 +397,17 @@ static int act_track(lab_model *m, int argc, char **argv, strbuf *out, char **ca
 		if (strcmp(argv[0], kinds[k]) == 0)
 			break;
 	if (k == 4) {
-		*cause = xasprintf("track takes const, triangle, sine or off, not '%.40s'", argv[0]);
+		*cause =
+		    xasprintf("track takes const, triangle, sine or off, not '%.40s'", argv[0]);
 		return -1;
 	}
 	kind = (enum servo_track)k;
 	want = kind == SERVO_TRACK_OFF ? 1 : kind == SERVO_TRACK_CONST ? 2 : 3;
 	if (argc != want) {
 		*cause = xasprintf("track %s takes %s", kinds[k],
-				   want == 1 ? "nothing more" : want == 2 ? "RATE (mrad/s)"
-									  : "RATE (mrad/s) and HZ");
+				   want == 1   ? "nothing more"
+				   : want == 2 ? "RATE (mrad/s)"
+					       : "RATE (mrad/s) and HZ");
 		return -1;
 	}
 	if (argc >= 2 && number("track's RATE", argv[1], &rate, cause))
@@ -677,7 +683,7 @@ static int servo_record(lab_model *m, lab_reading *r, strbuf *out, char **cause)
 			snprintf(buf, sizeof buf, "no command, play %g", m->p[SERVO_BACKLASH]);
 		else
 			snprintf(buf, sizeof buf, "%s %g, play %g",
-				 m->track == SERVO_TRACK_CONST	  ? "const"
+				 m->track == SERVO_TRACK_CONST  ? "const"
 				 : m->track == SERVO_TRACK_SINE ? "sine"
 								: "triangle",
 				 m->track_rate, m->p[SERVO_BACKLASH]);
@@ -686,7 +692,8 @@ static int servo_record(lab_model *m, lab_reading *r, strbuf *out, char **cause)
 	}
 	for (size_t k = 0; k < m->rec_n; k++) {
 		const rec_row *q = rec_at(m, k);
-		double row[5] = { (double)q->tick * LAB_DT, q->command, q->pump, q->tacho, q->gyro };
+		double row[5] = { (double)q->tick * LAB_DT, q->command, q->pump, q->tacho,
+				  q->gyro };
 
 		trace_push(t, row);
 	}
@@ -718,8 +725,9 @@ static int servo_record(lab_model *m, lab_reading *r, strbuf *out, char **cause)
 	reading_add_trace(r, t);
 	if (m->inj_hz > 0 && m->last.valid)
 		put_point(m, r);
-	sb_printf(out, "recorder %.1f s: %d reversals, %lu torque sign changes, stall %.2f s, "
-		       "overshoot %.3f mrad/s",
+	sb_printf(out,
+		  "recorder %.1f s: %d reversals, %lu torque sign changes, stall %.2f s, "
+		  "overshoot %.3f mrad/s",
 		  (double)m->rec_n * SERVO_REC_EVERY * LAB_DT, reversals, signs, stall, over);
 	if (m->inj_hz > 0 && m->last.valid) {
 		char gp[40];
@@ -796,31 +804,33 @@ static void art(const lab_model *m, lab_view *v)
 		left = (double)(m->an_window - into) * LAB_DT;
 		done = (double)into / (double)m->an_window;
 	}
-	lab_art_put(v, &(servo_art){
-			.play = m->p[SERVO_BACKLASH],
-			.mesh = 1e3 * (s->theta1 - s->theta2),
-			.contact = s->contact,
-			.stuck = s->slip == SERVO_STUCK,
-			.load_angle = s->theta2,
-			.motor_angle = m->p[SERVO_I] * s->theta1,
-			.motor_hz = m->p[SERVO_I] * s->omega1 / (2 * M_PI),
-			.drive_hz = m->inj_hz > 0 ? m->inj_hz
-				    : m->track == SERVO_TRACK_TRIANGLE || m->track == SERVO_TRACK_SINE
-					? m->track_hz : 0,
-			.pump = 1e3 * s->pump,
-			.pump_dead = m->p[SERVO_DRIVE] == SERVO_DRIVE_HYDRAULIC && fabs(s->pump) < gdz,
-			.sweeping = m->sweeping,
-			.an_hz = m->inj_hz,
-			.sweep_k = m->sweeping ? m->sw_k + 1 : 0,
-			.sweep_n = m->sweeping ? m->sw_n : 0,
-			.settling = settling,
-			.an_left_s = left,
-			.an_done = done,
-			.last_valid = m->shown.valid,
-			.last_hz = m->shown.hz,
-			.last_db = db_of(m->shown.gp_re, m->shown.gp_im),
-			.last_deg = deg_of(m->shown.gp_re, m->shown.gp_im),
-		       });
+	lab_art_put(
+	    v, &(servo_art){
+		   .play = m->p[SERVO_BACKLASH],
+		   .mesh = 1e3 * (s->theta1 - s->theta2),
+		   .contact = s->contact,
+		   .stuck = s->slip == SERVO_STUCK,
+		   .load_angle = s->theta2,
+		   .motor_angle = m->p[SERVO_I] * s->theta1,
+		   .motor_hz = m->p[SERVO_I] * s->omega1 / (2 * M_PI),
+		   .drive_hz = m->inj_hz > 0 ? m->inj_hz
+			       : m->track == SERVO_TRACK_TRIANGLE || m->track == SERVO_TRACK_SINE
+				   ? m->track_hz
+				   : 0,
+		   .pump = 1e3 * s->pump,
+		   .pump_dead = m->p[SERVO_DRIVE] == SERVO_DRIVE_HYDRAULIC && fabs(s->pump) < gdz,
+		   .sweeping = m->sweeping,
+		   .an_hz = m->inj_hz,
+		   .sweep_k = m->sweeping ? m->sw_k + 1 : 0,
+		   .sweep_n = m->sweeping ? m->sw_n : 0,
+		   .settling = settling,
+		   .an_left_s = left,
+		   .an_done = done,
+		   .last_valid = m->shown.valid,
+		   .last_hz = m->shown.hz,
+		   .last_db = db_of(m->shown.gp_re, m->shown.gp_im),
+		   .last_deg = deg_of(m->shown.gp_re, m->shown.gp_im),
+	       });
 }
 
 static void servo_view(const lab_model *m, lab_view *v)
@@ -855,9 +865,9 @@ static void servo_view(const lab_model *m, lab_view *v)
 		if (m->track != SERVO_TRACK_CONST)
 			snprintf(hz, sizeof hz, " at %g Hz", m->track_hz);
 		snprintf(v->status, sizeof v->status, "tracking: %s %g mrad/s%s; loop %s",
-			 m->track == SERVO_TRACK_CONST ? "constant" : m->track == SERVO_TRACK_SINE
-									  ? "a sine of"
-									  : "a triangle of",
+			 m->track == SERVO_TRACK_CONST  ? "constant"
+			 : m->track == SERVO_TRACK_SINE ? "a sine of"
+							: "a triangle of",
 			 m->track_rate, hz,
 			 m->p[SERVO_LOOP] == SERVO_LOOP_OPEN ? "open" : "closed");
 	}

@@ -61,10 +61,10 @@ enum servo_slip { SERVO_STUCK = 0, SERVO_FORWARD = 1, SERVO_BACK = -1, SERVO_SMO
  * modes. Angles and rates at the load unless named for the motor. */
 typedef struct servo_signals {
 	long tick;
-	double command;  /* rate command with any injection, rad/s */
-	double pump;     /* pump angle, rad */
-	double tacho;    /* V */
-	double gyro;     /* V */
+	double command;                        /* rate command with any injection, rad/s */
+	double pump;                           /* pump angle, rad */
+	double tacho;                          /* V */
+	double gyro;                           /* V */
 	double theta1, omega1, theta2, omega2; /* rad, rad/s (theta1 = motor/i) */
 	double gear_torque;                    /* N*m */
 	int contact, slip, pump_mode;
@@ -114,8 +114,13 @@ extern const char servo_sheet[];
 
 /* Actions: the index of each in servo_actions[], which servo_act switches
  * on. */
-enum servo_action { SERVO_ACT_TRACK, SERVO_ACT_INJECT, SERVO_ACT_SWEEP, SERVO_ACT_DISTURB,
-		    SERVO_NACTIONS };
+enum servo_action {
+	SERVO_ACT_TRACK,
+	SERVO_ACT_INJECT,
+	SERVO_ACT_SWEEP,
+	SERVO_ACT_DISTURB,
+	SERVO_NACTIONS
+};
 
 /* Readouts, in the order of servo_readouts[]. The analyser's three are
  * gyro/pump (the open loop's plant) at its frequency, 0 until it has read
@@ -137,25 +142,27 @@ enum servo_readout {
 enum servo_scope { SERVO_SC_COMMAND, SERVO_SC_PUMP, SERVO_SC_TACHO, SERVO_SC_GYRO, SERVO_NSCOPES };
 
 /* The analyser and the recorder (labs/servo.md, "Constants"). */
-#define SERVO_AN_MIN_HZ 0.01  /* the analyser's range */
-#define SERVO_AN_MAX_HZ 100.0
+#define SERVO_AN_MIN_HZ        0.01 /* the analyser's range */
+#define SERVO_AN_MAX_HZ        100.0
 #define SERVO_SWEEP_MAX_POINTS 200
-#define SERVO_AN_FLOOR 1e-6  /* mrad or V: the least swing the analyser reads */
-#define SERVO_SETTLE_S 3.0    /* s at least, and a period, before a point is read */
-#define SERVO_WINDOW_S 1.0    /* s at least, in whole periods, of a point's DFT */
-#define SERVO_SWEEP_MAX_S 3000.0 /* s of simulated time a sweep may take (scripts
-				  * wait an hour at most for an action) */
+#define SERVO_AN_FLOOR         1e-6 /* mrad or V: the least swing the analyser reads */
+#define SERVO_SETTLE_S         3.0  /* s at least, and a period, before a point is read */
+#define SERVO_WINDOW_S         1.0  /* s at least, in whole periods, of a point's DFT */
+#define SERVO_SWEEP_MAX_S                                                                          \
+	3000.0                  /* s of simulated time a sweep may take (scripts                   \
+				 * wait an hour at most for an action) */
 #define SERVO_INJECT_MAX 1000.0 /* mrad or mrad/s: the analyser's largest sine */
-#define SERVO_INJECT_DEF 10.0 /* mrad (open) or mrad/s (closed): a sweep's sine
-			       * until an inject says otherwise */
-#define SERVO_REC_S 20.0      /* s the recorder keeps, and record writes */
-#define SERVO_REC_EVERY 5     /* ticks between the recorder's samples (5 ms) */
+#define SERVO_INJECT_DEF                                                                           \
+	10.0                 /* mrad (open) or mrad/s (closed): a sweep's sine                     \
+			      * until an inject says otherwise */
+#define SERVO_REC_S     20.0 /* s the recorder keeps, and record writes */
+#define SERVO_REC_EVERY 5    /* ticks between the recorder's samples (5 ms) */
 /* The instruments beyond the textbook (labs/servo.md, "Beyond the textbook"):
  * with ideal 0 the recorder's pens follow through a first-order lag of this
  * bandwidth; with ideal 0 and noise 1 the gyro's zero drifts at this rate
  * (rad/s per s, either way as the seed draws) on the signal the recorder
  * and the analyser read: it moves by the gyro noise's rms in ten minutes. */
-#define SERVO_PEN_HZ 20.0
+#define SERVO_PEN_HZ     20.0
 #define SERVO_GYRO_DRIFT (0.05e-3 / 600.0)
 
 /*
@@ -184,26 +191,26 @@ enum servo_scope { SERVO_SC_COMMAND, SERVO_SC_PUMP, SERVO_SC_TACHO, SERVO_SC_GYR
  *   and a trace "recorder" with columns t_s (session time), command
  *   (mrad/s), pump (mrad), tacho (V), gyro (V), one row every
  *   SERVO_REC_EVERY ticks, as the pens drew them (with ideal 0, a lag of
- *   SERVO_PEN_HZ; the analyser's fields read the signals unlagged). stall_s and overshoot use the load's true rate,
- *   not the noisy gyro, as the counter uses the true torque.
+ *   SERVO_PEN_HZ; the analyser's fields read the signals unlagged). stall_s and overshoot use the
+ * load's true rate, not the noisy gyro, as the counter uses the true torque.
  */
 
 /* What the schematic (tui/servo_art.c) is drawn from, in lab_view.art.
  * Angles at the load. */
 typedef struct servo_art {
-	double play;       /* mrad: total play 2b (0: none, the split gear) */
-	double mesh;       /* mrad: theta1 - theta2, the teeth's position in it */
-	int contact;       /* enum servo_contact: which flanks touch */
-	int stuck;         /* 1: static friction holds the load */
-	double load_angle; /* rad, theta2 */
+	double play;        /* mrad: total play 2b (0: none, the split gear) */
+	double mesh;        /* mrad: theta1 - theta2, the teeth's position in it */
+	int contact;        /* enum servo_contact: which flanks touch */
+	int stuck;          /* 1: static friction holds the load */
+	double load_angle;  /* rad, theta2 */
 	double motor_angle; /* rad, of the motor shaft (i theta1) */
-	double motor_hz;   /* rev/s of the motor shaft (i omega1 / 2 pi) */
-	double drive_hz;   /* Hz of what drives the rig back and forth: the
-			    * analyser's sine if on, else the rate command's
-			    * profile (0: constant or none) */
-	double pump;       /* mrad */
-	int pump_dead;     /* 1: the pump angle is inside the dead zone */
-	int sweeping;      /* the analyser is running a sweep */
+	double motor_hz;    /* rev/s of the motor shaft (i omega1 / 2 pi) */
+	double drive_hz;    /* Hz of what drives the rig back and forth: the
+			     * analyser's sine if on, else the rate command's
+			     * profile (0: constant or none) */
+	double pump;        /* mrad */
+	int pump_dead;      /* 1: the pump angle is inside the dead zone */
+	int sweeping;       /* the analyser is running a sweep */
 	/* The analyser: its sine (an_hz 0: off), a sweep's point k of n (n 0:
 	 * no sweep), whether it is settling or averaging over its window, the
 	 * seconds that part has left and the fraction of it done. */

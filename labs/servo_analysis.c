@@ -48,15 +48,15 @@
 #include "servo.h"
 #include "servo_fit.h"
 
-#define SA_COLUMNS 78        /* the TUI's analysis pane */
-#define SA_MAX_MARKS 8       /* responses on one graph: the markers there are */
-#define SA_CURVE_STEPS 120   /* samples of a fitted or splined curve drawn */
-#define SA_LC_CYCLES 3       /* cycles a limit cycle must show */
-#define SA_LC_STEADY 0.2     /* the halves' peak-to-peak within this of each other */
-#define SA_LC_MIN_MRAD_S 0.5 /* amplitude of a limit cycle: 10 x the gyro noise */
-#define SA_LC_HYST 0.25      /* of the amplitude: the crossings' hysteresis */
-#define SA_FAR_ZERO 20       /* the gear zero is far when Cr/cg > this x sqrt(Cr/J2) */
-#define SA_FAR_POLE 10       /* omega_1 past this x the sweep's top is not in it */
+#define SA_COLUMNS       78   /* the TUI's analysis pane */
+#define SA_MAX_MARKS     8    /* responses on one graph: the markers there are */
+#define SA_CURVE_STEPS   120  /* samples of a fitted or splined curve drawn */
+#define SA_LC_CYCLES     3    /* cycles a limit cycle must show */
+#define SA_LC_STEADY     0.2  /* the halves' peak-to-peak within this of each other */
+#define SA_LC_MIN_MRAD_S 0.5  /* amplitude of a limit cycle: 10 x the gyro noise */
+#define SA_LC_HYST       0.25 /* of the amplitude: the crossings' hysteresis */
+#define SA_FAR_ZERO      20   /* the gear zero is far when Cr/cg > this x sqrt(Cr/J2) */
+#define SA_FAR_POLE      10   /* omega_1 past this x the sweep's top is not in it */
 
 /* The three ratios the analyser reads, in the order of the JSON. */
 enum { SA_GT, SA_TP, SA_GP, SA_NRATIOS };
@@ -76,7 +76,7 @@ typedef struct sa_response {
 	int fitted; /* fit holds */
 	sf_fit fit;
 	char fit_why[160]; /* why not, when it does not */
-	int curved; /* gt holds (gyro/tacho's spline and polynomial) */
+	int curved;        /* gt holds (gyro/tacho's spline and polynomial) */
 	sf_curves gt;
 	int closed;
 	sf_margins m;
@@ -288,7 +288,8 @@ static void sa_analyse(sa_response *u)
 	why = "";
 	u->fitted = u->n >= SF_MIN_POINTS && sf_fit_eq5(sp, u->n, &u->fit, &why) == 0;
 	if (u->n < SF_MIN_POINTS)
-		snprintf(u->fit_why, sizeof u->fit_why, "it needs %d points or more", SF_MIN_POINTS);
+		snprintf(u->fit_why, sizeof u->fit_why, "it needs %d points or more",
+			 SF_MIN_POINTS);
 	else if (!u->fitted)
 		snprintf(u->fit_why, sizeof u->fit_why, "%s", why);
 	for (size_t i = 0; i < u->n; i++)
@@ -335,8 +336,7 @@ static void sa_limit_cycle(const lab_reading *r, sa_cycle *c)
 	c->found = 0;
 	c->why = "no recorder trace";
 	if (!t || t->nrows < 16 || (ct = sa_column(t, "t_s")) < 0 ||
-	    (cc = sa_column(t, "command")) < 0 || (cgy = sa_column(t, "gyro")) < 0 ||
-	    !(kgyro > 0))
+	    (cc = sa_column(t, "command")) < 0 || (cgy = sa_column(t, "gyro")) < 0 || !(kgyro > 0))
 		return;
 	n = t->nrows;
 	v = trace_values(t);
@@ -547,7 +547,7 @@ static void sa_json(const sa_result *res, strbuf *out)
 /* ------------------------------------------------------------------ text */
 
 static void sa_wrapf(strbuf *out, int indent, const char *fmt, ...)
-	__attribute__((format(printf, 3, 4)));
+    __attribute__((format(printf, 3, 4)));
 
 static void sa_wrapf(strbuf *out, int indent, const char *fmt, ...)
 {
@@ -605,8 +605,8 @@ static void sa_text_response(const sa_response *u, strbuf *out)
 			 "points.",
 			 u->fit.g.K, u->fit.g.omega_1,
 			 u->fit.g.omega_1 > SA_FAR_POLE * top
-				 ? " (far above the sweep: no first-order pole within it)"
-				 : "",
+			     ? " (far above the sweep: no first-order pole within it)"
+			     : "",
 			 u->fit.g.zeta, u->fit.g.omega_n, u->fit.rms_db, u->fit.rms_deg);
 	} else {
 		sa_wrapf(out, 4, "eq (5) not fitted: %s.", u->fit_why);
@@ -642,8 +642,7 @@ static void sa_text_response(const sa_response *u, strbuf *out)
 			 u->fit.g.omega_n,
 			 sf_design_ratio(u->fit.g.omega_n, u->m.gain_crossover_hz),
 			 2 * M_PI * u->m.gain_crossover_hz,
-			 sf_design_ok(u->fit.g.omega_n, u->m.gain_crossover_hz) ? "meets"
-										 : "FAILS",
+			 sf_design_ok(u->fit.g.omega_n, u->m.gain_crossover_hz) ? "meets" : "FAILS",
 			 SF_DESIGN_RATIO);
 	else
 		sa_wrapf(out, 4, "Design check: needs the fit and a cut-off in the sweep.");
@@ -707,8 +706,8 @@ static void sa_plot(const sa_result *res, int k, int phase, const char *title, s
 		sr[ns++] = (rp_series){ cx, cy, nc, '.', NULL, RP_TRACE };
 	}
 	if (curve)
-		sr[0 + 1].label = k == SA_GT ? (phase ? "= 6th-order polynomial" : "= spline")
-					     : "= eq (5) fit";
+		sr[0 + 1].label =
+		    k == SA_GT ? (phase ? "= 6th-order polynomial" : "= spline") : "= eq (5) fit";
 	sp.series = sr;
 	sp.nseries = ns;
 	rp_plot(out, &sp);
@@ -751,8 +750,9 @@ static void sa_text_cycles(const sa_result *res, strbuf *out)
 		const sa_cycle *c = &res->cyc[i];
 
 		if (c->found)
-			sa_wrapf(out, 2, "- %s: a limit cycle of %.2f mrad/s at %.3f Hz (swing "
-					 "%.0f %% of the first half's).",
+			sa_wrapf(out, 2,
+				 "- %s: a limit cycle of %.2f mrad/s at %.3f Hz (swing "
+				 "%.0f %% of the first half's).",
 				 c->label, c->amp, c->hz, 100 * c->ratio);
 		else
 			sa_wrapf(out, 2, "- %s: none (%s).", c->label, c->why);
@@ -801,8 +801,9 @@ static void sa_text_discussion(const sa_result *res, strbuf *out)
 			 i + 1, u->gt.peak_hz / a->gt.peak_hz, want);
 		if (u->closed && a->closed && isfinite(u->m.gain_margin_db) &&
 		    isfinite(a->m.gain_margin_db))
-			sa_wrapf(out, 2, "- R%zu against R1: the gain margin goes from %.1f to "
-					 "%.1f dB.",
+			sa_wrapf(out, 2,
+				 "- R%zu against R1: the gain margin goes from %.1f to "
+				 "%.1f dB.",
 				 i + 1, a->m.gain_margin_db, u->m.gain_margin_db);
 	}
 	if (res->nrev)

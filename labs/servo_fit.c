@@ -202,7 +202,8 @@ static double sf_first_below(const double *lnw, const double *y, size_t n, doubl
 {
 	for (size_t i = 1; i < n; i++)
 		if (y[i - 1] > level && y[i] <= level)
-			return lnw[i - 1] + (lnw[i] - lnw[i - 1]) * (y[i - 1] - level) / (y[i - 1] - y[i]);
+			return lnw[i - 1] +
+			       (lnw[i] - lnw[i - 1]) * (y[i - 1] - level) / (y[i - 1] - y[i]);
 	return NAN;
 }
 
@@ -262,8 +263,9 @@ static sf_eq5 sf_start(const sf_point *pt, size_t n)
 /* One trust-region run from g0: 0 with *out and its cost, or -1. */
 static int sf_solve(sf_data *d, const sf_eq5 *g0, sf_eq5 *out, double *cost)
 {
-	gsl_multifit_nlinear_fdf fdf = { .f = sf_fit_f, .df = sf_fit_df, .n = 2 * d->n, .p = 4,
-					 .params = d };
+	gsl_multifit_nlinear_fdf fdf = {
+		.f = sf_fit_f, .df = sf_fit_df, .n = 2 * d->n, .p = 4, .params = d
+	};
 	gsl_multifit_nlinear_parameters prm = gsl_multifit_nlinear_default_parameters();
 	gsl_multifit_nlinear_workspace *ws;
 	double x0[4] = { log(g0->K), log(g0->omega_1), log(g0->zeta), log(g0->omega_n) };
@@ -273,8 +275,8 @@ static int sf_solve(sf_data *d, const sf_eq5 *g0, sf_eq5 *out, double *cost)
 	ws = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &prm, fdf.n, fdf.p);
 	status = gsl_multifit_nlinear_init(&v.vector, &fdf, ws);
 	if (status == GSL_SUCCESS)
-		status = gsl_multifit_nlinear_driver(SF_FIT_ITER, 1e-14, 1e-14, 0, NULL, NULL, &info,
-						     ws);
+		status = gsl_multifit_nlinear_driver(SF_FIT_ITER, 1e-14, 1e-14, 0, NULL, NULL,
+						     &info, ws);
 	/* Where the points hold no first-order pole (a stiff drive), the
 	 * best fit lies at omega_1 = infinity and ln omega_1 walks off towards
 	 * it until the iterations run out or stop gaining: the position then
@@ -287,7 +289,9 @@ static int sf_solve(sf_data *d, const sf_eq5 *g0, sf_eq5 *out, double *cost)
 		gsl_blas_ddot(f, f, &c);
 		*out = sf_eq5_of(gsl_multifit_nlinear_position(ws));
 		*cost = c;
-		rc = isfinite(c) && isfinite(out->K) && isfinite(out->omega_n) && out->omega_1 > 0 ? 0 : -1;
+		rc = isfinite(c) && isfinite(out->K) && isfinite(out->omega_n) && out->omega_1 > 0
+			 ? 0
+			 : -1;
 	}
 	gsl_multifit_nlinear_free(ws);
 	return rc;
@@ -340,7 +344,8 @@ int sf_fit_eq5(const sf_point *pt, size_t n, sf_fit *fit, const char **why)
 	fit->cost = best_cost;
 	for (size_t i = 0; i < n; i++) {
 		sf_point p = sf_eq5_at(&best, pt[i].freq_hz);
-		double dg = p.gain_db - pt[i].gain_db, dp = sf_wrap180(p.phase_deg - pt[i].phase_deg);
+		double dg = p.gain_db - pt[i].gain_db,
+		       dp = sf_wrap180(p.phase_deg - pt[i].phase_deg);
 
 		fit->rms_db += dg * dg;
 		fit->rms_deg += dp * dp;

@@ -16,11 +16,11 @@
 #include <gsl/gsl_spline.h>
 #include <stddef.h>
 
-#define SF_MIN_POINTS 5 /* eq (5) has four parameters: one point more */
-#define SF_PHASE_ORDER 6 /* the seed's phase polynomial */
-#define SF_DESIGN_RATIO 5 /* the seed's omega_n >= 5 x the loop's cut-off */
-#define SF_GRID 4000 /* steps of the search for the spline's peak */
-#define SF_FIT_ITER 500 /* trust-region iterations of one start */
+#define SF_MIN_POINTS   5    /* eq (5) has four parameters: one point more */
+#define SF_PHASE_ORDER  6    /* the seed's phase polynomial */
+#define SF_DESIGN_RATIO 5    /* the seed's omega_n >= 5 x the loop's cut-off */
+#define SF_GRID         4000 /* steps of the search for the spline's peak */
+#define SF_FIT_ITER     500  /* trust-region iterations of one start */
 
 typedef struct sf_point {
 	double freq_hz, gain_db, phase_deg;
@@ -46,10 +46,10 @@ typedef struct sf_eq5 {
 sf_point sf_eq5_at(const sf_eq5 *g, double freq_hz);
 
 typedef struct sf_fit {
-	sf_eq5 g; /* the optimum */
-	sf_eq5 start; /* where the fit started, from the points */
-	double cost; /* sum over the points of |G(j w)/H - 1|^2 */
-	double rms_db; /* rms of the fitted gain minus the points' gain */
+	sf_eq5 g;       /* the optimum */
+	sf_eq5 start;   /* where the fit started, from the points */
+	double cost;    /* sum over the points of |G(j w)/H - 1|^2 */
+	double rms_db;  /* rms of the fitted gain minus the points' gain */
 	double rms_deg; /* likewise for the phase */
 } sf_fit;
 
@@ -69,7 +69,7 @@ typedef struct sf_curves {
 	double fmin, fmax; /* Hz: the curves hold only between these */
 	gsl_spline *gain;
 	gsl_interp_accel *acc;
-	int order; /* of the phase polynomial */
+	int order;                       /* of the phase polynomial */
 	double coef[SF_PHASE_ORDER + 1]; /* in u = (2 ln f - ln fmin fmax) / ln(fmax/fmin) */
 	double peak_hz, peak_db;
 } sf_curves;

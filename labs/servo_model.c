@@ -38,36 +38,36 @@
 #include "../engine/noise.h"
 #include "../engine/ode.h"
 
-#define SERVO_PUMP_MAX 0.3      /* rad: full pump deflection */
-#define SERVO_RATE_MAX 0.6      /* rad/s at the load, at full deflection */
-#define SERVO_KQ (SERVO_RATE_MAX / SERVO_PUMP_MAX)
+#define SERVO_PUMP_MAX 0.3 /* rad: full pump deflection */
+#define SERVO_RATE_MAX 0.6 /* rad/s at the load, at full deflection */
+#define SERVO_KQ       (SERVO_RATE_MAX / SERVO_PUMP_MAX)
 /* Leakage: at the default static friction's torque, half the flow of a
  * pump deflected 1 %. rad/s per N m at the load. */
-#define SERVO_LEAK_HYD (0.5 * SERVO_KQ * 0.01 * SERVO_PUMP_MAX / 2500.0)
-#define SERVO_W1_ELEC 40.0      /* rad/s: the electric drive's pole */
-#define SERVO_J_REF 3400.0      /* kg m^2: J1 + J2 on the defaults */
-#define SERVO_GYRO_NOISE 5e-5   /* rad/s rms on the gyro */
-#define SERVO_TACHO_RIPPLE 0.01 /* of the tacho voltage */
-#define SERVO_TACHO_PULSES 20.0 /* ripple cycles per motor revolution */
-#define SERVO_J1_MIN 1.0        /* kg m^2: the least Jm i^2 (the drive's stiffness) */
-#define SERVO_H_MAX 0.01        /* s: the longest step with nothing faster */
-#define SERVO_EDGE 1e-9         /* of a mode's margin: on its edge */
-#define SERVO_EDGE_S 1e-9       /* s: a margin that crosses zero this soon is on its edge */
-#define SERVO_HOLD 1e-7         /* of a mode's scale: how far past its edge it holds */
+#define SERVO_LEAK_HYD     (0.5 * SERVO_KQ * 0.01 * SERVO_PUMP_MAX / 2500.0)
+#define SERVO_W1_ELEC      40.0   /* rad/s: the electric drive's pole */
+#define SERVO_J_REF        3400.0 /* kg m^2: J1 + J2 on the defaults */
+#define SERVO_GYRO_NOISE   5e-5   /* rad/s rms on the gyro */
+#define SERVO_TACHO_RIPPLE 0.01   /* of the tacho voltage */
+#define SERVO_TACHO_PULSES 20.0   /* ripple cycles per motor revolution */
+#define SERVO_J1_MIN       1.0    /* kg m^2: the least Jm i^2 (the drive's stiffness) */
+#define SERVO_H_MAX        0.01   /* s: the longest step with nothing faster */
+#define SERVO_EDGE         1e-9   /* of a mode's margin: on its edge */
+#define SERVO_EDGE_S       1e-9   /* s: a margin that crosses zero this soon is on its edge */
+#define SERVO_HOLD         1e-7   /* of a mode's scale: how far past its edge it holds */
 /* A rate past this, at the motor or the load, is a runaway: a hundred
  * times what the pump gives at full stroke. No stable motion of the rig
  * reaches it (the hardest knock, 1e6 N m on the lightest load, open or
  * closed, either drive, 10 mrad of play, does not), and an unstable loop
  * passes it in a few e-foldings, long before its numbers fail. */
 #define SERVO_RUNAWAY (100 * SERVO_RATE_MAX)
-#define NMARGINS 4 /* the teeth, the load's friction, the dead zone, the runaway */
+#define NMARGINS      4 /* the teeth, the load's friction, the dead zone, the runaway */
 /* The rig's gear imperfections, on with ideal 0 (labs/servo.md, "Beyond
  * the textbook"): the mesh stiffness ripples at the tooth-pass frequency,
  * teeth x the load's angle, and the play varies once a load revolution
  * with the wheel's eccentricity. */
-#define SERVO_MESH_TEETH 160.0  /* teeth on the load's wheel */
+#define SERVO_MESH_TEETH  160.0 /* teeth on the load's wheel */
 #define SERVO_MESH_RIPPLE 0.01  /* of the mesh stiffness, either way */
-#define SERVO_ECCENTRIC 0.2     /* of the half-play, either way, once a revolution */
+#define SERVO_ECCENTRIC   0.2   /* of the half-play, either way, once a revolution */
 
 enum { TH1, W1, TH2, W2, Z };
 
@@ -204,8 +204,7 @@ static double twist(const servo_model *m, const double y[])
  * and give back energy but never make it: with no input it cannot grow
  * (test_servo_model's energy test holds V in the total). Both are 0 in
  * the play. */
-static void gear_torques(const servo_model *m, const double y[], double *on_motor,
-			 double *on_load)
+static void gear_torques(const servo_model *m, const double y[], double *on_motor, double *on_load)
 {
 	int s = flank(m);
 	double th2 = y[TH2], tw, n = SERVO_MESH_TEETH;
@@ -276,7 +275,7 @@ static int servo_jac(double t, const double y[], double *J, double dfdt[], void 
 	double km = SERVO_KQ * live / m->cl; /* drive torque per pump angle */
 
 	memset(J, 0, SERVO_NSTATE * SERVO_NSTATE * sizeof *J);
-#define JA(r, c) J[(r) * SERVO_NSTATE + (c)]
+#define JA(r, c) J[(r)*SERVO_NSTATE + (c)]
 	JA(TH1, W1) = 1;
 	JA(W1, W1) = -1 / m->cl / m->j1;
 	JA(W1, W2) = km * dg_dw2 / m->j1;
@@ -475,16 +474,17 @@ static void runaway(servo_model *m, double t, const double y[])
 	double w = motor ? y[W1] : y[W2];
 
 	if (m->closed)
-		m->why = xasprintf("the loop is unstable: at t=%.3f s %s rate (at the load, "
-				   "%.3g rad/s) passed %g rad/s, %g times what the pump gives at "
-				   "full stroke; lower kp or ki, or the motor's inertia at the load, "
-				   "Jm i^2 (lower i or Jm)", t, who, w, m->bound,
-				   m->bound / SERVO_RATE_MAX);
+		m->why =
+		    xasprintf("the loop is unstable: at t=%.3f s %s rate (at the load, "
+			      "%.3g rad/s) passed %g rad/s, %g times what the pump gives at "
+			      "full stroke; lower kp or ki, or the motor's inertia at the load, "
+			      "Jm i^2 (lower i or Jm)",
+			      t, who, w, m->bound, m->bound / SERVO_RATE_MAX);
 	else
 		m->why = xasprintf("the rig ran away: at t=%.3f s %s rate (at the load, "
 				   "%.3g rad/s) passed %g rad/s, %g times what the pump gives at "
-				   "full stroke; lower the injection or the disturbance", t, who, w,
-				   m->bound, m->bound / SERVO_RATE_MAX);
+				   "full stroke; lower the injection or the disturbance",
+				   t, who, w, m->bound, m->bound / SERVO_RATE_MAX);
 }
 
 static void servo_event(double t, double y[], void *params)
@@ -619,8 +619,8 @@ servo_model *servo_model_new(const double *params, unsigned long seed)
 	 * stiff drive the driver chose its implicit stepper, which failed
 	 * on a state at rest on the play's edge (labs/servo.md, "Decisions"). */
 	(void)servo_jac;
-	m->sys = (eng_system){ SERVO_NSTATE, servo_rhs, NULL, servo_guard, servo_event,
-			       m, m->scale, state_names };
+	m->sys = (eng_system){ SERVO_NSTATE, servo_rhs, NULL,     servo_guard,
+			       servo_event,  m,         m->scale, state_names };
 	m->ode = eng_ode_new(&m->sys, step_for(m), LAB_DT);
 	if (!m->ode || restart(m, 0, m->y)) {
 		servo_model_free(m);
@@ -668,14 +668,16 @@ int servo_model_set(servo_model *m, size_t i, double v, char **cause)
 		return -1;
 	}
 	if (i == SERVO_I || i == SERVO_JM) {
-		double ratio = i == SERVO_I ? v : m->p[SERVO_I], jm = i == SERVO_JM ? v : m->p[SERVO_JM];
+		double ratio = i == SERVO_I ? v : m->p[SERVO_I],
+		       jm = i == SERVO_JM ? v : m->p[SERVO_JM];
 		double j1 = jm * ratio * ratio;
 
 		if (j1 < SERVO_J1_MIN) {
-			*cause = xasprintf("%s: the motor's inertia at the load, Jm i^2, would be %.3g "
-					   "kg*m^2, and it is %g at least (a lighter motor makes the "
-					   "drive too stiff to run in real time); raise Jm or i",
-					   servo_params[i].name, j1, SERVO_J1_MIN);
+			*cause =
+			    xasprintf("%s: the motor's inertia at the load, Jm i^2, would be %.3g "
+				      "kg*m^2, and it is %g at least (a lighter motor makes the "
+				      "drive too stiff to run in real time); raise Jm or i",
+				      servo_params[i].name, j1, SERVO_J1_MIN);
 			return -1;
 		}
 	}
@@ -765,7 +767,8 @@ int servo_model_disturb(servo_model *m, double nm, double seconds, char **cause)
 
 	if (!isfinite(nm) || fabs(nm) > 1e6 || !(seconds > 0 && seconds <= 60) || ticks < 1) {
 		*cause = xasprintf("disturb: takes N*m (up to 1e6 either way) and 0.001 to 60 s, "
-				   "not %g N*m for %g s", nm, seconds);
+				   "not %g N*m for %g s",
+				   nm, seconds);
 		return -1;
 	}
 	if (cut(m, y, cause))
@@ -799,8 +802,8 @@ static void sample(void *ctx, long tick, const double *y)
 	s->tacho = m->p[SERVO_KTACHO] * m->p[SERVO_I] * y[W1];
 	s->gyro = m->kgyro * (y[W2] + gyro_zero(m, t));
 	if (m->noise) {
-		s->tacho *= 1 + SERVO_TACHO_RIPPLE *
-				    sin(SERVO_TACHO_PULSES * m->p[SERVO_I] * y[TH1]);
+		s->tacho *=
+		    1 + SERVO_TACHO_RIPPLE * sin(SERVO_TACHO_PULSES * m->p[SERVO_I] * y[TH1]);
 		s->gyro += m->kgyro * noise_gauss(m->rng, SERVO_GYRO_NOISE);
 	}
 	/* The torque's sign, held through the play: a change is the teeth

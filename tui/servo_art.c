@@ -56,18 +56,18 @@
 #define ROW_TOP     1  /* the boxes' tops */
 #define ROW_SHAFT   2  /* the oil lines, the motor's shaft and the mesh */
 #define ROW_BOT     3
-#define ROW_RIM     4  /* the load's rim */
-#define ROW_LOAD    5  /* its angle */
+#define ROW_RIM     4 /* the load's rim */
+#define ROW_LOAD    5 /* its angle */
 #define ROW_COUNTER 6
 #define PUMP_X      0
 #define MOTOR_X     7
 #define BOX_W       5
 #define MESH_X      (MOTOR_X + BOX_W + 1) /* the mesh's left wall */
-#define MRAD_CELL   0.25 /* of play a cell of the mesh */
-#define MESH_MAX    9    /* cells of play at most (then each is more) */
+#define MRAD_CELL   0.25                  /* of play a cell of the mesh */
+#define MESH_MAX    9                     /* cells of play at most (then each is more) */
 #define RIM_X       5
-#define RIM_MRAD    1.0 /* of the load's turn a cell of its rim */
-#define RIM_MAJOR   5   /* a long mark every this many */
+#define RIM_MRAD    1.0  /* of the load's turn a cell of its rim */
+#define RIM_MAJOR   5    /* a long mark every this many */
 #define TILT_MRAD   0.05 /* a smaller swash angle is drawn upright */
 #define METER_HZ    5.0
 #define TRACK_MAX   64 /* frames of the tooth's cells kept for its blur */
@@ -85,13 +85,13 @@ enum local_glyph {
 };
 
 static const char *const lg_utf8[LG_N] = {
-	[LG_TEE_L] = "\u251c",  [LG_TEE_R] = "\u2524",  [LG_OIL] = "\u2248",
-	[LG_WALL_L] = "\u2590", [LG_WALL_R] = "\u258c", [LG_TOOTH] = "\u2588",
+	[LG_TEE_L] = "\u251c",  [LG_TEE_R] = "\u2524",     [LG_OIL] = "\u2248",
+	[LG_WALL_L] = "\u2590", [LG_WALL_R] = "\u258c",    [LG_TOOTH] = "\u2588",
 	[LG_RIM] = "\u2534",    [LG_RIM_MAJOR] = "\u253c",
 };
 static const char *const lg_ascii[LG_N] = {
-	[LG_TEE_L] = "|",  [LG_TEE_R] = "|",  [LG_OIL] = "~",        [LG_WALL_L] = "|",
-	[LG_WALL_R] = "|", [LG_TOOTH] = "#",  [LG_RIM] = "-",        [LG_RIM_MAJOR] = "+",
+	[LG_TEE_L] = "|",  [LG_TEE_R] = "|", [LG_OIL] = "~", [LG_WALL_L] = "|",
+	[LG_WALL_R] = "|", [LG_TOOTH] = "#", [LG_RIM] = "-", [LG_RIM_MAJOR] = "+",
 };
 
 typedef struct servo_pic {
@@ -282,7 +282,8 @@ static void draw_analyser(servo_pic *a, int r, int c)
 	char buf[64];
 
 	if (an->sweep_n > 0)
-		snprintf(buf, sizeof buf, "sweep %d/%d %.3g Hz", an->sweep_k, an->sweep_n, an->an_hz);
+		snprintf(buf, sizeof buf, "sweep %d/%d %.3g Hz", an->sweep_k, an->sweep_n,
+			 an->an_hz);
 	else if (an->an_hz > 0)
 		snprintf(buf, sizeof buf, "analyser %.3g Hz", an->an_hz);
 	else

@@ -19,7 +19,7 @@
 
 static lab_ops ready_servo;
 
-static const char *const point_fields[] = { "freq_hz",       "gyro_tacho_db", "gyro_tacho_deg",
+static const char *const point_fields[] = { "freq_hz",       "gyro_tacho_db",  "gyro_tacho_deg",
 					    "tacho_pump_db", "tacho_pump_deg", "gyro_pump_db",
 					    "gyro_pump_deg" };
 
@@ -36,9 +36,10 @@ static double complex gyro_tacho(double f, double i, double j2, double cr, doubl
  * loop's sine moves the pump angle far less than the 3 mrad dead zone at the
  * higher frequencies, so the motor would not move at all and there would be
  * no ratio to read (labs/servo.md, "Defaults", kp and ki). */
-static const char rig[] = "set backlash 0; set Ms 0; set Mc 0; set deadzone 0; "
-			  "set i 200; set J2 4000; set Cr 2e7; set cg 6e4; set F2 2000; set ktacho 0.08; "
-			  "set kgyro 5";
+static const char rig[] =
+    "set backlash 0; set Ms 0; set Mc 0; set deadzone 0; "
+    "set i 200; set J2 4000; set Cr 2e7; set cg 6e4; set F2 2000; set ktacho 0.08; "
+    "set kgyro 5";
 
 /* instruments: "set ideal 1", or ideal 0 with noise 0, where the pens lag
  * (and nothing random is on): the analyser reads the signals themselves,
@@ -82,12 +83,14 @@ static void test_sweep_closed_form(const char *loop, const char *instruments, co
 		worst_db = fmax(worst_db, fabs(db - 20 * log10(cabs(h))));
 		worst_deg = fmax(worst_deg, fabs(ddeg));
 	}
-	check(whole, "%s loop: every point has freq_hz (log-spaced 0.5..50), the six gains and "
-		     "phases, the parameters and the words gear, loop, drive", loop);
+	check(whole,
+	      "%s loop: every point has freq_hz (log-spaced 0.5..50), the six gains and "
+	      "phases, the parameters and the words gear, loop, drive",
+	      loop);
 	check(n == 9 && worst_db < 0.1 && worst_deg < 1,
 	      "%s loop, %s%s%s: gyro/tacho within 0.1 dB and 1 deg of the closed form (worst "
-	      "%.4f dB, %.4f deg)", loop, instruments, *extra ? "; " : "", extra, worst_db,
-	      worst_deg);
+	      "%.4f dB, %.4f deg)",
+	      loop, instruments, *extra ? "; " : "", extra, worst_db, worst_deg);
 	bench_free(b);
 }
 
@@ -100,13 +103,15 @@ static void test_open_loop_plant(void)
 	char *err = NULL;
 	const lab_reading *r;
 
-	check(run(b, "set ideal 1; set backlash 0; set Ms 0; set Mc 0; set loop open; "
-		     "set drive electric; sweep 0.05 0.1 2\n", &err) == 0,
+	check(run(b,
+		  "set ideal 1; set backlash 0; set Ms 0; set Mc 0; set loop open; "
+		  "set drive electric; sweep 0.05 0.1 2\n",
+		  &err) == 0,
 	      "open-loop sweep (%s)", err ? err : "ok");
 	free(err);
 	r = last(b);
 	check(r && fabs(reading_get(r, "gyro_pump_db", NAN) - 20 * log10(9 * 2e-3)) < 0.5 &&
-		      fabs(reading_get(r, "gyro_pump_deg", NAN)) < 10,
+		  fabs(reading_get(r, "gyro_pump_deg", NAN)) < 10,
 	      "open loop at 0.1 Hz: gyro/pump %.2f dB %.2f deg (about %.2f dB, 0 deg)",
 	      r ? reading_get(r, "gyro_pump_db", NAN) : NAN,
 	      r ? reading_get(r, "gyro_pump_deg", NAN) : NAN, 20 * log10(9 * 2e-3));
@@ -153,8 +158,10 @@ static void test_chopping(void)
 
 			same = same && memcmp(&x, &y, sizeof x) == 0 && ra[k]->tick == rb[k]->tick;
 		}
-	check(same, "defaults (backlash, stick-slip): a 4-point sweep reads the same in one "
-		    "advance and in ragged pieces (%zu and %zu points)", na, nb);
+	check(same,
+	      "defaults (backlash, stick-slip): a 4-point sweep reads the same in one "
+	      "advance and in ragged pieces (%zu and %zu points)",
+	      na, nb);
 	for (size_t k = 0; k < na; k++)
 		reading_free(ra[k]);
 	for (size_t k = 0; k < nb; k++)
@@ -186,7 +193,7 @@ static void test_record(void)
 	/* without: no play, no dry friction and no dead zone, the three things
 	 * that stall a 10 rad/s loop at a reversal (labs/servo.md, "Procedure") */
 	const lab_reading *without =
-		reversal_run(b2, "set backlash 0; set Ms 0; set Mc 0; set deadzone 0");
+	    reversal_run(b2, "set backlash 0; set Ms 0; set Mc 0; set deadzone 0");
 	const lab_trace *t = with ? reading_trace(with, "recorder") : NULL;
 	static const char *const cols[] = { "t_s", "command", "pump", "tacho", "gyro" };
 	int cols_ok = t && t->ncols == 5;
@@ -197,9 +204,10 @@ static void test_record(void)
 	if (t && t->nrows > 1)
 		span = trace_at(t, t->nrows - 1, 0) - trace_at(t, 0, 0);
 	check(cols_ok && fabs(span - (SERVO_REC_S - SERVO_REC_EVERY * LAB_DT)) < 1e-9 &&
-		      fabs(trace_at(t, t->nrows - 1, 0) - 45) < 1e-9,
+		  fabs(trace_at(t, t->nrows - 1, 0) - 45) < 1e-9,
 	      "record keeps the trace 'recorder' (t_s command pump tacho gyro) over the last "
-	      "%g s, ending now (%.3f s)", SERVO_REC_S, span);
+	      "%g s, ending now (%.3f s)",
+	      SERVO_REC_S, span);
 	/* An independent count of the stall, from the trace's gyro column
 	 * (noise 0: gyro = kgyro w2, kgyro 9 V s/rad). */
 	for (size_t k = 0; t && k < t->nrows; k++) {
@@ -209,21 +217,21 @@ static void test_record(void)
 			stall_gyro += SERVO_REC_EVERY * LAB_DT;
 	}
 	check(with && reading_get(with, "reversals", 0) == 2 &&
-		      reading_get(without, "reversals", 0) == 2,
+		  reading_get(without, "reversals", 0) == 2,
 	      "20 s of a 0.05 Hz sine holds 2 reversals (%g, %g)",
 	      reading_get(with, "reversals", NAN), reading_get(without, "reversals", NAN));
 	check(with && fabs(reading_get(with, "stall_s", NAN) - stall_gyro) < 0.025 &&
-		      reading_get(with, "stall_s", 0) > 2 * 0.2 &&
-		      reading_get(without, "stall_s", 1) < 2 * 0.02,
+		  reading_get(with, "stall_s", 0) > 2 * 0.2 &&
+		  reading_get(without, "stall_s", 1) < 2 * 0.02,
 	      "stall_s %.3f s (the trace says %.3f) with play and friction, %.3f s without",
 	      reading_get(with, "stall_s", NAN), stall_gyro, reading_get(without, "stall_s", NAN));
 	check(reading_get(with, "overshoot", 0) > 5 * reading_get(without, "overshoot", 1) &&
-		      reading_get(with, "torque_sign_changes", 0) >= 2,
+		  reading_get(with, "torque_sign_changes", 0) >= 2,
 	      "overshoot %.3f mrad/s against %.4f; %g torque sign changes in the window",
 	      reading_get(with, "overshoot", NAN), reading_get(without, "overshoot", NAN),
 	      reading_get(with, "torque_sign_changes", NAN));
 	check(!reading_field(with, "freq_hz") && reading_word(with, "gear") &&
-		      reading_get(with, "kp", NAN) == servo_params[SERVO_KP].def,
+		  reading_get(with, "kp", NAN) == servo_params[SERVO_KP].def,
 	      "a plain record has the parameters and words but no analyser point");
 	bench_free(b1);
 	bench_free(b2);
@@ -265,7 +273,8 @@ static void test_refusals(void)
 		refuse(b, bad[k][0], bad[k][1]);
 	check(b->sess->nreadings == 0 && !ready_servo.busy(b->model),
 	      "after the refusals: no reading, no sweep");
-	check(run(b, "track const 5; wait 1\n", &err) == 0, "a constant rate (%s)", err ? err : "ok");
+	check(run(b, "track const 5; wait 1\n", &err) == 0, "a constant rate (%s)",
+	      err ? err : "ok");
 	refuse(b, "set gear split", "drive at rest");
 	check(b->params[SERVO_CR] == servo_gears[SERVO_GEAR_NORMAL].cr,
 	      "the refused gear change leaves the normal gear's Cr");
@@ -308,7 +317,7 @@ static void test_inject_record(void)
 	free(err);
 	r = last(b);
 	check(r && fabs(reading_get(r, "freq_hz", NAN) - 0.3) < 1e-3 &&
-		      isfinite(reading_get(r, "gyro_pump_db", NAN)) && reading_trace(r, "recorder"),
+		  isfinite(reading_get(r, "gyro_pump_db", NAN)) && reading_trace(r, "recorder"),
 	      "a record while inject runs keeps the analyser's point (%.6g Hz) and the recorder",
 	      r ? reading_get(r, "freq_hz", NAN) : NAN);
 	bench_free(b);
@@ -363,7 +372,8 @@ static void test_pens(void)
 		{ "set ideal 0; set noise 0; set loop closed", 1, "command (loop closed)" },
 		{ "set ideal 1; set loop open", 2, "pump, ideal 1" },
 	};
-	double f = 10, want_gain = 1 / sqrt(1 + (f / 20) * (f / 20)), want_deg = -atan(f / 20) * 180 / M_PI;
+	double f = 10, want_gain = 1 / sqrt(1 + (f / 20) * (f / 20)),
+	       want_deg = -atan(f / 20) * 180 / M_PI;
 
 	for (size_t k = 0; k < sizeof runs / sizeof runs[0]; k++) {
 		eng_bench *b = new_bench(&ready_servo, 11);
@@ -374,9 +384,11 @@ static void test_pens(void)
 		double wg = ideal ? 1 : want_gain, wd = ideal ? 0 : want_deg;
 		double complex h;
 
-		snprintf(script, sizeof script, "%s; set backlash 0; set Ms 0; set Mc 0; set deadzone 0; "
+		snprintf(script, sizeof script,
+			 "%s; set backlash 0; set Ms 0; set Mc 0; set deadzone 0; "
 			 "inject 10 1; "
-			 "wait 5; record\n", runs[k].setup);
+			 "wait 5; record\n",
+			 runs[k].setup);
 		check(run(b, script, &err) == 0, "pens, %s (%s)", runs[k].name, err ? err : "ok");
 		free(err);
 		r = last(b);
@@ -389,19 +401,24 @@ static void test_pens(void)
 		h = trace_phasor(t, runs[k].col, f, 4.0);
 		check(fabs(cabs(h) / wg - 1) < 1e-3 && fabs(carg(h) * 180 / M_PI - wd) < 0.05,
 		      "%s pen at 10 Hz: gain %.5f, phase %.3f deg (a 20 Hz first-order lag: %.5f, "
-		      "%.3f)", runs[k].name, cabs(h), carg(h) * 180 / M_PI, wg, wd);
+		      "%.3f)",
+		      runs[k].name, cabs(h), carg(h) * 180 / M_PI, wg, wd);
 		if (strstr(runs[k].name, "loop open")) {
 			/* the pump's sine is 1 mrad exactly: each of tacho and
 			 * gyro is the analyser's ratio to it */
-			double complex ht = trace_phasor(t, 3, f, 4.0) / point_ratio(r, "tacho_pump");
-			double complex hg = trace_phasor(t, 4, f, 4.0) / point_ratio(r, "gyro_pump");
+			double complex ht =
+			    trace_phasor(t, 3, f, 4.0) / point_ratio(r, "tacho_pump");
+			double complex hg =
+			    trace_phasor(t, 4, f, 4.0) / point_ratio(r, "gyro_pump");
 
-			check(fabs(cabs(ht) / wg - 1) < 2e-3 && fabs(carg(ht) * 180 / M_PI - wd) < 0.1 &&
-				      fabs(cabs(hg) / wg - 1) < 2e-3 &&
-				      fabs(carg(hg) * 180 / M_PI - wd) < 0.1,
+			check(fabs(cabs(ht) / wg - 1) < 2e-3 &&
+				  fabs(carg(ht) * 180 / M_PI - wd) < 0.1 &&
+				  fabs(cabs(hg) / wg - 1) < 2e-3 &&
+				  fabs(carg(hg) * 180 / M_PI - wd) < 0.1,
 			      "tacho and gyro pens against the signals the analyser reads: %.5f "
-			      "%.3f deg, %.5f %.3f deg (%.5f, %.3f)", cabs(ht), carg(ht) * 180 / M_PI,
-			      cabs(hg), carg(hg) * 180 / M_PI, wg, wd);
+			      "%.3f deg, %.5f %.3f deg (%.5f, %.3f)",
+			      cabs(ht), carg(ht) * 180 / M_PI, cabs(hg), carg(hg) * 180 / M_PI, wg,
+			      wd);
 		}
 		bench_free(b);
 	}
@@ -457,12 +474,12 @@ static void test_unstable(void)
 	int rc;
 
 	rc = run(b, "track const 1; wait 2; record\n", &err);
-	check(rc == 0 && b->sess->nreadings == 1,
-	      "a reading first (%s)", err ? err : "ok");
+	check(rc == 0 && b->sess->nreadings == 1, "a reading first (%s)", err ? err : "ok");
 	free(err);
 	err = NULL;
 	rc = run(b, "set i 500; set Jm 0.03; set kp 5000; inject 1 10; wait 30\n", &err);
-	check(rc != 0 && err && strstr(err, "the loop is unstable") && strstr(err, "lower kp or ki"),
+	check(rc != 0 && err && strstr(err, "the loop is unstable") &&
+		  strstr(err, "lower kp or ki"),
 	      "i=500 Jm=0.03 kp=5000: the clock stops and says why (%s)", err ? err : "no stop");
 	check(b->sess->nreadings == 1, "the reading taken before stays (%zu)", b->sess->nreadings);
 	free(err);

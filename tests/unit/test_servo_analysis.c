@@ -299,12 +299,14 @@ static void test_grouping(void)
 	eng_session *s = three_responses();
 	char *json = analyze(s, 1), buf[64];
 	static const char *const keys[] = {
-		"\"lab\":\"servo\"", "\"responses\":[", "\"points\":[", "\"gyro_tacho_db\":",
-		"\"gyro_tacho_deg\":", "\"tacho_pump_db\":", "\"tacho_pump_deg\":",
-		"\"gyro_pump_db\":", "\"gyro_pump_deg\":", "\"fit\":{\"K\":", "\"omega_1\":",
-		"\"zeta\":", "\"omega_n\":", "\"fit_rms_db\":", "\"resonance\":{\"freq_hz\":",
-		"\"gain_db\":", "\"gain_margin_db\":", "\"phase_margin_deg\":", "\"reversals\":[",
-		"\"limit_cycles\":[", "\"J2\":", "\"loop\":", "\"gear\":",
+		"\"lab\":\"servo\"",   "\"responses\":[",     "\"points\":[",
+		"\"gyro_tacho_db\":",  "\"gyro_tacho_deg\":", "\"tacho_pump_db\":",
+		"\"tacho_pump_deg\":", "\"gyro_pump_db\":",   "\"gyro_pump_deg\":",
+		"\"fit\":{\"K\":",     "\"omega_1\":",        "\"zeta\":",
+		"\"omega_n\":",        "\"fit_rms_db\":",     "\"resonance\":{\"freq_hz\":",
+		"\"gain_db\":",        "\"gain_margin_db\":", "\"phase_margin_deg\":",
+		"\"reversals\":[",     "\"limit_cycles\":[",  "\"J2\":",
+		"\"loop\":",           "\"gear\":",
 	};
 	size_t missing = 0;
 	int sorted = 1;
@@ -320,11 +322,11 @@ static void test_grouping(void)
 	check(count(json, "\"gyro_pump_db\":") == 3 * NPTS, "one point per analyser reading");
 	check(count(json, "\"fit\":") == 3, "three responses: normal, split, normal closed");
 	check(strcmp(jstr(json, "gear", 0, buf, sizeof buf), "normal") == 0 &&
-		      strcmp(jstr(json, "gear", 1, buf, sizeof buf), "split") == 0 &&
-		      strcmp(jstr(json, "gear", 2, buf, sizeof buf), "normal") == 0,
+		  strcmp(jstr(json, "gear", 1, buf, sizeof buf), "split") == 0 &&
+		  strcmp(jstr(json, "gear", 2, buf, sizeof buf), "normal") == 0,
 	      "the split gear's sweep is a response of its own, in the order recorded");
 	check(strcmp(jstr(json, "loop", 0, buf, sizeof buf), "open") == 0 &&
-		      strcmp(jstr(json, "loop", 2, buf, sizeof buf), "closed") == 0,
+		  strcmp(jstr(json, "loop", 2, buf, sizeof buf), "closed") == 0,
 	      "the same gear with the loop closed is another response");
 	for (int i = 1; i < NPTS; i++)
 		if (!(jnum(r0, "freq_hz", i) > jnum(r0, "freq_hz", i - 1)))
@@ -366,8 +368,8 @@ static void test_fit_resonance_margins(void)
 		check_abs(jnum(u, "gain_db", 0), db[k], 0.3, "R%d: resonance's gain, dB", k + 1);
 		if (k < 2)
 			check(isnan(jnum(u, "gain_margin_db", 0)) &&
-				      isnan(jnum(u, "phase_margin_deg", 0)) &&
-				      strstr(u, "\"gain_margin_db\":null"),
+				  isnan(jnum(u, "phase_margin_deg", 0)) &&
+				  strstr(u, "\"gain_margin_db\":null"),
 			      "R%d: loop open, margins null", k + 1);
 		free(u);
 	}
@@ -423,14 +425,15 @@ static void test_text(void)
 
 	check(longest_line(text) <= 78, "text within 78 columns (longest %zu)", longest_line(text));
 	check(strstr(text, "Graph 1") && strstr(text, "Graph 2") && strstr(text, "Graph 3") &&
-		      strstr(text, "Graph 4"),
+		  strstr(text, "Graph 4"),
 	      "Bode gain and phase graphs");
 	check(strstr(text, "o = R1") && strstr(text, "+ = R2") && strstr(text, "x = R3"),
 	      "responses told apart by marker (o + x)");
 	check(count(text, "eq (5) fitted to gyro/pump") == 3 && count(text, "Design check") == 1 &&
-		      count(text, "Margins: none, the loop was open") == 2,
+		  count(text, "Margins: none, the loop was open") == 2,
 	      "fit per response, margins and design check with the loop closed");
-	check(strstr(text, "Reversals") && strstr(text, "Discussion"), "reversal table, discussion");
+	check(strstr(text, "Reversals") && strstr(text, "Discussion"),
+	      "reversal table, discussion");
 	free(text);
 	session_free(s);
 	s = session_new(&test_lab, 1);

@@ -34,7 +34,7 @@
 #include "../../labs/servo_fit.h"
 #include "check.h"
 
-#define NMAX 400
+#define NMAX   400
 #define TWO_PI (2 * M_PI)
 
 typedef struct model {
@@ -45,7 +45,8 @@ typedef struct model {
 static double complex model_g(const model *m, double w)
 {
 	double complex s = I * w;
-	double complex d = (1 + s / m->w1) * (1 + 2 * m->zeta * s / m->wn + s * s / (m->wn * m->wn));
+	double complex d =
+	    (1 + s / m->w1) * (1 + 2 * m->zeta * s / m->wn + s * s / (m->wn * m->wn));
 	double complex g = m->K / d;
 
 	return m->zero > 0 ? g * (1 + s / m->zero) : g;
@@ -212,8 +213,8 @@ static void test_recovery(void)
 		const char *why = NULL;
 
 		points(m, 40, 0.1, 50, 0, 0, pt);
-		if (!check(sf_fit_eq5(pt, 40, &fit, &why) == 0, "set %zu: the exact points are fitted (%s)",
-			   k, why ? why : "ok"))
+		if (!check(sf_fit_eq5(pt, 40, &fit, &why) == 0,
+			   "set %zu: the exact points are fitted (%s)", k, why ? why : "ok"))
 			continue;
 		check_rel(fit.g.K, m->K, 1e-6, "set %zu: K", k);
 		check_rel(fit.g.omega_1, m->w1, 1e-6, "set %zu: omega_1", k);
@@ -245,25 +246,32 @@ static void test_optimum(void)
 		code[2] = log(fit.g.zeta);
 		code[3] = log(fit.g.omega_n);
 		theirs = cost_of(code, pt, 40);
-		check_rel(fit.cost, theirs, 1e-9, "set %zu, noisy: the cost reported is the cost of "
-						  "its parameters", k);
+		check_rel(fit.cost, theirs, 1e-9,
+			  "set %zu, noisy: the cost reported is the cost of "
+			  "its parameters",
+			  k);
 		mine = gauss_newton(p, pt, 40);
 		check(mine >= theirs * (1 - 1e-9),
 		      "set %zu, noisy: Gauss-Newton from the true parameters finds no lower cost "
-		      "(%.12g against the code's %.12g)", k, mine, theirs);
+		      "(%.12g against the code's %.12g)",
+		      k, mine, theirs);
 		check_rel(fit.g.K, exp(p[0]), 1e-5, "set %zu, noisy: K as Gauss-Newton's", k);
-		check_rel(fit.g.omega_1, exp(p[1]), 1e-5, "set %zu, noisy: omega_1 as Gauss-Newton's", k);
+		check_rel(fit.g.omega_1, exp(p[1]), 1e-5,
+			  "set %zu, noisy: omega_1 as Gauss-Newton's", k);
 		check_rel(fit.g.zeta, exp(p[2]), 1e-5, "set %zu, noisy: zeta as Gauss-Newton's", k);
-		check_rel(fit.g.omega_n, exp(p[3]), 1e-5, "set %zu, noisy: omega_n as Gauss-Newton's", k);
+		check_rel(fit.g.omega_n, exp(p[3]), 1e-5,
+			  "set %zu, noisy: omega_n as Gauss-Newton's", k);
 		for (size_t i = 0; i < 40; i++) {
 			model f = { fit.g.K, fit.g.omega_1, fit.g.zeta, fit.g.omega_n, 0 };
-			double d = 20 * log10(cabs(model_g(&f, TWO_PI * pt[i].freq_hz))) - pt[i].gain_db;
+			double d =
+			    20 * log10(cabs(model_g(&f, TWO_PI * pt[i].freq_hz))) - pt[i].gain_db;
 
 			rms += d * d;
 		}
 		check_rel(fit.rms_db, sqrt(rms / 40), 1e-9, "set %zu, noisy: rms misfit in dB", k);
 		check(fit.rms_db > 0.1 && fit.rms_db < 0.6,
-		      "set %zu, noisy: the rms misfit %.3g dB is of the 0.3 dB noise", k, fit.rms_db);
+		      "set %zu, noisy: the rms misfit %.3g dB is of the 0.3 dB noise", k,
+		      fit.rms_db);
 	}
 }
 
@@ -275,7 +283,8 @@ static void test_optimum(void)
 static void test_no_pole(void)
 {
 	sf_point pt[NMAX];
-	const model set[] = { { 0.018, INFINITY, 0.5, 30, 0 }, { 0.018, INFINITY, 0.18, 29, 82 },
+	const model set[] = { { 0.018, INFINITY, 0.5, 30, 0 },
+			      { 0.018, INFINITY, 0.18, 29, 82 },
 			      { 0.018, INFINITY, 0.176, 144, 409 } };
 
 	for (size_t k = 0; k < sizeof set / sizeof *set; k++) {
@@ -302,36 +311,21 @@ static void test_no_pole(void)
  * iterations on it with omega_1 walking off, and the fit was refused; the
  * fit must come back, and be an optimum Gauss-Newton cannot better. */
 static const sf_point split_read[] = {
-	{ 0.5, -34.7974, -0.81 },
-	{ 0.60024, -34.7519, -0.99 },
-	{ 0.720461, -34.6866, -1.22 },
-	{ 0.865052, -34.5907, -1.52 },
-	{ 1.03842, -34.4529, -1.92 },
-	{ 1.24688, -34.2495, -2.48 },
-	{ 1.49589, -33.9545, -3.29 },
-	{ 1.79695, -33.5147, -4.55 },
-	{ 2.15672, -32.8573, -6.59 },
-	{ 2.58844, -31.8630, -10.25 },
-	{ 3.108, -30.3586, -17.49 },
-	{ 3.73134, -28.2699, -33.92 },
-	{ 4.48029, -27.2096, -69.88 },
-	{ 5.37634, -30.6607, -107.66 },
-	{ 6.45161, -35.5677, -124.73 },
-	{ 7.74443, -39.9055, -130.82 },
-	{ 9.30233, -43.6159, -132.27 },
-	{ 11.1628, -46.8364, -131.55 },
-	{ 13.3971, -49.7098, -129.68 },
-	{ 16.0833, -52.3025, -127.41 },
-	{ 19.3237, -54.6848, -125.03 },
-	{ 23.1884, -56.8741, -122.94 },
-	{ 27.833, -58.9271, -121.30 },
-	{ 33.3988, -60.8796, -120.26 },
-	{ 40.1174, -62.7848, -119.94 },
-	{ 48.1336, -64.6504, -120.39 },
-	{ 57.8265, -66.5301, -121.63 },
-	{ 69.3756, -68.4280, -123.59 },
-	{ 83.3333, -70.3974, -126.33 },
-	{ 100, -72.4448, -129.70 }
+	{ 0.5, -34.7974, -0.81 },       { 0.60024, -34.7519, -0.99 },
+	{ 0.720461, -34.6866, -1.22 },  { 0.865052, -34.5907, -1.52 },
+	{ 1.03842, -34.4529, -1.92 },   { 1.24688, -34.2495, -2.48 },
+	{ 1.49589, -33.9545, -3.29 },   { 1.79695, -33.5147, -4.55 },
+	{ 2.15672, -32.8573, -6.59 },   { 2.58844, -31.8630, -10.25 },
+	{ 3.108, -30.3586, -17.49 },    { 3.73134, -28.2699, -33.92 },
+	{ 4.48029, -27.2096, -69.88 },  { 5.37634, -30.6607, -107.66 },
+	{ 6.45161, -35.5677, -124.73 }, { 7.74443, -39.9055, -130.82 },
+	{ 9.30233, -43.6159, -132.27 }, { 11.1628, -46.8364, -131.55 },
+	{ 13.3971, -49.7098, -129.68 }, { 16.0833, -52.3025, -127.41 },
+	{ 19.3237, -54.6848, -125.03 }, { 23.1884, -56.8741, -122.94 },
+	{ 27.833, -58.9271, -121.30 },  { 33.3988, -60.8796, -120.26 },
+	{ 40.1174, -62.7848, -119.94 }, { 48.1336, -64.6504, -120.39 },
+	{ 57.8265, -66.5301, -121.63 }, { 69.3756, -68.4280, -123.59 },
+	{ 83.3333, -70.3974, -126.33 }, { 100, -72.4448, -129.70 }
 };
 
 static void test_split_read(void)
@@ -412,11 +406,12 @@ static void test_margins(void)
 		if (!check(sf_margins_of(pt, n, &m, &why) == 0, "loop %zu: margins (%s)", k,
 			   why ? why : "ok"))
 			continue;
-		check_abs(m.gain_margin_db, 20 * log10((a + b) / K), 0.01, "loop %zu: gain margin dB",
-			  k);
+		check_abs(m.gain_margin_db, 20 * log10((a + b) / K), 0.01,
+			  "loop %zu: gain margin dB", k);
 		check_rel(TWO_PI * m.phase_crossover_hz, sqrt(a * b), 1e-3,
 			  "loop %zu: phase crossover rad/s", k);
-		check_rel(TWO_PI * m.gain_crossover_hz, lo, 1e-3, "loop %zu: gain crossover rad/s", k);
+		check_rel(TWO_PI * m.gain_crossover_hz, lo, 1e-3, "loop %zu: gain crossover rad/s",
+			  k);
 		check_abs(m.phase_margin_deg, 90 - (atan(lo / a) + atan(lo / b)) * 180 / M_PI, 0.05,
 			  "loop %zu: phase margin deg", k);
 	}
@@ -436,7 +431,8 @@ static void test_margins(void)
 		check(isnan(m.gain_margin_db) && isnan(m.phase_crossover_hz),
 		      "a first-order loop has no gain margin (got %g)", m.gain_margin_db);
 		check(isnan(m.phase_margin_deg) && isnan(m.gain_crossover_hz),
-		      "a loop below 0 dB everywhere has no phase margin (got %g)", m.phase_margin_deg);
+		      "a loop below 0 dB everywhere has no phase margin (got %g)",
+		      m.phase_margin_deg);
 	}
 }
 
@@ -500,11 +496,12 @@ static void test_many_crossings(void)
 				nphase++;
 			}
 	}
-	check(ngain == 2 && nphase >= 2, "the delayed loop crosses 0 dB %d times and -180 mod 360 %d times",
-	      ngain, nphase);
+	check(ngain == 2 && nphase >= 2,
+	      "the delayed loop crosses 0 dB %d times and -180 mod 360 %d times", ngain, nphase);
 	if (check(sf_margins_of(pt, n, &m, &why) == 0, "delayed loop: margins")) {
 		check_abs(m.gain_margin_db, gm, 0.02, "delayed loop: the smallest gain margin dB");
-		check_abs(m.phase_margin_deg, pm, 0.05, "delayed loop: the smallest phase margin deg");
+		check_abs(m.phase_margin_deg, pm, 0.05,
+			  "delayed loop: the smallest phase margin deg");
 	}
 }
 
@@ -524,7 +521,8 @@ static void test_unwrap(void)
 	for (size_t i = 0; i < n; i++)
 		worst = fmax(worst, fabs(ph[i] - want[i]));
 	check(worst < 1e-9 && ph[n - 1] < -1700,
-	      "a delay's phase unwraps across 5 turns (worst %.3g deg, last %.1f)", worst, ph[n - 1]);
+	      "a delay's phase unwraps across 5 turns (worst %.3g deg, last %.1f)", worst,
+	      ph[n - 1]);
 
 	/* a lag of 10 degrees read as 350 and growing reads negative */
 	{
@@ -568,7 +566,8 @@ static void test_peak(void)
 		points(&sets[0], 80, 0.1, 50, 0, 0, pt);
 		for (int it = 0; it < 200; it++) { /* d|G|/dw = 0 by bisection */
 			double mid = (lo + hi) / 2, h = 1e-4 * mid;
-			double d = cabs(model_g(&sets[0], mid + h)) - cabs(model_g(&sets[0], mid - h));
+			double d =
+			    cabs(model_g(&sets[0], mid + h)) - cabs(model_g(&sets[0], mid - h));
 
 			if (d > 0)
 				lo = mid;
@@ -610,7 +609,8 @@ static void test_phase_poly(void)
 	for (size_t i = 0; i < n; i++) {
 		double f = 0.1 * pow(500, (double)i / (n - 1)), x = log(f);
 
-		pt[i] = (sf_point){ f, 0, -20 - 15 * x - 4 * x * x + 0.3 * pow(x, 3) - 0.02 * pow(x, 5) };
+		pt[i] = (sf_point){ f, 0,
+				    -20 - 15 * x - 4 * x * x + 0.3 * pow(x, 3) - 0.02 * pow(x, 5) };
 	}
 	/* the points' phase goes past -180: wrap it as an instrument would */
 	for (size_t i = 0; i < n; i++)
@@ -622,7 +622,8 @@ static void test_phase_poly(void)
 
 			worst = fmax(worst, fabs(sf_curves_phase_deg(&c, pt[i].freq_hz) - want));
 		}
-		check(worst < 1e-6, "a polynomial phase in ln f is reproduced (worst %.3g deg)", worst);
+		check(worst < 1e-6, "a polynomial phase in ln f is reproduced (worst %.3g deg)",
+		      worst);
 		sf_curves_free(&c);
 	}
 
@@ -638,7 +639,8 @@ static void test_phase_poly(void)
 			if (i > 0 && ph[i] > ph[i - 1] + 180)
 				ph[i] -= 360;
 		for (size_t i = 0; i < 40; i++) {
-			double r = sf_curves_phase_deg(&c, pt[i].freq_hz) - ph[i], x = log(pt[i].freq_hz);
+			double r = sf_curves_phase_deg(&c, pt[i].freq_hz) - ph[i],
+			       x = log(pt[i].freq_hz);
 
 			for (int k = 0; k <= SF_PHASE_ORDER; k++) {
 				dot[k] += r * pow(x, k);
@@ -648,7 +650,8 @@ static void test_phase_poly(void)
 		for (int k = 0; k <= SF_PHASE_ORDER; k++)
 			worst = fmax(worst, fabs(dot[k]));
 		check(worst < 1e-9 * scale,
-		      "the phase polynomial is a least-squares fit (normal equations to %.3g of %.3g)",
+		      "the phase polynomial is a least-squares fit (normal equations to %.3g of "
+		      "%.3g)",
 		      worst, scale);
 		sf_curves_free(&c);
 	}
@@ -668,8 +671,10 @@ static void test_design_and_refusals(void)
 	const char *why;
 	int rc;
 
-	check_rel(sf_design_ratio(144, 10 / TWO_PI), 14.4, 1e-12, "design ratio: 144 rad/s over 10 rad/s");
-	check(sf_design_ok(144, 10 / TWO_PI) && !sf_design_ok(144, 5) && sf_design_ok(144, 144 / (5 * TWO_PI)),
+	check_rel(sf_design_ratio(144, 10 / TWO_PI), 14.4, 1e-12,
+		  "design ratio: 144 rad/s over 10 rad/s");
+	check(sf_design_ok(144, 10 / TWO_PI) && !sf_design_ok(144, 5) &&
+		  sf_design_ok(144, 144 / (5 * TWO_PI)),
 	      "design check: 5 times the cut-off passes, less fails");
 	check(!sf_design_ok(144, 0) && !sf_design_ok(NAN, 1) && isnan(sf_design_ratio(144, -1)),
 	      "design check: no cut-off, no check");

@@ -28,14 +28,14 @@ static lab_ops ready_servo;
 
 /* The rig's numbers, as the script below sets them. */
 #define I_GEAR 200.0
-#define JM 0.01
-#define J2 4000.0
-#define CR 2e7
-#define CG 1e4
-#define F2 2000.0
-#define KGYRO 5.0
-#define KP 556.0
-#define KI 2222.0
+#define JM     0.01
+#define J2     4000.0
+#define CR     2e7
+#define CG     1e4
+#define F2     2000.0
+#define KGYRO  5.0
+#define KP     556.0
+#define KI     2222.0
 /* The electric drive (labs/servo.md, "Model"): rad/s at the load per rad
  * of pump angle, and its leakage-like compliance 1/(w1 J_ref). */
 #define KQ (0.6 / 0.3)
@@ -140,7 +140,8 @@ static void test_margins(void)
 	true_margins(2, 50, &gm, &pm, &fg, &fp);
 	check(isfinite(gm) && isfinite(pm) && gm > 3 && pm > 10,
 	      "the rig's loop has both margins inside 2..50 Hz (gain %.2f dB at %.2f Hz, phase "
-	      "%.2f deg at %.2f Hz)", gm, fp, pm, fg);
+	      "%.2f deg at %.2f Hz)",
+	      gm, fp, pm, fg);
 
 	snprintf(script, sizeof script, "%s; sweep 2 50 40\n", rig);
 	check(run(b, script, &err) == 0, "the closed-loop sweep runs (%s)", err ? err : "ok");
@@ -181,11 +182,11 @@ static void test_defaults(void)
 	double gm, pm, fg, fp, got_gm, got_pm, cut;
 	strbuf out;
 
-	loop_rig = (linear_rig){ servo_params[SERVO_I].def,  servo_params[SERVO_JM].def,
-			  servo_params[SERVO_J2].def, servo_params[SERVO_CR].def,
-			  servo_params[SERVO_CG].def, servo_params[SERVO_F2].def,
-			  servo_params[SERVO_KGYRO].def, servo_params[SERVO_KP].def,
-			  servo_params[SERVO_KI].def, CL_HYD };
+	loop_rig = (linear_rig){ servo_params[SERVO_I].def,     servo_params[SERVO_JM].def,
+				 servo_params[SERVO_J2].def,    servo_params[SERVO_CR].def,
+				 servo_params[SERVO_CG].def,    servo_params[SERVO_F2].def,
+				 servo_params[SERVO_KGYRO].def, servo_params[SERVO_KP].def,
+				 servo_params[SERVO_KI].def,    CL_HYD };
 	true_margins(0.1, 50, &gm, &pm, &fg, &fp);
 	cut = 2 * M_PI * fg;
 	check(fabs(cut / 10 - 1) < 0.1,
@@ -193,14 +194,17 @@ static void test_defaults(void)
 	      loop_rig.kp, loop_rig.ki);
 	check(isfinite(gm) && gm > 10 && pm > 45,
 	      "defaults: a comfortable gain margin inside 0.1..50 Hz (%.2f dB at %.2f Hz), "
-	      "phase margin %.1f deg", gm, fp, pm);
+	      "phase margin %.1f deg",
+	      gm, fp, pm);
 	check(sqrt(loop_rig.cr / loop_rig.j2) >= 5 * cut,
 	      "defaults: the gear's resonance sqrt(Cr/J2) = %.0f rad/s is 5 x the cut-off or "
-	      "more (%.1f x)", sqrt(loop_rig.cr / loop_rig.j2),
-	      sqrt(loop_rig.cr / loop_rig.j2) / cut);
+	      "more (%.1f x)",
+	      sqrt(loop_rig.cr / loop_rig.j2), sqrt(loop_rig.cr / loop_rig.j2) / cut);
 
-	check(run(b, "set ideal 1; track const 60; inject 1 10; inject off; wait 10; "
-		     "sweep 0.1 50 40\n", &err) == 0,
+	check(run(b,
+		  "set ideal 1; track const 60; inject 1 10; inject off; wait 10; "
+		  "sweep 0.1 50 40\n",
+		  &err) == 0,
 	      "the defaults' sweep runs (%s)", err ? err : "ok");
 	free(err);
 	sb_init(&out);
@@ -211,7 +215,8 @@ static void test_defaults(void)
 	got_pm = json_num(out.s, "phase_margin_deg");
 	check(fabs(got_gm - gm) < 0.5 && fabs(got_pm - pm) < 2,
 	      "defaults: the sweep's margins %.2f dB and %.1f deg, the closed form's %.2f dB and "
-	      "%.1f deg", got_gm, got_pm, gm, pm);
+	      "%.1f deg",
+	      got_gm, got_pm, gm, pm);
 	sb_free(&out);
 	bench_free(b);
 }

@@ -16,9 +16,9 @@
 #include "../../labs/servo.h"
 #include "check.h"
 
-#define TEETH 160.0
+#define TEETH  160.0
 #define RIPPLE 0.01
-#define ECC 0.2
+#define ECC    0.2
 
 static void defaults(double *p)
 {
@@ -68,8 +68,8 @@ static void track(servo_model *m, enum servo_track kind, double rate, double hz)
  * frequencies, its mean, and the load's mean rate. */
 typedef struct twist_dft {
 	long from;
-	double b0, ecc; /* the half-play and the eccentricity the closed form takes */
-	double f[3];    /* Hz */
+	double b0, ecc;            /* the half-play and the eccentricity the closed form takes */
+	double f[3];               /* Hz */
 	double complex x[3], e[3]; /* sums of tw e^{-jwt} and of e^{-jwt} */
 	double sum, w2;
 	long n;
@@ -129,8 +129,8 @@ static void mesh_run(double ideal, double noise, double *rel, double *f_mesh, do
 	amp = 2 * cabs(d.x[0]) / d.n;
 	*rel = amp / *mean_tw;
 	*leak = 2 * fmax(cabs(d.x[1]), cabs(d.x[2])) / d.n / *mean_tw;
-	check(fabs(w2 / 0.060 - 1) < 1e-3, "ideal %g, noise %g: the load runs steadily at %.4f rad/s",
-	      ideal, noise, w2);
+	check(fabs(w2 / 0.060 - 1) < 1e-3,
+	      "ideal %g, noise %g: the load runs steadily at %.4f rad/s", ideal, noise, w2);
 	servo_model_free(m);
 }
 
@@ -140,15 +140,16 @@ static void test_mesh_ripple(void)
 
 	mesh_run(0, 0, &rel, &f, &leak, &tw);
 	check(fabs(tw / want_tw - 1) < 0.01,
-	      "ideal 0: the mean twist is the load's torque over Cr (%.4g rad, closed form %.4g)", tw,
-	      want_tw);
+	      "ideal 0: the mean twist is the load's torque over Cr (%.4g rad, closed form %.4g)",
+	      tw, want_tw);
 	check(fabs(rel / RIPPLE - 1) < 0.05,
 	      "ideal 0: the twist ripples at teeth x omega2 / (2 pi) = %.3f Hz by %.4f of its "
-	      "mean (closed form %.4f)", f, rel, RIPPLE);
+	      "mean (closed form %.4f)",
+	      f, rel, RIPPLE);
 	check(leak < 0.2 * rel, "and not a bin either side (%.4f)", leak);
 	mesh_run(0, 1, &rel, &f, &leak, &tw);
-	check(fabs(rel / RIPPLE - 1) < 0.05, "ideal 0, noise 1: the same ripple (%.4f): it is the rig's",
-	      rel);
+	check(fabs(rel / RIPPLE - 1) < 0.05,
+	      "ideal 0, noise 1: the same ripple (%.4f): it is the rig's", rel);
 	mesh_run(1, 1, &rel, &f, &leak, &tw);
 	check(rel < 0.01 * RIPPLE, "ideal 1: no ripple at %.3f Hz (%.2g of the mean)", f, rel);
 }
@@ -223,17 +224,19 @@ static void test_eccentric_play(void)
 			double worst = 0;
 
 			for (int k = 0; k < g.gaps; k++) {
-				double want = 2 * 0.5e-3 * (1 + (ideal ? 0 : ECC) * sin(g.angle[k]));
+				double want =
+				    2 * 0.5e-3 * (1 + (ideal ? 0 : ECC) * sin(g.angle[k]));
 
 				worst = fmax(worst, fabs(g.play[k] / want - 1));
 				mean[ideal][a] += g.play[k] / g.gaps;
 			}
-			check(g.gaps >= 3 && worst < 0.01,
-			      "ideal %d, the load near theta2 = %.2f rad (%.3f at the last gap): %d "
-			      "reversals cross the play 2 b0 (1 + e sin theta2) within %.2f %% "
-			      "(%.4f mrad at the last)", ideal, angles[a],
-			      g.gaps ? g.angle[g.gaps - 1] : NAN, g.gaps, 100 * worst,
-			      g.gaps ? 1e3 * g.play[g.gaps - 1] : NAN);
+			check(
+			    g.gaps >= 3 && worst < 0.01,
+			    "ideal %d, the load near theta2 = %.2f rad (%.3f at the last gap): %d "
+			    "reversals cross the play 2 b0 (1 + e sin theta2) within %.2f %% "
+			    "(%.4f mrad at the last)",
+			    ideal, angles[a], g.gaps ? g.angle[g.gaps - 1] : NAN, g.gaps,
+			    100 * worst, g.gaps ? 1e3 * g.play[g.gaps - 1] : NAN);
 		}
 	check(fabs(mean[0][0] / mean[0][1] - (1 + ECC) / (1 - ECC)) < 0.02,
 	      "ideal 0: the play is %.3f times as wide a half-turn on (closed form %.3f)",

@@ -233,8 +233,9 @@ static void test_energy(void)
 	check(e.contact_changes >= 2 && e.sticks > 0,
 	      "it rattles through the play and sticks (%d contact changes, %d ticks stuck)",
 	      e.contact_changes, e.sticks);
-	check(e.worst_rise <= 1e-9 * e.first, "energy never grows without input (worst rise %.3g J of %.3g)",
-	      e.worst_rise, e.first);
+	check(e.worst_rise <= 1e-9 * e.first,
+	      "energy never grows without input (worst rise %.3g J of %.3g)", e.worst_rise,
+	      e.first);
 	check(e.last < 1e-3 * e.first, "and it comes to rest (%.3g J left)", e.last);
 	servo_model_free(e.m);
 }
@@ -294,7 +295,8 @@ static void test_reversal(void)
 	double per_with = with.stalled * LAB_DT / 6, per_without = without.stalled * LAB_DT / 6;
 
 	check(per_with > 0.2, "defaults: the load stands %.2f s at each reversal", per_with);
-	check(per_without < 0.02, "no play, no friction, no dead zone: it stands %.3f s", per_without);
+	check(per_without < 0.02, "no play, no friction, no dead zone: it stands %.3f s",
+	      per_without);
 	check(with.overshoot > 5 * without.overshoot + 1e-5,
 	      "the breakaway overshoots (%.3f mrad/s past the command, %.4f without)",
 	      1e3 * with.overshoot, 1e3 * without.overshoot);
@@ -332,9 +334,11 @@ static void test_range_ends(void)
 		bad = stir(m, 4, &cause);
 		servo_model_state(m, y);
 		peak = fabs(y[1]);
-		check(!bad && peak < 0.6, "%s=%g: runs 4 s and the motor stays under 0.6 rad/s "
-		      "(%g)%s%s", servo_params[which[k]].name, p[which[k]], peak,
-		      cause ? ": " : "", cause ? cause : "");
+		check(!bad && peak < 0.6,
+		      "%s=%g: runs 4 s and the motor stays under 0.6 rad/s "
+		      "(%g)%s%s",
+		      servo_params[which[k]].name, p[which[k]], peak, cause ? ": " : "",
+		      cause ? cause : "");
 		free(cause);
 		servo_model_free(m);
 	}
@@ -423,10 +427,12 @@ static void test_drift(void)
 	}
 	check(ups > 0 && downs > 0 && ups + downs == 8,
 	      "over seeds 1 to 8 the zero drifts up %d times and down %d (one way or the "
-	      "other, each seed)", ups, downs);
+	      "other, each seed)",
+	      ups, downs);
 	check(a.worst_w2 < 1e-3 * fabs(slope) * 1200,
 	      "the loop does not close on the drift: the load stays within %.3g rad/s while "
-	      "the zero moves %.3g", a.worst_w2, fabs(slope) * 1200);
+	      "the zero moves %.3g",
+	      a.worst_w2, fabs(slope) * 1200);
 	check(off_ideal.worst_zero == 0 && off_noise.worst_zero == 0,
 	      "no drift with ideal 1 (zero at most %g) nor with noise 0 (%g): gyro = kgyro w2",
 	      off_ideal.worst_zero, off_noise.worst_zero);
@@ -480,8 +486,9 @@ static void test_sweep_corners(void)
 				finite = finite && isfinite(y[i]);
 			points++;
 		}
-		check(points == 30 && finite, "%s: a sweep without bias runs all 30 points (%d)%s%s",
-		      corners[c].what, points, cause ? ": " : "", cause ? cause : "");
+		check(points == 30 && finite,
+		      "%s: a sweep without bias runs all 30 points (%d)%s%s", corners[c].what,
+		      points, cause ? ": " : "", cause ? cause : "");
 		free(cause);
 		servo_model_free(m);
 	}
@@ -510,7 +517,7 @@ static void test_diverging(void)
 	m = make(p);
 	rc = stir(m, 30, &cause);
 	check(rc == -1 && cause && strstr(cause, "the loop is unstable") &&
-		      strstr(cause, "lower kp or ki") && strstr(cause, "60 rad/s"),
+		  strstr(cause, "lower kp or ki") && strstr(cause, "60 rad/s"),
 	      "i=500 Jm=0.03 kp=5000: the clock stops with the reason (%s)",
 	      cause ? cause : "no stop");
 	rc = servo_model_advance(m, 10, &again);
@@ -532,8 +539,10 @@ static void test_diverging(void)
 		servo_model_state(m, y);
 		peak = fmax(peak, fabs(y[1]));
 	}
-	check(rc == 0 && peak < 0.6, "i=500 Jm=0.03 kp=1: stable, runs 30 s more with the motor "
-	      "under 0.6 rad/s (%g)%s%s", peak, cause ? ": " : "", cause ? cause : "");
+	check(rc == 0 && peak < 0.6,
+	      "i=500 Jm=0.03 kp=1: stable, runs 30 s more with the motor "
+	      "under 0.6 rad/s (%g)%s%s",
+	      peak, cause ? ": " : "", cause ? cause : "");
 	free(cause);
 	servo_model_free(m);
 }

@@ -82,19 +82,21 @@ static void check_json(const char *json, const char *text)
 		ov[k] = json_nth(json, "overshoot", k);
 	}
 	check(count_of(json, "\"fit\":") == 4 && count_of(json, "\"stall_s\":") == 3 &&
-		      count_of(json, "\"amplitude_mrad_s\":") == 1,
+		  count_of(json, "\"amplitude_mrad_s\":") == 1,
 	      "four responses, three reversal rows, one limit cycle (the one with play)");
 	check(st[0] > 0.5 && st[2] < 0.02 && ov[0] > 5 * ov[2],
 	      "steps 1 and 3: the stall (%.3f s against %.3f) and the overshoot (%.3f against "
-	      "%.3f mrad/s) go with the play, the friction and the dead zone", st[0], st[2], ov[0],
-	      ov[2]);
+	      "%.3f mrad/s) go with the play, the friction and the dead zone",
+	      st[0], st[2], ov[0], ov[2]);
 	check(st[1] > 0.5 && ov[0] > 5 * ov[1],
 	      "step 2: with the dead zone alone the load still stands (%.3f s) but does not "
-	      "overshoot (%.3f mrad/s)", st[1], ov[1]);
+	      "overshoot (%.3f mrad/s)",
+	      st[1], ov[1]);
 	lc = strstr(json, "\"limit_cycles\":");
 	check(lc && json_nth(lc, "amplitude_mrad_s", 0) > 0.5 && json_nth(lc, "freq_hz", 0) > 0,
 	      "step 4: the limit cycle swings %.2f mrad/s at %.2f Hz",
-	      lc ? json_nth(lc, "amplitude_mrad_s", 0) : NAN, lc ? json_nth(lc, "freq_hz", 0) : NAN);
+	      lc ? json_nth(lc, "amplitude_mrad_s", 0) : NAN,
+	      lc ? json_nth(lc, "freq_hz", 0) : NAN);
 	for (int k = 0; k < 4; k++) {
 		const char *p = json;
 
@@ -115,7 +117,8 @@ static void check_json(const char *json, const char *text)
 	fit_wn = json_nth(json, "omega_n", 0);
 	check(fabs(fit_wn / wn - 1) > 0.02 && 5.2e7 / 1.27e5 < 20 * wn,
 	      "normal gear: with the zero at Cr/cg = %.0f rad/s near, the fitted omega_n %.1f "
-	      "rad/s is away from %.1f, as the sheet says", 5.2e7 / 1.27e5, fit_wn, wn);
+	      "rad/s is away from %.1f, as the sheet says",
+	      5.2e7 / 1.27e5, fit_wn, wn);
 	check(fabs(cutoff / (9 * 2e-3 * 556) - 1) < 0.05,
 	      "normal gear: the loop cuts off at %.2f rad/s, kgyro Kq ki = %.2f", cutoff,
 	      9 * 2e-3 * 556);
@@ -133,10 +136,10 @@ static void check_json(const char *json, const char *text)
 				sscanf(d + 1, "%7s", verdict[k]);
 		}
 	check(strcmp(verdict[0], "meets") == 0 && strcmp(verdict[1], "FAILS") == 0 &&
-		      strcmp(verdict[2], "meets") == 0 && strcmp(verdict[3], "meets") == 0,
+		  strcmp(verdict[2], "meets") == 0 && strcmp(verdict[3], "meets") == 0,
 	      "design check: normal %s, split %s, hardened %s, J2 x 1.5 %s (the split gear's "
-	      "resonance in the pass band fails it)", verdict[0], verdict[1], verdict[2],
-	      verdict[3]);
+	      "resonance in the pass band fails it)",
+	      verdict[0], verdict[1], verdict[2], verdict[3]);
 }
 
 int main(void)
@@ -153,7 +156,7 @@ int main(void)
 	proc = strstr(servo_sheet, "\nPROCEDURE\n");
 	end = strstr(servo_sheet, "\nANALYSIS");
 	check(proc && end && proc < end && strstr(servo_sheet, "\nOBJECTIVE\n") &&
-		      strstr(servo_sheet, "\nTHE APPARATUS\n") && strstr(end, "DISCUSSION"),
+		  strstr(servo_sheet, "\nTHE APPARATUS\n") && strstr(end, "DISCUSSION"),
 	      "the sheet has OBJECTIVE, THE APPARATUS, PROCEDURE, ANALYSIS, DISCUSSION");
 	check(strstr(servo_sheet, "Lines marked > in the procedure are what you type") != NULL,
 	      "the sheet's head says how its commands are marked");
@@ -189,7 +192,7 @@ int main(void)
 	sb_init(&json);
 	sb_init(&text);
 	check(servo_analyze(b->sess, 1, &json, &cause) == 0 &&
-		      servo_analyze(b->sess, 0, &text, &cause) == 0,
+		  servo_analyze(b->sess, 0, &text, &cause) == 0,
 	      "the session the sheet leaves is analysed (%s)", cause ? cause : "ok");
 	free(cause);
 	check_json(json.s, text.s);
