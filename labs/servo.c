@@ -27,9 +27,9 @@
 
 #define REC_N  ((size_t)(SERVO_REC_S * LAB_TICKS_PER_S / SERVO_REC_EVERY))
 #define FINE_N ((size_t)(SERVO_REC_S * LAB_TICKS_PER_S))
-#define MAX_TAKEN                                                                                  \
-	4 /* sweep readings waiting for the engine (one an advance                                 \
-	   * in practice: advance stops at each point's end) */
+/* sweep readings waiting for the engine (one an advance in practice:
+ * advance stops at each point's end) */
+#define MAX_TAKEN 4
 
 /* One sample of the recorder. */
 typedef struct rec_row {

@@ -148,13 +148,13 @@ enum servo_scope { SERVO_SC_COMMAND, SERVO_SC_PUMP, SERVO_SC_TACHO, SERVO_SC_GYR
 #define SERVO_AN_FLOOR         1e-6 /* mrad or V: the least swing the analyser reads */
 #define SERVO_SETTLE_S         3.0  /* s at least, and a period, before a point is read */
 #define SERVO_WINDOW_S         1.0  /* s at least, in whole periods, of a point's DFT */
-#define SERVO_SWEEP_MAX_S                                                                          \
-	3000.0                  /* s of simulated time a sweep may take (scripts                   \
-				 * wait an hour at most for an action) */
+/* s of simulated time a sweep may take (scripts wait an hour at most for an
+ * action) */
+#define SERVO_SWEEP_MAX_S 3000.0
 #define SERVO_INJECT_MAX 1000.0 /* mrad or mrad/s: the analyser's largest sine */
-#define SERVO_INJECT_DEF                                                                           \
-	10.0                 /* mrad (open) or mrad/s (closed): a sweep's sine                     \
-			      * until an inject says otherwise */
+/* mrad (open) or mrad/s (closed): a sweep's sine until an inject or a sweep
+ * says otherwise */
+#define SERVO_INJECT_DEF 10.0
 #define SERVO_REC_S     20.0 /* s the recorder keeps, and record writes */
 #define SERVO_REC_EVERY 5    /* ticks between the recorder's samples (5 ms) */
 /* The instruments beyond the textbook (labs/servo.md, "Beyond the textbook"):
