@@ -82,10 +82,12 @@ check "the counter counts the torque's sign changes at the reversals" on_screen 
 check "the status line says what the command is" on_screen 'tracking: a triangle of 2 mrad/s at 0.05 Hz; loop closed'
 
 # Slowed to a fifth, the 1 Hz sine is seen: the tooth crosses the play.
-# (1 Hz lies inside the rate loop's 1.6 Hz pass band, so the motor swings
-# some 0.8 mrad either way; a 5 Hz command the loop hardly passes.)
-tmx send-keys ':track off; speed 0.2; inject 1 5' Enter
-check "inject 1 5 starts the analyser" on_screen '^analyser 1 Hz'
+# 1 Hz lies inside the rate loop's 1.6 Hz pass band, and 20 mrad/s holds
+# the pump well out of its 3 mrad dead zone (at 5 mrad/s it could sit
+# inside it, the motor standing, on a slow machine's timing), so the motor
+# swings some 3 mrad either way, past the 1 mrad of play.
+tmx send-keys ':track off; speed 0.2; inject 1 20' Enter
+check "inject 1 20 starts the analyser" on_screen '^analyser 1 Hz'
 check "which says it is settling or averaging" on_screen '^(settling [0-9.]+ s|averaging [0-9]+%)'
 first=$(mesh)
 check "the pinion's tooth moves in the play between two screens" within 15 moved_from "$first"
