@@ -3,7 +3,8 @@
  * a load through an elastic gear with backlash, against static, Coulomb
  * and viscous friction, under a PI rate loop on a gyro (labs/servo.md: the
  * physics, and where every number comes from). The model
- * (labs/servo_model.c), the bench around it (labs/servo.c), its analysis
+ * (labs/servo_model.c), the bench around it (labs/servo.c, servo_analyser.c,
+ * servo_view.c), its analysis
  * (labs/servo_analysis.c) and the drawing's data (servo_art) meet here.
  */
 #ifndef LAB_SERVO_H
@@ -151,12 +152,12 @@ enum servo_scope { SERVO_SC_COMMAND, SERVO_SC_PUMP, SERVO_SC_TACHO, SERVO_SC_GYR
 /* s of simulated time a sweep may take (scripts wait an hour at most for an
  * action) */
 #define SERVO_SWEEP_MAX_S 3000.0
-#define SERVO_INJECT_MAX 1000.0 /* mrad or mrad/s: the analyser's largest sine */
+#define SERVO_INJECT_MAX  1000.0 /* mrad or mrad/s: the analyser's largest sine */
 /* mrad (open) or mrad/s (closed): a sweep's sine until an inject or a sweep
  * says otherwise */
 #define SERVO_INJECT_DEF 10.0
-#define SERVO_REC_S     20.0 /* s the recorder keeps, and record writes */
-#define SERVO_REC_EVERY 5    /* ticks between the recorder's samples (5 ms) */
+#define SERVO_REC_S      20.0 /* s the recorder keeps, and record writes */
+#define SERVO_REC_EVERY  5    /* ticks between the recorder's samples (5 ms) */
 /* The instruments beyond the textbook (labs/servo.md, "Beyond the textbook"):
  * with ideal 0 the recorder's pens follow through a first-order lag of this
  * bandwidth; with ideal 0 and noise 1 the gyro's zero drifts at this rate
