@@ -360,7 +360,7 @@ int mf_mmif(const mf_frf *f, double *lambda, const char **why)
 }
 
 size_t mf_dips(const double *c, size_t stride, size_t k0, size_t k1, double threshold,
-	       size_t *line, double *at, size_t max)
+	       size_t guard, size_t *line, double *at, size_t max)
 {
 	size_t nd = 0, cap = 0, *all = NULL;
 
@@ -371,7 +371,12 @@ size_t mf_dips(const double *c, size_t stride, size_t k0, size_t k1, double thre
 
 		if (!isfinite(a) || !isfinite(m) || !isfinite(b) || !(m < threshold))
 			continue;
-		if (m < a && m < b) {
+		int lowest = m < a && m < b;
+
+		for (size_t g = k > guard ? k - guard : 0; lowest && g <= k + guard && g <= k1; g++)
+			if (g != k && g >= k0 && isfinite(c[g * stride]) && c[g * stride] < m)
+				lowest = 0;
+		if (lowest) {
 			if (nd == cap) {
 				cap = cap ? 2 * cap : 8;
 				all = realloc(all, cap * sizeof *all);

@@ -60,13 +60,14 @@ int mf_mmif_line(const double complex *h, size_t no, size_t ni, double *lambda, 
 int mf_mmif(const mf_frf *f, double *lambda, const char **why);
 
 /* The dips of a curve c (line k at c[k * stride]): the lines k0 < k < k1
- * where c is below threshold and below both its neighbours, which must be
- * numbers, at most max of them, the deepest kept, in
+ * where c is below threshold, below both its neighbours (which must be
+ * numbers) and lowest of the lines within guard on either side (so that the
+ * estimate's random ripple on one broad dip makes no second), at most max of them, the deepest kept, in
  * increasing k. Each dip's frequency, refined by the parabola through it and
  * its two neighbours, in at[] (in lines: multiply by df for Hz), if at is not
  * NULL. The number of dips. */
 size_t mf_dips(const double *c, size_t stride, size_t k0, size_t k1, double threshold,
-	       size_t *line, double *at, size_t max);
+	       size_t guard, size_t *line, double *at, size_t max);
 
 /* One mode from an FRF matrix. */
 typedef struct mf_mode {
