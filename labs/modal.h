@@ -1,0 +1,149 @@
+/*
+ * labs/modal.h - the modal bench: nonlinear modal identification (NL-RDM)
+ * of a lumped structure with a cubic spring (labs/modal.md: the physics,
+ * and where every number comes from). This header holds, so far, the
+ * parameters and the structure model (labs/modal_model.c): M, K and C for
+ * each case, the low-level linear modes, and the time integration of the
+ * nonlinear structure under three shaker forces. The bench around it
+ * (actions, analyser, readings, view) is still to be built.
+ */
+#ifndef LAB_MODAL_H
+#define LAB_MODAL_H
+
+#include <stddef.h>
+
+#include "lab.h"
+
+/* Order of modal_params[] (labs/modal_params.c): the contract's names. */
+enum modal_param {
+	MODAL_CASE,
+	MODAL_M1,
+	MODAL_M2,
+	MODAL_M3,
+	MODAL_K12,
+	MODAL_K23,
+	MODAL_KS,
+	MODAL_CS,
+	MODAL_KNL,
+	MODAL_ZETA,
+	MODAL_K1,
+	MODAL_K2,
+	MODAL_DETUNE,
+	MODAL_MODES,
+	MODAL_RIGID,
+	MODAL_FS,
+	MODAL_LEVEL,
+	MODAL_SENSOR,
+	MODAL_NOISE,
+	MODAL_IDEAL,
+	MODAL_NPARAMS
+};
+extern const lab_param modal_params[MODAL_NPARAMS];
+
+/* The structures (labs/modal.md, "Model"). */
+enum modal_case { MODAL_FREEFREE, MODAL_SUPPORTED, MODAL_GROUNDED, MODAL_HARMONIC };
+/* What the fit does with the rigid-body (or support) mode. */
+enum modal_rigid { MODAL_RB_IDENTIFY, MODAL_RB_NEGLECT, MODAL_RB_MASS, MODAL_RB_MASSSUPPORT };
+enum modal_sensor { MODAL_PIEZO, MODAL_DC };
+
+/* The most degrees of freedom a case has (the chain's three masses), and
+ * the shakers: one at each mass (the harmonic case has two masses, so its
+ * third shaker has nothing to push). */
+#define MODAL_MAXDOF   3
+#define MODAL_NSHAKERS 3
+
+/* A structure: M x'' + C x' + K x + f_NL(x) = F, with n degrees of
+ * freedom (the first n rows and columns of the matrices; the rest 0). The
+ * cubic spring's force knl d^3, d = x[nl_a] - x[nl_b] (nl_b -1: ground),
+ * pushes mass nl_a back and mass nl_b on. */
+typedef struct modal_struct {
+	int n;
+	int kase; /* enum modal_case */
+	double M[MODAL_MAXDOF][MODAL_MAXDOF];
+	double K[MODAL_MAXDOF][MODAL_MAXDOF];
+	double C[MODAL_MAXDOF][MODAL_MAXDOF];
+	double knl;
+	int nl_a, nl_b;
+	/* 1 when mode 1 is the rigid-body or support mode (freefree,
+	 * supported): the first flexible mode is then mode 2 */
+	int rigid;
+	/* C's structural part is beta times the stiffness of the structure's
+	 * own springs (the supports' stiffness left out); the supports'
+	 * dashpots add to it */
+	double beta;
+} modal_struct;
+
+/* The low-level linear modes of (K, M), numbered from 0 here (from 1 to
+ * the user) in order of frequency, the rigid-body or support mode first.
+ * phi[i][r]: mass i in mode r, each column scaled so that its largest
+ * |component| is +1 (on a tie, the lowest-numbered mass's); m_r = phi_r^T M
+ * phi_r, k_r = omega_r^2 m_r, c_r = phi_r^T C phi_r (the diagonal of the
+ * modal damping matrix; cpl its largest off-diagonal over the geometric
+ * mean of the diagonals it joins, 0 when C is proportional), zeta_r =
+ * c_r / (2 m_r omega_r) (0 for a mode at 0 Hz). */
+typedef struct modal_modes {
+	int n;
+	double omega[MODAL_MAXDOF]; /* rad/s */
+	double freq_hz[MODAL_MAXDOF];
+	double phi[MODAL_MAXDOF][MODAL_MAXDOF];
+	double m[MODAL_MAXDOF], k[MODAL_MAXDOF], c[MODAL_MAXDOF], zeta[MODAL_MAXDOF];
+	double cpl;
+} modal_modes;
+
+/* M, K and C for params (MODAL_NPARAMS values, in range). 0, or -1 with
+ * *cause (to free) if the eigen-solution fails. */
+int modal_struct_build(const double *params, modal_struct *s, char **cause);
+/* The modes of s (gsl_eigen_gensymmv). 0, or -1 with *cause (to free). */
+int modal_modes_solve(const modal_struct *s, modal_modes *md, char **cause);
+
+/* The signals at one tick, per mass i < n: displacement, velocity,
+ * acceleration, and the shaker's force on it. */
+typedef struct modal_signals {
+	long tick;
+	int n;
+	double x[MODAL_MAXDOF], v[MODAL_MAXDOF], a[MODAL_MAXDOF]; /* m, m/s, m/s^2 */
+	double f[MODAL_MAXDOF];                                   /* N */
+} modal_signals;
+
+typedef struct modal_model modal_model;
+typedef void modal_tick_fn(void *ctx, const modal_signals *s);
+
+/* params: MODAL_NPARAMS values, in range. The structure starts at rest
+ * with the shakers off. NULL if it cannot be built or the driver cannot
+ * start. */
+modal_model *modal_model_new(const double *params);
+void modal_model_free(modal_model *m);
+/* A checked value for parameter i, taking effect at the current tick; a
+ * structural one rebuilds M, K, C and the modes (the state is kept; a
+ * change to the harmonic case's two masses drops mass 3's). Refused (-1,
+ * *cause; nothing changed) out of range or if the model cannot run so. */
+int modal_model_set(modal_model *m, size_t i, double value, char **cause);
+double modal_model_get(const modal_model *m, size_t i);
+const modal_struct *modal_model_structure(const modal_model *m);
+const modal_modes *modal_model_modes(const modal_model *m);
+
+/* Shaker s (0 .. n-1, at mass s+1): from now on its force is amp sin(2 pi
+ * hz t + phase) [N; t the session time, s] plus its record (below). hz 0
+ * or amp 0 turns the sine off. */
+int modal_model_sine(modal_model *m, int s, double hz, double amp, double phase, char **cause);
+/* Shaker s's record: n forces [N] at rate [Hz], from now on, linear
+ * between samples and 0 after the last (copied). n 0 clears it. */
+int modal_model_record(modal_model *m, int s, const double *f, size_t n, double rate,
+		       char **cause);
+/* Every shaker's sine and record off, from now on. */
+int modal_model_shakers_off(modal_model *m, char **cause);
+/* The state from now on: x [m], v [m/s] for each of the n masses. */
+int modal_model_set_state(modal_model *m, const double *x, const double *v, char **cause);
+
+/* Integrates ticks further, calling the tick hook for each. -1 with *cause
+ * (to free) if the model diverged. */
+int modal_model_advance(modal_model *m, long ticks, char **cause);
+void modal_model_on_tick(modal_model *m, modal_tick_fn *fn, void *ctx);
+void modal_model_signals(const modal_model *m, modal_signals *s);
+long modal_model_tick(const modal_model *m);
+/* Kinetic plus elastic energy, the cubic spring's knl d^4 / 4 with it, J. */
+double modal_model_energy(const modal_model *m);
+/* Steps taken by the driver, for make bench. */
+unsigned long modal_model_steps(const modal_model *m);
+
+#endif
