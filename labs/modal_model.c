@@ -440,6 +440,10 @@ int modal_model_set(modal_model *m, size_t i, double v, char **cause)
 	if (i == MODAL_MODES || i == MODAL_CASE) {
 		int n = (int)p[MODAL_CASE] == MODAL_HARMONIC ? 2 : 3;
 
+		/* a change of case keeps as many modes as the new structure
+		 * has; asking for more than it has is refused */
+		if (i == MODAL_CASE && p[MODAL_MODES] > n)
+			p[MODAL_MODES] = n;
 		if (p[MODAL_MODES] > n) {
 			*cause = xasprintf("modes: the %s structure has %d modes, and modes is %g",
 					   modal_params[MODAL_CASE].choices[(int)p[MODAL_CASE]], n,
