@@ -6,8 +6,8 @@
  * supports at masses 1 and 3: a 0.40 Hz support mode and flexible modes at
  * 5.60 and 9.67 Hz, a 5e6 N/m^3 cubic spring between masses 2 and 3, 2 %
  * damping at 5.6 Hz. The harmonic case's k1 and k2 put its modes at 7.12
- * and 21.36 Hz, exactly 3:1. Where each default comes from: labs/modal.md,
- * "Defaults"; change one here and there together.
+ * and 21.36 Hz, exactly 3:1. Where each default comes from:
+ * labs/modal.md, "Defaults"; change one here and there together.
  */
 #include "modal.h"
 
