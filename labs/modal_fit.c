@@ -23,6 +23,14 @@
  * before their singular values are compared: then a small singular value
  * means a combination of terms the readings cannot tell apart, not a term
  * that happens to be measured in small units.
+ *
+ * The drift columns. Readings integrated by mf_integrate are the truth less
+ * polynomials in time (e_a, e_v, e_x, of degrees drift, drift + 1,
+ * drift + 2), so eq (5)'s residual gains m e_a + c e_v + k e_x, itself a
+ * polynomial: fitted as unknowns of their own, these columns take it up
+ * instead of letting it bend c and k. Only the linear part is taken up so:
+ * the cubic's 3 A p^2 e_x is not a polynomial, and is left small by keeping
+ * e_x small (records of many cycles).
  */
 #include "modal_fit.h"
 
@@ -173,10 +181,10 @@ static int mf_detrend(double *y, size_t ns, int deg)
 	return rc == GSL_SUCCESS ? 0 : -1;
 }
 
-int mf_integrate(const double *acc, size_t ns, double dt, int drift, double *vel, double *disp,
-		 const char **why)
+int mf_integrate(const double *acc, size_t ns, double dt, int drift, double *acc_out, double *vel,
+		 double *disp, const char **why)
 {
-	double *v, *x;
+	double *a, *v, *x;
 	gsl_error_handler_t *old;
 	int rc;
 
@@ -197,21 +205,29 @@ int mf_integrate(const double *acc, size_t ns, double dt, int drift, double *vel
 		return -1;
 	}
 	/* Worked in scratch, so a failure leaves vel and disp as they were. */
-	v = malloc(2 * ns * sizeof *v);
-	if (!v) {
+	a = malloc(3 * ns * sizeof *a);
+	if (!a) {
 		*why = "out of memory";
 		return -1;
 	}
+	v = a + ns;
 	x = v + ns;
+	memcpy(a, acc, ns * sizeof *a);
 	old = gsl_set_error_handler_off();
+	/* The raw acceleration is integrated, not the detrended one: the
+	 * velocity's own polynomial takes off the drift's integral whole. */
 	mf_cumulate(acc, ns, dt, v);
-	rc = mf_detrend(v, ns, drift + 1);
+	rc = mf_detrend(a, ns, drift);
+	if (rc == 0)
+		rc = mf_detrend(v, ns, drift + 1);
 	if (rc == 0) {
 		mf_cumulate(v, ns, dt, x);
 		rc = mf_detrend(x, ns, drift + 2);
 	}
 	gsl_set_error_handler(old);
 	if (rc == 0) {
+		if (acc_out)
+			memcpy(acc_out, a, ns * sizeof *a);
 		if (vel)
 			memcpy(vel, v, ns * sizeof *v);
 		if (disp)
@@ -219,7 +235,7 @@ int mf_integrate(const double *acc, size_t ns, double dt, int drift, double *vel
 	} else {
 		*why = "the drift's polynomial fit failed";
 	}
-	free(v);
+	free(a);
 	return rc;
 }
 
@@ -302,9 +318,12 @@ int mf_basis(size_t nr, int min_deg, int max_deg, mf_term *terms, size_t max, co
 }
 
 /* The name of column col of mode r's regressor. */
-static void mf_column_name(size_t r, const mf_term *terms, size_t col, char *buf, size_t size)
+static void mf_column_name(size_t r, const mf_term *terms, size_t nterms, size_t col, char *buf,
+			   size_t size)
 {
-	if (col == 0)
+	if (col >= nterms + 2)
+		snprintf(buf, size, "the drift's u^%zu", col - nterms - 2);
+	else if (col == 0)
 		snprintf(buf, size, "c (p%zu')", r + 1);
 	else if (col == 1)
 		snprintf(buf, size, "k (p%zu)", r + 1);
@@ -337,7 +356,7 @@ static void mf_singular(mf_fit *fit, size_t r, const mf_term *terms, size_t np, 
 	fit->rms = fit->rel = NAN;
 	if (zero_col >= 0) {
 		fit->singular = zero_col;
-		mf_column_name(r, terms, (size_t)zero_col, name, sizeof name);
+		mf_column_name(r, terms, fit->nterms, (size_t)zero_col, name, sizeof name);
 		snprintf(fit->why, sizeof fit->why,
 			 "%s cannot be identified: it is zero throughout these readings "
 			 "(its mode never moves); drop it",
@@ -348,7 +367,7 @@ static void mf_singular(mf_fit *fit, size_t r, const mf_term *terms, size_t np, 
 		if (fabs(v[j]) > fabs(v[best]))
 			best = j;
 	fit->singular = (int)best;
-	mf_column_name(r, terms, best, name, sizeof name);
+	mf_column_name(r, terms, fit->nterms, best, name, sizeof name);
 	len = (size_t)snprintf(fit->why, sizeof fit->why,
 			       "%s cannot be identified from these readings (singular value %.2g "
 			       "of the largest)",
@@ -359,7 +378,7 @@ static void mf_singular(mf_fit *fit, size_t r, const mf_term *terms, size_t np, 
 	for (size_t j = 0; j < np && len < sizeof fit->why; j++) {
 		if (j == best || fabs(v[j]) < 0.1 * fabs(v[best]))
 			continue;
-		mf_column_name(r, terms, j, name, sizeof name);
+		mf_column_name(r, terms, fit->nterms, j, name, sizeof name);
 		len += (size_t)snprintf(fit->why + len, sizeof fit->why - len, "%s %s",
 					strstr(fit->why, ": it moves with") ? "," : ": it moves with",
 					name);
@@ -367,13 +386,13 @@ static void mf_singular(mf_fit *fit, size_t r, const mf_term *terms, size_t np, 
 }
 
 int mf_fit_mode(const double *p, const double *pd, const double *pdd, const double *fr, size_t ns,
-		size_t nr, size_t r, double m_r, const mf_term *terms, size_t nterms, mf_fit *fit,
-		const char **why)
+		size_t nr, size_t r, double m_r, const mf_term *terms, size_t nterms, int drift_deg,
+		mf_fit *fit, const char **why)
 {
-	size_t np = nterms + 2;
+	size_t nd = drift_deg >= 0 ? (size_t)drift_deg + 1 : 0, np = nterms + 2 + nd;
 	gsl_matrix *x, *v, *cov;
 	gsl_vector *y, *s, *work, *coef;
-	double norm[MF_MAX_TERMS + 2], vnull[MF_MAX_TERMS + 2];
+	double norm[MF_MAX_COLS], vnull[MF_MAX_COLS];
 	gsl_multifit_linear_workspace *mw;
 	gsl_error_handler_t *old;
 	double chisq, ss = 0, ssy = 0;
@@ -390,6 +409,8 @@ int mf_fit_mode(const double *p, const double *pd, const double *pdd, const doub
 			return mf_refuse(fit, why,
 					 "a nonlinear term is not one of eq (6)'s (degree 2 or 3, "
 					 "at most two modes, each a mode kept)");
+	if (drift_deg < -1 || drift_deg > MF_MAX_DRIFT + 2)
+		return mf_refuse(fit, why, "the drift's degree must be -1 (none) to 5");
 	if (!(m_r > 0) || !isfinite(m_r))
 		return mf_refuse(fit, why, "the modal mass must be a positive number");
 	if (ns <= np)
@@ -407,6 +428,11 @@ int mf_fit_mode(const double *p, const double *pd, const double *pdd, const doub
 		gsl_matrix_set(x, k, 1, pk[r]);
 		for (size_t j = 0; j < nterms; j++)
 			gsl_matrix_set(x, k, j + 2, mf_term_value(&terms[j], pk));
+		for (size_t j = 0, pw = 0; j < nd; j++, pw++) {
+			double u = 2.0 * k / (ns - 1) - 1;
+
+			gsl_matrix_set(x, k, nterms + 2 + j, pow(u, (double)pw));
+		}
 		gsl_vector_set(y, k, fr[k] - m_r * pdd[k * nr + r]);
 	}
 	for (size_t j = 0; j < np; j++) {
@@ -423,6 +449,7 @@ int mf_fit_mode(const double *p, const double *pd, const double *pdd, const doub
 	}
 	memset(fit, 0, sizeof *fit);
 	fit->nterms = nterms;
+	fit->ndrift = nd;
 	fit->singular = -1;
 	if (zero_col >= 0) {
 		fit->rank = -1;
@@ -472,6 +499,9 @@ int mf_fit_mode(const double *p, const double *pd, const double *pdd, const doub
 			fit->k = gsl_vector_get(coef, 1) / norm[1];
 			for (size_t j = 0; j < nterms; j++)
 				fit->A[j] = gsl_vector_get(coef, j + 2) / norm[j + 2];
+			for (size_t j = 0; j < nd; j++)
+				fit->drift[j] = gsl_vector_get(coef, nterms + 2 + j) /
+						norm[nterms + 2 + j];
 		}
 		gsl_multifit_linear_free(mw);
 		gsl_vector_free(coef);
@@ -500,6 +530,8 @@ int mf_fit_mode(const double *p, const double *pd, const double *pdd, const doub
 
 		for (size_t j = 0; j < nterms; j++)
 			e -= fit->A[j] * mf_term_value(&terms[j], pk);
+		for (size_t j = 0; j < nd; j++)
+			e -= fit->drift[j] * pow(2.0 * k / (ns - 1) - 1, (double)j);
 		ss += e * e;
 		ssy += target * target;
 	}

@@ -50,16 +50,18 @@ void mf_modal_force(const double *phi, size_t n, size_t nr, const double *force,
 /* Velocity and displacement of ns >= MF_MIN_SAMPLES acceleration samples
  * taken dt apart, a drift of degree drift (0: an offset; 1: an offset and a
  * linear drift; at most MF_MAX_DRIFT) in the acceleration allowed for.
- * Each integral is made by a fourth-order rule, then the least-squares
- * polynomial of degree drift + 1 (velocity) and drift + 2 (displacement) in
- * time is taken off it (labs/modal_fit.c says why this and not a
- * frequency-domain high-pass). What comes back is the true velocity and
- * displacement less their own least-squares projection on those
- * polynomials, which is small when the record holds many cycles. vel or
- * disp may be NULL. */
+ * The acceleration loses its least-squares polynomial of degree drift in
+ * time (into acc_out: the p'' a fit should use with this p' and p); each
+ * integral is made by a fourth-order rule and loses its least-squares
+ * polynomial of degree drift + 1 (velocity) and drift + 2 (displacement),
+ * which hold the drift's integrals and the constants of integration
+ * (labs/modal_fit.c says why this and not a frequency-domain high-pass).
+ * What comes back is the true signals less their own least-squares
+ * projection on those polynomials, which is small when the record holds
+ * many cycles. acc_out, vel or disp may be NULL. */
 #define MF_MIN_SAMPLES 16
-int mf_integrate(const double *acc, size_t ns, double dt, int drift, double *vel, double *disp,
-		 const char **why);
+int mf_integrate(const double *acc, size_t ns, double dt, int drift, double *acc_out, double *vel,
+		 double *disp, const char **why);
 
 /* A nonlinear term of eq (6): p_s^i p_t^j, at most two modes and of total
  * degree 2 or 3. A single-mode term has j = 0 (t is then ignored); a two-
@@ -80,27 +82,38 @@ int mf_term_name(const mf_term *term, char *buf, size_t size);
  * written to terms (at most max), or -1 with *why. */
 int mf_basis(size_t nr, int min_deg, int max_deg, mf_term *terms, size_t max, const char **why);
 
+#define MF_MAX_COLS (MF_MAX_TERMS + 2 + MF_MAX_DRIFT + 3)
+
 typedef struct mf_fit {
 	double c, k;            /* mode r's modal damping and stiffness */
 	double A[MF_MAX_TERMS]; /* the amplitude of each term, in the order given */
 	size_t nterms;
+	double drift[MF_MAX_DRIFT + 3]; /* N: the drift columns' coefficients, in u^0.. */
+	size_t ndrift;
 	double rms;      /* rms of f_r - m_r p_r'' - c p_r' - k p_r - sum A psi: N */
 	double rel;      /* rms over the rms of f_r - m_r p_r'', the part fitted */
 	double cond;     /* largest over smallest singular value, columns scaled */
 	int rank;        /* of the regressor: nterms + 2 when the fit is sound */
-	int singular;    /* -1: none; 0: c (p_r'); 1: k (p_r); 2 + j: term j */
+	int singular;    /* -1: none; 0: c (p_r'); 1: k (p_r); 2 + j: term j;
+			    2 + nterms + q: the drift's u^q */
 	char why[256];   /* the sentence given when the fit is refused */
 } mf_fit;
 
 /* Fits mode r (0-based, r < nr) over ns samples of p, p' and p'' (nr
  * components each) and f_r (one a sample: mode r's modal force), m_r known.
  * The unknowns are c, k and A of terms[0..nterms-1] (every mode they name
- * < nr). ns must exceed the unknowns. When the regressor is rank-deficient
+ * < nr), and, when drift_deg >= 0, a polynomial of that degree in
+ * u = 2 k / (ns - 1) - 1 (the record's time on [-1, 1]). That polynomial is
+ * for readings made by mf_integrate: its p, p' and p'' are the truth less a
+ * polynomial of degree drift + 2 at most, so eq (5)'s residual holds
+ * m e'' + c e' + k e, a polynomial of that degree, which these columns take
+ * up instead of c, k and the A's; give drift + 2. -1 for exact readings.
+ * ns must exceed the unknowns. When the regressor is rank-deficient
  * the fit is refused: fit->singular names the column most involved in the
  * unidentifiable combination, fit->why the terms involved, and c, k, A are
  * NAN. 0, or -1 with *why (fit->why too when fit is not NULL). */
 int mf_fit_mode(const double *p, const double *pd, const double *pdd, const double *fr, size_t ns,
-		size_t nr, size_t r, double m_r, const mf_term *terms, size_t nterms, mf_fit *fit,
-		const char **why);
+		size_t nr, size_t r, double m_r, const mf_term *terms, size_t nterms, int drift_deg,
+		mf_fit *fit, const char **why);
 
 #endif
