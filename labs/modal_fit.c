@@ -308,11 +308,11 @@ int mf_basis(size_t nr, int min_deg, int max_deg, mf_term *terms, size_t max, co
 	n = 0;
 	for (int d = min_deg; d <= max_deg; d++) {
 		for (size_t s = 0; s < nr; s++)
-			terms[n++] = (mf_term){(int)s, d, 0, 0};
+			terms[n++] = (mf_term){ (int)s, d, 0, 0 };
 		for (size_t s = 0; s < nr; s++)
 			for (size_t t = s + 1; t < nr; t++)
 				for (int i = d - 1; i >= 1; i--)
-					terms[n++] = (mf_term){(int)s, i, (int)t, d - i};
+					terms[n++] = (mf_term){ (int)s, i, (int)t, d - i };
 	}
 	return (int)n;
 }
@@ -379,9 +379,9 @@ static void mf_singular(mf_fit *fit, size_t r, const mf_term *terms, size_t np, 
 		if (j == best || fabs(v[j]) < 0.1 * fabs(v[best]))
 			continue;
 		mf_column_name(r, terms, fit->nterms, j, name, sizeof name);
-		len += (size_t)snprintf(fit->why + len, sizeof fit->why - len, "%s %s",
-					strstr(fit->why, ": it moves with") ? "," : ": it moves with",
-					name);
+		len += (size_t)snprintf(
+		    fit->why + len, sizeof fit->why - len, "%s %s",
+		    strstr(fit->why, ": it moves with") ? "," : ": it moves with", name);
 	}
 }
 
@@ -399,7 +399,8 @@ int mf_fit_mode(const double *p, const double *pd, const double *pdd, const doub
 	int zero_col = -1, rc = 0;
 
 	if (!p || !pd || !pdd || !fr || !fit)
-		return mf_refuse(fit, why, "the fit needs p, p', p'', the modal force and a result");
+		return mf_refuse(fit, why,
+				 "the fit needs p, p', p'', the modal force and a result");
 	if (nr == 0 || nr > MF_MAX_MODES || r >= nr)
 		return mf_refuse(fit, why, "the mode fitted must be one of 1 to 8 modes kept");
 	if (nterms > MF_MAX_TERMS || (nterms && !terms))
@@ -428,11 +429,9 @@ int mf_fit_mode(const double *p, const double *pd, const double *pdd, const doub
 		gsl_matrix_set(x, k, 1, pk[r]);
 		for (size_t j = 0; j < nterms; j++)
 			gsl_matrix_set(x, k, j + 2, mf_term_value(&terms[j], pk));
-		for (size_t j = 0, pw = 0; j < nd; j++, pw++) {
-			double u = 2.0 * k / (ns - 1) - 1;
-
-			gsl_matrix_set(x, k, nterms + 2 + j, pow(u, (double)pw));
-		}
+		for (size_t j = 0; j < nd; j++)
+			gsl_matrix_set(x, k, nterms + 2 + j,
+				       pow(2.0 * k / (ns - 1) - 1, (double)j));
 		gsl_vector_set(y, k, fr[k] - m_r * pdd[k * nr + r]);
 	}
 	for (size_t j = 0; j < np; j++) {
@@ -500,8 +499,8 @@ int mf_fit_mode(const double *p, const double *pd, const double *pdd, const doub
 			for (size_t j = 0; j < nterms; j++)
 				fit->A[j] = gsl_vector_get(coef, j + 2) / norm[j + 2];
 			for (size_t j = 0; j < nd; j++)
-				fit->drift[j] = gsl_vector_get(coef, nterms + 2 + j) /
-						norm[nterms + 2 + j];
+				fit->drift[j] =
+				    gsl_vector_get(coef, nterms + 2 + j) / norm[nterms + 2 + j];
 		}
 		gsl_multifit_linear_free(mw);
 		gsl_vector_free(coef);

@@ -1,6 +1,6 @@
 /*
  * labs/modal_fit.h - the modal bench's NL-RDM fit, apart from any bench
- * state (labs/modal.md, sections 2 and 3, steps 3 and 4):
+ * state: steps 3 and 4 of the NL-RDM procedure (the seed's eqs (5) and (6)):
  *
  *  - the modal transformation p = pinv(Phi) x and f = Phi^T F;
  *  - velocity and displacement from a sampled acceleration, integrated with
@@ -90,13 +90,13 @@ typedef struct mf_fit {
 	size_t nterms;
 	double drift[MF_MAX_DRIFT + 3]; /* N: the drift columns' coefficients, in u^0.. */
 	size_t ndrift;
-	double rms;      /* rms of f_r - m_r p_r'' - c p_r' - k p_r - sum A psi: N */
-	double rel;      /* rms over the rms of f_r - m_r p_r'', the part fitted */
-	double cond;     /* largest over smallest singular value, columns scaled */
-	int rank;        /* of the regressor: nterms + 2 when the fit is sound */
-	int singular;    /* -1: none; 0: c (p_r'); 1: k (p_r); 2 + j: term j;
-			    2 + nterms + q: the drift's u^q */
-	char why[256];   /* the sentence given when the fit is refused */
+	double rms;    /* rms of f_r - m_r p_r'' - c p_r' - k p_r - sum A psi: N */
+	double rel;    /* rms over the rms of f_r - m_r p_r'', the part fitted */
+	double cond;   /* largest over smallest singular value, columns scaled */
+	int rank;      /* of the regressor: nterms + 2 when the fit is sound */
+	int singular;  /* -1: none; 0: c (p_r'); 1: k (p_r); 2 + j: term j;
+			  2 + nterms + q: the drift's u^q */
+	char why[256]; /* the sentence given when the fit is refused */
 } mf_fit;
 
 /* Fits mode r (0-based, r < nr) over ns samples of p, p' and p'' (nr

@@ -37,8 +37,8 @@
 static void test_pinv(void)
 {
 	int rc;
-	/* Case b's mode shapes as columns (labs/modal.md, section 5). */
-	const double phi[9] = {0.997, 1, -0.5, 1, 0, 1, 0.997, -1, -0.5};
+	/* Case b's mode shapes as columns (the modal bench's defaults). */
+	const double phi[9] = { 0.997, 1, -0.5, 1, 0, 1, 0.997, -1, -0.5 };
 	double inv[9], got[9], det, cof[9];
 	const char *why = NULL;
 
@@ -63,8 +63,8 @@ static void test_pinv(void)
 	}
 
 	/* Tall: 4 sensors, 2 modes. */
-	const double tall[8] = {1, 0.3, 0.8, -0.6, 0.4, 1.1, -0.2, 0.9};
-	double g[4] = {0}, gi[4], ne[8], pt[8];
+	const double tall[8] = { 1, 0.3, 0.8, -0.6, 0.4, 1.1, -0.2, 0.9 };
+	double g[4] = { 0 }, gi[4], ne[8], pt[8];
 
 	for (int a = 0; a < 2; a++)
 		for (int b = 0; b < 2; b++)
@@ -85,7 +85,7 @@ static void test_pinv(void)
 	}
 	/* p = pinv(Phi) (Phi p0) gives p0 back, two samples. */
 	{
-		double p0[4] = {0.3, -1.2, 2.5, 0.7}, x[8], p[4];
+		double p0[4] = { 0.3, -1.2, 2.5, 0.7 }, x[8], p[4];
 
 		for (int k = 0; k < 2; k++)
 			for (int i = 0; i < 4; i++)
@@ -98,7 +98,7 @@ static void test_pinv(void)
 	}
 	/* f = Phi^T F by hand: F = (1, 2, 3, 4). */
 	{
-		double F[4] = {1, 2, 3, 4}, f[2];
+		double F[4] = { 1, 2, 3, 4 }, f[2];
 
 		mf_modal_force(tall, 4, 2, F, 1, f);
 		check_abs(f[0], 1 + 1.6 + 1.2 - 0.8, 1e-12, "f_1 = Phi^T F");
@@ -106,21 +106,21 @@ static void test_pinv(void)
 	}
 	/* Two equal columns: refused, nothing written. */
 	{
-		const double bad[6] = {1, 1, 2, 2, 3, 3};
-		double out[6] = {7, 7, 7, 7, 7, 7};
+		const double bad[6] = { 1, 1, 2, 2, 3, 3 };
+		double out[6] = { 7, 7, 7, 7, 7, 7 };
 		int untouched = 1;
 
 		why = NULL;
 		rc = mf_pinv(bad, 3, 2, out, &why);
-	check(rc == -1 && why,
-		      "a Phi of dependent columns refused: %s", why ? why : "(none)");
+		check(rc == -1 && why, "a Phi of dependent columns refused: %s",
+		      why ? why : "(none)");
 		for (int i = 0; i < 6; i++)
 			untouched &= out[i] == 7;
 		check(untouched, "the refused pinv wrote nothing");
 		why = NULL;
 		rc = mf_pinv(bad, 2, 3, out, &why);
-	check(rc == -1 && why,
-		      "fewer sensors than modes refused: %s", why ? why : "(none)");
+		check(rc == -1 && why, "fewer sensors than modes refused: %s",
+		      why ? why : "(none)");
 	}
 }
 
@@ -163,7 +163,7 @@ static void solve(double *g, double *b, int n)
  * in s = t / T - 1/2). */
 static void less_projection(const double *y, const double *t, int ns, int deg, double *out)
 {
-	double g[36] = {0}, b[6] = {0}, T = t[ns - 1];
+	double g[36] = { 0 }, b[6] = { 0 }, T = t[ns - 1];
 	int n = deg + 1;
 
 	for (int k = 0; k < ns; k++) {
@@ -215,7 +215,8 @@ static void test_integrate(void)
 		vmax = fmax(vmax, fabs(vt[k]));
 		xmax = fmax(xmax, fabs(xt[k]));
 	}
-	check(mf_integrate(am, NS, 1 / FS, 1, ac, v, x, &why) == 0, "integrate 16 s of a decaying sine");
+	check(mf_integrate(am, NS, 1 / FS, 1, ac, v, x, &why) == 0,
+	      "integrate 16 s of a decaying sine");
 	for (int k = 0; k < NS; k++) {
 		ev = fmax(ev, fabs(v[k] - vt[k]));
 		ex = fmax(ex, fabs(x[k] - xt[k]));
@@ -223,7 +224,8 @@ static void test_integrate(void)
 	check(ev < 0.01 * vmax, "velocity within 1 %% of its peak %.4g m/s: worst %.3g", vmax, ev);
 	/* The displacement loses more of itself to its cubic: 2.5 % of its
 	 * peak here, the cubic's high powers weighing the loud start most. */
-	check(ex < 0.03 * xmax, "displacement within 3 %% of its peak %.4g m: worst %.3g", xmax, ex);
+	check(ex < 0.03 * xmax, "displacement within 3 %% of its peak %.4g m: worst %.3g", xmax,
+	      ex);
 	/* Drift removed: the offset alone would have grown the velocity by
 	 * off T = 0.8 m/s and the displacement by 6 m. Sharper: what comes
 	 * back is the truth less its projection on degree 1, 2, 3. */
@@ -243,21 +245,17 @@ static void test_integrate(void)
 	v[0] = 42;
 	why = NULL;
 	rc = mf_integrate(am, 10, 1 / FS, 1, NULL, v, NULL, &why);
-	check(rc == -1 && why && v[0] == 42,
-	      "10 samples refused: %s", why ? why : "(none)");
+	check(rc == -1 && why && v[0] == 42, "10 samples refused: %s", why ? why : "(none)");
 	why = NULL;
 	rc = mf_integrate(am, NS, 0, 1, NULL, v, NULL, &why);
-	check(rc == -1 && why && v[0] == 42,
-	      "dt 0 refused: %s", why ? why : "(none)");
+	check(rc == -1 && why && v[0] == 42, "dt 0 refused: %s", why ? why : "(none)");
 	why = NULL;
 	rc = mf_integrate(am, NS, 1 / FS, 4, NULL, v, NULL, &why);
-	check(rc == -1 && why && v[0] == 42,
-	      "drift degree 4 refused: %s", why ? why : "(none)");
+	check(rc == -1 && why && v[0] == 42, "drift degree 4 refused: %s", why ? why : "(none)");
 	am[7] = NAN;
 	why = NULL;
 	rc = mf_integrate(am, NS, 1 / FS, 1, NULL, v, NULL, &why);
-	check(rc == -1 && why && v[0] == 42,
-	      "a NaN sample refused: %s", why ? why : "(none)");
+	check(rc == -1 && why && v[0] == 42, "a NaN sample refused: %s", why ? why : "(none)");
 }
 
 /* ---- single-DOF Duffing ---------------------------------------------- */
@@ -291,8 +289,10 @@ static double duff_run(const duffing *d, double p0, int ns, double *p, double *p
 		pmax = fmax(pmax, fabs(pp));
 		for (int s = 0; s < SUB; s++) {
 			double k1p = vv, k1v = duff_acc(d, t, pp, vv);
-			double k2p = vv + h / 2 * k1v, k2v = duff_acc(d, t + h / 2, pp + h / 2 * k1p, k2p);
-			double k3p = vv + h / 2 * k2v, k3v = duff_acc(d, t + h / 2, pp + h / 2 * k2p, k3p);
+			double k2p = vv + h / 2 * k1v,
+			       k2v = duff_acc(d, t + h / 2, pp + h / 2 * k1p, k2p);
+			double k3p = vv + h / 2 * k2v,
+			       k3v = duff_acc(d, t + h / 2, pp + h / 2 * k2p, k3p);
 			double k4p = vv + h * k3v, k4v = duff_acc(d, t + h, pp + h * k3p, k4p);
 
 			pp += h / 6 * (k1p + 2 * k2p + 2 * k3p + k4p);
@@ -311,7 +311,7 @@ static void test_linear_drift(void)
 {
 	enum { NS = 2048 };
 	static double p[NS], pd[NS], pdd[NS], f[NS], am[NS], ac[NS], v[NS], x[NS];
-	duffing d = {.m = 1.3, .a3 = 0, .f0 = 5, .tburst = 6 / 5.6, .w = 2 * M_PI * 5.6};
+	duffing d = { .m = 1.3, .a3 = 0, .f0 = 5, .tburst = 6 / 5.6, .w = 2 * M_PI * 5.6 };
 	mf_fit with, without;
 	const char *why = NULL;
 	int rc;
@@ -336,9 +336,9 @@ static void test_duffing(void)
 {
 	enum { NS = 2048 }; /* 8 s */
 	static double p[NS], pd[NS], pdd[NS], f[NS], am[NS], ac[NS], v[NS], x[NS];
-	duffing d = {.m = 1.3, .a3 = 2e6, .f0 = 5, .tburst = 6 / 5.6};
+	duffing d = { .m = 1.3, .a3 = 2e6, .f0 = 5, .tburst = 6 / 5.6 };
 	double pmax;
-	mf_term cubic = {0, 3, 0, 0};
+	mf_term cubic = { 0, 3, 0, 0 };
 	mf_fit fit;
 	const char *why = NULL;
 
@@ -373,8 +373,8 @@ static void test_duffing(void)
 
 		check(mf_fit_mode(x, v, ac, f, NS, 1, 0, d.m, NULL, 0, 3, &lin, &why) == 0,
 		      "linear fit of the same decay");
-		check(lin.rel > 1.5 * rel_cubic, "without the cubic the residual is %.3g, with it %.3g",
-		      lin.rel, rel_cubic);
+		check(lin.rel > 1.5 * rel_cubic,
+		      "without the cubic the residual is %.3g, with it %.3g", lin.rel, rel_cubic);
 	}
 }
 
@@ -413,11 +413,11 @@ static double PHI2[4], K2R[2];
 
 static void make_chain(void)
 {
-	/* Case d (labs/modal.md): 7.12 and 21.36 Hz, cubic 1e7 on k1. */
-	chain2 c = {.k1 = 4712, .k2 = 7651, .k3 = 1e7, .f0 = 20, .tburst = 1.5};
-	double kk[4] = {c.k1 + c.k2, -c.k2, -c.k2, c.k2};
+	/* Case d (the modal bench's defaults): 7.12 and 21.36 Hz, cubic 1e7 on k1. */
+	chain2 c = { .k1 = 4712, .k2 = 7651, .k3 = 1e7, .f0 = 20, .tburst = 1.5 };
+	double kk[4] = { c.k1 + c.k2, -c.k2, -c.k2, c.k2 };
 	double mid = (kk[0] + kk[3]) / 2, rad = sqrt(pow((kk[0] - kk[3]) / 2, 2) + kk[1] * kk[1]);
-	double h = 1 / FS / SUB, x[2], v[2] = {0, 0}, t = 0;
+	double h = 1 / FS / SUB, x[2], v[2] = { 0, 0 }, t = 0;
 
 	/* Unit masses: the modes are K's unit eigenvectors, (b, lambda - a). */
 	for (int r = 0; r < 2; r++) {
@@ -446,8 +446,8 @@ static void make_chain(void)
 		}
 		F2[k * 2] = t < c.tburst ? c.f0 * sin(c.w * t) : 0;
 		for (int s = 0; s < SUB; s++) {
-			double k1x[2], k1v[2], k2x[2], k2v[2], k3x[2], k3v[2], k4x[2], k4v[2], xt[2],
-			    vt[2];
+			double k1x[2], k1v[2], k2x[2], k2v[2], k3x[2], k3v[2], k4x[2], k4v[2],
+			    xt[2], vt[2];
 
 			for (int i = 0; i < 2; i++)
 				k1x[i] = v[i];
@@ -495,16 +495,16 @@ static void test_two_modes(void)
 	for (int r = 0; r < 2; r++) {
 		/* f_NL,r = phi_1r k3 (phi_11 p1 + phi_12 p2)^3, expanded. */
 		double a = PHI2[0], b = PHI2[1], g = k3 * PHI2[r];
-		double want[4][5] = {{0, 3, 0, 0, g * a * a * a},
-				     {1, 3, 0, 0, g * b * b * b},
-				     {0, 2, 1, 1, 3 * g * a * a * b},
-				     {0, 1, 1, 2, 3 * g * a * b * b}};
+		double want[4][5] = { { 0, 3, 0, 0, g * a * a * a },
+				      { 1, 3, 0, 0, g * b * b * b },
+				      { 0, 2, 1, 1, 3 * g * a * a * b },
+				      { 0, 1, 1, 2, 3 * g * a * b * b } };
 		double fr[NS2];
 
 		for (int k = 0; k < NS2; k++)
 			fr[k] = FM2[k * 2 + r];
-		check(mf_fit_mode(P2, PD2, PDD2, fr, NS2, 2, (size_t)r, 1, terms, (size_t)nt, -1, &fit,
-				  &why) == 0,
+		check(mf_fit_mode(P2, PD2, PDD2, fr, NS2, 2, (size_t)r, 1, terms, (size_t)nt, -1,
+				  &fit, &why) == 0,
 		      "fit mode %d of the coupled chain: %s", r + 1, why ? why : "ok");
 		check_rel(fit.k, K2R[r], 1e-5, "k_%d = lambda_%d", r + 1, r + 1);
 		check_rel(fit.c, beta * K2R[r], 1e-4, "c_%d = beta k_%d", r + 1, r + 1);
@@ -521,12 +521,12 @@ static void test_two_modes(void)
 		}
 		/* Leave the cross terms out and the fit no longer closes. */
 		{
-			mf_term direct[2] = {{0, 3, 0, 0}, {1, 3, 0, 0}};
+			mf_term direct[2] = { { 0, 3, 0, 0 }, { 1, 3, 0, 0 } };
 			mf_fit d;
 			double rel_full = fit.rel;
 
-			check(mf_fit_mode(P2, PD2, PDD2, fr, NS2, 2, (size_t)r, 1, direct, 2, -1, &d,
-					  &why) == 0,
+			check(mf_fit_mode(P2, PD2, PDD2, fr, NS2, 2, (size_t)r, 1, direct, 2, -1,
+					  &d, &why) == 0,
 			      "fit mode %d with the direct cubics only", r + 1);
 			check(d.rel > 100 * rel_full,
 			      "mode %d: residual %.3g without the cross terms, %.3g with them",
@@ -561,8 +561,8 @@ static void test_singular(void)
 	idx = find_term(terms, nt, 2, 3, 0, 0);
 	why = NULL;
 	rc = mf_fit_mode(p, pd, pdd, fr, NS2, 3, 0, 1, terms, (size_t)nt, -1, &fit, &why);
-	check(rc == -1 && why,
-	      "a term of a mode that never moves refused: %s", why ? why : "(none)");
+	check(rc == -1 && why, "a term of a mode that never moves refused: %s",
+	      why ? why : "(none)");
 	check(fit.singular == 2 + idx && why && strstr(why, "p3^3"),
 	      "the term named is p3^3 (column %d, want %d)", fit.singular, 2 + idx);
 	check(isnan(fit.k) && isnan(fit.A[0]), "no parameters given from a singular fit");
@@ -572,12 +572,11 @@ static void test_singular(void)
 	for (int k = 0; k < NS2; k++)
 		p[k * 3 + 2] = 0.5 * p[k * 3 + 1];
 	{
-		mf_term few[3] = {{0, 3, 0, 0}, {1, 3, 0, 0}, {2, 3, 0, 0}};
+		mf_term few[3] = { { 0, 3, 0, 0 }, { 1, 3, 0, 0 }, { 2, 3, 0, 0 } };
 
 		why = NULL;
 		rc = mf_fit_mode(p, pd, pdd, fr, NS2, 3, 0, 1, few, 3, -1, &fit, &why);
-	check(rc == -1 && why,
-		      "p3 = p2 / 2 refused: %s", why ? why : "(none)");
+		check(rc == -1 && why, "p3 = p2 / 2 refused: %s", why ? why : "(none)");
 		check((fit.singular == 3 || fit.singular == 4) && why && strstr(why, "p2^3") &&
 			  strstr(why, "p3^3") && !strstr(why, "p1^3"),
 		      "the fit names p2^3 and p3^3 (column %d), not p1^3", fit.singular);
@@ -586,40 +585,35 @@ static void test_singular(void)
 
 	/* Bad input refused. */
 	{
-		mf_term bad[1] = {{0, 1, 0, 0}}; /* p1: that is k, not eq (6)'s */
-		mf_term out[1] = {{0, 3, 2, 0}};
-		mf_term far[1] = {{0, 3, 0, 0}};
+		mf_term bad[1] = { { 0, 1, 0, 0 } }; /* p1: that is k, not eq (6)'s */
+		mf_term out[1] = { { 0, 3, 2, 0 } };
+		mf_term far[1] = { { 0, 3, 0, 0 } };
 
 		why = NULL;
 		rc = mf_fit_mode(P2, PD2, PDD2, fr, NS2, 2, 2, 1, NULL, 0, -1, &fit, &why);
-	check(rc == -1 && why,
-		      "mode 3 of 2 refused: %s", why ? why : "(none)");
+		check(rc == -1 && why, "mode 3 of 2 refused: %s", why ? why : "(none)");
 		why = NULL;
 		rc = mf_fit_mode(P2, PD2, PDD2, fr, NS2, 2, 0, 1, bad, 1, -1, &fit, &why);
-	check(rc == -1 && why,
-		      "a linear term refused: %s", why ? why : "(none)");
-		out[0] = (mf_term){0, 2, 2, 1};
+		check(rc == -1 && why, "a linear term refused: %s", why ? why : "(none)");
+		out[0] = (mf_term){ 0, 2, 2, 1 };
 		why = NULL;
 		rc = mf_fit_mode(P2, PD2, PDD2, fr, NS2, 2, 0, 1, out, 1, -1, &fit, &why);
-	check(rc == -1 && why,
-		      "a term of mode 3 of 2 refused: %s", why ? why : "(none)");
+		check(rc == -1 && why, "a term of mode 3 of 2 refused: %s", why ? why : "(none)");
 		why = NULL;
 		rc = mf_fit_mode(P2, PD2, PDD2, fr, NS2, 2, 0, 0, far, 1, -1, &fit, &why);
-	check(rc == -1 && why,
-		      "modal mass 0 refused: %s", why ? why : "(none)");
+		check(rc == -1 && why, "modal mass 0 refused: %s", why ? why : "(none)");
 		why = NULL;
 		rc = mf_fit_mode(P2, PD2, PDD2, fr, 3, 2, 0, 1, far, 1, -1, &fit, &why);
-	check(rc == -1 && why,
-		      "3 samples for 3 unknowns refused: %s", why ? why : "(none)");
+		check(rc == -1 && why, "3 samples for 3 unknowns refused: %s",
+		      why ? why : "(none)");
 		why = NULL;
 		rc = mf_basis(2, 3, 3, terms, 3, &why);
-	check(rc == -1 && why,
-		      "a basis with no room refused: %s", why ? why : "(none)");
+		check(rc == -1 && why, "a basis with no room refused: %s", why ? why : "(none)");
 	}
 	/* Names. */
 	{
 		char name[32];
-		mf_term t = {1, 1, 2, 2};
+		mf_term t = { 1, 1, 2, 2 };
 
 		check(mf_term_name(&t, name, sizeof name) == 0 && !strcmp(name, "p2 p3^2"),
 		      "term name: %s", name);
