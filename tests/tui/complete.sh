@@ -35,7 +35,9 @@ bench --new gear
 check "the gear bench again" wait_for "a analyse"
 tmx send-keys ':help ' Tab
 check "help's topics are listed" wait_for "sheet  "
-check "  every parameter, command and action, and sheet" sh -c "
+# (waited for: "sheet  " can be on the screen before the rest of the
+# list is drawn, on a loaded machine)
+check "  every parameter, command and action, and sheet" within 10 sh -c "
 	for w in variac ambient ideal J set speed wait replace trim unlock sheet; do
 		tmux -L $SOCK capture-pane -p | tail -n +20 | tr -s ' ' '\n' | grep -qx \$w || exit 1
 	done"
