@@ -81,6 +81,15 @@ report() {
 		echo "FAIL: $name checked nothing" >>"$log"
 		f=1
 	fi
+	# a script (not a C program) ends with finish's END line
+	case $name in
+	cli-* | tui-* | expect-*)
+		if ! grep -q '^END: ' "$log"; then
+			echo "FAIL: $name stopped before its end (no END line from finish)" >>"$log"
+			f=$((f + 1))
+		fi
+		;;
+	esac
 	passed=$((passed + p))
 	failed=$((failed + f))
 	if [ "$f" -gt 0 ]; then

@@ -24,4 +24,10 @@ man_example() {
 	     g && /^\.Ed/ { exit }
 	     g { print }' "$2"
 }
-finish() { [ "$failures" -eq 0 ]; }
+# finish: the script's last word. Its END line tells tests/run-tests.sh
+# that the script ran to its end: one that stops early, whatever its exit
+# status, is a failure there, not a short count of passes.
+finish() {
+	echo "END: $failures failed"
+	[ "$failures" -eq 0 ]
+}
