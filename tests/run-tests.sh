@@ -70,9 +70,16 @@ workers=$!
 report() {
 	name=$1
 	log=$logs/$name.log
-	read -r rc secs <"$logs/$name.rc"
-	p=$(grep -c '^PASS' "$log")
-	f=$(grep -c '^FAIL' "$log")
+	# A status or log that cannot be read (the directory emptied under the
+	# run, by a second run in the same BUILD) is a failure, never a pass.
+	rc=1 secs=0
+	read -r rc secs <"$logs/$name.rc" 2>/dev/null
+	case $rc in '' | *[!0-9]*) rc=1 ;; esac
+	case $secs in '' | *[!0-9]*) secs=0 ;; esac
+	p=$(grep -c '^PASS' "$log" 2>/dev/null) || true
+	f=$(grep -c '^FAIL' "$log" 2>/dev/null) || true
+	p=${p:-0} f=${f:-0}
+	[ -f "$log" ] || { mkdir -p "$logs"; echo "FAIL: $name left no log" >"$log"; f=$((f + 1)); }
 	if [ "$rc" -ne 0 ] && [ "$f" -eq 0 ]; then
 		echo "FAIL: $name exited $rc without saying why" >>"$log"
 		f=1
