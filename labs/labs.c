@@ -8,12 +8,12 @@
 #include "free.h"
 #include "gear.h"
 #include "lab.h"
+#include "modal.h"
 #include "servo.h"
 
 #define COMING(ident, name) \
 	static const lab_ops lab_##ident = { .id = #ident, .title = name, .ready = 0 }
 
-COMING(modal, "Nonlinear modal identification of a 3-DOF cubic-stiffness system");
 COMING(forklift, "Fork-lift mast: rigid bodies, elastic beam, parameter identification");
 
 const lab_ops *const lab_all[] = { &lab_free, &lab_forced, &lab_gear,

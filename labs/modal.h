@@ -2,10 +2,11 @@
  * labs/modal.h - the modal bench: nonlinear modal identification (NL-RDM)
  * of a lumped structure with a cubic spring (labs/modal.md: the physics,
  * and where every number comes from). This header holds, so far, the
- * parameters and the structure model (labs/modal_model.c): M, K and C for
- * each case, the low-level linear modes, and the time integration of the
- * nonlinear structure under three shaker forces. The bench around it
- * (actions, analyser, readings, view) is still to be built.
+ * parameters, the structure model (labs/modal_model.c: M, K and C for
+ * each case, the low-level linear modes, the time integration of the
+ * nonlinear structure under three shaker forces), the bench around it
+ * (its files share labs/modal_bench.h), what its readings keep, the
+ * schematic's data (modal_art) and the analysis.
  */
 #ifndef LAB_MODAL_H
 #define LAB_MODAL_H
@@ -145,5 +146,103 @@ long modal_model_tick(const modal_model *m);
 double modal_model_energy(const modal_model *m);
 /* Steps taken by the driver, for make bench. */
 unsigned long modal_model_steps(const modal_model *m);
+
+/* ---- The bench around the model (labs/modal.c and modal_bench.h) ---- */
+
+extern const lab_ops lab_modal;
+/* The lab sheet (labs/modal_sheet.c): lab_ops.sheet. */
+extern const char modal_sheet[];
+
+/* Actions: the index of each in modal_actions[], which modal_act switches
+ * on. */
+enum modal_action {
+	MODAL_ACT_RANDOM,
+	MODAL_ACT_STEPPED,
+	MODAL_ACT_APPROPRIATE,
+	MODAL_ACT_BURST,
+	MODAL_ACT_SHAKE,
+	MODAL_ACT_VALIDATE,
+	MODAL_NACTIONS
+};
+
+/* Readouts, in the order of modal_readouts[]. */
+enum modal_readout {
+	MODAL_RO_F1, /* N, each force gauge */
+	MODAL_RO_F2,
+	MODAL_RO_F3,
+	MODAL_RO_A1, /* m/s^2, each accelerometer */
+	MODAL_RO_A2,
+	MODAL_RO_A3,
+	MODAL_RO_AVG,  /* the low-level test's averages done so far */
+	MODAL_RO_COH,  /* the last low-level test's least mean coherence */
+	MODAL_RO_LEFT, /* s of the task under way left */
+	MODAL_NREADOUTS
+};
+
+/* The scopes: the time histories. */
+enum modal_scope { MODAL_SC_FORCE, MODAL_SC_X1, MODAL_SC_X2, MODAL_SC_X3, MODAL_NSCOPES };
+
+/* The bench's limits and the instruments (labs/modal.md, "Constants"). */
+#define MODAL_TEST_MAX_S  2048.0 /* s: the longest test, burst or decay */
+#define MODAL_SEGMENTS    4      /* a random test is cut into this many records, each */
+#define MODAL_OVERLAP     0.5    /* Hann-windowed, overlapping by half: 7 averages */
+#define MODAL_STROKE      0.025  /* m: a shaker's stroke, either way */
+#define MODAL_SHAKER_HZ   3.0    /* Hz: below it a shaker's force falls as f^2 */
+#define MODAL_PIEZO_HZ    1.0    /* Hz: a piezo accelerometer's high-pass */
+#define MODAL_NOISE_A     1e-4   /* m/s^2 rms: the accelerometers' noise floor */
+#define MODAL_NOISE_F     1e-4   /* N rms: the force gauges' */
+#define MODAL_LSB_A       1e-5   /* m/s^2: an accelerometer's ADC step */
+#define MODAL_LSB_F       1e-5   /* N: a force gauge's */
+
+/*
+ * A reading keeps, every kind (numbers unless marked word):
+ *   every real and switch parameter under its own name; words case, rigid,
+ *   sensor; word kind: "lowlevel", "burst", "validate" or "state" (what
+ *   the last test gave, or none).
+ * kind lowlevel (record after random or stepped) adds:
+ *   word excitation (random, stepped); test_level (N rms a shaker),
+ *   test_s, nseg (averages), df_hz (line spacing), modes_found; for each
+ *   mode r found, from 1: mode<r>_hz, mode<r>_zeta, mode<r>_m (kg, shape
+ *   largest +1), mode<r>_phi<i> (i = 1..masses), mode<r>_force<i> (the
+ *   appropriated force, largest +1), mode<r>_lines (half-power band over
+ *   the line spacing); coh_min (the least mean multiple coherence of an
+ *   output over the modes' bands);
+ *   trace "frf": freq_hz, then H<o><i>_re, H<o><i>_im for each output o
+ *   and input i (1-based), then coh<o>: accelerance m/s^2/N, H1;
+ *   trace "mmif": freq_hz, mmif<j> (j = 1..inputs, ascending).
+ * kind burst (record after burst) adds:
+ *   mode (1-based), burst_hz, burst_level, burst_s, force<i>, clipped
+ *   (0/1), stroke_mm (the largest |x| of a mass during the burst), decay_s;
+ *   the fit, under the bench's modes and rigid now: fit_ok (0/1), word
+ *   fit_why when 0; modes_kept, fit_m, fit_c, fit_k, fit_residual (N rms),
+ *   fit_rel, nterms, term<j>_coef and word term<j> ("p2^3") for j from 1;
+ *   trace "decay": t_s, f<i>, a<i> as sampled.
+ * kind validate (record after validate) adds:
+ *   val_s, val_level, frf_error, time_error (relative rms), modes_kept;
+ *   trace "validate": freq_hz, then meas<o><i>, model<o><i> (|accelerance|)
+ *   for the driving points o = i.
+ */
+
+/* What the schematic (tui/modal_art.c) is drawn from, in lab_view.art. */
+typedef struct modal_art {
+	int kase;            /* enum modal_case */
+	int n;               /* masses */
+	double x[MODAL_MAXDOF]; /* m: each mass's displacement now */
+	double f[MODAL_MAXDOF]; /* N: each shaker's force now */
+	int driven[MODAL_MAXDOF]; /* 1: the shaker is driving (a test, a burst, by hand) */
+	int task;            /* what the bench is doing: 0 none, 1 random, 2
+			      * stepped, 3 burst (forcing), 4 decay, 5 validate */
+	double done;         /* fraction of it done */
+	int avg_done, avg_total; /* random: the averages done of the whole */
+	int modes_found;     /* the last low-level test's */
+	double coh_min;      /* its least mean coherence, 0 none */
+	int clipped;         /* a shaker is at its stroke */
+} modal_art;
+
+/* The analysis of a session's readings (labs/modal_analysis.c): the modal
+ * table, the MMIF, the fits, the FRF overlays and the seed's findings, as
+ * text or as the issue's JSON. lab_ops.analyze. */
+struct eng_session;
+int modal_analyze(const struct eng_session *s, int json, strbuf *out, char **cause);
 
 #endif

@@ -35,13 +35,13 @@
 
 #include "../engine/util.h"
 
-#define MF_SK_ITER 30    /* Sanathanan-Koerner passes at most */
-#define MF_SK_TOL  1e-12 /* relative change in w_r^2 and 2 zeta w_r to stop */
-#define MF_SINGULAR 1e-13 /* smallest |U_ii| / largest of Gff's LU */
+#define FRF_SK_ITER 30    /* Sanathanan-Koerner passes at most */
+#define FRF_SK_TOL  1e-12 /* relative change in w_r^2 and 2 zeta w_r to stop */
+#define FRF_SINGULAR 1e-13 /* smallest |U_ii| / largest of Gff's LU */
 
 /* ------------------------------------------------------------------ H1 */
 
-static int mf_records_ok(const double *const *rec, size_t nrec, size_t n)
+static int frf_records_ok(const double *const *rec, size_t nrec, size_t n)
 {
 	if (!rec)
 		return 0;
@@ -56,7 +56,7 @@ static int mf_records_ok(const double *const *rec, size_t nrec, size_t n)
 }
 
 /* One windowed segment of rec from t0 transformed into spec[0..nline-1]. */
-static void mf_segment(const double *rec, size_t t0, const double *win, size_t nfft, double *buf,
+static void frf_segment(const double *rec, size_t t0, const double *win, size_t nfft, double *buf,
 		       gsl_fft_real_wavetable *wt, gsl_fft_real_workspace *ws,
 		       double complex *spec)
 {
@@ -75,8 +75,8 @@ static void mf_segment(const double *rec, size_t t0, const double *win, size_t n
 	}
 }
 
-int mf_h1(const double *const *force, size_t ni, const double *const *resp, size_t no, size_t n,
-	  double fs, size_t nfft, double overlap, mf_frf *out, const char **why)
+int frf_h1(const double *const *force, size_t ni, const double *const *resp, size_t no, size_t n,
+	  double fs, size_t nfft, double overlap, frf_matrix *out, const char **why)
 {
 	size_t step, nseg, nline;
 	double *win, *buf, wsum2 = 0;
@@ -92,7 +92,7 @@ int mf_h1(const double *const *force, size_t ni, const double *const *resp, size
 		*why = "no FRF to fill";
 		return -1;
 	}
-	if (ni < 1 || no < 1 || ni > MF_MAX_CH || no > MF_MAX_CH) {
+	if (ni < 1 || no < 1 || ni > FRF_MAX_CH || no > FRF_MAX_CH) {
 		*why = "needs 1 to 16 forces and 1 to 16 responses";
 		return -1;
 	}
@@ -100,7 +100,7 @@ int mf_h1(const double *const *force, size_t ni, const double *const *resp, size
 		*why = "the sampling rate is not a positive number";
 		return -1;
 	}
-	if (nfft < MF_MIN_NFFT) {
+	if (nfft < FRF_MIN_NFFT) {
 		*why = "the segment is shorter than 16 samples";
 		return -1;
 	}
@@ -112,11 +112,11 @@ int mf_h1(const double *const *force, size_t ni, const double *const *resp, size
 	if (step < 1)
 		step = 1;
 	nseg = n >= nfft ? 1 + (n - nfft) / step : 0;
-	if (nseg < MF_MIN_SEGS || nseg < ni + 1) {
+	if (nseg < FRF_MIN_SEGS || nseg < ni + 1) {
 		*why = "the records are too short: H1 needs more segments than forces, and two at least";
 		return -1;
 	}
-	if (!mf_records_ok(force, ni, n) || !mf_records_ok(resp, no, n)) {
+	if (!frf_records_ok(force, ni, n) || !frf_records_ok(resp, no, n)) {
 		*why = "a record is missing or has a sample that is not a number";
 		return -1;
 	}
@@ -141,9 +141,9 @@ int mf_h1(const double *const *force, size_t ni, const double *const *resp, size
 		size_t t0 = s * step;
 
 		for (size_t i = 0; i < ni; i++)
-			mf_segment(force[i], t0, win, nfft, buf, wt, ws, F + i * nline);
+			frf_segment(force[i], t0, win, nfft, buf, wt, ws, F + i * nline);
 		for (size_t o = 0; o < no; o++)
-			mf_segment(resp[o], t0, win, nfft, buf, wt, ws, X + o * nline);
+			frf_segment(resp[o], t0, win, nfft, buf, wt, ws, X + o * nline);
 		for (size_t k = 0; k < nline; k++) {
 			for (size_t i = 0; i < ni; i++) {
 				double complex fi = F[i * nline + k];
@@ -208,7 +208,7 @@ int mf_h1(const double *const *force, size_t ni, const double *const *resp, size
 			const double complex *g = gxf + (k * no + o) * ni;
 			double gx = gxx[k * no + o], num = 0;
 
-			if (!(umax > 0) || umin <= MF_SINGULAR * umax) {
+			if (!(umax > 0) || umin <= FRF_SINGULAR * umax) {
 				for (size_t i = 0; i < ni; i++) {
 					h[i] = NAN;
 					out->coh_ord[(k * no + o) * ni + i] = NAN;
@@ -248,7 +248,7 @@ int mf_h1(const double *const *force, size_t ni, const double *const *resp, size
 	return 0;
 }
 
-void mf_frf_free(mf_frf *f)
+void frf_free(frf_matrix *f)
 {
 	if (!f)
 		return;
@@ -263,7 +263,7 @@ void mf_frf_free(mf_frf *f)
 /* ---------------------------------------------------------------- MMIF */
 
 /* Scales v[0..n-1] so that its entry of largest magnitude is +1. */
-static void mf_unit_max(double *v, size_t n)
+static void frf_unit_max(double *v, size_t n)
 {
 	size_t m = 0;
 
@@ -278,7 +278,7 @@ static void mf_unit_max(double *v, size_t n)
 	}
 }
 
-int mf_mmif_line(const double complex *h, size_t no, size_t ni, double *lambda, double *force,
+int frf_mmif_line(const double complex *h, size_t no, size_t ni, double *lambda, double *force,
 		 const char **why)
 {
 	gsl_matrix *A, *B, *V;
@@ -286,7 +286,7 @@ int mf_mmif_line(const double complex *h, size_t no, size_t ni, double *lambda, 
 	gsl_eigen_gensymmv_workspace *w;
 	int rc;
 
-	if (!h || !lambda || ni < 1 || ni > MF_MAX_CH || no < ni || no > MF_MAX_CH) {
+	if (!h || !lambda || ni < 1 || ni > FRF_MAX_CH || no < ni || no > FRF_MAX_CH) {
 		*why = "the MMIF needs at least as many responses as forces, 16 at most";
 		return -1;
 	}
@@ -321,7 +321,7 @@ int mf_mmif_line(const double complex *h, size_t no, size_t ni, double *lambda, 
 		if (force) {
 			for (size_t i = 0; i < ni; i++)
 				force[i] = gsl_matrix_get(V, i, 0);
-			mf_unit_max(force, ni);
+			frf_unit_max(force, ni);
 		}
 	} else {
 		*why = "the FRF matrix is rank deficient: the forces do not all reach the responses";
@@ -333,7 +333,7 @@ int mf_mmif_line(const double complex *h, size_t no, size_t ni, double *lambda, 
 	return rc == 0 ? 0 : -1;
 }
 
-int mf_mmif(const mf_frf *f, double *lambda, const char **why)
+int frf_mmif(const frf_matrix *f, double *lambda, const char **why)
 {
 	double *tmp;
 
@@ -350,7 +350,7 @@ int mf_mmif(const mf_frf *f, double *lambda, const char **why)
 
 		for (size_t e = 0; e < f->no * f->ni; e++)
 			finite = finite && isfinite(creal(h[e])) && isfinite(cimag(h[e]));
-		if (!finite || mf_mmif_line(h, f->no, f->ni, tmp + k * f->ni, NULL, &w2))
+		if (!finite || frf_mmif_line(h, f->no, f->ni, tmp + k * f->ni, NULL, &w2))
 			for (size_t j = 0; j < f->ni; j++)
 				tmp[k * f->ni + j] = NAN;
 	}
@@ -359,7 +359,7 @@ int mf_mmif(const mf_frf *f, double *lambda, const char **why)
 	return 0;
 }
 
-size_t mf_dips(const double *c, size_t stride, size_t k0, size_t k1, double threshold,
+size_t frf_dips(const double *c, size_t stride, size_t k0, size_t k1, double threshold,
 	       size_t guard, size_t *line, double *at, size_t max)
 {
 	size_t nd = 0, cap = 0, *all = NULL;
@@ -413,7 +413,7 @@ size_t mf_dips(const double *c, size_t stride, size_t k0, size_t k1, double thre
 
 /* Solves min |A x - b| for the rows x cols A (cols <= rows), columns scaled
  * to unit norm first, since w_r^2, 2 zeta w_r and B differ by decades. */
-static int mf_lsq(gsl_matrix *A, gsl_vector *b, gsl_vector *x)
+static int frf_lsq(gsl_matrix *A, gsl_vector *b, gsl_vector *x)
 {
 	size_t cols = A->size2;
 	gsl_vector *tau = gsl_vector_alloc(cols), *res = gsl_vector_alloc(A->size1);
@@ -444,13 +444,13 @@ static int mf_lsq(gsl_matrix *A, gsl_vector *b, gsl_vector *x)
 	return rc;
 }
 
-int mf_mode_at(const mf_frf *f, size_t k, size_t halfband, mf_mode *m, const char **why)
+int frf_mode_at(const frf_matrix *f, size_t k, size_t halfband, frf_mode *m, const char **why)
 {
 	size_t ni, no, k0, k1, nl = 0, cols, rows;
-	double lam[MF_MAX_CH], fr[MF_MAX_CH], p, q, wk, num = 0, den = 0;
-	double complex *y, B[MF_MAX_CH], acc = 0;
+	double lam[FRF_MAX_CH], fr[FRF_MAX_CH], p, q, wk, num = 0, den = 0;
+	double complex *y, B[FRF_MAX_CH], acc = 0;
 	double *w;
-	mf_mode r;
+	frf_mode r;
 	gsl_matrix *A;
 	gsl_vector *b, *x;
 	int rc = 0;
@@ -469,7 +469,7 @@ int mf_mode_at(const mf_frf *f, size_t k, size_t halfband, mf_mode *m, const cha
 		*why = "the fitted band must reach at least 2 lines each side of the dip";
 		return -1;
 	}
-	if (mf_mmif_line(f->H + k * no * ni, no, ni, lam, fr, why))
+	if (frf_mmif_line(f->H + k * no * ni, no, ni, lam, fr, why))
 		return -1;
 
 	k0 = k > halfband ? k - halfband : 1;
@@ -506,7 +506,7 @@ int mf_mode_at(const mf_frf *f, size_t k, size_t halfband, mf_mode *m, const cha
 	wk = 2 * M_PI * (double)k * f->df;
 	p = wk * wk;
 	q = 2 * 0.02 * wk; /* a start only: the passes below forget it */
-	for (int it = 0; it < MF_SK_ITER && rc == 0; it++) {
+	for (int it = 0; it < FRF_SK_ITER && rc == 0; it++) {
 		double pn, qn;
 
 		gsl_matrix_set_zero(A);
@@ -529,7 +529,7 @@ int mf_mode_at(const mf_frf *f, size_t k, size_t halfband, mf_mode *m, const cha
 				gsl_vector_set(b, r0 + 1, wt * w2 * cimag(yy));
 			}
 		}
-		rc = mf_lsq(A, b, x);
+		rc = frf_lsq(A, b, x);
 		if (rc)
 			break;
 		pn = gsl_vector_get(x, 0);
@@ -538,7 +538,7 @@ int mf_mode_at(const mf_frf *f, size_t k, size_t halfband, mf_mode *m, const cha
 			rc = -1;
 			break;
 		}
-		if (fabs(pn - p) <= MF_SK_TOL * p && fabs(qn - q) <= MF_SK_TOL * q) {
+		if (fabs(pn - p) <= FRF_SK_TOL * p && fabs(qn - q) <= FRF_SK_TOL * q) {
 			p = pn;
 			q = qn;
 			break;
@@ -565,13 +565,13 @@ int mf_mode_at(const mf_frf *f, size_t k, size_t halfband, mf_mode *m, const cha
 	/* the real shape: B turned by the angle that makes it most nearly real */
 	for (size_t o = 0; o < no; o++)
 		r.shape[o] = creal(B[o] * cexp(-I * 0.5 * carg(acc)));
-	mf_unit_max(r.shape, no);
+	frf_unit_max(r.shape, no);
 	{
-		double complex sc[MF_MAX_CH];
+		double complex sc[FRF_MAX_CH];
 
 		for (size_t o = 0; o < no; o++)
 			sc[o] = r.shape[o];
-		r.complexity = 1 - mf_mac_c(B, sc, no);
+		r.complexity = 1 - frf_mac_c(B, sc, no);
 	}
 	for (size_t l = 0; l < nl; l++) {
 		double w2 = w[l] * w[l];
@@ -597,7 +597,7 @@ done:
 
 /* ----------------------------------------------------------------- MAC */
 
-double mf_mac(const double *a, const double *b, size_t n)
+double frf_mac(const double *a, const double *b, size_t n)
 {
 	double ab = 0, aa = 0, bb = 0;
 
@@ -609,7 +609,7 @@ double mf_mac(const double *a, const double *b, size_t n)
 	return aa > 0 && bb > 0 ? ab * ab / (aa * bb) : 0;
 }
 
-double mf_mac_c(const double complex *a, const double complex *b, size_t n)
+double frf_mac_c(const double complex *a, const double complex *b, size_t n)
 {
 	double complex ab = 0;
 	double aa = 0, bb = 0;

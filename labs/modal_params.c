@@ -43,7 +43,8 @@ const lab_param modal_params[MODAL_NPARAMS] = {
 	[MODAL_RIGID] = { "rigid", "", 0, 3, MODAL_RB_IDENTIFY, LAB_CHOICE, rigids,
 			  "rigid-body mode: identify, neglect, mass (substitution) or "
 			  "masssupport (with K_rb and C_rb)" },
-	[MODAL_FS] = { "fs", "Hz", 64, 2048, 256, LAB_REAL, NULL, "sampling rate" },
+	[MODAL_FS] = { "fs", "Hz", 50, 1000, 250, LAB_REAL, NULL,
+			"sampling rate: taken as 1000/k Hz, a sample every k ms of the clock" },
 	[MODAL_LEVEL] = { "level", "N", 0.001, 20, 0.2, LAB_REAL, NULL,
 			  "rms force of the high-level burst, per shaker" },
 	[MODAL_SENSOR] = { "sensor", "", 0, 1, MODAL_PIEZO, LAB_CHOICE, sensors,

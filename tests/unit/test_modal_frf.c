@@ -208,7 +208,7 @@ static size_t line_of(double hz, double df)
 	return (size_t)lround(hz / df);
 }
 
-static void test_h1(const mf_frf *f)
+static void test_h1(const frf_matrix *f)
 {
 	double worst = 0, cohmin = 1;
 	size_t nchk = 0;
@@ -250,7 +250,7 @@ static void test_h1(const mf_frf *f)
 	check(cohmin > 0.99, "multiple coherence without noise above 0.99: least %.5f", cohmin);
 }
 
-static void test_noise(const mf_frf *clean, const mf_frf *f)
+static void test_noise(const frf_matrix *clean, const frf_matrix *f)
 {
 	double gnn = 2 * SIGMA_N * SIGMA_N / FS, rise = 0, dev = 0, mean = 0;
 	size_t n = 0;
@@ -273,11 +273,11 @@ static void test_noise(const mf_frf *clean, const mf_frf *f)
 	check_abs(dev / n, 0, 0.01, "coherence is 1 - Gnn/Gxx (less the estimate's bias) on average");
 }
 
-/* The closed-form matrix on f's lines, as an mf_frf (H only). */
-static void closed_frf(const mf_frf *f, mf_frf *c)
+/* The closed-form matrix on f's lines, as an frf_matrix (H only). */
+static void closed_frf(const frf_matrix *f, frf_matrix *c)
 {
 	memset(c, 0, sizeof *c);
-	*c = (mf_frf){ .ni = ND, .no = ND, .nfft = f->nfft, .nline = f->nline, .fs = f->fs,
+	*c = (frf_matrix){ .ni = ND, .no = ND, .nfft = f->nfft, .nline = f->nline, .fs = f->fs,
 		       .df = f->df };
 	c->H = malloc(f->nline * ND * ND * sizeof *c->H);
 	for (size_t k = 0; k < f->nline; k++) {
@@ -294,14 +294,14 @@ static void mphi(int r, double *v)
 		v[j] = MASS * phi(j + 1, r);
 }
 
-static void test_mmif(const mf_frf *f, const char *what, double mac_min, size_t *dipline)
+static void test_mmif(const frf_matrix *f, const char *what, double mac_min, size_t *dipline)
 {
 	double *lam = malloc(f->nline * ND * sizeof *lam), at[8];
 	size_t line[8], nd;
 	const char *why = NULL;
 
-	check(mf_mmif(f, lam, &why) == 0, "%s: MMIF computed (%s)", what, why ? why : "");
-	nd = mf_dips(lam, ND, line_of(1, f->df), line_of(60, f->df), 0.5,
+	check(frf_mmif(f, lam, &why) == 0, "%s: MMIF computed (%s)", what, why ? why : "");
+	nd = frf_dips(lam, ND, line_of(1, f->df), line_of(60, f->df), 0.5,
 		     line_of(0.5, f->df), line, at, 8);
 	check(nd == 3, "%s: 3 MMIF dips below 0.5 between 1 and 60 Hz (%zu)", what, nd);
 	for (size_t d = 0; d < nd && d < 3; d++) {
@@ -311,9 +311,9 @@ static void test_mmif(const mf_frf *f, const char *what, double mac_min, size_t 
 		check_abs(line[d] * f->df, fr, f->df, "%s: dip %d at f_%d within a line", what, r, r);
 		check_abs(at[d] * f->df, fr, f->df, "%s: refined dip %d within a line", what, r);
 		mphi(r, mp);
-		mf_mmif_line(f->H + line[d] * ND * ND, ND, ND, l, fv, &why);
-		check(mf_mac(fv, mp, ND) > mac_min, "%s: appropriated force at dip %d is M phi_%d: MAC %.6f",
-		      what, r, r, mf_mac(fv, mp, ND));
+		frf_mmif_line(f->H + line[d] * ND * ND, ND, ND, l, fv, &why);
+		check(frf_mac(fv, mp, ND) > mac_min, "%s: appropriated force at dip %d is M phi_%d: MAC %.6f",
+		      what, r, r, frf_mac(fv, mp, ND));
 		dipline[d] = line[d];
 	}
 	free(lam);
@@ -327,32 +327,32 @@ static void test_mmif_exact(void)
 		const char *why = NULL;
 
 		accelerance(w_r(r), h);
-		check(mf_mmif_line(&h[0][0], ND, ND, l, fv, &why) == 0, "MMIF at w_%d", r);
+		check(frf_mmif_line(&h[0][0], ND, ND, l, fv, &why) == 0, "MMIF at w_%d", r);
 		check_abs(l[0], 0, 1e-10, "MMIF is 0 at the undamped w_%d", r);
 		check(l[1] > 0.01, "only one force pattern nulls the real part at w_%d (%.3g)", r, l[1]);
 		mphi(r, mp);
-		check(mf_mac(fv, mp, ND) > 1 - 1e-9, "the force at w_%d is M phi_%d (MAC %.12f)", r, r,
-		      mf_mac(fv, mp, ND));
+		check(frf_mac(fv, mp, ND) > 1 - 1e-9, "the force at w_%d is M phi_%d (MAC %.12f)", r, r,
+		      frf_mac(fv, mp, ND));
 	}
 }
 
-static void test_modes(const mf_frf *f, const size_t *dip, const char *what, double tf,
+static void test_modes(const frf_matrix *f, const size_t *dip, const char *what, double tf,
 		       double tz)
 {
 	for (int r = 1; r <= ND; r++) {
-		mf_mode m;
+		frf_mode m;
 		const char *why = NULL;
 		double ph[ND];
 
-		if (!check(mf_mode_at(f, dip[r - 1], 80, &m, &why) == 0, "%s: mode %d fitted (%s)",
+		if (!check(frf_mode_at(f, dip[r - 1], 80, &m, &why) == 0, "%s: mode %d fitted (%s)",
 			   what, r, why ? why : ""))
 			continue;
 		for (int j = 0; j < ND; j++)
 			ph[j] = phi(j + 1, r);
 		check_rel(m.freq_hz, w_r(r) / (2 * M_PI), tf, "%s: f_%d", what, r);
 		check_rel(m.zeta, zeta_r(r), tz, "%s: zeta_%d", what, r);
-		check(mf_mac(m.shape, ph, ND) > 0.999, "%s: shape %d MAC %.6f", what, r,
-		      mf_mac(m.shape, ph, ND));
+		check(frf_mac(m.shape, ph, ND) > 0.999, "%s: shape %d MAC %.6f", what, r,
+		      frf_mac(m.shape, ph, ND));
 		check(m.complexity < 1e-3, "%s: shape %d is real (complexity %.2g)", what, r,
 		      m.complexity);
 	}
@@ -363,52 +363,52 @@ static void test_mac(void)
 	double a[2] = { 1, 0 }, b[2] = { 1, 1 }, c[2] = { 0, 3 }, z[2] = { 0, 0 };
 	double complex ca[2] = { 1, I }, cb[2] = { I, -1 }, cc[2] = { 1, -I };
 
-	check_abs(mf_mac(a, b, 2), 0.5, 1e-15, "MAC of (1,0) and (1,1)");
-	check_abs(mf_mac(a, c, 2), 0, 1e-15, "MAC of orthogonal shapes");
-	check_abs(mf_mac(b, b, 2), 1, 1e-15, "MAC of a shape with itself");
-	check_abs(mf_mac(a, z, 2), 0, 0, "MAC with a zero shape");
-	check_abs(mf_mac_c(ca, cb, 2), 1, 1e-15, "complex MAC of v and j v");
-	check_abs(mf_mac_c(ca, cc, 2), 0, 1e-15, "complex MAC of (1, j) and (1, -j)");
+	check_abs(frf_mac(a, b, 2), 0.5, 1e-15, "MAC of (1,0) and (1,1)");
+	check_abs(frf_mac(a, c, 2), 0, 1e-15, "MAC of orthogonal shapes");
+	check_abs(frf_mac(b, b, 2), 1, 1e-15, "MAC of a shape with itself");
+	check_abs(frf_mac(a, z, 2), 0, 0, "MAC with a zero shape");
+	check_abs(frf_mac_c(ca, cb, 2), 1, 1e-15, "complex MAC of v and j v");
+	check_abs(frf_mac_c(ca, cc, 2), 0, 1e-15, "complex MAC of (1, j) and (1, -j)");
 }
 
 static void test_refusals(void)
 {
 	double r0[64] = { 0 }, bad[64] = { 0 };
 	const double *f1[1] = { r0 }, *fb[1] = { bad };
-	mf_frf out, keep;
+	frf_matrix out, keep;
 	const char *why = NULL;
 	double complex h[2] = { 1, 2 };
 	double lam[2] = { 7, 7 };
-	mf_mode m, mk;
+	frf_mode m, mk;
 
 	for (int t = 0; t < 64; t++)
 		r0[t] = bad[t] = sin(t);
 	bad[30] = NAN;
 	memset(&out, 0x5a, sizeof out);
 	keep = out;
-	check(mf_h1(f1, 1, f1, 1, 64, 100, 64, 0.5, &out, &why) == -1 && why &&
+	check(frf_h1(f1, 1, f1, 1, 64, 100, 64, 0.5, &out, &why) == -1 && why &&
 		  strstr(why, "too short"),
 	      "one segment refused");
-	check(mf_h1(f1, 1, fb, 1, 64, 100, 16, 0.5, &out, &why) == -1 && strstr(why, "not a number"),
+	check(frf_h1(f1, 1, fb, 1, 64, 100, 16, 0.5, &out, &why) == -1 && strstr(why, "not a number"),
 	      "a NAN sample refused");
-	check(mf_h1(f1, 1, f1, 1, 64, 100, 16, 1.0, &out, &why) == -1 && strstr(why, "overlap"),
+	check(frf_h1(f1, 1, f1, 1, 64, 100, 16, 1.0, &out, &why) == -1 && strstr(why, "overlap"),
 	      "overlap 1 refused");
-	check(mf_h1(f1, 0, f1, 1, 64, 100, 16, 0.5, &out, &why) == -1 && strstr(why, "forces"),
+	check(frf_h1(f1, 0, f1, 1, 64, 100, 16, 0.5, &out, &why) == -1 && strstr(why, "forces"),
 	      "no forces refused");
-	check(mf_h1(f1, 1, f1, 1, 64, -1, 16, 0.5, &out, &why) == -1 && strstr(why, "sampling"),
+	check(frf_h1(f1, 1, f1, 1, 64, -1, 16, 0.5, &out, &why) == -1 && strstr(why, "sampling"),
 	      "negative sampling rate refused");
 	check(memcmp(&out, &keep, sizeof out) == 0, "a refused H1 writes nothing");
-	check(mf_mmif_line(h, 1, 2, lam, NULL, &why) == -1 && strstr(why, "as many responses"),
+	check(frf_mmif_line(h, 1, 2, lam, NULL, &why) == -1 && strstr(why, "as many responses"),
 	      "MMIF with fewer responses than forces refused");
 	check(lam[0] == 7 && lam[1] == 7, "a refused MMIF writes nothing");
 	{
-		mf_frf f = { .ni = 1, .no = 1, .nline = 4, .df = 1, .H = h };
+		frf_matrix f = { .ni = 1, .no = 1, .nline = 4, .df = 1, .H = h };
 
 		memset(&m, 0x5a, sizeof m);
 		mk = m;
-		check(mf_mode_at(&f, 0, 5, &m, &why) == -1 && strstr(why, "inside"),
+		check(frf_mode_at(&f, 0, 5, &m, &why) == -1 && strstr(why, "inside"),
 		      "a dip at line 0 refused");
-		check(mf_mode_at(&f, 1, 1, &m, &why) == -1 && strstr(why, "2 lines"),
+		check(frf_mode_at(&f, 1, 1, &m, &why) == -1 && strstr(why, "2 lines"),
 		      "a band of one line refused");
 		check(memcmp(&m, &mk, sizeof m) == 0, "a refused mode writes nothing");
 	}
@@ -416,7 +416,7 @@ static void test_refusals(void)
 
 int main(void)
 {
-	mf_frf clean, noise, exact;
+	frf_matrix clean, noise, exact;
 	const double *fp[ND], *ap[ND], *np[ND];
 	const char *why = NULL;
 	size_t dip_h1[ND] = { 0 }, dip_exact[ND] = { 0 };
@@ -429,13 +429,13 @@ int main(void)
 		ap[j] = acc[j];
 		np[j] = noisy[j];
 	}
-	if (!check(mf_h1(fp, ND, ap, ND, NSAMP, FS, NFFT, 0.5, &clean, &why) == 0,
+	if (!check(frf_h1(fp, ND, ap, ND, NSAMP, FS, NFFT, 0.5, &clean, &why) == 0,
 		   "H1 of the clean records (%s)", why ? why : ""))
 		return check_done();
 	check(clean.nseg == 83 && clean.nline == NFFT / 2 + 1 && clean.df == FS / NFFT,
 	      "83 segments, %d lines of %g Hz", NFFT / 2 + 1, FS / NFFT);
 	test_h1(&clean);
-	check(mf_h1(fp, ND, np, ND, NSAMP, FS, NFFT, 0.5, &noise, &why) == 0,
+	check(frf_h1(fp, ND, np, ND, NSAMP, FS, NFFT, 0.5, &noise, &why) == 0,
 	      "H1 of the noisy records");
 	test_noise(&clean, &noise);
 	test_mmif_exact();
@@ -448,8 +448,8 @@ int main(void)
 	test_mac();
 	test_refusals();
 	free(exact.H);
-	mf_frf_free(&clean);
-	mf_frf_free(&noise);
+	frf_free(&clean);
+	frf_free(&noise);
 	for (int j = 0; j < ND; j++) {
 		free(force[j]);
 		free(acc[j]);
