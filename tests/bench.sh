@@ -5,6 +5,8 @@
 # 20000 readings, the servo bench's speed against real time with backlash
 # and friction on (tests/bench/bench_servo.c), its 40-point sweep and 60 s
 # reversal test in `benchtop run` and its screen with the scopes running,
+# the modal bench's speed against real time (tests/bench/bench_modal.c) and
+# a whole modal identification in `benchtop run`,
 # what a paused bench costs and how long the screen stalls
 # while it autosaves a big session (tests/bench/screen_probe.py), and what
 # the screen costs a remote user (start-up to the first frame, peak memory
@@ -167,6 +169,45 @@ servo_line "sweep, 40 points ($sweep_how)" "$(servo_run "$tmp/sweep.txt")"
 printf 'track triangle 2 0.05; wait 60; record\nanalyze\n' >"$tmp/reversal.txt"
 servo_line "reversal test (track triangle 2 0.05; wait 60; record), defaults' backlash and friction" \
 	"$(servo_run "$tmp/reversal.txt")"
+
+echo "== engine: the modal bench, the whole bench (structure, instruments at every 1 ms"
+echo "   tick, acquisition at fs) against real time"
+"$build/tests/bench_modal" 256
+
+echo "== benchtop run: a whole modal identification (target: under 3 s, 3000 ms)"
+echo "   a 64 s low-level random test, three appropriated bursts with their decays,"
+echo "   the fits and the analysis, on the defaults"
+cat >"$tmp/modal.txt" <<'MODAL'
+random 0.2 64
+record
+burst 1 20
+record
+burst 2 5
+record
+burst 3 5
+record
+analyze
+MODAL
+: >"$tmp/modal.ms"
+mstop=
+for i in 1 2 3 4 5; do
+	s=$(date +%s%N)
+	if ! "$prog" run modal -f "$tmp/modal.txt" -o "$tmp/modal.bts" >/dev/null 2>"$tmp/modal.err"; then
+		mstop=$(tail -n 1 "$tmp/modal.err")
+		break
+	fi
+	e=$(date +%s%N)
+	echo $(((e - s) / 1000000)) >>"$tmp/modal.ms"
+done
+if [ -n "$mstop" ]; then
+	echo "  NOT MEASURED: the run stopped: $mstop"
+else
+	mms=$(median <"$tmp/modal.ms")
+	msim=$(sed -n 's/^time \([0-9.]*\)$/\1/p' "$tmp/modal.bts")
+	echo "  $msim s simulated: median ms = $mms" \
+		"($(awk -v s="$msim" -v m="$mms" 'BEGIN { printf "%.0f", s / (m / 1000) }') x real time," \
+		"process start and analysis included; $(ratio "$mms" 3000))"
+fi
 
 echo "== a paused bench over 10 s, all its threads (targets: 10 ms of CPU, 3 wake-ups/s;"
 echo "   an engine that woke every 10 ms took some 100 ms and 118 wake-ups/s)"
