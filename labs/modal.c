@@ -105,6 +105,7 @@ static void modal_destroy(lab_model *m)
 	modal_model_free(m->mm);
 	modal_acq_free(&m->acq);
 	modal_found_free(&m->found);
+	modal_lowlevel_free(m);
 	for (int r = 0; r < MODAL_MAXDOF; r++)
 		modal_acq_free(&m->decay[r].rec);
 	if (m->val.overlay)

@@ -149,6 +149,12 @@ struct lab_model {
 	float *view_f; /* forces, N */
 	size_t view_head, view_n;
 	strbuf said; /* lines for the front end, until it takes them */
+	/* ---- low-level test (labs/modal_lowlevel.c): what the view's
+	 * readouts AVG and COH need, and the stepped test's run ---- */
+	size_t ll_nfft, ll_step; /* random: a segment and its step, samples */
+	int ll_avg_total;        /* random: the averages the whole test makes */
+	double ll_coh;           /* the last test's least mean coherence (NAN: stepped) */
+	struct stepped_run *ll_stepped; /* stepped: its grid and phasors, while it runs */
 };
 
 #define MODAL_VIEW_EVERY 10 /* ticks between the screen's samples */
@@ -193,6 +199,10 @@ int modal_lowlevel_step(lab_model *m, char **cause);
 /* The low-level test's reading. */
 void modal_lowlevel_record(const lab_model *m, lab_reading *r, strbuf *out);
 void modal_found_free(modal_found *f);
+/* The averages done so far (during a random test), or the last test's. */
+int modal_lowlevel_averages(const lab_model *m);
+/* What a stepped test under way holds (destroy). */
+void modal_lowlevel_free(lab_model *m);
 
 /* labs/modal_decay.c */
 int modal_act_burst(lab_model *m, int argc, char **argv, strbuf *out, char **cause);

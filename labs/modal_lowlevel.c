@@ -1,42 +1,1014 @@
 /*
- * labs/modal_lowlevel.c - STUB, to be written: the low-level tests.
+ * labs/modal_lowlevel.c - the low-level tests and force appropriation
+ * (labs/modal.md, "Procedure").
+ *
+ * random LEVEL SECONDS: an independent Gaussian white force of LEVEL N rms
+ * on each shaker, sampled at fs, through the shaker's drive filter (ideal
+ * 0), for SECONDS. At its end the record is cut into MODAL_SEGMENTS
+ * records overlapping by MODAL_OVERLAP (7 Hann-windowed averages) for H1
+ * (labs/modal_frf.h); the MMIF's dips give the modes (frf_mode_at). The
+ * lowest mode of the chain on supports (about 0.4 Hz) has a half-power
+ * band far narrower than a line, so it is looked for in a zoom: the same
+ * record in segments twice as long (overlapping by three quarters: 5
+ * averages), which halves df. The free-free chain's rigid mode is at 0 Hz
+ * and has no dip: it is read from the accelerance's mass line below the
+ * first flexible mode (H -> phi phi^T / m_rb there).
+ *
+ * stepped FROM TO POINTS LEVEL: each shaker in turn, at each frequency of
+ * a grid of lines k df, a sine of LEVEL N rms; the response settles, then
+ * every force gauge and accelerometer is read over whole periods by a
+ * least-squares fit of a sine (which, over whole periods, is the DFT at
+ * that frequency, and is not spoilt when a period is not a whole number
+ * of samples). The sweep keeps the sine's phase continuous from one
+ * frequency to the next, so what must settle is only the change.
+ *
+ * Modal mass: at the dip the MMIF force f_r excites mode r alone, so the
+ * fitted residue is B = phi_r (phi_r^T f_r) / m_r; with phi_r the real shape
+ * (largest +1) m_r = (phi^T f_r)(phi^T phi) / (phi^T B).
  */
 #include "modal_bench.h"
 
+#include <complex.h>
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "../engine/noise.h"
+
+#define MODAL_RECORD_MIN_S 4.0  /* s: each of the random test's records at least (df 0.25 Hz) */
+#define MODAL_CREST        4.0  /* a Gaussian response's peaks over its rms, in a long record */
+#define MODAL_FREE_HP      0.2  /* free-free: the random force's high-pass, of the first flexible mode */
+#define MODAL_MMIF_DIP     0.5  /* an MMIF dip below this is a mode */
+#define MODAL_DIP_GUARD_HZ 0.1  /* Hz: a dip is the lowest within this either side */
+#define MODAL_FIT_BAND     0.1  /* a mode is fitted over +-this fraction of its frequency */
+#define MODAL_FIT_MIN      4    /* lines each side at least */
+#define MODAL_DIPS_MAX     16   /* MMIF dips looked at, deepest first */
+#define MODAL_FRF_SPAN     2.5  /* the reading's frf trace reaches this times the highest mode */
+#define MODAL_STEP_SETTLE  3.0  /* s: stepped, the settling at each frequency */
+#define MODAL_STEP_CYCLES  8.0  /* and at least this many periods, measured as many */
+#define MODAL_STEP_MIN_S   1.0  /* s: stepped, the measurement at least (whole periods) */
+#define MODAL_STEP_MAXPTS  2000 /* stepped: points at most */
+
+/* ------------------------------------------------------------ helpers */
+
+/* The closed-form displacement response (K - w^2 M + j w C)^-1 of the
+ * structure at w, n x n, by Gauss-Jordan with partial pivoting. */
+static void receptance(const modal_struct *s, double w, double complex X[3][3])
+{
+	int n = s->n;
+	double complex A[3][6];
+
+	for (int i = 0; i < n; i++)
+		for (int j = 0; j < 2 * n; j++)
+			A[i][j] = j < n ? s->K[i][j] - w * w * s->M[i][j] + I * w * s->C[i][j]
+					: (j - n == i);
+	for (int c = 0; c < n; c++) {
+		int p = c;
+
+		for (int r = c + 1; r < n; r++)
+			if (cabs(A[r][c]) > cabs(A[p][c]))
+				p = r;
+		for (int j = 0; j < 2 * n; j++) {
+			double complex t = A[c][j];
+
+			A[c][j] = A[p][j];
+			A[p][j] = t;
+		}
+		for (int r = 0; r < n; r++) {
+			double complex q;
+
+			if (r == c || A[c][c] == 0)
+				continue;
+			q = A[r][c] / A[c][c];
+			for (int j = 0; j < 2 * n; j++)
+				A[r][j] -= q * A[c][j];
+		}
+	}
+	for (int i = 0; i < n; i++)
+		for (int j = 0; j < n; j++)
+			X[i][j] = A[i][i] != 0 ? A[i][n + j] / A[i][i] : INFINITY;
+}
+
+/* |a 2nd-order Butterworth high-pass at fc|^2 at f: u^4 / ((1-u^2)^2 + 2u^2) */
+static double hp2_gain2(double f, double fc)
+{
+	double u = f / fc, d = 1 - u * u;
+
+	return u * u * u * u / (d * d + 2 * u * u);
+}
+
+/* The same high-pass on a sampled record, in place (bilinear, prewarped). */
+static void hp2_filter(double *f, size_t n, double rate, double fc)
+{
+	double k = tan(M_PI * fc / rate), q = M_SQRT2, d = 1 + q * k + k * k;
+	double b0 = 1 / d, a1 = 2 * (k * k - 1) / d, a2 = (1 - q * k + k * k) / d;
+	double x1 = 0, x2 = 0, y1 = 0, y2 = 0;
+
+	for (size_t i = 0; i < n; i++) {
+		double x = f[i], y = b0 * (x - 2 * x1 + x2) - a1 * y1 - a2 * y2;
+
+		x2 = x1, x1 = x, y2 = y1, y1 = y;
+		f[i] = y;
+	}
+}
+
+/* The free-free chain's random force is high-passed below its first
+ * flexible mode: white force moves a free body without bound. 0: none. */
+static double free_hp_hz(const lab_model *m)
+{
+	const modal_struct *s = modal_model_structure(m->mm);
+	const modal_modes *md = modal_model_modes(m->mm);
+
+	return s->kase == MODAL_FREEFREE && md->n > 1 ? MODAL_FREE_HP * md->freq_hz[1] : 0;
+}
+
+/* The rms displacement of the worst mass under the random test's force of
+ * 1 N rms a shaker, from the structure's closed form: sum over shakers of
+ * |X_ij|^2 times the force's one-sided PSD 2 / fs (white to fs/2, through
+ * the shaker's and the free-free high-pass), integrated on a log grid
+ * fine enough for a 0.1 % half-power band. */
+static double random_stroke_per_n(const lab_model *m)
+{
+	const modal_struct *s = modal_model_structure(m->mm);
+	double fs = m->p[MODAL_FS], fc = free_hp_hz(m), worst = 0;
+	double sum[MODAL_MAXDOF] = { 0 }, prev[MODAL_MAXDOF] = { 0 }, fprev = 0;
+	const int npt = 20000;
+	double f0 = 1e-3, f1 = fs / 2;
+
+	for (int k = 0; k <= npt; k++) {
+		double f = f0 * pow(f1 / f0, (double)k / npt), g = 2 / fs, sg, lead;
+		double complex X[3][3];
+
+		modal_shaker_gain(m, f, &sg, &lead);
+		g *= sg * sg;
+		if (fc > 0)
+			g *= hp2_gain2(f, fc);
+		receptance(s, 2 * M_PI * f, X);
+		for (int i = 0; i < s->n; i++) {
+			double v = 0;
+
+			for (int j = 0; j < s->n; j++)
+				v += creal(X[i][j] * conj(X[i][j])) * g;
+			if (k > 0)
+				sum[i] += 0.5 * (v + prev[i]) * (f - fprev);
+			prev[i] = v;
+		}
+		fprev = f;
+	}
+	for (int i = 0; i < s->n; i++)
+		worst = fmax(worst, sqrt(sum[i]));
+	return worst;
+}
+
+/* The random test's segments: MODAL_SEGMENTS records of n samples,
+ * overlapping by MODAL_OVERLAP. */
+static size_t seg_len(size_t n)
+{
+	return n / MODAL_SEGMENTS;
+}
+
+static size_t seg_step(size_t nfft)
+{
+	size_t st = (size_t)lround((double)nfft * (1 - MODAL_OVERLAP));
+
+	return st ? st : 1;
+}
+
+int modal_lowlevel_averages(const lab_model *m)
+{
+	size_t n = m->acq.n;
+
+	if (m->task != MODAL_TASK_RANDOM)
+		return m->found.valid && !m->found.stepped ? (int)m->found.frf.nseg : 0;
+	if (!m->ll_nfft || n < m->ll_nfft)
+		return 0;
+	return (int)(1 + (n - m->ll_nfft) / m->ll_step);
+}
+
+/* -------------------------------------------------------------- random */
+
 int modal_act_random(lab_model *m, int argc, char **argv, strbuf *out, char **cause)
 {
-	(void)m, (void)argc, (void)argv, (void)out;
-	*cause = xstrdup("random: not built yet");
-	return -1;
+	double level, secs, fs = m->p[MODAL_FS], per_n, allow, fc;
+	int nch = modal_ndof(m);
+	size_t n;
+	double *f;
+
+	if (argc != 2) {
+		*cause = xstrdup("random takes LEVEL (N rms a shaker) and SECONDS");
+		return -1;
+	}
+	if (modal_number("random's LEVEL", argv[0], &level, cause) ||
+	    modal_number("random's SECONDS", argv[1], &secs, cause))
+		return -1;
+	if (secs < MODAL_SEGMENTS * MODAL_RECORD_MIN_S || secs > MODAL_TEST_MAX_S) {
+		*cause = xasprintf("random: SECONDS from %g (%d records of %g s, df %g Hz) to %g, "
+				   "not %s",
+				   MODAL_SEGMENTS * MODAL_RECORD_MIN_S, MODAL_SEGMENTS,
+				   MODAL_RECORD_MIN_S, 1 / MODAL_RECORD_MIN_S, MODAL_TEST_MAX_S,
+				   argv[1]);
+		return -1;
+	}
+	per_n = random_stroke_per_n(m);
+	allow = per_n > 0 && isfinite(per_n) ? MODAL_STROKE / (MODAL_CREST * per_n) : 0;
+	if (!(level > 0)) {
+		*cause = xasprintf("random: LEVEL is a force above 0 N rms, not %s", argv[0]);
+		return -1;
+	}
+	if (level > allow) {
+		*cause = xasprintf("random: %g N rms would move a mass %.1f mm rms, its peaks past "
+				   "the shakers' %g mm stroke: at most %.3g N here",
+				   level, 1e3 * level * per_n, 1e3 * MODAL_STROKE, allow);
+		return -1;
+	}
+	n = (size_t)llround(secs * fs);
+	fc = free_hp_hz(m);
+	/* a sample more than is read, so the last one read is driven */
+	f = xmalloc((n + 1) * sizeof *f);
+	for (int c = 0; c < nch; c++) {
+		for (size_t k = 0; k <= n; k++)
+			f[k] = noise_gauss(m->rng_force, level);
+		if (fc > 0)
+			hp2_filter(f, n + 1, fs, fc);
+		modal_shaker_filter(m, f, n + 1, fs);
+		if (modal_model_record(m->mm, c, f, n + 1, fs, cause)) {
+			free(f);
+			modal_model_shakers_off(m->mm, &(char *){ NULL });
+			return -1;
+		}
+	}
+	free(f);
+	memset(m->hand_hz, 0, sizeof m->hand_hz);
+	memset(m->hand_amp, 0, sizeof m->hand_amp);
+	for (int c = 0; c < nch; c++)
+		modal_model_sine(m->mm, c, 0, 0, 0, cause);
+	modal_acq_start(m, &m->acq, n);
+	m->task = MODAL_TASK_RANDOM;
+	m->task_s = secs;
+	m->task_level = level;
+	m->phase = 0;
+	m->task_end = m->acq.t0 + (long)(n - 1) * m->acq.every;
+	m->ll_nfft = seg_len(n);
+	m->ll_step = seg_step(m->ll_nfft);
+	m->ll_avg_total = (int)(1 + (n - m->ll_nfft) / m->ll_step);
+	sb_printf(out, "random: %g N rms on %d shakers for %g s (%d averages of %g s, df %.4g Hz)%s",
+		  level, nch, secs, m->ll_avg_total, (double)m->ll_nfft / fs, fs / (double)m->ll_nfft,
+		  fc > 0 ? "; high-passed below the first flexible mode (free-free)" : "");
+	return 0;
+}
+
+/* ------------------------------------------------------ the modes found */
+
+/* The least mean multiple coherence of an output over each mode's band. */
+static double coh_min(const modal_found *fd)
+{
+	double worst = INFINITY;
+	const frf_matrix *f = &fd->frf;
+
+	for (int r = 0; r < fd->n; r++) {
+		if (fd->mode[r].k1 <= fd->mode[r].k0 || !(fd->lines[r] > 0))
+			continue;
+		for (size_t o = 0; o < f->no; o++) {
+			double s = 0;
+			int c = 0;
+
+			for (size_t k = fd->mode[r].k0; k <= fd->mode[r].k1 && k < f->nline; k++)
+				if (isfinite(f->coh[k * f->no + o]))
+					s += f->coh[k * f->no + o], c++;
+			if (c)
+				worst = fmin(worst, s / c);
+		}
+	}
+	return isfinite(worst) ? worst : NAN;
+}
+
+/* m_r from the fit (the header's note). */
+static double modal_mass(const frf_mode *md, size_t no, size_t ni)
+{
+	double complex pb = 0;
+	double pf = 0, pp = 0;
+
+	for (size_t o = 0; o < no; o++) {
+		pb += md->shape[o] * md->residue[o];
+		pp += md->shape[o] * md->shape[o];
+	}
+	for (size_t i = 0; i < ni && i < no; i++)
+		pf += md->shape[i] * md->force[i];
+	return pb != 0 ? creal(pf * pp / pb) : NAN;
+}
+
+/* The mode at line k of f into mode r of fd. */
+static int fit_mode(modal_found *fd, int r, const frf_matrix *f, size_t k, const char **why)
+{
+	size_t half = (size_t)lround(MODAL_FIT_BAND * (double)k);
+
+	if (half < MODAL_FIT_MIN)
+		half = MODAL_FIT_MIN;
+	if (frf_mode_at(f, k, half, &fd->mode[r], why))
+		return -1;
+	fd->m[r] = modal_mass(&fd->mode[r], f->no, f->ni);
+	fd->lines[r] = 2 * fd->mode[r].zeta * fd->mode[r].freq_hz / f->df;
+	return 0;
+}
+
+/* The free-free rigid mode from the mass line: Re H = A + B w^2 + C w^4
+ * fitted entry by entry on the lines from twice the force's high-pass to
+ * half the first flexible mode; A = phi phi^T / m_rb, its principal vector
+ * the shape. */
+static void mass_line(modal_found *fd, const frf_matrix *f, double f_lo, double f_hi)
+{
+	size_t n = f->no, ka = (size_t)ceil(f_lo / f->df), kb = (size_t)floor(f_hi / f->df);
+	double A[MODAL_MAXDOF][MODAL_MAXDOF] = { { 0 } }, v[MODAL_MAXDOF], pp = 0, pap = 0;
+	frf_mode *md = &fd->mode[0];
+
+	if (ka < 1)
+		ka = 1;
+	for (size_t o = 0; o < n; o++)
+		for (size_t i = 0; i < f->ni && i < n; i++) {
+			/* normal equations of the three terms in x = (w / w_hi)^2 */
+			double N[3][4] = { { 0 } }, x[3];
+
+			for (size_t k = ka; k <= kb && k < f->nline; k++) {
+				double u = (double)k * f->df / f_hi, b[3] = { 1, u * u, u * u * u * u };
+				double y = creal(f->H[(k * n + o) * f->ni + i]);
+
+				if (!isfinite(y))
+					continue;
+				for (int a = 0; a < 3; a++) {
+					for (int c = 0; c < 3; c++)
+						N[a][c] += b[a] * b[c];
+					N[a][3] += b[a] * y;
+				}
+			}
+			for (int c = 0; c < 3; c++)
+				for (int r = c + 1; r < 3; r++) {
+					double q = N[c][c] != 0 ? N[r][c] / N[c][c] : 0;
+
+					for (int j = 0; j < 4; j++)
+						N[r][j] -= q * N[c][j];
+				}
+			for (int c = 2; c >= 0; c--) {
+				double s = N[c][3];
+
+				for (int j = c + 1; j < 3; j++)
+					s -= N[c][j] * x[j];
+				x[c] = N[c][c] != 0 ? s / N[c][c] : 0;
+			}
+			A[o][i] = x[0];
+		}
+	/* the principal vector of the symmetric part, by power iteration */
+	for (size_t i = 0; i < n; i++)
+		v[i] = 1;
+	for (int it = 0; it < 100; it++) {
+		double w[MODAL_MAXDOF] = { 0 }, big = 0;
+
+		for (size_t i = 0; i < n; i++)
+			for (size_t j = 0; j < n; j++)
+				w[i] += 0.5 * (A[i][j] + A[j][i]) * v[j];
+		for (size_t i = 0; i < n; i++)
+			if (fabs(w[i]) > fabs(big))
+				big = w[i];
+		for (size_t i = 0; i < n; i++)
+			v[i] = big != 0 ? w[i] / big : 0;
+	}
+	memset(md, 0, sizeof *md);
+	for (size_t i = 0; i < n; i++) {
+		md->shape[i] = v[i];
+		md->force[i] = NAN;
+		pp += v[i] * v[i];
+		for (size_t j = 0; j < n; j++)
+			pap += v[i] * A[i][j] * v[j];
+	}
+	md->k0 = ka;
+	md->k1 = kb;
+	fd->m[0] = pap != 0 ? pp * pp / pap : NAN;
+	fd->lines[0] = 0;
+}
+
+/* The modes of fd->frf (and the zoom z for a support mode): 0, or -1 with
+ * a sentence in *why. */
+static int find_modes(lab_model *m, modal_found *fd, const frf_matrix *z, const char **why)
+{
+	const modal_struct *s = modal_model_structure(m->mm);
+	const frf_matrix *f = &fd->frf;
+	int n = s->n, nflex = s->rigid ? n - 1 : n, first = s->rigid ? 1 : 0;
+	size_t lines[MODAL_DIPS_MAX], nd, guard = (size_t)lround(MODAL_DIP_GUARD_HZ / f->df);
+	double at[MODAL_DIPS_MAX], cm[MODAL_DIPS_MAX], cl[MODAL_DIPS_MAX];
+	frf_mode cand[MODAL_DIPS_MAX];
+	int nc = 0;
+
+	if (guard < 2)
+		guard = 2;
+	fd->mmif = xmalloc(f->nline * f->ni * sizeof *fd->mmif);
+	if (frf_mmif(f, fd->mmif, why))
+		return -1;
+	nd = frf_dips(fd->mmif, f->ni, 0, f->nline - 1, MODAL_MMIF_DIP, guard, lines, at,
+		      sizeof lines / sizeof lines[0]);
+	/* each dip the mode fit takes is a candidate, deepest first; a dip the
+	 * fit finds no resonance at (a numerical one, far from any mode) is
+	 * passed over */
+	for (size_t d = 0; d < nd; d++)
+		for (size_t e = d + 1; e < nd; e++)
+			if (fd->mmif[lines[e] * f->ni] < fd->mmif[lines[d] * f->ni]) {
+				size_t t = lines[d];
+
+				lines[d] = lines[e];
+				lines[e] = t;
+			}
+	for (size_t d = 0; d < nd; d++) {
+		modal_found one;
+
+		memset(&one, 0, sizeof one);
+		int same = 0;
+
+		if (fit_mode(&one, 0, f, lines[d], why) ||
+		    fabs(one.mode[0].freq_hz / f->df - (double)lines[d]) > MODAL_FIT_BAND * lines[d] + 2)
+			continue;
+		/* a second dip on one mode's band (the estimate's ripple) fits the
+		 * same mode: the deeper dip, met first, stands */
+		for (int c = 0; c < nc; c++)
+			same = same || fabs(one.mode[0].freq_hz - cand[c].freq_hz) <=
+					       fmax(2 * f->df, 2 * cand[c].zeta * cand[c].freq_hz);
+		if (!same) {
+			cand[nc] = one.mode[0];
+			cm[nc] = one.m[0];
+			cl[nc] = one.lines[0];
+			nc++;
+		}
+	}
+	/* by frequency; on a rigid structure a support mode the main FRF shows
+	 * is the lowest, and the zoom below reads it */
+	for (int a = 0; a < nc; a++)
+		for (int b = a + 1; b < nc; b++)
+			if (cand[b].freq_hz < cand[a].freq_hz) {
+				frf_mode t = cand[a];
+				double tm = cm[a], tl = cl[a];
+
+				cand[a] = cand[b], cm[a] = cm[b], cl[a] = cl[b];
+				cand[b] = t, cm[b] = tm, cl[b] = tl;
+			}
+	if (nc < nflex) {
+		*why = "the MMIF shows fewer dips than the structure has flexible modes";
+		return -1;
+	}
+	for (int r = 0; r < nflex; r++) {
+		fd->mode[first + r] = cand[nc - nflex + r];
+		fd->m[first + r] = cm[nc - nflex + r];
+		fd->lines[first + r] = cl[nc - nflex + r];
+	}
+	fd->n = n;
+	if (!s->rigid)
+		return 0;
+	if (s->kase == MODAL_FREEFREE) {
+		mass_line(fd, f, 2 * free_hp_hz(m), 0.5 * fd->mode[1].freq_hz);
+		return 0;
+	}
+	/* the support mode, in the zoom, below half the first flexible mode */
+	{
+		size_t zl[1], kmax = (size_t)floor(0.5 * fd->mode[1].freq_hz / z->df);
+		double *zm = xmalloc(z->nline * z->ni * sizeof *zm);
+		int rc = -1;
+
+		if (frf_mmif(z, zm, why) == 0 &&
+		    frf_dips(zm, z->ni, 0, kmax, MODAL_MMIF_DIP, 2, zl, NULL, 1) == 1)
+			rc = fit_mode(fd, 0, z, zl[0], why);
+		free(zm);
+		if (rc) {
+			/* the flexible modes stand; mode 1 is reported as not found */
+			memset(&fd->mode[0], 0, sizeof fd->mode[0]);
+			fd->mode[0].freq_hz = NAN;
+			fd->mode[0].zeta = NAN;
+			fd->m[0] = NAN;
+			fd->lines[0] = NAN;
+			modal_tell(m, "the support mode shows no dip in the zoom below %.3g Hz: a "
+				      "longer test resolves it",
+				   0.5 * fd->mode[1].freq_hz);
+		}
+		return 0;
+	}
+}
+
+/* Hands the finished test to the bench: found, the appropriated forces,
+ * a line saying what was found. */
+static void publish(lab_model *m, modal_found *fd)
+{
+	strbuf sb;
+
+	modal_found_free(&m->found);
+	m->found = *fd;
+	m->found.valid = 1;
+	m->found.tick = m->sig.tick;
+	for (int r = 0; r < MODAL_MAXDOF; r++) {
+		m->approp_ok[r] = r < fd->n && isfinite(fd->lines[r]) && fd->lines[r] > 0;
+		for (int i = 0; i < MODAL_NSHAKERS; i++)
+			m->approp[r][i] = m->approp_ok[r] && i < (int)fd->frf.ni
+						  ? fd->mode[r].force[i]
+						  : 0;
+	}
+	m->ll_coh = coh_min(&m->found);
+	m->last = MODAL_LAST_LOWLEVEL;
+	sb_init(&sb);
+	for (int r = 0; r < fd->n; r++)
+		sb_printf(&sb, "%s%d: %.3f Hz, zeta %.2f %%%s", r ? "; " : "", r + 1,
+			  fd->mode[r].freq_hz, 100 * fd->mode[r].zeta,
+			  fd->lines[r] == 0 ? " (mass line)"
+			  : fd->lines[r] < 2 ? " (under 2 lines: damping not resolved)"
+					     : "");
+	modal_tell(m, "%s test: %d modes (%s), least coherence %.3f",
+		   fd->stepped ? "stepped-sine" : "random", fd->n, sb.s ? sb.s : "",
+		   isfinite(m->ll_coh) ? m->ll_coh : 1.0);
+	sb_free(&sb);
+}
+
+static int end_random(lab_model *m)
+{
+	modal_acq *a = &m->acq;
+	size_t n = a->n, nfft = seg_len(n);
+	const double *fr[MODAL_NSHAKERS], *ar[MODAL_NSHAKERS];
+	modal_found fd;
+	frf_matrix zoom = { 0 };
+	const char *why = NULL;
+	int rc;
+
+	a->on = 0;
+	modal_shakers_off(m, &(char *){ NULL });
+	memset(&fd, 0, sizeof fd);
+	fd.level = m->task_level;
+	fd.seconds = m->task_s;
+	for (int c = 0; c < a->nch; c++)
+		fr[c] = a->f[c], ar[c] = a->a[c];
+	rc = frf_h1(fr, (size_t)a->nch, ar, (size_t)a->nch, n, m->p[MODAL_FS], nfft,
+		    MODAL_OVERLAP, &fd.frf, &why);
+	if (rc == 0 && modal_model_structure(m->mm)->kase == MODAL_SUPPORTED)
+		rc = frf_h1(fr, (size_t)a->nch, ar, (size_t)a->nch, n, m->p[MODAL_FS], 2 * nfft,
+			    0.75, &zoom, &why);
+	if (rc == 0)
+		rc = find_modes(m, &fd, &zoom, &why);
+	frf_free(&zoom);
+	m->task = MODAL_TASK_NONE;
+	if (rc) {
+		modal_tell(m, "random test: no modes: %s", why ? why : "?");
+		modal_found_free(&fd);
+		return 0;
+	}
+	publish(m, &fd);
+	return 0;
+}
+
+/* ------------------------------------------------------------- stepped */
+
+/* The stepped test's state, in the task's fields: phase counts
+ * (shaker * points + point) * 2 + (0 settling, 1 measuring). Its grid and
+ * phasors live here between steps. */
+struct stepped_run {
+	int points, k0;
+	double df, level;
+	double phase; /* rad: the sine's phase now, kept continuous */
+	double complex *F, *A; /* points x shakers(driven) x channel */
+};
+typedef struct stepped_run stepped_run;
+
+static stepped_run *sr_of(lab_model *m)
+{
+	return m->ll_stepped;
+}
+
+void modal_lowlevel_free(lab_model *m)
+{
+	if (m->ll_stepped) {
+		free(m->ll_stepped->F);
+		free(m->ll_stepped->A);
+		free(m->ll_stepped);
+		m->ll_stepped = NULL;
+	}
+}
+
+static double step_hz(const stepped_run *sr, int p)
+{
+	return (sr->k0 + p) * sr->df;
+}
+
+static long settle_ticks(double hz)
+{
+	return lround(fmax(MODAL_STEP_SETTLE, MODAL_STEP_CYCLES / hz) * LAB_TICKS_PER_S);
+}
+
+/* Whole periods of at least MODAL_STEP_MIN_S and MODAL_STEP_CYCLES. */
+static double measure_s(double hz)
+{
+	double per = ceil(fmax(MODAL_STEP_MIN_S * hz, MODAL_STEP_CYCLES));
+
+	return per / hz;
+}
+
+/* Drives shaker c at hz, phase-continuous with the sine it had. */
+static void step_drive(lab_model *m, stepped_run *sr, int c, double hz, double prev_hz)
+{
+	double t = (double)m->sig.tick / LAB_TICKS_PER_S, gain, lead;
+
+	sr->phase = fmod(sr->phase + 2 * M_PI * (prev_hz - hz) * t, 2 * M_PI);
+	if (prev_hz == 0)
+		sr->phase = -2 * M_PI * hz * t;
+	modal_shaker_gain(m, hz, &gain, &lead);
+	modal_model_sine(m->mm, c, hz, M_SQRT2 * sr->level * gain, sr->phase + lead,
+			 &(char *){ NULL });
 }
 
 int modal_act_stepped(lab_model *m, int argc, char **argv, strbuf *out, char **cause)
 {
-	(void)m, (void)argc, (void)argv, (void)out;
-	*cause = xstrdup("stepped: not built yet");
-	return -1;
+	double from, to, pts, level, fs = m->p[MODAL_FS], total = 0, df;
+	int nch = modal_ndof(m), k0;
+	stepped_run *sr;
+
+	if (argc != 4) {
+		*cause = xstrdup("stepped takes FROM_HZ TO_HZ POINTS LEVEL");
+		return -1;
+	}
+	if (modal_number("stepped's FROM_HZ", argv[0], &from, cause) ||
+	    modal_number("stepped's TO_HZ", argv[1], &to, cause) ||
+	    modal_number("stepped's POINTS", argv[2], &pts, cause) ||
+	    modal_number("stepped's LEVEL", argv[3], &level, cause))
+		return -1;
+	if (!(from > 0) || !(to > from) || to > fs / 4) {
+		*cause = xasprintf("stepped: 0 < FROM_HZ < TO_HZ <= %g Hz (a quarter of fs), not "
+				   "%s to %s",
+				   fs / 4, argv[0], argv[1]);
+		return -1;
+	}
+	if (pts != floor(pts) || pts < 8 || pts > MODAL_STEP_MAXPTS) {
+		*cause = xasprintf("stepped: POINTS is a whole number from 8 to %d, not %s",
+				   MODAL_STEP_MAXPTS, argv[2]);
+		return -1;
+	}
+	if (!(level > 0) || level > 20) {
+		*cause = xasprintf("stepped: LEVEL from above 0 to 20 N rms, not %s", argv[3]);
+		return -1;
+	}
+	/* the grid of lines k df, its last at TO, its first nearest FROM */
+	df = (to - from) / (pts - 1);
+	k0 = (int)lround(from / df);
+	df = to / (k0 + pts - 1);
+	for (int p = 0; p < (int)pts; p++) {
+		double hz = (k0 + p) * df;
+
+		total += (settle_ticks(hz) / (double)LAB_TICKS_PER_S + measure_s(hz)) * nch;
+	}
+	if (total > MODAL_TEST_MAX_S) {
+		*cause = xasprintf("stepped: %g points on %d shakers would take %.0f s, past the "
+				   "%g s a test may: fewer points",
+				   pts, nch, total, MODAL_TEST_MAX_S);
+		return -1;
+	}
+	/* the stroke: the worst mass's response to one shaker's sine at the
+	 * grid's frequencies */
+	{
+		const modal_struct *s = modal_model_structure(m->mm);
+		double worst = 0;
+
+		for (int p = 0; p < (int)pts; p++) {
+			double hz = (k0 + p) * df, g, lead;
+			double complex X[3][3];
+
+			receptance(s, 2 * M_PI * hz, X);
+			modal_shaker_gain(m, hz, &g, &lead);
+			for (int i = 0; i < nch; i++)
+				for (int j = 0; j < nch; j++)
+					worst = fmax(worst, cabs(X[i][j]) * g * M_SQRT2);
+		}
+		if (level * worst > MODAL_STROKE) {
+			*cause = xasprintf("stepped: %g N rms would move a mass %.1f mm at a "
+					   "resonance, past the shakers' %g mm stroke: at most %.3g N",
+					   level, 1e3 * level * worst, 1e3 * MODAL_STROKE,
+					   MODAL_STROKE / worst);
+			return -1;
+		}
+	}
+	sr = xcalloc(1, sizeof *sr);
+	sr->points = (int)pts;
+	sr->k0 = k0;
+	sr->df = df;
+	sr->level = level;
+	sr->F = xcalloc((size_t)(sr->points * nch * nch), sizeof *sr->F);
+	sr->A = xcalloc((size_t)(sr->points * nch * nch), sizeof *sr->A);
+	modal_lowlevel_free(m);
+	m->ll_stepped = sr;
+	modal_shakers_off(m, cause);
+	m->task = MODAL_TASK_STEPPED;
+	m->task_level = level;
+	m->task_s = total;
+	m->phase = 0;
+	step_drive(m, sr, 0, step_hz(sr, 0), 0);
+	m->task_end = m->sig.tick + settle_ticks(step_hz(sr, 0));
+	sb_printf(out, "stepped: %d points from %.4g to %g Hz (df %.4g Hz), each shaker in turn at "
+		       "%g N rms: %.0f s",
+		  sr->points, step_hz(sr, 0), to, df, level, total);
+	return 0;
 }
 
-int modal_act_appropriate(lab_model *m, int argc, char **argv, strbuf *out, char **cause)
+/* The phasor of x over n samples at hz (sample k at tk0 + k / fs s): the
+ * least-squares a cos + b sin + c, as a - j b (the sine's amplitude and
+ * phase as a complex number on cos(w t)). */
+static double complex phasor(const double *x, size_t n, double hz, double t0, double fs)
 {
-	(void)m, (void)argc, (void)argv, (void)out;
-	*cause = xstrdup("appropriate: not built yet");
-	return -1;
+	double S[3][4] = { { 0 } }, v[3];
+
+	for (size_t k = 0; k < n; k++) {
+		double w = 2 * M_PI * hz * (t0 + (double)k / fs), b[3] = { cos(w), sin(w), 1 };
+
+		for (int a = 0; a < 3; a++) {
+			for (int c = 0; c < 3; c++)
+				S[a][c] += b[a] * b[c];
+			S[a][3] += b[a] * x[k];
+		}
+	}
+	for (int c = 0; c < 3; c++)
+		for (int r = c + 1; r < 3; r++) {
+			double q = S[c][c] != 0 ? S[r][c] / S[c][c] : 0;
+
+			for (int j = 0; j < 4; j++)
+				S[r][j] -= q * S[c][j];
+		}
+	for (int c = 2; c >= 0; c--) {
+		double s = S[c][3];
+
+		for (int j = c + 1; j < 3; j++)
+			s -= S[c][j] * v[j];
+		v[c] = S[c][c] != 0 ? s / S[c][c] : 0;
+	}
+	return v[0] - I * v[1];
+}
+
+static int end_stepped(lab_model *m)
+{
+	stepped_run *sr = sr_of(m);
+	int nch = modal_ndof(m), P = sr->points;
+	modal_found fd;
+	frf_matrix *f = &fd.frf;
+	const char *why = NULL;
+
+	memset(&fd, 0, sizeof fd);
+	fd.stepped = 1;
+	fd.level = sr->level;
+	fd.seconds = m->task_s;
+	f->ni = f->no = (size_t)nch;
+	f->nline = (size_t)(sr->k0 + P);
+	f->nfft = 2 * (f->nline - 1);
+	f->nseg = 1;
+	f->df = sr->df;
+	f->fs = m->p[MODAL_FS];
+	f->H = xmalloc(f->nline * f->no * f->ni * sizeof *f->H);
+	f->coh = xmalloc(f->nline * f->no * sizeof *f->coh);
+	f->coh_ord = xmalloc(f->nline * f->no * f->ni * sizeof *f->coh_ord);
+	f->gff = xcalloc(f->nline * f->ni, sizeof *f->gff);
+	f->gxx = xcalloc(f->nline * f->no, sizeof *f->gxx);
+	for (size_t e = 0; e < f->nline * f->no * f->ni; e++)
+		f->H[e] = NAN, f->coh_ord[e] = NAN;
+	/* a stepped sine has no averages: its coherence is not measured (NAN) */
+	for (size_t e = 0; e < f->nline * f->no; e++)
+		f->coh[e] = NAN;
+	/* H = A F^-1 line by line, F the forces each shaker's run gave (its
+	 * own gauge and the others', near 0), A the accelerations */
+	for (int p = 0; p < P; p++) {
+		double complex Fm[3][3], Am[3][3], Xi[3][3];
+		modal_struct s = { 0 };
+		size_t k = (size_t)(sr->k0 + p);
+
+		for (int c = 0; c < nch; c++)
+			for (int ch = 0; ch < nch; ch++) {
+				Fm[ch][c] = sr->F[(p * nch + c) * nch + ch];
+				Am[ch][c] = sr->A[(p * nch + c) * nch + ch];
+			}
+		/* F^-1 by the receptance solver on K = Re F, C w = Im F */
+		s.n = nch;
+		for (int i = 0; i < nch; i++)
+			for (int j = 0; j < nch; j++) {
+				s.K[i][j] = creal(Fm[i][j]);
+				s.C[i][j] = cimag(Fm[i][j]);
+			}
+		receptance(&s, 1, Xi);
+		for (int o = 0; o < nch; o++)
+			for (int i = 0; i < nch; i++) {
+				double complex h = 0;
+
+				for (int j = 0; j < nch; j++)
+					h += Am[o][j] * Xi[j][i];
+				f->H[(k * f->no + o) * f->ni + i] = h;
+			}
+	}
+	m->task = MODAL_TASK_NONE;
+	modal_shakers_off(m, &(char *){ NULL });
+	m->acq.on = 0;
+	modal_lowlevel_free(m);
+	{
+		frf_matrix *z = f; /* the stepped grid is its own zoom */
+
+		if (find_modes(m, &fd, z, &why)) {
+			modal_tell(m, "stepped-sine test: no modes: %s", why ? why : "?");
+			modal_found_free(&fd);
+			return 0;
+		}
+	}
+	publish(m, &fd);
+	return 0;
+}
+
+static int step_stepped(lab_model *m)
+{
+	stepped_run *sr = sr_of(m);
+	int nch = modal_ndof(m), P = sr->points;
+	int idx = m->phase / 2, c = idx / P, p = idx % P;
+	double hz = step_hz(sr, p), fs = m->p[MODAL_FS];
+
+	if (m->phase % 2 == 0) {
+		/* settled: measure whole periods */
+		size_t n = (size_t)lround(measure_s(hz) * fs);
+
+		modal_acq_start(m, &m->acq, n);
+		m->task_end = m->acq.t0 + (long)(n - 1) * m->acq.every;
+		m->phase++;
+		return 0;
+	}
+	{
+		modal_acq *a = &m->acq;
+		double t0 = (double)a->t0 / LAB_TICKS_PER_S;
+
+		for (int ch = 0; ch < nch; ch++) {
+			sr->F[(p * nch + c) * nch + ch] = phasor(a->f[ch], a->n, hz, t0, fs);
+			sr->A[(p * nch + c) * nch + ch] = phasor(a->a[ch], a->n, hz, t0, fs);
+		}
+		a->on = 0;
+	}
+	m->phase++;
+	idx++;
+	if (idx >= P * nch)
+		return end_stepped(m);
+	if (idx % P == 0) {
+		modal_model_sine(m->mm, c, 0, 0, 0, &(char *){ NULL });
+		c++;
+		step_drive(m, sr, c, step_hz(sr, 0), 0);
+	} else {
+		step_drive(m, sr, c, step_hz(sr, idx % P), hz);
+	}
+	m->task_end = m->sig.tick + settle_ticks(step_hz(sr, idx % P));
+	return 0;
 }
 
 int modal_lowlevel_step(lab_model *m, char **cause)
 {
 	(void)cause;
+	if (m->task == MODAL_TASK_RANDOM)
+		return end_random(m);
+	if (m->task == MODAL_TASK_STEPPED)
+		return step_stepped(m);
 	m->task = MODAL_TASK_NONE;
 	return 0;
 }
 
+/* --------------------------------------------------------- appropriate */
+
+int modal_act_appropriate(lab_model *m, int argc, char **argv, strbuf *out, char **cause)
+{
+	int r;
+	const modal_found *fd = &m->found;
+	size_t k;
+	double lam;
+
+	if (argc != 1) {
+		*cause = xstrdup("appropriate takes MODE");
+		return -1;
+	}
+	if (modal_mode_arg(m, "appropriate", argv[0], &r, cause))
+		return -1;
+	if (!fd->valid || r >= fd->n) {
+		*cause = xasprintf("appropriate: no low-level test has found mode %d: run random or "
+				   "stepped first",
+				   r + 1);
+		return -1;
+	}
+	if (!m->approp_ok[r]) {
+		*cause = xasprintf("appropriate: mode %d is the rigid-body mode at 0 Hz, read from "
+				   "the mass line: it has no resonance to appropriate",
+				   r + 1);
+		return -1;
+	}
+	k = (size_t)lround(fd->mode[r].freq_hz / fd->frf.df);
+	if (k >= fd->frf.nline)
+		k = fd->frf.nline - 1;
+	/* the MMIF where the force was taken: the fit's dip line, the centre
+	 * of the band it fitted */
+	k = (fd->mode[r].k0 + fd->mode[r].k1) / 2;
+	lam = fd->mmif && k < fd->frf.nline ? fd->mmif[k * fd->frf.ni] : NAN;
+	sb_printf(out, "mode %d at %.3f Hz: force", r + 1, fd->mode[r].freq_hz);
+	for (size_t i = 0; i < fd->frf.ni; i++)
+		sb_printf(out, " %+.4f", m->approp[r][i]);
+	sb_printf(out, " (largest +1); MMIF %.4f at %.4f Hz", lam, (double)k * fd->frf.df);
+	return 0;
+}
+
+/* -------------------------------------------------------------- record */
+
 void modal_lowlevel_record(const lab_model *m, lab_reading *r, strbuf *out)
 {
-	(void)m, (void)r, (void)out;
+	const modal_found *fd = &m->found;
+	const frf_matrix *f = &fd->frf;
+	char name[48];
+	double top = 0;
+	size_t kmax, no = f->no, ni = f->ni;
+
+	if (!fd->valid)
+		return;
+	reading_text(r, "excitation", fd->stepped ? "stepped" : "random");
+	reading_num(r, "test_level", fd->level);
+	reading_num(r, "test_s", fd->seconds);
+	reading_num(r, "nseg", (double)f->nseg);
+	reading_num(r, "df_hz", f->df);
+	reading_num(r, "modes_found", fd->n);
+	for (int q = 0; q < fd->n; q++) {
+		const frf_mode *md = &fd->mode[q];
+
+		if (!isfinite(md->freq_hz))
+			continue; /* a support mode not found: no fields */
+		top = fmax(top, md->freq_hz);
+#define PUT(fmt, v)                                                                     \
+	do {                                                                            \
+		snprintf(name, sizeof name, fmt, q + 1);                                \
+		reading_num(r, name, v);                                                \
+	} while (0)
+		PUT("mode%d_hz", md->freq_hz);
+		PUT("mode%d_zeta", md->zeta);
+		PUT("mode%d_m", fd->m[q]);
+		for (size_t i = 0; i < no; i++) {
+			snprintf(name, sizeof name, "mode%d_phi%zu", q + 1, i + 1);
+			reading_num(r, name, md->shape[i]);
+		}
+		for (size_t i = 0; i < ni; i++) {
+			snprintf(name, sizeof name, "mode%d_force%zu", q + 1, i + 1);
+			reading_num(r, name, m->approp_ok[q] ? m->approp[q][i] : 0);
+		}
+		PUT("mode%d_lines", fd->lines[q]);
+#undef PUT
+	}
+	if (isfinite(m->ll_coh))
+		reading_num(r, "coh_min", m->ll_coh);
+	/* the traces: the useful band only, to MODAL_FRF_SPAN times the
+	 * highest mode (a 2048 s test has 64 k lines to fs/2) */
+	kmax = (size_t)ceil(fmin(f->fs / 2, MODAL_FRF_SPAN * top) / f->df);
+	if (kmax >= f->nline)
+		kmax = f->nline - 1;
+	{
+		size_t nc = 1 + 2 * no * ni + no, c = 0;
+		char **cols = xcalloc(nc, sizeof *cols);
+		double *row = xmalloc(nc * sizeof *row);
+		lab_trace *t;
+
+		cols[c++] = xstrdup("freq_hz");
+		for (size_t o = 0; o < no; o++)
+			for (size_t i = 0; i < ni; i++) {
+				cols[c++] = xasprintf("H%zu%zu_re", o + 1, i + 1);
+				cols[c++] = xasprintf("H%zu%zu_im", o + 1, i + 1);
+			}
+		for (size_t o = 0; o < no; o++)
+			cols[c++] = xasprintf("coh%zu", o + 1);
+		t = trace_new("frf", nc, (const char *const *)cols);
+		for (size_t k = 0; k <= kmax; k++) {
+			double complex h;
+
+			c = 0;
+			row[c++] = (double)k * f->df;
+			for (size_t o = 0; o < no; o++)
+				for (size_t i = 0; i < ni; i++) {
+					h = f->H[(k * no + o) * ni + i];
+					row[c++] = creal(h);
+					row[c++] = cimag(h);
+				}
+			for (size_t o = 0; o < no; o++)
+				row[c++] = f->coh[k * no + o];
+			trace_push(t, row);
+		}
+		reading_add_trace(r, t);
+		for (size_t q = 0; q < nc; q++)
+			free(cols[q]);
+		t = NULL;
+		c = 0;
+		cols[c++] = xstrdup("freq_hz");
+		for (size_t j = 0; j < ni; j++)
+			cols[c++] = xasprintf("mmif%zu", j + 1);
+		t = trace_new("mmif", 1 + ni, (const char *const *)cols);
+		for (size_t k = 0; k <= kmax; k++) {
+			row[0] = (double)k * f->df;
+			for (size_t j = 0; j < ni; j++)
+				row[1 + j] = fd->mmif[k * ni + j];
+			trace_push(t, row);
+		}
+		reading_add_trace(r, t);
+		for (size_t q = 0; q < c; q++)
+			free(cols[q]);
+		free(cols);
+		free(row);
+	}
+	sb_printf(out, "%s test: %d modes, df %.4g Hz, %zu averages", fd->stepped ? "stepped-sine" : "random",
+		  fd->n, f->df, f->nseg);
 }
 
 void modal_found_free(modal_found *f)
