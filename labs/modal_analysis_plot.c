@@ -1,0 +1,230 @@
+/*
+ * labs/modal_analysis_plot.c - the modal analysis's graphs in the terminal,
+ * every curve told apart by its letter, never by colour:
+ *
+ *  - the MMIF (the smallest eigenvalue per line) with its dips marked V;
+ *  - a validate reading's measured (.) against identified (+) driving-point
+ *    accelerance;
+ *  - the rigid-body study (labs/modal.md, "Analysis"): mass 1's driving-point
+ *    accelerance synthesised from the modal table,
+ *        A_11(w) = -w^2 sum_r phi_1r^2 / (k_r - w^2 m_r + i w c_r),
+ *    k_r = m_r w_r^2, c_r = 2 zeta_r m_r w_r, with all modes (T, "true"),
+ *    the rigid or support mode left out (N), replaced by the mass-only term
+ *    phi_1 phi_1 / M_rb = 1 / M_rb (M), and by the mass on the supports,
+ *    -w^2 / (K_rb - w^2 M_rb + i w C_rb) (S), phi_rb = {1, 1, 1}: M_rb the
+ *    total mass, K_rb and C_rb the supports' sums.
+ */
+#include <complex.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "modal_analysis.h"
+#include "report.h"
+
+#define MA_RIGID_STEPS 160 /* points of each synthesised curve */
+#define MA_RIGID_FLO   0.1 /* Hz: the rigid study's lowest frequency */
+#define MA_RIGID_TOP   1.5 /* its highest, over the highest mode's frequency */
+
+void ma_wrapf(strbuf *out, int indent, const char *fmt, ...)
+{
+	strbuf t;
+	va_list ap;
+
+	sb_init(&t);
+	va_start(ap, fmt);
+	sb_vprintf(&t, fmt, ap);
+	va_end(ap);
+	rp_wrap(out, t.s, MA_COLUMNS, indent);
+	sb_free(&t);
+}
+
+void ma_plot_mmif(const ma_mmif *mm, strbuf *out)
+{
+	rp_series sr[2];
+	rp_rule ru[MODAL_MAXDOF];
+	rp_plot_spec sp = { .title = "Graph: the MMIF (smallest eigenvalue per line)",
+			    .xlabel = "frequency, Hz",
+			    .ylabel = "MMIF",
+			    .ymin = 0,
+			    .ymax = 1 };
+
+	sr[0] = (rp_series){ mm->f, mm->v, mm->n, '.', ". = the MMIF", RP_TRACE };
+	sr[1] = (rp_series){ mm->dip_hz, mm->dip_v, mm->ndips, 'V', "V = a dip (a mode)",
+			     RP_MARKS };
+	for (size_t i = 0; i < mm->ndips; i++)
+		ru[i] = (rp_rule){ 1, mm->dip_hz[i], ':', i ? NULL : ": = a dip's frequency" };
+	sp.series = sr;
+	sp.nseries = 2;
+	sp.rules = ru;
+	sp.nrules = mm->ndips;
+	rp_plot(out, &sp);
+	sb_addc(out, '\n');
+}
+
+static int ma_col(const lab_trace *t, const char *name)
+{
+	for (size_t k = 0; k < t->ncols; k++)
+		if (strcmp(t->cols[k], name) == 0)
+			return (int)k;
+	return -1;
+}
+
+void ma_plot_validate(const lab_reading *r, const char *label, strbuf *out)
+{
+	const lab_trace *t = reading_trace(r, "validate");
+	char title[128], key[32];
+	int cf;
+
+	if (!t || t->nrows < 2 || (cf = ma_col(t, "freq_hz")) < 0)
+		return;
+	for (int o = 1; o <= MODAL_MAXDOF; o++) {
+		int cm, cd;
+		double *v, *f, *ym, *yd;
+		rp_series sr[2];
+		rp_plot_spec sp = { .title = title,
+				    .xlabel = "frequency, Hz",
+				    .ylabel = "log10 |accelerance / (1 m/s^2/N)|" };
+
+		snprintf(key, sizeof key, "meas%d%d", o, o);
+		cm = ma_col(t, key);
+		snprintf(key, sizeof key, "model%d%d", o, o);
+		cd = ma_col(t, key);
+		if (cm < 0 || cd < 0)
+			continue;
+		v = trace_values(t);
+		f = xcalloc(t->nrows, sizeof *f);
+		ym = xcalloc(t->nrows, sizeof *ym);
+		yd = xcalloc(t->nrows, sizeof *yd);
+		for (size_t i = 0; i < t->nrows; i++) {
+			f[i] = v[i * t->ncols + (size_t)cf];
+			ym[i] = log10(v[i * t->ncols + (size_t)cm]);
+			yd[i] = log10(v[i * t->ncols + (size_t)cd]);
+		}
+		snprintf(title, sizeof title, "Graph: %s, driving point %d%d, measured against "
+					      "identified", label, o, o);
+		sr[0] = (rp_series){ f, ym, t->nrows, '.', ". = measured", RP_TRACE };
+		sr[1] = (rp_series){ f, yd, t->nrows, '+', "+ = identified model", RP_TRACE };
+		sp.series = sr;
+		sp.nseries = 2;
+		rp_plot(out, &sp);
+		sb_addc(out, '\n');
+		free(v);
+		free(f);
+		free(ym);
+		free(yd);
+	}
+}
+
+/* One mode's term of A_11 at w. */
+static double complex ma_term(double phi1, double m, double wr, double zeta, double w)
+{
+	double k = m * wr * wr, c = 2 * zeta * m * wr;
+
+	return -w * w * phi1 * phi1 / (k - w * w * m + I * w * c);
+}
+
+void ma_plot_rigid(const ma_low *lo, strbuf *out)
+{
+	const modal_struct *s = &lo->t.s;
+	const modal_modes *md = &lo->t.md;
+	double mrb = 0, krb, crb, top = 0, x[MA_RIGID_STEPS], y[4][MA_RIGID_STEPS];
+	double rb_hz, rb_m, rb_zeta, rb_phi1, at_rb[4], band[4] = { 0 };
+	double complex rb_at[4];
+	int from_table = 0, nband = 0;
+	static const char marks[4] = { 'T', 'N', 'M', 'S' };
+	static const char *const names[4] = { "T = true (every mode)", "N = rigid mode neglected",
+					      "M = mass only, 1/M_rb", "S = mass + support, K_rb" };
+	rp_series sr[4];
+	rp_plot_spec sp = { .title = "Graph: the rigid-body study, A_11 synthesised from the "
+				     "modal table",
+			    .xlabel = "log10(f / 1 Hz): 0 is 1 Hz, 1 is 10 Hz",
+			    .ylabel = "log10 |A_11 / (1 m/s^2/N)|" };
+
+	if (!lo->t.ok || !s->rigid || lo->nm == 0)
+		return;
+	for (int i = 0; i < s->n; i++)
+		mrb += s->M[i][i];
+	/* phi_rb^T K phi_rb and phi_rb^T C phi_rb with phi_rb = {1, 1, 1}: the
+	 * chain's own springs (and the damping in proportion to them) sum to 0,
+	 * leaving the supports' */
+	krb = 0;
+	crb = 0;
+	for (int i = 0; i < s->n; i++)
+		for (int j = 0; j < s->n; j++) {
+			krb += s->K[i][j];
+			crb += s->C[i][j];
+		}
+	rb_hz = md->freq_hz[0];
+	rb_m = md->m[0];
+	rb_zeta = md->zeta[0];
+	rb_phi1 = md->phi[0][0];
+	for (int r = 0; r < lo->nm; r++) {
+		const ma_mode *q = &lo->mode[r];
+
+		top = fmax(top, q->hz);
+		if (q->truth == 0) {
+			rb_hz = q->hz, rb_m = q->m, rb_zeta = q->zeta, rb_phi1 = q->phi[0];
+			from_table = 1;
+		}
+	}
+	if (!(top > 0))
+		return;
+	for (int j = 0; j < MA_RIGID_STEPS; j++) {
+		double lf0 = log10(MA_RIGID_FLO), lf1 = log10(MA_RIGID_TOP * top);
+		double lf = lf0 + (lf1 - lf0) * j / (MA_RIGID_STEPS - 1), w = 2 * M_PI * pow(10, lf);
+		double complex flex = 0, a[4];
+
+		for (int r = 0; r < lo->nm; r++) {
+			const ma_mode *q = &lo->mode[r];
+
+			if (q->truth != 0)
+				flex += ma_term(q->phi[0], q->m, 2 * M_PI * q->hz, q->zeta, w);
+		}
+		a[0] = flex + ma_term(rb_phi1, rb_m, 2 * M_PI * rb_hz, rb_zeta, w);
+		a[1] = flex;
+		a[2] = flex + 1 / mrb;
+		a[3] = flex - w * w / (krb - w * w * mrb + I * w * crb);
+		x[j] = lf;
+		for (int c = 0; c < 4; c++)
+			y[c][j] = log10(cabs(a[c]));
+		/* the level away from the rigid peak: above twice its frequency */
+		if (pow(10, lf) > 2 * rb_hz) {
+			for (int c = 1; c < 4; c++)
+				band[c] += pow(20 * (y[c][j] - y[0][j]), 2);
+			nband++;
+		}
+	}
+	{
+		double w = 2 * M_PI * rb_hz;
+		double complex flex = 0;
+
+		for (int r = 0; r < lo->nm; r++)
+			if (lo->mode[r].truth != 0)
+				flex += ma_term(lo->mode[r].phi[0], lo->mode[r].m,
+						2 * M_PI * lo->mode[r].hz, lo->mode[r].zeta, w);
+		rb_at[0] = flex + ma_term(rb_phi1, rb_m, w, rb_zeta, w);
+		rb_at[1] = flex;
+		rb_at[2] = flex + 1 / mrb;
+		rb_at[3] = flex - w * w / (krb - w * w * mrb + I * w * crb);
+		for (int c = 0; c < 4; c++)
+			at_rb[c] = cabs(rb_at[c]);
+	}
+	for (int c = 0; c < 4; c++)
+		sr[c] = (rp_series){ x, y[c], MA_RIGID_STEPS, marks[c], names[c], RP_TRACE };
+	sp.series = sr;
+	sp.nseries = 4;
+	rp_plot(out, &sp);
+	ma_wrapf(out, 2,
+		 "M_rb = %.4g kg, K_rb = %.4g N/m, C_rb = %.4g N s/m; the %s mode %s. At its "
+		 "%.3f Hz, |A_11| [m/s^2/N]: T %.4g, N %.4g, M %.4g, S %.4g. rms dB from T "
+		 "above %.3f Hz: N %.2f, M %.2f, S %.2f.",
+		 mrb, krb, crb, s->kase == MODAL_SUPPORTED ? "support" : "rigid-body",
+		 from_table ? "from the table" : "from the eigen-solution (not in the table)",
+		 rb_hz, at_rb[0], at_rb[1], at_rb[2], at_rb[3], 2 * rb_hz,
+		 nband ? sqrt(band[1] / nband) : NAN, nband ? sqrt(band[2] / nband) : NAN,
+		 nband ? sqrt(band[3] / nband) : NAN);
+	sb_addc(out, '\n');
+}
