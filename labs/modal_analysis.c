@@ -443,35 +443,35 @@ static void ma_text_table(const ma_low *lo, strbuf *out)
 		sb_add(out, "  No mode found.\n\n");
 		return;
 	}
-	sb_add(out, "  mode   f Hz     true    err %   zeta %   true   err %    m kg    true"
-		    "   err %  lines\n");
+	sb_add(out, " mode    f Hz    true  err %  zeta %   true  err %   m kg   true  err %"
+		    " lines\n");
 	for (int k = 0; k < lo->nm; k++) {
 		const ma_mode *q = &lo->mode[k];
 		int t = q->truth;
 		double fh = t >= 0 ? lo->t.md.freq_hz[t] : NAN, zt = t >= 0 ? lo->t.md.zeta[t] : NAN;
 		double mt = t >= 0 ? lo->t.md.m[t] : NAN;
 
-		sb_printf(out, "  %4d", k + 1);
+		sb_printf(out, " %4d", k + 1);
 		rp_cell(out, q->hz, 8, 4);
 		rp_cell(out, fh, 8, 4);
-		rp_cell(out, ma_pct(q->hz, fh), 8, 2);
+		rp_cell(out, ma_pct(q->hz, fh), 7, 2);
 		rp_cell(out, 100 * q->zeta, 8, 3);
 		rp_cell(out, 100 * zt, 7, 3);
-		rp_cell(out, ma_pct(q->zeta, zt), 8, 2);
-		rp_cell(out, q->m, 8, 4);
-		rp_cell(out, mt, 8, 4);
-		rp_cell(out, ma_pct(q->m, mt), 8, 2);
-		rp_cell(out, q->lines, 7, 1);
+		rp_cell(out, ma_pct(q->zeta, zt), 7, 2);
+		rp_cell(out, q->m, 7, 3);
+		rp_cell(out, mt, 7, 3);
+		rp_cell(out, ma_pct(q->m, mt), 7, 2);
+		rp_cell(out, q->lines, 6, 1);
 		sb_addc(out, '\n');
 	}
-	sb_add(out, "  mode  shape (largest +1)          true shape                 MAC\n");
+	sb_add(out, " mode  shape (largest +1)          true shape                 MAC\n");
 	for (int k = 0; k < lo->nm; k++) {
 		const ma_mode *q = &lo->mode[k];
 		double tp[MODAL_MAXDOF] = { NAN, NAN, NAN };
 
 		if (q->truth >= 0)
 			ma_true_shape(lo, q->truth, tp);
-		sb_printf(out, "  %4d  ", k + 1);
+		sb_printf(out, " %4d  ", k + 1);
 		for (int j = 0; j < MODAL_MAXDOF; j++)
 			rp_cell(out, j < lo->n ? q->phi[j] : NAN, 8, 4);
 		sb_add(out, "   ");

@@ -212,8 +212,10 @@ void ma_plot_rigid(const ma_low *lo, strbuf *out)
 		for (int c = 0; c < 4; c++)
 			at_rb[c] = cabs(rb_at[c]);
 	}
+	/* T last: drawn over the others where they coincide */
 	for (int c = 0; c < 4; c++)
-		sr[c] = (rp_series){ x, y[c], MA_RIGID_STEPS, marks[c], names[c], RP_TRACE };
+		sr[c] = (rp_series){ x, y[(c + 1) % 4], MA_RIGID_STEPS, marks[(c + 1) % 4],
+				     names[(c + 1) % 4], RP_TRACE };
 	sp.series = sr;
 	sp.nseries = 4;
 	rp_plot(out, &sp);
