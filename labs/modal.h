@@ -218,7 +218,9 @@ enum modal_scope { MODAL_SC_FORCE, MODAL_SC_X1, MODAL_SC_X2, MODAL_SC_X3, MODAL_
  *   fit_rel, nterms, term<j>_coef and word term<j> ("p2^3") for j from 1;
  *   trace "decay": t_s, f<i>, a<i> as sampled.
  * kind validate (record after validate) adds:
- *   val_s, val_level, frf_error, time_error (relative rms), modes_kept;
+ *   val_s, val_level, frf_error, time_error (relative rms), modes_kept,
+ *   word val_rigid (the rigid treatment the model was made under: the
+ *   parameter word rigid may have changed since);
  *   trace "validate": freq_hz, then meas<o><i>, model<o><i> (|accelerance|)
  *   for the driving points o = i.
  */

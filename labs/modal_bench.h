@@ -22,6 +22,8 @@
 #ifndef LAB_MODAL_BENCH_H
 #define LAB_MODAL_BENCH_H
 
+#include <complex.h>
+
 #include <gsl/gsl_rng.h>
 
 #include "modal.h"
@@ -115,6 +117,8 @@ typedef struct modal_valid {
 	int valid;
 	double seconds, level;
 	double frf_error, time_error;
+	int kept;  /* the identified model's modes, a substituted rigid mode with them */
+	int rigid; /* enum modal_rigid it was made under */
 	lab_trace *overlay; /* measured against identified FRFs: record copies it */
 } modal_valid;
 
@@ -206,6 +210,16 @@ void modal_burst_record(const lab_model *m, lab_reading *r, strbuf *out);
 int modal_act_validate(lab_model *m, int argc, char **argv, strbuf *out, char **cause);
 int modal_validate_step(lab_model *m, char **cause);
 void modal_validate_record(const lab_model *m, lab_reading *r, strbuf *out);
+/* The linear accelerance H (n x n, row by row, m/s^2/N) at w rad/s of a
+ * modal model of nr modes on n masses: phi n x nr row by row, each mode's
+ * m, c, k (labs/modal.md, "Procedure"): sum_r phi_jr phi_kr (-w^2) /
+ * (k_r - w^2 m_r + i w c_r). A mode with k = c = 0 is a mass alone (the
+ * rigid-body mode by mass substitution): its 1/m at every w, 0 Hz too.
+ * The rigid treatments are in the arrays: neglect leaves the mode out,
+ * mass gives phi = 1, m = the total mass, k = c = 0, masssupport adds
+ * k = K_rb, c = C_rb. Pure: no bench state. */
+void modal_synth(const double *phi, int n, int nr, const double *m, const double *c,
+		 const double *k, double w, double complex *H);
 
 /* labs/modal_view.c */
 void modal_view(const lab_model *m, lab_view *v);
