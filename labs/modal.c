@@ -139,7 +139,8 @@ static const char *task_name(enum modal_task t)
 static int changes_modes(size_t i)
 {
 	return i != MODAL_KNL && i != MODAL_MODES && i != MODAL_RIGID && i != MODAL_FS &&
-	       i != MODAL_LEVEL && i != MODAL_SENSOR && i != MODAL_NOISE && i != MODAL_IDEAL;
+	       i != MODAL_LEVEL && i != MODAL_SENSOR && i != MODAL_NOISE && i != MODAL_IDEAL &&
+	       i != MODAL_CUBIC;
 }
 
 /* Forgets what the tests found: the structure they were made on is gone. */

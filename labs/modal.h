@@ -37,6 +37,7 @@ enum modal_param {
 	MODAL_SENSOR,
 	MODAL_NOISE,
 	MODAL_IDEAL,
+	MODAL_CUBIC, /* added after the contract's 20: how the cubic acts */
 	MODAL_NPARAMS
 };
 extern const lab_param modal_params[MODAL_NPARAMS];
@@ -46,6 +47,11 @@ enum modal_case { MODAL_FREEFREE, MODAL_SUPPORTED, MODAL_GROUNDED, MODAL_HARMONI
 /* What the fit does with the rigid-body (or support) mode. */
 enum modal_rigid { MODAL_RB_IDENTIFY, MODAL_RB_NEGLECT, MODAL_RB_MASS, MODAL_RB_MASSSUPPORT };
 enum modal_sensor { MODAL_PIEZO, MODAL_DC };
+/* The cubic: the physical spring knl d^3, or the same written in modal
+ * coordinates with its direct terms alone, A_r p_r^3 on each mode r, A_r =
+ * knl (phi_ar - phi_br)^4 the spring's true projection, and no coupling
+ * between modes (labs/modal.md, "Model"). */
+enum modal_cubic { MODAL_CUBIC_SPRING, MODAL_CUBIC_MODAL };
 
 /* The most degrees of freedom a case has (the chain's three masses), and
  * the shakers: one at each mass (the harmonic case has two masses, so its
@@ -72,6 +78,11 @@ typedef struct modal_struct {
 	 * own springs (the supports' stiffness left out); the supports'
 	 * dashpots add to it */
 	double beta;
+	/* cubic modal (enum modal_cubic): the modes the nonlinearity is
+	 * written on, their masses phi_r^T M phi_r and direct terms A_r */
+	int cubic;
+	double nphi[MODAL_MAXDOF][MODAL_MAXDOF];
+	double nm[MODAL_MAXDOF], nA[MODAL_MAXDOF];
 } modal_struct;
 
 /* The low-level linear modes of (K, M), numbered from 0 here (from 1 to
@@ -142,7 +153,8 @@ int modal_model_advance(modal_model *m, long ticks, char **cause);
 void modal_model_on_tick(modal_model *m, modal_tick_fn *fn, void *ctx);
 void modal_model_signals(const modal_model *m, modal_signals *s);
 long modal_model_tick(const modal_model *m);
-/* Kinetic plus elastic energy, the cubic spring's knl d^4 / 4 with it, J. */
+/* Kinetic plus elastic energy, the cubic spring's knl d^4 / 4 with it (cubic
+ * modal: sum A_r p_r^4 / 4), J. */
 double modal_model_energy(const modal_model *m);
 /* Steps taken by the driver, for make bench. */
 unsigned long modal_model_steps(const modal_model *m);

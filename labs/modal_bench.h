@@ -108,6 +108,11 @@ typedef struct modal_fitted {
 	mf_fit fit;  /* c, k, the terms' A, residual */
 	mf_term terms[MF_MAX_TERMS];
 	char why[256];
+	/* added by the decay's branch: the mode's fit as it was made */
+	int substituted;    /* 1: the rigid mode by mass substitution, not fitted */
+	char dropped[120];  /* the terms found singular and dropped, "" none */
+	char still[16];     /* the modes that did not move in the decay ("2, 3"):
+			     * their terms were left out */
 } modal_fitted;
 
 /* What validate found (modal_validate.c). */
@@ -131,6 +136,7 @@ struct lab_model {
 	double task_s;    /* seconds asked for */
 	double task_level;
 	int task_mode;    /* burst: 0-based */
+	modal_decay burst; /* the burst under way (modal_decay.c), into decay[] when it ends */
 	enum modal_last last;
 	modal_acq acq;
 	modal_sensors sens;

@@ -192,6 +192,18 @@ int modal_struct_build(const double *p, modal_struct *s, char **cause)
 		s->C[0][0] += p[MODAL_CS];
 		s->C[2][2] += p[MODAL_CS];
 	}
+	/* cubic modal: the spring's direct projection on each mode, A_r =
+	 * knl delta_r^4 with delta_r its stretch in mode r; the cross terms
+	 * that the physical spring also has are what this option leaves out */
+	s->cubic = (int)p[MODAL_CUBIC];
+	for (int r = 0; r < s->n; r++) {
+		double dr = phi[s->nl_a][r] - (s->nl_b >= 0 ? phi[s->nl_b][r] : 0);
+
+		for (int i = 0; i < s->n; i++)
+			s->nphi[i][r] = phi[i][r];
+		s->nm[r] = quad(s->n, s->M, phi, r, r);
+		s->nA[r] = s->knl * dr * dr * dr * dr;
+	}
 	return 0;
 }
 
@@ -245,12 +257,51 @@ static double stretch(const modal_struct *s, const double x[])
 	return x[s->nl_a] - (s->nl_b >= 0 ? x[s->nl_b] : 0);
 }
 
+/* The modal coordinates of x: p_r = phi_r^T M x / m_r (M diagonal). */
+static void modal_coords(const modal_struct *s, const double x[], double p[])
+{
+	for (int r = 0; r < s->n; r++) {
+		double q = 0;
+
+		for (int i = 0; i < s->n; i++)
+			q += s->nphi[i][r] * s->M[i][i] * x[i];
+		p[r] = q / s->nm[r];
+	}
+}
+
+/* The cubic's force on each mass. The spring: knl d^3 on its two ends.
+ * Written in modal coordinates: the physical force g whose modal force
+ * Phi^T g is A_r p_r^3 on each mode alone, g = Phi^-T (A p^3) = M Phi
+ * [m]^-1 (A p^3) (Phi^T M Phi = [m]). */
+static void cubic_force(const modal_struct *s, const double x[], double g[MODAL_MAXDOF])
+{
+	memset(g, 0, MODAL_MAXDOF * sizeof *g);
+	if (s->cubic == MODAL_CUBIC_MODAL) {
+		double p[MODAL_MAXDOF];
+
+		modal_coords(s, x, p);
+		for (int r = 0; r < s->n; r++) {
+			double q = s->nA[r] * p[r] * p[r] * p[r] / s->nm[r];
+
+			for (int i = 0; i < s->n; i++)
+				g[i] += s->M[i][i] * s->nphi[i][r] * q;
+		}
+	} else {
+		double d = stretch(s, x), fn = s->knl * d * d * d;
+
+		g[s->nl_a] += fn;
+		if (s->nl_b >= 0)
+			g[s->nl_b] -= fn;
+	}
+}
+
 /* Accelerations from the state and the forces F. */
 static void accel(const modal_struct *s, const double y[], const double F[], double a[])
 {
 	const double *x = y, *v = y + MODAL_MAXDOF;
-	double d = stretch(s, x), fn = s->knl * d * d * d;
+	double g[MODAL_MAXDOF];
 
+	cubic_force(s, x, g);
 	for (int i = 0; i < MODAL_MAXDOF; i++) {
 		double r = 0;
 
@@ -258,13 +309,9 @@ static void accel(const modal_struct *s, const double y[], const double F[], dou
 			a[i] = 0;
 			continue;
 		}
-		r = F[i];
+		r = F[i] - g[i];
 		for (int j = 0; j < s->n; j++)
 			r -= s->K[i][j] * x[j] + s->C[i][j] * v[j];
-		if (i == s->nl_a)
-			r -= fn;
-		if (i == s->nl_b)
-			r += fn;
 		a[i] = r / s->M[i][i];
 	}
 }
@@ -614,6 +661,14 @@ double modal_model_energy(const modal_model *m)
 		e += 0.5 * s->M[i][i] * v[i] * v[i];
 		for (int j = 0; j < s->n; j++)
 			e += 0.5 * x[i] * s->K[i][j] * x[j];
+	}
+	if (s->cubic == MODAL_CUBIC_MODAL) {
+		double p[MODAL_MAXDOF];
+
+		modal_coords(s, x, p);
+		for (int r = 0; r < s->n; r++)
+			e += 0.25 * s->nA[r] * p[r] * p[r] * p[r] * p[r];
+		return e;
 	}
 	return e + 0.25 * s->knl * d * d * d * d;
 }

@@ -14,6 +14,7 @@
 static const char *const cases[] = { "freefree", "supported", "grounded", "harmonic", NULL };
 static const char *const rigids[] = { "identify", "neglect", "mass", "masssupport", NULL };
 static const char *const sensors[] = { "piezo", "dc", NULL };
+static const char *const cubics[] = { "spring", "modal", NULL };
 
 const lab_param modal_params[MODAL_NPARAMS] = {
 	[MODAL_CASE] = { "case", "", 0, 3, MODAL_SUPPORTED, LAB_CHOICE, cases,
@@ -53,4 +54,7 @@ const lab_param modal_params[MODAL_NPARAMS] = {
 			  "sensor noise floor on the readings (0: none)" },
 	[MODAL_IDEAL] = { "ideal", "", 0, 1, 0, LAB_SWITCH, lab_off_on,
 			  "1: ideal shakers and sensors, no noise, no quantisation" },
+	[MODAL_CUBIC] = { "cubic", "", 0, 1, MODAL_CUBIC_SPRING, LAB_CHOICE, cubics,
+			  "the cubic: spring (knl (x2 - x3)^3) or modal (its direct terms A_r "
+			  "p_r^3 alone, no coupling between modes)" },
 };
