@@ -228,6 +228,9 @@ enum modal_scope { MODAL_SC_FORCE, MODAL_SC_X1, MODAL_SC_X2, MODAL_SC_X3, MODAL_
  *   the fit, under the bench's modes and rigid now: fit_ok (0/1), word
  *   fit_why when 0; modes_kept, fit_m, fit_c, fit_k, fit_residual (N rms),
  *   fit_rel, nterms, term<j>_coef and word term<j> ("p2^3") for j from 1;
+ *   word fit_dropped when terms were found singular and dropped; a rigid
+ *   mode by mass substitution has fit_ok 1, no terms, and fit_why saying
+ *   so;
  *   trace "decay": t_s, f<i>, a<i> as sampled.
  * kind validate (record after validate) adds:
  *   val_s, val_level, frf_error, time_error (relative rms), modes_kept;

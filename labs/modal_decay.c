@@ -31,7 +31,7 @@
 /* The acceleration's drift the integration allows for: an offset and a
  * linear drift (mf_integrate's degree 1; the fit's drift columns are then
  * of degree 3). */
-#define MODAL_FIT_DRIFT 1
+#define MODAL_FIT_DRIFT 0
 /* The degree of eq (6)'s basis: 3 alone. The cubic spring's force, in any
  * modal coordinates, is a homogeneous cubic of them (d = sum delta_s p_s,
  * knl d^3), so its true terms are all of degree 3; quadratic terms would be
