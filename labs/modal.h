@@ -237,6 +237,14 @@ typedef struct modal_art {
 	int modes_found;     /* the last low-level test's */
 	double coh_min;      /* its least mean coherence, 0 none */
 	int clipped;         /* a shaker is at its stroke */
+	/* m: the displacement the drawing moves a mass its full room for (1,
+	 * 2 or 5 times a power of ten at or above the largest |x| of the last
+	 * MODAL_VIEW_N samples), so that motion shows and stays in the box */
+	double x_fs;
+	double hz[MODAL_MAXDOF]; /* Hz: what drives each shaker (0 random, off) */
+	double left_s;           /* s: the task under way has left */
+	int mode;                /* burst: the mode, 1-based */
+	double burst_hz;         /* burst: its frequency */
 } modal_art;
 
 /* The analysis of a session's readings (labs/modal_analysis.c): the modal
