@@ -26,7 +26,7 @@
  *     ╲         averages        ╲
  *     ╱ ks      [     0]        ╱ ks
  *   ▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒▒
- *   ╱╲ k  ∿ knl  ▪ accel  x ±0.5 mm
+ *   ╱╲ k ∿ knl ▪ accel x 0.5 mm full
  *
  * The scale of motion. The masses move whole cells: each has a room of R
  * cells either way, R from the springs' length (a spring is never drawn
@@ -37,7 +37,7 @@
  * last ten seconds, 0.05 mm at least, so whatever the response (a burst to
  * the shaker's stroke, a hand-driven shaker at 100 N at a resonance) the
  * largest motion fills the room and no more, and a structure at rest stands
- * still. The legend says x_fs.
+ * still. The legend says x_fs ("x 5 mm full").
  */
 #include <math.h>
 #include <stdio.h>
@@ -313,19 +313,17 @@ static void draw_legend(modal_pic *a, const modal_art *art)
 	canvas_put(&a->cv, ROW_LEGEND, c++, EL_SPRING, GLYPH(GL_COIL_B));
 	canvas_put(&a->cv, ROW_LEGEND, c++, EL_SPRING, GLYPH(GL_COIL_A));
 	canvas_text(&a->cv, ROW_LEGEND, c + 1, EL_NORMAL, "k");
-	c += 4;
+	c += 3;
 	canvas_put(&a->cv, ROW_LEGEND, c++, EL_SPRING, LOCAL(LG_CUBIC));
 	canvas_text(&a->cv, ROW_LEGEND, c + 1, EL_NORMAL, "knl");
-	c += 6;
+	c += 5;
 	canvas_put(&a->cv, ROW_LEGEND, c++, EL_VALUE, LOCAL(LG_ACCEL));
 	canvas_text(&a->cv, ROW_LEGEND, c + 1, EL_NORMAL, "accel");
-	c += 8;
-	snprintf(buf, sizeof buf, "x %.3g mm", 1e3 * art->x_fs);
-	if (c + (int)strlen(buf) + 1 <= a->cv.dw) {
+	c += 7;
+	/* the scale in words: the plus-minus sign is two cells in ASCII */
+	snprintf(buf, sizeof buf, "x %.3g mm full", 1e3 * art->x_fs);
+	if (c + (int)strlen(buf) <= a->cv.dw)
 		canvas_text(&a->cv, ROW_LEGEND, c, EL_NORMAL, buf);
-		canvas_put(&a->cv, ROW_LEGEND, c + 2, EL_NORMAL, GLYPH(GL_PLUSMINUS));
-		canvas_text(&a->cv, ROW_LEGEND, c + 3, EL_NORMAL, buf + 2);
-	}
 }
 
 static void compose(modal_pic *a, const lab_view *v, const art_clock *clk)
