@@ -48,7 +48,8 @@ static size_t ring_span(const lab_model *m, double s)
 }
 
 /* The shaker whose force has the largest rms over the scope's span: the
- * force scope shows it (the title says which). */
+ * force scope shows it (its title, F1 to F3, says which: a longer one
+ * leaves no room for the scale at 80 columns). */
 static int loudest(const lab_model *m, size_t k)
 {
 	double best = -1;
@@ -67,7 +68,7 @@ static int loudest(const lab_model *m, size_t k)
 
 static void scopes(const lab_model *m, lab_view *v)
 {
-	static const char *const ftitle[MODAL_MAXDOF] = { "force F1", "force F2", "force F3" };
+	static const char *const ftitle[MODAL_MAXDOF] = { "F1", "F2", "F3" };
 	static const char *const xtitle[MODAL_MAXDOF] = { "x1", "x2", "x3" };
 	size_t k = ring_span(m, VIEW_SPAN_S);
 	long newest = m->sig.tick / MODAL_VIEW_EVERY * MODAL_VIEW_EVERY;

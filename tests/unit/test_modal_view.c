@@ -151,7 +151,7 @@ static void scopes(int kase)
 		      "x%d's trace fills its span (%zu of %zu bins), the pen on it", c + 1, used,
 		      s->nbins);
 	}
-	check(strcmp(v.scopes[MODAL_SC_FORCE].title, "force F2") == 0 &&
+	check(strcmp(v.scopes[MODAL_SC_FORCE].title, "F2") == 0 &&
 		  v.scopes[MODAL_SC_FORCE].ymax == 1,
 	      "the force scope shows the driven shaker, F2, on +-1 N (%s, %g)",
 	      v.scopes[MODAL_SC_FORCE].title, v.scopes[MODAL_SC_FORCE].ymax);
