@@ -19,6 +19,10 @@ typedef struct art_clock {
 
 typedef struct tui_art_ops {
 	const lab_ops *lab; /* the bench it draws */
+	/* The columns it needs to draw at all (0: it says nothing): the
+	 * controls beside it take fewer columns, and more rows, rather than
+	 * leave it less. */
+	int min_w;
 	void *(*create)(void);
 	void (*destroy)(void *art);
 	/* A region of the screen; everything is drawn at the next draw. */

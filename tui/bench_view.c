@@ -124,7 +124,7 @@ static int base_layout(const bench_view *v, controls_fit *fit)
 		pane_h = n + 1;
 	if (pane_h < PANE_MIN_H)
 		pane_h = PANE_MIN_H;
-	controls_fit_in(fit, v->lab, pane_h, mid, COLS);
+	controls_fit_in(fit, v->lab, pane_h, mid, COLS, v->art_ops ? v->art_ops->min_w : 0);
 	return LINES - 5 - (1 + fit->pane_h);
 }
 

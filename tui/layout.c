@@ -26,7 +26,8 @@ static int control_columns(controls_fit *f, const lab_ops *lab, int ncols, int p
 	return ncols ? x - CTL_GAP : 0;
 }
 
-void controls_fit_in(controls_fit *f, const lab_ops *lab, int pane_h, int mid, int cols)
+void controls_fit_in(controls_fit *f, const lab_ops *lab, int pane_h, int mid, int cols,
+		     int art_w)
 {
 	int n = (int)lab->nparams, keep = lab->nscopes ? SCOPE_MIN_H : 0, room, per;
 
@@ -35,13 +36,18 @@ void controls_fit_in(controls_fit *f, const lab_ops *lab, int pane_h, int mid, i
 	if (n == 0)
 		return;
 	/* as many columns as the height needs, fewer while they would crowd
-	 * out the schematic */
+	 * out the schematic: past two thirds of the screen, or into the
+	 * columns it needs (the rule and a column clear of it take three) */
 	f->ncols = (n + pane_h - 2) / (pane_h - 1);
 	if (f->ncols > CTL_MAX_COLS)
 		f->ncols = CTL_MAX_COLS;
-	while (f->ncols > 1 &&
-	       control_columns(f, lab, f->ncols, (n + f->ncols - 1) / f->ncols) > cols - cols / 3)
+	while (f->ncols > 1) {
+		int w = control_columns(f, lab, f->ncols, (n + f->ncols - 1) / f->ncols);
+
+		if (w <= cols - cols / 3 && cols - w - 3 >= art_w)
+			break;
 		f->ncols--;
+	}
 	/* too many for the pane in those columns: it grows into the scopes'
 	 * room, as far as it may */
 	per = (n + f->ncols - 1) / f->ncols;

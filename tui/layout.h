@@ -49,8 +49,11 @@ typedef struct controls_fit {
 } controls_fit;
 
 /* The controls of lab in a pane of pane_h rows (at most mid, the rows
- * between the title and the readouts) on a screen cols wide. */
-void controls_fit_in(controls_fit *f, const lab_ops *lab, int pane_h, int mid, int cols);
+ * between the title and the readouts) on a screen cols wide, leaving the
+ * schematic beside them art_w columns where fewer columns of controls can
+ * (0: the schematic asks for none). */
+void controls_fit_in(controls_fit *f, const lab_ops *lab, int pane_h, int mid, int cols,
+		     int art_w);
 
 #define SCOPE_GAP         1  /* columns between scopes side by side */
 #define SCOPE_MIN_H       3  /* a label row and two band rows */

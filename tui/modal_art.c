@@ -49,6 +49,9 @@
 #include "canvas.h"
 
 #define ART_MIN_W  30
+/* the columns it asks the controls to leave it: springs of 8 cells, each mass
+ * moving 3 either way */
+#define ART_WANT_W 38
 #define ART_MIN_H  CANVAS_H
 #define ROW_SAID   0 /* the test under way */
 #define ROW_SHAKER 1
@@ -377,6 +380,7 @@ static void art_draw(void *p, const lab_view *v, const art_clock *clk)
 
 static const tui_art_ops modal_art_ops = {
 	.lab = &lab_modal,
+	.min_w = ART_WANT_W,
 	.create = art_create,
 	.destroy = free, /* the state is one allocation */
 	.place = art_place,

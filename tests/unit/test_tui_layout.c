@@ -170,7 +170,7 @@ static void test_built_controls(void)
 		const lab_ops *lab = benches[i].lab;
 		controls_fit f;
 
-		controls_fit_in(&f, lab, pane_for(lab, 24), 18, 80);
+		controls_fit_in(&f, lab, pane_for(lab, 24), 18, 80, 0);
 		check(
 		    f.shown == (int)lab->nparams && f.pane_h == PANE_MIN_H &&
 			f.ncols == benches[i].ncols && f.rows == benches[i].rows,
@@ -196,7 +196,7 @@ static void test_big_controls(void)
 		snprintf(big_names[i], sizeof big_names[i], "parameter%d", i % 10);
 		big_params[i] = (lab_param){ .name = big_names[i], .unit = "kg*m^2/", .help = "" };
 	}
-	controls_fit_in(&f, &big_lab, pane_for(&big_lab, 24), mid, 80);
+	controls_fit_in(&f, &big_lab, pane_for(&big_lab, 24), mid, 80, 0);
 	check(f.rows <= f.pane_h - 1,
 	      "48 parameters at 80x24: no column runs past the pane (%d rows in %d)", f.rows,
 	      f.pane_h - 1);
@@ -206,7 +206,7 @@ static void test_big_controls(void)
 	      "%d have a row, and the last row counts the %d more", f.shown, 48 - f.shown);
 	check(f.width <= 80 - 80 / 3, "the columns leave the schematic a third (%d wide)", f.width);
 
-	controls_fit_in(&f, &big_lab, pane_for(&big_lab, 50), 50 - 6, 160);
+	controls_fit_in(&f, &big_lab, pane_for(&big_lab, 50), 50 - 6, 160, 0);
 	check(f.shown == 48 && f.rows <= f.pane_h - 1,
 	      "at 160x50 all 48 have a row (%d columns of %d)", f.ncols, f.rows);
 }
