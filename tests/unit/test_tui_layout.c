@@ -25,6 +25,7 @@
 #include "../labs/forced.h"
 #include "../labs/free.h"
 #include "../labs/gear.h"
+#include "../labs/modal.h"
 #include "../tui/layout.h"
 #include "check.h"
 
@@ -182,6 +183,28 @@ static void test_built_controls(void)
 	}
 }
 
+/* A schematic that says how wide it must be gets those columns: the
+ * controls give up a column and take more rows instead. The modal bench's
+ * 21 controls fit three columns of 54 at 80x24, which left its chain 23. */
+static void test_art_width(void)
+{
+	controls_fit f;
+	int w3;
+
+	controls_fit_in(&f, &lab_modal, pane_for(&lab_modal, 24), 18, 80, 0);
+	w3 = f.width;
+	check(f.ncols == 3 && 80 - w3 - 3 < 38,
+	      "modal at 80x24, no width asked: %d columns of controls, %d wide, leave %d", f.ncols,
+	      w3, 80 - w3 - 3);
+	controls_fit_in(&f, &lab_modal, pane_for(&lab_modal, 24), 18, 80, 38);
+	check(f.ncols == 2 && 80 - f.width - 3 >= 38 && f.shown == (int)lab_modal.nparams &&
+		  f.rows <= f.pane_h - 1,
+	      "asked for 38: %d columns of %d rows, %d wide, leave %d, all %d shown", f.ncols,
+	      f.rows, f.width, 80 - f.width - 3, f.shown);
+	controls_fit_in(&f, &lab_modal, pane_for(&lab_modal, 24), 18, 80, 200);
+	check(f.ncols == 1, "asked for more than the screen: one column (%d)", f.ncols);
+}
+
 /* 48 parameters with ten-letter names and seven-letter units. */
 static char big_names[48][12];
 static lab_param big_params[48];
@@ -213,6 +236,7 @@ static void test_big_controls(void)
 
 int main(void)
 {
+	test_art_width();
 	test_built_controls();
 	test_big_controls();
 	test_cases();
