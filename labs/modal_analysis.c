@@ -109,11 +109,16 @@ static void ma_label(const eng_session *s, size_t i, char *buf, size_t size)
 		snprintf(buf, size, "reading %zu", i + 1);
 }
 
-static double ma_get(const lab_reading *r, const char *fmt, int a, int b)
+/* Mode k's field what ("hz": mode<k>_hz), and mass j's of it when j > 0
+ * ("phi": mode<k>_phi<j>). */
+static double ma_get(const lab_reading *r, int k, const char *what, int j)
 {
 	char key[48];
 
-	snprintf(key, sizeof key, fmt, a, b);
+	if (j > 0)
+		snprintf(key, sizeof key, "mode%d_%s%d", k, what, j);
+	else
+		snprintf(key, sizeof key, "mode%d_%s", k, what);
 	return reading_get(r, key, NAN);
 }
 
@@ -133,13 +138,13 @@ static void ma_lowlevel(const eng_session *s, size_t i, ma_low *lo)
 		ma_mode *q = &lo->mode[k];
 		double best = INFINITY;
 
-		q->hz = ma_get(r, "mode%d_hz", k + 1, 0);
-		q->zeta = ma_get(r, "mode%d_zeta", k + 1, 0);
-		q->m = ma_get(r, "mode%d_m", k + 1, 0);
-		q->lines = ma_get(r, "mode%d_lines", k + 1, 0);
+		q->hz = ma_get(r, k + 1, "hz", 0);
+		q->zeta = ma_get(r, k + 1, "zeta", 0);
+		q->m = ma_get(r, k + 1, "m", 0);
+		q->lines = ma_get(r, k + 1, "lines", 0);
 		for (int j = 0; j < lo->n; j++) {
-			q->phi[j] = ma_get(r, "mode%d_phi%d", k + 1, j + 1);
-			q->force[j] = ma_get(r, "mode%d_force%d", k + 1, j + 1);
+			q->phi[j] = ma_get(r, k + 1, "phi", j + 1);
+			q->force[j] = ma_get(r, k + 1, "force", j + 1);
 		}
 		q->truth = -1;
 		for (int t = 0; lo->t.ok && t < lo->t.md.n; t++) {
@@ -157,7 +162,9 @@ static int ma_parse_term(const char *w, ma_term *t)
 	const char *p = w;
 
 	t->nm = 0;
-	while (p && *p) {
+	if (!p)
+		return -1;
+	while (*p) {
 		char *e;
 		long mode, pw = 1;
 
