@@ -13,6 +13,10 @@
  */
 #include "modal_bench.h"
 
+#include <gsl/gsl_blas.h>
+#include <gsl/gsl_linalg.h>
+#include <gsl/gsl_matrix.h>
+#include <gsl/gsl_vector.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -37,14 +41,18 @@
  * knl d^3), so its true terms are all of degree 3; quadratic terms would be
  * columns whose truth is 0, there only to take up error. */
 #define MODAL_FIT_DEG 3
-/* A mode whose modal acceleration's rms in a decay is below this fraction
- * of the liveliest mode's (or, with noise, below MODAL_DECAY_FLOOR times
- * the accelerometers' floor) does not move in it: its terms in the basis
- * are columns of rounding or noise, which the fit's unit scaling would
- * otherwise weigh as if they were signal (they then take huge coefficients
- * and bend the others). The coupling of the physical spring moves a mode
- * that is not driven by 1e-4 of the driven one or more; rounding by 1e-15. */
-#define MODAL_FIT_STILL 1e-8
+/* A mode moves in a decay when its modal acceleration's rms is at least
+ * this fraction of the liveliest mode's there (and, with noise, above
+ * MODAL_DECAY_FLOOR times the accelerometers' floor). Below it, what the
+ * modal transformation gives is mostly the low-level shapes' error: a shape
+ * off by 0.5 % leaks half a percent of the driven mode into every other
+ * coordinate (0.2 to 5 % seen with 256 s and 64 s tests), the same size as
+ * the cubic's coupling (5 % of mode 2's acceleration in mode 3's coordinate
+ * on the defaults). Rows and terms resting on such motion were fitted to
+ * the leak (cross terms 30 % to 40 times off, the direct cubic 30 % off),
+ * so a mode's equation takes the decays in which it moves, and a term those
+ * in which all its modes move. Chosen. */
+#define MODAL_FIT_STILL 0.1
 /* Mass substitution's estimate of the total mass is off by up to this
  * fraction with ideal 0 (labs/modal.md, "Beyond the textbook"). */
 #define MODAL_MASS_ERR 0.02
@@ -287,7 +295,40 @@ int modal_burst_step(lab_model *m, char **cause)
 	return 0;
 }
 
-/* ---- The fit ---- */
+/* ---- The fit ----
+ *
+ * Every mode's equation (5) is fitted from ALL the decays recorded, stacked
+ * (the NL-RDM way): each burst's record gives samples of p, p', p'' and f of
+ * every kept mode, so that mode 2's equation sees mode 3's burst, where p3
+ * is large and p2 is moved by the coupling alone, and mode 3's sees mode
+ * 2's. A cross term such as p2^2 p3 in mode 3's equation is then pinned by
+ * the decay in which its modes both move, not guessed from one in which p2
+ * is a rounding. A mode is fitted once its own burst has left a decay (that
+ * decay holds its k and c); the others only add rows.
+ *
+ * Each record has its own drift columns (a polynomial of degree
+ * MODAL_FIT_DRIFT + 2 in its own time): what mf_integrate leaves in p, p',
+ * p'' is the truth less a polynomial of that record's, so eq (5)'s residual
+ * carries one per record. labs/modal_fit.c's mf_fit_mode takes one record;
+ * the stacked least squares is here, the same method (columns scaled to
+ * unit length, SVD, a rank below the columns named by the null vector).
+ */
+
+/* The fit's coordinates under one setting of modes and rigid: the same for
+ * every mode fitted. */
+typedef struct fit_cols {
+	int n, nr, nf;
+	int col_mode[MODAL_MAXDOF]; /* the structure's mode (0-based) of each column */
+	int flex[MODAL_MAXDOF];     /* the columns that carry nonlinear terms */
+	double phi[MODAL_MAXDOF * MODAL_MAXDOF]; /* n x nr, row by row */
+} fit_cols;
+
+/* One decay in those coordinates. */
+typedef struct fit_rec {
+	size_t ns;
+	double *p, *pd, *pdd, *fm; /* ns x nr each */
+	double rms[MODAL_MAXDOF];  /* each column's modal acceleration, rms */
+} fit_rec;
 
 static void fit_fail(modal_fitted *f, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 static void fit_fail(modal_fitted *f, const char *fmt, ...)
@@ -309,217 +350,445 @@ static void term_in_modes(const mf_term *t, const int *col_mode, mf_term *out)
 		out->t = col_mode[t->t];
 }
 
-/* The mode's decay fitted under the bench's modes and rigid now. */
-static void fit_one(lab_model *m, int r, double mass_err, modal_fitted *f)
+/* The columns: modes 1..kept in order, the rigid mode's as rigid says.
+ * 0, or -1 with a sentence in why. */
+static int cols_of(const lab_model *m, fit_cols *fc, char *why, size_t size)
 {
-	const modal_decay *d = &m->decay[r];
-	const modal_acq *a = &d->rec;
 	const modal_struct *st = modal_model_structure(m->mm);
-	int kept = (int)m->p[MODAL_MODES], rigid = (int)m->p[MODAL_RIGID];
-	int has_rb = st->rigid, n = a->nch, nr = 0, nf = 0, rc = -1;
-	int col_mode[MODAL_MAXDOF], flex[MODAL_MAXDOF];
-	double phi[MODAL_MAXDOF * MODAL_MAXDOF], pinv[MODAL_MAXDOF * MODAL_MAXDOF];
-	double dt = (double)a->every * LAB_DT, m_r;
-	size_t ns = a->n, nt;
-	mf_term terms[MF_MAX_TERMS];
-	const char *why = NULL;
-	double *x = NULL, *q = NULL, *p = NULL, *pd = NULL, *pdd = NULL, *fm = NULL, *fr = NULL;
-	double *s1 = NULL, *s2 = NULL, *s3 = NULL, *s0 = NULL;
+	int kept = (int)m->p[MODAL_MODES], rigid = (int)m->p[MODAL_RIGID], has_rb = st->rigid;
+	const char *err = NULL;
+	double pinv[MODAL_MAXDOF * MODAL_MAXDOF];
 
-	memset(f, 0, sizeof *f);
-	f->mode = r;
-	f->kept = kept;
-	f->rigid = rigid;
-	if (r >= kept) {
-		fit_fail(f, "mode %d is not among the %d modes kept (modes %d)", r + 1, kept, kept);
-		return;
-	}
-	if (has_rb && r == 0 && rigid != MODAL_RB_IDENTIFY) {
-		if (rigid == MODAL_RB_NEGLECT) {
-			fit_fail(f, "the rigid mode is neglected (rigid neglect): it has no fit");
-			return;
-		}
-		/* substituted: phi_rb = [1, 1, 1], m the total mass, and with
-		 * masssupport the supports' stiffness and damping summed */
-		for (int i = 0; i < n; i++)
-			f->m += st->M[i][i];
-		f->m *= 1 + mass_err;
-		if (rigid == MODAL_RB_MASSSUPPORT && st->kase == MODAL_SUPPORTED) {
-			f->fit.k = 2 * m->p[MODAL_KS];
-			f->fit.c = 2 * m->p[MODAL_CS];
-		}
-		f->valid = 1;
-		f->substituted = 1;
-		f->fit.singular = -1;
-		snprintf(f->why, sizeof f->why,
-			 "substituted (rigid %s): m = %.4g kg, k = %g N/m, c = %g N*s/m, not fitted",
-			 modal_params[MODAL_RIGID].choices[rigid], f->m, f->fit.k, f->fit.c);
-		return;
-	}
+	memset(fc, 0, sizeof *fc);
+	fc->n = modal_ndof(m);
 	if (kept > m->found.n) {
-		fit_fail(f, "modes %d: the low-level test found %d", kept, m->found.n);
-		return;
+		snprintf(why, size, "modes %d: the low-level test found %d", kept, m->found.n);
+		return -1;
 	}
-	/* the fit's columns: modes 1..kept in order, the rigid mode's as the
-	 * rigid setting says */
+	if (has_rb && rigid == MODAL_RB_IDENTIFY && !isfinite(m->found.mode[0].freq_hz)) {
+		snprintf(why, size,
+			 "mode 1 was not found by the low-level test: a longer test, or rigid "
+			 "neglect/mass/masssupport");
+		return -1;
+	}
 	for (int k = 0; k < kept; k++) {
 		int sub = has_rb && k == 0 && rigid != MODAL_RB_IDENTIFY;
 
 		if (sub && rigid == MODAL_RB_NEGLECT)
 			continue;
-		for (int i = 0; i < n; i++)
-			phi[i * MODAL_MAXDOF + nr] = sub ? 1 : m->found.mode[k].shape[i];
 		/* a substituted rigid mode has no nonlinear terms: the supports
 		 * are linear, and phi_rb does not stretch the cubic */
 		if (!sub)
-			flex[nf++] = nr;
-		col_mode[nr++] = k;
+			fc->flex[fc->nf++] = fc->nr;
+		fc->col_mode[fc->nr++] = k;
 	}
-	/* phi was written with a row stride of MODAL_MAXDOF: pack it n x nr */
-	for (int i = 0; i < n; i++)
-		for (int c = 0; c < nr; c++)
-			phi[i * nr + c] = phi[i * MODAL_MAXDOF + c];
+	for (int i = 0; i < fc->n; i++)
+		for (int c = 0; c < fc->nr; c++) {
+			int k = fc->col_mode[c], sub = has_rb && k == 0 && rigid != MODAL_RB_IDENTIFY;
+
+			fc->phi[i * fc->nr + c] = sub ? 1 : m->found.mode[k].shape[i];
+		}
+	if (fc->nr > 0 && mf_pinv(fc->phi, (size_t)fc->n, (size_t)fc->nr, pinv, &err)) {
+		snprintf(why, size, "%s", err);
+		return -1;
+	}
+	return 0;
+}
+
+static void rec_free(fit_rec *q)
+{
+	free(q->p), free(q->pd), free(q->pdd), free(q->fm);
+	memset(q, 0, sizeof *q);
+}
+
+/* A decay in the fit's coordinates: transform, then integrate each modal
+ * acceleration (both are linear, so the order gives the same p to
+ * rounding; this way round integrates the nr series the fit uses, and what
+ * the drift removal takes off is a polynomial in each modal coordinate,
+ * the quantity the drift columns are for). 0, or -1 with why. */
+static int rec_of(const fit_cols *fc, const modal_acq *a, fit_rec *q, char *why, size_t size)
+{
+	size_t ns = a->n, n = (size_t)fc->n, nr = (size_t)fc->nr;
+	double pinv[MODAL_MAXDOF * MODAL_MAXDOF], dt = (double)a->every * LAB_DT;
+	double *x, *qa, *s0, *s1, *s2, *s3;
+	const char *err = NULL;
+	int rc = 0;
+
+	memset(q, 0, sizeof *q);
 	if (ns < MF_MIN_SAMPLES) {
-		fit_fail(f, "the decay has %zu samples, fewer than %d", ns, MF_MIN_SAMPLES);
-		return;
+		snprintf(why, size, "a decay has %zu samples, fewer than %d", ns, MF_MIN_SAMPLES);
+		return -1;
 	}
-	if (mf_pinv(phi, (size_t)n, (size_t)nr, pinv, &why)) {
-		fit_fail(f, "%s", why);
-		return;
+	mf_pinv(fc->phi, n, nr, pinv, &err); /* cols_of checked it */
+	q->ns = ns;
+	q->p = xmalloc(ns * nr * sizeof *q->p);
+	q->pd = xmalloc(ns * nr * sizeof *q->pd);
+	q->pdd = xmalloc(ns * nr * sizeof *q->pdd);
+	q->fm = xmalloc(ns * nr * sizeof *q->fm);
+	x = xmalloc(ns * n * sizeof *x);
+	qa = xmalloc(ns * nr * sizeof *qa);
+	s0 = xmalloc(ns * sizeof *s0);
+	s1 = xmalloc(ns * sizeof *s1);
+	s2 = xmalloc(ns * sizeof *s2);
+	s3 = xmalloc(ns * sizeof *s3);
+	for (size_t k = 0; k < ns; k++)
+		for (size_t i = 0; i < n; i++)
+			x[k * n + i] = a->a[i][k];
+	mf_apply(pinv, nr, n, x, ns, qa);
+	for (size_t c = 0; c < nr && rc == 0; c++) {
+		double s = 0;
+
+		for (size_t k = 0; k < ns; k++) {
+			s0[k] = qa[k * nr + c];
+			s += s0[k] * s0[k];
+		}
+		q->rms[c] = sqrt(s / (double)ns);
+		if (mf_integrate(s0, ns, dt, MODAL_FIT_DRIFT, s3, s2, s1, &err)) {
+			snprintf(why, size, "%s", err);
+			rc = -1;
+			break;
+		}
+		for (size_t k = 0; k < ns; k++) {
+			q->pdd[k * nr + c] = s3[k];
+			q->pd[k * nr + c] = s2[k];
+			q->p[k * nr + c] = s1[k];
+		}
 	}
-	{
-		int rcol = -1;
+	for (size_t k = 0; k < ns; k++)
+		for (size_t i = 0; i < n; i++)
+			x[k * n + i] = a->f[i][k];
+	mf_modal_force(fc->phi, n, nr, x, ns, q->fm);
+	free(x), free(qa), free(s0), free(s1), free(s2), free(s3);
+	if (rc)
+		rec_free(q);
+	return rc;
+}
 
-		for (int c = 0; c < nr; c++)
-			if (col_mode[c] == r)
-				rcol = c;
-		m_r = m->found.m[r];
-		f->m = m_r;
-		x = xmalloc(ns * (size_t)n * sizeof *x);
-		q = xmalloc(ns * (size_t)nr * sizeof *q);
-		p = xmalloc(ns * (size_t)nr * sizeof *p);
-		pd = xmalloc(ns * (size_t)nr * sizeof *pd);
-		pdd = xmalloc(ns * (size_t)nr * sizeof *pdd);
-		fm = xmalloc(ns * (size_t)nr * sizeof *fm);
-		fr = xmalloc(ns * sizeof *fr);
-		s0 = xmalloc(ns * sizeof *s0);
-		s1 = xmalloc(ns * sizeof *s1);
-		s2 = xmalloc(ns * sizeof *s2);
-		s3 = xmalloc(ns * sizeof *s3);
-		/* transform, then integrate each modal acceleration: both are
-		 * linear, so the order gives the same p to rounding; this way
-		 * round integrates the nr series the fit uses, and what the
-		 * drift removal takes off is a polynomial in each modal
-		 * coordinate, the quantity the fit's drift columns are for */
-		for (size_t k = 0; k < ns; k++)
-			for (int i = 0; i < n; i++)
-				x[k * (size_t)n + (size_t)i] = a->a[i][k];
-		mf_apply(pinv, (size_t)nr, (size_t)n, x, ns, q);
-		for (int c = 0; c < nr; c++) {
-			for (size_t k = 0; k < ns; k++)
-				s0[k] = q[k * (size_t)nr + (size_t)c];
-			if (mf_integrate(s0, ns, dt, MODAL_FIT_DRIFT, s3, s2, s1, &why)) {
-				fit_fail(f, "%s", why);
-				goto out;
-			}
-			for (size_t k = 0; k < ns; k++) {
-				pdd[k * (size_t)nr + (size_t)c] = s3[k];
-				pd[k * (size_t)nr + (size_t)c] = s2[k];
-				p[k * (size_t)nr + (size_t)c] = s1[k];
+/* The stacked fit's columns at most: c, k, the terms, each record's drift. */
+enum { STACK_MAX_COLS = 2 + MF_MAX_TERMS + MODAL_MAXDOF * (MF_MAX_DRIFT + 3) };
+
+/* Legendre P_d(u): the drift columns, well scaled on [-1, 1]. */
+static double legendre(int d, double u)
+{
+	double p0 = 1, p1 = u;
+
+	if (d == 0)
+		return 1;
+	for (int k = 1; k < d; k++) {
+		double p2 = ((2 * k + 1) * u * p1 - k * p0) / (k + 1);
+
+		p0 = p1;
+		p1 = p2;
+	}
+	return p1;
+}
+
+/*
+ * Column rcol's eq (5) over the stacked records: unknowns c, k, the terms'
+ * A and each record's drift. fit gets c, k, A, rms, rel, cond, rank; se[j]
+ * the standard error of A[j] (the residual's rms times the root of the
+ * diagonal of (X^T X)^-1: what the readings fix it to). A rank below the
+ * columns: -1, fit->singular the column most in the null vector (0 c, 1 k,
+ * 2 + j term j, past them a drift column).
+ */
+static int stacked_fit(const fit_rec *rec, int nrec, int nr, int rcol, double m_r,
+		       const mf_term *terms, size_t nt, mf_fit *fit, double *se, double *vif)
+{
+	int nd = MODAL_FIT_DRIFT + 3;
+	size_t N = 0, np = 2 + nt + (size_t)(nrec * nd), row = 0;
+	gsl_matrix *X, *V;
+	gsl_vector *y, *s, *work;
+	double norm[STACK_MAX_COLS], sol[STACK_MAX_COLS];
+	double smax, smin, ss = 0, ssy = 0;
+	int rc = 0;
+
+	for (int q = 0; q < nrec; q++)
+		N += rec[q].ns;
+	memset(fit, 0, sizeof *fit);
+	fit->nterms = nt;
+	fit->singular = -1;
+	X = gsl_matrix_calloc(N, np);
+	y = gsl_vector_alloc(N);
+	for (int q = 0; q < nrec; q++) {
+		const fit_rec *r = &rec[q];
+
+		for (size_t k = 0; k < r->ns; k++, row++) {
+			const double *pk = r->p + k * (size_t)nr;
+			double u = r->ns > 1 ? 2.0 * (double)k / (double)(r->ns - 1) - 1 : 0;
+
+			gsl_matrix_set(X, row, 0, r->pd[k * (size_t)nr + (size_t)rcol]);
+			gsl_matrix_set(X, row, 1, pk[rcol]);
+			for (size_t j = 0; j < nt; j++)
+				gsl_matrix_set(X, row, 2 + j, mf_term_value(&terms[j], pk));
+			for (int d = 0; d < nd; d++)
+				gsl_matrix_set(X, row, 2 + nt + (size_t)(q * nd + d), legendre(d, u));
+			gsl_vector_set(y, row,
+				       r->fm[k * (size_t)nr + (size_t)rcol] -
+					       m_r * r->pdd[k * (size_t)nr + (size_t)rcol]);
+		}
+	}
+	for (size_t j = 0; j < np; j++) {
+		gsl_vector_view col = gsl_matrix_column(X, j);
+
+		norm[j] = gsl_blas_dnrm2(&col.vector);
+		if (norm[j] > 0)
+			gsl_vector_scale(&col.vector, 1 / norm[j]);
+	}
+	V = gsl_matrix_alloc(np, np);
+	s = gsl_vector_alloc(np);
+	work = gsl_vector_alloc(np);
+	/* X becomes U */
+	if (gsl_linalg_SV_decomp(X, V, s, work) != GSL_SUCCESS) {
+		snprintf(fit->why, sizeof fit->why, "the least-squares solution failed");
+		rc = -2;
+		goto out;
+	}
+	smax = gsl_vector_get(s, 0);
+	smin = gsl_vector_get(s, np - 1);
+	fit->cond = smin > 0 ? smax / smin : INFINITY;
+	fit->rank = 0;
+	for (size_t j = 0; j < np; j++)
+		fit->rank += gsl_vector_get(s, j) > MF_RCOND * smax;
+	if ((size_t)fit->rank < np) {
+		double big = -1;
+
+		/* the term most in the null vector; c, k or a drift column only
+		 * when no term is in it at all */
+		for (size_t j = 0; j < np; j++) {
+			double v = fabs(gsl_matrix_get(V, j, np - 1)) * (j >= 2 && j < 2 + nt ? 1e3 : 1);
+
+			if (norm[j] == 0)
+				v = INFINITY;
+			if (v > big) {
+				big = v;
+				fit->singular = (int)j;
 			}
 		}
-		for (size_t k = 0; k < ns; k++)
-			for (int i = 0; i < n; i++)
-				x[k * (size_t)n + (size_t)i] = a->f[i][k];
-		mf_modal_force(phi, (size_t)n, (size_t)nr, x, ns, fm);
-		for (size_t k = 0; k < ns; k++)
-			fr[k] = fm[k * (size_t)nr + (size_t)rcol];
-		/* the modes that do not move in this decay: their terms are
-		 * not in the basis (the fit says so) */
-		{
-			double rms[MODAL_MAXDOF] = { 0 }, big = 0, floor_a;
-			int noisy = m->p[MODAL_IDEAL] == 0 && m->p[MODAL_NOISE] != 0, keep = 0;
+		rc = -1;
+		goto out;
+	}
+	/* sol = V S^-1 U^T y, in the scaled columns */
+	for (size_t j = 0; j < np; j++)
+		sol[j] = 0;
+	for (size_t c = 0; c < np; c++) {
+		gsl_vector_view uc = gsl_matrix_column(X, c);
+		double d;
 
-			for (int c = 0; c < nr; c++) {
-				for (size_t k = 0; k < ns; k++)
-					rms[c] += q[k * (size_t)nr + (size_t)c] *
-						  q[k * (size_t)nr + (size_t)c];
-				rms[c] = sqrt(rms[c] / (double)ns);
-				big = fmax(big, rms[c]);
-			}
-			floor_a = fmax(MODAL_FIT_STILL * big,
-				       noisy ? MODAL_DECAY_FLOOR * MODAL_NOISE_A : 0);
-			for (int j = 0; j < nf; j++) {
-				int c = flex[j];
+		gsl_blas_ddot(&uc.vector, y, &d);
+		d /= gsl_vector_get(s, c);
+		for (size_t j = 0; j < np; j++)
+			sol[j] += gsl_matrix_get(V, j, c) * d;
+	}
+	fit->c = sol[0] / norm[0];
+	fit->k = sol[1] / norm[1];
+	for (size_t j = 0; j < nt; j++)
+		fit->A[j] = sol[2 + j] / norm[2 + j];
+	/* the residual in the readings' own units */
+	row = 0;
+	for (int q = 0; q < nrec; q++) {
+		const fit_rec *r = &rec[q];
 
-				if (rms[c] >= floor_a || c == rcol) {
-					flex[keep++] = c;
-				} else if (strlen(f->still) + 8 < sizeof f->still) {
-					sprintf(f->still + strlen(f->still), "%s%d",
-						*f->still ? ", " : "", col_mode[c] + 1);
-				}
-			}
-			nf = keep;
+		for (size_t k = 0; k < r->ns; k++, row++) {
+			const double *pk = r->p + k * (size_t)nr;
+			double u = r->ns > 1 ? 2.0 * (double)k / (double)(r->ns - 1) - 1 : 0;
+			double t = gsl_vector_get(y, row), e = t - fit->c * r->pd[k * (size_t)nr + (size_t)rcol] -
+							    fit->k * pk[rcol];
+
+			for (size_t j = 0; j < nt; j++)
+				e -= fit->A[j] * mf_term_value(&terms[j], pk);
+			for (int d = 0; d < nd; d++)
+				e -= sol[2 + nt + (size_t)(q * nd + d)] /
+				     norm[2 + nt + (size_t)(q * nd + d)] * legendre(d, u);
+			ss += e * e;
+			ssy += t * t;
 		}
-		/* eq (6)'s basis over the fit's flexible columns, degree 3 */
-		if (nf > 0) {
-			int got = mf_basis((size_t)nf, MODAL_FIT_DEG, MODAL_FIT_DEG, terms,
-					   MF_MAX_TERMS, &why);
+	}
+	fit->rms = sqrt(ss / (double)N);
+	fit->rel = ssy > 0 ? sqrt(ss / ssy) : 0;
+	for (size_t j = 0; j < nt; j++) {
+		double v = 0;
 
-			if (got < 0) {
-				fit_fail(f, "%s", why);
-				goto out;
-			}
-			nt = (size_t)got;
-			for (size_t j = 0; j < nt; j++) {
-				terms[j].s = flex[terms[j].s];
-				if (terms[j].j > 0)
-					terms[j].t = flex[terms[j].t];
-			}
-		} else {
-			nt = 0;
-		}
-		/* a term the readings cannot identify is dropped and the fit
-		 * made again, as often as one is found */
-		for (;;) {
-			rc = mf_fit_mode(p, pd, pdd, fr, ns, (size_t)nr, (size_t)rcol, m_r, terms, nt,
-					 MODAL_FIT_DRIFT + 2, &f->fit, &why);
-			if (rc == 0)
-				break;
-			if (f->fit.singular >= 2 && (size_t)f->fit.singular < 2 + nt) {
-				size_t j = (size_t)f->fit.singular - 2;
-				mf_term named;
-				char name[32];
+		for (size_t c = 0; c < np; c++) {
+			double e = gsl_matrix_get(V, 2 + j, c) / gsl_vector_get(s, c);
 
-				term_in_modes(&terms[j], col_mode, &named);
-				mf_term_name(&named, name, sizeof name);
-				if (strlen(f->dropped) + strlen(name) + 3 < sizeof f->dropped)
-					sprintf(f->dropped + strlen(f->dropped), "%s%s",
-						*f->dropped ? ", " : "", name);
-				memmove(&terms[j], &terms[j + 1], (nt - j - 1) * sizeof *terms);
-				nt--;
-				continue;
-			}
-			fit_fail(f, "%s", *f->fit.why ? f->fit.why : why);
-			goto out;
+			v += e * e;
 		}
-		for (size_t j = 0; j < nt; j++)
-			term_in_modes(&terms[j], col_mode, &f->terms[j]);
-		f->valid = 1;
-		if (*f->dropped || *f->still)
-			snprintf(f->why, sizeof f->why, "%s%s%s%s%s",
-				 *f->still ? "not moving in this decay, without terms: mode " : "",
-				 f->still, *f->still && *f->dropped ? "; " : "",
-				 *f->dropped ? "dropped as singular: " : "", f->dropped);
+		se[j] = fit->rms * sqrt(v) / norm[2 + j];
+		if (vif)
+			vif[j] = v;
 	}
 out:
-	free(x), free(q), free(p), free(pd), free(pdd), free(fm), free(fr);
-	free(s0), free(s1), free(s2), free(s3);
+	gsl_vector_free(work);
+	gsl_vector_free(s);
+	gsl_matrix_free(V);
+	gsl_vector_free(y);
+	gsl_matrix_free(X);
+	return rc;
+}
+
+/* Does mode column c move in record q: its modal acceleration above
+ * MODAL_FIT_STILL of the record's liveliest mode, and with noise above
+ * MODAL_DECAY_FLOOR times the accelerometers' floor. */
+static int moves(const lab_model *m, const fit_rec *q, int nr, int c)
+{
+	double big = 0;
+	int noisy = m->p[MODAL_IDEAL] == 0 && m->p[MODAL_NOISE] != 0;
+
+	for (int j = 0; j < nr; j++)
+		big = fmax(big, q->rms[j]);
+	return q->rms[c] > 0 && q->rms[c] >= MODAL_FIT_STILL * big &&
+	       (!noisy || q->rms[c] >= MODAL_DECAY_FLOOR * MODAL_NOISE_A);
+}
+
+/* Mode r's equation over the stacked records, under the columns fc. */
+static void fit_mode(const lab_model *m, const fit_cols *fc, const fit_rec *all_rec, int nrec,
+		     int r, modal_fitted *f)
+{
+	fit_rec use[MODAL_MAXDOF];
+	const fit_rec *rec;
+	int nr = fc->nr, rcol = -1, nf = 0, flex[MODAL_MAXDOF];
+	mf_term terms[MF_MAX_TERMS];
+	double se[MF_MAX_TERMS], vif[MF_MAX_TERMS];
+	size_t nt = 0;
+
+	for (int c = 0; c < nr; c++)
+		if (fc->col_mode[c] == r)
+			rcol = c;
+	f->m = m->found.m[r];
+	if (rcol < 0 || !(f->m > 0) || !isfinite(f->m)) {
+		fit_fail(f, "mode %d has no modal mass from the low-level test", r + 1);
+		return;
+	}
+	/* the rows: the decays in which mode r moves. In the others its p is
+	 * what the low-level shapes' small errors leak into it from the modes
+	 * that do move, and its equation there would be fitted to that leak */
+	{
+		int k = 0;
+
+		for (int q = 0; q < nrec; q++)
+			if (moves(m, &all_rec[q], nr, rcol))
+				use[k++] = all_rec[q];
+		rec = use;
+		nrec = k;
+	}
+	/* the modes that move in some decay carry terms; the others are
+	 * named (their terms would be columns of rounding) */
+	for (int j = 0; j < fc->nf; j++) {
+		int c = fc->flex[j], any = 0;
+
+		for (int q = 0; q < nrec; q++)
+			any |= moves(m, &rec[q], nr, c);
+		if (any || c == rcol)
+			flex[nf++] = c;
+		else if (strlen(f->still) + 8 < sizeof f->still)
+			sprintf(f->still + strlen(f->still), "%s%d", *f->still ? ", " : "",
+				fc->col_mode[c] + 1);
+	}
+	if (nf > 0) {
+		mf_term all[MF_MAX_TERMS];
+		const char *err = NULL;
+		int got = mf_basis((size_t)nf, MODAL_FIT_DEG, MODAL_FIT_DEG, all, MF_MAX_TERMS, &err);
+
+		if (got < 0) {
+			fit_fail(f, "%s", err);
+			return;
+		}
+		/* a term is identifiable only from a decay in which all its
+		 * modes move: a product with a mode at rest there is rounding */
+		for (int j = 0; j < got; j++) {
+			mf_term t = all[j];
+			int ok = 0;
+			char name[32];
+			mf_term named;
+
+			t.s = flex[t.s];
+			if (t.j > 0)
+				t.t = flex[t.t];
+			for (int q = 0; q < nrec; q++)
+				ok |= moves(m, &rec[q], nr, t.s) && (t.j == 0 || moves(m, &rec[q], nr, t.t));
+			if (ok) {
+				terms[nt++] = t;
+				continue;
+			}
+			term_in_modes(&t, fc->col_mode, &named);
+			mf_term_name(&named, name, sizeof name);
+			if (strlen(f->dropped) + strlen(name) + 3 < sizeof f->dropped)
+				sprintf(f->dropped + strlen(f->dropped), "%s%s", *f->dropped ? ", " : "",
+					name);
+		}
+	}
+	/* a term the readings cannot identify is dropped and the fit made
+	 * again, as often as one is found */
+	for (;;) {
+		int rc = stacked_fit(rec, nrec, nr, rcol, f->m, terms, nt, &f->fit, se, vif);
+		int j0 = f->fit.singular - 2;
+
+		if (rc == 0)
+			break;
+		if (rc == -1 && j0 >= 0 && (size_t)j0 < nt) {
+			mf_term named;
+			char name[32];
+
+			term_in_modes(&terms[j0], fc->col_mode, &named);
+			mf_term_name(&named, name, sizeof name);
+			if (strlen(f->dropped) + strlen(name) + 3 < sizeof f->dropped)
+				sprintf(f->dropped + strlen(f->dropped), "%s%s", *f->dropped ? ", " : "",
+					name);
+			memmove(&terms[j0], &terms[j0 + 1], (nt - (size_t)j0 - 1) * sizeof *terms);
+			nt--;
+			continue;
+		}
+		if (rc == -1)
+			fit_fail(f, "the fit is singular: %s cannot be identified from these readings",
+				 f->fit.singular == 0   ? "the damping c (p' of the mode)"
+				 : f->fit.singular == 1 ? "the stiffness k (p of the mode)"
+							: "a decay's drift");
+		else
+			fit_fail(f, "%s", f->fit.why);
+		return;
+	}
+	for (size_t j = 0; j < nt; j++)
+		term_in_modes(&terms[j], fc->col_mode, &f->terms[j]);
+	f->valid = 1;
+	if (*f->dropped || *f->still)
+		snprintf(f->why, sizeof f->why, "%s%s%s%s%s",
+			 *f->still ? "not moving in any decay, without terms: mode " : "", f->still,
+			 *f->still && *f->dropped ? "; " : "",
+			 *f->dropped ? "not identifiable from these decays, dropped: " : "",
+			 f->dropped);
+}
+
+/* The rigid mode substituted (rigid mass or masssupport): phi_rb = [1, 1,
+ * 1], m the total mass, and with masssupport the supports' stiffness and
+ * damping summed. Not fitted. */
+static void substitute(const lab_model *m, double mass_err, modal_fitted *f)
+{
+	const modal_struct *st = modal_model_structure(m->mm);
+	int rigid = (int)m->p[MODAL_RIGID];
+
+	for (int i = 0; i < modal_ndof(m); i++)
+		f->m += st->M[i][i];
+	f->m *= 1 + mass_err;
+	if (rigid == MODAL_RB_MASSSUPPORT && st->kase == MODAL_SUPPORTED) {
+		f->fit.k = 2 * m->p[MODAL_KS];
+		f->fit.c = 2 * m->p[MODAL_CS];
+	}
+	f->valid = 1;
+	f->substituted = 1;
+	f->fit.singular = -1;
+	snprintf(f->why, sizeof f->why,
+		 "substituted (rigid %s): m = %.4g kg, k = %g N/m, c = %g N*s/m, not fitted",
+		 modal_params[MODAL_RIGID].choices[rigid], f->m, f->fit.k, f->fit.c);
 }
 
 void modal_refit(lab_model *m)
 {
+	const modal_struct *st = modal_model_structure(m->mm);
+	int kept = (int)m->p[MODAL_MODES], rigid = (int)m->p[MODAL_RIGID], nrec = 0, cols_ok;
 	double mass_err = 0;
+	fit_cols fc;
+	fit_rec rec[MODAL_MAXDOF];
+	char why[256] = "", rwhy[256] = "";
 
 	/* the mass estimate's error: drawn from the session's seed (a stream
 	 * of its own), the same at every refit */
@@ -529,13 +798,42 @@ void modal_refit(lab_model *m)
 		mass_err = noise_uniform(g, MODAL_MASS_ERR);
 		noise_free(g);
 	}
-	for (int r = 0; r < MODAL_MAXDOF; r++) {
-		if (!m->decay[r].valid || r >= modal_ndof(m)) {
-			memset(&m->fitted[r], 0, sizeof m->fitted[r]);
+	cols_ok = cols_of(m, &fc, why, sizeof why) == 0;
+	/* the records: the decays of the modes the fit's columns stand for
+	 * (a decay of a mode left out would be aliased onto the kept ones) */
+	for (int c = 0; cols_ok && c < fc.nr; c++) {
+		const modal_decay *d = &m->decay[fc.col_mode[c]];
+
+		if (!d->valid)
 			continue;
-		}
-		fit_one(m, r, mass_err, &m->fitted[r]);
+		if (rec_of(&fc, &d->rec, &rec[nrec], rwhy, sizeof rwhy) == 0)
+			nrec++;
 	}
+	for (int r = 0; r < MODAL_MAXDOF; r++) {
+		modal_fitted *f = &m->fitted[r];
+
+		memset(f, 0, sizeof *f);
+		if (!m->decay[r].valid || r >= modal_ndof(m))
+			continue;
+		f->mode = r;
+		f->kept = kept;
+		f->rigid = rigid;
+		if (r >= kept)
+			fit_fail(f, "mode %d is not among the %d modes kept (modes %d)", r + 1, kept,
+				 kept);
+		else if (st->rigid && r == 0 && rigid == MODAL_RB_NEGLECT)
+			fit_fail(f, "the rigid mode is neglected (rigid neglect): it has no fit");
+		else if (st->rigid && r == 0 && rigid != MODAL_RB_IDENTIFY)
+			substitute(m, mass_err, f);
+		else if (!cols_ok)
+			fit_fail(f, "%s", why);
+		else if (*rwhy)
+			fit_fail(f, "%s", rwhy);
+		else
+			fit_mode(m, &fc, rec, nrec, r, f);
+	}
+	for (int q = 0; q < nrec; q++)
+		rec_free(&rec[q]);
 }
 
 void modal_burst_record(const lab_model *m, lab_reading *r, strbuf *out)
