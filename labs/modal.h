@@ -228,12 +228,15 @@ enum modal_scope { MODAL_SC_FORCE, MODAL_SC_X1, MODAL_SC_X2, MODAL_SC_X3, MODAL_
  *   the fit, under the bench's modes and rigid now: fit_ok (0/1), word
  *   fit_why when 0; modes_kept, fit_m, fit_c, fit_k, fit_residual (N rms),
  *   fit_rel, nterms, term<j>_coef and word term<j> ("p2^3") for j from 1;
- *   word fit_dropped when terms were found singular and dropped; a rigid
+ *   word fit_dropped when terms were found singular and dropped;
+ *   fit_mass_poor 1 and word fit_note when the low-level test flagged the
+ *   mode poorly determined (its lines under 2): the fit rests on its mass; a rigid
  *   mode by mass substitution has fit_ok 1, no terms, and fit_why saying
  *   so;
  *   trace "decay": t_s, f<i>, a<i> as sampled.
  * kind validate (record after validate) adds:
- *   val_s, val_level, frf_error, time_error (relative rms), modes_kept,
+ *   val_s, val_level, frf_error, time_error (relative rms; left out, and
+ *   word time_error_na said, when the identified model diverges), modes_kept,
  *   word val_rigid (the rigid treatment the model was made under: the
  *   parameter word rigid may have changed since);
  *   trace "validate": freq_hz, then meas<o><i>, model<o><i> (|accelerance|)

@@ -121,7 +121,8 @@ typedef struct modal_fitted {
 typedef struct modal_valid {
 	int valid;
 	double seconds, level;
-	double frf_error, time_error;
+	double frf_error, time_error; /* time_error NAN: the model diverged */
+	int diverged; /* added by m11-fit2: the identified model ran away */
 	int kept;  /* the identified model's modes, a substituted rigid mode with them */
 	int rigid; /* enum modal_rigid it was made under */
 	lab_trace *overlay; /* measured against identified FRFs: record copies it */

@@ -43,16 +43,14 @@
 #define MODAL_FIT_DEG 3
 /* A mode moves in a decay when its modal acceleration's rms is at least
  * this fraction of the liveliest mode's there (and, with noise, above
- * MODAL_DECAY_FLOOR times the accelerometers' floor). Below it, what the
- * modal transformation gives is mostly the low-level shapes' error: a shape
- * off by 0.5 % leaks half a percent of the driven mode into every other
- * coordinate (0.2 to 5 % seen with 256 s and 64 s tests), the same size as
- * the cubic's coupling (5 % of mode 2's acceleration in mode 3's coordinate
- * on the defaults). Rows and terms resting on such motion were fitted to
- * the leak (cross terms 30 % to 40 times off, the direct cubic 30 % off),
- * so a mode's equation takes the decays in which it moves, and a term those
- * in which all its modes move. Chosen. */
-#define MODAL_FIT_STILL 0.1
+ * MODAL_DECAY_FLOOR times the accelerometers' floor): its equation takes
+ * the decays in which it moves, a term those in which all its modes move.
+ * Below it the coordinate is rounding, or the leak of the driven mode
+ * through the low-level shapes' error (0.2 to 5 % of it with 256 s and
+ * 64 s tests), which the leak columns of stacked_fit take up. Chosen: the
+ * cubic's coupling moves a mode by some 5 % of the driven one on the
+ * defaults, well above it. */
+#define MODAL_FIT_STILL 1e-3
 /* Mass substitution's estimate of the total mass is off by up to this
  * fraction with ideal 0 (labs/modal.md, "Beyond the textbook"). */
 #define MODAL_MASS_ERR 0.02
@@ -121,6 +119,12 @@ int modal_act_burst(lab_model *m, int argc, char **argv, strbuf *out, char **cau
 		return -1;
 	}
 	hz = m->found.mode[r].freq_hz;
+	if (!isfinite(hz)) {
+		*cause = xasprintf("burst: mode %d was not found by the low-level test: a longer "
+				   "test, or rigid neglect/mass/masssupport",
+				   r + 1);
+		return -1;
+	}
 	if (!(hz > 0 && hz < m->p[MODAL_FS] / 2)) {
 		*cause = xasprintf("burst: mode %d is at %g Hz, which a sine sampled at %g Hz "
 				   "cannot drive",
@@ -197,10 +201,24 @@ static double acc_rms(const modal_acq *a, size_t k0, size_t k1)
 	return sqrt(s / (double)((k1 - k0) * (size_t)a->nch));
 }
 
+/* The low-level test flagged mode r poorly determined (its half-power
+ * band under 2 lines): a fit divides by its modal mass. */
+static int mass_poor(const lab_model *m, int r)
+{
+	return m->found.valid && r < m->found.n && m->found.lines[r] < 2;
+}
+
 static void fit_tell(lab_model *m, int r)
 {
 	const modal_fitted *f = &m->fitted[r];
 	char name[32];
+
+	if (f->valid && !f->substituted && mass_poor(m, r))
+		modal_tell(m,
+			   "mode %d: the fit rests on a poorly determined modal mass (%.4g kg: "
+			   "the low-level test resolved its half-power band in %.2g lines, under "
+			   "2); k, c and the terms scale with it: a longer test resolves it",
+			   r + 1, f->m, m->found.lines[r]);
 
 	if (!f->valid) {
 		modal_tell(m, "mode %d: no fit: %s", r + 1, f->why);
@@ -465,7 +483,7 @@ static int rec_of(const fit_cols *fc, const modal_acq *a, fit_rec *q, char *why,
 }
 
 /* The stacked fit's columns at most: c, k, the terms, each record's drift. */
-enum { STACK_MAX_COLS = 2 + MF_MAX_TERMS + MODAL_MAXDOF * (MF_MAX_DRIFT + 3) };
+enum { STACK_MAX_COLS = 2 + MF_MAX_TERMS + MODAL_MAXDOF * (MF_MAX_DRIFT + 3 + 3) };
 
 /* Legendre P_d(u): the drift columns, well scaled on [-1, 1]. */
 static double legendre(int d, double u)
@@ -485,7 +503,11 @@ static double legendre(int d, double u)
 
 /*
  * Column rcol's eq (5) over the stacked records: unknowns c, k, the terms'
- * A and each record's drift. fit gets c, k, A, rms, rel, cond, rank; se[j]
+ * A, each record's drift and, in a record driven through another mode d,
+ * three leak columns p_d'', p_d', p_d over that record's rows: the shapes'
+ * error puts a multiple of p_d into p_r, which eq (5) of mode r cannot
+ * explain and which otherwise bent the terms (p3^3 37 % off, cross terms
+ * tens of times, with a 256 s low-level test). fit gets c, k, A, rms, rel, cond, rank; se[j]
  * the standard error of A[j] (the residual's rms times the root of the
  * diagonal of (X^T X)^-1: what the readings fix it to). A rank below the
  * columns: -1, fit->singular the column most in the null vector (0 c, 1 k,
@@ -502,8 +524,22 @@ static int stacked_fit(const fit_rec *rec, int nrec, int nr, int rcol, double m_
 	double smax, smin, ss = 0, ssy = 0;
 	int rc = 0;
 
-	for (int q = 0; q < nrec; q++)
+	int drv[MODAL_MAXDOF], lk[MODAL_MAXDOF];
+	size_t nlk = 0, lk0;
+
+	/* a record driven through another mode than r: that mode's p'', p'
+	 * and p there, as columns of its own (the leak of its motion into
+	 * p_r through the shapes' error: linear in it, to first order) */
+	for (int q = 0; q < nrec; q++) {
+		drv[q] = 0;
+		for (int c = 1; c < nr; c++)
+			if (rec[q].rms[c] > rec[q].rms[drv[q]])
+				drv[q] = c;
+		lk[q] = drv[q] != rcol ? (int)(nlk++) : -1;
 		N += rec[q].ns;
+	}
+	lk0 = np;
+	np += 3 * nlk;
 	memset(fit, 0, sizeof *fit);
 	fit->nterms = nt;
 	fit->singular = -1;
@@ -522,6 +558,13 @@ static int stacked_fit(const fit_rec *rec, int nrec, int nr, int rcol, double m_
 				gsl_matrix_set(X, row, 2 + j, mf_term_value(&terms[j], pk));
 			for (int d = 0; d < nd; d++)
 				gsl_matrix_set(X, row, 2 + nt + (size_t)(q * nd + d), legendre(d, u));
+			if (lk[q] >= 0) {
+				size_t c0 = lk0 + 3 * (size_t)lk[q], e = k * (size_t)nr + (size_t)drv[q];
+
+				gsl_matrix_set(X, row, c0, r->pdd[e]);
+				gsl_matrix_set(X, row, c0 + 1, r->pd[e]);
+				gsl_matrix_set(X, row, c0 + 2, r->p[e]);
+			}
 			gsl_vector_set(y, row,
 				       r->fm[k * (size_t)nr + (size_t)rcol] -
 					       m_r * r->pdd[k * (size_t)nr + (size_t)rcol]);
@@ -599,6 +642,12 @@ static int stacked_fit(const fit_rec *rec, int nrec, int nr, int rcol, double m_
 			for (int d = 0; d < nd; d++)
 				e -= sol[2 + nt + (size_t)(q * nd + d)] /
 				     norm[2 + nt + (size_t)(q * nd + d)] * legendre(d, u);
+			if (lk[q] >= 0) {
+				size_t c0 = lk0 + 3 * (size_t)lk[q], g = k * (size_t)nr + (size_t)drv[q];
+
+				e -= sol[c0] / norm[c0] * r->pdd[g] + sol[c0 + 1] / norm[c0 + 1] * r->pd[g] +
+				     sol[c0 + 2] / norm[c0 + 2] * r->p[g];
+			}
 			ss += e * e;
 			ssy += t * t;
 		}
@@ -864,6 +913,10 @@ void modal_burst_record(const lab_model *m, lab_reading *r, strbuf *out)
 		reading_text(r, "fit_why", f->why);
 	if (*f->dropped)
 		reading_text(r, "fit_dropped", f->dropped);
+	if (f->valid && !f->substituted && mass_poor(m, k)) {
+		reading_num(r, "fit_mass_poor", 1);
+		reading_text(r, "fit_note", "the fit rests on a poorly determined modal mass");
+	}
 	reading_num(r, "modes_kept", m->p[MODAL_MODES]);
 	if (f->valid) {
 		reading_num(r, "fit_m", f->m);

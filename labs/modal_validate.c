@@ -35,6 +35,7 @@
 #define MODAL_VAL_BAND_HI  1.2
 #define MODAL_VAL_FLOOR    0.1 /* an entry below this of its line's largest is at an antiresonance */
 #define MODAL_VAL_TRACE_HI 1.5 /* the overlay runs to this times the highest mode */
+#define MODAL_VAL_DIVERGE  1e3 /* a model response past this many times the measured (rms) has diverged */
 
 /* The identified model, coordinate j of nm, x = Phi p. */
 typedef struct modal_ident {
@@ -90,6 +91,12 @@ static int build_ident(const lab_model *m, modal_ident *id, char **cause)
 	if (!m->found.valid) {
 		*cause = xstrdup("validate: there is no identified model yet: run the low-level "
 				 "test (random or stepped), then a burst of each kept mode");
+		return -1;
+	}
+	if (s->rigid && (int)m->p[MODAL_RIGID] == MODAL_RB_IDENTIFY && nf > 0 && fm[0] == 0 &&
+	    !isfinite(m->found.mode[0].freq_hz)) {
+		*cause = xstrdup("validate: mode 1 was not found by the low-level test: a longer "
+				 "test, or rigid neglect/mass/masssupport");
 		return -1;
 	}
 	if (nf + sub == 0) {
@@ -370,7 +377,7 @@ int modal_validate_step(lab_model *m, char **cause)
 	const double *fp[MODAL_MAXDOF], *ap[MODAL_MAXDOF];
 	frf_matrix fm = { 0 };
 	const char *why = NULL;
-	int lines = 0, n = a->nch;
+	int lines = 0, n = a->nch, diverged;
 
 	a->on = 0;
 	m->task = MODAL_TASK_NONE;
@@ -393,6 +400,10 @@ int modal_validate_step(lab_model *m, char **cause)
 			num += e * e;
 			den += a->a[i][s] * a->a[i][s];
 		}
+	/* an identified model whose terms run away under this excitation
+	 * (a cross term fitted where its modes barely moved) gives no time
+	 * error: it is said, and the reading leaves time_error out */
+	diverged = !isfinite(num) || !(num <= MODAL_VAL_DIVERGE * MODAL_VAL_DIVERGE * den);
 	for (int i = 0; i < n; i++) {
 		fp[i] = a->f[i];
 		ap[i] = a->a[i];
@@ -406,7 +417,8 @@ int modal_validate_step(lab_model *m, char **cause)
 	memset(&m->val, 0, sizeof m->val);
 	m->val.seconds = m->task_s;
 	m->val.level = m->task_level;
-	m->val.time_error = den > 0 ? sqrt(num / den) : NAN;
+	m->val.time_error = den > 0 && !diverged ? sqrt(num / den) : NAN;
+	m->val.diverged = diverged;
 	m->val.kept = id.nm;
 	m->val.rigid = (int)m->p[MODAL_RIGID];
 	if (frf_h1(fp, (size_t)n, ap, (size_t)n, a->n, fs, a->n / MODAL_SEGMENTS, MODAL_OVERLAP,
@@ -422,7 +434,13 @@ int modal_validate_step(lab_model *m, char **cause)
 	free(acc);
 	m->val.valid = 1;
 	m->last = MODAL_LAST_VALIDATE;
-	modal_tell(m,
+	if (diverged)
+		modal_tell(m, "validate: the identified model diverges under this excitation "
+			      "(its response runs past %g times the measured): no time error; "
+			      "the FRF error compares the linear parts",
+			   MODAL_VAL_DIVERGE);
+	else
+		modal_tell(m,
 		   "validate: time error %.3g %% (rms of model - measured over measured), FRF "
 		   "error %.3g (rms log-magnitude ratio over %d lines, %.3g..%.3g Hz, coherence > "
 		   "%g), %d mode%s, rigid %s",
@@ -441,11 +459,19 @@ void modal_validate_record(const lab_model *m, lab_reading *r, strbuf *out)
 	reading_num(r, "val_s", v->seconds);
 	reading_num(r, "val_level", v->level);
 	reading_num(r, "frf_error", v->frf_error);
-	reading_num(r, "time_error", v->time_error);
+	if (isfinite(v->time_error))
+		reading_num(r, "time_error", v->time_error);
+	else
+		reading_text(r, "time_error_na", "the identified model diverges under this excitation");
 	reading_num(r, "modes_kept", v->kept);
 	reading_text(r, "val_rigid", modal_params[MODAL_RIGID].choices[v->rigid]);
 	if (v->overlay)
 		reading_add_trace(r, trace_copy(v->overlay));
-	sb_printf(out, "validate: time error %.3g %%, FRF error %.3g", 100 * v->time_error,
-		  v->frf_error);
+	if (isfinite(v->time_error))
+		sb_printf(out, "validate: time error %.3g %%, FRF error %.3g", 100 * v->time_error,
+			  v->frf_error);
+	else
+		sb_printf(out, "validate: the identified model diverges (no time error), FRF error "
+			       "%.3g",
+			  v->frf_error);
 }
