@@ -382,7 +382,15 @@ static void test_rigid(double ks, double cs, double secs, double away)
 	for (int q = 0; q < 4; q++) {
 		const lab_reading *r;
 
-		snprintf(script, sizeof script, "set rigid %s; validate %g", treat[q], secs);
+		/* a change of rigid refits from the decays, and this test has
+		 * none (its fits are written in): write them in again after it */
+		snprintf(script, sizeof script, "set rigid %s\n", treat[q]);
+		rc = run(b, script, &err);
+		check(rc == 0, "set rigid %s (%s)", treat[q], err ? err : "ok");
+		free(err);
+		err = NULL;
+		identify(b, &ch);
+		snprintf(script, sizeof script, "validate %g", secs);
 		r = validate(b, script);
 		if (!r)
 			return;
@@ -449,6 +457,7 @@ static void test_refusals(void)
 	gsl_rng *copy = gsl_rng_clone(m->rng_force);
 	chain ch;
 	int same;
+	char *err = NULL;
 
 	refuse(b, "validate 8", "no identified model");
 	build(&ch, 1, mass, 1230, 1230, 9.5, 0.1, 0.02);
@@ -468,10 +477,16 @@ static void test_refusals(void)
 	      "the refusals drew no force, started nothing and kept no validation");
 	/* mode 3 is left out under modes 2, so its missing fit no longer
 	 * matters: validate runs */
-	same = run(b, "set modes 2; set rigid mass; validate 8\n", NULL) == 0;
+	/* a change of modes or rigid refits from the decays, and this test
+	 * has none (its fits are written in): write them in again */
+	same = run(b, "set modes 2; set rigid mass\n", &err) == 0;
+	identify(b, &ch);
+	m->fitted[2].valid = 0;
+	same = same && run(b, "validate 8\n", &err) == 0;
 	check(same && m->val.valid && m->val.kept == 2,
-	      "with modes 2 and mass substitution, mode 3's missing fit is no bar (%d kept)",
-	      m->val.kept);
+	      "with modes 2 and mass substitution, mode 3's missing fit is no bar (%d kept; %s)",
+	      m->val.kept, err ? err : "ok");
+	free(err);
 	gsl_rng_free(copy);
 	bench_free(b);
 }
