@@ -54,6 +54,10 @@
 /* Mass substitution's estimate of the total mass is off by up to this
  * fraction with ideal 0 (labs/modal.md, "Beyond the textbook"). */
 #define MODAL_MASS_ERR 0.02
+/* A clipped drive is cut to what the prediction puts at this share of the
+ * stroke: the prediction rests on the low-level test's modal mass and
+ * damping, which for the support mode can be some 15 % off. */
+#define MODAL_CLIP_FILL 0.8
 
 /* The burst's phases. */
 enum { BURST_FORCING = 1, BURST_DECAY = 2 };
@@ -139,7 +143,7 @@ int modal_act_burst(lab_model *m, int argc, char **argv, strbuf *out, char **cau
 		amp[s] = M_SQRT2 * m->p[MODAL_LEVEL] * pat[s] * gain;
 	pred = predicted_stroke(m, r, amp, secs, &big);
 	if (pred > MODAL_STROKE)
-		scale = MODAL_STROKE / pred;
+		scale = MODAL_CLIP_FILL * MODAL_STROKE / pred;
 
 	/* from here on nothing refuses: the model's sine takes any finite
 	 * amplitude at this frequency */
@@ -179,9 +183,10 @@ int modal_act_burst(lab_model *m, int argc, char **argv, strbuf *out, char **cau
 	if (m->burst.clipped) {
 		modal_tell(m,
 			   "burst: level %g N would drive mass %d to %.1f mm, past the shakers' "
-			   "stroke of %g mm: the drive is clipped to %.3g N rms",
+			   "stroke of %g mm: the drive is clipped to %.3g N rms (%g mm by the "
+			   "low-level modes)",
 			   m->p[MODAL_LEVEL], big + 1, pred * 1e3, MODAL_STROKE * 1e3,
-			   m->burst.level);
+			   m->burst.level, MODAL_CLIP_FILL * MODAL_STROKE * 1e3);
 	}
 	sb_printf(out, "burst of mode %d: %.4g Hz, %.3g N rms, %.4g s; then the decay", r + 1, hz,
 		  m->burst.level, (double)(m->burst.stop_tick - t0) / LAB_TICKS_PER_S);
