@@ -97,6 +97,9 @@ typedef struct modal_decay {
 	int clipped;       /* a shaker reached its stroke */
 	long stop_tick;    /* when the shakers stopped */
 	modal_acq rec;     /* the decay record, from the first sample after the stop */
+	/* while it forces: each shaker's sine amplitude [N] and phase, which
+	 * the stroke's limit turns down */
+	double drive[MODAL_NSHAKERS], drive_phase;
 } modal_decay;
 
 /* The NL-RDM fit of one mode (modal_decay.c), under the modes and rigid

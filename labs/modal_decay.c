@@ -58,6 +58,9 @@
  * stroke: the prediction rests on the low-level test's modal mass and
  * damping, which for the support mode can be some 15 % off. */
 #define MODAL_CLIP_FILL 0.8
+/* and a drive that takes a mass past this share of the stroke in a second
+ * of the burst is turned down there and then */
+#define MODAL_LIMIT 0.9
 
 /* The burst's phases. */
 enum { BURST_FORCING = 1, BURST_DECAY = 2 };
@@ -160,6 +163,9 @@ int modal_act_burst(lab_model *m, int argc, char **argv, strbuf *out, char **cau
 		if (amp[s] != 0 && modal_model_sine(m->mm, s, hz, amp[s] * scale, phase, cause))
 			return -1;
 	memset(&m->burst, 0, sizeof m->burst);
+	for (int s = 0; s < n; s++)
+		m->burst.drive[s] = amp[s] * scale;
+	m->burst.drive_phase = phase;
 	m->burst.mode = r;
 	m->burst.hz = hz;
 	m->burst.level = m->p[MODAL_LEVEL] * scale;
@@ -279,6 +285,38 @@ int modal_burst_step(lab_model *m, char **cause)
 	if (m->phase == BURST_FORCING) {
 		/* the burst's stroke so far (burst.rec holds only this figure) */
 		m->burst.rec.peak_stroke = fmax(m->burst.rec.peak_stroke, m->acq.peak_stroke);
+		/* the shakers' limit, as a test controller's: an amplitude past
+		 * MODAL_LIMIT of the stroke halves the drive and more (to half
+		 * what would hold it at MODAL_CLIP_FILL), and the burst is marked
+		 * clipped. A resonance's amplitude still climbs towards what the
+		 * old drive would give for a time constant, 1/(zeta w), 30 s at
+		 * the support mode: a gentler cut lets it climb past the stroke.
+		 * The prediction at the start rests on the low-level modal mass,
+		 * which for a poorly resolved support mode may be far out. */
+		double env = 0, w = 2 * M_PI * m->burst.hz;
+
+		/* each driven mass's amplitude now, from its displacement and
+		 * velocity (a second's samples of |x| may miss the crest of a
+		 * 0.4 Hz swing) */
+		for (int s = 0; s < modal_ndof(m); s++)
+			if (m->burst.drive[s] != 0)
+				env = fmax(env, hypot(m->sig.x[s], m->sig.v[s] / w));
+		if (env > MODAL_LIMIT * MODAL_STROKE && now < m->burst.stop_tick) {
+			double cut = 0.5 * MODAL_CLIP_FILL * MODAL_STROKE / env;
+
+			for (int s = 0; s < modal_ndof(m); s++)
+				if (m->burst.drive[s] != 0) {
+					m->burst.drive[s] *= cut;
+					if (modal_model_sine(m->mm, s, m->burst.hz, m->burst.drive[s],
+							     m->burst.drive_phase, cause))
+						return -1;
+				}
+			m->burst.level *= cut;
+			modal_tell(m, "burst: a mass came to %.1f mm of the %g mm stroke: the "
+				      "drive is turned down to %.3g N rms",
+				   env * 1e3, MODAL_STROKE * 1e3, m->burst.level);
+			m->burst.clipped = 1;
+		}
 		if (now < m->burst.stop_tick) {
 			modal_acq_start(m, &m->acq, (size_t)(LAB_TICKS_PER_S / modal_every(m)) + 2);
 			m->task_end = m->burst.stop_tick < now + LAB_TICKS_PER_S
