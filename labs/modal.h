@@ -225,14 +225,17 @@ enum modal_scope { MODAL_SC_FORCE, MODAL_SC_X1, MODAL_SC_X2, MODAL_SC_X3, MODAL_
  * kind burst (record after burst) adds:
  *   mode (1-based), burst_hz, burst_level, burst_s, force<i>, clipped
  *   (0/1), stroke_mm (the largest |x| of a mass during the burst), decay_s;
- *   the fit, under the bench's modes and rigid now: fit_ok (0/1), word
- *   fit_why when 0; modes_kept, fit_m, fit_c, fit_k, fit_residual (N rms),
- *   fit_rel, nterms, term<j>_coef and word term<j> ("p2^3") for j from 1;
- *   word fit_dropped when terms were found singular and dropped;
- *   fit_mass_poor 1 and word fit_note when the low-level test flagged the
- *   mode poorly determined (its lines under 2): the fit rests on its mass; a rigid
- *   mode by mass substitution has fit_ok 1, no terms, and fit_why saying
- *   so;
+ *   modes_kept; and the fit of every mode q (1-based) that has a decay,
+ *   under the bench's modes and rigid now, each mode's equation fitted
+ *   from all the decays recorded: fit<q>_ok (0/1), word fit<q>_why when 0
+ *   (not kept, neglected, not identifiable) or when substituted;
+ *   fit<q>_m, fit<q>_c, fit<q>_k, fit<q>_residual (N rms), fit<q>_rel,
+ *   fit<q>_nterms, fit<q>_term<j>_coef and word fit<q>_term<j> ("p2^3")
+ *   for j from 1; word fit<q>_dropped when terms were found singular and
+ *   dropped; fit<q>_mass_poor 1 when the low-level test flagged the mode
+ *   poorly determined (its lines under 2): the fit rests on its mass. A
+ *   rigid mode by mass substitution has fit<q>_ok 1, no terms, and
+ *   fit<q>_why saying so;
  *   trace "decay": t_s, f<i>, a<i> as sampled.
  * kind validate (record after validate) adds:
  *   val_s, val_level, frf_error, time_error (relative rms; left out, and

@@ -31,6 +31,8 @@
 #define MA_STILL     0.005   /* a fitted k or c that moves less than this has not moved */
 #define MA_DIP_BELOW 0.5     /* an MMIF dip goes below this */
 #define MA_DIP_GUARD 4       /* lines: one dip a mode, against the estimate's ripple */
+/* a direct cubic below this share of knl: the mode barely bends the spring */
+#define MA_CUBIC_SMALL 1e-6
 
 typedef struct ma_term {
 	int nm, modes[2], powers[2];
@@ -47,7 +49,7 @@ typedef struct ma_fit {
 	size_t nterms;
 	ma_term term[MF_MAX_TERMS];
 	int cubic; /* the direct cubic's index in term, -1 none */
-	double k_true, c_true, cubic_true;
+	double m_true, k_true, c_true, cubic_true;
 } ma_fit;
 
 typedef struct ma_val {
@@ -192,50 +194,55 @@ static int ma_parse_term(const char *w, ma_term *t)
 	return t->nm ? 0 : -1;
 }
 
-static void ma_burst(const eng_session *s, size_t i, ma_fit *f)
+/* Mode q's fit (1-based) in burst reading i: its fields fit<q>_... */
+static void ma_burst(const eng_session *s, size_t i, int q, ma_fit *f)
 {
 	const lab_reading *r = s->readings[i];
 	ma_truth t;
-	size_t nt = (size_t)fmax(0, reading_get(r, "nterms", 0));
-	char key[32];
+	size_t nt;
+	char key[40];
 
+#define KEY(what) (snprintf(key, sizeof key, "fit%d_%s", q, (what)), key)
 	memset(f, 0, sizeof *f);
 	ma_label(s, i, f->label, sizeof f->label);
 	ma_params(r, f->p);
-	f->mode = (int)reading_get(r, "mode", 0);
-	f->ok = reading_get(r, "fit_ok", 0) == 1;
-	f->why = reading_word(r, "fit_why");
+	f->mode = q;
+	f->ok = reading_get(r, KEY("ok"), 0) == 1;
+	f->why = reading_word(r, KEY("why"));
 	f->kept = (int)reading_get(r, "modes_kept", f->p[MODAL_MODES]);
 	f->rigid = ma_choice(MODAL_RIGID, f->p[MODAL_RIGID]);
-	f->m = reading_get(r, "fit_m", NAN);
-	f->c = f->ok ? reading_get(r, "fit_c", NAN) : NAN;
-	f->k = f->ok ? reading_get(r, "fit_k", NAN) : NAN;
-	f->res = f->ok ? reading_get(r, "fit_residual", NAN) : NAN;
+	f->m = reading_get(r, KEY("m"), NAN);
+	f->c = f->ok ? reading_get(r, KEY("c"), NAN) : NAN;
+	f->k = f->ok ? reading_get(r, KEY("k"), NAN) : NAN;
+	f->res = f->ok ? reading_get(r, KEY("residual"), NAN) : NAN;
+	nt = (size_t)fmax(0, reading_get(r, KEY("nterms"), 0));
+#undef KEY
 	f->cubic = -1;
 	for (size_t j = 0; f->ok && j < nt && f->nterms < MF_MAX_TERMS; j++) {
-		ma_term *q = &f->term[f->nterms];
+		ma_term *qt = &f->term[f->nterms];
 		const char *w;
 
-		snprintf(key, sizeof key, "term%zu", j + 1);
+		snprintf(key, sizeof key, "fit%d_term%zu", q, j + 1);
 		w = reading_word(r, key);
-		if (!w || ma_parse_term(w, q) != 0)
+		if (!w || ma_parse_term(w, qt) != 0)
 			continue;
-		snprintf(q->name, sizeof q->name, "%s", w);
-		snprintf(key, sizeof key, "term%zu_coef", j + 1);
-		q->coef = reading_get(r, key, NAN);
-		if (q->nm == 1 && q->modes[0] == f->mode && q->powers[0] == 3)
+		snprintf(qt->name, sizeof qt->name, "%s", w);
+		snprintf(key, sizeof key, "fit%d_term%zu_coef", q, j + 1);
+		qt->coef = reading_get(r, key, NAN);
+		if (qt->nm == 1 && qt->modes[0] == f->mode && qt->powers[0] == 3)
 			f->cubic = (int)f->nterms;
 		f->nterms++;
 	}
 	f->k_true = f->c_true = f->cubic_true = NAN;
 	ma_truth_of(f->p, &t);
 	if (t.ok && f->mode >= 1 && f->mode <= t.md.n) {
-		int q = f->mode - 1;
-		double d = t.s.kase == MODAL_HARMONIC ? t.md.phi[0][q]
-						      : t.md.phi[1][q] - t.md.phi[2][q];
+		int z = f->mode - 1;
+		double d = t.s.kase == MODAL_HARMONIC ? t.md.phi[0][z]
+						      : t.md.phi[1][z] - t.md.phi[2][z];
 
-		f->k_true = t.md.m[q] * t.md.omega[q] * t.md.omega[q];
-		f->c_true = t.md.c[q];
+		f->m_true = t.md.m[z];
+		f->k_true = t.md.m[z] * t.md.omega[z] * t.md.omega[z];
+		f->c_true = t.md.c[z];
 		f->cubic_true = t.s.knl * pow(d, 4);
 	}
 }
@@ -295,7 +302,7 @@ static void ma_mmif_of(const ma_low *lo, ma_mmif *mm)
 static void ma_build(const eng_session *s, ma_result *res)
 {
 	res->low = xcalloc(s->nreadings + 1, sizeof *res->low);
-	res->fit = xcalloc(s->nreadings + 1, sizeof *res->fit);
+	res->fit = xcalloc(MODAL_MAXDOF * s->nreadings + 1, sizeof *res->fit);
 	res->val = xcalloc(s->nreadings + 1, sizeof *res->val);
 	for (size_t i = 0; i < s->nreadings; i++) {
 		const char *kind = reading_word(s->readings[i], "kind");
@@ -304,8 +311,16 @@ static void ma_build(const eng_session *s, ma_result *res)
 			continue;
 		if (strcmp(kind, "lowlevel") == 0)
 			ma_lowlevel(s, i, &res->low[res->nlow++]);
-		else if (strcmp(kind, "burst") == 0)
-			ma_burst(s, i, &res->fit[res->nfit++]);
+		else if (strcmp(kind, "burst") == 0) {
+			/* a fit for each mode the burst reading holds one of */
+			for (int q = 1; q <= MODAL_MAXDOF; q++) {
+				char key[16];
+
+				snprintf(key, sizeof key, "fit%d_ok", q);
+				if (reading_field(s->readings[i], key))
+					ma_burst(s, i, q, &res->fit[res->nfit++]);
+			}
+		}
 		else if (strcmp(kind, "validate") == 0)
 			ma_validate(s, i, &res->val[res->nval++]);
 	}
@@ -544,6 +559,14 @@ static void ma_text_mmif(const ma_result *res, const ma_low *lo, strbuf *out)
 	sb_addc(out, '\n');
 }
 
+/* A mode that barely bends the cubic spring (the support mode: its masses
+ * move together) has a direct cubic no decay can measure: knl times the
+ * fourth power of a difference of some 1e-3. Its % error says nothing. */
+static int ma_cubic_negligible(const ma_fit *f)
+{
+	return !(fabs(f->cubic_true) > MA_CUBIC_SMALL * f->p[MODAL_KNL]);
+}
+
 static void ma_text_fit(const ma_fit *f, strbuf *out)
 {
 	sb_printf(out, "  %s: mode %d, %d mode%s kept, rigid %s, case %s\n", f->label, f->mode,
@@ -552,14 +575,30 @@ static void ma_text_fit(const ma_fit *f, strbuf *out)
 		ma_wrapf(out, 4, "No fit: %s.", f->why ? f->why : "the reading says it failed");
 		return;
 	}
-	sb_printf(out, "    m_r %.6g kg (known); residual %.4g N rms\n", f->m, f->res);
+	sb_printf(out, "    m_r %.6g kg (known), true %.6g, %+.3f %%; residual %.4g N rms\n", f->m,
+		  f->m_true, ma_pct(f->m, f->m_true), f->res);
 	sb_printf(out, "    k_r %.6g N/m, true %.6g, %+.3f %%\n", f->k, f->k_true,
 		  ma_pct(f->k, f->k_true));
 	sb_printf(out, "    c_r %.6g N s/m, true %.6g, %+.3f %%\n", f->c, f->c_true,
 		  ma_pct(f->c, f->c_true));
+	/* a decay has no force in it: what it gives is each coefficient over
+	 * m_r, and the low-level test's m_r scales them all */
+	if (isfinite(f->m_true) && f->m_true > 0 && f->m > 0) {
+		sb_printf(out, "    per unit m_r: k_r %+.3f %%, c_r %+.3f %%",
+			  ma_pct(f->k / f->m, f->k_true / f->m_true),
+			  ma_pct(f->c / f->m, f->c_true / f->m_true));
+		if (f->cubic >= 0 && !ma_cubic_negligible(f))
+			sb_printf(out, ", direct cubic %+.3f %%",
+				  ma_pct(f->term[f->cubic].coef / f->m, f->cubic_true / f->m_true));
+		sb_addc(out, '\n');
+	}
 	for (size_t j = 0; j < f->nterms; j++) {
 		sb_printf(out, "    %-10s %.6g", f->term[j].name, f->term[j].coef);
-		if ((int)j == f->cubic)
+		if ((int)j == f->cubic && ma_cubic_negligible(f))
+			sb_printf(out, " N/m^3, direct cubic, true %.3g: the mode barely bends the "
+				       "cubic spring",
+				  f->cubic_true);
+		else if ((int)j == f->cubic)
 			sb_printf(out, " N/m^3, direct cubic, true %.6g, %+.3f %%", f->cubic_true,
 				  ma_pct(f->term[j].coef, f->cubic_true));
 		sb_addc(out, '\n');

@@ -928,13 +928,46 @@ void modal_refit(lab_model *m)
 		rec_free(&rec[q]);
 }
 
+/* Mode q's fit into a reading, its fields named fit<q>_... (labs/modal.h,
+ * "kind burst"). */
+static void put_fit(const lab_model *m, int q, lab_reading *r)
+{
+	const modal_fitted *f = &m->fitted[q];
+	char name[64], word[32];
+
+#define FIELD(what) (snprintf(name, sizeof name, "fit%d_%s", q + 1, (what)), name)
+	reading_num(r, FIELD("ok"), f->valid);
+	if (!f->valid || f->substituted)
+		reading_text(r, FIELD("why"), f->why);
+	if (*f->dropped)
+		reading_text(r, FIELD("dropped"), f->dropped);
+	if (f->valid && !f->substituted && mass_poor(m, q))
+		reading_num(r, FIELD("mass_poor"), 1);
+	if (!f->valid)
+		return;
+	reading_num(r, FIELD("m"), f->m);
+	reading_num(r, FIELD("c"), f->fit.c);
+	reading_num(r, FIELD("k"), f->fit.k);
+	reading_num(r, FIELD("residual"), f->fit.rms);
+	reading_num(r, FIELD("rel"), f->fit.rel);
+	reading_num(r, FIELD("nterms"), (double)f->fit.nterms);
+	for (size_t j = 0; j < f->fit.nterms; j++) {
+		snprintf(name, sizeof name, "fit%d_term%zu_coef", q + 1, j + 1);
+		reading_num(r, name, f->fit.A[j]);
+		snprintf(name, sizeof name, "fit%d_term%zu", q + 1, j + 1);
+		mf_term_name(&f->terms[j], word, sizeof word);
+		reading_text(r, name, word);
+	}
+#undef FIELD
+}
+
 void modal_burst_record(const lab_model *m, lab_reading *r, strbuf *out)
 {
 	int k = m->task_mode;
 	const modal_decay *d = &m->decay[k];
 	const modal_fitted *f = &m->fitted[k];
 	const modal_acq *a = &d->rec;
-	char name[64], word[32];
+	char name[64];
 
 	if (!d->valid) {
 		sb_add(out, "no burst has left a decay");
@@ -951,31 +984,14 @@ void modal_burst_record(const lab_model *m, lab_reading *r, strbuf *out)
 	reading_num(r, "clipped", d->clipped);
 	reading_num(r, "stroke_mm", a->peak_stroke * 1e3);
 	reading_num(r, "decay_s", (double)a->n * (double)a->every * LAB_DT);
-	reading_num(r, "fit_ok", f->valid);
-	if (!f->valid || f->substituted)
-		reading_text(r, "fit_why", f->why);
-	if (*f->dropped)
-		reading_text(r, "fit_dropped", f->dropped);
-	if (f->valid && !f->substituted && mass_poor(m, k)) {
-		reading_num(r, "fit_mass_poor", 1);
-		reading_text(r, "fit_note", "the fit rests on a poorly determined modal mass");
-	}
 	reading_num(r, "modes_kept", m->p[MODAL_MODES]);
-	if (f->valid) {
-		reading_num(r, "fit_m", f->m);
-		reading_num(r, "fit_c", f->fit.c);
-		reading_num(r, "fit_k", f->fit.k);
-		reading_num(r, "fit_residual", f->fit.rms);
-		reading_num(r, "fit_rel", f->fit.rel);
-		reading_num(r, "nterms", (double)f->fit.nterms);
-		for (size_t j = 0; j < f->fit.nterms; j++) {
-			snprintf(name, sizeof name, "term%zu_coef", j + 1);
-			reading_num(r, name, f->fit.A[j]);
-			snprintf(name, sizeof name, "term%zu", j + 1);
-			mf_term_name(&f->terms[j], word, sizeof word);
-			reading_text(r, name, word);
-		}
-	}
+	/* the fit of every mode that has a decay, as the decays recorded so
+	 * far give it: each mode's equation is fitted from all of them, so the
+	 * burst of mode 3 moves mode 2's fit too, and the last reading holds
+	 * them all (a mode not kept, or neglected, says why it has none) */
+	for (int q = 0; q < modal_ndof(m); q++)
+		if (m->decay[q].valid)
+			put_fit(m, q, r);
 	{
 		const char *cols[1 + 2 * MODAL_NSHAKERS];
 		char names[2 * MODAL_NSHAKERS][8];

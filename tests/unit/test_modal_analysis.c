@@ -209,20 +209,24 @@ static void add_burst(eng_session *s, const double *p, int mode, int kept, int o
 	rd->label = xstrdup(label);
 	put_params(rd, p, "burst");
 	reading_num(rd, "mode", mode);
-	reading_num(rd, "fit_ok", ok);
+	/* the burst's own mode's fit, in its fields fit<mode>_... (a burst
+	 * reading holds one for each mode with a decay; one is enough here) */
+#define KEY(what) (snprintf(key, sizeof key, "fit%d_%s", mode, (what)), key)
+	reading_num(rd, KEY("ok"), ok);
 	if (!ok)
-		reading_text(rd, "fit_why", "the term p2^2 p3 cannot be identified");
+		reading_text(rd, KEY("why"), "the term p2^2 p3 cannot be identified");
 	reading_num(rd, "modes_kept", kept);
-	reading_num(rd, "fit_m", m);
-	reading_num(rd, "fit_k", k);
-	reading_num(rd, "fit_c", c);
-	reading_num(rd, "fit_residual", 0.0123);
-	reading_num(rd, "fit_rel", 0.01);
-	reading_num(rd, "nterms", nterms);
+	reading_num(rd, KEY("m"), m);
+	reading_num(rd, KEY("k"), k);
+	reading_num(rd, KEY("c"), c);
+	reading_num(rd, KEY("residual"), 0.0123);
+	reading_num(rd, KEY("rel"), 0.01);
+	reading_num(rd, KEY("nterms"), nterms);
+#undef KEY
 	for (int j = 0; j < nterms; j++) {
-		snprintf(key, sizeof key, "term%d", j + 1);
+		snprintf(key, sizeof key, "fit%d_term%d", mode, j + 1);
 		reading_text(rd, key, terms[j].name);
-		snprintf(key, sizeof key, "term%d_coef", j + 1);
+		snprintf(key, sizeof key, "fit%d_term%d_coef", mode, j + 1);
 		reading_num(rd, key, terms[j].coef);
 	}
 	session_add_reading(s, rd);

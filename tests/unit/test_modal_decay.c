@@ -453,13 +453,13 @@ static void stroke(void)
 	      "kind burst, label '%s'", rd->label);
 	check(reading_get(rd, "clipped", -1) == 1 && reading_get(rd, "mode", 0) == 2 &&
 		      fabs(reading_get(rd, "burst_hz", 0) - t.w[1] / (2 * M_PI)) < 1e-9 &&
-		      reading_get(rd, "burst_level", 99) < 20 && reading_get(rd, "fit_ok", -1) == 1 &&
-		      reading_get(rd, "modes_kept", 0) == 3 && reading_get(rd, "nterms", 0) >= 1 &&
-		      reading_word(rd, "term1") && reading_field(rd, "term1_coef") &&
-		      reading_field(rd, "fit_k") && reading_field(rd, "decay_s") &&
+		      reading_get(rd, "burst_level", 99) < 20 && reading_get(rd, "fit2_ok", -1) == 1 &&
+		      reading_get(rd, "modes_kept", 0) == 3 && reading_get(rd, "fit2_nterms", 0) >= 1 &&
+		      reading_word(rd, "fit2_term1") && reading_field(rd, "fit2_term1_coef") &&
+		      reading_field(rd, "fit2_k") && reading_field(rd, "decay_s") &&
 		      reading_field(rd, "stroke_mm") && reading_field(rd, "force3"),
 	      "the reading's burst fields: clipped 1, mode 2, burst_level %g, term1 %s",
-	      reading_get(rd, "burst_level", 0), reading_word(rd, "term1") ? reading_word(rd, "term1") : "?");
+	      reading_get(rd, "burst_level", 0), reading_word(rd, "fit2_term1") ? reading_word(rd, "fit2_term1") : "?");
 	tr = reading_trace(rd, "decay");
 	check(tr && tr->ncols == 7 && tr->nrows == m->decay[1].rec.n &&
 		      strcmp(tr->cols[0], "t_s") == 0 && strcmp(tr->cols[6], "a3") == 0 &&
