@@ -213,7 +213,9 @@ enum modal_scope { MODAL_SC_FORCE, MODAL_SC_X1, MODAL_SC_X2, MODAL_SC_X3, MODAL_
  *   the last test gave, or none).
  * kind lowlevel (record after random or stepped) adds:
  *   word excitation (random, stepped); test_level (N rms a shaker),
- *   test_s, nseg (averages), df_hz (line spacing), modes_found; for each
+ *   test_s, nseg (averages), df_hz (line spacing), modes_found,
+ *   modes_listed (the structure's modes: a mode not found, the support
+ *   mode, has no fields and the others keep their numbers); for each
  *   mode r found, from 1: mode<r>_hz, mode<r>_zeta, mode<r>_m (kg, shape
  *   largest +1), mode<r>_phi<i> (i = 1..masses), mode<r>_force<i> (the
  *   appropriated force, largest +1), mode<r>_lines (half-power band over

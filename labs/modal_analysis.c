@@ -128,6 +128,9 @@ static void ma_lowlevel(const eng_session *s, size_t i, ma_low *lo)
 	ma_params(r, lo->p);
 	ma_truth_of(lo->p, &lo->t);
 	lo->n = lo->p[MODAL_CASE] == MODAL_HARMONIC ? 2 : 3;
+	/* a mode not found (the support mode) has no fields and the others
+	 * keep their numbers: the rows run to modes_listed */
+	found = (int)reading_get(r, "modes_listed", found);
 	lo->nm = found < 0 ? 0 : found > MODAL_MAXDOF ? MODAL_MAXDOF : found;
 	for (int k = 0; k < lo->nm; k++) {
 		ma_mode *q = &lo->mode[k];

@@ -162,6 +162,7 @@ struct lab_model {
 	/* ---- low-level test (labs/modal_lowlevel.c): what the view's
 	 * readouts AVG and COH need, and the stepped test's run ---- */
 	size_t ll_nfft, ll_step; /* random: a segment and its step, samples */
+	size_t ll_n;             /* random: the samples it acquires after settling */
 	int ll_avg_total;        /* random: the averages the whole test makes */
 	double ll_coh;           /* the last test's least mean coherence (NAN: stepped) */
 	struct stepped_run *ll_stepped; /* stepped: its grid and phasors, while it runs */

@@ -37,6 +37,12 @@
 #include "../engine/noise.h"
 
 #define MODAL_RECORD_MIN_S 4.0  /* s: each of the random test's records at least (df 0.25 Hz) */
+#define MODAL_FORCE_OVER   8.0  /* the random force is made at this times fs */
+#define MODAL_FORCE_BAND   0.4  /* and low-passed at this times fs */
+#define MODAL_FORCE_ORDER  8    /* by a Butterworth of this order */
+#define MODAL_SETTLE_TAU   5.0  /* time constants of the slowest flexible mode before acquiring */
+#define MODAL_RANDOM_OVERLAP 0.75 /* the random test's records overlap by this */
+#define MODAL_ZOOM_AVG     4    /* the support mode's zoom: averages (H1 needs more than forces) */
 #define MODAL_CREST        4.0  /* a Gaussian response's peaks over its rms, in a long record */
 #define MODAL_FREE_HP      0.2  /* free-free: the random force's high-pass, of the first flexible mode */
 #define MODAL_MMIF_DIP     0.5  /* an MMIF dip below this is a mode */
@@ -113,6 +119,44 @@ static void hp2_filter(double *f, size_t n, double rate, double fc)
 	}
 }
 
+/* The random force's band limit: a Butterworth low-pass of order
+ * MODAL_FORCE_ORDER at MODAL_FORCE_BAND fs, on the record at rate (bilinear,
+ * prewarped), as cascaded biquads. |H|^2 = 1 / (1 + (tan(pi f / rate) /
+ * tan(pi fc / rate))^(2 N)), which lp_gain2 gives. */
+static double lp_gain2(double f, double fc, double rate)
+{
+	double u = f < rate / 2 ? tan(M_PI * f / rate) / tan(M_PI * fc / rate) : INFINITY;
+
+	return 1 / (1 + pow(u, 2 * MODAL_FORCE_ORDER));
+}
+
+static void lp_filter(double *f, size_t n, double rate, double fc)
+{
+	double k = tan(M_PI * fc / rate);
+
+	for (int b = 1; b <= MODAL_FORCE_ORDER / 2; b++) {
+		double q = 1 / (2 * sin(M_PI * (2 * b - 1) / (2.0 * MODAL_FORCE_ORDER)));
+		double d = 1 + k / q + k * k, b0 = k * k / d;
+		double a1 = 2 * (k * k - 1) / d, a2 = (1 - k / q + k * k) / d;
+		double x1 = 0, x2 = 0, y1 = 0, y2 = 0;
+
+		for (size_t i = 0; i < n; i++) {
+			double x = f[i], y = b0 * (x + 2 * x1 + x2) - a1 * y1 - a2 * y2;
+
+			x2 = x1, x1 = x, y2 = y1, y1 = y;
+			f[i] = y;
+		}
+	}
+}
+
+/* The rate the random force is made at: the structure feels it linear
+ * between samples, which is the sampled force only when it is far below
+ * the rate (H1 = H sinc^2(f / rate) plus the mass line's images, else). */
+static double force_rate(const lab_model *m)
+{
+	return MODAL_FORCE_OVER * m->p[MODAL_FS];
+}
+
 /* The free-free chain's random force is high-passed below its first
  * flexible mode: white force moves a free body without bound. 0: none. */
 static double free_hp_hz(const lab_model *m)
@@ -125,21 +169,26 @@ static double free_hp_hz(const lab_model *m)
 
 /* The rms displacement of the worst mass under the random test's force of
  * 1 N rms a shaker, from the structure's closed form: sum over shakers of
- * |X_ij|^2 times the force's one-sided PSD 2 / fs (white to fs/2, through
- * the shaker's and the free-free high-pass), integrated on a log grid
- * fine enough for a 0.1 % half-power band. */
+ * |X_ij|^2 times the force's one-sided PSD (the band-limited white force
+ * of 1 N rms: lp_gain2 over its integral, through the shaker's and the
+ * free-free high-pass), integrated on a log grid fine enough for a 0.1 %
+ * half-power band. */
 static double random_stroke_per_n(const lab_model *m)
 {
 	const modal_struct *s = modal_model_structure(m->mm);
-	double fs = m->p[MODAL_FS], fc = free_hp_hz(m), worst = 0;
+	double fs = m->p[MODAL_FS], rate = force_rate(m), fb = MODAL_FORCE_BAND * fs;
+	double fc = free_hp_hz(m), worst = 0, area = 0, gprev = 0;
 	double sum[MODAL_MAXDOF] = { 0 }, prev[MODAL_MAXDOF] = { 0 }, fprev = 0;
 	const int npt = 20000;
-	double f0 = 1e-3, f1 = fs / 2;
+	double f0 = 1e-3, f1 = rate / 2;
 
 	for (int k = 0; k <= npt; k++) {
-		double f = f0 * pow(f1 / f0, (double)k / npt), g = 2 / fs, sg, lead;
+		double f = f0 * pow(f1 / f0, (double)k / npt), g = lp_gain2(f, fb, rate), sg, lead;
 		double complex X[3][3];
 
+		if (k > 0)
+			area += 0.5 * (g + gprev) * (f - fprev);
+		gprev = g;
 		modal_shaker_gain(m, f, &sg, &lead);
 		g *= sg * sg;
 		if (fc > 0)
@@ -156,13 +205,38 @@ static double random_stroke_per_n(const lab_model *m)
 		}
 		fprev = f;
 	}
+	/* from 0 to f0 the force's PSD is flat */
+	area += f0;
 	for (int i = 0; i < s->n; i++)
-		worst = fmax(worst, sqrt(sum[i]));
+		worst = fmax(worst, sqrt(sum[i] / area));
 	return worst;
 }
 
-/* The random test's segments: MODAL_SEGMENTS records of n samples,
- * overlapping by MODAL_OVERLAP. */
+/* The time the structure is driven before the acquisition starts: it
+ * starts at rest, and the response to the force before a record's start
+ * is what H1 assumes present. MODAL_SETTLE_TAU time constants 1 / (zeta w)
+ * of the slowest flexible mode (the support mode's, far longer, is left:
+ * the zoom's long segments see its start as leakage). */
+static double settle_s(const lab_model *m)
+{
+	const modal_struct *s = modal_model_structure(m->mm);
+	const modal_modes *md = modal_model_modes(m->mm);
+	double tau = 0;
+
+	for (int r = s->rigid ? 1 : 0; r < md->n; r++)
+		if (md->zeta[r] > 0 && md->omega[r] > 0)
+			tau = fmax(tau, 1 / (md->zeta[r] * md->omega[r]));
+	return MODAL_SETTLE_TAU * tau;
+}
+
+/* The random test's segments: MODAL_SEGMENTS records of the n samples,
+ * Hann-windowed and overlapping by MODAL_RANDOM_OVERLAP (13 averages). With
+ * ideal 1 the error of H1 is leakage - the response in a record to force
+ * before it, and force in it whose response spills past its end - which
+ * falls with the record's length over the modes' time constants; more,
+ * shorter records for the same test were measured worse (labs/modal.md,
+ * "Procedure"), so the records stay a quarter of the test and the overlap
+ * buys the averages. */
 static size_t seg_len(size_t n)
 {
 	return n / MODAL_SEGMENTS;
@@ -170,9 +244,23 @@ static size_t seg_len(size_t n)
 
 static size_t seg_step(size_t nfft)
 {
-	size_t st = (size_t)lround((double)nfft * (1 - MODAL_OVERLAP));
+	size_t st = (size_t)lround((double)nfft * (1 - MODAL_RANDOM_OVERLAP));
 
 	return st ? st : 1;
+}
+
+/* The support mode's zoom: records as long as the test allows with
+ * MODAL_ZOOM_AVG averages at MODAL_RANDOM_OVERLAP (four sevenths of it: 4,
+ * one more than the forces, which H1 needs), for the finest lines the test
+ * can give it. */
+static size_t zoom_len(size_t n)
+{
+	size_t nfft = (size_t)((double)n /
+			       (1 + (MODAL_ZOOM_AVG - 1) * (1 - MODAL_RANDOM_OVERLAP)));
+
+	while (nfft > 16 && 1 + (n - nfft) / seg_step(nfft) < MODAL_ZOOM_AVG)
+		nfft--;
+	return nfft;
 }
 
 int modal_lowlevel_averages(const lab_model *m)
@@ -181,7 +269,7 @@ int modal_lowlevel_averages(const lab_model *m)
 
 	if (m->task != MODAL_TASK_RANDOM)
 		return m->found.valid && !m->found.stepped ? (int)m->found.frf.nseg : 0;
-	if (!m->ll_nfft || n < m->ll_nfft)
+	if (m->phase == 0 || !m->ll_nfft || n < m->ll_nfft)
 		return 0;
 	return (int)(1 + (n - m->ll_nfft) / m->ll_step);
 }
@@ -190,9 +278,11 @@ int modal_lowlevel_averages(const lab_model *m)
 
 int modal_act_random(lab_model *m, int argc, char **argv, strbuf *out, char **cause)
 {
-	double level, secs, fs = m->p[MODAL_FS], per_n, allow, fc;
+	double level, secs, fs = m->p[MODAL_FS], rate = force_rate(m), per_n, allow, fc, settle;
+	double rms = 0;
 	int nch = modal_ndof(m);
-	size_t n;
+	size_t n, nrec;
+	long nset;
 	double *f;
 
 	if (argc != 2) {
@@ -223,16 +313,27 @@ int modal_act_random(lab_model *m, int argc, char **argv, strbuf *out, char **ca
 		return -1;
 	}
 	n = (size_t)llround(secs * fs);
+	settle = settle_s(m);
+	nset = lround(settle * LAB_TICKS_PER_S);
+	/* the force from now to the last sample read, and a sample more */
+	nrec = (size_t)ceil(((double)nset / LAB_TICKS_PER_S + secs) * rate) + 2;
 	fc = free_hp_hz(m);
-	/* a sample more than is read, so the last one read is driven */
-	f = xmalloc((n + 1) * sizeof *f);
+	f = xmalloc(nrec * sizeof *f);
 	for (int c = 0; c < nch; c++) {
-		for (size_t k = 0; k <= n; k++)
-			f[k] = noise_gauss(m->rng_force, level);
+		for (size_t k = 0; k < nrec; k++)
+			f[k] = noise_gauss(m->rng_force, 1);
+		lp_filter(f, nrec, rate, MODAL_FORCE_BAND * fs);
+		/* LEVEL is the band-limited force's rms */
+		rms = 0;
+		for (size_t k = 0; k < nrec; k++)
+			rms += f[k] * f[k];
+		rms = sqrt(rms / (double)nrec);
+		for (size_t k = 0; k < nrec; k++)
+			f[k] *= level / rms;
 		if (fc > 0)
-			hp2_filter(f, n + 1, fs, fc);
-		modal_shaker_filter(m, f, n + 1, fs);
-		if (modal_model_record(m->mm, c, f, n + 1, fs, cause)) {
+			hp2_filter(f, nrec, rate, fc);
+		modal_shaker_filter(m, f, nrec, rate);
+		if (modal_model_record(m->mm, c, f, nrec, rate, cause)) {
 			free(f);
 			modal_model_shakers_off(m->mm, &(char *){ NULL });
 			return -1;
@@ -243,17 +344,20 @@ int modal_act_random(lab_model *m, int argc, char **argv, strbuf *out, char **ca
 	memset(m->hand_amp, 0, sizeof m->hand_amp);
 	for (int c = 0; c < nch; c++)
 		modal_model_sine(m->mm, c, 0, 0, 0, cause);
-	modal_acq_start(m, &m->acq, n);
+	m->acq.on = 0;
 	m->task = MODAL_TASK_RANDOM;
 	m->task_s = secs;
 	m->task_level = level;
 	m->phase = 0;
-	m->task_end = m->acq.t0 + (long)(n - 1) * m->acq.every;
+	m->ll_n = n;
+	m->task_end = m->sig.tick + (nset > 0 ? nset : 1);
 	m->ll_nfft = seg_len(n);
 	m->ll_step = seg_step(m->ll_nfft);
 	m->ll_avg_total = (int)(1 + (n - m->ll_nfft) / m->ll_step);
-	sb_printf(out, "random: %g N rms on %d shakers for %g s (%d averages of %g s, df %.4g Hz)%s",
-		  level, nch, secs, m->ll_avg_total, (double)m->ll_nfft / fs, fs / (double)m->ll_nfft,
+	sb_printf(out, "random: %g N rms on %d shakers, band-limited to %g Hz, for %g s after "
+		       "%.1f s to settle (%d averages of %g s, df %.4g Hz)%s",
+		  level, nch, MODAL_FORCE_BAND * fs, secs, settle, m->ll_avg_total,
+		  (double)m->ll_nfft / fs, fs / (double)m->ll_nfft,
 		  fc > 0 ? "; high-passed below the first flexible mode (free-free)" : "");
 	return 0;
 }
@@ -470,8 +574,10 @@ static int find_modes(lab_model *m, modal_found *fd, const frf_matrix *z, const 
 		double *zm = xmalloc(z->nline * z->ni * sizeof *zm);
 		int rc = -1;
 
+		size_t nzd = 0;
+
 		if (frf_mmif(z, zm, why) == 0 &&
-		    frf_dips(zm, z->ni, 0, kmax, MODAL_MMIF_DIP, 2, zl, NULL, 1) == 1)
+		    (nzd = frf_dips(zm, z->ni, 0, kmax, MODAL_MMIF_DIP, 2, zl, NULL, 1)) == 1)
 			rc = fit_mode(fd, 0, z, zl[0], why);
 		free(zm);
 		if (rc) {
@@ -481,12 +587,29 @@ static int find_modes(lab_model *m, modal_found *fd, const frf_matrix *z, const 
 			fd->mode[0].zeta = NAN;
 			fd->m[0] = NAN;
 			fd->lines[0] = NAN;
-			modal_tell(m, "the support mode shows no dip in the zoom below %.3g Hz: a "
-				      "longer test resolves it",
-				   0.5 * fd->mode[1].freq_hz);
+			if (nzd == 1)
+				modal_tell(m, "the support mode's dip in the zoom (%.4f Hz, lines %.4g Hz "
+					      "apart) takes no resonance fit: its half-power band is "
+					      "under a line or two; a longer test resolves it",
+					   (double)zl[0] * z->df, z->df);
+			else
+				modal_tell(m, "the support mode shows no dip in the zoom below %.3g Hz: "
+					      "a longer test resolves it",
+					   0.5 * fd->mode[1].freq_hz);
 		}
 		return 0;
 	}
+}
+
+/* The modes found: a support mode not found (NAN) is not counted, though
+ * the others keep their numbers. */
+static int modes_found(const modal_found *fd)
+{
+	int c = 0;
+
+	for (int r = 0; r < fd->n; r++)
+		c += isfinite(fd->mode[r].freq_hz);
+	return c;
 }
 
 /* Hands the finished test to the bench: found, the appropriated forces,
@@ -509,14 +632,19 @@ static void publish(lab_model *m, modal_found *fd)
 	m->ll_coh = coh_min(&m->found);
 	m->last = MODAL_LAST_LOWLEVEL;
 	sb_init(&sb);
-	for (int r = 0; r < fd->n; r++)
+	for (int r = 0; r < fd->n; r++) {
+		if (!isfinite(fd->mode[r].freq_hz)) {
+			sb_printf(&sb, "%smode %d (the support mode) not found", r ? "; " : "", r + 1);
+			continue;
+		}
 		sb_printf(&sb, "%s%d: %.3f Hz, zeta %.2f %%%s", r ? "; " : "", r + 1,
 			  fd->mode[r].freq_hz, 100 * fd->mode[r].zeta,
 			  fd->lines[r] == 0 ? " (mass line)"
 			  : fd->lines[r] < 2 ? " (under 2 lines: damping not resolved)"
 					     : "");
+	}
 	modal_tell(m, "%s test: %d modes (%s), least coherence %.3f",
-		   fd->stepped ? "stepped-sine" : "random", fd->n, sb.s ? sb.s : "",
+		   fd->stepped ? "stepped-sine" : "random", modes_found(fd), sb.s ? sb.s : "",
 		   isfinite(m->ll_coh) ? m->ll_coh : 1.0);
 	sb_free(&sb);
 }
@@ -524,7 +652,7 @@ static void publish(lab_model *m, modal_found *fd)
 static int end_random(lab_model *m)
 {
 	modal_acq *a = &m->acq;
-	size_t n = a->n, nfft = seg_len(n);
+	size_t n = a->n, nfft = m->ll_nfft;
 	const double *fr[MODAL_NSHAKERS], *ar[MODAL_NSHAKERS];
 	modal_found fd;
 	frf_matrix zoom = { 0 };
@@ -539,10 +667,10 @@ static int end_random(lab_model *m)
 	for (int c = 0; c < a->nch; c++)
 		fr[c] = a->f[c], ar[c] = a->a[c];
 	rc = frf_h1(fr, (size_t)a->nch, ar, (size_t)a->nch, n, m->p[MODAL_FS], nfft,
-		    MODAL_OVERLAP, &fd.frf, &why);
+		    MODAL_RANDOM_OVERLAP, &fd.frf, &why);
 	if (rc == 0 && modal_model_structure(m->mm)->kase == MODAL_SUPPORTED)
-		rc = frf_h1(fr, (size_t)a->nch, ar, (size_t)a->nch, n, m->p[MODAL_FS], 2 * nfft,
-			    0.75, &zoom, &why);
+		rc = frf_h1(fr, (size_t)a->nch, ar, (size_t)a->nch, n, m->p[MODAL_FS],
+			    zoom_len(n), MODAL_RANDOM_OVERLAP, &zoom, &why);
 	if (rc == 0)
 		rc = find_modes(m, &fd, &zoom, &why);
 	frf_free(&zoom);
@@ -857,6 +985,13 @@ static int step_stepped(lab_model *m)
 int modal_lowlevel_step(lab_model *m, char **cause)
 {
 	(void)cause;
+	if (m->task == MODAL_TASK_RANDOM && m->phase == 0) {
+		/* settled: acquire */
+		modal_acq_start(m, &m->acq, m->ll_n);
+		m->task_end = m->acq.t0 + (long)(m->ll_n - 1) * m->acq.every;
+		m->phase = 1;
+		return 0;
+	}
 	if (m->task == MODAL_TASK_RANDOM)
 		return end_random(m);
 	if (m->task == MODAL_TASK_STEPPED)
@@ -923,7 +1058,10 @@ void modal_lowlevel_record(const lab_model *m, lab_reading *r, strbuf *out)
 	reading_num(r, "test_s", fd->seconds);
 	reading_num(r, "nseg", (double)f->nseg);
 	reading_num(r, "df_hz", f->df);
-	reading_num(r, "modes_found", fd->n);
+	/* the modes found; a mode not found (the support mode) has no fields,
+	 * and the others keep their numbers: modes_listed is the highest */
+	reading_num(r, "modes_found", modes_found(fd));
+	reading_num(r, "modes_listed", fd->n);
 	for (int q = 0; q < fd->n; q++) {
 		const frf_mode *md = &fd->mode[q];
 
@@ -1007,8 +1145,10 @@ void modal_lowlevel_record(const lab_model *m, lab_reading *r, strbuf *out)
 		free(cols);
 		free(row);
 	}
-	sb_printf(out, "%s test: %d modes, df %.4g Hz, %zu averages", fd->stepped ? "stepped-sine" : "random",
-		  fd->n, f->df, f->nseg);
+	sb_printf(out, "%s test: %d modes%s, df %.4g Hz, %zu averages",
+		  fd->stepped ? "stepped-sine" : "random", modes_found(fd),
+		  modes_found(fd) < fd->n ? " (mode 1, the support mode, not found)" : "", f->df,
+		  f->nseg);
 }
 
 void modal_found_free(modal_found *f)
