@@ -9,8 +9,11 @@
  *                          reading keeps, numbers from words, the
  *                          instruments (shaker stroke, accelerometers,
  *                          noise, ADC) and the acquisition buffer
- *   labs/modal_lowlevel.c  the low-level tests (random, stepped sine): the
- *                          FRF matrix by H1, the MMIF, the modes; appropriate
+ *   labs/modal_lowlevel.c  the random test: the FRF matrix by H1, the MMIF,
+ *                          the modes; appropriate; the low-level reading
+ *   labs/modal_stepped.c   the stepped-sine test
+ *   labs/modal_rigid.c     the lowest mode: the free-free rigid mode from the
+ *                          mass line, the support mode from the zoom
  *   labs/modal_decay.c     burst and the decay it leaves; the NL-RDM fit of
  *                          each mode from its decay (labs/modal_fit.h)
  *   labs/modal_validate.c  validate: the identified model against the
@@ -214,6 +217,29 @@ void modal_found_free(modal_found *f);
 int modal_lowlevel_averages(const lab_model *m);
 /* What a stepped test under way holds (destroy). */
 void modal_lowlevel_free(lab_model *m);
+
+/* labs/modal_lowlevel.c, for modal_stepped.c and modal_rigid.c */
+#define MODAL_MMIF_DIP 0.5 /* an MMIF dip below this is a mode */
+/* The closed-form receptance (K - w^2 M + j w C)^-1 of s at w rad/s. */
+void modal_receptance(const modal_struct *s, double w, double complex X[3][3]);
+/* Mode r of fd from the FRF matrix f at line k (frf_mode_at), its modal
+ * mass and lines: 0, or -1 with *why. */
+int modal_fit_mode(modal_found *fd, int r, const frf_matrix *f, size_t k, const char **why);
+/* The modes of fd->frf, the support mode from the zoom z: 0, or -1. */
+int modal_find_modes(lab_model *m, modal_found *fd, const frf_matrix *z, const char **why);
+/* Hands a finished test to the bench (found, the appropriated forces, a
+ * line saying what was found). */
+void modal_publish(lab_model *m, modal_found *fd);
+
+/* labs/modal_stepped.c: the stepped test's boundary */
+int modal_stepped_step(lab_model *m);
+
+/* labs/modal_rigid.c */
+/* The free-free rigid mode from the mass line, f_lo to f_hi Hz, as mode 1. */
+void modal_mass_line(modal_found *fd, const frf_matrix *f, double f_lo, double f_hi);
+/* The support mode from the zoom z as mode 1, or NAN fields and a line
+ * saying why it was not found. */
+void modal_support_mode(lab_model *m, modal_found *fd, const frf_matrix *z, const char **why);
 
 /* labs/modal_decay.c */
 int modal_act_burst(lab_model *m, int argc, char **argv, strbuf *out, char **cause);

@@ -1,5 +1,6 @@
 /*
- * labs/modal_lowlevel.c - the low-level tests and force appropriation
+ * labs/modal_lowlevel.c - the random test, the modes of an FRF matrix,
+ * force appropriation and the low-level reading
  * (labs/modal.md, "Procedure").
  *
  * random LEVEL SECONDS: an independent Gaussian white force of LEVEL N rms
@@ -13,14 +14,6 @@
  * averages), which halves df. The free-free chain's rigid mode is at 0 Hz
  * and has no dip: it is read from the accelerance's mass line below the
  * first flexible mode (H -> phi phi^T / m_rb there).
- *
- * stepped FROM TO POINTS LEVEL: each shaker in turn, at each frequency of
- * a grid of lines k df, a sine of LEVEL N rms; the response settles, then
- * every force gauge and accelerometer is read over whole periods by a
- * least-squares fit of a sine (which, over whole periods, is the DFT at
- * that frequency, and is not spoilt when a period is not a whole number
- * of samples). The sweep keeps the sine's phase continuous from one
- * frequency to the next, so what must settle is only the change.
  *
  * Modal mass: at the dip the MMIF force f_r excites mode r alone, so the
  * fitted residue is B = phi_r (phi_r^T f_r) / m_r; with phi_r the real shape
@@ -42,25 +35,20 @@
 #define MODAL_FORCE_ORDER  8    /* by a Butterworth of this order */
 #define MODAL_SETTLE_TAU   5.0  /* time constants of the slowest flexible mode before acquiring */
 #define MODAL_RANDOM_OVERLAP 0.75 /* the random test's records overlap by this */
-#define MODAL_ZOOM_AVG     4    /* the support mode's zoom: averages (H1 needs more than forces) */
+#define MODAL_ZOOM_AVG     5    /* the support mode's zoom: averages (fewer: H1's variance grows as 1 / (n - 3 + 1)) */
 #define MODAL_CREST        4.0  /* a Gaussian response's peaks over its rms, in a long record */
 #define MODAL_FREE_HP      0.2  /* free-free: the random force's high-pass, of the first flexible mode */
-#define MODAL_MMIF_DIP     0.5  /* an MMIF dip below this is a mode */
 #define MODAL_DIP_GUARD_HZ 0.1  /* Hz: a dip is the lowest within this either side */
 #define MODAL_FIT_BAND     0.1  /* a mode is fitted over +-this fraction of its frequency */
 #define MODAL_FIT_MIN      4    /* lines each side at least */
 #define MODAL_DIPS_MAX     16   /* MMIF dips looked at, deepest first */
 #define MODAL_FRF_SPAN     2.5  /* the reading's frf trace reaches this times the highest mode */
-#define MODAL_STEP_SETTLE  3.0  /* s: stepped, the settling at each frequency */
-#define MODAL_STEP_CYCLES  8.0  /* and at least this many periods, measured as many */
-#define MODAL_STEP_MIN_S   1.0  /* s: stepped, the measurement at least (whole periods) */
-#define MODAL_STEP_MAXPTS  2000 /* stepped: points at most */
 
 /* ------------------------------------------------------------ helpers */
 
 /* The closed-form displacement response (K - w^2 M + j w C)^-1 of the
  * structure at w, n x n, by Gauss-Jordan with partial pivoting. */
-static void receptance(const modal_struct *s, double w, double complex X[3][3])
+void modal_receptance(const modal_struct *s, double w, double complex X[3][3])
 {
 	int n = s->n;
 	double complex A[3][6];
@@ -193,7 +181,7 @@ static double random_stroke_per_n(const lab_model *m)
 		g *= sg * sg;
 		if (fc > 0)
 			g *= hp2_gain2(f, fc);
-		receptance(s, 2 * M_PI * f, X);
+		modal_receptance(s, 2 * M_PI * f, X);
 		for (int i = 0; i < s->n; i++) {
 			double v = 0;
 
@@ -250,9 +238,10 @@ static size_t seg_step(size_t nfft)
 }
 
 /* The support mode's zoom: records as long as the test allows with
- * MODAL_ZOOM_AVG averages at MODAL_RANDOM_OVERLAP (four sevenths of it: 4,
- * one more than the forces, which H1 needs), for the finest lines the test
- * can give it. */
+ * MODAL_ZOOM_AVG averages at MODAL_RANDOM_OVERLAP (half of it), for the
+ * finest lines the test can give it. Fewer averages were measured worse:
+ * with 3 forces H1's variance goes as 1 / (averages - 2), and with 4 the
+ * fit missed the mode on tests that 5 resolve. */
 static size_t zoom_len(size_t n)
 {
 	size_t nfft = (size_t)((double)n /
@@ -388,7 +377,7 @@ static double coh_min(const modal_found *fd)
 }
 
 /* m_r from the fit (the header's note). */
-static double modal_mass(const frf_mode *md, size_t no, size_t ni)
+static double modal_mass_of(const frf_mode *md, size_t no, size_t ni)
 {
 	double complex pb = 0;
 	double pf = 0, pp = 0;
@@ -403,7 +392,7 @@ static double modal_mass(const frf_mode *md, size_t no, size_t ni)
 }
 
 /* The mode at line k of f into mode r of fd. */
-static int fit_mode(modal_found *fd, int r, const frf_matrix *f, size_t k, const char **why)
+int modal_fit_mode(modal_found *fd, int r, const frf_matrix *f, size_t k, const char **why)
 {
 	size_t half = (size_t)lround(MODAL_FIT_BAND * (double)k);
 
@@ -411,88 +400,14 @@ static int fit_mode(modal_found *fd, int r, const frf_matrix *f, size_t k, const
 		half = MODAL_FIT_MIN;
 	if (frf_mode_at(f, k, half, &fd->mode[r], why))
 		return -1;
-	fd->m[r] = modal_mass(&fd->mode[r], f->no, f->ni);
+	fd->m[r] = modal_mass_of(&fd->mode[r], f->no, f->ni);
 	fd->lines[r] = 2 * fd->mode[r].zeta * fd->mode[r].freq_hz / f->df;
 	return 0;
 }
 
-/* The free-free rigid mode from the mass line: Re H = A + B w^2 + C w^4
- * fitted entry by entry on the lines from twice the force's high-pass to
- * half the first flexible mode; A = phi phi^T / m_rb, its principal vector
- * the shape. */
-static void mass_line(modal_found *fd, const frf_matrix *f, double f_lo, double f_hi)
-{
-	size_t n = f->no, ka = (size_t)ceil(f_lo / f->df), kb = (size_t)floor(f_hi / f->df);
-	double A[MODAL_MAXDOF][MODAL_MAXDOF] = { { 0 } }, v[MODAL_MAXDOF], pp = 0, pap = 0;
-	frf_mode *md = &fd->mode[0];
-
-	if (ka < 1)
-		ka = 1;
-	for (size_t o = 0; o < n; o++)
-		for (size_t i = 0; i < f->ni && i < n; i++) {
-			/* normal equations of the three terms in x = (w / w_hi)^2 */
-			double N[3][4] = { { 0 } }, x[3];
-
-			for (size_t k = ka; k <= kb && k < f->nline; k++) {
-				double u = (double)k * f->df / f_hi, b[3] = { 1, u * u, u * u * u * u };
-				double y = creal(f->H[(k * n + o) * f->ni + i]);
-
-				if (!isfinite(y))
-					continue;
-				for (int a = 0; a < 3; a++) {
-					for (int c = 0; c < 3; c++)
-						N[a][c] += b[a] * b[c];
-					N[a][3] += b[a] * y;
-				}
-			}
-			for (int c = 0; c < 3; c++)
-				for (int r = c + 1; r < 3; r++) {
-					double q = N[c][c] != 0 ? N[r][c] / N[c][c] : 0;
-
-					for (int j = 0; j < 4; j++)
-						N[r][j] -= q * N[c][j];
-				}
-			for (int c = 2; c >= 0; c--) {
-				double s = N[c][3];
-
-				for (int j = c + 1; j < 3; j++)
-					s -= N[c][j] * x[j];
-				x[c] = N[c][c] != 0 ? s / N[c][c] : 0;
-			}
-			A[o][i] = x[0];
-		}
-	/* the principal vector of the symmetric part, by power iteration */
-	for (size_t i = 0; i < n; i++)
-		v[i] = 1;
-	for (int it = 0; it < 100; it++) {
-		double w[MODAL_MAXDOF] = { 0 }, big = 0;
-
-		for (size_t i = 0; i < n; i++)
-			for (size_t j = 0; j < n; j++)
-				w[i] += 0.5 * (A[i][j] + A[j][i]) * v[j];
-		for (size_t i = 0; i < n; i++)
-			if (fabs(w[i]) > fabs(big))
-				big = w[i];
-		for (size_t i = 0; i < n; i++)
-			v[i] = big != 0 ? w[i] / big : 0;
-	}
-	memset(md, 0, sizeof *md);
-	for (size_t i = 0; i < n; i++) {
-		md->shape[i] = v[i];
-		md->force[i] = NAN;
-		pp += v[i] * v[i];
-		for (size_t j = 0; j < n; j++)
-			pap += v[i] * A[i][j] * v[j];
-	}
-	md->k0 = ka;
-	md->k1 = kb;
-	fd->m[0] = pap != 0 ? pp * pp / pap : NAN;
-	fd->lines[0] = 0;
-}
-
 /* The modes of fd->frf (and the zoom z for a support mode): 0, or -1 with
  * a sentence in *why. */
-static int find_modes(lab_model *m, modal_found *fd, const frf_matrix *z, const char **why)
+int modal_find_modes(lab_model *m, modal_found *fd, const frf_matrix *z, const char **why)
 {
 	const modal_struct *s = modal_model_structure(m->mm);
 	const frf_matrix *f = &fd->frf;
@@ -526,7 +441,7 @@ static int find_modes(lab_model *m, modal_found *fd, const frf_matrix *z, const 
 		memset(&one, 0, sizeof one);
 		int same = 0;
 
-		if (fit_mode(&one, 0, f, lines[d], why) ||
+		if (modal_fit_mode(&one, 0, f, lines[d], why) ||
 		    fabs(one.mode[0].freq_hz / f->df - (double)lines[d]) > MODAL_FIT_BAND * lines[d] + 2)
 			continue;
 		/* a second dip on one mode's band (the estimate's ripple) fits the
@@ -565,40 +480,12 @@ static int find_modes(lab_model *m, modal_found *fd, const frf_matrix *z, const 
 	if (!s->rigid)
 		return 0;
 	if (s->kase == MODAL_FREEFREE) {
-		mass_line(fd, f, 2 * free_hp_hz(m), 0.5 * fd->mode[1].freq_hz);
+		modal_mass_line(fd, f, 2 * free_hp_hz(m), 0.5 * fd->mode[1].freq_hz);
 		return 0;
 	}
 	/* the support mode, in the zoom, below half the first flexible mode */
-	{
-		size_t zl[1], kmax = (size_t)floor(0.5 * fd->mode[1].freq_hz / z->df);
-		double *zm = xmalloc(z->nline * z->ni * sizeof *zm);
-		int rc = -1;
-
-		size_t nzd = 0;
-
-		if (frf_mmif(z, zm, why) == 0 &&
-		    (nzd = frf_dips(zm, z->ni, 0, kmax, MODAL_MMIF_DIP, 2, zl, NULL, 1)) == 1)
-			rc = fit_mode(fd, 0, z, zl[0], why);
-		free(zm);
-		if (rc) {
-			/* the flexible modes stand; mode 1 is reported as not found */
-			memset(&fd->mode[0], 0, sizeof fd->mode[0]);
-			fd->mode[0].freq_hz = NAN;
-			fd->mode[0].zeta = NAN;
-			fd->m[0] = NAN;
-			fd->lines[0] = NAN;
-			if (nzd == 1)
-				modal_tell(m, "the support mode's dip in the zoom (%.4f Hz, lines %.4g Hz "
-					      "apart) takes no resonance fit: its half-power band is "
-					      "under a line or two; a longer test resolves it",
-					   (double)zl[0] * z->df, z->df);
-			else
-				modal_tell(m, "the support mode shows no dip in the zoom below %.3g Hz: "
-					      "a longer test resolves it",
-					   0.5 * fd->mode[1].freq_hz);
-		}
-		return 0;
-	}
+	modal_support_mode(m, fd, z, why);
+	return 0;
 }
 
 /* The modes found: a support mode not found (NAN) is not counted, though
@@ -614,7 +501,7 @@ static int modes_found(const modal_found *fd)
 
 /* Hands the finished test to the bench: found, the appropriated forces,
  * a line saying what was found. */
-static void publish(lab_model *m, modal_found *fd)
+void modal_publish(lab_model *m, modal_found *fd)
 {
 	strbuf sb;
 
@@ -672,7 +559,7 @@ static int end_random(lab_model *m)
 		rc = frf_h1(fr, (size_t)a->nch, ar, (size_t)a->nch, n, m->p[MODAL_FS],
 			    zoom_len(n), MODAL_RANDOM_OVERLAP, &zoom, &why);
 	if (rc == 0)
-		rc = find_modes(m, &fd, &zoom, &why);
+		rc = modal_find_modes(m, &fd, &zoom, &why);
 	frf_free(&zoom);
 	m->task = MODAL_TASK_NONE;
 	if (rc) {
@@ -680,305 +567,7 @@ static int end_random(lab_model *m)
 		modal_found_free(&fd);
 		return 0;
 	}
-	publish(m, &fd);
-	return 0;
-}
-
-/* ------------------------------------------------------------- stepped */
-
-/* The stepped test's state, in the task's fields: phase counts
- * (shaker * points + point) * 2 + (0 settling, 1 measuring). Its grid and
- * phasors live here between steps. */
-struct stepped_run {
-	int points, k0;
-	double df, level;
-	double phase; /* rad: the sine's phase now, kept continuous */
-	double complex *F, *A; /* points x shakers(driven) x channel */
-};
-typedef struct stepped_run stepped_run;
-
-static stepped_run *sr_of(lab_model *m)
-{
-	return m->ll_stepped;
-}
-
-void modal_lowlevel_free(lab_model *m)
-{
-	if (m->ll_stepped) {
-		free(m->ll_stepped->F);
-		free(m->ll_stepped->A);
-		free(m->ll_stepped);
-		m->ll_stepped = NULL;
-	}
-}
-
-static double step_hz(const stepped_run *sr, int p)
-{
-	return (sr->k0 + p) * sr->df;
-}
-
-static long settle_ticks(double hz)
-{
-	return lround(fmax(MODAL_STEP_SETTLE, MODAL_STEP_CYCLES / hz) * LAB_TICKS_PER_S);
-}
-
-/* Whole periods of at least MODAL_STEP_MIN_S and MODAL_STEP_CYCLES. */
-static double measure_s(double hz)
-{
-	double per = ceil(fmax(MODAL_STEP_MIN_S * hz, MODAL_STEP_CYCLES));
-
-	return per / hz;
-}
-
-/* Drives shaker c at hz, phase-continuous with the sine it had. */
-static void step_drive(lab_model *m, stepped_run *sr, int c, double hz, double prev_hz)
-{
-	double t = (double)m->sig.tick / LAB_TICKS_PER_S, gain, lead;
-
-	sr->phase = fmod(sr->phase + 2 * M_PI * (prev_hz - hz) * t, 2 * M_PI);
-	if (prev_hz == 0)
-		sr->phase = -2 * M_PI * hz * t;
-	modal_shaker_gain(m, hz, &gain, &lead);
-	modal_model_sine(m->mm, c, hz, M_SQRT2 * sr->level * gain, sr->phase + lead,
-			 &(char *){ NULL });
-}
-
-int modal_act_stepped(lab_model *m, int argc, char **argv, strbuf *out, char **cause)
-{
-	double from, to, pts, level, fs = m->p[MODAL_FS], total = 0, df;
-	int nch = modal_ndof(m), k0;
-	stepped_run *sr;
-
-	if (argc != 4) {
-		*cause = xstrdup("stepped takes FROM_HZ TO_HZ POINTS LEVEL");
-		return -1;
-	}
-	if (modal_number("stepped's FROM_HZ", argv[0], &from, cause) ||
-	    modal_number("stepped's TO_HZ", argv[1], &to, cause) ||
-	    modal_number("stepped's POINTS", argv[2], &pts, cause) ||
-	    modal_number("stepped's LEVEL", argv[3], &level, cause))
-		return -1;
-	if (!(from > 0) || !(to > from) || to > fs / 4) {
-		*cause = xasprintf("stepped: 0 < FROM_HZ < TO_HZ <= %g Hz (a quarter of fs), not "
-				   "%s to %s",
-				   fs / 4, argv[0], argv[1]);
-		return -1;
-	}
-	if (pts != floor(pts) || pts < 8 || pts > MODAL_STEP_MAXPTS) {
-		*cause = xasprintf("stepped: POINTS is a whole number from 8 to %d, not %s",
-				   MODAL_STEP_MAXPTS, argv[2]);
-		return -1;
-	}
-	if (!(level > 0) || level > 20) {
-		*cause = xasprintf("stepped: LEVEL from above 0 to 20 N rms, not %s", argv[3]);
-		return -1;
-	}
-	/* the grid of lines k df, its last at TO, its first nearest FROM */
-	df = (to - from) / (pts - 1);
-	k0 = (int)lround(from / df);
-	df = to / (k0 + pts - 1);
-	for (int p = 0; p < (int)pts; p++) {
-		double hz = (k0 + p) * df;
-
-		total += (settle_ticks(hz) / (double)LAB_TICKS_PER_S + measure_s(hz)) * nch;
-	}
-	if (total > MODAL_TEST_MAX_S) {
-		*cause = xasprintf("stepped: %g points on %d shakers would take %.0f s, past the "
-				   "%g s a test may: fewer points",
-				   pts, nch, total, MODAL_TEST_MAX_S);
-		return -1;
-	}
-	/* the stroke: the worst mass's response to one shaker's sine at the
-	 * grid's frequencies */
-	{
-		const modal_struct *s = modal_model_structure(m->mm);
-		double worst = 0;
-
-		for (int p = 0; p < (int)pts; p++) {
-			double hz = (k0 + p) * df, g, lead;
-			double complex X[3][3];
-
-			receptance(s, 2 * M_PI * hz, X);
-			modal_shaker_gain(m, hz, &g, &lead);
-			for (int i = 0; i < nch; i++)
-				for (int j = 0; j < nch; j++)
-					worst = fmax(worst, cabs(X[i][j]) * g * M_SQRT2);
-		}
-		if (level * worst > MODAL_STROKE) {
-			*cause = xasprintf("stepped: %g N rms would move a mass %.1f mm at a "
-					   "resonance, past the shakers' %g mm stroke: at most %.3g N",
-					   level, 1e3 * level * worst, 1e3 * MODAL_STROKE,
-					   MODAL_STROKE / worst);
-			return -1;
-		}
-	}
-	sr = xcalloc(1, sizeof *sr);
-	sr->points = (int)pts;
-	sr->k0 = k0;
-	sr->df = df;
-	sr->level = level;
-	sr->F = xcalloc((size_t)(sr->points * nch * nch), sizeof *sr->F);
-	sr->A = xcalloc((size_t)(sr->points * nch * nch), sizeof *sr->A);
-	modal_lowlevel_free(m);
-	m->ll_stepped = sr;
-	modal_shakers_off(m, cause);
-	m->task = MODAL_TASK_STEPPED;
-	m->task_level = level;
-	m->task_s = total;
-	m->phase = 0;
-	step_drive(m, sr, 0, step_hz(sr, 0), 0);
-	m->task_end = m->sig.tick + settle_ticks(step_hz(sr, 0));
-	sb_printf(out, "stepped: %d points from %.4g to %g Hz (df %.4g Hz), each shaker in turn at "
-		       "%g N rms: %.0f s",
-		  sr->points, step_hz(sr, 0), to, df, level, total);
-	return 0;
-}
-
-/* The phasor of x over n samples at hz (sample k at tk0 + k / fs s): the
- * least-squares a cos + b sin + c, as a - j b (the sine's amplitude and
- * phase as a complex number on cos(w t)). */
-static double complex phasor(const double *x, size_t n, double hz, double t0, double fs)
-{
-	double S[3][4] = { { 0 } }, v[3];
-
-	for (size_t k = 0; k < n; k++) {
-		double w = 2 * M_PI * hz * (t0 + (double)k / fs), b[3] = { cos(w), sin(w), 1 };
-
-		for (int a = 0; a < 3; a++) {
-			for (int c = 0; c < 3; c++)
-				S[a][c] += b[a] * b[c];
-			S[a][3] += b[a] * x[k];
-		}
-	}
-	for (int c = 0; c < 3; c++)
-		for (int r = c + 1; r < 3; r++) {
-			double q = S[c][c] != 0 ? S[r][c] / S[c][c] : 0;
-
-			for (int j = 0; j < 4; j++)
-				S[r][j] -= q * S[c][j];
-		}
-	for (int c = 2; c >= 0; c--) {
-		double s = S[c][3];
-
-		for (int j = c + 1; j < 3; j++)
-			s -= S[c][j] * v[j];
-		v[c] = S[c][c] != 0 ? s / S[c][c] : 0;
-	}
-	return v[0] - I * v[1];
-}
-
-static int end_stepped(lab_model *m)
-{
-	stepped_run *sr = sr_of(m);
-	int nch = modal_ndof(m), P = sr->points;
-	modal_found fd;
-	frf_matrix *f = &fd.frf;
-	const char *why = NULL;
-
-	memset(&fd, 0, sizeof fd);
-	fd.stepped = 1;
-	fd.level = sr->level;
-	fd.seconds = m->task_s;
-	f->ni = f->no = (size_t)nch;
-	f->nline = (size_t)(sr->k0 + P);
-	f->nfft = 2 * (f->nline - 1);
-	f->nseg = 1;
-	f->df = sr->df;
-	f->fs = m->p[MODAL_FS];
-	f->H = xmalloc(f->nline * f->no * f->ni * sizeof *f->H);
-	f->coh = xmalloc(f->nline * f->no * sizeof *f->coh);
-	f->coh_ord = xmalloc(f->nline * f->no * f->ni * sizeof *f->coh_ord);
-	f->gff = xcalloc(f->nline * f->ni, sizeof *f->gff);
-	f->gxx = xcalloc(f->nline * f->no, sizeof *f->gxx);
-	for (size_t e = 0; e < f->nline * f->no * f->ni; e++)
-		f->H[e] = NAN, f->coh_ord[e] = NAN;
-	/* a stepped sine has no averages: its coherence is not measured (NAN) */
-	for (size_t e = 0; e < f->nline * f->no; e++)
-		f->coh[e] = NAN;
-	/* H = A F^-1 line by line, F the forces each shaker's run gave (its
-	 * own gauge and the others', near 0), A the accelerations */
-	for (int p = 0; p < P; p++) {
-		double complex Fm[3][3], Am[3][3], Xi[3][3];
-		modal_struct s = { 0 };
-		size_t k = (size_t)(sr->k0 + p);
-
-		for (int c = 0; c < nch; c++)
-			for (int ch = 0; ch < nch; ch++) {
-				Fm[ch][c] = sr->F[(p * nch + c) * nch + ch];
-				Am[ch][c] = sr->A[(p * nch + c) * nch + ch];
-			}
-		/* F^-1 by the receptance solver on K = Re F, C w = Im F */
-		s.n = nch;
-		for (int i = 0; i < nch; i++)
-			for (int j = 0; j < nch; j++) {
-				s.K[i][j] = creal(Fm[i][j]);
-				s.C[i][j] = cimag(Fm[i][j]);
-			}
-		receptance(&s, 1, Xi);
-		for (int o = 0; o < nch; o++)
-			for (int i = 0; i < nch; i++) {
-				double complex h = 0;
-
-				for (int j = 0; j < nch; j++)
-					h += Am[o][j] * Xi[j][i];
-				f->H[(k * f->no + o) * f->ni + i] = h;
-			}
-	}
-	m->task = MODAL_TASK_NONE;
-	modal_shakers_off(m, &(char *){ NULL });
-	m->acq.on = 0;
-	modal_lowlevel_free(m);
-	{
-		frf_matrix *z = f; /* the stepped grid is its own zoom */
-
-		if (find_modes(m, &fd, z, &why)) {
-			modal_tell(m, "stepped-sine test: no modes: %s", why ? why : "?");
-			modal_found_free(&fd);
-			return 0;
-		}
-	}
-	publish(m, &fd);
-	return 0;
-}
-
-static int step_stepped(lab_model *m)
-{
-	stepped_run *sr = sr_of(m);
-	int nch = modal_ndof(m), P = sr->points;
-	int idx = m->phase / 2, c = idx / P, p = idx % P;
-	double hz = step_hz(sr, p), fs = m->p[MODAL_FS];
-
-	if (m->phase % 2 == 0) {
-		/* settled: measure whole periods */
-		size_t n = (size_t)lround(measure_s(hz) * fs);
-
-		modal_acq_start(m, &m->acq, n);
-		m->task_end = m->acq.t0 + (long)(n - 1) * m->acq.every;
-		m->phase++;
-		return 0;
-	}
-	{
-		modal_acq *a = &m->acq;
-		double t0 = (double)a->t0 / LAB_TICKS_PER_S;
-
-		for (int ch = 0; ch < nch; ch++) {
-			sr->F[(p * nch + c) * nch + ch] = phasor(a->f[ch], a->n, hz, t0, fs);
-			sr->A[(p * nch + c) * nch + ch] = phasor(a->a[ch], a->n, hz, t0, fs);
-		}
-		a->on = 0;
-	}
-	m->phase++;
-	idx++;
-	if (idx >= P * nch)
-		return end_stepped(m);
-	if (idx % P == 0) {
-		modal_model_sine(m->mm, c, 0, 0, 0, &(char *){ NULL });
-		c++;
-		step_drive(m, sr, c, step_hz(sr, 0), 0);
-	} else {
-		step_drive(m, sr, c, step_hz(sr, idx % P), hz);
-	}
-	m->task_end = m->sig.tick + settle_ticks(step_hz(sr, idx % P));
+	modal_publish(m, &fd);
 	return 0;
 }
 
@@ -995,7 +584,7 @@ int modal_lowlevel_step(lab_model *m, char **cause)
 	if (m->task == MODAL_TASK_RANDOM)
 		return end_random(m);
 	if (m->task == MODAL_TASK_STEPPED)
-		return step_stepped(m);
+		return modal_stepped_step(m);
 	m->task = MODAL_TASK_NONE;
 	return 0;
 }
