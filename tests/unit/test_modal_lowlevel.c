@@ -340,7 +340,11 @@ static void test_supported(void)
 
 	params_of(m, p);
 	build(p, &t);
-	r = run(m, "random 0.05 256");
+	/* 2048 s: 13 averages of 512 s records. With ideal 1 H1's error is the
+	 * leakage of a record (its force's response spilling past its ends),
+	 * which falls with the records' length over the modes' time constants
+	 * (0.27 s here): 256 s reached 4.1 % at the peaks, 1024 s 1.5 % */
+	r = run(m, "random 0.05 2048");
 	check_modes("supported, zeta 5 %", r, &t);
 	check_rel(field(r, "mode%d_hz", 1, 0), t.f[0], 0.05, "supported: the support mode within 5 %%");
 	printf("# supported: the support mode at %.4f Hz (true %.4f), zeta %.4f (true %.4f), %.2f lines\n",
@@ -348,7 +352,7 @@ static void test_supported(void)
 	       field(r, "mode%d_lines", 1, 0));
 	check(isfinite(field(r, "mode%d_lines", 1, 0)) && field(r, "mode%d_lines", 1, 0) > 0,
 	      "supported: the support mode's lines reported (%.2f)", field(r, "mode%d_lines", 1, 0));
-	check_h1("supported, zeta 5 %", r, &t, 0.5 * t.f[1], 1.5 * t.f[2], 0.025, 0.06);
+	check_h1("supported, zeta 5 %", r, &t, 0.5 * t.f[1], 1.5 * t.f[2], 0.01, 0.01);
 	reading_free(r);
 	lab_modal.destroy(m);
 }
@@ -368,8 +372,110 @@ static void test_grounded(void)
 	build(p, &t);
 	r = run(m, "random 0.05 256");
 	check_modes("grounded, zeta 1 %", r, &t);
-	check_h1("grounded, zeta 1 %", r, &t, 0.5 * t.f[0], 1.5 * t.f[2], 0.07, 0.25);
+	/* zeta 1 %: mode 1's time constant is 1.46 s, and 64 s records leak
+	 * (4.1 % off the peaks, 13.2 % at mode 1's): the 1 % is the supported
+	 * chain's at zeta 5 % and 2048 s; this is the corner's honest bound */
+	check_h1("grounded, zeta 1 %", r, &t, 0.5 * t.f[0], 1.5 * t.f[2], 0.05, 0.16);
 	reading_free(r);
+	lab_modal.destroy(m);
+}
+
+/* The rms displacement per N rms of the worst mass under the random
+ * force, independently: the force white to 0.4 fs (one-sided PSD 1 /
+ * (0.4 fs) per N^2; the bench's Butterworth differs from this brick wall
+ * by 0.3 % in the rms), |X_ij|^2 = |H_ij|^2 / w^4 summed over shakers. */
+static double stroke_per_n(const truth *t, double fs)
+{
+	double worst = 0, fb = 0.4 * fs;
+
+	for (int i = 0; i < 3; i++) {
+		double sum = 0;
+		const int npt = 400000;
+
+		for (int k = 1; k <= npt; k++) {
+			double f = fb * (k - 0.5) / npt, w = 2 * M_PI * f;
+			double complex H[3][3];
+
+			accelerance(t, f, H);
+			for (int j = 0; j < 3; j++)
+				sum += creal(H[i][j] * conj(H[i][j])) / (w * w * w * w) / fb * (fb / npt);
+		}
+		worst = fmax(worst, sqrt(sum));
+	}
+	return worst;
+}
+
+/* The defaults with ideal 1: the support mode (0.4 Hz) against the test's
+ * length, the stroke refusal, and a support mode not found. */
+static void test_support_defaults(void)
+{
+	static const char *const sets[] = { "ideal", "1", NULL };
+	lab_model *m = bench(sets);
+	double p[MODAL_NPARAMS], allow = NAN, per_n;
+	truth t;
+	lab_reading *r;
+	strbuf out;
+	char *cause = NULL;
+	const char *at;
+
+	params_of(m, p);
+	build(p, &t);
+	sb_init(&out);
+	/* the refusal names the largest level: 4 x its rms is the stroke */
+	check(act(m, "random 0.2 64", &out, &cause) == -1 && cause &&
+		      (at = strstr(cause, "at most ")) && sscanf(at, "at most %lf", &allow) == 1,
+	      "defaults, ideal 1: random 0.2 64 is refused for the stroke: %s",
+	      cause ? cause : "(accepted)");
+	free(cause);
+	per_n = stroke_per_n(&t, p[MODAL_FS]);
+	check_rel(4 * allow * per_n, 0.025, 0.01,
+		  "the largest level allowed (%.4g N) moves the worst mass 4 x rms = 25 mm", allow);
+	/* 512 s: 256 s zoom records, lines 0.0039 Hz: 2.7 lines of the band */
+	r = run(m, "random 0.1 512");
+	check_rel(field(r, "mode%d_hz", 1, 0), t.f[0], 0.05,
+		  "512 s: the support mode within 5 %% (zeta %.3f %% against %.3f %%, m %.3f kg "
+		  "against %.3f, %.2f lines)",
+		  100 * field(r, "mode%d_zeta", 1, 0), 100 * t.zeta[0], field(r, "mode%d_m", 1, 0),
+		  t.m[0], field(r, "mode%d_lines", 1, 0));
+	check(field(r, "mode%d_lines", 1, 0) > 2, "512 s: the support mode spans %.2f lines (> 2)",
+	      field(r, "mode%d_lines", 1, 0));
+	reading_free(r);
+	sb_free(&out);
+	lab_modal.destroy(m);
+}
+
+/* The issue's case (defaults, sensor dc, 64 s): the zoom's lines (0.027
+ * Hz) hold the support mode's band in under one; it is not found, and the
+ * reading and the line say so, the other modes keeping their numbers. */
+static void test_support_not_found(void)
+{
+	static const char *const sets[] = { "sensor", "dc", NULL };
+	lab_model *m = bench(sets);
+	lab_reading *r;
+	strbuf out;
+	char *cause = NULL;
+
+	sb_init(&out);
+	if (act(m, "random 0.2 64", &out, &cause)) {
+		check(0, "random 0.2 64: %s", cause);
+		exit(check_done());
+	}
+	settle(m);
+	sb_clear(&out);
+	lab_modal.notices(m, &out);
+	check(out.s && strstr(out.s, "2 modes (mode 1 (the support mode) not found;") &&
+		      !strstr(out.s, "nan Hz") && !strstr(out.s, "nan %"),
+	      "the line says 2 modes, mode 1 not found, no nan: %s", out.s ? out.s : "");
+	r = record(m);
+	check(reading_get(r, "modes_found", 0) == 2 && reading_get(r, "modes_listed", 0) == 3,
+	      "2 modes found of 3 listed (%g, %g)", reading_get(r, "modes_found", 0),
+	      reading_get(r, "modes_listed", 0));
+	check(isnan(field(r, "mode%d_hz", 1, 0)) && isnan(field(r, "mode%d_m", 1, 0)) &&
+		      isnan(field(r, "mode%d_lines", 1, 0)) && isfinite(field(r, "mode%d_hz", 2, 0)) &&
+		      isfinite(field(r, "mode%d_hz", 3, 0)),
+	      "mode 1 has no fields, modes 2 and 3 keep their numbers");
+	reading_free(r);
+	sb_free(&out);
 	lab_modal.destroy(m);
 }
 
@@ -464,6 +570,8 @@ int main(void)
 	gsl_set_error_handler_off();
 	test_supported();
 	test_grounded();
+	test_support_defaults();
+	test_support_not_found();
 	test_freefree();
 	test_refusals();
 	return check_done();
