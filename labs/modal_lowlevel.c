@@ -222,8 +222,8 @@ static double settle_s(const lab_model *m)
  * ideal 1 the error of H1 is leakage - the response in a record to force
  * before it, and force in it whose response spills past its end - which
  * falls with the record's length over the modes' time constants; more,
- * shorter records for the same test were measured worse (labs/modal.md,
- * "Procedure"), so the records stay a quarter of the test and the overlap
+ * shorter records for the same test were measured worse
+ * (labs/modal.md, "Procedure"), so the records stay a quarter of the test and the overlap
  * buys the averages. */
 static size_t seg_len(size_t n)
 {

@@ -1,6 +1,6 @@
 /*
- * labs/modal_stepped.c - the stepped-sine test (labs/modal.md,
- * "Procedure").
+ * labs/modal_stepped.c - the stepped-sine test
+ * (labs/modal.md, "Procedure").
  *
  * stepped FROM TO POINTS LEVEL: each shaker in turn, at each frequency of
  * a grid of lines k df, a sine of LEVEL N rms; the response settles, then
