@@ -499,6 +499,48 @@ static int modes_found(const modal_found *fd)
 	return c;
 }
 
+/*
+ * The appropriated force of mode r, tuned: the MMIF's minimising force of
+ * the FRF matrix the fitted modes give at the mode's own natural
+ * frequency. At the measured dip the line lies up to half a line off w_r,
+ * where the resonant mode's own real part is large beside the others' and
+ * the estimate's error is in it too: the force taken there came out [1,
+ * -0.33, -0.70] for the supported chain's [1, 0, -1] mode and [1, -0.24]
+ * for the 3:1 pair's [0.72, 1]. At w_r exactly, from the fitted modes
+ * (each H_oi = sum_s -w^2 phi_os phi_is / (m_s (w_s^2 - w^2 + 2 j zeta_s
+ * w_s w))), the real part of the response to the force is nulled for the
+ * mode the data hold, which is what a real appropriation tunes its forces
+ * on. The measured dip's force stays when the fitted modes cannot give it.
+ */
+static void tune_force(const modal_found *fd, int r, double *force)
+{
+	size_t ni = fd->frf.ni, no = fd->frf.no;
+	double complex H[FRF_MAX_CH * FRF_MAX_CH];
+	double lambda[FRF_MAX_CH], f[FRF_MAX_CH], w = 2 * M_PI * fd->mode[r].freq_hz;
+	const char *why = NULL;
+
+	if (ni == 0 || no < ni || ni > FRF_MAX_CH || no > FRF_MAX_CH || !(w > 0))
+		return;
+	for (size_t o = 0; o < no; o++)
+		for (size_t i = 0; i < ni; i++) {
+			double complex h = 0;
+
+			for (int q = 0; q < fd->n; q++) {
+				const frf_mode *md = &fd->mode[q];
+				double ws = 2 * M_PI * md->freq_hz;
+
+				if (!isfinite(md->freq_hz) || !(fd->m[q] > 0))
+					continue;
+				h += -w * w * md->shape[o] * md->shape[i] /
+				     (fd->m[q] * (ws * ws - w * w + 2 * I * md->zeta * ws * w));
+			}
+			H[o * ni + i] = h;
+		}
+	if (frf_mmif_line(H, no, ni, lambda, f, &why) == 0)
+		for (size_t i = 0; i < ni; i++)
+			force[i] = f[i];
+}
+
 /* Hands the finished test to the bench: found, the appropriated forces,
  * a line saying what was found. */
 void modal_publish(lab_model *m, modal_found *fd)
@@ -515,6 +557,8 @@ void modal_publish(lab_model *m, modal_found *fd)
 			m->approp[r][i] = m->approp_ok[r] && i < (int)fd->frf.ni
 						  ? fd->mode[r].force[i]
 						  : 0;
+		if (m->approp_ok[r])
+			tune_force(&m->found, r, m->approp[r]);
 	}
 	m->ll_coh = coh_min(&m->found);
 	m->last = MODAL_LAST_LOWLEVEL;
@@ -610,6 +654,12 @@ int modal_act_appropriate(lab_model *m, int argc, char **argv, strbuf *out, char
 				   r + 1);
 		return -1;
 	}
+	if (!isfinite(fd->mode[r].freq_hz)) {
+		*cause = xasprintf("appropriate: the low-level test did not find mode %d (the "
+				   "support mode): a longer test, or sensor dc, may",
+				   r + 1);
+		return -1;
+	}
 	if (!m->approp_ok[r]) {
 		*cause = xasprintf("appropriate: mode %d is the rigid-body mode at 0 Hz, read from "
 				   "the mass line: it has no resonance to appropriate",
@@ -619,14 +669,15 @@ int modal_act_appropriate(lab_model *m, int argc, char **argv, strbuf *out, char
 	k = (size_t)lround(fd->mode[r].freq_hz / fd->frf.df);
 	if (k >= fd->frf.nline)
 		k = fd->frf.nline - 1;
-	/* the MMIF where the force was taken: the fit's dip line, the centre
-	 * of the band it fitted */
-	k = (fd->mode[r].k0 + fd->mode[r].k1) / 2;
+	/* the measured MMIF at the line nearest the mode: how deep its dip
+	 * is (the force itself is tuned on the fitted modes at w_r) */
 	lam = fd->mmif && k < fd->frf.nline ? fd->mmif[k * fd->frf.ni] : NAN;
 	sb_printf(out, "mode %d at %.3f Hz: force", r + 1, fd->mode[r].freq_hz);
 	for (size_t i = 0; i < fd->frf.ni; i++)
 		sb_printf(out, " %+.4f", m->approp[r][i]);
-	sb_printf(out, " (largest +1); MMIF %.4f at %.4f Hz", lam, (double)k * fd->frf.df);
+	sb_printf(out, " (largest +1), tuned at the fitted modes' %.3f Hz; measured MMIF %.4f at "
+		       "%.4f Hz",
+		  fd->mode[r].freq_hz, lam, (double)k * fd->frf.df);
 	return 0;
 }
 

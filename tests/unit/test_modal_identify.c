@@ -43,6 +43,7 @@
 
 typedef struct truth {
 	int n;
+	double M[3];
 	double w2[3], phi[3][3], m[3], c[3], cubic[3]; /* phi[r][i], largest +1 */
 } truth;
 
@@ -60,6 +61,7 @@ static void scale_largest(double *v)
 /* The modal damping phi^T C phi and the rest, once w2 and phi are set. */
 static void finish_truth(truth *t, const double M[3], double C[3][3], double knl)
 {
+	memcpy(t->M, M, sizeof t->M);
 	for (int r = 0; r < t->n; r++) {
 		t->m[r] = t->c[r] = 0;
 		for (int i = 0; i < 3; i++) {
@@ -189,6 +191,35 @@ static void identify(const char *what, double *p, const truth *t, int first, con
 
 	sb_init(&out);
 	ok = m && act(m, MODAL_ACT_RANDOM, "0.1", secs) == 0;
+	/* the appropriated forces: for a proportionally damped mode, M phi_r
+	 * (what excites mode r alone: phi_s^T M phi_r = 0 for s != r); the
+	 * supports' dashpots couple the supported chain's modes a little */
+	if (ok) {
+		lab_reading *lo = reading_new(0, "");
+		double worst = 1;
+
+		ok = lab_modal.record(m, lo, &out, &cause) == 0;
+		for (int r = first; ok && r < t->n; r++) {
+			double f[3], mp[3], ff = 0, pp = 0, fp = 0;
+
+			for (int i = 0; i < 3; i++) {
+				char key[32];
+
+				snprintf(key, sizeof key, "mode%d_force%d", r + 1, i + 1);
+				f[i] = reading_get(lo, key, NAN);
+				mp[i] = t->M[i] * t->phi[r][i];
+				ff += f[i] * f[i];
+				pp += mp[i] * mp[i];
+				fp += f[i] * mp[i];
+			}
+			worst = fmin(worst, fp * fp / (ff * pp));
+		}
+		check(ok && worst > 0.9999,
+		      "%s, seed %lu: each flexible mode's appropriated force is M phi_r (least MAC %.6f)",
+		      what, seed, worst);
+		reading_free(lo);
+		sb_clear(&out);
+	}
 	for (int r = first; ok && r < t->n; r++) {
 		snprintf(mode, sizeof mode, "%d", r + 1);
 		ok = act(m, MODAL_ACT_BURST, mode, "5") == 0;
