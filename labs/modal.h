@@ -76,7 +76,8 @@ typedef struct modal_struct {
 	int rigid;
 	/* C's structural part is beta times the stiffness of the structure's
 	 * own springs (the supports' stiffness left out); the supports'
-	 * dashpots add to it */
+	 * dashpots add to it (the harmonic case adds alpha M instead, for
+	 * zeta at both modes) */
 	double beta;
 	/* cubic modal (enum modal_cubic): the modes the nonlinearity is
 	 * written on, their masses phi_r^T M phi_r and direct terms A_r */

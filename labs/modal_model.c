@@ -6,7 +6,8 @@
  * M diagonal (lumped masses); K from the chain's springs, the supports or
  * the ground springs of the case; C = beta K_struct plus the supports'
  * dashpots, beta set so that the structure's own damping gives zeta at the
- * first flexible mode; f_NL the cubic spring knl d^3. F is the three
+ * first flexible mode (the harmonic case: alpha M + beta K, zeta at both
+ * modes); f_NL the cubic spring knl d^3. F is the three
  * shakers' forces, each a sine and/or a sampled record, functions of the
  * session time only: the driver (engine/ode.h) steps on a grid that
  * restarts only where a command changes something, so results do not
@@ -191,6 +192,19 @@ int modal_struct_build(const double *p, modal_struct *s, char **cause)
 	if (kase == MODAL_SUPPORTED) {
 		s->C[0][0] += p[MODAL_CS];
 		s->C[2][2] += p[MODAL_CS];
+	}
+	/* harmonic: Rayleigh damping alpha M + beta K, zeta at both modes
+	 * (zeta_r = alpha / (2 omega_r) + beta omega_r / 2), as the seed's
+	 * modal-space simulation gives each mode its own ratio; beta K alone
+	 * gives mode 2 three times zeta, which flattens the 3:1 internal
+	 * resonance the case is for (labs/modal.md, "Decisions") */
+	if (kase == MODAL_HARMONIC) {
+		double alpha = 2 * p[MODAL_ZETA] * omega[0] * omega[1] / (omega[0] + omega[1]);
+
+		s->beta = 2 * p[MODAL_ZETA] / (omega[0] + omega[1]);
+		for (int i = 0; i < s->n; i++)
+			for (int j = 0; j < s->n; j++)
+				s->C[i][j] = s->beta * ks[i][j] + (i == j ? alpha * s->M[i][i] : 0);
 	}
 	/* cubic modal: the spring's direct projection on each mode, A_r =
 	 * knl delta_r^4 with delta_r its stretch in mode r; the cross terms

@@ -32,7 +32,7 @@ const lab_param modal_params[MODAL_NPARAMS] = {
 	[MODAL_KNL] = { "knl", "N/m^3", 0, 1e9, 5e6, LAB_REAL, NULL,
 			"cubic spring, between masses 2 and 3 (on k1 in the harmonic case)" },
 	[MODAL_ZETA] = { "zeta", "", 0, 0.2, 0.02, LAB_REAL, NULL,
-			 "proportional damping ratio at the first flexible mode" },
+			 "damping ratio at the first flexible mode (harmonic case: at both)" },
 	[MODAL_K1] = { "k1", "N/m", 10, 1e5, 4712, LAB_REAL, NULL,
 		       "harmonic case: mass 1 to ground" },
 	[MODAL_K2] = { "k2", "N/m", 10, 1e5, 7651, LAB_REAL, NULL,
