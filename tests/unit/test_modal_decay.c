@@ -5,7 +5,8 @@
  * (M, K, C written out, their eigen-solution by gsl_eigen_symmv on
  * M^-1/2 K M^-1/2, not the bench's gensymmv); the missed third mode with
  * the cubic written in modal space and as the physical spring; the
- * harmonic case's 3:1 walk; the refusals; the stroke.
+ * refusals; the stroke. The harmonic case's 3:1 walk is in
+ * tests/unit/test_modal_harmonic.c.
  *
  * The low-level test is another engineer's: lowlevel() below fills what it
  * would find (m->found, m->approp) from the true modes, white-box through
@@ -56,21 +57,16 @@ static void truth_of(const double *p, truth *t)
 	int kase = (int)p[MODAL_CASE], a, b;
 
 	memset(t, 0, sizeof *t);
-	if (kase == MODAL_HARMONIC) {
-		t->n = 2;
-		spring(Ks, 0, -1, p[MODAL_K1]);
-		spring(Ks, 0, 1, p[MODAL_K2] * (1 + p[MODAL_DETUNE]));
-		a = 0, b = -1;
-	} else {
-		t->n = 3;
-		spring(Ks, 0, 1, p[MODAL_K12]);
-		spring(Ks, 1, 2, p[MODAL_K23]);
-		if (kase == MODAL_GROUNDED) {
-			spring(Ks, 0, -1, p[MODAL_K12]);
-			spring(Ks, 2, -1, p[MODAL_K23]);
-		}
-		a = 1, b = 2;
+	/* the chain (the harmonic case's truth, with its Rayleigh damping,
+	 * is tests/unit/test_modal_harmonic.c's) */
+	t->n = 3;
+	spring(Ks, 0, 1, p[MODAL_K12]);
+	spring(Ks, 1, 2, p[MODAL_K23]);
+	if (kase == MODAL_GROUNDED) {
+		spring(Ks, 0, -1, p[MODAL_K12]);
+		spring(Ks, 2, -1, p[MODAL_K23]);
 	}
+	a = 1, b = 2;
 	t->f = kase == MODAL_SUPPORTED || kase == MODAL_FREEFREE;
 	for (int i = 0; i < t->n; i++)
 		t->M[i] = p[MODAL_M1 + i];
@@ -124,7 +120,7 @@ static void truth_of(const double *p, truth *t)
 			t->C[2][2] += p[MODAL_CS];
 		}
 		for (int r = 0; r < t->n; r++) {
-			double d = t->phi[r][a] - (b >= 0 ? t->phi[r][b] : 0), big = 0, piv = 1;
+			double d = t->phi[r][a] - t->phi[r][b], big = 0, piv = 1;
 
 			t->m[r] = q(t->n, Md, t->phi[r], t->phi[r]);
 			t->k[r] = t->w[r] * t->w[r] * t->m[r];
@@ -344,38 +340,6 @@ static double third_mode_move(int cubic)
 	return mv;
 }
 
-/* The harmonic case's mode 1 at detune d, fitted with both modes kept and
- * with mode 2 ignored (modes 1): the direct cubic's and c's errors against
- * the truth, each way. */
-static void harmonic(double d, double *a_all, double *a_one, double *c_all, double *c_one)
-{
-	double p[MODAL_NPARAMS];
-	lab_model *m;
-	truth t;
-
-	defaults(p);
-	p[MODAL_CASE] = MODAL_HARMONIC;
-	p[MODAL_MODES] = 2;
-	p[MODAL_KNL] = 1e7;
-	p[MODAL_DETUNE] = d;
-	p[MODAL_IDEAL] = 1;
-	m = make(p);
-	lowlevel(m, &t);
-	burst(m, 1, 3, 0.3);
-	*a_all = rel(direct(&m->fitted[0], 0), t.A[0]);
-	*c_all = rel(m->fitted[0].fit.c, t.c[0]);
-	check(m->fitted[0].valid && m->fitted[0].kept == 2 && rel(m->fitted[0].fit.k, t.k[0]) < 0.005 &&
-		      *a_all < 0.05 && *c_all < 0.05,
-	      "harmonic, detune %+g, both modes kept: mode 1 k %.4f %%, c %.3f %%, p1^3 %.3f %% off", d,
-	      100 * rel(m->fitted[0].fit.k, t.k[0]), 100 * *c_all, 100 * *a_all);
-	set(m, MODAL_MODES, 1);
-	*a_one = rel(direct(&m->fitted[0], 0), t.A[0]);
-	*c_one = rel(m->fitted[0].fit.c, t.c[0]);
-	check(m->fitted[0].valid && m->fitted[0].kept == 1,
-	      "harmonic, detune %+g: mode 1 refitted on itself alone", d);
-	lab_modal.destroy(m);
-}
-
 /* A refused burst: a message, and nothing changed. */
 static void refused(lab_model *m, const char *w0, const char *w1, const char *what)
 {
@@ -477,8 +441,7 @@ int main(void)
 {
 	static const double grounded_levels[3] = { 0.4, 0.25, 0.6 };
 	static const double supported_levels[3] = { 0, 0.2, 0.6 };
-	static const double detunes[] = { -0.1, -0.05, -0.02, 0, 0.02, 0.05, 0.1 };
-	double spring_mv, modal_mv, c_one[7], c_all_max = 0;
+	double spring_mv, modal_mv;
 
 	gsl_set_error_handler_off();
 	refusals();
@@ -493,28 +456,5 @@ int main(void)
 	check(spring_mv > 1e-3 && spring_mv > 1000 * modal_mv,
 	      "mode 3 left out, cubic spring: they move %.2g (the coupling)", spring_mv);
 
-	/* The seed's B2 in part: with mode 2 ignored, the error of mode 1's
-	 * p1^3 does NOT peak at 3:1 here (it grows steadily with detune: mode
-	 * 2's quasi-static response at omega_1 dominates it), but that of its
-	 * damping does, broadly (stiffness-proportional damping gives mode 2
-	 * three times zeta, which flattens the 3:1 internal resonance). The
-	 * figures are printed; what holds is asserted after the walk. */
-	for (int i = 0; i < 7; i++) {
-		double a_all, a_one, c_all;
-
-		harmonic(detunes[i], &a_all, &a_one, &c_all, &c_one[i]);
-		printf("# harmonic, detune %+5.2f: p1^3 off %.3f %% (modes 2) %.3f %% (modes 1); "
-		       "c off %.3f %% / %.3f %%\n",
-		       detunes[i], 100 * a_all, 100 * a_one, 100 * c_all, 100 * c_one[i]);
-		c_all_max = fmax(c_all_max, c_all);
-	}
-	/* what does hold: mode 1's damping, with mode 2 ignored, takes up the
-	 * energy the 3:1 resonance passes to mode 2, and its error peaks
-	 * within 0.02 of exactly 3:1 (detunes[2..4]) above the walk's ends */
-	check(fmax(c_one[2], fmax(c_one[3], c_one[4])) > fmax(fmax(c_one[0], c_one[1]), fmax(c_one[5], c_one[6])) &&
-		      c_one[3] > 5 * c_all_max,
-	      "harmonic, mode 2 ignored: mode 1's c error peaks near 3:1 (%.3f %% at 0, %.3f %% and %.3f %% "
-	      "at -+0.1), %.0f times the both-modes error",
-	      100 * c_one[3], 100 * c_one[0], 100 * c_one[6], c_one[3] / c_all_max);
 	return check_done();
 }
