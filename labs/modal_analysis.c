@@ -675,8 +675,11 @@ static void ma_disc_a2(const ma_result *res, strbuf *out)
 {
 	const ma_low *lo = NULL;
 
+	/* the support mode: free-free's rigid mode is at 0 Hz, read from the
+	 * mass line, and has no frequency to find */
 	for (size_t i = res->nlow; i-- > 0 && !lo;)
-		if (res->low[i].t.ok && res->low[i].t.s.rigid)
+		if (res->low[i].t.ok && res->low[i].t.s.rigid &&
+		    res->low[i].t.s.kase == MODAL_SUPPORTED)
 			lo = &res->low[i];
 	if (!lo)
 		return;
@@ -750,46 +753,78 @@ static void ma_disc_a34(const ma_result *res, strbuf *out)
 				     : "adding K_rb did not improve on the mass alone");
 }
 
-static void ma_disc_b1(const ma_result *res, strbuf *out)
+/* One B1 line for the fits made with the cubic written as cubic (spring or
+ * modal): for each mode fitted with different modes kept on one case, how
+ * far k_r and c_r moved from the most kept to the fewest. */
+static void ma_disc_b1_for(const ma_result *res, int cubic, strbuf *out)
 {
-	/* the first pair of fitted bursts of one mode and case with
-	 * different modes kept: the most kept against the fewest */
-	for (size_t i = 0; i < res->nfit; i++) {
-		const ma_fit *a = &res->fit[i], *b = NULL;
-		double dk, dc;
+	strbuf t;
+	int moved = 0, any = 0;
 
-		if (!a->ok)
-			continue;
-		for (size_t j = 0; j < res->nfit; j++) {
-			const ma_fit *c = &res->fit[j];
+	sb_init(&t);
+	for (int mode = 1; mode <= MODAL_MAXDOF; mode++) {
+		const ma_fit *a = NULL, *b = NULL;
+		double dk, dc, da;
 
-			if (c->ok && c->mode == a->mode && c->kept < a->kept &&
-			    c->p[MODAL_CASE] == a->p[MODAL_CASE] && (!b || c->kept < b->kept))
-				b = c;
+		/* the first fit of the mode with a later one of the same case and
+		 * cubic that kept fewer modes: the fewest such */
+		for (size_t i = 0; i < res->nfit && !b; i++) {
+			a = &res->fit[i];
+			if (!a->ok || a->mode != mode || (int)a->p[MODAL_CUBIC] != cubic)
+				continue;
+			for (size_t j = i + 1; j < res->nfit; j++) {
+				const ma_fit *c = &res->fit[j];
+
+				if (c->ok && c->mode == mode && c->kept < a->kept &&
+				    (int)c->p[MODAL_CUBIC] == cubic &&
+				    c->p[MODAL_CASE] == a->p[MODAL_CASE] && (!b || c->kept < b->kept))
+					b = c;
+			}
 		}
 		if (!b)
 			continue;
 		dk = ma_pct(b->k, a->k);
 		dc = ma_pct(b->c, a->c);
-		ma_wrapf(out, 2,
-			 "- B1 (a mode left out, mode %d, %s with %d modes kept against %s with "
-			 "%d): k_r moves %+.3f %%, c_r %+.3f %%: %s.",
-			 a->mode, a->label, a->kept, b->label, b->kept, dk, dc,
-			 fabs(dk) < 100 * MA_STILL && fabs(dc) < 100 * MA_STILL
-			     ? "the kept mode's parameters do not move (perfect appropriation, "
-			       "no coupling)"
-			     : "they move (imperfect appropriation or modal coupling)");
-		return;
+		/* the cubic's coupling shows in the nonlinear terms first: the
+		 * direct cubic moves where k and c barely do */
+		da = a->cubic >= 0 && b->cubic >= 0 && !ma_cubic_negligible(a)
+			     ? ma_pct(b->term[b->cubic].coef, a->term[a->cubic].coef)
+			     : NAN;
+		moved |= !(fabs(dk) < 100 * MA_STILL && fabs(dc) < 100 * MA_STILL &&
+			   !(fabs(da) >= 100 * MA_STILL));
+		sb_printf(&t, "%s mode %d (%s, %d kept, against %s, %d) k_r %+.3f %%, c_r %+.3f %%",
+			  any ? ";" : "", mode, a->label, a->kept, b->label, b->kept, dk, dc);
+		if (isfinite(da))
+			sb_printf(&t, ", direct cubic %+.3f %%", da);
+		any = 1;
 	}
+	if (any)
+		ma_wrapf(out, 2, "- B1 (a mode left out, the cubic %s):%s: %s.",
+			 cubic == MODAL_CUBIC_MODAL ? "in modal space" : "spring", t.s,
+			 moved ? "the kept modes' parameters move (modal coupling, or imperfect "
+				 "appropriation)"
+			       : "the kept modes' parameters do not move (perfect appropriation, "
+				 "no coupling)");
+	sb_free(&t);
 }
 
-/* The error of a mode-1 fit of the harmonic case: the direct cubic's when
- * fitted, else k's; %. */
+static void ma_disc_b1(const ma_result *res, strbuf *out)
+{
+	ma_disc_b1_for(res, MODAL_CUBIC_SPRING, out);
+	ma_disc_b1_for(res, MODAL_CUBIC_MODAL, out);
+}
+
+/* The error of a mode-1 fit of the harmonic case that peaks at 3:1: its
+ * damping's. The energy mode 2 draws at 3 w1 through the cubic is taken
+ * from mode 1 out of phase with its motion, and a fit without mode 2 books
+ * it as mode 1's damping; the direct cubic's bias changes sign through the
+ * resonance, so it is smallest near 3:1, not largest (labs/modal.md,
+ * "Decisions"). %. */
 static double ma_b2_err(const ma_fit *f)
 {
-	if (f->cubic >= 0 && isfinite(f->cubic_true) && f->cubic_true != 0)
-		return ma_pct(f->term[f->cubic].coef, f->cubic_true);
-	return ma_pct(f->k, f->k_true);
+	/* over m_r: each detune has a low-level test of its own, whose modal
+	 * mass scales c and k alike */
+	return ma_pct(f->c / f->m, f->c_true / f->m_true);
 }
 
 static void ma_disc_b2(const ma_result *res, strbuf *out)
@@ -813,17 +848,20 @@ static void ma_disc_b2(const ma_result *res, strbuf *out)
 			continue;
 		detunes[nd++] = f->p[MODAL_DETUNE];
 		ma_truth_of(f->p, &tr);
-		sb_printf(&t, "%s detune %+g (f2/f1 %.3f): k %+.3f %%, cubic %+.3f %%",
+		sb_printf(&t, "%s detune %+g (f2/f1 %.3f): c %+.3f %%, k %+.4f %%, cubic %+.3f %%",
 			  t.len ? ";" : "", f->p[MODAL_DETUNE],
-			  tr.ok ? tr.md.freq_hz[1] / tr.md.freq_hz[0] : NAN, ma_pct(f->k, f->k_true),
-			  f->cubic >= 0 ? ma_pct(f->term[f->cubic].coef, f->cubic_true) : NAN);
+			  tr.ok ? tr.md.freq_hz[1] / tr.md.freq_hz[0] : NAN, ma_b2_err(f),
+			  ma_pct(f->k / f->m, f->k_true / f->m_true),
+			  f->cubic >= 0 ? ma_pct(f->term[f->cubic].coef / f->m,
+						 f->cubic_true / f->m_true)
+					: NAN);
 		if (!worst || fabs(ma_b2_err(f)) > fabs(ma_b2_err(worst)))
 			worst = f;
 	}
 	if (nd >= 2)
 		ma_wrapf(out, 2,
-			 "- B2 (harmonic case, mode 2 ignored, mode 1 at %zu detunes):%s. The "
-			 "error is largest at detune %+g%s.",
+			 "- B2 (harmonic case, mode 2 ignored, mode 1 at %zu detunes, errors "
+			 "over m_r):%s. Mode 1's damping error is largest at detune %+g%s.",
 			 nd, t.s, worst->p[MODAL_DETUNE],
 			 worst->p[MODAL_DETUNE] == 0 ? ", exactly 3:1, as the seed finds"
 						     : ", not at exactly 3:1");

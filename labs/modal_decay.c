@@ -16,6 +16,7 @@
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_linalg.h>
 #include <gsl/gsl_matrix.h>
+#include <gsl/gsl_multifit.h>
 #include <gsl/gsl_vector.h>
 #include <math.h>
 #include <stdarg.h>
@@ -389,6 +390,11 @@ typedef struct fit_rec {
 	size_t ns;
 	double *p, *pd, *pdd, *fm; /* ns x nr each */
 	double rms[MODAL_MAXDOF];  /* each column's modal acceleration, rms */
+	/* the rms of each column's p'' that the driven column's p'', p' and p
+	 * do not account for: its own motion, apart from the leak the
+	 * low-level shapes' small errors put into it (the driven column's is
+	 * its rms) */
+	double own[MODAL_MAXDOF];
 } fit_rec;
 
 static void fit_fail(modal_fitted *f, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
@@ -467,6 +473,55 @@ static void rec_free(fit_rec *q)
  * rounding; this way round integrates the nr series the fit uses, and what
  * the drift removal takes off is a polynomial in each modal coordinate,
  * the quantity the drift columns are for). 0, or -1 with why. */
+/*
+ * q->own: what each coordinate does of its own in the record. The shapes
+ * from the low-level test are a little off, so pinv(Phi) puts a copy of
+ * the driven mode's motion, some 1e-3 to 1e-2 of it, into every other
+ * coordinate: a coordinate that moves by that leak alone is still (its
+ * terms would be columns of the driven mode's own, which the fit cannot
+ * tell from its direct cubic: with the cubic in modal space, so that the
+ * bursts excite their mode alone, they made p2^3 in mode 1's equation
+ * 2e14). The leak is linear in the driven mode's p'', p' and p; what is
+ * left of p_c'' once its least-squares fit on those is taken off is the
+ * coordinate's own motion.
+ */
+static void own_motion(fit_rec *q, size_t nr)
+{
+	size_t d = 0, ns = q->ns;
+
+	for (size_t c = 1; c < nr; c++)
+		if (q->rms[c] > q->rms[d])
+			d = c;
+	for (size_t c = 0; c < nr; c++) {
+		gsl_matrix *X, *cov;
+		gsl_vector *y, *b;
+		gsl_multifit_linear_workspace *w;
+		double chisq = 0;
+
+		q->own[c] = q->rms[c];
+		if (c == d || ns < 8)
+			continue;
+		X = gsl_matrix_alloc(ns, 3);
+		y = gsl_vector_alloc(ns);
+		b = gsl_vector_alloc(3);
+		cov = gsl_matrix_alloc(3, 3);
+		w = gsl_multifit_linear_alloc(ns, 3);
+		for (size_t k = 0; k < ns; k++) {
+			gsl_matrix_set(X, k, 0, q->pdd[k * nr + d]);
+			gsl_matrix_set(X, k, 1, q->pd[k * nr + d]);
+			gsl_matrix_set(X, k, 2, q->p[k * nr + d]);
+			gsl_vector_set(y, k, q->pdd[k * nr + c]);
+		}
+		if (gsl_multifit_linear(X, y, b, cov, &chisq, w) == GSL_SUCCESS)
+			q->own[c] = sqrt(chisq / (double)ns);
+		gsl_multifit_linear_free(w);
+		gsl_matrix_free(cov);
+		gsl_vector_free(b);
+		gsl_vector_free(y);
+		gsl_matrix_free(X);
+	}
+}
+
 static int rec_of(const fit_cols *fc, const modal_acq *a, fit_rec *q, char *why, size_t size)
 {
 	size_t ns = a->n, n = (size_t)fc->n, nr = (size_t)fc->nr;
@@ -515,6 +570,8 @@ static int rec_of(const fit_cols *fc, const modal_acq *a, fit_rec *q, char *why,
 			q->p[k * nr + c] = s1[k];
 		}
 	}
+	if (rc == 0)
+		own_motion(q, nr);
 	for (size_t k = 0; k < ns; k++)
 		for (size_t i = 0; i < n; i++)
 			x[k * n + i] = a->f[i][k];
@@ -728,8 +785,8 @@ static int moves(const lab_model *m, const fit_rec *q, int nr, int c)
 
 	for (int j = 0; j < nr; j++)
 		big = fmax(big, q->rms[j]);
-	return q->rms[c] > 0 && q->rms[c] >= MODAL_FIT_STILL * big &&
-	       (!noisy || q->rms[c] >= MODAL_DECAY_FLOOR * MODAL_NOISE_A);
+	return q->own[c] > 0 && q->own[c] >= MODAL_FIT_STILL * big &&
+	       (!noisy || q->own[c] >= MODAL_DECAY_FLOOR * MODAL_NOISE_A);
 }
 
 /* Mode r's equation over the stacked records, under the columns fc. */

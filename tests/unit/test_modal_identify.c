@@ -28,9 +28,9 @@
  * here to what it reaches.
  *
  * Figures reached (four seeds): k_r/m_r within 0.02 %, c_r/m_r within
- * 0.07 %, the direct cubics within 3.7 %, but the grounded chain's first
+ * 0.07 %, the direct cubics within 4.2 %, but the grounded chain's first
  * mode's, which bends the cubic spring by (1 - 1/sqrt2)^4 = 0.7 % of knl
- * and shows it least: up to 6.4 %, held to 8 %, past the issue's 5 %.
+ * and shows it least: up to 5.7 %, held to 8 %, past the issue's 5 %.
  */
 #include <gsl/gsl_errno.h>
 #include <math.h>
