@@ -97,6 +97,9 @@ static truth harmonic(double k1, double k2)
 		t.m[r] = t.phi[r][0] * t.phi[r][0] + t.phi[r][1] * t.phi[r][1];
 		t.k[r] = lam * t.m[r];
 		t.hz[r] = sqrt(lam) / (2 * M_PI);
+		/* the harmonic case's damping gives zeta (0.02, the default) at
+		 * both modes (labs/modal.md, "Model") */
+		t.c[r] = 2 * 0.02 * sqrt(lam) * t.m[r];
 	}
 	return t;
 }
@@ -578,8 +581,9 @@ static void test_discussion(void)
 	free(txt);
 	add_burst(s, p, 2, 2, 1, t.m[1], t.k[1] * 1.001, t.c[1], NULL, 0);
 	COVERS(1, 1, 1, 1, 1, 0, "mode 2 again with 2 modes kept");
-	check(strstr(txt, "k_r moves +0.100 %, c_r +0.000 %: the kept mode's parameters do not "
-			  "move") != NULL,
+	check(strstr(txt, "- B1 (a mode left out, the cubic spring): mode 2") != NULL &&
+		      strstr(txt, "k_r +0.100 %, c_r +0.000 %: the kept modes' parameters do not "
+				  "move") != NULL,
 	      "B1: a 0.1 %% change is no move");
 	free(txt);
 	session_free(s);
@@ -588,14 +592,36 @@ static void test_discussion(void)
 	add_burst(s, p, 2, 3, 1, t.m[1], t.k[1], t.c[1], NULL, 0);
 	add_burst(s, p, 2, 2, 1, t.m[1], t.k[1] * 1.02, t.c[1] * 0.97, NULL, 0);
 	txt = flat(text_of(s));
-	check(strstr(txt, "k_r moves +2.000 %, c_r -3.000 %: they move") != NULL,
+	check(strstr(txt, "k_r +2.000 %, c_r -3.000 %: the kept modes' parameters move") != NULL,
 	      "B1: a 2 %% change is a move");
+	free(txt);
+	session_free(s);
+
+	/* the cubic's coupling shows in the direct cubic first: k and c still,
+	 * p2^3 2 % apart, is a move; with the cubic in modal space the line
+	 * says so */
+	s = session_new(&test_lab, 1);
+	{
+		term_in a = { "p2^3", 5e6 }, b = { "p2^3", 5.1e6 };
+
+		p[MODAL_CUBIC] = MODAL_CUBIC_MODAL;
+		add_burst(s, p, 2, 3, 1, t.m[1], t.k[1], t.c[1], &a, 1);
+		add_burst(s, p, 2, 2, 1, t.m[1], t.k[1], t.c[1], &b, 1);
+		p[MODAL_CUBIC] = MODAL_CUBIC_SPRING;
+	}
+	txt = flat(text_of(s));
+	check(strstr(txt, "- B1 (a mode left out, the cubic in modal space): mode 2") != NULL &&
+		      strstr(txt, "direct cubic +2.000 %: the kept modes' parameters move") != NULL &&
+		      !strstr(txt, "the cubic spring)"),
+	      "B1: the direct cubic 2 %% apart is a move, told for the modal cubic alone");
 	free(txt);
 	session_free(s);
 }
 
-/* Harmonic bursts of mode 1, mode 2 ignored, at three detunes: the cubic's
- * error e_c (the one judged), k's e_k in the other order. */
+/* Harmonic bursts of mode 1, mode 2 ignored, at three detunes: the
+ * damping's error e_c (the one judged, over m_r: the modal mass here is
+ * off by 3 % to show it is taken out), k's and the cubic's e_k in the
+ * other order. */
 static void b2_case(const double *ec, const double *ek, const char *want)
 {
 	eng_session *s = session_new(&test_lab, 1);
@@ -603,20 +629,21 @@ static void b2_case(const double *ec, const double *ek, const char *want)
 	char *txt;
 
 	for (int i = 0; i < 3; i++) {
-		double p[MODAL_NPARAMS];
+		double p[MODAL_NPARAMS], mu = 1.03;
 		truth t = harmonic(4712, 7651 * (1 + det[i]));
-		term_in term = { "p1^3", 1e7 * pow(t.phi[0][0], 4) * (1 + ec[i]) };
+		term_in term = { "p1^3", mu * 1e7 * pow(t.phi[0][0], 4) * (1 + ek[i]) };
 
 		defaults(p);
 		p[MODAL_CASE] = MODAL_HARMONIC;
 		p[MODAL_KNL] = 1e7;
 		p[MODAL_MODES] = 1;
 		p[MODAL_DETUNE] = det[i];
-		add_burst(s, p, 1, 1, 1, t.m[0], t.k[0] * (1 + ek[i]), 1, &term, 1);
+		add_burst(s, p, 1, 1, 1, mu * t.m[0], mu * t.k[0] * (1 + ek[i]),
+			  mu * t.c[0] * (1 + ec[i]), &term, 1);
 	}
 	txt = flat(text_of(s));
 	check(count(txt, "- B2") == 1 && strstr(txt, want), "B2 says '%s'", want);
-	check(strstr(txt, "detune +0 (f2/f1 3.000)") != NULL, "B2: detune 0 is 3:1");
+	check(strstr(txt, "detune +0 (f2/f1 3.000): c +") != NULL, "B2: detune 0 is 3:1");
 	free(txt);
 	session_free(s);
 }
