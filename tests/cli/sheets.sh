@@ -6,7 +6,8 @@
 # saved session must give the analysis, and its key figures must agree with
 # the closed forms of each bench's reference (labs/free.md, "Model";
 # labs/forced.md, "Model"; labs/gear.md, "Constants";
-# labs/servo.md, "Model" and "Rate loop"), worked out here from the rig's
+# labs/servo.md, "Model" and "Rate loop"; labs/modal.md, "Model"), worked
+# out here from the rig's
 # parameters as `params` lists them.
 . "$(dirname "$0")/lib.sh"
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
@@ -53,7 +54,7 @@ show() { # on a failure, what the student would have seen
 	return 0
 }
 
-for lab in free forced gear servo; do
+for lab in free forced gear servo modal; do
 	procedure "$lab"
 	check "$lab: the sheet's procedure gives the commands to type (lines '  > ')" \
 		grep -q record "$T/$lab.cmds"
@@ -250,4 +251,52 @@ check "servo: a limit cycle is found (play and gain), one only (no play settles)
 check "servo: the reversal stall is there with play and friction and gone without (nor a dead zone)" \
 	awk 'NR == 1 { a = $1 } NR == 3 { b = $1 } END { exit !(NR == 3 && a > 0.5 && b < 0.02) }' \
 	"$T/servo.stall" || show "$T/servo.stall"
+# --- modal: the identification, the rigid mode, a missed mode, 3:1 -------
+run_sheet modal
+check "modal: every command of the sheet is taken" taken modal || show "$T/modal.err"
+check "modal: the analysis comes out" analysed modal || show "$T/modal.an.err"
+"$BENCHTOP" analyze --json "$T/modal.bts" >"$T/modal.json" 2>&1
+# The last low-level test recorded is step 7's, the grounded chain of the
+# defaults' k12 = k23 = k and 1 kg masses, with ideal 1: w^2 = (2 - sqrt2)
+# k/m, 2 k/m and (2 + sqrt2) k/m (labs/modal.md, "Model").
+if command -v python3 >/dev/null; then
+	check "modal: the grounded chain's three modes are the closed form's within 0.5 %" \
+		python3 -c "
+import json, math
+d = json.load(open('$T/modal.json'))
+k, m = $(param modal k12), $(param modal m1)
+want = [math.sqrt(c * k / m) / (2 * math.pi) for c in (2 - math.sqrt(2), 2, 2 + math.sqrt(2))]
+got = [q['freq_hz'] for q in d['modes']]
+assert len(got) == 3 and all(abs(g / w - 1) < 0.005 for g, w in zip(got, want)), (got, want)
+" || show "$T/modal.an"
+	# step 7's first fits, every mode kept, ideal 1: k_r / m_r is w_r^2
+	check "modal: the grounded chain's fits with every mode kept give k_r/m_r = w_r^2 within 0.5 %" \
+		python3 -c "
+import json, math
+d = json.load(open('$T/modal.json'))
+k, m = $(param modal k12), $(param modal m1)
+w2 = [c * k / m for c in (2 - math.sqrt(2), 2, 2 + math.sqrt(2))]
+fits = [f for f in d['fits'] if f['modes_kept'] == 3 and f['k'] is not None]
+# the grounded ones: the last three fitted with three modes kept, before
+# the modal cubic's (whose readings come later): the first group of three
+# whose frequencies match
+g = [f for f in fits if abs(f['k'] / f['m'] / w2[f['mode'] - 1] - 1) < 0.005]
+assert len({f['mode'] for f in g}) == 3, [(f['label'], f['mode'], f['k'] / f['m']) for f in fits]
+" || show "$T/modal.an"
+fi
+check "modal: neglecting the support mode spoils the level across the band (A3)" \
+	grep -q "the response level is spoilt across the band" "$T/modal.an" || show "$T/modal.an"
+check "modal: K_rb restores the mass substitution's level (A4)" \
+	grep -q "adding K_rb restores the level" "$T/modal.an" || show "$T/modal.an"
+# the discussion's lines, each joined into one
+awk '/^- / { if (l) print l; l = $0; next } /^  / && l { sub(/^ +/, " "); l = l $0; next }
+	{ if (l) print l; l = "" } END { if (l) print l }' "$T/modal.an" >"$T/modal.disc"
+check "modal: with the cubic spring, leaving mode 3 out moves the kept modes' fits (B1)" \
+	grep -q "^- B1 (a mode left out, the cubic spring):.*: the kept modes' parameters move" \
+	"$T/modal.disc" || show "$T/modal.disc"
+check "modal: with the cubic in modal space, it does not (B1)" \
+	grep -q "^- B1 (a mode left out, the cubic in modal space):.*do not move" "$T/modal.disc" ||
+	show "$T/modal.disc"
+check "modal: mode 1 alone errs most at exactly 3:1 (B2)" \
+	grep -q "^- B2 .*largest at detune +0, exactly 3:1" "$T/modal.disc" || show "$T/modal.disc"
 finish
