@@ -36,7 +36,7 @@ void modal_mass_line(modal_found *fd, const frf_matrix *f, double f_lo, double f
 	for (size_t o = 0; o < n; o++)
 		for (size_t i = 0; i < f->ni && i < n; i++) {
 			/* normal equations of the three terms in x = (w / w_hi)^2 */
-			double N[3][4] = { { 0 } }, x[3];
+			double N[3][4] = { { 0 } }, x[3] = { 0 };
 
 			for (size_t k = ka; k <= kb && k < f->nline; k++) {
 				double u = (double)k * f->df / f_hi, b[3] = { 1, u * u, u * u * u * u };

@@ -181,7 +181,7 @@ int modal_act_stepped(lab_model *m, int argc, char **argv, strbuf *out, char **c
  * phase as a complex number on cos(w t)). */
 static double complex phasor(const double *x, size_t n, double hz, double t0, double fs)
 {
-	double S[3][4] = { { 0 } }, v[3];
+	double S[3][4] = { { 0 } }, v[3] = { 0 };
 
 	for (size_t k = 0; k < n; k++) {
 		double w = 2 * M_PI * hz * (t0 + (double)k / fs), b[3] = { cos(w), sin(w), 1 };

@@ -191,11 +191,14 @@ static void simulate(const modal_ident *id, const modal_acq *a, double dt, doubl
 		for (int i = 0; i < id->n; i++)
 			F1[i] = a->f[i][s];
 		for (int q = 0; q < nsub; q++) {
-			double k1p[MODAL_MAXDOF], k1v[MODAL_MAXDOF], k2p[MODAL_MAXDOF],
-				k2v[MODAL_MAXDOF], k3p[MODAL_MAXDOF], k3v[MODAL_MAXDOF],
-				k4p[MODAL_MAXDOF], k4v[MODAL_MAXDOF], pt[MODAL_MAXDOF],
-				vt[MODAL_MAXDOF], Fa[MODAL_MAXDOF], Fm[MODAL_MAXDOF],
-				Fb[MODAL_MAXDOF];
+			/* zeroed: cppcheck cannot see that each stage fills them */
+			double k1p[MODAL_MAXDOF] = { 0 }, k1v[MODAL_MAXDOF] = { 0 },
+			       k2p[MODAL_MAXDOF] = { 0 }, k2v[MODAL_MAXDOF] = { 0 },
+			       k3p[MODAL_MAXDOF] = { 0 }, k3v[MODAL_MAXDOF] = { 0 },
+			       k4p[MODAL_MAXDOF] = { 0 }, k4v[MODAL_MAXDOF] = { 0 },
+			       pt[MODAL_MAXDOF] = { 0 }, vt[MODAL_MAXDOF] = { 0 },
+			       Fa[MODAL_MAXDOF] = { 0 }, Fm[MODAL_MAXDOF] = { 0 },
+			       Fb[MODAL_MAXDOF] = { 0 };
 			double u0 = (double)q / nsub, um = (q + 0.5) / nsub, u1 = (q + 1.0) / nsub;
 
 			for (int i = 0; i < id->n; i++) {
