@@ -267,11 +267,21 @@ static void ma_validate(const eng_session *s, size_t i, ma_val *v)
 
 /* The latest lowlevel reading's MMIF trace: its first eigenvalue column, and
  * the dips (frf_dips on the lines, the frequency interpolated). */
+/* The mode found at a dip: the one within 2 % of its frequency (1-based),
+ * 0 none. */
+static int ma_dip_mode(const ma_low *lo, double hz)
+{
+	for (int k = 0; k < lo->nm; k++)
+		if (isfinite(lo->mode[k].hz) && fabs(lo->mode[k].hz - hz) <= 0.02 * hz)
+			return k + 1;
+	return 0;
+}
+
 static void ma_mmif_of(const ma_low *lo, ma_mmif *mm)
 {
 	const lab_trace *t = reading_trace(lo->r, "mmif");
-	size_t line[MODAL_MAXDOF];
-	double at[MODAL_MAXDOF];
+	size_t line[MA_MAX_DIPS];
+	double at[MA_MAX_DIPS];
 	int cf = -1, cv = -1;
 
 	memset(mm, 0, sizeof *mm);
@@ -291,7 +301,7 @@ static void ma_mmif_of(const ma_low *lo, ma_mmif *mm)
 	trace_column(t, (size_t)cf, mm->f);
 	trace_column(t, (size_t)cv, mm->v);
 	mm->ndips = frf_dips(mm->v, 1, 0, mm->n - 1, MA_DIP_BELOW, MA_DIP_GUARD, line, at,
-			     (size_t)lo->n);
+			     MA_MAX_DIPS);
 	for (size_t d = 0; d < mm->ndips; d++) {
 		size_t k = line[d];
 		double fr = at[d] - (double)k, step = fr >= 0 ? mm->f[k + 1] - mm->f[k]
@@ -545,10 +555,24 @@ static void ma_text_mmif(const ma_result *res, const ma_low *lo, strbuf *out)
 {
 	if (res->mmif.n) {
 		ma_plot_mmif(&res->mmif, out);
-		sb_add(out, "  MMIF dips:");
-		for (size_t i = 0; i < res->mmif.ndips; i++)
-			sb_printf(out, " %.4f Hz (%.3f)", res->mmif.dip_hz[i], res->mmif.dip_v[i]);
-		sb_add(out, res->mmif.ndips ? "\n" : " none below 0.5\n");
+		strbuf d;
+
+		sb_init(&d);
+		for (size_t i = 0; i < res->mmif.ndips; i++) {
+			int r = ma_dip_mode(lo, res->mmif.dip_hz[i]);
+
+			sb_printf(&d, " %.4f Hz (%.3f", res->mmif.dip_hz[i], res->mmif.dip_v[i]);
+			if (r > 0)
+				sb_printf(&d, ", mode %d", r);
+			sb_addc(&d, ')');
+		}
+		if (res->mmif.ndips)
+			ma_wrapf(out, 2, "MMIF dips:%s; a dip with no mode is where the minimising "
+					 "force moves next to nothing.",
+				 d.s);
+		else
+			sb_add(out, "  MMIF dips: none below 0.5\n");
+		sb_free(&d);
 	}
 	if (!lo->nm)
 		return;

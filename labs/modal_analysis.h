@@ -39,11 +39,16 @@ typedef struct ma_low {
 
 /* The MMIF of the latest lowlevel reading: the smallest eigenvalue per line
  * and its dips. */
+/* dips of the MMIF looked for at most: more than the modes, since a
+ * stretch where the minimising force moves nothing (below the support
+ * mode, on a noisy line) dips too, and must not crowd a mode out */
+#define MA_MAX_DIPS 8
+
 typedef struct ma_mmif {
 	size_t n;
 	double *f, *v;
 	size_t ndips;
-	double dip_hz[MODAL_MAXDOF], dip_v[MODAL_MAXDOF];
+	double dip_hz[MA_MAX_DIPS], dip_v[MA_MAX_DIPS];
 } ma_mmif;
 
 /* The FRF overlays (labs/modal_analysis_plot.c). */

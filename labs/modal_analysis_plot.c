@@ -44,7 +44,7 @@ void ma_wrapf(strbuf *out, int indent, const char *fmt, ...)
 void ma_plot_mmif(const ma_mmif *mm, strbuf *out)
 {
 	rp_series sr[2];
-	rp_rule ru[MODAL_MAXDOF];
+	rp_rule ru[MA_MAX_DIPS];
 	rp_plot_spec sp = { .title = "Graph: the MMIF (smallest eigenvalue per line)",
 			    .xlabel = "frequency, Hz",
 			    .ylabel = "MMIF",
@@ -52,7 +52,7 @@ void ma_plot_mmif(const ma_mmif *mm, strbuf *out)
 			    .ymax = 1 };
 
 	sr[0] = (rp_series){ mm->f, mm->v, mm->n, '.', ". = the MMIF", RP_TRACE };
-	sr[1] = (rp_series){ mm->dip_hz, mm->dip_v, mm->ndips, 'V', "V = a dip (a mode)",
+	sr[1] = (rp_series){ mm->dip_hz, mm->dip_v, mm->ndips, 'V', "V = a dip",
 			     RP_MARKS };
 	for (size_t i = 0; i < mm->ndips; i++)
 		ru[i] = (rp_rule){ 1, mm->dip_hz[i], ':', i ? NULL : ": = a dip's frequency" };

@@ -148,6 +148,11 @@ static void chain_params(double *p, int kase)
 static const double ef[3] = { 0.04, 0.002, -0.001 }, ez[3] = { 0.3, -0.02, 0.01 },
 		    em[3] = { 0.01, -0.005, 0.003 };
 #define MMIF_DF 0.0625
+/* dips in the MMIF where no mode is (the first extra_dips of these Hz,
+ * clear of the test structures' modes), as a stretch where the minimising
+ * force moves nothing gives: 0 none */
+static int extra_dips;
+static const double extra_hz[] = { 2.5, 3.5, 4.5, 16.5, 18.5 };
 
 /* A lowlevel reading of t, each value off by the errors above; the MMIF
  * with a dip at each measured frequency. */
@@ -189,6 +194,10 @@ static void add_lowlevel(eng_session *s, const double *p, const truth *t, double
 
 		for (int r = with_rb ? 0 : 1; r < t->nm; r++)
 			v -= 0.97 * exp(-pow((f - t->hz[r] * (1 + ef[r])) / 0.2, 2));
+		/* deeper than any mode's, so that the modes' would be crowded
+		 * out were the dips counted against the modes */
+		for (int e = 0; e < extra_dips; e++)
+			v -= 0.999 * exp(-pow((f - extra_hz[e]) / 0.2, 2));
 		row[0] = f, row[1] = fmax(v, 0.001), row[2] = 1, row[3] = 1;
 		trace_push(tr, row);
 	}
@@ -648,8 +657,36 @@ static void b2_case(const double *ec, const double *ek, const char *want)
 	session_free(s);
 }
 
+/* More dips than modes, the spurious ones deepest: every mode's dip is
+ * still listed, with its mode, and the spurious ones without. */
+static void test_extra_dips(void)
+{
+	eng_session *s = session_new(&test_lab, 1);
+	double p[MODAL_NPARAMS], v[16];
+	truth t = supported(CM, CM2, CK, CKS, CCS, CZ);
+	char *txt, *js;
+	size_t nd;
+
+	chain_params(p, MODAL_SUPPORTED);
+	extra_dips = 5;
+	add_lowlevel(s, p, &t, 1.2, 1);
+	extra_dips = 0;
+	txt = flat(text_of(s));
+	js = json_of(s);
+	nd = jarr(js, "dips_hz", 0, v, 16);
+	check(nd == 8, "3 modes and 5 spurious dips: 8 listed, the most looked for (%zu)", nd);
+	check(strstr(txt, ", mode 1)") && strstr(txt, ", mode 2)") && strstr(txt, ", mode 3)") &&
+		      strstr(txt, "a dip with no mode is where the minimising force moves next to "
+				  "nothing"),
+	      "each mode's dip is named with its mode, the others said to be none");
+	free(txt);
+	free(js);
+	session_free(s);
+}
+
 int main(void)
 {
+	test_extra_dips();
 	test_empty();
 	test_table_and_fit();
 	test_rigid_study();
