@@ -45,6 +45,7 @@ benchtop free	opens the screen, which needs a terminal; tests/tui drive it in tm
 benchtop forced	opens the screen, which needs a terminal; tests/tui drive it in tmux
 benchtop gear	opens the screen, which needs a terminal; tests/tui drive it in tmux
 benchtop servo	opens the screen, which needs a terminal; tests/tui drive it in tmux
+benchtop modal	opens the screen, which needs a terminal; tests/tui drive it in tmux
 benchtop --recover *	opens the screen, which needs a terminal; tests/tui/session.sh and hangup.sh drive it in tmux
 EOF
 : >"$T/not-run.used"
