@@ -842,8 +842,8 @@ static void ma_disc_b1(const ma_result *res, strbuf *out)
  * damping's. The energy mode 2 draws at 3 w1 through the cubic is taken
  * from mode 1 out of phase with its motion, and a fit without mode 2 books
  * it as mode 1's damping; the direct cubic's bias changes sign through the
- * resonance, so it is smallest near 3:1, not largest (labs/modal.md,
- * "Decisions"). %. */
+ * resonance, so it is smallest near 3:1, not largest
+ * (labs/modal.md, "Decisions"). %. */
 static double ma_b2_err(const ma_fit *f)
 {
 	/* over m_r: each detune has a low-level test of its own, whose modal

@@ -333,7 +333,7 @@ int modal_burst_step(lab_model *m, char **cause)
 				   m->burst.rec.peak_stroke * 1e3, MODAL_STROKE * 1e3);
 		}
 		/* the decay from the first sample after the stop: no force step
-		 * in the record (NOTES-modal-fit.md) */
+		 * in the record (labs/modal.md, "Signal processing and the fit: how, and why") */
 		modal_acq_start(m, &m->acq, (size_t)(8 * LAB_TICKS_PER_S / modal_every(m)));
 		m->phase = BURST_DECAY;
 		m->task_end = now + LAB_TICKS_PER_S;

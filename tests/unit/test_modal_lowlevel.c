@@ -265,7 +265,7 @@ static void check_modes(const char *what, const lab_reading *r, const truth *t)
 }
 
 /* H1 against the closed form, away from antiresonances as
- * NOTES-modal-frf.md defines it: |H_oi| at least 0.1 of that FRF's largest
+ * labs/modal.md ("Signal processing and the fit: how, and why") defines it: |H_oi| at least 0.1 of that FRF's largest
  * in the band and 0.25 of the largest entry of the matrix at that line. */
 static void check_h1(const char *what, const lab_reading *r, const truth *t, double f_lo,
 		     double f_hi, double off_tol, double peak_tol)
