@@ -176,11 +176,13 @@ echo "   tick, acquisition at fs) against real time"
 
 echo "== benchtop run: a whole modal identification (target: under 3 s, 3000 ms)"
 echo "   a 64 s low-level random test, three appropriated bursts with their decays,"
-echo "   the fits and the analysis, on the defaults"
+echo "   the fits and the analysis, on the grounded chain (three flexible modes: on"
+echo "   the supported defaults a 64 s test does not find the 0.4 Hz support mode)"
 cat >"$tmp/modal.txt" <<'MODAL'
+set case grounded
 random 0.2 64
 record
-burst 1 20
+burst 1 5
 record
 burst 2 5
 record
