@@ -141,8 +141,7 @@ const modal_modes *modal_model_modes(const modal_model *m);
 int modal_model_sine(modal_model *m, int s, double hz, double amp, double phase, char **cause);
 /* Shaker s's record: n forces [N] at rate [Hz], from now on, linear
  * between samples and 0 after the last (copied). n 0 clears it. */
-int modal_model_record(modal_model *m, int s, const double *f, size_t n, double rate,
-		       char **cause);
+int modal_model_record(modal_model *m, int s, const double *f, size_t n, double rate, char **cause);
 /* Every shaker's sine and record off, from now on. */
 int modal_model_shakers_off(modal_model *m, char **cause);
 /* The state from now on: x [m], v [m/s] for each of the n masses. */
@@ -196,16 +195,16 @@ enum modal_readout {
 enum modal_scope { MODAL_SC_FORCE, MODAL_SC_X1, MODAL_SC_X2, MODAL_SC_X3, MODAL_NSCOPES };
 
 /* The bench's limits and the instruments (labs/modal.md, "Constants"). */
-#define MODAL_TEST_MAX_S  2048.0 /* s: the longest test, burst or decay */
-#define MODAL_SEGMENTS    4      /* a random test is cut into this many records, each */
-#define MODAL_OVERLAP     0.5    /* Hann-windowed, overlapping by half: 7 averages */
-#define MODAL_STROKE      0.025  /* m: a shaker's stroke, either way */
-#define MODAL_SHAKER_HZ   3.0    /* Hz: below it a shaker's force falls as f^2 */
-#define MODAL_PIEZO_HZ    1.0    /* Hz: a piezo accelerometer's high-pass */
-#define MODAL_NOISE_A     1e-4   /* m/s^2 rms: the accelerometers' noise floor */
-#define MODAL_NOISE_F     1e-4   /* N rms: the force gauges' */
-#define MODAL_LSB_A       1e-5   /* m/s^2: an accelerometer's ADC step */
-#define MODAL_LSB_F       1e-5   /* N: a force gauge's */
+#define MODAL_TEST_MAX_S 2048.0 /* s: the longest test, burst or decay */
+#define MODAL_SEGMENTS   4      /* a random test is cut into this many records, each */
+#define MODAL_OVERLAP    0.5    /* Hann-windowed, overlapping by half: 7 averages */
+#define MODAL_STROKE     0.025  /* m: a shaker's stroke, either way */
+#define MODAL_SHAKER_HZ  3.0    /* Hz: below it a shaker's force falls as f^2 */
+#define MODAL_PIEZO_HZ   1.0    /* Hz: a piezo accelerometer's high-pass */
+#define MODAL_NOISE_A    1e-4   /* m/s^2 rms: the accelerometers' noise floor */
+#define MODAL_NOISE_F    1e-4   /* N rms: the force gauges' */
+#define MODAL_LSB_A      1e-5   /* m/s^2: an accelerometer's ADC step */
+#define MODAL_LSB_F      1e-5   /* N: a force gauge's */
 
 /*
  * A reading keeps, every kind (numbers unless marked word):
@@ -251,18 +250,18 @@ enum modal_scope { MODAL_SC_FORCE, MODAL_SC_X1, MODAL_SC_X2, MODAL_SC_X3, MODAL_
 
 /* What the schematic (tui/modal_art.c) is drawn from, in lab_view.art. */
 typedef struct modal_art {
-	int kase;            /* enum modal_case */
-	int n;               /* masses */
-	double x[MODAL_MAXDOF]; /* m: each mass's displacement now */
-	double f[MODAL_MAXDOF]; /* N: each shaker's force now */
+	int kase;                 /* enum modal_case */
+	int n;                    /* masses */
+	double x[MODAL_MAXDOF];   /* m: each mass's displacement now */
+	double f[MODAL_MAXDOF];   /* N: each shaker's force now */
 	int driven[MODAL_MAXDOF]; /* 1: the shaker is driving (a test, a burst, by hand) */
-	int task;            /* what the bench is doing: 0 none, 1 random, 2
-			      * stepped, 3 burst (forcing), 4 decay, 5 validate */
-	double done;         /* fraction of it done */
-	int avg_done, avg_total; /* random: the averages done of the whole */
-	int modes_found;     /* the last low-level test's */
-	double coh_min;      /* its least mean coherence, 0 none */
-	int clipped;         /* a shaker is at its stroke */
+	int task;                 /* what the bench is doing: 0 none, 1 random, 2
+				   * stepped, 3 burst (forcing), 4 decay, 5 validate */
+	double done;              /* fraction of it done */
+	int avg_done, avg_total;  /* random: the averages done of the whole */
+	int modes_found;          /* the last low-level test's */
+	double coh_min;           /* its least mean coherence, 0 none */
+	int clipped;              /* a shaker is at its stroke */
 	/* m: the displacement the drawing moves a mass its full room for (1,
 	 * 2 or 5 times a power of ten at or above the largest |x| of the last
 	 * MODAL_VIEW_N samples), so that motion shows and stays in the box */

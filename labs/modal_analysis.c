@@ -27,10 +27,10 @@
 #include "modal_frf.h"
 #include "report.h"
 
-#define MA_FEW_LINES 2.0     /* a half-power band over fewer lines: poorly determined */
-#define MA_STILL     0.005   /* a fitted k or c that moves less than this has not moved */
-#define MA_DIP_BELOW 0.5     /* an MMIF dip goes below this */
-#define MA_DIP_GUARD 4       /* lines: one dip a mode, against the estimate's ripple */
+#define MA_FEW_LINES 2.0   /* a half-power band over fewer lines: poorly determined */
+#define MA_STILL     0.005 /* a fitted k or c that moves less than this has not moved */
+#define MA_DIP_BELOW 0.5   /* an MMIF dip goes below this */
+#define MA_DIP_GUARD 4     /* lines: one dip a mode, against the estimate's ripple */
 /* a direct cubic below this share of knl: the mode barely bends the spring */
 #define MA_CUBIC_SMALL 1e-6
 
@@ -240,8 +240,8 @@ static void ma_burst(const eng_session *s, size_t i, int q, ma_fit *f)
 	ma_truth_of(f->p, &t);
 	if (t.ok && f->mode >= 1 && f->mode <= t.md.n) {
 		int z = f->mode - 1;
-		double d = t.s.kase == MODAL_HARMONIC ? t.md.phi[0][z]
-						      : t.md.phi[1][z] - t.md.phi[2][z];
+		double d =
+		    t.s.kase == MODAL_HARMONIC ? t.md.phi[0][z] : t.md.phi[1][z] - t.md.phi[2][z];
 
 		f->m_true = t.md.m[z];
 		f->k_true = t.md.m[z] * t.md.omega[z] * t.md.omega[z];
@@ -300,12 +300,12 @@ static void ma_mmif_of(const ma_low *lo, ma_mmif *mm)
 	mm->v = xcalloc(mm->n, sizeof *mm->v);
 	trace_column(t, (size_t)cf, mm->f);
 	trace_column(t, (size_t)cv, mm->v);
-	mm->ndips = frf_dips(mm->v, 1, 0, mm->n - 1, MA_DIP_BELOW, MA_DIP_GUARD, line, at,
-			     MA_MAX_DIPS);
+	mm->ndips =
+	    frf_dips(mm->v, 1, 0, mm->n - 1, MA_DIP_BELOW, MA_DIP_GUARD, line, at, MA_MAX_DIPS);
 	for (size_t d = 0; d < mm->ndips; d++) {
 		size_t k = line[d];
-		double fr = at[d] - (double)k, step = fr >= 0 ? mm->f[k + 1] - mm->f[k]
-							  : mm->f[k] - mm->f[k - 1];
+		double fr = at[d] - (double)k,
+		       step = fr >= 0 ? mm->f[k + 1] - mm->f[k] : mm->f[k] - mm->f[k - 1];
 
 		mm->dip_hz[d] = mm->f[k] + fr * step;
 		mm->dip_v[d] = mm->v[k];
@@ -333,8 +333,7 @@ static void ma_build(const eng_session *s, ma_result *res)
 				if (reading_field(s->readings[i], key))
 					ma_burst(s, i, q, &res->fit[res->nfit++]);
 			}
-		}
-		else if (strcmp(kind, "validate") == 0)
+		} else if (strcmp(kind, "validate") == 0)
 			ma_validate(s, i, &res->val[res->nval++]);
 	}
 	if (res->nlow)
@@ -483,7 +482,8 @@ static void ma_text_table(const ma_low *lo, strbuf *out)
 	for (int k = 0; k < lo->nm; k++) {
 		const ma_mode *q = &lo->mode[k];
 		int t = q->truth;
-		double fh = t >= 0 ? lo->t.md.freq_hz[t] : NAN, zt = t >= 0 ? lo->t.md.zeta[t] : NAN;
+		double fh = t >= 0 ? lo->t.md.freq_hz[t] : NAN,
+		       zt = t >= 0 ? lo->t.md.zeta[t] : NAN;
 		double mt = t >= 0 ? lo->t.md.m[t] : NAN;
 
 		sb_printf(out, " %4d", k + 1);
@@ -567,8 +567,9 @@ static void ma_text_mmif(const ma_result *res, const ma_low *lo, strbuf *out)
 			sb_addc(&d, ')');
 		}
 		if (res->mmif.ndips)
-			ma_wrapf(out, 2, "MMIF dips:%s; a dip with no mode is where the minimising "
-					 "force moves next to nothing.",
+			ma_wrapf(out, 2,
+				 "MMIF dips:%s; a dip with no mode is where the minimising "
+				 "force moves next to nothing.",
 				 d.s);
 		else
 			sb_add(out, "  MMIF dips: none below 0.5\n");
@@ -597,7 +598,8 @@ static int ma_cubic_negligible(const ma_fit *f)
 static void ma_text_fit(const ma_fit *f, strbuf *out)
 {
 	sb_printf(out, "  %s: mode %d, %d mode%s kept, rigid %s, case %s\n", f->label, f->mode,
-		  f->kept, f->kept == 1 ? "" : "s", f->rigid, ma_choice(MODAL_CASE, f->p[MODAL_CASE]));
+		  f->kept, f->kept == 1 ? "" : "s", f->rigid,
+		  ma_choice(MODAL_CASE, f->p[MODAL_CASE]));
 	if (!f->ok) {
 		ma_wrapf(out, 4, "No fit: %s.", f->why ? f->why : "the reading says it failed");
 		return;
@@ -622,8 +624,9 @@ static void ma_text_fit(const ma_fit *f, strbuf *out)
 	for (size_t j = 0; j < f->nterms; j++) {
 		sb_printf(out, "    %-10s %.6g", f->term[j].name, f->term[j].coef);
 		if ((int)j == f->cubic && ma_cubic_negligible(f))
-			sb_printf(out, " N/m^3, direct cubic, true %.3g: the mode barely bends the "
-				       "cubic spring",
+			sb_printf(out,
+				  " N/m^3, direct cubic, true %.3g: the mode barely bends the "
+				  "cubic spring",
 				  f->cubic_true);
 		else if ((int)j == f->cubic)
 			sb_printf(out, " N/m^3, direct cubic, true %.6g, %+.3f %%", f->cubic_true,
@@ -763,8 +766,7 @@ static void ma_disc_a34(const ma_result *res, strbuf *out)
 		ma_wrapf(out, 2,
 			 "- A3 (the rigid mode neglected, %s): FRF error %.4f against %.4f with "
 			 "it %s: %s.",
-			 lb[1], e[1], e[best == 1 ? 0 : best],
-			 best == 1 ? "kept" : rb[best],
+			 lb[1], e[1], e[best == 1 ? 0 : best], best == 1 ? "kept" : rb[best],
 			 best == 1 ? "neglecting it did no harm here, against the seed"
 				   : "the response level is spoilt across the band, not only "
 				     "near 0 Hz");
@@ -801,7 +803,8 @@ static void ma_disc_b1_for(const ma_result *res, int cubic, strbuf *out)
 
 				if (c->ok && c->mode == mode && c->kept < a->kept &&
 				    (int)c->p[MODAL_CUBIC] == cubic &&
-				    c->p[MODAL_CASE] == a->p[MODAL_CASE] && (!b || c->kept < b->kept))
+				    c->p[MODAL_CASE] == a->p[MODAL_CASE] &&
+				    (!b || c->kept < b->kept))
 					b = c;
 			}
 		}
@@ -812,8 +815,8 @@ static void ma_disc_b1_for(const ma_result *res, int cubic, strbuf *out)
 		/* the cubic's coupling shows in the nonlinear terms first: the
 		 * direct cubic moves where k and c barely do */
 		da = a->cubic >= 0 && b->cubic >= 0 && !ma_cubic_negligible(a)
-			     ? ma_pct(b->term[b->cubic].coef, a->term[a->cubic].coef)
-			     : NAN;
+			 ? ma_pct(b->term[b->cubic].coef, a->term[a->cubic].coef)
+			 : NAN;
 		moved |= !(fabs(dk) < 100 * MA_STILL && fabs(dc) < 100 * MA_STILL &&
 			   !(fabs(da) >= 100 * MA_STILL));
 		sb_printf(&t, "%s mode %d (%s, %d kept, against %s, %d) k_r %+.3f %%, c_r %+.3f %%",
@@ -876,9 +879,9 @@ static void ma_disc_b2(const ma_result *res, strbuf *out)
 			  t.len ? ";" : "", f->p[MODAL_DETUNE],
 			  tr.ok ? tr.md.freq_hz[1] / tr.md.freq_hz[0] : NAN, ma_b2_err(f),
 			  ma_pct(f->k / f->m, f->k_true / f->m_true),
-			  f->cubic >= 0 ? ma_pct(f->term[f->cubic].coef / f->m,
-						 f->cubic_true / f->m_true)
-					: NAN);
+			  f->cubic >= 0
+			      ? ma_pct(f->term[f->cubic].coef / f->m, f->cubic_true / f->m_true)
+			      : NAN);
 		if (!worst || fabs(ma_b2_err(f)) > fabs(ma_b2_err(worst)))
 			worst = f;
 	}
@@ -912,7 +915,8 @@ static void ma_text(const ma_result *res, strbuf *out)
 		sb_addc(out, '\n');
 		ma_text_mmif(res, lo, out);
 	} else {
-		sb_add(out, "No low-level test recorded: no modal table (random, then record).\n\n");
+		sb_add(out,
+		       "No low-level test recorded: no modal table (random, then record).\n\n");
 	}
 	if (res->nfit) {
 		sb_add(out, "Fits (NL-RDM, eq (5) in modal space, against the truth)\n");

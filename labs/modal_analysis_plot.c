@@ -52,8 +52,7 @@ void ma_plot_mmif(const ma_mmif *mm, strbuf *out)
 			    .ymax = 1 };
 
 	sr[0] = (rp_series){ mm->f, mm->v, mm->n, '.', ". = the MMIF", RP_TRACE };
-	sr[1] = (rp_series){ mm->dip_hz, mm->dip_v, mm->ndips, 'V', "V = a dip",
-			     RP_MARKS };
+	sr[1] = (rp_series){ mm->dip_hz, mm->dip_v, mm->ndips, 'V', "V = a dip", RP_MARKS };
 	for (size_t i = 0; i < mm->ndips; i++)
 		ru[i] = (rp_rule){ 1, mm->dip_hz[i], ':', i ? NULL : ": = a dip's frequency" };
 	sp.series = sr;
@@ -103,8 +102,10 @@ void ma_plot_validate(const lab_reading *r, const char *label, strbuf *out)
 			ym[i] = log10(v[i * t->ncols + (size_t)cm]);
 			yd[i] = log10(v[i * t->ncols + (size_t)cd]);
 		}
-		snprintf(title, sizeof title, "Graph: %s, driving point %d%d, measured against "
-					      "identified", label, o, o);
+		snprintf(title, sizeof title,
+			 "Graph: %s, driving point %d%d, measured against "
+			 "identified",
+			 label, o, o);
 		sr[0] = (rp_series){ f, ym, t->nrows, '.', ". = measured", RP_TRACE };
 		sr[1] = (rp_series){ f, yd, t->nrows, '+', "+ = identified model", RP_TRACE };
 		sp.series = sr;
@@ -174,7 +175,8 @@ void ma_plot_rigid(const ma_low *lo, strbuf *out)
 		return;
 	for (int j = 0; j < MA_RIGID_STEPS; j++) {
 		double lf0 = log10(MA_RIGID_FLO), lf1 = log10(MA_RIGID_TOP * top);
-		double lf = lf0 + (lf1 - lf0) * j / (MA_RIGID_STEPS - 1), w = 2 * M_PI * pow(10, lf);
+		double lf = lf0 + (lf1 - lf0) * j / (MA_RIGID_STEPS - 1),
+		       w = 2 * M_PI * pow(10, lf);
 		double complex flex = 0, a[4];
 
 		for (int r = 0; r < lo->nm; r++) {
@@ -214,8 +216,12 @@ void ma_plot_rigid(const ma_low *lo, strbuf *out)
 	}
 	/* T last: drawn over the others where they coincide */
 	for (int c = 0; c < 4; c++)
-		sr[c] = (rp_series){ x, y[(c + 1) % 4], MA_RIGID_STEPS, marks[(c + 1) % 4],
-				     names[(c + 1) % 4], RP_TRACE };
+		sr[c] = (rp_series){ x,
+				     y[(c + 1) % 4],
+				     MA_RIGID_STEPS,
+				     marks[(c + 1) % 4],
+				     names[(c + 1) % 4],
+				     RP_TRACE };
 	sp.series = sr;
 	sp.nseries = 4;
 	rp_plot(out, &sp);

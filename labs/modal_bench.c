@@ -65,8 +65,9 @@ int modal_mode_arg(const lab_model *m, const char *what, const char *word, int *
 	if (modal_number(what, word, &v, cause))
 		return -1;
 	if (v != floor(v) || v < 1 || v > n) {
-		*cause = xasprintf("%s: the %s structure has modes 1 to %d, not %.40s", what,
-				   modal_params[MODAL_CASE].choices[(int)m->p[MODAL_CASE]], n, word);
+		*cause =
+		    xasprintf("%s: the %s structure has modes 1 to %d, not %.40s", what,
+			      modal_params[MODAL_CASE].choices[(int)m->p[MODAL_CASE]], n, word);
 		return -1;
 	}
 	*r = (int)v - 1;

@@ -56,16 +56,17 @@ typedef struct modal_acq {
 	long t0;    /* tick of sample 0 */
 	long every; /* ticks between samples: 1000 / fs */
 	size_t n, cap;
-	int nch;                     /* channels each side: the structure's masses */
-	double *f[MODAL_NSHAKERS];   /* N, as the force gauges read */
-	double *a[MODAL_NSHAKERS];   /* m/s^2, as the accelerometers read */
-	double peak_stroke;          /* m: the largest |x| of a driven mass */
+	int nch;                   /* channels each side: the structure's masses */
+	double *f[MODAL_NSHAKERS]; /* N, as the force gauges read */
+	double *a[MODAL_NSHAKERS]; /* m/s^2, as the accelerometers read */
+	double peak_stroke;        /* m: the largest |x| of a driven mass */
 } modal_acq;
 
 /* The instruments' state between samples (ideal 0): each accelerometer's
  * high-pass (piezo), the generators of noise. */
 typedef struct modal_sensors {
-	double hp_y[MODAL_NSHAKERS], hp_u[MODAL_NSHAKERS]; /* the high-pass's output and input a tick ago */
+	double hp_y[MODAL_NSHAKERS],
+	    hp_u[MODAL_NSHAKERS]; /* the high-pass's output and input a tick ago */
 	int hp_live;
 	gsl_rng *rng_noise;
 } modal_sensors;
@@ -77,12 +78,12 @@ typedef struct modal_sensors {
  */
 typedef struct modal_found {
 	int valid;
-	int stepped;          /* 1: from the stepped-sine test */
+	int stepped;           /* 1: from the stepped-sine test */
 	double level, seconds; /* the test's force (N rms per shaker) and length */
-	long tick;            /* when it ended */
-	frf_matrix frf;       /* owns its arrays (frf_free) */
-	double *mmif;         /* frf.nline x frf.ni */
-	int n;                /* modes found */
+	long tick;             /* when it ended */
+	frf_matrix frf;        /* owns its arrays (frf_free) */
+	double *mmif;          /* frf.nline x frf.ni */
+	int n;                 /* modes found */
 	frf_mode mode[MODAL_MAXDOF];
 	double m[MODAL_MAXDOF]; /* modal mass, kg, of the shape scaled largest +1 */
 	/* how well mode r is determined: its half-power band 2 zeta f over the
@@ -93,13 +94,13 @@ typedef struct modal_found {
 /* A decay, with the burst that started it (modal_decay.c). */
 typedef struct modal_decay {
 	int valid;
-	int mode;          /* 0-based */
-	double hz, level;  /* the burst's frequency and rms force (largest shaker) */
-	double seconds;    /* the burst's length asked for */
+	int mode;                     /* 0-based */
+	double hz, level;             /* the burst's frequency and rms force (largest shaker) */
+	double seconds;               /* the burst's length asked for */
 	double force[MODAL_NSHAKERS]; /* the appropriated pattern, largest +1 */
-	int clipped;       /* a shaker reached its stroke */
-	long stop_tick;    /* when the shakers stopped */
-	modal_acq rec;     /* the decay record, from the first sample after the stop */
+	int clipped;                  /* a shaker reached its stroke */
+	long stop_tick;               /* when the shakers stopped */
+	modal_acq rec;                /* the decay record, from the first sample after the stop */
 	/* while it forces: each shaker's sine amplitude [N] and phase, which
 	 * the stroke's limit turns down */
 	double drive[MODAL_NSHAKERS], drive_phase;
@@ -108,19 +109,19 @@ typedef struct modal_decay {
 /* The NL-RDM fit of one mode (modal_decay.c), under the modes and rigid
  * settings it was made with. */
 typedef struct modal_fitted {
-	int valid;   /* 1: fitted; 0: not (why says why) */
-	int mode;    /* 0-based */
-	int kept;    /* modes the fit kept */
-	int rigid;   /* enum modal_rigid */
-	double m;    /* the modal mass used (known) */
-	mf_fit fit;  /* c, k, the terms' A, residual */
+	int valid;  /* 1: fitted; 0: not (why says why) */
+	int mode;   /* 0-based */
+	int kept;   /* modes the fit kept */
+	int rigid;  /* enum modal_rigid */
+	double m;   /* the modal mass used (known) */
+	mf_fit fit; /* c, k, the terms' A, residual */
 	mf_term terms[MF_MAX_TERMS];
 	char why[256];
 	/* added by the decay's branch: the mode's fit as it was made */
-	int substituted;    /* 1: the rigid mode by mass substitution, not fitted */
-	char dropped[120];  /* the terms found singular and dropped, "" none */
-	char still[16];     /* the modes that did not move in the decay ("2, 3"):
-			     * their terms were left out */
+	int substituted;   /* 1: the rigid mode by mass substitution, not fitted */
+	char dropped[120]; /* the terms found singular and dropped, "" none */
+	char still[16];    /* the modes that did not move in the decay ("2, 3"):
+			    * their terms were left out */
 } modal_fitted;
 
 /* What validate found (modal_validate.c). */
@@ -128,9 +129,9 @@ typedef struct modal_valid {
 	int valid;
 	double seconds, level;
 	double frf_error, time_error; /* time_error NAN: the model diverged */
-	int diverged; /* added by m11-fit2: the identified model ran away */
-	int kept;  /* the identified model's modes, a substituted rigid mode with them */
-	int rigid; /* enum modal_rigid it was made under */
+	int diverged;                 /* added by m11-fit2: the identified model ran away */
+	int kept;           /* the identified model's modes, a substituted rigid mode with them */
+	int rigid;          /* enum modal_rigid it was made under */
 	lab_trace *overlay; /* measured against identified FRFs: record copies it */
 } modal_valid;
 
@@ -143,10 +144,10 @@ struct lab_model {
 	/* the task under way: it ends (or its next phase begins) at task_end */
 	enum modal_task task;
 	long task_end;
-	int phase;        /* the task's own */
-	double task_s;    /* seconds asked for */
+	int phase;     /* the task's own */
+	double task_s; /* seconds asked for */
 	double task_level;
-	int task_mode;    /* burst: 0-based */
+	int task_mode;     /* burst: 0-based */
 	modal_decay burst; /* the burst under way (modal_decay.c), into decay[] when it ends */
 	enum modal_last last;
 	modal_acq acq;
@@ -168,10 +169,10 @@ struct lab_model {
 	strbuf said; /* lines for the front end, until it takes them */
 	/* ---- low-level test (labs/modal_lowlevel.c): what the view's
 	 * readouts AVG and COH need, and the stepped test's run ---- */
-	size_t ll_nfft, ll_step; /* random: a segment and its step, samples */
-	size_t ll_n;             /* random: the samples it acquires after settling */
-	int ll_avg_total;        /* random: the averages the whole test makes */
-	double ll_coh;           /* the last test's least mean coherence (NAN: stepped) */
+	size_t ll_nfft, ll_step;        /* random: a segment and its step, samples */
+	size_t ll_n;                    /* random: the samples it acquires after settling */
+	int ll_avg_total;               /* random: the averages the whole test makes */
+	double ll_coh;                  /* the last test's least mean coherence (NAN: stepped) */
 	struct stepped_run *ll_stepped; /* stepped: its grid and phasors, while it runs */
 };
 

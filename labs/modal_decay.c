@@ -111,12 +111,12 @@ int modal_act_burst(lab_model *m, int argc, char **argv, strbuf *out, char **cau
 		return -1;
 	if (!m->found.valid || r >= m->found.n) {
 		*cause = m->found.valid
-				 ? xasprintf("burst: the low-level test found modes 1 to %d, not "
-					     "mode %d: a burst needs its frequency and force pattern",
-					     m->found.n, r + 1)
-				 : xasprintf("burst: no low-level test has found mode %d yet: run "
-					     "random or stepped first",
-					     r + 1);
+			     ? xasprintf("burst: the low-level test found modes 1 to %d, not "
+					 "mode %d: a burst needs its frequency and force pattern",
+					 m->found.n, r + 1)
+			     : xasprintf("burst: no low-level test has found mode %d yet: run "
+					 "random or stepped first",
+					 r + 1);
 		return -1;
 	}
 	if (modal_number("burst's SECONDS", argv[1], &secs, cause))
@@ -184,8 +184,8 @@ int modal_act_burst(lab_model *m, int argc, char **argv, strbuf *out, char **cau
 	m->task_s = secs;
 	m->task_level = m->burst.level;
 	m->task_mode = r;
-	m->task_end = m->burst.stop_tick < t0 + LAB_TICKS_PER_S ? m->burst.stop_tick
-								  : t0 + LAB_TICKS_PER_S;
+	m->task_end =
+	    m->burst.stop_tick < t0 + LAB_TICKS_PER_S ? m->burst.stop_tick : t0 + LAB_TICKS_PER_S;
 	modal_acq_start(m, &m->acq, (size_t)(LAB_TICKS_PER_S / modal_every(m)) + 2);
 	if (m->burst.clipped) {
 		modal_tell(m,
@@ -245,11 +245,12 @@ static void fit_tell(lab_model *m, int r)
 
 		if (t->j == 0 && t->s == r && t->i == 3) {
 			mf_term_name(t, name, sizeof name);
-			modal_tell(m,
-				   "mode %d fit (modes %d): k = %.6g N/m, c = %.4g N*s/m, %s = %.4g "
-				   "N/m^3, residual %.3g N%s%s",
-				   r + 1, f->kept, f->fit.k, f->fit.c, name, f->fit.A[j], f->fit.rms,
-				   *f->dropped ? "; dropped as singular: " : "", f->dropped);
+			modal_tell(
+			    m,
+			    "mode %d fit (modes %d): k = %.6g N/m, c = %.4g N*s/m, %s = %.4g "
+			    "N/m^3, residual %.3g N%s%s",
+			    r + 1, f->kept, f->fit.k, f->fit.c, name, f->fit.A[j], f->fit.rms,
+			    *f->dropped ? "; dropped as singular: " : "", f->dropped);
 			return;
 		}
 	}
@@ -308,29 +309,32 @@ int modal_burst_step(lab_model *m, char **cause)
 			for (int s = 0; s < modal_ndof(m); s++)
 				if (m->burst.drive[s] != 0) {
 					m->burst.drive[s] *= cut;
-					if (modal_model_sine(m->mm, s, m->burst.hz, m->burst.drive[s],
+					if (modal_model_sine(m->mm, s, m->burst.hz,
+							     m->burst.drive[s],
 							     m->burst.drive_phase, cause))
 						return -1;
 				}
 			m->burst.level *= cut;
-			modal_tell(m, "burst: a mass came to %.1f mm of the %g mm stroke: the "
-				      "drive is turned down to %.3g N rms",
+			modal_tell(m,
+				   "burst: a mass came to %.1f mm of the %g mm stroke: the "
+				   "drive is turned down to %.3g N rms",
 				   env * 1e3, MODAL_STROKE * 1e3, m->burst.level);
 			m->burst.clipped = 1;
 		}
 		if (now < m->burst.stop_tick) {
 			modal_acq_start(m, &m->acq, (size_t)(LAB_TICKS_PER_S / modal_every(m)) + 2);
 			m->task_end = m->burst.stop_tick < now + LAB_TICKS_PER_S
-					      ? m->burst.stop_tick
-					      : now + LAB_TICKS_PER_S;
+					  ? m->burst.stop_tick
+					  : now + LAB_TICKS_PER_S;
 			return 0;
 		}
 		if (modal_shakers_off(m, cause))
 			return -1;
 		if (m->burst.rec.peak_stroke > MODAL_STROKE) {
 			m->burst.clipped = 1;
-			modal_tell(m, "burst: a mass reached %.1f mm, past the shakers' stroke of %g mm",
-				   m->burst.rec.peak_stroke * 1e3, MODAL_STROKE * 1e3);
+			modal_tell(
+			    m, "burst: a mass reached %.1f mm, past the shakers' stroke of %g mm",
+			    m->burst.rec.peak_stroke * 1e3, MODAL_STROKE * 1e3);
 		}
 		/* the decay from the first sample after the stop: no force step
 		 * in the record (labs/modal.md, "Signal processing and the fit: how, and why") */
@@ -380,8 +384,8 @@ int modal_burst_step(lab_model *m, char **cause)
  * every mode fitted. */
 typedef struct fit_cols {
 	int n, nr, nf;
-	int col_mode[MODAL_MAXDOF]; /* the structure's mode (0-based) of each column */
-	int flex[MODAL_MAXDOF];     /* the columns that carry nonlinear terms */
+	int col_mode[MODAL_MAXDOF];              /* the structure's mode (0-based) of each column */
+	int flex[MODAL_MAXDOF];                  /* the columns that carry nonlinear terms */
 	double phi[MODAL_MAXDOF * MODAL_MAXDOF]; /* n x nr, row by row */
 } fit_cols;
 
@@ -451,7 +455,8 @@ static int cols_of(const lab_model *m, fit_cols *fc, char *why, size_t size)
 	}
 	for (int i = 0; i < fc->n; i++)
 		for (int c = 0; c < fc->nr; c++) {
-			int k = fc->col_mode[c], sub = has_rb && k == 0 && rigid != MODAL_RB_IDENTIFY;
+			int k = fc->col_mode[c],
+			    sub = has_rb && k == 0 && rigid != MODAL_RB_IDENTIFY;
 
 			fc->phi[i * fc->nr + c] = sub ? 1 : m->found.mode[k].shape[i];
 		}
@@ -657,9 +662,11 @@ static int stacked_fit(const fit_rec *rec, int nrec, int nr, int rcol, double m_
 			for (size_t j = 0; j < nt; j++)
 				gsl_matrix_set(X, row, 2 + j, mf_term_value(&terms[j], pk));
 			for (int d = 0; d < nd; d++)
-				gsl_matrix_set(X, row, 2 + nt + (size_t)(q * nd + d), legendre(d, u));
+				gsl_matrix_set(X, row, 2 + nt + (size_t)(q * nd + d),
+					       legendre(d, u));
 			if (lk[q] >= 0) {
-				size_t c0 = lk0 + 3 * (size_t)lk[q], e = k * (size_t)nr + (size_t)drv[q];
+				size_t c0 = lk0 + 3 * (size_t)lk[q],
+				       e = k * (size_t)nr + (size_t)drv[q];
 
 				gsl_matrix_set(X, row, c0, r->pdd[e]);
 				gsl_matrix_set(X, row, c0 + 1, r->pd[e]);
@@ -667,7 +674,7 @@ static int stacked_fit(const fit_rec *rec, int nrec, int nr, int rcol, double m_
 			}
 			gsl_vector_set(y, row,
 				       r->fm[k * (size_t)nr + (size_t)rcol] -
-					       m_r * r->pdd[k * (size_t)nr + (size_t)rcol]);
+					   m_r * r->pdd[k * (size_t)nr + (size_t)rcol]);
 		}
 	}
 	for (size_t j = 0; j < np; j++) {
@@ -698,7 +705,8 @@ static int stacked_fit(const fit_rec *rec, int nrec, int nr, int rcol, double m_
 		/* the term most in the null vector; c, k or a drift column only
 		 * when no term is in it at all */
 		for (size_t j = 0; j < np; j++) {
-			double v = fabs(gsl_matrix_get(V, j, np - 1)) * (j >= 2 && j < 2 + nt ? 1e3 : 1);
+			double v =
+			    fabs(gsl_matrix_get(V, j, np - 1)) * (j >= 2 && j < 2 + nt ? 1e3 : 1);
 
 			if (norm[j] == 0)
 				v = INFINITY;
@@ -734,8 +742,9 @@ static int stacked_fit(const fit_rec *rec, int nrec, int nr, int rcol, double m_
 		for (size_t k = 0; k < r->ns; k++, row++) {
 			const double *pk = r->p + k * (size_t)nr;
 			double u = r->ns > 1 ? 2.0 * (double)k / (double)(r->ns - 1) - 1 : 0;
-			double t = gsl_vector_get(y, row), e = t - fit->c * r->pd[k * (size_t)nr + (size_t)rcol] -
-							    fit->k * pk[rcol];
+			double t = gsl_vector_get(y, row),
+			       e = t - fit->c * r->pd[k * (size_t)nr + (size_t)rcol] -
+				   fit->k * pk[rcol];
 
 			for (size_t j = 0; j < nt; j++)
 				e -= fit->A[j] * mf_term_value(&terms[j], pk);
@@ -743,9 +752,11 @@ static int stacked_fit(const fit_rec *rec, int nrec, int nr, int rcol, double m_
 				e -= sol[2 + nt + (size_t)(q * nd + d)] /
 				     norm[2 + nt + (size_t)(q * nd + d)] * legendre(d, u);
 			if (lk[q] >= 0) {
-				size_t c0 = lk0 + 3 * (size_t)lk[q], g = k * (size_t)nr + (size_t)drv[q];
+				size_t c0 = lk0 + 3 * (size_t)lk[q],
+				       g = k * (size_t)nr + (size_t)drv[q];
 
-				e -= sol[c0] / norm[c0] * r->pdd[g] + sol[c0 + 1] / norm[c0 + 1] * r->pd[g] +
+				e -= sol[c0] / norm[c0] * r->pdd[g] +
+				     sol[c0 + 1] / norm[c0 + 1] * r->pd[g] +
 				     sol[c0 + 2] / norm[c0 + 2] * r->p[g];
 			}
 			ss += e * e;
@@ -836,7 +847,8 @@ static void fit_mode(const lab_model *m, const fit_cols *fc, const fit_rec *all_
 	if (nf > 0) {
 		mf_term all[MF_MAX_TERMS];
 		const char *err = NULL;
-		int got = mf_basis((size_t)nf, MODAL_FIT_DEG, MODAL_FIT_DEG, all, MF_MAX_TERMS, &err);
+		int got =
+		    mf_basis((size_t)nf, MODAL_FIT_DEG, MODAL_FIT_DEG, all, MF_MAX_TERMS, &err);
 
 		if (got < 0) {
 			fit_fail(f, "%s", err);
@@ -854,7 +866,8 @@ static void fit_mode(const lab_model *m, const fit_cols *fc, const fit_rec *all_
 			if (t.j > 0)
 				t.t = flex[t.t];
 			for (int q = 0; q < nrec; q++)
-				ok |= moves(m, &rec[q], nr, t.s) && (t.j == 0 || moves(m, &rec[q], nr, t.t));
+				ok |= moves(m, &rec[q], nr, t.s) &&
+				      (t.j == 0 || moves(m, &rec[q], nr, t.t));
 			if (ok) {
 				terms[nt++] = t;
 				continue;
@@ -862,8 +875,8 @@ static void fit_mode(const lab_model *m, const fit_cols *fc, const fit_rec *all_
 			term_in_modes(&t, fc->col_mode, &named);
 			mf_term_name(&named, name, sizeof name);
 			if (strlen(f->dropped) + strlen(name) + 3 < sizeof f->dropped)
-				sprintf(f->dropped + strlen(f->dropped), "%s%s", *f->dropped ? ", " : "",
-					name);
+				sprintf(f->dropped + strlen(f->dropped), "%s%s",
+					*f->dropped ? ", " : "", name);
 		}
 	}
 	/* a term the readings cannot identify is dropped and the fit made
@@ -881,14 +894,15 @@ static void fit_mode(const lab_model *m, const fit_cols *fc, const fit_rec *all_
 			term_in_modes(&terms[j0], fc->col_mode, &named);
 			mf_term_name(&named, name, sizeof name);
 			if (strlen(f->dropped) + strlen(name) + 3 < sizeof f->dropped)
-				sprintf(f->dropped + strlen(f->dropped), "%s%s", *f->dropped ? ", " : "",
-					name);
+				sprintf(f->dropped + strlen(f->dropped), "%s%s",
+					*f->dropped ? ", " : "", name);
 			memmove(&terms[j0], &terms[j0 + 1], (nt - (size_t)j0 - 1) * sizeof *terms);
 			nt--;
 			continue;
 		}
 		if (rc == -1)
-			fit_fail(f, "the fit is singular: %s cannot be identified from these readings",
+			fit_fail(f,
+				 "the fit is singular: %s cannot be identified from these readings",
 				 f->fit.singular == 0   ? "the damping c (p' of the mode)"
 				 : f->fit.singular == 1 ? "the stiffness k (p of the mode)"
 							: "a decay's drift");
@@ -968,8 +982,8 @@ void modal_refit(lab_model *m)
 		f->kept = kept;
 		f->rigid = rigid;
 		if (r >= kept)
-			fit_fail(f, "mode %d is not among the %d modes kept (modes %d)", r + 1, kept,
-				 kept);
+			fit_fail(f, "mode %d is not among the %d modes kept (modes %d)", r + 1,
+				 kept, kept);
 		else if (st->rigid && r == 0 && rigid == MODAL_RB_NEGLECT)
 			fit_fail(f, "the rigid mode is neglected (rigid neglect): it has no fit");
 		else if (st->rigid && r == 0 && rigid != MODAL_RB_IDENTIFY)
@@ -1077,7 +1091,8 @@ void modal_burst_record(const lab_model *m, lab_reading *r, strbuf *out)
 		reading_add_trace(r, t);
 	}
 	if (f->valid && !f->substituted)
-		sb_printf(out, "burst of mode %d: k %.6g N/m, c %.4g N*s/m, %zu terms, residual %.3g N",
+		sb_printf(out,
+			  "burst of mode %d: k %.6g N/m, c %.4g N*s/m, %zu terms, residual %.3g N",
 			  k + 1, f->fit.k, f->fit.c, f->fit.nterms, f->fit.rms);
 	else
 		sb_printf(out, "burst of mode %d: %s", k + 1, f->why);

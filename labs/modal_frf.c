@@ -35,8 +35,8 @@
 
 #include "../engine/util.h"
 
-#define FRF_SK_ITER 30    /* Sanathanan-Koerner passes at most */
-#define FRF_SK_TOL  1e-12 /* relative change in w_r^2 and 2 zeta w_r to stop */
+#define FRF_SK_ITER  30    /* Sanathanan-Koerner passes at most */
+#define FRF_SK_TOL   1e-12 /* relative change in w_r^2 and 2 zeta w_r to stop */
 #define FRF_SINGULAR 1e-13 /* smallest |U_ii| / largest of Gff's LU */
 
 /* ------------------------------------------------------------------ H1 */
@@ -57,8 +57,8 @@ static int frf_records_ok(const double *const *rec, size_t nrec, size_t n)
 
 /* One windowed segment of rec from t0 transformed into spec[0..nline-1]. */
 static void frf_segment(const double *rec, size_t t0, const double *win, size_t nfft, double *buf,
-		       gsl_fft_real_wavetable *wt, gsl_fft_real_workspace *ws,
-		       double complex *spec)
+			gsl_fft_real_wavetable *wt, gsl_fft_real_workspace *ws,
+			double complex *spec)
 {
 	size_t nline = nfft / 2 + 1;
 
@@ -76,7 +76,7 @@ static void frf_segment(const double *rec, size_t t0, const double *win, size_t 
 }
 
 int frf_h1(const double *const *force, size_t ni, const double *const *resp, size_t no, size_t n,
-	  double fs, size_t nfft, double overlap, frf_matrix *out, const char **why)
+	   double fs, size_t nfft, double overlap, frf_matrix *out, const char **why)
 {
 	size_t step, nseg, nline;
 	double *win, *buf, wsum2 = 0;
@@ -113,7 +113,8 @@ int frf_h1(const double *const *force, size_t ni, const double *const *resp, siz
 		step = 1;
 	nseg = n >= nfft ? 1 + (n - nfft) / step : 0;
 	if (nseg < FRF_MIN_SEGS || nseg < ni + 1) {
-		*why = "the records are too short: H1 needs more segments than forces, and two at least";
+		*why = "the records are too short: H1 needs more segments than forces, and two at "
+		       "least";
 		return -1;
 	}
 	if (!frf_records_ok(force, ni, n) || !frf_records_ok(resp, no, n)) {
@@ -194,7 +195,8 @@ int frf_h1(const double *const *force, size_t ni, const double *const *resp, siz
 			for (size_t j = 0; j < ni; j++) {
 				double complex g = G[j * ni + i]; /* the transpose */
 
-				gsl_matrix_complex_set(A, i, j, gsl_complex_rect(creal(g), cimag(g)));
+				gsl_matrix_complex_set(A, i, j,
+						       gsl_complex_rect(creal(g), cimag(g)));
 			}
 		gsl_linalg_complex_LU_decomp(A, perm, &sgn);
 		for (size_t i = 0; i < ni; i++) {
@@ -217,7 +219,8 @@ int frf_h1(const double *const *force, size_t ni, const double *const *resp, siz
 				continue;
 			}
 			for (size_t i = 0; i < ni; i++)
-				gsl_vector_complex_set(b, i, gsl_complex_rect(creal(g[i]), cimag(g[i])));
+				gsl_vector_complex_set(b, i,
+						       gsl_complex_rect(creal(g[i]), cimag(g[i])));
 			gsl_linalg_complex_LU_solve(A, perm, b, x);
 			for (size_t i = 0; i < ni; i++) {
 				gsl_complex z = gsl_vector_complex_get(x, i);
@@ -279,7 +282,7 @@ static void frf_unit_max(double *v, size_t n)
 }
 
 int frf_mmif_line(const double complex *h, size_t no, size_t ni, double *lambda, double *force,
-		 const char **why)
+		  const char **why)
 {
 	gsl_matrix *A, *B, *V;
 	gsl_vector *ev;
@@ -324,7 +327,8 @@ int frf_mmif_line(const double complex *h, size_t no, size_t ni, double *lambda,
 			frf_unit_max(force, ni);
 		}
 	} else {
-		*why = "the FRF matrix is rank deficient: the forces do not all reach the responses";
+		*why =
+		    "the FRF matrix is rank deficient: the forces do not all reach the responses";
 	}
 	gsl_vector_free(ev);
 	gsl_matrix_free(V);
@@ -360,7 +364,7 @@ int frf_mmif(const frf_matrix *f, double *lambda, const char **why)
 }
 
 size_t frf_dips(const double *c, size_t stride, size_t k0, size_t k1, double threshold,
-	       size_t guard, size_t *line, double *at, size_t max)
+		size_t guard, size_t *line, double *at, size_t max)
 {
 	size_t nd = 0, cap = 0, *all = NULL;
 

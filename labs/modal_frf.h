@@ -20,19 +20,19 @@
 #include <complex.h>
 #include <stddef.h>
 
-#define FRF_MAX_CH   16  /* inputs or outputs at most */
-#define FRF_MIN_SEGS 2   /* coherence from one segment is 1 by construction */
+#define FRF_MAX_CH   16 /* inputs or outputs at most */
+#define FRF_MIN_SEGS 2  /* coherence from one segment is 1 by construction */
 #define FRF_MIN_NFFT 16
 
 /* An FRF matrix with its coherences and auto-spectra (frf_h1 fills it;
  * frf_free frees it). A line whose force cross-spectral matrix is
  * singular (no force there) has H and the coherences NAN. */
 typedef struct frf_matrix {
-	size_t ni, no;    /* inputs (forces), outputs (accelerations) */
-	size_t nfft;      /* segment length, samples */
-	size_t nline;     /* nfft / 2 + 1 lines, from 0 to fs / 2 */
-	size_t nseg;      /* segments averaged */
-	double fs, df;    /* sampling rate and line spacing, Hz */
+	size_t ni, no;     /* inputs (forces), outputs (accelerations) */
+	size_t nfft;       /* segment length, samples */
+	size_t nline;      /* nfft / 2 + 1 lines, from 0 to fs / 2 */
+	size_t nseg;       /* segments averaged */
+	double fs, df;     /* sampling rate and line spacing, Hz */
 	double complex *H; /* nline x no x ni, H1 = Gxf Gff^-1 */
 	double *coh;       /* nline x no: multiple coherence of each output */
 	double *coh_ord;   /* nline x no x ni: ordinary coherence */
@@ -45,7 +45,7 @@ typedef struct frf_matrix {
  * the fraction overlap in [0, 1), each Hann-windowed; the cross- and
  * auto-spectra are averaged over the segments. 0, or -1 with *why. */
 int frf_h1(const double *const *force, size_t ni, const double *const *resp, size_t no, size_t n,
-	  double fs, size_t nfft, double overlap, frf_matrix *out, const char **why);
+	   double fs, size_t nfft, double overlap, frf_matrix *out, const char **why);
 void frf_free(frf_matrix *f);
 
 /* The MMIF of one line's no x ni matrix h (row by row; no >= ni): the ni
@@ -53,7 +53,7 @@ void frf_free(frf_matrix *f);
  * Im(h)^T Im(h)) f in increasing order, in [0, 1], and (force, if not NULL)
  * the eigenvector of the smallest, scaled to its largest entry +1. */
 int frf_mmif_line(const double complex *h, size_t no, size_t ni, double *lambda, double *force,
-		 const char **why);
+		  const char **why);
 
 /* The MMIF of every line of f: lambda[k * ni + j] (NAN on a line that has
  * no H). 0, or -1 with *why. */
@@ -62,23 +62,22 @@ int frf_mmif(const frf_matrix *f, double *lambda, const char **why);
 /* The dips of a curve c (line k at c[k * stride]): the lines k0 < k < k1
  * where c is below threshold, below both its neighbours (which must be
  * numbers) and lowest of the lines within guard on either side (so that the
- * estimate's random ripple on one broad dip makes no second), at most max of them, the deepest kept, in
- * increasing k. Each dip's frequency, refined by the parabola through it and
- * its two neighbours, in at[] (in lines: multiply by df for Hz), if at is not
- * NULL. The number of dips. */
+ * estimate's random ripple on one broad dip makes no second), at most max of them, the deepest
+ * kept, in increasing k. Each dip's frequency, refined by the parabola through it and its two
+ * neighbours, in at[] (in lines: multiply by df for Hz), if at is not NULL. The number of dips. */
 size_t frf_dips(const double *c, size_t stride, size_t k0, size_t k1, double threshold,
-	       size_t guard, size_t *line, double *at, size_t max);
+		size_t guard, size_t *line, double *at, size_t max);
 
 /* One mode from an FRF matrix. */
 typedef struct frf_mode {
-	double freq_hz;        /* undamped natural frequency */
-	double zeta;           /* viscous damping ratio */
-	double force[FRF_MAX_CH]; /* the appropriated force (ni), largest +1 */
+	double freq_hz;                     /* undamped natural frequency */
+	double zeta;                        /* viscous damping ratio */
+	double force[FRF_MAX_CH];           /* the appropriated force (ni), largest +1 */
 	double complex residue[FRF_MAX_CH]; /* no: B_o of the fit, see below */
-	double shape[FRF_MAX_CH]; /* no: the real shape, largest entry +1 */
-	double complexity;     /* 1 - MAC(residue, shape): 0 for a real mode */
-	double rms;            /* rms misfit of the fit over |y| rms, band */
-	size_t k0, k1;         /* the lines fitted */
+	double shape[FRF_MAX_CH];           /* no: the real shape, largest entry +1 */
+	double complexity;                  /* 1 - MAC(residue, shape): 0 for a real mode */
+	double rms;                         /* rms misfit of the fit over |y| rms, band */
+	size_t k0, k1;                      /* the lines fitted */
 } frf_mode;
 
 /* The mode whose MMIF dip is at line k of f: the appropriated force f_r at

@@ -29,20 +29,22 @@
 
 #include "../engine/noise.h"
 
-#define MODAL_RECORD_MIN_S 4.0  /* s: each of the random test's records at least (df 0.25 Hz) */
-#define MODAL_FORCE_OVER   8.0  /* the random force is made at this times fs */
-#define MODAL_FORCE_BAND   0.4  /* and low-passed at this times fs */
-#define MODAL_FORCE_ORDER  8    /* by a Butterworth of this order */
-#define MODAL_SETTLE_TAU   5.0  /* time constants of the slowest flexible mode before acquiring */
+#define MODAL_RECORD_MIN_S   4.0  /* s: each of the random test's records at least (df 0.25 Hz) */
+#define MODAL_FORCE_OVER     8.0  /* the random force is made at this times fs */
+#define MODAL_FORCE_BAND     0.4  /* and low-passed at this times fs */
+#define MODAL_FORCE_ORDER    8    /* by a Butterworth of this order */
+#define MODAL_SETTLE_TAU     5.0  /* time constants of the slowest flexible mode before acquiring */
 #define MODAL_RANDOM_OVERLAP 0.75 /* the random test's records overlap by this */
-#define MODAL_ZOOM_AVG     5    /* the support mode's zoom: averages (fewer: H1's variance grows as 1 / (n - 3 + 1)) */
-#define MODAL_CREST        4.0  /* a Gaussian response's peaks over its rms, in a long record */
-#define MODAL_FREE_HP      0.2  /* free-free: the random force's high-pass, of the first flexible mode */
-#define MODAL_DIP_GUARD_HZ 0.1  /* Hz: a dip is the lowest within this either side */
-#define MODAL_FIT_BAND     0.1  /* a mode is fitted over +-this fraction of its frequency */
-#define MODAL_FIT_MIN      4    /* lines each side at least */
-#define MODAL_DIPS_MAX     16   /* MMIF dips looked at, deepest first */
-#define MODAL_FRF_SPAN     2.5  /* the reading's frf trace reaches this times the highest mode */
+/* the support mode's zoom: averages (fewer: H1's variance grows as 1 / (n - 3 + 1)) */
+#define MODAL_ZOOM_AVG 5
+#define MODAL_CREST    4.0 /* a Gaussian response's peaks over its rms, in a long record */
+/* free-free: the random force's high-pass, of the first flexible mode */
+#define MODAL_FREE_HP      0.2
+#define MODAL_DIP_GUARD_HZ 0.1 /* Hz: a dip is the lowest within this either side */
+#define MODAL_FIT_BAND     0.1 /* a mode is fitted over +-this fraction of its frequency */
+#define MODAL_FIT_MIN      4   /* lines each side at least */
+#define MODAL_DIPS_MAX     16  /* MMIF dips looked at, deepest first */
+#define MODAL_FRF_SPAN     2.5 /* the reading's frf trace reaches this times the highest mode */
 
 /* ------------------------------------------------------------ helpers */
 
@@ -244,8 +246,7 @@ static size_t seg_step(size_t nfft)
  * fit missed the mode on tests that 5 resolve. */
 static size_t zoom_len(size_t n)
 {
-	size_t nfft = (size_t)((double)n /
-			       (1 + (MODAL_ZOOM_AVG - 1) * (1 - MODAL_RANDOM_OVERLAP)));
+	size_t nfft = (size_t)((double)n / (1 + (MODAL_ZOOM_AVG - 1) * (1 - MODAL_RANDOM_OVERLAP)));
 
 	while (nfft > 16 && 1 + (n - nfft) / seg_step(nfft) < MODAL_ZOOM_AVG)
 		nfft--;
@@ -343,8 +344,9 @@ int modal_act_random(lab_model *m, int argc, char **argv, strbuf *out, char **ca
 	m->ll_nfft = seg_len(n);
 	m->ll_step = seg_step(m->ll_nfft);
 	m->ll_avg_total = (int)(1 + (n - m->ll_nfft) / m->ll_step);
-	sb_printf(out, "random: %g N rms on %d shakers, band-limited to %g Hz, for %g s after "
-		       "%.1f s to settle (%d averages of %g s, df %.4g Hz)%s",
+	sb_printf(out,
+		  "random: %g N rms on %d shakers, band-limited to %g Hz, for %g s after "
+		  "%.1f s to settle (%d averages of %g s, df %.4g Hz)%s",
 		  level, nch, MODAL_FORCE_BAND * fs, secs, settle, m->ll_avg_total,
 		  (double)m->ll_nfft / fs, fs / (double)m->ll_nfft,
 		  fc > 0 ? "; high-passed below the first flexible mode (free-free)" : "");
@@ -442,13 +444,14 @@ int modal_find_modes(lab_model *m, modal_found *fd, const frf_matrix *z, const c
 		int same = 0;
 
 		if (modal_fit_mode(&one, 0, f, lines[d], why) ||
-		    fabs(one.mode[0].freq_hz / f->df - (double)lines[d]) > MODAL_FIT_BAND * lines[d] + 2)
+		    fabs(one.mode[0].freq_hz / f->df - (double)lines[d]) >
+			MODAL_FIT_BAND * lines[d] + 2)
 			continue;
 		/* a second dip on one mode's band (the estimate's ripple) fits the
 		 * same mode: the deeper dip, met first, stands */
 		for (int c = 0; c < nc; c++)
 			same = same || fabs(one.mode[0].freq_hz - cand[c].freq_hz) <=
-					       fmax(2 * f->df, 2 * cand[c].zeta * cand[c].freq_hz);
+					   fmax(2 * f->df, 2 * cand[c].zeta * cand[c].freq_hz);
 		if (!same) {
 			cand[nc] = one.mode[0];
 			cm[nc] = one.m[0];
@@ -554,9 +557,8 @@ void modal_publish(lab_model *m, modal_found *fd)
 	for (int r = 0; r < MODAL_MAXDOF; r++) {
 		m->approp_ok[r] = r < fd->n && isfinite(fd->lines[r]) && fd->lines[r] > 0;
 		for (int i = 0; i < MODAL_NSHAKERS; i++)
-			m->approp[r][i] = m->approp_ok[r] && i < (int)fd->frf.ni
-						  ? fd->mode[r].force[i]
-						  : 0;
+			m->approp[r][i] =
+			    m->approp_ok[r] && i < (int)fd->frf.ni ? fd->mode[r].force[i] : 0;
 		if (m->approp_ok[r])
 			tune_force(&m->found, r, m->approp[r]);
 	}
@@ -565,12 +567,13 @@ void modal_publish(lab_model *m, modal_found *fd)
 	sb_init(&sb);
 	for (int r = 0; r < fd->n; r++) {
 		if (!isfinite(fd->mode[r].freq_hz)) {
-			sb_printf(&sb, "%smode %d (the support mode) not found", r ? "; " : "", r + 1);
+			sb_printf(&sb, "%smode %d (the support mode) not found", r ? "; " : "",
+				  r + 1);
 			continue;
 		}
 		sb_printf(&sb, "%s%d: %.3f Hz, zeta %.2f %%%s", r ? "; " : "", r + 1,
 			  fd->mode[r].freq_hz, 100 * fd->mode[r].zeta,
-			  fd->lines[r] == 0 ? " (mass line)"
+			  fd->lines[r] == 0  ? " (mass line)"
 			  : fd->lines[r] < 2 ? " (under 2 lines: damping not resolved)"
 					     : "");
 	}
@@ -600,8 +603,8 @@ static int end_random(lab_model *m)
 	rc = frf_h1(fr, (size_t)a->nch, ar, (size_t)a->nch, n, m->p[MODAL_FS], nfft,
 		    MODAL_RANDOM_OVERLAP, &fd.frf, &why);
 	if (rc == 0 && modal_model_structure(m->mm)->kase == MODAL_SUPPORTED)
-		rc = frf_h1(fr, (size_t)a->nch, ar, (size_t)a->nch, n, m->p[MODAL_FS],
-			    zoom_len(n), MODAL_RANDOM_OVERLAP, &zoom, &why);
+		rc = frf_h1(fr, (size_t)a->nch, ar, (size_t)a->nch, n, m->p[MODAL_FS], zoom_len(n),
+			    MODAL_RANDOM_OVERLAP, &zoom, &why);
 	if (rc == 0)
 		rc = modal_find_modes(m, &fd, &zoom, &why);
 	frf_free(&zoom);
@@ -649,9 +652,10 @@ int modal_act_appropriate(lab_model *m, int argc, char **argv, strbuf *out, char
 	if (modal_mode_arg(m, "appropriate", argv[0], &r, cause))
 		return -1;
 	if (!fd->valid || r >= fd->n) {
-		*cause = xasprintf("appropriate: no low-level test has found mode %d: run random or "
-				   "stepped first",
-				   r + 1);
+		*cause =
+		    xasprintf("appropriate: no low-level test has found mode %d: run random or "
+			      "stepped first",
+			      r + 1);
 		return -1;
 	}
 	if (!isfinite(fd->mode[r].freq_hz)) {
@@ -675,8 +679,9 @@ int modal_act_appropriate(lab_model *m, int argc, char **argv, strbuf *out, char
 	sb_printf(out, "mode %d at %.3f Hz: force", r + 1, fd->mode[r].freq_hz);
 	for (size_t i = 0; i < fd->frf.ni; i++)
 		sb_printf(out, " %+.4f", m->approp[r][i]);
-	sb_printf(out, " (largest +1), tuned at the fitted modes' %.3f Hz; measured MMIF %.4f at "
-		       "%.4f Hz",
+	sb_printf(out,
+		  " (largest +1), tuned at the fitted modes' %.3f Hz; measured MMIF %.4f at "
+		  "%.4f Hz",
 		  fd->mode[r].freq_hz, lam, (double)k * fd->frf.df);
 	return 0;
 }
@@ -708,10 +713,10 @@ void modal_lowlevel_record(const lab_model *m, lab_reading *r, strbuf *out)
 		if (!isfinite(md->freq_hz))
 			continue; /* a support mode not found: no fields */
 		top = fmax(top, md->freq_hz);
-#define PUT(fmt, v)                                                                     \
-	do {                                                                            \
-		snprintf(name, sizeof name, fmt, q + 1);                                \
-		reading_num(r, name, v);                                                \
+#define PUT(fmt, v)                                                                                \
+	do {                                                                                       \
+		snprintf(name, sizeof name, fmt, q + 1);                                           \
+		reading_num(r, name, v);                                                           \
 	} while (0)
 		PUT("mode%d_hz", md->freq_hz);
 		PUT("mode%d_zeta", md->zeta);

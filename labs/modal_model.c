@@ -58,8 +58,7 @@ struct modal_model {
 	void *hook_ctx;
 };
 
-static const char *const state_names[] = { "x1_m",   "x2_m",   "x3_m",
-					   "v1_m/s", "v2_m/s", "v3_m/s" };
+static const char *const state_names[] = { "x1_m", "x2_m", "x3_m", "v1_m/s", "v2_m/s", "v3_m/s" };
 
 /* ---- The structure ---- */
 
@@ -184,8 +183,8 @@ int modal_struct_build(const double *p, modal_struct *s, char **cause)
 	 * zeta omega m at the first flexible mode (exactly zeta there, and
 	 * C exactly proportional, where there are no supports) */
 	f = s->rigid ? 1 : 0;
-	s->beta = 2 * p[MODAL_ZETA] * omega[f] * quad(s->n, s->M, phi, f, f) /
-		  quad(s->n, ks, phi, f, f);
+	s->beta =
+	    2 * p[MODAL_ZETA] * omega[f] * quad(s->n, s->M, phi, f, f) / quad(s->n, ks, phi, f, f);
 	for (int i = 0; i < s->n; i++)
 		for (int j = 0; j < s->n; j++)
 			s->C[i][j] = s->beta * ks[i][j];
@@ -259,7 +258,8 @@ static double shaker_force(const shaker *h, double t)
 			size_t k = (size_t)u;
 			double fr = u - (double)k;
 
-			f += k + 1 < h->nrec ? h->rec[k] * (1 - fr) + h->rec[k + 1] * fr : h->rec[k];
+			f +=
+			    k + 1 < h->nrec ? h->rec[k] * (1 - fr) + h->rec[k + 1] * fr : h->rec[k];
 		}
 	}
 	return f;
@@ -487,8 +487,7 @@ int modal_model_set(modal_model *m, size_t i, double v, char **cause)
 		return -1;
 	}
 	d = &modal_params[i];
-	if (!isfinite(v) || v < d->min || v > d->max ||
-	    (d->kind != LAB_REAL && v != floor(v))) {
+	if (!isfinite(v) || v < d->min || v > d->max || (d->kind != LAB_REAL && v != floor(v))) {
 		*cause = xasprintf("%s: %g to %g, not %g", d->name, d->min, d->max, v);
 		return -1;
 	}
@@ -565,8 +564,8 @@ int modal_model_sine(modal_model *m, int s, double hz, double amp, double phase,
 	if (!shaker_ok(m, s, "sine", cause))
 		return -1;
 	if (!isfinite(hz) || hz < 0 || hz > 1000 || !isfinite(amp) || !isfinite(phase)) {
-		*cause = xasprintf("sine: 0 to 1000 Hz and a finite amplitude, not %g Hz, %g N",
-				   hz, amp);
+		*cause = xasprintf("sine: 0 to 1000 Hz and a finite amplitude, not %g Hz, %g N", hz,
+				   amp);
 		return -1;
 	}
 	if (cut(m, y, cause))
@@ -577,8 +576,7 @@ int modal_model_sine(modal_model *m, int s, double hz, double amp, double phase,
 	return go_on(m, y, cause);
 }
 
-int modal_model_record(modal_model *m, int s, const double *f, size_t n, double rate,
-		       char **cause)
+int modal_model_record(modal_model *m, int s, const double *f, size_t n, double rate, char **cause)
 {
 	double y[NSTATE], *copy = NULL;
 

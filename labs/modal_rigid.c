@@ -39,7 +39,8 @@ void modal_mass_line(modal_found *fd, const frf_matrix *f, double f_lo, double f
 			double N[3][4] = { { 0 } }, x[3] = { 0 };
 
 			for (size_t k = ka; k <= kb && k < f->nline; k++) {
-				double u = (double)k * f->df / f_hi, b[3] = { 1, u * u, u * u * u * u };
+				double u = (double)k * f->df / f_hi,
+				       b[3] = { 1, u * u, u * u * u * u };
 				double y = creal(f->H[(k * n + o) * f->ni + i]);
 
 				if (!isfinite(y))
@@ -115,13 +116,15 @@ void modal_support_mode(lab_model *m, modal_found *fd, const frf_matrix *z, cons
 		fd->m[0] = NAN;
 		fd->lines[0] = NAN;
 		if (nzd == 1)
-			modal_tell(m, "the support mode's dip in the zoom (%.4f Hz, lines %.4g Hz "
-				      "apart) takes no resonance fit: its half-power band is "
-				      "under a line or two; a longer test resolves it",
+			modal_tell(m,
+				   "the support mode's dip in the zoom (%.4f Hz, lines %.4g Hz "
+				   "apart) takes no resonance fit: its half-power band is "
+				   "under a line or two; a longer test resolves it",
 				   (double)zl[0] * z->df, z->df);
 		else
-			modal_tell(m, "the support mode shows no dip in the zoom below %.3g Hz: "
-				      "a longer test resolves it",
+			modal_tell(m,
+				   "the support mode shows no dip in the zoom below %.3g Hz: "
+				   "a longer test resolves it",
 				   0.5 * fd->mode[1].freq_hz);
 	}
 }

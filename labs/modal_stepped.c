@@ -21,10 +21,10 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define MODAL_STEP_SETTLE  3.0  /* s: stepped, the settling at each frequency */
-#define MODAL_STEP_CYCLES  8.0  /* and at least this many periods, measured as many */
-#define MODAL_STEP_MIN_S   1.0  /* s: stepped, the measurement at least (whole periods) */
-#define MODAL_STEP_MAXPTS  2000 /* stepped: points at most */
+#define MODAL_STEP_SETTLE 3.0  /* s: stepped, the settling at each frequency */
+#define MODAL_STEP_CYCLES 8.0  /* and at least this many periods, measured as many */
+#define MODAL_STEP_MIN_S  1.0  /* s: stepped, the measurement at least (whole periods) */
+#define MODAL_STEP_MAXPTS 2000 /* stepped: points at most */
 
 /* ------------------------------------------------------------- stepped */
 
@@ -34,7 +34,7 @@
 struct stepped_run {
 	int points, k0;
 	double df, level;
-	double phase; /* rad: the sine's phase now, kept continuous */
+	double phase;          /* rad: the sine's phase now, kept continuous */
 	double complex *F, *A; /* points x shakers(driven) x channel */
 };
 typedef struct stepped_run stepped_run;
@@ -147,10 +147,10 @@ int modal_act_stepped(lab_model *m, int argc, char **argv, strbuf *out, char **c
 					worst = fmax(worst, cabs(X[i][j]) * g * M_SQRT2);
 		}
 		if (level * worst > MODAL_STROKE) {
-			*cause = xasprintf("stepped: %g N rms would move a mass %.1f mm at a "
-					   "resonance, past the shakers' %g mm stroke: at most %.3g N",
-					   level, 1e3 * level * worst, 1e3 * MODAL_STROKE,
-					   MODAL_STROKE / worst);
+			*cause = xasprintf(
+			    "stepped: %g N rms would move a mass %.1f mm at a "
+			    "resonance, past the shakers' %g mm stroke: at most %.3g N",
+			    level, 1e3 * level * worst, 1e3 * MODAL_STROKE, MODAL_STROKE / worst);
 			return -1;
 		}
 	}
@@ -170,8 +170,9 @@ int modal_act_stepped(lab_model *m, int argc, char **argv, strbuf *out, char **c
 	m->phase = 0;
 	step_drive(m, sr, 0, step_hz(sr, 0), 0);
 	m->task_end = m->sig.tick + settle_ticks(step_hz(sr, 0));
-	sb_printf(out, "stepped: %d points from %.4g to %g Hz (df %.4g Hz), each shaker in turn at "
-		       "%g N rms: %.0f s",
+	sb_printf(out,
+		  "stepped: %d points from %.4g to %g Hz (df %.4g Hz), each shaker in turn at "
+		  "%g N rms: %.0f s",
 		  sr->points, step_hz(sr, 0), to, df, level, total);
 	return 0;
 }
@@ -323,4 +324,3 @@ int modal_stepped_step(lab_model *m)
 	m->task_end = m->sig.tick + settle_ticks(step_hz(sr, idx % P));
 	return 0;
 }
-

@@ -35,7 +35,8 @@
 #define MODAL_VAL_BAND_HI  1.2
 #define MODAL_VAL_FLOOR    0.1 /* an entry below this of its line's largest is at an antiresonance */
 #define MODAL_VAL_TRACE_HI 1.5 /* the overlay runs to this times the highest mode */
-#define MODAL_VAL_DIVERGE  1e3 /* a model response past this many times the measured (rms) has diverged */
+/* a model response past this many times the measured (rms) has diverged */
+#define MODAL_VAL_DIVERGE 1e3
 
 /* The identified model, coordinate j of nm, x = Phi p. */
 typedef struct modal_ident {
@@ -54,8 +55,8 @@ void modal_synth(const double *phi, int n, int nr, const double *m, const double
 	for (int r = 0; r < nr; r++) {
 		/* a mass alone: -w^2 / (-w^2 m) is 1/m at every w, 0 Hz too */
 		double complex g = k[r] == 0 && c[r] == 0
-					   ? 1 / m[r]
-					   : -w * w / (k[r] - w * w * m[r] + I * w * c[r]);
+				       ? 1 / m[r]
+				       : -w * w / (k[r] - w * w * m[r] + I * w * c[r]);
 
 		for (int a = 0; a < n; a++)
 			for (int b = 0; b < n; b++)
@@ -125,15 +126,17 @@ static int build_ident(const lab_model *m, modal_ident *id, char **cause)
 		const modal_fitted *f = &m->fitted[r];
 
 		if (r >= m->found.n) {
-			*cause = xasprintf("validate: the low-level test found %d modes, and mode %d "
-					   "is kept (set modes, or run it again)",
-					   m->found.n, r + 1);
+			*cause =
+			    xasprintf("validate: the low-level test found %d modes, and mode %d "
+				      "is kept (set modes, or run it again)",
+				      m->found.n, r + 1);
 			return -1;
 		}
 		if (!f->valid) {
-			*cause = xasprintf("validate: mode %d is kept but not fitted (%s): burst it "
-					   "first",
-					   r + 1, *f->why ? f->why : "no decay yet");
+			*cause =
+			    xasprintf("validate: mode %d is kept but not fitted (%s): burst it "
+				      "first",
+				      r + 1, *f->why ? f->why : "no decay yet");
 			return -1;
 		}
 		id->mode[j] = r;
@@ -245,7 +248,6 @@ static void simulate(const modal_ident *id, const modal_acq *a, double dt, doubl
 	}
 }
 
-
 int modal_act_validate(lab_model *m, int argc, char **argv, strbuf *out, char **cause)
 {
 	modal_ident id;
@@ -298,8 +300,9 @@ int modal_act_validate(lab_model *m, int argc, char **argv, strbuf *out, char **
 	m->task_s = secs;
 	m->task_level = level;
 	m->phase = 0;
-	sb_printf(out, "validate: %g s of random force, %g N rms a shaker, against a model of %d "
-		       "mode%s",
+	sb_printf(out,
+		  "validate: %g s of random force, %g N rms a shaker, against a model of %d "
+		  "mode%s",
 		  (double)ns / fs, level, id.nm, id.nm == 1 ? "" : "s");
 	return 0;
 }
@@ -363,7 +366,8 @@ static lab_trace *overlay(const frf_matrix *fm, const modal_ident *id, double f_
 		modal_synth(id->phi, n, id->nm, id->m, id->c, id->k, 2 * M_PI * f, H);
 		row[0] = f;
 		for (int o = 0; o < n; o++) {
-			row[1 + 2 * o] = cabs(fm->H[(k * (size_t)n + (size_t)o) * (size_t)n + (size_t)o]);
+			row[1 + 2 * o] =
+			    cabs(fm->H[(k * (size_t)n + (size_t)o) * (size_t)n + (size_t)o]);
 			row[2 + 2 * o] = cabs(H[o * n + o]);
 		}
 		trace_push(t, row);
@@ -431,25 +435,27 @@ int modal_validate_step(lab_model *m, char **cause)
 	} else {
 		m->val.frf_error = frf_compare(&fm, &id, f_hi, &lines);
 		m->val.overlay =
-			overlay(&fm, &id, fmin(fs / 2, MODAL_VAL_TRACE_HI * md->freq_hz[md->n - 1]));
+		    overlay(&fm, &id, fmin(fs / 2, MODAL_VAL_TRACE_HI * md->freq_hz[md->n - 1]));
 		frf_free(&fm);
 	}
 	free(acc);
 	m->val.valid = 1;
 	m->last = MODAL_LAST_VALIDATE;
 	if (diverged)
-		modal_tell(m, "validate: the identified model diverges under this excitation "
-			      "(its response runs past %g times the measured): no time error; "
-			      "the FRF error compares the linear parts",
+		modal_tell(m,
+			   "validate: the identified model diverges under this excitation "
+			   "(its response runs past %g times the measured): no time error; "
+			   "the FRF error compares the linear parts",
 			   MODAL_VAL_DIVERGE);
 	else
-		modal_tell(m,
-		   "validate: time error %.3g %% (rms of model - measured over measured), FRF "
-		   "error %.3g (rms log-magnitude ratio over %d lines, %.3g..%.3g Hz, coherence > "
-		   "%g), %d mode%s, rigid %s",
-		   100 * m->val.time_error, m->val.frf_error, lines, MODAL_VAL_BAND_LO * f_hi,
-		   MODAL_VAL_BAND_HI * f_hi, MODAL_VAL_COH, id.nm, id.nm == 1 ? "" : "s",
-		   modal_params[MODAL_RIGID].choices[m->val.rigid]);
+		modal_tell(
+		    m,
+		    "validate: time error %.3g %% (rms of model - measured over measured), FRF "
+		    "error %.3g (rms log-magnitude ratio over %d lines, %.3g..%.3g Hz, coherence > "
+		    "%g), %d mode%s, rigid %s",
+		    100 * m->val.time_error, m->val.frf_error, lines, MODAL_VAL_BAND_LO * f_hi,
+		    MODAL_VAL_BAND_HI * f_hi, MODAL_VAL_COH, id.nm, id.nm == 1 ? "" : "s",
+		    modal_params[MODAL_RIGID].choices[m->val.rigid]);
 	return 0;
 }
 
@@ -465,7 +471,8 @@ void modal_validate_record(const lab_model *m, lab_reading *r, strbuf *out)
 	if (isfinite(v->time_error))
 		reading_num(r, "time_error", v->time_error);
 	else
-		reading_text(r, "time_error_na", "the identified model diverges under this excitation");
+		reading_text(r, "time_error_na",
+			     "the identified model diverges under this excitation");
 	reading_num(r, "modes_kept", v->kept);
 	reading_text(r, "val_rigid", modal_params[MODAL_RIGID].choices[v->rigid]);
 	if (v->overlay)
@@ -474,7 +481,8 @@ void modal_validate_record(const lab_model *m, lab_reading *r, strbuf *out)
 		sb_printf(out, "validate: time error %.3g %%, FRF error %.3g", 100 * v->time_error,
 			  v->frf_error);
 	else
-		sb_printf(out, "validate: the identified model diverges (no time error), FRF error "
-			       "%.3g",
+		sb_printf(out,
+			  "validate: the identified model diverges (no time error), FRF error "
+			  "%.3g",
 			  v->frf_error);
 }

@@ -237,8 +237,8 @@ static void last_said(const lab_model *m, const modal_art *a, char *buf, size_t 
 			 d->hz, d->clipped ? " (a shaker clipped)" : "");
 		return;
 	case MODAL_LAST_VALIDATE:
-		snprintf(buf, size, "validated: FRF error %.3g, time error %.3g",
-			 m->val.frf_error, m->val.time_error);
+		snprintf(buf, size, "validated: FRF error %.3g, time error %.3g", m->val.frf_error,
+			 m->val.time_error);
 		return;
 	case MODAL_LAST_NONE:
 		break;
@@ -258,11 +258,12 @@ static void status(const lab_model *m, const modal_art *a, lab_view *v)
 	switch (a->task) {
 	case 1:
 		if (m->acq.on)
-			snprintf(s, z, "random test at %g N rms: average %d of %d done, %.1f s left",
+			snprintf(s, z,
+				 "random test at %g N rms: average %d of %d done, %.1f s left",
 				 m->task_level, a->avg_done, a->avg_total, a->left_s);
 		else
-			snprintf(s, z, "random test at %g N rms: settling, %.1f s left", m->task_level,
-				 a->left_s);
+			snprintf(s, z, "random test at %g N rms: settling, %.1f s left",
+				 m->task_level, a->left_s);
 		return;
 	case 2:
 		snprintf(s, z, "stepped-sine test: %.0f%% sampled, %.1f s left", 100 * a->done,

@@ -48,7 +48,7 @@
 #include "../labs/modal.h"
 #include "canvas.h"
 
-#define ART_MIN_W  30
+#define ART_MIN_W 30
 /* the columns it asks the controls to leave it: springs of 8 cells, each mass
  * moving 3 either way */
 #define ART_WANT_W 38
@@ -80,9 +80,8 @@ enum local_glyph {
 };
 
 static const char *const lg_utf8[LG_N] = {
-	[LG_TEE_L] = "\u251c", [LG_TEE_R] = "\u2524", [LG_JOINT] = "\u2534",
-	[LG_ACCEL] = "\u25aa", [LG_CUBIC] = "\u223f", [LG_PUSH] = "\u2192",
-	[LG_PULL] = "\u2190",  [LG_BOTH] = "\u2194",
+	[LG_TEE_L] = "\u251c", [LG_TEE_R] = "\u2524", [LG_JOINT] = "\u2534", [LG_ACCEL] = "\u25aa",
+	[LG_CUBIC] = "\u223f", [LG_PUSH] = "\u2192",  [LG_PULL] = "\u2190",  [LG_BOTH] = "\u2194",
 };
 static const char *const lg_ascii[LG_N] = {
 	[LG_TEE_L] = "|", [LG_TEE_R] = "|", [LG_JOINT] = "+", [LG_ACCEL] = "a",
@@ -294,8 +293,8 @@ static void draw_said(modal_pic *a, const modal_art *art)
 		break;
 	default:
 		if (art->modes_found > 0)
-			snprintf(buf, sizeof buf, "%d modes found, coherence %.3f", art->modes_found,
-				 art->coh_min);
+			snprintf(buf, sizeof buf, "%d modes found, coherence %.3f",
+				 art->modes_found, art->coh_min);
 		else
 			snprintf(buf, sizeof buf, any ? "shaking by hand" : "no test yet");
 		break;

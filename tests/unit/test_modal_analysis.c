@@ -76,7 +76,8 @@ static truth supported(double m, double m2, double k, double ks, double cs, doub
 	}
 	beta = 2 * zeta * sqrt(lam[1]) * t.m[1] / ksph[1];
 	for (int r = 0; r < 3; r++) {
-		t.c[r] = beta * ksph[r] + cs * (t.phi[r][0] * t.phi[r][0] + t.phi[r][2] * t.phi[r][2]);
+		t.c[r] =
+		    beta * ksph[r] + cs * (t.phi[r][0] * t.phi[r][0] + t.phi[r][2] * t.phi[r][2]);
 		t.zeta[r] = t.c[r] / (2 * t.m[r] * sqrt(lam[r]));
 	}
 	return t;
@@ -398,8 +399,8 @@ static void test_table_and_fit(void)
 	      t.k[1], after(txt, row));
 	check(strstr(txt, "+0.300 %") != NULL, "k_r's error is +0.300 %%");
 	snprintf(row, sizeof row, "c_r %.6g N s/m, true ", t.c[1] * 0.98);
-	check(near(after(txt, row), t.c[1], 2e-6), "c_r's true value is the modal damping %.6g (%g)",
-	      t.c[1], after(txt, row));
+	check(near(after(txt, row), t.c[1], 2e-6),
+	      "c_r's true value is the modal damping %.6g (%g)", t.c[1], after(txt, row));
 	check(strstr(txt, "-2.000 %") != NULL, "c_r's error is -2.000 %%");
 	check(near(after(txt, "direct cubic, true "), CKNL, 2e-6) && strstr(txt, "+1.000 %"),
 	      "the direct cubic's truth is knl (phi_22 - phi_32)^4 = knl, its error +1 %%");
@@ -440,11 +441,14 @@ static void test_table_and_fit(void)
 
 	/* the MMIF: the value column, and a dip within a line of each mode */
 	nd = jarr(js, "value", 0, v, 400);
-	check(nd == 319 && near(v[0], fmax(0.001, 1 - 0.97 * exp(-pow((MMIF_DF -
-			t.hz[0] * (1 + ef[0])) / 0.2, 2)) - 0.97 * exp(-pow((MMIF_DF - t.hz[1] *
-			(1 + ef[1])) / 0.2, 2)) - 0.97 * exp(-pow((MMIF_DF - t.hz[2] * (1 + ef[2])) /
-			0.2, 2))), 1e-9),
-	      "JSON mmif.value is the smallest eigenvalue column, every line (%zu)", nd);
+	check(
+	    nd == 319 &&
+		near(v[0],
+		     fmax(0.001, 1 - 0.97 * exp(-pow((MMIF_DF - t.hz[0] * (1 + ef[0])) / 0.2, 2)) -
+				     0.97 * exp(-pow((MMIF_DF - t.hz[1] * (1 + ef[1])) / 0.2, 2)) -
+				     0.97 * exp(-pow((MMIF_DF - t.hz[2] * (1 + ef[2])) / 0.2, 2))),
+		     1e-9),
+	    "JSON mmif.value is the smallest eigenvalue column, every line (%zu)", nd);
 	nd = jarr(js, "dips_hz", 0, v, 8);
 	check(nd == 3, "three dips found (%zu)", nd);
 	for (size_t d = 0; d < nd && d < 3; d++)
@@ -456,7 +460,8 @@ static void test_table_and_fit(void)
 		snprintf(row, sizeof row, " %.4f Hz (", nd > d ? v[d] : NAN);
 		pat += strstr(txt, row) != NULL;
 	}
-	check(pat == 3 && strstr(txt, "V = a dip"), "the text lists the dips and the plot marks them");
+	check(pat == 3 && strstr(txt, "V = a dip"),
+	      "the text lists the dips and the plot marks them");
 	check(strstr(txt, "mode 2:   1.0000   0.0000  -1.0000") != NULL,
 	      "the appropriated force of mode 2 is listed");
 	free(txt);
@@ -506,8 +511,8 @@ static void test_rigid_study(void)
 	check(near(after(txt, "|A_11| [m/s^2/N]: T "), a[0], 1e-3) &&
 		  near(after(txt, ", N "), a[1], 1e-3) && near(after(txt, ", M "), a[2], 1e-3) &&
 		  near(after(txt, ", S "), a[3], 1e-3),
-	      "at the support mode: T %.4g, N %.4g, M %.4g, S %.4g as synthesised here", a[0],
-	      a[1], a[2], a[3]);
+	      "at the support mode: T %.4g, N %.4g, M %.4g, S %.4g as synthesised here", a[0], a[1],
+	      a[2], a[3]);
 	check(near(after(txt, "M_rb = "), 2 * CM + CM2, 1e-4) &&
 		  near(after(txt, "K_rb = "), 2 * CKS, 1e-4) &&
 		  near(after(txt, "C_rb = "), 2 * CCS, 1e-4),
@@ -535,15 +540,14 @@ static void test_discussion(void)
 	chain_params(pf, MODAL_FREEFREE);
 	pf[MODAL_KS] = 0;
 	pf[MODAL_CS] = 0;
-#define COVERS(a1, a2, a3, a4, b1, b2, what)                                               \
-	do {                                                                               \
-		int w_[6] = { a1, a2, a3, a4, b1, b2 };                                    \
-		memcpy(want, w_, sizeof want);                                             \
-		txt = flat(text_of(s));                                                    \
-		for (int i_ = 0; i_ < 6; i_++)                                             \
-			check((int)count(txt, lines[i_]) == want[i_],                      \
-			      "%s: %s line %s", what, lines[i_] + 2,                       \
-			      want[i_] ? "present once" : "absent");                       \
+#define COVERS(a1, a2, a3, a4, b1, b2, what)                                                       \
+	do {                                                                                       \
+		int w_[6] = { a1, a2, a3, a4, b1, b2 };                                            \
+		memcpy(want, w_, sizeof want);                                                     \
+		txt = flat(text_of(s));                                                            \
+		for (int i_ = 0; i_ < 6; i_++)                                                     \
+			check((int)count(txt, lines[i_]) == want[i_], "%s: %s line %s", what,      \
+			      lines[i_] + 2, want[i_] ? "present once" : "absent");                \
 	} while (0)
 
 	add_burst(s, p, 2, 3, 1, t.m[1], t.k[1], t.c[1], NULL, 0);
@@ -558,8 +562,8 @@ static void test_discussion(void)
 	{
 		char row[96];
 
-		snprintf(row, sizeof row, "%.4f Hz free-free, %.4f Hz supported", tf.hz[1] *
-			 (1 + ef[1]), t.hz[1] * (1 + ef[1]));
+		snprintf(row, sizeof row, "%.4f Hz free-free, %.4f Hz supported",
+			 tf.hz[1] * (1 + ef[1]), t.hz[1] * (1 + ef[1]));
 		check(strstr(txt, row) != NULL, "A1 compares the flexible modes (%s)", row);
 	}
 	free(txt);
@@ -591,8 +595,8 @@ static void test_discussion(void)
 	add_burst(s, p, 2, 2, 1, t.m[1], t.k[1] * 1.001, t.c[1], NULL, 0);
 	COVERS(1, 1, 1, 1, 1, 0, "mode 2 again with 2 modes kept");
 	check(strstr(txt, "- B1 (a mode left out, the cubic spring): mode 2") != NULL &&
-		      strstr(txt, "k_r +0.100 %, c_r +0.000 %: the kept modes' parameters do not "
-				  "move") != NULL,
+		  strstr(txt, "k_r +0.100 %, c_r +0.000 %: the kept modes' parameters do not "
+			      "move") != NULL,
 	      "B1: a 0.1 %% change is no move");
 	free(txt);
 	session_free(s);
@@ -620,8 +624,8 @@ static void test_discussion(void)
 	}
 	txt = flat(text_of(s));
 	check(strstr(txt, "- B1 (a mode left out, the cubic in modal space): mode 2") != NULL &&
-		      strstr(txt, "direct cubic +2.000 %: the kept modes' parameters move") != NULL &&
-		      !strstr(txt, "the cubic spring)"),
+		  strstr(txt, "direct cubic +2.000 %: the kept modes' parameters move") != NULL &&
+		  !strstr(txt, "the cubic spring)"),
 	      "B1: the direct cubic 2 %% apart is a move, told for the modal cubic alone");
 	free(txt);
 	session_free(s);
@@ -676,8 +680,8 @@ static void test_extra_dips(void)
 	nd = jarr(js, "dips_hz", 0, v, 16);
 	check(nd == 8, "3 modes and 5 spurious dips: 8 listed, the most looked for (%zu)", nd);
 	check(strstr(txt, ", mode 1)") && strstr(txt, ", mode 2)") && strstr(txt, ", mode 3)") &&
-		      strstr(txt, "a dip with no mode is where the minimising force moves next to "
-				  "nothing"),
+		  strstr(txt, "a dip with no mode is where the minimising force moves next to "
+			      "nothing"),
 	      "each mode's dip is named with its mode, the others said to be none");
 	free(txt);
 	free(js);

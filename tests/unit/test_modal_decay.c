@@ -290,8 +290,8 @@ static void all_modes(int kase, const char *what, const double *levels)
 		check(f->valid, "%s mode %d: fitted (%s)", what, r + 1, f->why);
 		check(rel(f->fit.k, t.k[r]) < 0.005, "%s mode %d: k %.6g against %.6g (%.3f %%)",
 		      what, r + 1, f->fit.k, t.k[r], 100 * rel(f->fit.k, t.k[r]));
-		check(rel(f->fit.c, t.c[r]) < 0.05, "%s mode %d: c %.5g against %.5g (%.3f %%)", what,
-		      r + 1, f->fit.c, t.c[r], 100 * rel(f->fit.c, t.c[r]));
+		check(rel(f->fit.c, t.c[r]) < 0.05, "%s mode %d: c %.5g against %.5g (%.3f %%)",
+		      what, r + 1, f->fit.c, t.c[r], 100 * rel(f->fit.c, t.c[r]));
 		check(rel(direct(f, r), t.A[r]) < 0.05,
 		      "%s mode %d: p%d^3 %.5g against knl (phi2 - phi3)^4 = %.5g (%.3f %%)", what,
 		      r + 1, r + 1, direct(f, r), t.A[r], 100 * rel(direct(f, r), t.A[r]));
@@ -323,8 +323,9 @@ static double third_mode_move(int cubic)
 		c3[r] = m->fitted[r].fit.c;
 		a3[r] = direct(&m->fitted[r], r);
 		check(m->fitted[r].valid && rel(k3[r], t.k[r]) < 0.005 && rel(a3[r], t.A[r]) < 0.05,
-		      "grounded, cubic %s, modes 3: mode %d k %.3f %%, p%d^3 %.3f %% off", cubic ? "modal" : "spring",
-		      r + 1, 100 * rel(k3[r], t.k[r]), r + 1, 100 * rel(a3[r], t.A[r]));
+		      "grounded, cubic %s, modes 3: mode %d k %.3f %%, p%d^3 %.3f %% off",
+		      cubic ? "modal" : "spring", r + 1, 100 * rel(k3[r], t.k[r]), r + 1,
+		      100 * rel(a3[r], t.A[r]));
 	}
 	set(m, MODAL_MODES, 2);
 	for (int r = 0; r < 2; r++) {
@@ -352,8 +353,8 @@ static void refused(lab_model *m, const char *w0, const char *w1, const char *wh
 	      "burst %s %s refused (%s): %s", w0, w1 ? w1 : "", what, cause ? cause : "(none)");
 	free(cause);
 	check(!lab_modal.busy(m) && m->sig.tick == tick && (int)m->last == last &&
-		      m->decay[1].valid == valid && m->fitted[1].fit.k == k && m->sig.f[0] == 0 &&
-		      m->sig.f[1] == 0,
+		  m->decay[1].valid == valid && m->fitted[1].fit.k == k && m->sig.f[0] == 0 &&
+		  m->sig.f[1] == 0,
 	      "burst %s %s (%s) changed nothing", w0, w1 ? w1 : "", what);
 }
 
@@ -409,26 +410,27 @@ static void stroke(void)
 	 * the cubic stiffens the mode off the drive's frequency, so the mass
 	 * goes less far, but not to nothing */
 	check(m->decay[1].rec.peak_stroke <= MODAL_STROKE * 1.001 &&
-		      m->decay[1].rec.peak_stroke > 0.4 * MODAL_STROKE,
+		  m->decay[1].rec.peak_stroke > 0.4 * MODAL_STROKE,
 	      "the clipped burst moved a mass %.2f mm, up to the %.0f mm stroke",
 	      m->decay[1].rec.peak_stroke * 1e3, MODAL_STROKE * 1e3);
 	check(lab_modal.record(m, rd, &out, &cause) == 0, "record after the burst");
 	check(strcmp(reading_word(rd, "kind"), "burst") == 0 && strcmp(rd->label, "burst 2") == 0,
 	      "kind burst, label '%s'", rd->label);
 	check(reading_get(rd, "clipped", -1) == 1 && reading_get(rd, "mode", 0) == 2 &&
-		      fabs(reading_get(rd, "burst_hz", 0) - t.w[1] / (2 * M_PI)) < 1e-9 &&
-		      reading_get(rd, "burst_level", 99) < 20 && reading_get(rd, "fit2_ok", -1) == 1 &&
-		      reading_get(rd, "modes_kept", 0) == 3 && reading_get(rd, "fit2_nterms", 0) >= 1 &&
-		      reading_word(rd, "fit2_term1") && reading_field(rd, "fit2_term1_coef") &&
-		      reading_field(rd, "fit2_k") && reading_field(rd, "decay_s") &&
-		      reading_field(rd, "stroke_mm") && reading_field(rd, "force3"),
+		  fabs(reading_get(rd, "burst_hz", 0) - t.w[1] / (2 * M_PI)) < 1e-9 &&
+		  reading_get(rd, "burst_level", 99) < 20 && reading_get(rd, "fit2_ok", -1) == 1 &&
+		  reading_get(rd, "modes_kept", 0) == 3 && reading_get(rd, "fit2_nterms", 0) >= 1 &&
+		  reading_word(rd, "fit2_term1") && reading_field(rd, "fit2_term1_coef") &&
+		  reading_field(rd, "fit2_k") && reading_field(rd, "decay_s") &&
+		  reading_field(rd, "stroke_mm") && reading_field(rd, "force3"),
 	      "the reading's burst fields: clipped 1, mode 2, burst_level %g, term1 %s",
-	      reading_get(rd, "burst_level", 0), reading_word(rd, "fit2_term1") ? reading_word(rd, "fit2_term1") : "?");
+	      reading_get(rd, "burst_level", 0),
+	      reading_word(rd, "fit2_term1") ? reading_word(rd, "fit2_term1") : "?");
 	tr = reading_trace(rd, "decay");
 	check(tr && tr->ncols == 7 && tr->nrows == m->decay[1].rec.n &&
-		      strcmp(tr->cols[0], "t_s") == 0 && strcmp(tr->cols[6], "a3") == 0 &&
-		      trace_at(tr, 0, 0) > 0 && trace_at(tr, 0, 0) <= 0.004 + 1e-12 &&
-		      trace_at(tr, 0, 1) == 0,
+		  strcmp(tr->cols[0], "t_s") == 0 && strcmp(tr->cols[6], "a3") == 0 &&
+		  trace_at(tr, 0, 0) > 0 && trace_at(tr, 0, 0) <= 0.004 + 1e-12 &&
+		  trace_at(tr, 0, 1) == 0,
 	      "trace decay: t_s, f1..f3, a1..a3; its first sample %.3f s after the stop, force 0",
 	      tr ? trace_at(tr, 0, 0) : -1);
 	reading_free(rd);
@@ -452,7 +454,8 @@ int main(void)
 	modal_mv = third_mode_move(MODAL_CUBIC_MODAL);
 	spring_mv = third_mode_move(MODAL_CUBIC_SPRING);
 	check(modal_mv < 1e-6,
-	      "mode 3 left out, cubic modal: the kept modes' k, c, p_r^3 move %.2g at most", modal_mv);
+	      "mode 3 left out, cubic modal: the kept modes' k, c, p_r^3 move %.2g at most",
+	      modal_mv);
 	check(spring_mv > 1e-3 && spring_mv > 1000 * modal_mv,
 	      "mode 3 left out, cubic spring: they move %.2g (the coupling)", spring_mv);
 

@@ -44,15 +44,15 @@
 #include "../../labs/modal_frf.h"
 #include "check.h"
 
-#define ND     3       /* masses = shakers = accelerometers */
-#define NF     4       /* filter states per shaker */
-#define NS     (ND * NF + 2 * ND)
-#define FS     256.0
-#define NFFT   32768
-#define NSAMP  (NFFT * 42) /* 83 half-overlapped segments */
-#define MASS   1.0
-#define KSPR   12800.0
-#define FCUT   60.0
+#define ND      3 /* masses = shakers = accelerometers */
+#define NF      4 /* filter states per shaker */
+#define NS      (ND * NF + 2 * ND)
+#define FS      256.0
+#define NFFT    32768
+#define NSAMP   (NFFT * 42) /* 83 half-overlapped segments */
+#define MASS    1.0
+#define KSPR    12800.0
+#define FCUT    60.0
 #define SIGMA_N 1.0 /* accelerometer noise, m/s^2 rms */
 
 static double alpha_c, beta_c; /* C = alpha M + beta K */
@@ -270,15 +270,17 @@ static void test_noise(const frf_matrix *clean, const frf_matrix *f)
 		}
 	check_rel(rise / n, 1, 0.05, "response PSD rises by 2 sigma^2/fs under output noise");
 	check(mean / n < 0.95, "coherence falls under output noise: mean %.3f", mean / n);
-	check_abs(dev / n, 0, 0.01, "coherence is 1 - Gnn/Gxx (less the estimate's bias) on average");
+	check_abs(dev / n, 0, 0.01,
+		  "coherence is 1 - Gnn/Gxx (less the estimate's bias) on average");
 }
 
 /* The closed-form matrix on f's lines, as an frf_matrix (H only). */
 static void closed_frf(const frf_matrix *f, frf_matrix *c)
 {
 	memset(c, 0, sizeof *c);
-	*c = (frf_matrix){ .ni = ND, .no = ND, .nfft = f->nfft, .nline = f->nline, .fs = f->fs,
-		       .df = f->df };
+	*c = (frf_matrix){
+		.ni = ND, .no = ND, .nfft = f->nfft, .nline = f->nline, .fs = f->fs, .df = f->df
+	};
 	c->H = malloc(f->nline * ND * ND * sizeof *c->H);
 	for (size_t k = 0; k < f->nline; k++) {
 		double complex h[ND][ND];
@@ -301,19 +303,21 @@ static void test_mmif(const frf_matrix *f, const char *what, double mac_min, siz
 	const char *why = NULL;
 
 	check(frf_mmif(f, lam, &why) == 0, "%s: MMIF computed (%s)", what, why ? why : "");
-	nd = frf_dips(lam, ND, line_of(1, f->df), line_of(60, f->df), 0.5,
-		     line_of(0.5, f->df), line, at, 8);
+	nd = frf_dips(lam, ND, line_of(1, f->df), line_of(60, f->df), 0.5, line_of(0.5, f->df),
+		      line, at, 8);
 	check(nd == 3, "%s: 3 MMIF dips below 0.5 between 1 and 60 Hz (%zu)", what, nd);
 	for (size_t d = 0; d < nd && d < 3; d++) {
 		int r = (int)d + 1;
 		double fr = w_r(r) / (2 * M_PI), mp[ND], fv[ND], l[ND];
 
-		check_abs(line[d] * f->df, fr, f->df, "%s: dip %d at f_%d within a line", what, r, r);
+		check_abs(line[d] * f->df, fr, f->df, "%s: dip %d at f_%d within a line", what, r,
+			  r);
 		check_abs(at[d] * f->df, fr, f->df, "%s: refined dip %d within a line", what, r);
 		mphi(r, mp);
 		frf_mmif_line(f->H + line[d] * ND * ND, ND, ND, l, fv, &why);
-		check(frf_mac(fv, mp, ND) > mac_min, "%s: appropriated force at dip %d is M phi_%d: MAC %.6f",
-		      what, r, r, frf_mac(fv, mp, ND));
+		check(frf_mac(fv, mp, ND) > mac_min,
+		      "%s: appropriated force at dip %d is M phi_%d: MAC %.6f", what, r, r,
+		      frf_mac(fv, mp, ND));
 		dipline[d] = line[d];
 	}
 	free(lam);
@@ -329,10 +333,11 @@ static void test_mmif_exact(void)
 		accelerance(w_r(r), h);
 		check(frf_mmif_line(&h[0][0], ND, ND, l, fv, &why) == 0, "MMIF at w_%d", r);
 		check_abs(l[0], 0, 1e-10, "MMIF is 0 at the undamped w_%d", r);
-		check(l[1] > 0.01, "only one force pattern nulls the real part at w_%d (%.3g)", r, l[1]);
+		check(l[1] > 0.01, "only one force pattern nulls the real part at w_%d (%.3g)", r,
+		      l[1]);
 		mphi(r, mp);
-		check(frf_mac(fv, mp, ND) > 1 - 1e-9, "the force at w_%d is M phi_%d (MAC %.12f)", r, r,
-		      frf_mac(fv, mp, ND));
+		check(frf_mac(fv, mp, ND) > 1 - 1e-9, "the force at w_%d is M phi_%d (MAC %.12f)",
+		      r, r, frf_mac(fv, mp, ND));
 	}
 }
 
@@ -389,7 +394,8 @@ static void test_refusals(void)
 	check(frf_h1(f1, 1, f1, 1, 64, 100, 64, 0.5, &out, &why) == -1 && why &&
 		  strstr(why, "too short"),
 	      "one segment refused");
-	check(frf_h1(f1, 1, fb, 1, 64, 100, 16, 0.5, &out, &why) == -1 && strstr(why, "not a number"),
+	check(frf_h1(f1, 1, fb, 1, 64, 100, 16, 0.5, &out, &why) == -1 &&
+		  strstr(why, "not a number"),
 	      "a NAN sample refused");
 	check(frf_h1(f1, 1, f1, 1, 64, 100, 16, 1.0, &out, &why) == -1 && strstr(why, "overlap"),
 	      "overlap 1 refused");

@@ -83,7 +83,8 @@ static void truth_of(const double *p, truth *t)
 	for (int r = 0; r < 2; r++) {
 		double big = 0, piv = 1;
 
-		t->m[r] = t->M[0] * t->phi[r][0] * t->phi[r][0] + t->M[1] * t->phi[r][1] * t->phi[r][1];
+		t->m[r] =
+		    t->M[0] * t->phi[r][0] * t->phi[r][0] + t->M[1] * t->phi[r][1] * t->phi[r][1];
 		t->k[r] = t->w[r] * t->w[r] * t->m[r];
 		for (int i = 0; i < 2; i++)
 			for (int j = 0; j < 2; j++)
@@ -198,14 +199,18 @@ static void at(double d, double level, double zeta, walk_pt *o)
 			fail("advance", cause);
 		spent += 1000;
 	}
-	check(!lab_modal.busy(m) && m->fitted[0].valid && m->fitted[0].kept == 2 && !m->decay[0].clipped,
-	      "detune %+.2f, level %g: burst 1 ends, fitted on both modes (%s)", d, level, m->fitted[0].why);
+	check(!lab_modal.busy(m) && m->fitted[0].valid && m->fitted[0].kept == 2 &&
+		  !m->decay[0].clipped,
+	      "detune %+.2f, level %g: burst 1 ends, fitted on both modes (%s)", d, level,
+	      m->fitted[0].why);
 	a = &m->decay[0].rec;
 	for (size_t k = 0; k < a->n; k++) {
 		double q[2];
 
 		for (int r = 0; r < 2; r++)
-			q[r] = (t.M[0] * t.phi[r][0] * a->a[0][k] + t.M[1] * t.phi[r][1] * a->a[1][k]) / t.m[r];
+			q[r] = (t.M[0] * t.phi[r][0] * a->a[0][k] +
+				t.M[1] * t.phi[r][1] * a->a[1][k]) /
+			       t.m[r];
 		s1 += q[0] * q[0];
 		s2 += q[1] * q[1];
 		/* the first 0.2 s at the default fs: a cycle and a half */
@@ -219,7 +224,8 @@ static void at(double d, double level, double zeta, walk_pt *o)
 	o->c2 = rel(m->fitted[0].fit.c, t.c[0]);
 	o->a2 = rel(direct(&m->fitted[0], 0), t.A[0]);
 	set(m, MODAL_MODES, 1);
-	check(m->fitted[0].valid && m->fitted[0].kept == 1, "detune %+.2f: mode 1 refitted on itself alone", d);
+	check(m->fitted[0].valid && m->fitted[0].kept == 1,
+	      "detune %+.2f: mode 1 refitted on itself alone", d);
 	o->k1 = rel(m->fitted[0].fit.k, t.k[0]);
 	o->c1 = rel(m->fitted[0].fit.c, t.c[0]);
 	o->a1 = rel(direct(&m->fitted[0], 0), t.A[0]);
@@ -237,13 +243,24 @@ static int argmax(const walk_pt *w, int n, double (*f)(const walk_pt *))
 	return b;
 }
 
-static double c_one(const walk_pt *w) { return w->c1; }
-static double a_one(const walk_pt *w) { return w->a1; }
-static double acc(const walk_pt *w) { return w->acc; }
+static double c_one(const walk_pt *w)
+{
+	return w->c1;
+}
+static double a_one(const walk_pt *w)
+{
+	return w->a1;
+}
+static double acc(const walk_pt *w)
+{
+	return w->acc;
+}
 
 #define NW 11
 /* the seed's +-10 % and finer near 3:1; W0 is detune 0 */
-static const double walk_d[NW] = { -0.1, -0.05, -0.03, -0.02, -0.01, 0, 0.01, 0.02, 0.03, 0.05, 0.1 };
+static const double walk_d[NW] = {
+	-0.1, -0.05, -0.03, -0.02, -0.01, 0, 0.01, 0.02, 0.03, 0.05, 0.1
+};
 #define W0 5
 
 /* The peak is at 3:1 or one walk step (0.01) either side of it. */
@@ -259,10 +276,12 @@ static void walk(double level, double zeta, walk_pt *w, double worst[3])
 	worst[0] = worst[1] = worst[2] = 0;
 	for (int i = 0; i < NW; i++) {
 		at(walk_d[i], level, zeta, &w[i]);
-		printf("# level %g, zeta %g, detune %+5.2f: both modes k %+.4f %% c %+.4f %% p1^3 %+.3f %% | "
-		       "mode 2 ignored k %+.4f %% c %+.4f %% p1^3 %+.3f %% | rms p2''/p1'' %.4f, a1 %.2f mm\n",
-		       level, zeta, w[i].d, 100 * w[i].k2, 100 * w[i].c2, 100 * w[i].a2, 100 * w[i].k1,
-		       100 * w[i].c1, 100 * w[i].a1, w[i].acc, 1e3 * w[i].amp);
+		printf("# level %g, zeta %g, detune %+5.2f: both modes k %+.4f %% c %+.4f %% p1^3 "
+		       "%+.3f %% | "
+		       "mode 2 ignored k %+.4f %% c %+.4f %% p1^3 %+.3f %% | rms p2''/p1'' %.4f, "
+		       "a1 %.2f mm\n",
+		       level, zeta, w[i].d, 100 * w[i].k2, 100 * w[i].c2, 100 * w[i].a2,
+		       100 * w[i].k1, 100 * w[i].c1, 100 * w[i].a1, w[i].acc, 1e3 * w[i].amp);
 		worst[0] = fmax(worst[0], fabs(w[i].k2));
 		worst[1] = fmax(worst[1], fabs(w[i].c2));
 		worst[2] = fmax(worst[2], fabs(w[i].a2));
@@ -287,14 +306,16 @@ static void peaks(const walk_pt *w, const double worst[3], double level, double 
 	      level, zeta, 100 * worst[0], 100 * worst[1], 100 * worst[2]);
 	/* mode 2 ignored: the energy the cubic passes to mode 2 at 3
 	 * omega_1, in quadrature at resonance, is taken as mode 1's damping */
-	check(at_3to1(i) && w[i].c1 > 0 && w[i].c1 > by_c * c_ends && w[i].c1 > 5 * worst[1],
-	      "level %g, zeta %g, mode 2 ignored: c_1's error is largest at detune %+.2f (+%.3f %%, "
-	      "%.1f times the ends' %.3f %%, %.0f times the both-modes error)",
-	      level, zeta, w[i].d, 100 * w[i].c1, w[i].c1 / c_ends, 100 * c_ends, w[i].c1 / worst[1]);
-	check(at_3to1(j) && w[j].acc > by_acc * a_ends,
-	      "level %g, zeta %g: mode 2's rms modal acceleration in mode 1's decay peaks at detune "
-	      "%+.2f, %.4f of mode 1's, %.2f and %.2f times that at -+0.1",
-	      level, zeta, w[j].d, w[j].acc, w[j].acc / w[0].acc, w[j].acc / w[NW - 1].acc);
+	check(
+	    at_3to1(i) && w[i].c1 > 0 && w[i].c1 > by_c * c_ends && w[i].c1 > 5 * worst[1],
+	    "level %g, zeta %g, mode 2 ignored: c_1's error is largest at detune %+.2f (+%.3f %%, "
+	    "%.1f times the ends' %.3f %%, %.0f times the both-modes error)",
+	    level, zeta, w[i].d, 100 * w[i].c1, w[i].c1 / c_ends, 100 * c_ends, w[i].c1 / worst[1]);
+	check(
+	    at_3to1(j) && w[j].acc > by_acc * a_ends,
+	    "level %g, zeta %g: mode 2's rms modal acceleration in mode 1's decay peaks at detune "
+	    "%+.2f, %.4f of mode 1's, %.2f and %.2f times that at -+0.1",
+	    level, zeta, w[j].d, w[j].acc, w[j].acc / w[0].acc, w[j].acc / w[NW - 1].acc);
 }
 
 int main(void)
@@ -310,7 +331,7 @@ int main(void)
 	/* the seed: mode 2's modal acceleration while exciting mode 1
 	 * doubles at exactly 3:1 */
 	check(w[W0].acc > 1.8 * w[0].acc && w[W0].acc > 1.8 * w[NW - 1].acc &&
-		      w[W0].acc < 2.5 * fmax(w[0].acc, w[NW - 1].acc),
+		  w[W0].acc < 2.5 * fmax(w[0].acc, w[NW - 1].acc),
 	      "zeta 2 %%: at 3:1 mode 2's modal acceleration is %.2f and %.2f times that at -+0.1 "
 	      "(the seed: doubled)",
 	      w[W0].acc / w[0].acc, w[W0].acc / w[NW - 1].acc);
@@ -319,11 +340,12 @@ int main(void)
 	 * 3:1; it runs down through it (the in-phase part of mode 2's
 	 * response changes sign at resonance) to its largest past it */
 	i = argmax(w, NW, a_one);
-	check(!at_3to1(i) && w[1].a1 > w[W0].a1 && w[W0].a1 > w[NW - 2].a1 &&
-		      fabs(w[i].a1) > 1.5 * fabs(w[W0].a1),
-	      "mode 2 ignored: p1^3's error is not largest at 3:1: %+.2f %% at -0.05, %+.2f %% at 0, "
-	      "%+.2f %% at +0.05, largest %+.2f %% at detune %+.2f",
-	      100 * w[1].a1, 100 * w[W0].a1, 100 * w[NW - 2].a1, 100 * w[i].a1, w[i].d);
+	check(
+	    !at_3to1(i) && w[1].a1 > w[W0].a1 && w[W0].a1 > w[NW - 2].a1 &&
+		fabs(w[i].a1) > 1.5 * fabs(w[W0].a1),
+	    "mode 2 ignored: p1^3's error is not largest at 3:1: %+.2f %% at -0.05, %+.2f %% at 0, "
+	    "%+.2f %% at +0.05, largest %+.2f %% at detune %+.2f",
+	    100 * w[1].a1, 100 * w[W0].a1, 100 * w[NW - 2].a1, 100 * w[i].a1, w[i].d);
 
 	/* mode 2 is driven by the cubic's p1^3: its share goes as mode 1's
 	 * amplitude squared (a quarter of the level, a sixteenth) */
@@ -332,7 +354,8 @@ int main(void)
 		double want = pow(w[W0].amp / lo.amp, 2), got = w[W0].acc / lo.acc;
 
 		check(fabs(got / want - 1) < 0.05,
-		      "at 3:1, level 0.2 against 0.05 N: p2''/p1'' %.4f against %.5f, %.2f times, the "
+		      "at 3:1, level 0.2 against 0.05 N: p2''/p1'' %.4f against %.5f, %.2f times, "
+		      "the "
 		      "amplitude ratio squared %.2f",
 		      w[W0].acc, lo.acc, got, want);
 	}

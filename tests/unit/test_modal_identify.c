@@ -91,8 +91,8 @@ static void grounded(double m, double k, double zeta, double knl, truth *t)
 	finish_truth(t, M, C, knl);
 }
 
-static void supported(double m, double mm, double k, double ks, double cs, double zeta,
-		      double knl, truth *t)
+static void supported(double m, double mm, double k, double ks, double cs, double zeta, double knl,
+		      truth *t)
 {
 	double M[3] = { m, mm, m }, C[3][3] = { { 0 } }, w2s[2], tr, det;
 	double Ks[3][3] = { { k, -k, 0 }, { -k, 2 * k, -k }, { 0, -k, k } };
@@ -215,7 +215,8 @@ static void identify(const char *what, double *p, const truth *t, int first, con
 			worst = fmin(worst, fp * fp / (ff * pp));
 		}
 		check(ok && worst > 0.9999,
-		      "%s, seed %lu: each flexible mode's appropriated force is M phi_r (least MAC %.6f)",
+		      "%s, seed %lu: each flexible mode's appropriated force is M phi_r (least MAC "
+		      "%.6f)",
 		      what, seed, worst);
 		reading_free(lo);
 		sb_clear(&out);
@@ -260,16 +261,20 @@ static void identify(const char *what, double *p, const truth *t, int first, con
 				fa = reading_get(rd, key, NAN);
 			}
 		}
-		check(fabs(pct(fm, t->m[r])) < tol_m, "%s: mode %d's modal mass %.5g kg, true %.5g (%+.2f %%, within %g %%)",
-		      what, r + 1, fm, t->m[r], pct(fm, t->m[r]), tol_m);
+		check(fabs(pct(fm, t->m[r])) < tol_m,
+		      "%s: mode %d's modal mass %.5g kg, true %.5g (%+.2f %%, within %g %%)", what,
+		      r + 1, fm, t->m[r], pct(fm, t->m[r]), tol_m);
 		check(fabs(pct(fk / fm, t->w2[r])) < tol_k,
-		      "%s: mode %d's k_r = %.6g N/m is m_r w_r^2 = %.6g within %g %% (%+.4f %%)", what,
-		      r + 1, fk, fm * t->w2[r], tol_k, pct(fk / fm, t->w2[r]));
+		      "%s: mode %d's k_r = %.6g N/m is m_r w_r^2 = %.6g within %g %% (%+.4f %%)",
+		      what, r + 1, fk, fm * t->w2[r], tol_k, pct(fk / fm, t->w2[r]));
 		check(fabs(pct(fc / fm, t->c[r] / t->m[r])) < tol_c,
-		      "%s: mode %d's c_r = %.5g N s/m is the modal damping %.5g (over m_r) within %g %% (%+.3f %%)",
-		      what, r + 1, fc, fm * t->c[r] / t->m[r], tol_c, pct(fc / fm, t->c[r] / t->m[r]));
+		      "%s: mode %d's c_r = %.5g N s/m is the modal damping %.5g (over m_r) within "
+		      "%g %% (%+.3f %%)",
+		      what, r + 1, fc, fm * t->c[r] / t->m[r], tol_c,
+		      pct(fc / fm, t->c[r] / t->m[r]));
 		check(isfinite(fa) && fabs(pct(fa / fm, t->cubic[r] / t->m[r])) < tol_r,
-		      "%s: mode %d's direct cubic p%d^3 = %.5g is knl (phi_2r - phi_3r)^4 = %.5g (over m_r) within %g %% (%+.3f %%)",
+		      "%s: mode %d's direct cubic p%d^3 = %.5g is knl (phi_2r - phi_3r)^4 = %.5g "
+		      "(over m_r) within %g %% (%+.3f %%)",
 		      what, r + 1, r + 1, fa, fm * t->cubic[r] / t->m[r], tol_r,
 		      pct(fa / fm, t->cubic[r] / t->m[r]));
 	}
@@ -307,8 +312,8 @@ int main(void)
 	 * errors move the direct cubics by a few per cent from one to the
 	 * next, so one seed says little */
 	for (size_t i = 0; i < sizeof seeds / sizeof seeds[0]; i++)
-		identify("grounded, m 1.5, k 2000, zeta 1.5 %, level 0.4", p, &t, 0, "256", seeds[i],
-			 0.5, 5, 5, 5);
+		identify("grounded, m 1.5, k 2000, zeta 1.5 %, level 0.4", p, &t, 0, "256",
+			 seeds[i], 0.5, 5, 5, 5);
 
 	/* supported, heavier middle mass, stiffer supports */
 	defaults(p);
@@ -319,7 +324,9 @@ int main(void)
 	p[MODAL_CS] = 0.15;
 	p[MODAL_ZETA] = 0.025;
 	supported(0.8, 1.6, 1500, 15, 0.15, 0.025, 5e6, &t);
-	check(t.w2[0] < t.w2[1] && t.w2[1] < t.w2[2], "supported: the antisymmetric mode lies between the symmetric ones (%.4g, %.4g, %.4g Hz)",
+	check(t.w2[0] < t.w2[1] && t.w2[1] < t.w2[2],
+	      "supported: the antisymmetric mode lies between the symmetric ones (%.4g, %.4g, %.4g "
+	      "Hz)",
 	      sqrt(t.w2[0]) / (2 * M_PI), sqrt(t.w2[1]) / (2 * M_PI), sqrt(t.w2[2]) / (2 * M_PI));
 	for (size_t i = 0; i < sizeof seeds / sizeof seeds[0]; i++)
 		identify("supported, m 0.8/1.6/0.8, k 1500, ks 15", p, &t, 1, "256", seeds[i], 0.5,

@@ -245,8 +245,8 @@ static void check_modes(const char *what, const lab_reading *r, const truth *t)
 	for (int q = first; q < 3; q++) {
 		double shape[3], mac, ab = 0, aa = 0, bb = 0;
 
-		check_rel(field(r, "mode%d_hz", q + 1, 0), t->f[q], 0.005, "%s: mode %d's frequency",
-			  what, q + 1);
+		check_rel(field(r, "mode%d_hz", q + 1, 0), t->f[q], 0.005,
+			  "%s: mode %d's frequency", what, q + 1);
 		check_rel(field(r, "mode%d_zeta", q + 1, 0), t->zeta[q], 0.05,
 			  "%s: mode %d's damping ratio", what, q + 1);
 		for (int i = 0; i < 3; i++) {
@@ -265,8 +265,8 @@ static void check_modes(const char *what, const lab_reading *r, const truth *t)
 }
 
 /* H1 against the closed form, away from antiresonances as
- * labs/modal.md ("Signal processing and the fit: how, and why") defines it: |H_oi| at least 0.1 of that FRF's largest
- * in the band and 0.25 of the largest entry of the matrix at that line. */
+ * labs/modal.md ("Signal processing and the fit: how, and why") defines it: |H_oi| at least 0.1 of
+ * that FRF's largest in the band and 0.25 of the largest entry of the matrix at that line. */
 static void check_h1(const char *what, const lab_reading *r, const truth *t, double f_lo,
 		     double f_hi, double off_tol, double peak_tol)
 {
@@ -296,11 +296,13 @@ static void check_h1(const char *what, const lab_reading *r, const truth *t, dou
 			for (int o = 0; o < 3; o++) {
 				cmin = fmin(cmin, trace_at(tr, k, 19 + (size_t)o));
 				for (int i = 0; i < 3; i++) {
-					double complex h = trace_at(tr, k, 1 + 2 * (size_t)(o * 3 + i)) +
-							   I * trace_at(tr, k, 2 + 2 * (size_t)(o * 3 + i));
+					double complex h =
+					    trace_at(tr, k, 1 + 2 * (size_t)(o * 3 + i)) +
+					    I * trace_at(tr, k, 2 + 2 * (size_t)(o * 3 + i));
 					double e;
 
-					if (cabs(H[o][i]) < 0.1 * peak[o][i] || cabs(H[o][i]) < 0.25 * big)
+					if (cabs(H[o][i]) < 0.1 * peak[o][i] ||
+					    cabs(H[o][i]) < 0.25 * big)
 						continue;
 					e = cabs(h - H[o][i]) / cabs(H[o][i]);
 					used++;
@@ -308,7 +310,8 @@ static void check_h1(const char *what, const lab_reading *r, const truth *t, dou
 						int off = 1;
 
 						for (int q = 0; q < 3; q++)
-							off = off && fabs(f - t->f[q]) > 3 * t->zeta[q] * t->f[q];
+							off = off && fabs(f - t->f[q]) >
+									 3 * t->zeta[q] * t->f[q];
 						if (off)
 							worst_off = fmax(worst_off, e);
 					}
@@ -318,20 +321,23 @@ static void check_h1(const char *what, const lab_reading *r, const truth *t, dou
 			}
 		}
 	check(used > 100, "%s: %zu entries compared in %g..%g Hz", what, used, f_lo, f_hi);
-	check(worst_off < off_tol, "%s: H1 within %g %% of -w^2 (K - w^2 M + j w C)^-1 away from "
-				"antiresonances and outside 3 half-power bands of a mode (worst %.3f %%)",
+	check(worst_off < off_tol,
+	      "%s: H1 within %g %% of -w^2 (K - w^2 M + j w C)^-1 away from "
+	      "antiresonances and outside 3 half-power bands of a mode (worst %.3f %%)",
 	      what, 100 * off_tol, 100 * worst_off);
-	check(worst < peak_tol, "%s: H1 within %g %% of it at the peaks too (worst %.3f %% at %.3f Hz)",
-	      what, 100 * peak_tol, 100 * worst, wf);
-	check(cmin > 0.99, "%s: multiple coherence above 0.99 in the band (least %.5f)", what, cmin);
+	check(worst < peak_tol,
+	      "%s: H1 within %g %% of it at the peaks too (worst %.3f %% at %.3f Hz)", what,
+	      100 * peak_tol, 100 * worst, wf);
+	check(cmin > 0.99, "%s: multiple coherence above 0.99 in the band (least %.5f)", what,
+	      cmin);
 }
 
 static void test_supported(void)
 {
 	/* heavy mass 2, light mass 1, stiff supports, zeta 5 % */
-	static const char *const sets[] = { "ideal", "1", "case", "supported", "m1", "0.5",
-					    "m2",    "3",   "m3",   "1.2",       "k12", "3000",
-					    "k23",   "5000", "ks",  "40",        "cs",  "0.3",
+	static const char *const sets[] = { "ideal", "1",    "case", "supported", "m1",  "0.5",
+					    "m2",    "3",    "m3",   "1.2",       "k12", "3000",
+					    "k23",   "5000", "ks",   "40",        "cs",  "0.3",
 					    "zeta",  "0.05", NULL };
 	lab_model *m = bench(sets);
 	double p[MODAL_NPARAMS];
@@ -346,12 +352,15 @@ static void test_supported(void)
 	 * (0.27 s here): 256 s reached 4.1 % at the peaks, 1024 s 1.5 % */
 	r = run(m, "random 0.05 2048");
 	check_modes("supported, zeta 5 %", r, &t);
-	check_rel(field(r, "mode%d_hz", 1, 0), t.f[0], 0.05, "supported: the support mode within 5 %%");
-	printf("# supported: the support mode at %.4f Hz (true %.4f), zeta %.4f (true %.4f), %.2f lines\n",
+	check_rel(field(r, "mode%d_hz", 1, 0), t.f[0], 0.05,
+		  "supported: the support mode within 5 %%");
+	printf("# supported: the support mode at %.4f Hz (true %.4f), zeta %.4f (true %.4f), %.2f "
+	       "lines\n",
 	       field(r, "mode%d_hz", 1, 0), t.f[0], field(r, "mode%d_zeta", 1, 0), t.zeta[0],
 	       field(r, "mode%d_lines", 1, 0));
 	check(isfinite(field(r, "mode%d_lines", 1, 0)) && field(r, "mode%d_lines", 1, 0) > 0,
-	      "supported: the support mode's lines reported (%.2f)", field(r, "mode%d_lines", 1, 0));
+	      "supported: the support mode's lines reported (%.2f)",
+	      field(r, "mode%d_lines", 1, 0));
 	check_h1("supported, zeta 5 %", r, &t, 0.5 * t.f[1], 1.5 * t.f[2], 0.01, 0.01);
 	reading_free(r);
 	lab_modal.destroy(m);
@@ -360,9 +369,9 @@ static void test_supported(void)
 static void test_grounded(void)
 {
 	/* a light and a heavy mass, zeta 1 % */
-	static const char *const sets[] = { "ideal", "1", "case", "grounded", "m1", "0.3",
-					    "m2",    "1",    "m3",   "4",        "k12", "8000",
-					    "k23",   "20000", "zeta", "0.01",    NULL };
+	static const char *const sets[] = { "ideal", "1",     "case", "grounded", "m1",  "0.3",
+					    "m2",    "1",     "m3",   "4",        "k12", "8000",
+					    "k23",   "20000", "zeta", "0.01",     NULL };
 	lab_model *m = bench(sets);
 	double p[MODAL_NPARAMS];
 	truth t;
@@ -398,7 +407,8 @@ static double stroke_per_n(const truth *t, double fs)
 
 			accelerance(t, f, H);
 			for (int j = 0; j < 3; j++)
-				sum += creal(H[i][j] * conj(H[i][j])) / (w * w * w * w) / fb * (fb / npt);
+				sum += creal(H[i][j] * conj(H[i][j])) / (w * w * w * w) / fb *
+				       (fb / npt);
 		}
 		worst = fmax(worst, sqrt(sum));
 	}
@@ -423,7 +433,7 @@ static void test_support_defaults(void)
 	sb_init(&out);
 	/* the refusal names the largest level: 4 x its rms is the stroke */
 	check(act(m, "random 0.2 64", &out, &cause) == -1 && cause &&
-		      (at = strstr(cause, "at most ")) && sscanf(at, "at most %lf", &allow) == 1,
+		  (at = strstr(cause, "at most ")) && sscanf(at, "at most %lf", &allow) == 1,
 	      "defaults, ideal 1: random 0.2 64 is refused for the stroke: %s",
 	      cause ? cause : "(accepted)");
 	free(cause);
@@ -464,15 +474,15 @@ static void test_support_not_found(void)
 	sb_clear(&out);
 	lab_modal.notices(m, &out);
 	check(out.s && strstr(out.s, "2 modes (mode 1 (the support mode) not found;") &&
-		      !strstr(out.s, "nan Hz") && !strstr(out.s, "nan %"),
+		  !strstr(out.s, "nan Hz") && !strstr(out.s, "nan %"),
 	      "the line says 2 modes, mode 1 not found, no nan: %s", out.s ? out.s : "");
 	r = record(m);
 	check(reading_get(r, "modes_found", 0) == 2 && reading_get(r, "modes_listed", 0) == 3,
 	      "2 modes found of 3 listed (%g, %g)", reading_get(r, "modes_found", 0),
 	      reading_get(r, "modes_listed", 0));
 	check(isnan(field(r, "mode%d_hz", 1, 0)) && isnan(field(r, "mode%d_m", 1, 0)) &&
-		      isnan(field(r, "mode%d_lines", 1, 0)) && isfinite(field(r, "mode%d_hz", 2, 0)) &&
-		      isfinite(field(r, "mode%d_hz", 3, 0)),
+		  isnan(field(r, "mode%d_lines", 1, 0)) && isfinite(field(r, "mode%d_hz", 2, 0)) &&
+		  isfinite(field(r, "mode%d_hz", 3, 0)),
 	      "mode 1 has no fields, modes 2 and 3 keep their numbers");
 	reading_free(r);
 	sb_free(&out);
@@ -481,9 +491,9 @@ static void test_support_not_found(void)
 
 static void test_freefree(void)
 {
-	static const char *const sets[] = { "ideal", "1", "case", "freefree", "m1", "2", "m2", "0.7",
-					    "m3", "1.5", "k12", "4000", "k23", "2500", "zeta", "0.03",
-					    NULL };
+	static const char *const sets[] = { "ideal", "1",    "case", "freefree", "m1",  "2",
+					    "m2",    "0.7",  "m3",   "1.5",      "k12", "4000",
+					    "k23",   "2500", "zeta", "0.03",     NULL };
 	lab_model *m = bench(sets);
 	double p[MODAL_NPARAMS], mac, ab = 0, aa = 0;
 	truth t;
@@ -525,11 +535,19 @@ static int same(const lab_reading *a, const lab_reading *b)
 
 static void test_refusals(void)
 {
-	static const char *const sets[] = { "ideal", "1", "case", "grounded", "k12", "8000", "k23", "20000", NULL };
-	static const char *const bad[] = { "random -1 64",     "random 0 64",   "random x 64",
-					   "random 0.05 8",    "random 0.05 5000", "random 500 64",
-					   "appropriate 4",    "appropriate 0",  "stepped 20 5 40 0.1",
-					   "stepped 1 10 3 0.1", NULL };
+	static const char *const sets[] = { "ideal", "1",   "case",  "grounded", "k12",
+					    "8000",  "k23", "20000", NULL };
+	static const char *const bad[] = { "random -1 64",
+					   "random 0 64",
+					   "random x 64",
+					   "random 0.05 8",
+					   "random 0.05 5000",
+					   "random 500 64",
+					   "appropriate 4",
+					   "appropriate 0",
+					   "stepped 20 5 40 0.1",
+					   "stepped 1 10 3 0.1",
+					   NULL };
 	lab_model *m = bench(sets);
 	lab_reading *before, *after;
 	strbuf out;
@@ -538,7 +556,8 @@ static void test_refusals(void)
 	sb_init(&out);
 	before = record(m);
 	cause = NULL;
-	check(act(m, "appropriate 1", &out, &cause) == -1 && cause && strstr(cause, "random or stepped"),
+	check(act(m, "appropriate 1", &out, &cause) == -1 && cause &&
+		  strstr(cause, "random or stepped"),
 	      "appropriate before a low-level test is refused: %s", cause ? cause : "(accepted)");
 	free(cause);
 	reading_free(before);

@@ -234,8 +234,8 @@ static void test_supported(void)
 
 			for (int j = 0; j < 3; j++)
 				row += K[i][j] * md->phi[j][r];
-			res = fmax(res, fabs(row - md->omega[r] * md->omega[r] * mass[i] *
-							md->phi[i][r]));
+			res = fmax(
+			    res, fabs(row - md->omega[r] * md->omega[r] * mass[i] * md->phi[i][r]));
 		}
 		check(res < 1e-9 * K[1][1], "supported: mode %d solves K phi = w^2 M phi (%.2g)",
 		      r + 1, res);
@@ -385,10 +385,12 @@ static void test_frf(void)
 
 		for (int i = 0; i < 3; i++)
 			for (int j = 0; j < 3; j++)
-				kerr = fmax(kerr, fabs(s->K[i][j] - K[i][j]) +
-							  (i == j ? fabs(s->M[i][i] - p[MODAL_M1 + i]) : 0));
+				kerr = fmax(kerr,
+					    fabs(s->K[i][j] - K[i][j]) +
+						(i == j ? fabs(s->M[i][i] - p[MODAL_M1 + i]) : 0));
 		if (h == 0)
-			check(kerr == 0, "supported: K and M as written out here (off by %.2g)", kerr);
+			check(kerr == 0, "supported: K and M as written out here (off by %.2g)",
+			      kerr);
 		f.w = 2 * M_PI * hz[h];
 		for (int i = 0; i < 3; i++) {
 			for (int j = 0; j < 3; j++)
@@ -605,15 +607,13 @@ static void test_bad_input(void)
 	m = make(p);
 	f0 = modal_model_modes(m)->freq_hz[1];
 	rc = modal_model_set(m, MODAL_K12, -5, &cause);
-	check(rc == -1 && cause &&
-		      modal_model_get(m, MODAL_K12) == 1230 &&
-		      modal_model_modes(m)->freq_hz[1] == f0,
+	check(rc == -1 && cause && modal_model_get(m, MODAL_K12) == 1230 &&
+		  modal_model_modes(m)->freq_hz[1] == f0,
 	      "k12 -5 refused, nothing changed (%s)", cause ? cause : "accepted");
 	free(cause);
 	cause = NULL;
 	rc = modal_model_set(m, MODAL_MODES, 2.5, &cause);
-	check(rc == -1 && cause,
-	      "modes 2.5 refused (%s)", cause ? cause : "accepted");
+	check(rc == -1 && cause, "modes 2.5 refused (%s)", cause ? cause : "accepted");
 	free(cause);
 	cause = NULL;
 	must(modal_model_set(m, MODAL_CASE, MODAL_HARMONIC, &cause), cause, "case harmonic");

@@ -256,7 +256,7 @@ static void test_synth(void)
 
 		modal_synth(one, 3, 1, &m, &z, &z, 0, H);
 		check(fabs(creal(H[4]) - 1 / m) < 1e-15 && cimag(H[4]) == 0 &&
-			      fabs(creal(H[2]) - 1 / m) < 1e-15,
+			  fabs(creal(H[2]) - 1 / m) < 1e-15,
 		      "a mass-only mode's accelerance is 1/m, at 0 Hz too (%g)", creal(H[4]));
 		modal_synth(one, 3, 1, &m, &z, &z, 2 * M_PI * 7, H);
 		check(fabs(creal(H[0]) - 1 / m) < 1e-15, "and at 7 Hz (%g)", creal(H[0]));
@@ -308,12 +308,14 @@ static void test_true_model(void)
 	if (!r)
 		return;
 	{
-		double te = reading_get(r, "time_error", NAN), fe = reading_get(r, "frf_error", NAN);
+		double te = reading_get(r, "time_error", NAN),
+		       fe = reading_get(r, "frf_error", NAN);
 		const lab_trace *t = reading_trace(r, "validate");
 
 		check(strcmp(reading_word(r, "kind"), "validate") == 0 &&
-			      reading_get(r, "val_s", 0) == 96 && reading_get(r, "val_level", 0) == 0.5 &&
-			      reading_get(r, "modes_kept", 0) == 3,
+			  reading_get(r, "val_s", 0) == 96 &&
+			  reading_get(r, "val_level", 0) == 0.5 &&
+			  reading_get(r, "modes_kept", 0) == 3,
 		      "the reading is kind validate, 96 s at 0.5 N, 3 modes kept");
 		check(te < 1e-4,
 		      "grounded, ideal, linear, the true model: the accelerations agree within "
@@ -324,7 +326,7 @@ static void test_true_model(void)
 		      "(frf_error %.3g: Hann leakage and 7 averages, 0.042 Hz lines)",
 		      fe);
 		check(t && t->ncols == 7 && col(t, "meas33") == 5 && col(t, "model33") == 6 &&
-			      t->nrows > 50,
+			  t->nrows > 50,
 		      "the overlay holds freq_hz, meas<o><o>, model<o><o> (%zu rows)",
 		      t ? t->nrows : 0);
 	}
@@ -434,9 +436,8 @@ static void test_rigid(double ks, double cs, double secs, double away)
 	      "ks %g: mass substitution matches within %g away from the support mode "
 	      "(between %.2g, above %.2g)",
 	      ks, away, e[2][2], e[2][3]);
-	check(e[2][0] > 0.5,
-	      "ks %g: but not near it, within a factor 2 of %.3g Hz (worst %.2g)", ks, fsup,
-	      e[2][0]);
+	check(e[2][0] > 0.5, "ks %g: but not near it, within a factor 2 of %.3g Hz (worst %.2g)",
+	      ks, fsup, e[2][0]);
 	check(e[3][0] < 0.1 && e[3][0] < e[2][0] / 10,
 	      "ks %g: mass + K_rb restores it near the support mode (worst %.2g, against "
 	      "%.2g mass only)",
@@ -473,7 +474,7 @@ static void test_refusals(void)
 	refuse(b, "validate 8", "keeps no mode");
 	same = gsl_rng_get(copy) == gsl_rng_get(m->rng_force);
 	check(same && m->task == MODAL_TASK_NONE && m->last == MODAL_LAST_NONE && !m->val.valid &&
-		      !m->acq.on,
+		  !m->acq.on,
 	      "the refusals drew no force, started nothing and kept no validation");
 	/* mode 3 is left out under modes 2, so its missing fit no longer
 	 * matters: validate runs */

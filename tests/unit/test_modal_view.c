@@ -87,18 +87,20 @@ static void force_readout(int kase, int ideal, int s, double hz, double amp)
 		advance(m, 97);
 		memset(&v, 0, sizeof v);
 		lab_modal.view(m, &v);
-		worst = fmax(worst, fabs(v.readouts[MODAL_RO_F1 + s - 1] -
-					 shaker_force(amp, hz, (double)m->sig.tick * LAB_DT, ideal)));
+		worst =
+		    fmax(worst, fabs(v.readouts[MODAL_RO_F1 + s - 1] -
+				     shaker_force(amp, hz, (double)m->sig.tick * LAB_DT, ideal)));
 		for (int c = 0; c < modal_ndof(m); c++)
 			if (c != s - 1 && v.readouts[MODAL_RO_F1 + c] != 0)
 				shown = 1;
 	}
-	check(worst < 1e-9 * amp, "case %d ideal %d, shake %d %g %g: F%d is the shaker's force "
-				  "at each instant (worst %.2g N)",
+	check(worst < 1e-9 * amp,
+	      "case %d ideal %d, shake %d %g %g: F%d is the shaker's force "
+	      "at each instant (worst %.2g N)",
 	      kase, ideal, s, hz, amp, s, worst);
 	check(!shown, "and the other gauges read 0");
-	check(strstr(v.status, "by hand") != NULL, "the status says the shaker is driven by hand: %s",
-	      v.status);
+	check(strstr(v.status, "by hand") != NULL,
+	      "the status says the shaker is driven by hand: %s", v.status);
 	{
 		modal_art a;
 
@@ -107,8 +109,9 @@ static void force_readout(int kase, int ideal, int s, double hz, double amp)
 		/* the drawing's full scale covers every mass's |x| now, 1-2-5 */
 		for (int c = 0; c < a.n; c++)
 			x_max = fmax(x_max, fabs(a.x[c]));
-		check(a.x_fs >= x_max && a.x_fs >= 5e-5, "the drawing's full scale %.3g m covers "
-							 "|x| %.3g m",
+		check(a.x_fs >= x_max && a.x_fs >= 5e-5,
+		      "the drawing's full scale %.3g m covers "
+		      "|x| %.3g m",
 		      a.x_fs, x_max);
 	}
 	lab_modal.destroy(m);
@@ -184,7 +187,7 @@ static void random_status(void)
 		lab_modal.view(m, &v);
 		snprintf(want, sizeof want, "average %d of 7 done", at[k].done);
 		check(strstr(v.status, want) && strstr(v.status, "random test at 0.05 N rms") &&
-			      v.readouts[MODAL_RO_AVG] == at[k].done,
+			  v.readouts[MODAL_RO_AVG] == at[k].done,
 		      "after %zu samples: '%s' (%s)", at[k].n, want, v.status);
 	}
 	check(fabs(v.readouts[MODAL_RO_LEFT] - 3) < 1e-12, "left reads 3 s (%g)",
