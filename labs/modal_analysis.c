@@ -466,7 +466,7 @@ static void ma_true_shape(const ma_low *lo, int t, double *phi)
 
 static void ma_text_table(const ma_low *lo, strbuf *out)
 {
-	ma_wrapf(out, 0,
+	rp_wrapf(out, MA_COLUMNS, 0,
 		 "Modal table (%s: case %s, %s test, %g s, %g averages, lines %.4g Hz apart; "
 		 "least coherence %.4f). True: the eigen-solution of the reading's M and K.",
 		 lo->label, ma_choice(MODAL_CASE, lo->p[MODAL_CASE]),
@@ -531,13 +531,13 @@ static void ma_text_rigid_lines(const ma_low *lo, strbuf *out)
 		if (q->truth != 0)
 			continue;
 		if (q->lines < MA_FEW_LINES)
-			ma_wrapf(out, 2,
+			rp_wrapf(out, MA_COLUMNS, 2,
 				 "The %s mode (mode %d) is poorly determined: its half-power band "
 				 "spans %.2f lines, fewer than %.0f, so its frequency and damping "
 				 "rest on a line or two; a longer test (finer lines) resolves it.",
 				 what, k + 1, q->lines, MA_FEW_LINES);
 		else
-			ma_wrapf(out, 2,
+			rp_wrapf(out, MA_COLUMNS, 2,
 				 "The %s mode (mode %d) spans %.1f lines of its half-power band: "
 				 "resolved, its frequency %+.2f %% and damping %+.1f %% from the "
 				 "truth.",
@@ -545,7 +545,7 @@ static void ma_text_rigid_lines(const ma_low *lo, strbuf *out)
 				 ma_pct(q->zeta, lo->t.md.zeta[0]));
 		return;
 	}
-	ma_wrapf(out, 2,
+	rp_wrapf(out, MA_COLUMNS, 2,
 		 "The %s mode (%.3f Hz in the eigen-solution) was not found: too low for "
 		 "the test's lines, shakers and accelerometers.",
 		 what, lo->t.md.freq_hz[0]);
@@ -567,7 +567,7 @@ static void ma_text_mmif(const ma_result *res, const ma_low *lo, strbuf *out)
 			sb_addc(&d, ')');
 		}
 		if (res->mmif.ndips)
-			ma_wrapf(out, 2,
+			rp_wrapf(out, MA_COLUMNS, 2,
 				 "MMIF dips:%s; a dip with no mode is where the minimising "
 				 "force moves next to nothing.",
 				 d.s);
@@ -601,7 +601,8 @@ static void ma_text_fit(const ma_fit *f, strbuf *out)
 		  f->kept, f->kept == 1 ? "" : "s", f->rigid,
 		  ma_choice(MODAL_CASE, f->p[MODAL_CASE]));
 	if (!f->ok) {
-		ma_wrapf(out, 4, "No fit: %s.", f->why ? f->why : "the reading says it failed");
+		rp_wrapf(out, MA_COLUMNS, 4, "No fit: %s.",
+			 f->why ? f->why : "the reading says it failed");
 		return;
 	}
 	sb_printf(out, "    m_r %.6g kg (known), true %.6g, %+.3f %%; residual %.4g N rms\n", f->m,
@@ -691,7 +692,7 @@ static void ma_disc_a1(const ma_result *res, strbuf *out)
 			  ma_mac(ff->mode[best].phi, sp->mode[k].phi, 3));
 	}
 	if (t.len)
-		ma_wrapf(out, 2,
+		rp_wrapf(out, MA_COLUMNS, 2,
 			 "- A1 (free-free against supported, %s and %s): the flexible modes "
 			 "barely move:%s.",
 			 ff->label, sp->label, t.s);
@@ -715,7 +716,7 @@ static void ma_disc_a2(const ma_result *res, strbuf *out)
 
 		if (q->truth != 0)
 			continue;
-		ma_wrapf(out, 2,
+		rp_wrapf(out, MA_COLUMNS, 2,
 			 "- A2 (the rigid mode identified, %s): found at %.4f Hz against %.4f Hz "
 			 "(%+.2f %%), damping %+.1f %% off, over %.2f lines: %s.",
 			 lo->label, q->hz, lo->t.md.freq_hz[0], ma_pct(q->hz, lo->t.md.freq_hz[0]),
@@ -724,7 +725,7 @@ static void ma_disc_a2(const ma_result *res, strbuf *out)
 						 : "resolved by this test's lines");
 		return;
 	}
-	ma_wrapf(out, 2,
+	rp_wrapf(out, MA_COLUMNS, 2,
 		 "- A2 (the rigid mode identified, %s): not found at all (%.4f Hz in the "
 		 "eigen-solution): low frequency, noise and the instruments' limits hide it.",
 		 lo->label, lo->t.md.freq_hz[0]);
@@ -763,7 +764,7 @@ static void ma_disc_a34(const ma_result *res, strbuf *out)
 	}
 	others = isfinite(e[0]) || isfinite(e[2]) || isfinite(e[3]);
 	if (isfinite(e[1]) && others)
-		ma_wrapf(out, 2,
+		rp_wrapf(out, MA_COLUMNS, 2,
 			 "- A3 (the rigid mode neglected, %s): FRF error %.4f against %.4f with "
 			 "it %s: %s.",
 			 lb[1], e[1], e[best == 1 ? 0 : best], best == 1 ? "kept" : rb[best],
@@ -771,7 +772,7 @@ static void ma_disc_a34(const ma_result *res, strbuf *out)
 				   : "the response level is spoilt across the band, not only "
 				     "near 0 Hz");
 	if (isfinite(e[2]) && isfinite(e[3]))
-		ma_wrapf(out, 2,
+		rp_wrapf(out, MA_COLUMNS, 2,
 			 "- A4 (mass substitution, %s and %s): FRF error %.4f mass only, %.4f "
 			 "with K_rb: %s.",
 			 lb[2], lb[3], e[2], e[3],
@@ -826,7 +827,7 @@ static void ma_disc_b1_for(const ma_result *res, int cubic, strbuf *out)
 		any = 1;
 	}
 	if (any)
-		ma_wrapf(out, 2, "- B1 (a mode left out, the cubic %s):%s: %s.",
+		rp_wrapf(out, MA_COLUMNS, 2, "- B1 (a mode left out, the cubic %s):%s: %s.",
 			 cubic == MODAL_CUBIC_MODAL ? "in modal space" : "spring", t.s,
 			 moved ? "the kept modes' parameters move (modal coupling, or imperfect "
 				 "appropriation)"
@@ -886,7 +887,7 @@ static void ma_disc_b2(const ma_result *res, strbuf *out)
 			worst = f;
 	}
 	if (nd >= 2)
-		ma_wrapf(out, 2,
+		rp_wrapf(out, MA_COLUMNS, 2,
 			 "- B2 (harmonic case, mode 2 ignored, mode 1 at %zu detunes, errors "
 			 "over m_r):%s. Mode 1's damping error is largest at detune %+g%s.",
 			 nd, t.s, worst->p[MODAL_DETUNE],

@@ -61,6 +61,5 @@ void ma_plot_validate(const lab_reading *r, const char *label, strbuf *out);
  * no such mode. */
 void ma_plot_rigid(const ma_low *lo, strbuf *out);
 
-void ma_wrapf(strbuf *out, int indent, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
 
 #endif

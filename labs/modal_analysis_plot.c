@@ -16,7 +16,6 @@
  */
 #include <complex.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -27,19 +26,6 @@
 #define MA_RIGID_STEPS 160 /* points of each synthesised curve */
 #define MA_RIGID_FLO   0.1 /* Hz: the rigid study's lowest frequency */
 #define MA_RIGID_TOP   1.5 /* its highest, over the highest mode's frequency */
-
-void ma_wrapf(strbuf *out, int indent, const char *fmt, ...)
-{
-	strbuf t;
-	va_list ap;
-
-	sb_init(&t);
-	va_start(ap, fmt);
-	sb_vprintf(&t, fmt, ap);
-	va_end(ap);
-	rp_wrap(out, t.s, MA_COLUMNS, indent);
-	sb_free(&t);
-}
 
 void ma_plot_mmif(const ma_mmif *mm, strbuf *out)
 {
@@ -225,7 +211,7 @@ void ma_plot_rigid(const ma_low *lo, strbuf *out)
 	sp.series = sr;
 	sp.nseries = 4;
 	rp_plot(out, &sp);
-	ma_wrapf(out, 2,
+	rp_wrapf(out, MA_COLUMNS, 2,
 		 "M_rb = %.4g kg, K_rb = %.4g N/m, C_rb = %.4g N s/m; the %s mode %s. At its "
 		 "%.3f Hz, |A_11| [m/s^2/N]: T %.4g, N %.4g, M %.4g, S %.4g. rms dB from T "
 		 "above %.3f Hz: N %.2f, M %.2f, S %.2f.",

@@ -3,6 +3,7 @@
 
 #include <gsl/gsl_fit.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -161,6 +162,19 @@ void rp_wrap(strbuf *out, const char *text, int width, int indent)
 	sb_addc(out, '\n');
 }
 
+void rp_wrapf(strbuf *out, int width, int indent, const char *fmt, ...)
+{
+	strbuf t;
+	va_list ap;
+
+	sb_init(&t);
+	va_start(ap, fmt);
+	sb_vprintf(&t, fmt, ap);
+	va_end(ap);
+	rp_wrap(out, t.s, width, indent);
+	sb_free(&t);
+}
+
 int rp_line_fit(const double *x, const double *y, size_t n, double *a, double *b, double *r2)
 {
 	double c00, c01, c11, sumsq, mean = 0, tss = 0;
@@ -186,10 +200,10 @@ distinct:
 
 /* ------------------------------------------------------------------ graphs */
 
-#define RP_WIDTH 78
-#define RP_HEIGHT 16
+#define RP_WIDTH   78
+#define RP_HEIGHT  16
 #define RP_OVERLAP '*'
-#define RP_JOIN '.'
+#define RP_JOIN    '.'
 
 /* Heckbert's nice numbers: the step rounded to 1, 2 or 5 times a power of
  * ten, so tick labels are short and easy to read off. */
@@ -465,7 +479,7 @@ static void rp_rows(strbuf *out, const rp_grid *g, const rp_axis *ay, int lw, in
 {
 	char *line = xmalloc((size_t)(lw + 2 + g->w) + 1);
 	int *tick = xcalloc((size_t)g->h, sizeof *tick);
-	char (*lab)[32] = xcalloc((size_t)g->h, sizeof *lab);
+	char(*lab)[32] = xcalloc((size_t)g->h, sizeof *lab);
 
 	for (int k = 0; k < rp_nticks(ay); k++) {
 		double v = rp_tick(ay, k);

@@ -38,7 +38,6 @@
  */
 #include <gsl/gsl_errno.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -546,22 +545,6 @@ static void sa_json(const sa_result *res, strbuf *out)
 
 /* ------------------------------------------------------------------ text */
 
-static void sa_wrapf(strbuf *out, int indent, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-
-static void sa_wrapf(strbuf *out, int indent, const char *fmt, ...)
-{
-	strbuf t;
-	va_list ap;
-
-	sb_init(&t);
-	va_start(ap, fmt);
-	sb_vprintf(&t, fmt, ap);
-	va_end(ap);
-	rp_wrap(out, t.s, SA_COLUMNS, indent);
-	sb_free(&t);
-}
-
 /* v to prec decimals, or "-" when not finite. */
 static const char *sa_num(char *buf, size_t size, double v, int prec)
 {
@@ -588,9 +571,9 @@ static void sa_text_table(const sa_response *u, strbuf *out)
 
 static void sa_text_response(const sa_response *u, strbuf *out)
 {
-	sa_wrapf(out, 4, "%s (%c): %zu point%s", u->label, u->mark, u->n, u->n == 1 ? "" : "s");
+	rp_wrapf(out, SA_COLUMNS, 4, "%s (%c): %zu point%s", u->label, u->mark, u->n, u->n == 1 ? "" : "s");
 	if (u->skipped)
-		sa_wrapf(out, 4, "  (%zu analyser reading%s with a ratio missing left out)",
+		rp_wrapf(out, SA_COLUMNS, 4, "  (%zu analyser reading%s with a ratio missing left out)",
 			 u->skipped, u->skipped == 1 ? "" : "s");
 	if (u->n)
 		sa_text_table(u, out);
@@ -599,7 +582,7 @@ static void sa_text_response(const sa_response *u, strbuf *out)
 		 * size: the number is then only "far above", and is said so. */
 		double top = 2 * M_PI * u->pt[u->n - 1].f;
 
-		sa_wrapf(out, 4,
+		rp_wrapf(out, SA_COLUMNS, 4,
 			 "eq (5) fitted to gyro/pump: K = %.4g V/mrad, omega_1 = %.4g rad/s%s, "
 			 "zeta = %.3f, omega_n = %.4g rad/s; rms %.3f dB, %.2f deg from the "
 			 "points.",
@@ -609,24 +592,24 @@ static void sa_text_response(const sa_response *u, strbuf *out)
 			     : "",
 			 u->fit.g.zeta, u->fit.g.omega_n, u->fit.rms_db, u->fit.rms_deg);
 	} else {
-		sa_wrapf(out, 4, "eq (5) not fitted: %s.", u->fit_why);
+		rp_wrapf(out, SA_COLUMNS, 4, "eq (5) not fitted: %s.", u->fit_why);
 	}
 	if (u->curved && isfinite(u->gt.peak_hz))
-		sa_wrapf(out, 4,
+		rp_wrapf(out, SA_COLUMNS, 4,
 			 "Resonance (peak of gyro/tacho's spline): %.3f Hz (%.1f rad/s), "
 			 "%+.2f dB.",
 			 u->gt.peak_hz, 2 * M_PI * u->gt.peak_hz, u->gt.peak_db);
 	else
-		sa_wrapf(out, 4, "Resonance: no peak inside the points' range.");
+		rp_wrapf(out, SA_COLUMNS, 4, "Resonance: no peak inside the points' range.");
 	if (!u->closed) {
-		sa_wrapf(out, 4, "Margins: none, the loop was open.");
+		rp_wrapf(out, SA_COLUMNS, 4, "Margins: none, the loop was open.");
 		sb_addc(out, '\n');
 		return;
 	}
 	{
 		char gm[24], gf[24], pm[24], pf[24];
 
-		sa_wrapf(out, 4,
+		rp_wrapf(out, SA_COLUMNS, 4,
 			 "Margins of the closed loop, PI x gyro/pump: gain %s dB at %s Hz, "
 			 "phase %s deg at the cut-off %s Hz (\"-\": no crossing in the "
 			 "sweep).",
@@ -636,7 +619,7 @@ static void sa_text_response(const sa_response *u, strbuf *out)
 			 sa_num(pf, sizeof pf, u->m.gain_crossover_hz, 3));
 	}
 	if (u->fitted && isfinite(u->m.gain_crossover_hz))
-		sa_wrapf(out, 4,
+		rp_wrapf(out, SA_COLUMNS, 4,
 			 "Design check: omega_n = %.4g rad/s is %.1f x the cut-off "
 			 "(%.2f rad/s): %s the seed's %d x.",
 			 u->fit.g.omega_n,
@@ -645,7 +628,7 @@ static void sa_text_response(const sa_response *u, strbuf *out)
 			 sf_design_ok(u->fit.g.omega_n, u->m.gain_crossover_hz) ? "meets" : "FAILS",
 			 SF_DESIGN_RATIO);
 	else
-		sa_wrapf(out, 4, "Design check: needs the fit and a cut-off in the sweep.");
+		rp_wrapf(out, SA_COLUMNS, 4, "Design check: needs the fit and a cut-off in the sweep.");
 	sb_addc(out, '\n');
 }
 
@@ -741,7 +724,7 @@ static void sa_text_cycles(const sa_result *res, strbuf *out)
 {
 	if (!res->ncyc)
 		return;
-	sa_wrapf(out, 0,
+	rp_wrapf(out, SA_COLUMNS, 0,
 		 "Limit cycles (the gyro rate on the recorder while the command holds: "
 		 "the last half's swing within %.0f %% of the first half's, at least "
 		 "%.1f mrad/s, %d cycles or more)",
@@ -750,12 +733,12 @@ static void sa_text_cycles(const sa_result *res, strbuf *out)
 		const sa_cycle *c = &res->cyc[i];
 
 		if (c->found)
-			sa_wrapf(out, 2,
+			rp_wrapf(out, SA_COLUMNS, 2,
 				 "- %s: a limit cycle of %.2f mrad/s at %.3f Hz (swing "
 				 "%.0f %% of the first half's).",
 				 c->label, c->amp, c->hz, 100 * c->ratio);
 		else
-			sa_wrapf(out, 2, "- %s: none (%s).", c->label, c->why);
+			rp_wrapf(out, SA_COLUMNS, 2, "- %s: none (%s).", c->label, c->why);
 	}
 	sb_addc(out, '\n');
 }
@@ -773,14 +756,14 @@ static void sa_text_discussion(const sa_result *res, strbuf *out)
 		if (!u->fitted || !(wn > 0))
 			continue;
 		if (cg > 0 && cr / cg <= SA_FAR_ZERO * wn)
-			sa_wrapf(out, 2,
+			rp_wrapf(out, SA_COLUMNS, 2,
 				 "- R%zu: the gear's zero Cr/cg = %.0f rad/s is within %d x "
 				 "sqrt(Cr/J2) = %.0f rad/s; eq (5) has no zero, so its omega_n "
 				 "(%.0f rad/s, %+.1f %%) need not be sqrt(Cr/J2).",
 				 i + 1, cr / cg, SA_FAR_ZERO, wn, u->fit.g.omega_n,
 				 100 * (u->fit.g.omega_n / wn - 1));
 		else
-			sa_wrapf(out, 2,
+			rp_wrapf(out, SA_COLUMNS, 2,
 				 "- R%zu: the gear's zero is far above the resonance, and the "
 				 "fitted omega_n is %.1f %% from sqrt(Cr/J2) = %.1f rad/s.",
 				 i + 1, 100 * (u->fit.g.omega_n / wn - 1), wn);
@@ -794,14 +777,14 @@ static void sa_text_discussion(const sa_result *res, strbuf *out)
 		if (!u->curved || !a->curved || !isfinite(u->gt.peak_hz) ||
 		    !isfinite(a->gt.peak_hz) || !isfinite(want) || want == 1)
 			continue;
-		sa_wrapf(out, 2,
+		rp_wrapf(out, SA_COLUMNS, 2,
 			 "- R%zu against R1: the resonance moves by x %.3f; a softer gear or a "
 			 "heavier load brings it down, as sqrt((Cr/J2) ratio) = %.3f says, "
 			 "toward the loop's pass-band.",
 			 i + 1, u->gt.peak_hz / a->gt.peak_hz, want);
 		if (u->closed && a->closed && isfinite(u->m.gain_margin_db) &&
 		    isfinite(a->m.gain_margin_db))
-			sa_wrapf(out, 2,
+			rp_wrapf(out, SA_COLUMNS, 2,
 				 "- R%zu against R1: the gain margin goes from %.1f to "
 				 "%.1f dB.",
 				 i + 1, a->m.gain_margin_db, u->m.gain_margin_db);
@@ -841,7 +824,7 @@ static void sa_text(const sa_result *res, strbuf *out)
 		sa_text_response(&res->resp[i], out);
 	if (res->nresp) {
 		if (res->nresp > SA_MAX_MARKS)
-			sa_wrapf(out, 0, "The graphs show the first %d responses.", SA_MAX_MARKS);
+			rp_wrapf(out, SA_COLUMNS, 0, "The graphs show the first %d responses.", SA_MAX_MARKS);
 		sa_plot(res, SA_GT, 0, "Graph 1: gain of gyro/tacho (the seed's Fig. 7)", out);
 		sa_plot(res, SA_GT, 1, "Graph 2: phase of gyro/tacho", out);
 		sa_plot(res, SA_GP, 0, "Graph 3: gain of gyro/pump, with eq (5) fitted", out);

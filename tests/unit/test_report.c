@@ -283,6 +283,10 @@ static void test_wrap_and_cell(void)
 	rp_wrap(&b, "abcdefghijklmnopqrstuvwxyz end", 10, 0);
 	check(strcmp(b.s, "abcdefghij\nend\n") == 0, "a word longer than the line is cut");
 	sb_clear(&b);
+	rp_wrapf(&b, 16, 2, "Note, %s: too %s points for a %s", "none", "few", "curve");
+	check(strcmp(b.s, "Note, none: too\n  few points for\n  a curve\n") == 0,
+	      "rp_wrapf wraps the text its format makes as rp_wrap does");
+	sb_clear(&b);
 	rp_cell(&b, -0.4, 4, 0);
 	rp_cell(&b, -0.04, 5, 1);
 	rp_cell(&b, -0.6, 4, 0);
