@@ -24,6 +24,37 @@ man_example() {
 	     g && /^\.Ed/ { exit }
 	     g { print }' "$2"
 }
+# refused_on LAB PARAM DESC SETUP CMD MESSAGE: a bench's refusal changes
+# nothing. In the shell, CMD after SETUP is refused with MESSAGE
+# (stdin:LINE: MESSAGE on stderr), the parameters and the readings are the
+# same after it as before (PARAM, one of LAB's, shows the listing was
+# printed), and the saved log does not hold it; in a run, it stops the run
+# with exit status 1 and -e:1: MESSAGE, and the session saved up to it is
+# the one SETUP alone gives. Works in the current directory ($BENCHTOP).
+refused_on() {
+	lab=$1 par=$2
+	shift 2
+	printf '%s\n' "$2" params readings "$3" params readings 'save shell.bts' |
+		tr ';' '\n' | sed 's/^ *//' >in.txt
+	n=$(grep -n -x -F "$3" in.txt | cut -d : -f 1)
+	"$BENCHTOP" shell "$lab" --seed 5 <in.txt >out.txt 2>err.txt
+	rc=$?
+	ok "$1: the shell exits 1 and says stdin:$n: $4 ($(cat err.txt))" \
+		[ "$rc" -eq 1 -a "$(cat err.txt)" = "stdin:$n: $4" ]
+	# the two params-and-readings listings, before and after
+	grep -v '^saved shell.bts$' out.txt |
+		awk 'BEGIN { k = 1 } /^name / { k++ } { print > ("listing" k ".txt") }'
+	ok "$1: the parameters and readings after it are those before it" \
+		cmp -s listing2.txt listing3.txt
+	ok "$1: and the listing is there to compare (params printed)" grep -q "^$par " listing2.txt
+	ok "$1: the saved log does not hold it" \
+		sh -c "! grep -qxF 'log' shell.bts && ! grep -F ' $3' shell.bts | grep -q '^log '"
+	"$BENCHTOP" run "$lab" --seed 5 -e "$2" -o setup.bts >/dev/null 2>&1
+	"$BENCHTOP" run "$lab" --seed 5 -e "$2; $3" -o run.bts >/dev/null 2>err.txt
+	rc=$?
+	ok "$1: run exits 1 and says -e:1: $4" [ "$rc" -eq 1 -a "$(cat err.txt)" = "-e:1: $4" ]
+	ok "$1: the session run saves is the one its setup alone gives" cmp -s setup.bts run.bts
+}
 # finish: the script's last word. Its END line tells tests/run-tests.sh
 # that the script ran to its end: one that stops early, whatever its exit
 # status, is a failure there, not a short count of passes.

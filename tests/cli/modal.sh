@@ -13,32 +13,8 @@ MAN=$(cd "$(dirname "$0")/../.." && pwd)/man/benchtop.1
 cd "$T"
 
 # --- Bad input: refused with a clear message, and nothing changed --------
-# refused DESC SETUP CMD MESSAGE: in the shell, CMD after SETUP is refused
-# with MESSAGE (stdin:LINE: MESSAGE on stderr), the parameters and the
-# readings are the same after it as before, and the saved log does not
-# hold it; in a run, it stops the run with exit status 1 and -e:1:
-# MESSAGE, and the session saved up to it is the one SETUP alone gives.
-refused() {
-	printf '%s\n' "$2" params readings "$3" params readings 'save shell.bts' |
-		tr ';' '\n' | sed 's/^ *//' >in.txt
-	n=$(grep -n -x -F "$3" in.txt | cut -d : -f 1)
-	"$B" shell modal --seed 5 <in.txt >out.txt 2>err.txt
-	rc=$?
-	ok "$1: the shell exits 1 and says stdin:$n: $4 ($(cat err.txt))" \
-		[ "$rc" -eq 1 -a "$(cat err.txt)" = "stdin:$n: $4" ]
-	grep -v '^saved shell.bts$' out.txt |
-		awk 'BEGIN { k = 1 } /^name / { k++ } { print > ("listing" k ".txt") }'
-	ok "$1: the parameters and readings after it are those before it" \
-		cmp -s listing2.txt listing3.txt
-	ok "$1: and the listing is there to compare (params printed)" grep -q '^knl ' listing2.txt
-	ok "$1: the saved log does not hold it" \
-		sh -c "! grep -F ' $3' shell.bts | grep -q '^log '"
-	"$B" run modal --seed 5 -e "$2" -o setup.bts >/dev/null 2>&1
-	"$B" run modal --seed 5 -e "$2; $3" -o run.bts >/dev/null 2>err.txt
-	rc=$?
-	ok "$1: run exits 1 and says -e:1: $4" [ "$rc" -eq 1 -a "$(cat err.txt)" = "-e:1: $4" ]
-	ok "$1: the session run saves is the one its setup alone gives" cmp -s setup.bts run.bts
-}
+# refused DESC SETUP CMD MESSAGE: tests/cli/lib.sh, refused_on.
+refused() { refused_on modal knl "$@"; }
 
 refused "burst before a low-level test" "set level 0.1" "burst 2 5" \
 	"burst: no low-level test has found mode 2 yet: run random or stepped first"

@@ -19,33 +19,8 @@ params_after() {
 }
 
 # --- Bad input: refused with a clear message, and nothing changed --------
-# refused DESC SETUP CMD MESSAGE: in the shell, CMD after SETUP is refused
-# with MESSAGE (stdin:LINE: MESSAGE on stderr), the parameters and the
-# readings are the same after it as before, and the saved log does not
-# hold it; in a run, it stops the run with exit status 1 and -e:1: MESSAGE,
-# and the session saved up to it is the one SETUP alone gives.
-refused() {
-	printf '%s\n' "$2" params readings "$3" params readings 'save shell.bts' |
-		tr ';' '\n' | sed 's/^ *//' >in.txt
-	n=$(grep -n -x -F "$3" in.txt | cut -d : -f 1)
-	"$B" shell servo --seed 5 <in.txt >out.txt 2>err.txt
-	rc=$?
-	ok "$1: the shell exits 1 and says stdin:$n: $4 ($(cat err.txt))" \
-		[ "$rc" -eq 1 -a "$(cat err.txt)" = "stdin:$n: $4" ]
-	# the two params-and-readings listings, before and after
-	grep -v '^saved shell.bts$' out.txt |
-		awk 'BEGIN { k = 1 } /^name / { k++ } { print > ("listing" k ".txt") }' 
-	ok "$1: the parameters and readings after it are those before it" \
-		cmp -s listing2.txt listing3.txt
-	ok "$1: and the listing is there to compare (params printed)" grep -q '^kp ' listing2.txt
-	ok "$1: the saved log does not hold it" \
-		sh -c "! grep -qxF 'log' shell.bts && ! grep -F ' $3' shell.bts | grep -q '^log '"
-	"$B" run servo --seed 5 -e "$2" -o setup.bts >/dev/null 2>&1
-	"$B" run servo --seed 5 -e "$2; $3" -o run.bts >/dev/null 2>err.txt
-	rc=$?
-	ok "$1: run exits 1 and says -e:1: $4" [ "$rc" -eq 1 -a "$(cat err.txt)" = "-e:1: $4" ]
-	ok "$1: the session run saves is the one its setup alone gives" cmp -s setup.bts run.bts
-}
+# refused DESC SETUP CMD MESSAGE: tests/cli/lib.sh, refused_on.
+refused() { refused_on servo kp "$@"; }
 
 refused "sweep FROM = TO" "track const 20; wait 2" "sweep 5 5 3" \
 	"sweep: FROM_HZ (5) must be below TO_HZ (5)"
