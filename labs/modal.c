@@ -276,8 +276,9 @@ static int task_step(lab_model *m, char **cause)
 {
 	switch (m->task) {
 	case MODAL_TASK_RANDOM:
-	case MODAL_TASK_STEPPED:
 		return modal_lowlevel_step(m, cause);
+	case MODAL_TASK_STEPPED:
+		return modal_stepped_step(m);
 	case MODAL_TASK_BURST:
 		return modal_burst_step(m, cause);
 	case MODAL_TASK_VALIDATE:

@@ -179,6 +179,12 @@ struct lab_model {
 #define MODAL_VIEW_EVERY 10 /* ticks between the screen's samples */
 #define MODAL_VIEW_N     1000
 
+/* A mode is fitted at its MMIF dip over +- MODAL_FIT_BAND of its line,
+ * MODAL_FIT_MIN lines each side at least (labs/modal_rigid.c), and a fit
+ * that lands farther than that from its dip is not that dip's mode. */
+#define MODAL_FIT_BAND 0.1
+#define MODAL_FIT_MIN  4
+
 /* labs/modal_bench.c */
 void modal_tell(lab_model *m, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 /* The parameters and the configuration's words, in every reading. */

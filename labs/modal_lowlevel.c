@@ -15,9 +15,8 @@
  * and has no dip: it is read from the accelerance's mass line below the
  * first flexible mode (H -> phi phi^T / m_rb there).
  *
- * Modal mass: at the dip the MMIF force f_r excites mode r alone, so the
- * fitted residue is B = phi_r (phi_r^T f_r) / m_r; with phi_r the real shape
- * (largest +1) m_r = (phi^T f_r)(phi^T phi) / (phi^T B).
+ * Each mode is fitted at its dip by labs/modal_rigid.c's modal_fit_mode,
+ * which the support mode's zoom uses too.
  */
 #include "modal_bench.h"
 
@@ -41,8 +40,6 @@
 /* free-free: the random force's high-pass, of the first flexible mode */
 #define MODAL_FREE_HP      0.2
 #define MODAL_DIP_GUARD_HZ 0.1 /* Hz: a dip is the lowest within this either side */
-#define MODAL_FIT_BAND     0.1 /* a mode is fitted over +-this fraction of its frequency */
-#define MODAL_FIT_MIN      4   /* lines each side at least */
 #define MODAL_DIPS_MAX     16  /* MMIF dips looked at, deepest first */
 #define MODAL_FRF_SPAN     2.5 /* the reading's frf trace reaches this times the highest mode */
 
@@ -378,35 +375,6 @@ static double coh_min(const modal_found *fd)
 	return isfinite(worst) ? worst : NAN;
 }
 
-/* m_r from the fit (the header's note). */
-static double modal_mass_of(const frf_mode *md, size_t no, size_t ni)
-{
-	double complex pb = 0;
-	double pf = 0, pp = 0;
-
-	for (size_t o = 0; o < no; o++) {
-		pb += md->shape[o] * md->residue[o];
-		pp += md->shape[o] * md->shape[o];
-	}
-	for (size_t i = 0; i < ni && i < no; i++)
-		pf += md->shape[i] * md->force[i];
-	return pb != 0 ? creal(pf * pp / pb) : NAN;
-}
-
-/* The mode at line k of f into mode r of fd. */
-int modal_fit_mode(modal_found *fd, int r, const frf_matrix *f, size_t k, const char **why)
-{
-	size_t half = (size_t)lround(MODAL_FIT_BAND * (double)k);
-
-	if (half < MODAL_FIT_MIN)
-		half = MODAL_FIT_MIN;
-	if (frf_mode_at(f, k, half, &fd->mode[r], why))
-		return -1;
-	fd->m[r] = modal_mass_of(&fd->mode[r], f->no, f->ni);
-	fd->lines[r] = 2 * fd->mode[r].zeta * fd->mode[r].freq_hz / f->df;
-	return 0;
-}
-
 /* The modes of fd->frf (and the zoom z for a support mode): 0, or -1 with
  * a sentence in *why. */
 int modal_find_modes(lab_model *m, modal_found *fd, const frf_matrix *z, const char **why)
@@ -630,8 +598,6 @@ int modal_lowlevel_step(lab_model *m, char **cause)
 	}
 	if (m->task == MODAL_TASK_RANDOM)
 		return end_random(m);
-	if (m->task == MODAL_TASK_STEPPED)
-		return modal_stepped_step(m);
 	m->task = MODAL_TASK_NONE;
 	return 0;
 }

@@ -1,8 +1,13 @@
 /*
- * labs/modal_rigid.c - the structure's lowest mode from a random test
- * (labs/modal.md, "Procedure"): the free-free chain's rigid-body mode from
- * the accelerance's mass line, and the supported chain's support mode from
- * a zoom.
+ * labs/modal_rigid.c - a mode fitted at an MMIF dip, and the structure's
+ * lowest mode from a random test (labs/modal.md, "Procedure"): the
+ * free-free chain's rigid-body mode from the accelerance's mass line, and
+ * the supported chain's support mode from a zoom. The low-level tests
+ * (labs/modal_lowlevel.c, labs/modal_stepped.c) call it; it calls neither.
+ *
+ * Modal mass: at the dip the MMIF force f_r excites mode r alone, so the
+ * fitted residue is B = phi_r (phi_r^T f_r) / m_r; with phi_r the real shape
+ * (largest +1) m_r = (phi^T f_r)(phi^T phi) / (phi^T B).
  *
  * The rigid mode is at 0 Hz and has no dip: below the first flexible mode
  * H -> phi phi^T / m_rb, so its principal vector is the shape and its
@@ -20,6 +25,36 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* m_r from the fit (the header's note). */
+static double modal_mass_of(const frf_mode *md, size_t no, size_t ni)
+{
+	double complex pb = 0;
+	double pf = 0, pp = 0;
+
+	for (size_t o = 0; o < no; o++) {
+		pb += md->shape[o] * md->residue[o];
+		pp += md->shape[o] * md->shape[o];
+	}
+	for (size_t i = 0; i < ni && i < no; i++)
+		pf += md->shape[i] * md->force[i];
+	return pb != 0 ? creal(pf * pp / pb) : NAN;
+}
+
+/* The mode at line k of f into mode r of fd. */
+int modal_fit_mode(modal_found *fd, int r, const frf_matrix *f, size_t k, const char **why)
+{
+	size_t half = (size_t)lround(MODAL_FIT_BAND * (double)k);
+
+	if (half < MODAL_FIT_MIN)
+		half = MODAL_FIT_MIN;
+	if (frf_mode_at(f, k, half, &fd->mode[r], why))
+		return -1;
+	fd->m[r] = modal_mass_of(&fd->mode[r], f->no, f->ni);
+	fd->lines[r] = 2 * fd->mode[r].zeta * fd->mode[r].freq_hz / f->df;
+	return 0;
+}
+
 
 /* The free-free rigid mode from the mass line: Re H = A + B w^2 + C w^4
  * fitted entry by entry on the lines from twice the force's high-pass to
