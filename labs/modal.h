@@ -70,6 +70,12 @@ typedef struct modal_struct {
 	double K[MODAL_MAXDOF][MODAL_MAXDOF];
 	double C[MODAL_MAXDOF][MODAL_MAXDOF];
 	double knl;
+	/* N*s/m at each mass: the shakers' armatures, attached whatever they
+	 * drive (ideal 0; 0 with ideal 1). Their back-EMF pushes against the
+	 * mass's velocity, so the force a gauge reads, the drive less
+	 * csh v, drops at a resonance; they are in the integration, not in C
+	 * nor in the modes, which are the structure's own. */
+	double csh[MODAL_MAXDOF];
 	int nl_a, nl_b;
 	/* 1 when mode 1 is the rigid-body or support mode (freefree,
 	 * supported): the first flexible mode is then mode 2 */
@@ -205,6 +211,7 @@ enum modal_scope { MODAL_SC_FORCE, MODAL_SC_X1, MODAL_SC_X2, MODAL_SC_X3, MODAL_
 #define MODAL_NOISE_F    1e-4   /* N rms: the force gauges' */
 #define MODAL_LSB_A      1e-5   /* m/s^2: an accelerometer's ADC step */
 #define MODAL_LSB_F      1e-5   /* N: a force gauge's */
+#define MODAL_SHAKER_C   0.05   /* N*s/m: a shaker's armature, against its mass's velocity */
 
 /*
  * A reading keeps, every kind (numbers unless marked word):

@@ -203,7 +203,7 @@ static void ma_burst(const eng_session *s, size_t i, int q, ma_fit *f)
 	const lab_reading *r = s->readings[i];
 	ma_truth t;
 	size_t nt;
-	char key[40];
+	char key[64];
 
 #define KEY(what) (snprintf(key, sizeof key, "fit%d_%s", q, (what)), key)
 	memset(f, 0, sizeof *f);
@@ -327,7 +327,7 @@ static void ma_build(const eng_session *s, ma_result *res)
 		else if (strcmp(kind, "burst") == 0) {
 			/* a fit for each mode the burst reading holds one of */
 			for (int q = 1; q <= MODAL_MAXDOF; q++) {
-				char key[16];
+				char key[24];
 
 				snprintf(key, sizeof key, "fit%d_ok", q);
 				if (reading_field(s->readings[i], key))

@@ -913,12 +913,17 @@ static void fit_mode(const lab_model *m, const fit_cols *fc, const fit_rec *all_
 	for (size_t j = 0; j < nt; j++)
 		term_in_modes(&terms[j], fc->col_mode, &f->terms[j]);
 	f->valid = 1;
-	if (*f->dropped || *f->still)
+	if (*f->dropped || *f->still) {
+		/* copies: gcc cannot see that why and the two lists never meet */
+		char still[sizeof f->still], dropped[sizeof f->dropped];
+
+		memcpy(still, f->still, sizeof still);
+		memcpy(dropped, f->dropped, sizeof dropped);
 		snprintf(f->why, sizeof f->why, "%s%s%s%s%s",
-			 *f->still ? "not moving in any decay, without terms: mode " : "", f->still,
-			 *f->still && *f->dropped ? "; " : "",
-			 *f->dropped ? "not identifiable from these decays, dropped: " : "",
-			 f->dropped);
+			 *still ? "not moving in any decay, without terms: mode " : "", still,
+			 *still && *dropped ? "; " : "",
+			 *dropped ? "not identifiable from these decays, dropped: " : "", dropped);
+	}
 }
 
 /* The rigid mode substituted (rigid mass or masssupport): phi_rb = [1, 1,
@@ -1065,7 +1070,7 @@ void modal_burst_record(const lab_model *m, lab_reading *r, strbuf *out)
 			put_fit(m, q, r);
 	{
 		const char *cols[1 + 2 * MODAL_NSHAKERS];
-		char names[2 * MODAL_NSHAKERS][8];
+		char names[2 * MODAL_NSHAKERS][16];
 		int nc = 0;
 		lab_trace *t;
 		double row[1 + 2 * MODAL_NSHAKERS];

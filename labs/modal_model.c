@@ -146,6 +146,8 @@ int modal_struct_build(const double *p, modal_struct *s, char **cause)
 	memset(s, 0, sizeof *s);
 	s->kase = kase;
 	s->knl = p[MODAL_KNL];
+	for (int i = 0; i < MODAL_MAXDOF; i++)
+		s->csh[i] = p[MODAL_IDEAL] == 0 ? MODAL_SHAKER_C : 0;
 	if (kase == MODAL_HARMONIC) {
 		s->n = 2;
 		s->M[0][0] = p[MODAL_M1];
@@ -323,7 +325,7 @@ static void accel(const modal_struct *s, const double y[], const double F[], dou
 			a[i] = 0;
 			continue;
 		}
-		r = F[i] - g[i];
+		r = F[i] - g[i] - s->csh[i] * v[i];
 		for (int j = 0; j < s->n; j++)
 			r -= s->K[i][j] * x[j] + s->C[i][j] * v[j];
 		a[i] = r / s->M[i][i];
@@ -377,6 +379,9 @@ static void sample(void *ctx, long tick, const double *y)
 	memcpy(g->x, y, sizeof g->x);
 	memcpy(g->v, y + MODAL_MAXDOF, sizeof g->v);
 	accel(&m->s, y, g->f, g->a);
+	/* what each force gauge reads: the drive less the armature's push */
+	for (int i = 0; i < m->s.n; i++)
+		g->f[i] -= m->s.csh[i] * g->v[i];
 	if (m->hook)
 		m->hook(m->hook_ctx, g);
 }
@@ -472,7 +477,7 @@ static int go_on(modal_model *m, double y[], char **cause)
 static int structural(size_t i)
 {
 	return i != MODAL_MODES && i != MODAL_RIGID && i != MODAL_FS && i != MODAL_LEVEL &&
-	       i != MODAL_SENSOR && i != MODAL_NOISE && i != MODAL_IDEAL;
+	       i != MODAL_SENSOR && i != MODAL_NOISE;
 }
 
 int modal_model_set(modal_model *m, size_t i, double v, char **cause)

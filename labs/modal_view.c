@@ -14,7 +14,6 @@
 #include <string.h>
 
 #define VIEW_SPAN_S  4.0  /* s across a scope: a decay of mode 2 (tau 1.4 s) shows whole */
-#define VIEW_DRIVE_S 0.2  /* s: a shaker whose force was not 0 this recently is driving */
 #define VIEW_LEAST_F 0.01 /* N: the force scope's smallest full scale */
 #define VIEW_LEAST_X 0.01 /* mm: a displacement scope's */
 #define VIEW_LEAST_D 5e-5 /* m: the drawing's (a structure at rest stands still) */
@@ -146,19 +145,23 @@ static double coh_min(const modal_found *f)
 	return least;
 }
 
-/* 1 when shaker c's force was not 0 in the last VIEW_DRIVE_S, or it is
- * driven by hand. */
+/* 1 while shaker c drives: by hand, in a test, or in a burst until its
+ * stop. Not from the gauge: with ideal 0 it reads the armature's push
+ * against the mass's velocity too, long after the drive stops. */
 static int driving(const lab_model *m, int c)
 {
-	size_t k = ring_span(m, VIEW_DRIVE_S);
-
 	if (m->hand_amp[c] > 0 && m->hand_hz[c] > 0)
 		return 1;
-	if (m->sig.f[c] != 0)
+	switch (m->task) {
+	case MODAL_TASK_RANDOM:
+	case MODAL_TASK_STEPPED:
+	case MODAL_TASK_VALIDATE:
 		return 1;
-	for (size_t j = 0; j < k; j++)
-		if (ring(m->view_f, m, j, c) != 0)
-			return 1;
+	case MODAL_TASK_BURST:
+		return m->burst.drive[c] != 0 && m->sig.tick < m->burst.stop_tick;
+	case MODAL_TASK_NONE:
+		break;
+	}
 	return 0;
 }
 
@@ -193,8 +196,7 @@ static void fill_art(const lab_model *m, modal_art *a)
 		a->task = 2;
 		break;
 	case MODAL_TASK_BURST:
-		/* forcing while a shaker's force is not 0: once they stop, their
-		 * force is 0 to the bit (labs/modal_model.c) */
+		/* forcing until the shakers stop, then the decay */
 		a->task = any ? 3 : 4;
 		a->mode = m->task_mode + 1;
 		if (m->found.valid && m->task_mode < m->found.n)
@@ -287,7 +289,7 @@ static void status(const lab_model *m, const modal_art *a, lab_view *v)
 		char rest[96];
 
 		last_said(m, a, rest, sizeof rest);
-		snprintf(s, z, "%s; %s", hand, rest);
+		snprintf(s, z, "%.60s; %.96s", hand, rest);
 	} else
 		last_said(m, a, s, z);
 }

@@ -151,7 +151,7 @@ static void spring(modal_pic *a, int r, int c0, int c1, int cubic)
 
 static void mass(modal_pic *a, int i, int c, int tee_l, int tee_r, int cubic_l, int cubic_r)
 {
-	char name[4];
+	char name[16];
 
 	snprintf(name, sizeof name, "m%d", i + 1);
 	canvas_put(&a->cv, ROW_TOP, c, EL_MASS, GLYPH(GL_TL));
@@ -249,7 +249,7 @@ static void draw_supports(modal_pic *a, const chain *ch)
 static void draw_shakers(modal_pic *a, const modal_art *art, const chain *ch, const art_clock *clk)
 {
 	for (int i = 0; i < ch->n; i++) {
-		char name[4];
+		char name[16];
 		int c = ch->rest[i], g;
 
 		snprintf(name, sizeof name, "S%d", i + 1);

@@ -15,10 +15,13 @@
 #include "../../labs/modal.h"
 #include "check.h"
 
+/* The defaults, with ideal 1: the structure alone, without the shakers'
+ * armatures (test_shakers_attached looks at those). */
 static void defaults(double *p)
 {
 	for (size_t i = 0; i < MODAL_NPARAMS; i++)
 		p[i] = modal_params[i].def;
+	p[MODAL_IDEAL] = 1;
 }
 
 static modal_model *make(const double *p)
@@ -416,6 +419,77 @@ static void test_frf(void)
 	}
 }
 
+/* The force each gauge reads, against the drive less the armature's
+ * push, MODAL_SHAKER_C v (labs/modal.h, modal_struct). */
+typedef struct gauge_run {
+	double w, F[3], err, big;
+} gauge_run;
+
+static void gauge_tick(void *ctx, const modal_signals *s)
+{
+	gauge_run *g = ctx;
+	double t = s->tick * LAB_DT;
+
+	for (int i = 0; i < 3; i++) {
+		double want = g->F[i] * sin(g->w * t) - MODAL_SHAKER_C * s->v[i];
+
+		g->err = fmax(g->err, fabs(s->f[i] - want));
+		g->big = fmax(g->big, fabs(want));
+	}
+}
+
+/* With ideal 0 the shakers stay attached: each armature damps its mass by
+ * MODAL_SHAKER_C, so the steady response is (K - w^2 M + j w (C + c_sh
+ * I))^-1 F and a gauge reads the drive less c_sh v, which dips at a
+ * resonance; the structure's C and modes are its own. */
+static void test_shakers_attached(void)
+{
+	double p[MODAL_NPARAMS], K[3][3], F[3] = { 0.4, 0, -0.25 };
+	double hz[] = { 3.0, 5.6 };
+
+	defaults(p);
+	p[MODAL_IDEAL] = 0;
+	p[MODAL_KNL] = 0;
+	chain_k(p, K);
+	for (size_t h = 0; h < sizeof hz / sizeof hz[0]; h++) {
+		modal_model *m = make(p);
+		const modal_struct *s = modal_model_structure(m);
+		frf_run f = { 0 };
+		gauge_run g = { 0 };
+		double complex A[3][3], b[3];
+		double x0[3], v0[3];
+		char *cause = NULL;
+
+		f.w = g.w = 2 * M_PI * hz[h];
+		memcpy(g.F, F, sizeof g.F);
+		for (int i = 0; i < 3; i++) {
+			for (int j = 0; j < 3; j++)
+				A[i][j] = K[i][j] - f.w * f.w * s->M[i][j] +
+					  I * f.w * (s->C[i][j] + (i == j ? MODAL_SHAKER_C : 0));
+			b[i] = F[i];
+		}
+		csolve(A, b, f.X);
+		for (int i = 0; i < 3; i++) {
+			x0[i] = cimag(f.X[i]);
+			v0[i] = f.w * creal(f.X[i]);
+		}
+		must(modal_model_set_state(m, x0, v0, &cause), cause, "set state");
+		must(modal_model_sine(m, 0, hz[h], F[0], 0, &cause), cause, "sine 1");
+		must(modal_model_sine(m, 2, hz[h], F[2], 0, &cause), cause, "sine 3");
+		modal_model_on_tick(m, frf_tick, &f);
+		run(m, 2000);
+		modal_model_on_tick(m, gauge_tick, &g);
+		run(m, 2000);
+		check(f.err < 1e-4 * f.big,
+		      "shakers attached, %.1f Hz: the response is (K - w^2 M + j w (C + c_sh I))^-1 F "
+		      "(%.2g of %.2g m)",
+		      hz[h], f.err, f.big);
+		check(g.err < 1e-9 * g.big + 1e-15,
+		      "and each gauge reads the drive less c_sh v (%.2g of %.2g N)", g.err, g.big);
+		modal_model_free(m);
+	}
+}
+
 /* Energy from the signals and the matrices written out here, with the
  * cubic spring's quartic term or without it. */
 static double energy(const double *p, const modal_signals *s, int quartic)
@@ -624,6 +698,7 @@ static void test_bad_input(void)
 
 int main(void)
 {
+	test_shakers_attached();
 	test_freefree();
 	test_grounded();
 	test_supported();

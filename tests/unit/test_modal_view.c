@@ -87,18 +87,26 @@ static void force_readout(int kase, int ideal, int s, double hz, double amp)
 		advance(m, 97);
 		memset(&v, 0, sizeof v);
 		lab_modal.view(m, &v);
-		worst =
-		    fmax(worst, fabs(v.readouts[MODAL_RO_F1 + s - 1] -
-				     shaker_force(amp, hz, (double)m->sig.tick * LAB_DT, ideal)));
-		for (int c = 0; c < modal_ndof(m); c++)
-			if (c != s - 1 && v.readouts[MODAL_RO_F1 + c] != 0)
+		/* the gauge reads the drive less each shaker's armature's push,
+		 * MODAL_SHAKER_C times its mass's velocity (ideal 0) */
+		for (int c = 0; c < modal_ndof(m); c++) {
+			double arm = ideal ? 0 : MODAL_SHAKER_C * m->sig.v[c];
+			double want = (c == s - 1 ? shaker_force(amp, hz, (double)m->sig.tick * LAB_DT,
+							       ideal)
+						  : 0) -
+				      arm;
+
+			if (c == s - 1)
+				worst = fmax(worst, fabs(v.readouts[MODAL_RO_F1 + c] - want));
+			else if (fabs(v.readouts[MODAL_RO_F1 + c] - want) > 1e-12)
 				shown = 1;
+		}
 	}
 	check(worst < 1e-9 * amp,
 	      "case %d ideal %d, shake %d %g %g: F%d is the shaker's force "
 	      "at each instant (worst %.2g N)",
 	      kase, ideal, s, hz, amp, s, worst);
-	check(!shown, "and the other gauges read 0");
+	check(!shown, "and the other gauges read only their armatures' push against the velocity");
 	check(strstr(v.status, "by hand") != NULL,
 	      "the status says the shaker is driven by hand: %s", v.status);
 	{
@@ -210,6 +218,9 @@ static void burst_status(void)
 	m->task = MODAL_TASK_BURST;
 	m->task_mode = 1;
 	m->task_end = m->sig.tick + 100000;
+	/* the burst's drive on shaker 1 until its stop, 800 ticks on */
+	m->burst.drive[0] = 0.5;
+	m->burst.stop_tick = m->sig.tick + 800;
 	advance(m, 500);
 	lab_modal.view(m, &v);
 	check(strstr(v.status, "burst of mode 2") && strstr(v.status, "forcing"),
