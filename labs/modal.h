@@ -211,7 +211,7 @@ enum modal_scope { MODAL_SC_FORCE, MODAL_SC_X1, MODAL_SC_X2, MODAL_SC_X3, MODAL_
 #define MODAL_NOISE_F    1e-4   /* N rms: the force gauges' */
 #define MODAL_LSB_A      1e-5   /* m/s^2: an accelerometer's ADC step */
 #define MODAL_LSB_F      1e-5   /* N: a force gauge's */
-#define MODAL_SHAKER_C   0.05   /* N*s/m: a shaker's armature, against its mass's velocity */
+#define MODAL_SHAKER_C   0.02   /* N*s/m: a shaker's armature, against its mass's velocity */
 
 /*
  * A reading keeps, every kind (numbers unless marked word):

@@ -771,13 +771,32 @@ static void ma_disc_a34(const ma_result *res, strbuf *out)
 			 best == 1 ? "neglecting it did no harm here, against the seed"
 				   : "the response level is spoilt across the band, not only "
 				     "near 0 Hz");
-	if (isfinite(e[2]) && isfinite(e[3]))
-		rp_wrapf(out, MA_COLUMNS, 2,
-			 "- A4 (mass substitution, %s and %s): FRF error %.4f mass only, %.4f "
-			 "with K_rb: %s.",
-			 lb[2], lb[3], e[2], e[3],
-			 e[3] < e[2] ? "adding K_rb restores the level at the rigid peak"
-				     : "adding K_rb did not improve on the mass alone");
+	/* A4 is about the rigid peak, which the validations' band leaves out:
+	 * judged on the synthesis from the last supported low-level test's
+	 * table, the validations' errors given beside */
+	if (isfinite(e[2]) && isfinite(e[3])) {
+		const ma_low *lo = NULL;
+		double at[4], hz;
+
+		for (size_t i = res->nlow; i-- > 0 && !lo;)
+			if (res->low[i].t.ok && res->low[i].t.s.kase == MODAL_SUPPORTED)
+				lo = &res->low[i];
+		if (lo && ma_rigid_at(lo, at, &hz) == 0)
+			rp_wrapf(out, MA_COLUMNS, 2,
+				 "- A4 (mass substitution, %s and %s; FRF error %.4f mass only, %.4f "
+				 "with K_rb): at the %.3f Hz support mode |A_11| is %.4g with every "
+				 "mode, %.4g with the mass alone, %.4g with K_rb: %s.",
+				 lb[2], lb[3], e[2], e[3], hz, at[0], at[2], at[3],
+				 fabs(at[3] - at[0]) < fabs(at[2] - at[0])
+				     ? "the mass alone levels off lower at the rigid peak, and adding "
+				       "K_rb restores the level there"
+				     : "adding K_rb did not bring the peak closer than the mass alone");
+		else
+			rp_wrapf(out, MA_COLUMNS, 2,
+				 "- A4 (mass substitution, %s and %s): FRF error %.4f mass only, %.4f "
+				 "with K_rb, away from the rigid peak.",
+				 lb[2], lb[3], e[2], e[3]);
+	}
 }
 
 /* One B1 line for the fits made with the cubic written as cubic (spring or

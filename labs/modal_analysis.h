@@ -59,6 +59,7 @@ void ma_plot_validate(const lab_reading *r, const char *label, strbuf *out);
  * point, synthesised from lo's modal table (its rigid or support mode from
  * the eigen-solution when the table lacks it). Nothing when lo's case has
  * no such mode. */
+int ma_rigid_at(const ma_low *lo, double at[4], double *hz);
 void ma_plot_rigid(const ma_low *lo, strbuf *out);
 
 

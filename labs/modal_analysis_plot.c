@@ -113,6 +113,48 @@ static double complex ma_term(double phi1, double m, double wr, double zeta, dou
 	return -w * w * phi1 * phi1 / (k - w * w * m + I * w * c);
 }
 
+/* |A_11| at the rigid (or support) mode's frequency with every mode (T),
+ * the rigid mode neglected (N), mass only (M) and mass on the supports (S),
+ * into at[4], and that frequency into *hz: 0, or -1 when the reading has
+ * no rigid mode to study. The same synthesis as ma_plot_rigid's. */
+int ma_rigid_at(const ma_low *lo, double at[4], double *hz)
+{
+	const modal_struct *s = &lo->t.s;
+	const modal_modes *md = &lo->t.md;
+	double mrb = 0, krb = 0, crb = 0, rb_hz, rb_m, rb_zeta, rb_phi1, w;
+	double complex flex = 0, a[4];
+
+	if (!lo->t.ok || !s->rigid || lo->nm == 0)
+		return -1;
+	for (int i = 0; i < s->n; i++) {
+		mrb += s->M[i][i];
+		for (int j = 0; j < s->n; j++) {
+			krb += s->K[i][j];
+			crb += s->C[i][j];
+		}
+	}
+	rb_hz = md->freq_hz[0], rb_m = md->m[0], rb_zeta = md->zeta[0], rb_phi1 = md->phi[0][0];
+	for (int r = 0; r < lo->nm; r++)
+		if (lo->mode[r].truth == 0 && isfinite(lo->mode[r].hz))
+			rb_hz = lo->mode[r].hz, rb_m = lo->mode[r].m, rb_zeta = lo->mode[r].zeta,
+			rb_phi1 = lo->mode[r].phi[0];
+	if (!(rb_hz > 0))
+		return -1;
+	w = 2 * M_PI * rb_hz;
+	for (int r = 0; r < lo->nm; r++)
+		if (lo->mode[r].truth != 0 && isfinite(lo->mode[r].hz))
+			flex += ma_term(lo->mode[r].phi[0], lo->mode[r].m, 2 * M_PI * lo->mode[r].hz,
+					lo->mode[r].zeta, w);
+	a[0] = flex + ma_term(rb_phi1, rb_m, w, rb_zeta, w);
+	a[1] = flex;
+	a[2] = flex + 1 / mrb;
+	a[3] = flex - w * w / (krb - w * w * mrb + I * w * crb);
+	for (int c = 0; c < 4; c++)
+		at[c] = cabs(a[c]);
+	*hz = rb_hz;
+	return 0;
+}
+
 void ma_plot_rigid(const ma_low *lo, strbuf *out)
 {
 	const modal_struct *s = &lo->t.s;

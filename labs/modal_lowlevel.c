@@ -470,6 +470,66 @@ static int modes_found(const modal_found *fd)
 	return c;
 }
 
+/* The least force F (ni entries, largest +1) with phi_r^T F = 1 and
+ * phi_s^T F = 0 for every other mode s found: F = Phi (Phi^T Phi)^-1 e_r
+ * over the found modes' shapes. Unchanged when they are dependent. */
+static void least_force(const modal_found *fd, int r, size_t ni, double *force)
+{
+	double G[MODAL_MAXDOF][MODAL_MAXDOF + 1] = { { 0 } }, y[MODAL_MAXDOF] = { 0 };
+	double F[FRF_MAX_CH] = { 0 }, big = 0;
+	int use[MODAL_MAXDOF], nu = 0, rr = -1;
+
+	for (int q = 0; q < fd->n && nu < MODAL_MAXDOF; q++)
+		if (isfinite(fd->mode[q].freq_hz) && fd->m[q] > 0) {
+			if (q == r)
+				rr = nu;
+			use[nu++] = q;
+		}
+	if (rr < 0)
+		return;
+	/* the Gram matrix of the shapes over the shakers, and e_r beside it */
+	for (int a = 0; a < nu; a++) {
+		for (int b = 0; b < nu; b++)
+			for (size_t i = 0; i < ni; i++)
+				G[a][b] += fd->mode[use[a]].shape[i] * fd->mode[use[b]].shape[i];
+		G[a][nu] = a == rr;
+	}
+	for (int c = 0; c < nu; c++) {
+		int piv = c;
+
+		for (int k = c + 1; k < nu; k++)
+			if (fabs(G[k][c]) > fabs(G[piv][c]))
+				piv = k;
+		if (!(fabs(G[piv][c]) > 1e-12))
+			return;
+		for (int j = 0; j <= nu; j++) {
+			double t = G[c][j];
+
+			G[c][j] = G[piv][j];
+			G[piv][j] = t;
+		}
+		for (int k = 0; k < nu; k++)
+			if (k != c) {
+				double q = G[k][c] / G[c][c];
+
+				for (int j = c; j <= nu; j++)
+					G[k][j] -= q * G[c][j];
+			}
+	}
+	for (int a = 0; a < nu; a++)
+		y[a] = G[a][nu] / G[a][a];
+	for (size_t i = 0; i < ni; i++) {
+		for (int a = 0; a < nu; a++)
+			F[i] += fd->mode[use[a]].shape[i] * y[a];
+		if (fabs(F[i]) > fabs(big))
+			big = F[i];
+	}
+	if (!(fabs(big) > 0))
+		return;
+	for (size_t i = 0; i < ni; i++)
+		force[i] = F[i] / fabs(big);
+}
+
 /*
  * The appropriated force of mode r, tuned: the MMIF's minimising force of
  * the FRF matrix the fitted modes give at the mode's own natural
@@ -490,8 +550,20 @@ static void tune_force(const modal_found *fd, int r, double *force)
 	double lambda[FRF_MAX_CH], f[FRF_MAX_CH], w = 2 * M_PI * fd->mode[r].freq_hz;
 	const char *why = NULL;
 
+	int nm = 0;
+
 	if (ni == 0 || no < ni || ni > FRF_MAX_CH || no > FRF_MAX_CH || !(w > 0))
 		return;
+	for (int q = 0; q < fd->n; q++)
+		nm += isfinite(fd->mode[q].freq_hz) && fd->m[q] > 0;
+	/* fewer fitted modes than shakers: the real part of their FRF has a
+	 * null space of more than one force, and the MMIF's minimising force
+	 * is any of them; the least force whose modal forces phi_s^T F excite
+	 * mode r alone among the modes found is the one that tunes instead */
+	if (nm < (int)ni) {
+		least_force(fd, r, ni, force);
+		return;
+	}
 	for (size_t o = 0; o < no; o++)
 		for (size_t i = 0; i < ni; i++) {
 			double complex h = 0;

@@ -48,7 +48,11 @@ int modal_fit_mode(modal_found *fd, int r, const frf_matrix *f, size_t k, const 
 
 	if (half < MODAL_FIT_MIN)
 		half = MODAL_FIT_MIN;
-	if (frf_mode_at(f, k, half, &fd->mode[r], why))
+	/* a dip a line or two off its resonance can leave the band's fit with
+	 * none inside it (one realisation in some tens of the 3:1 pair's mode
+	 * 1): the band twice as wide finds it */
+	if (frf_mode_at(f, k, half, &fd->mode[r], why) &&
+	    frf_mode_at(f, k, 2 * half, &fd->mode[r], why))
 		return -1;
 	fd->m[r] = modal_mass_of(&fd->mode[r], f->no, f->ni);
 	fd->lines[r] = 2 * fd->mode[r].zeta * fd->mode[r].freq_hz / f->df;
@@ -142,6 +146,11 @@ void modal_support_mode(lab_model *m, modal_found *fd, const frf_matrix *z, cons
 	if (frf_mmif(z, zm, why) == 0 &&
 	    (nzd = frf_dips(zm, z->ni, 0, kmax, MODAL_MMIF_DIP, 2, zl, NULL, 1)) == 1)
 		rc = modal_fit_mode(fd, 0, z, zl[0], why);
+	/* a fit at the dip that gives no positive modal mass found no mode
+	 * there: the force, below the shakers' roll-off and less the
+	 * armatures' push at the resonance, is near the gauges' floor */
+	if (rc == 0 && !(fd->m[0] > 0 && isfinite(fd->m[0]) && fd->mode[0].zeta > 0))
+		rc = -1;
 	free(zm);
 	if (rc) {
 		/* the flexible modes stand; mode 1 is reported as not found */

@@ -579,13 +579,29 @@ static void test_discussion(void)
 	COVERS(1, 1, 1, 0, 0, 0, "and mass only");
 	free(txt);
 	add_validate(s, p, MODAL_RB_MASSSUPPORT, 0.09, 0.1);
-	COVERS(1, 1, 1, 1, 0, 0, "and mass + support, worse");
-	check(strstr(txt, "did not improve") != NULL, "A4: a worse K_rb does not restore");
+	COVERS(1, 1, 1, 1, 0, 0, "and mass + support");
+	/* A4 is judged at the rigid peak, on the synthesis from the table
+	 * (synth, written here), whatever the validations' errors away from it */
+	{
+		double a[4];
+		char row[160];
+
+		synth(&t, t.hz[0] * (1 + ef[0]), a);
+		snprintf(row, sizeof row, "|A_11| is %.4g with every mode, %.4g with the mass alone, "
+			 "%.4g with K_rb",
+			 a[0], a[2], a[3]);
+		check(strstr(txt, "FRF error 0.0800 mass only, 0.0900 with K_rb") != NULL &&
+			      strstr(txt, row) != NULL &&
+			      strstr(txt, fabs(a[3] - a[0]) < fabs(a[2] - a[0])
+						  ? "adding K_rb restores the level there"
+						  : "did not bring the peak closer") != NULL,
+		      "A4: the levels at the support mode from the table (%s), judged on them", row);
+	}
 	free(txt);
 	add_validate(s, p, MODAL_RB_MASSSUPPORT, 0.03, 0.1);
 	txt = flat(text_of(s));
-	check(strstr(txt, "0.0800 mass only, 0.0300 with K_rb: adding K_rb restores") != NULL,
-	      "A4: the better mass + support restores the level");
+	check(strstr(txt, "0.0800 mass only, 0.0300 with K_rb") != NULL,
+	      "A4: the validations' best errors are given beside");
 	check(strstr(txt, "driving point 11") && strstr(txt, "+ = identified model"),
 	      "each validation is overlaid, measured against identified");
 	free(txt);

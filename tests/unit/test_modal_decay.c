@@ -349,7 +349,10 @@ static void refused(lab_model *m, const char *w0, const char *w1, const char *wh
 	int last = m->last, valid = m->decay[1].valid;
 	double k = m->fitted[1].fit.k;
 
-	check(act(m, MODAL_ACT_BURST, w0, w1, &cause) == -1 && cause && *cause,
+	int rc = act(m, MODAL_ACT_BURST, w0, w1, &cause);
+
+	/* the action before the check: its arguments' order is not defined */
+	check(rc == -1 && cause && *cause,
 	      "burst %s %s refused (%s): %s", w0, w1 ? w1 : "", what, cause ? cause : "(none)");
 	free(cause);
 	check(!lab_modal.busy(m) && m->sig.tick == tick && (int)m->last == last &&

@@ -203,7 +203,7 @@ static void identify(const char *what, double *p, const truth *t, int first, con
 			double f[3], mp[3], ff = 0, pp = 0, fp = 0;
 
 			for (int i = 0; i < 3; i++) {
-				char key[32];
+				char key[48];
 
 				snprintf(key, sizeof key, "mode%d_force%d", r + 1, i + 1);
 				f[i] = reading_get(lo, key, NAN);
@@ -229,7 +229,7 @@ static void identify(const char *what, double *p, const truth *t, int first, con
 	check(ok, "%s, seed %lu: random 0.1 %s, a burst of each flexible mode, record", what, seed,
 	      secs);
 	for (int r = first; ok && r < t->n; r++) {
-		char key[40];
+		char key[64];
 		double fm, fk, fc, fa = NAN, tol_r = tol_a;
 		int nt;
 

@@ -426,14 +426,16 @@ static void test_support_defaults(void)
 	lab_reading *r;
 	strbuf out;
 	char *cause = NULL;
+	int rc;
 	const char *at;
 
 	params_of(m, p);
 	build(p, &t);
 	sb_init(&out);
 	/* the refusal names the largest level: 4 x its rms is the stroke */
-	check(act(m, "random 0.2 64", &out, &cause) == -1 && cause &&
-		  (at = strstr(cause, "at most ")) && sscanf(at, "at most %lf", &allow) == 1,
+	rc = act(m, "random 0.2 64", &out, &cause);
+	check(rc == -1 && cause && (at = strstr(cause, "at most ")) &&
+		  sscanf(at, "at most %lf", &allow) == 1,
 	      "defaults, ideal 1: random 0.2 64 is refused for the stroke: %s",
 	      cause ? cause : "(accepted)");
 	free(cause);
@@ -551,13 +553,16 @@ static void test_refusals(void)
 	lab_model *m = bench(sets);
 	lab_reading *before, *after;
 	strbuf out;
+	int rc;
 	char *cause = NULL;
 
 	sb_init(&out);
 	before = record(m);
 	cause = NULL;
-	check(act(m, "appropriate 1", &out, &cause) == -1 && cause &&
-		  strstr(cause, "random or stepped"),
+	/* the action first: the order in which check's arguments are worked
+	 * out is not the program's, and out.s and cause change in it */
+	rc = act(m, "appropriate 1", &out, &cause);
+	check(rc == -1 && cause && strstr(cause, "random or stepped"),
 	      "appropriate before a low-level test is refused: %s", cause ? cause : "(accepted)");
 	free(cause);
 	reading_free(before);
@@ -566,7 +571,8 @@ static void test_refusals(void)
 	for (size_t k = 0; bad[k]; k++) {
 		cause = NULL;
 		sb_clear(&out);
-		check(act(m, bad[k], &out, &cause) == -1 && cause && !lab_modal.busy(m),
+		rc = act(m, bad[k], &out, &cause);
+		check(rc == -1 && cause && !lab_modal.busy(m),
 		      "'%s' is refused: %s", bad[k], cause ? cause : "(accepted)");
 		free(cause);
 		settle(m);
@@ -576,7 +582,8 @@ static void test_refusals(void)
 	}
 	cause = NULL;
 	sb_clear(&out);
-	check(act(m, "appropriate 2", &out, &cause) == 0 && out.s && strstr(out.s, "MMIF"),
+	rc = act(m, "appropriate 2", &out, &cause);
+	check(rc == 0 && out.s && strstr(out.s, "MMIF"),
 	      "appropriate 2 prints the force and the MMIF: %s", out.s ? out.s : cause);
 	free(cause);
 	reading_free(before);
