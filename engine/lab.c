@@ -123,3 +123,13 @@ int lab_param_parse(const lab_param *p, const char *text, double *value, char **
 	*value = v;
 	return 0;
 }
+
+double lab_full_scale(double v, double least)
+{
+	double d;
+
+	if (!(v > least))
+		v = least;
+	d = pow(10, floor(log10(v)));
+	return v <= d ? d : v <= 2 * d ? 2 * d : v <= 5 * d ? 5 * d : 10 * d;
+}

@@ -265,6 +265,10 @@ typedef struct lab_ops {
  * and moves the pen there. */
 void lab_scope_put(lab_scope *s, double x, double y);
 
+/* A scope's full scale: 1, 2 or 5 times a power of ten at or above v, and
+ * at least least (a recorder's ranges). */
+double lab_full_scale(double v, double least);
+
 /* The choices of every LAB_SWITCH: "0" and "1". */
 extern const char *const lab_off_on[];
 

@@ -18,18 +18,6 @@
 #define VIEW_LEAST_X 0.01 /* mm: a displacement scope's */
 #define VIEW_LEAST_D 5e-5 /* m: the drawing's (a structure at rest stands still) */
 
-/* A full scale of 1, 2 or 5 times a power of ten at or above v, least at
- * the least (as the servo bench's recorder ranges). */
-static double full_scale(double v, double least)
-{
-	double d;
-
-	if (!(v > least))
-		v = least;
-	d = pow(10, floor(log10(v)));
-	return v <= d ? d : v <= 2 * d ? 2 * d : v <= 5 * d ? 5 * d : 10 * d;
-}
-
 /* Ring sample j back from the newest (0), channel c. */
 static double ring(const float *buf, const lab_model *m, size_t j, int c)
 {
@@ -82,7 +70,7 @@ static void scopes(const lab_model *m, lab_view *v)
 
 		for (size_t j = 0; j < k; j++)
 			top = fmax(top, fabs(unit * ring(buf, m, j, c)));
-		top = full_scale(top, sc == MODAL_SC_FORCE ? VIEW_LEAST_F : VIEW_LEAST_X);
+		top = lab_full_scale(top, sc == MODAL_SC_FORCE ? VIEW_LEAST_F : VIEW_LEAST_X);
 		s->title = sc == MODAL_SC_FORCE ? ftitle[c] : c < n ? xtitle[c] : "no mass 3";
 		s->xunit = "s";
 		s->yunit = sc == MODAL_SC_FORCE ? "N" : "mm";
@@ -183,7 +171,7 @@ static void fill_art(const lab_model *m, modal_art *a)
 			top = fmax(top, fabs(ring(m->view_x, m, j, c)));
 		top = fmax(top, fabs(m->sig.x[c]));
 	}
-	a->x_fs = full_scale(top, VIEW_LEAST_D);
+	a->x_fs = lab_full_scale(top, VIEW_LEAST_D);
 	a->left_s = m->task != MODAL_TASK_NONE
 			? fmax(0, (double)(m->task_end - m->sig.tick) / LAB_TICKS_PER_S)
 			: 0;

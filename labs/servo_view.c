@@ -9,17 +9,6 @@
 #include <stdio.h>
 #include <string.h>
 
-/* A full scale of 1, 2 or 5 times a power of ten at or above v. */
-static double full_scale(double v, double least)
-{
-	double d;
-
-	if (!(v > least))
-		v = least;
-	d = pow(10, floor(log10(v)));
-	return v <= d ? d : v <= 2 * d ? 2 * d : v <= 5 * d ? 5 * d : 10 * d;
-}
-
 static void scopes(const lab_model *m, lab_view *v)
 {
 	static const char *const titles[SERVO_NSCOPES] = { "command", "pump", "tacho", "gyro" };
@@ -36,7 +25,7 @@ static void scopes(const lab_model *m, lab_view *v)
 
 			top = fmax(top, fabs(y[c]));
 		}
-		top = full_scale(top, least[c]);
+		top = lab_full_scale(top, least[c]);
 		s->title = titles[c];
 		s->xunit = "s";
 		s->yunit = units[c];

@@ -55,6 +55,38 @@ refused_on() {
 	ok "$1: run exits 1 and says -e:1: $4" [ "$rc" -eq 1 -a "$(cat err.txt)" = "-e:1: $4" ]
 	ok "$1: the session run saves is the one its setup alone gives" cmp -s setup.bts run.bts
 }
+# man_params_match LAB MAN N: benchtop(1)'s table of LAB's parameters (in
+# MAN, its "The LAB bench" subsection) gives each one's unit, range and
+# default as `params` prints them, and holds at least N of them. Works in
+# the current directory; needs python3.
+man_params_match() {
+	"$BENCHTOP" run "$1" -e params >params-all.txt
+	awk -v sec=".Ss The $1 bench" '$0 == sec { on = 1 } on && /^\.Sh / { exit }
+		on && /^\.Bl -column/ { t = 1; next } t && /^\.El/ { exit }
+		t && /^\.It Ar / { sub(/^\.It Ar /, ""); gsub(/\\&/, ""); gsub(/\\-/, "-"); print }' \
+		"$2" >man-params.txt
+	python3 -c "
+import sys
+def num(v):
+    try:
+        return float(v)
+    except ValueError:
+        return v
+man = {}
+for line in open('man-params.txt'):
+    f = [x.strip() for x in line.split(' Ta ')]
+    rng = f[2].replace(', ', '|').replace(' or ', '|')
+    man[f[0]] = (f[1], [num(x) for x in rng.replace('..', '|').split('|')], num(f[3]))
+got = {}
+for line in open('params-all.txt').readlines()[1:]:
+    f = line.split()
+    got[f[0]] = (f[2], [num(x) for x in f[3].replace('..', '|').split('|')], num(f[1]))
+bad = [k for k in set(man) | set(got) if man.get(k) != got.get(k)]
+for k in bad:
+    print(k, 'man:', man.get(k), 'params:', got.get(k), file=sys.stderr)
+sys.exit(1 if bad or len(man) < $3 else 0)
+"
+}
 # finish: the script's last word. Its END line tells tests/run-tests.sh
 # that the script ran to its end: one that stops early, whatever its exit
 # status, is a failure there, not a short count of passes.

@@ -110,29 +110,9 @@ ok "the FRF's CSV has a column for each entry of the matrix and the coherences" 
 	sh -c "head -n 1 csv/reading-1-frf.csv | grep -q '^freq_hz,H11_re,H11_im,.*H33_im,coh1,coh2,coh3$'"
 
 # --- benchtop(1)'s table of the bench's parameters is what params says ----
-"$B" run modal -e params >params-all.txt
-awk '$0 == ".Ss The modal bench" { on = 1 } on && /^\.Sh / { exit }
-	on && /^\.Bl -column/ { t = 1; next } t && /^\.El/ { exit }
-	t && /^\.It Ar / { sub(/^\.It Ar /, ""); gsub(/\\&/, ""); gsub(/\\-/, "-"); print }' "$MAN" >man-params.txt
 if command -v python3 >/dev/null; then
-	ok "benchtop(1) 'The modal bench' gives each parameter's unit, range and default as params prints them" python3 -c "
-def num(v):
-    try:
-        return float(v)
-    except ValueError:
-        return v
-man = {}
-for line in open('man-params.txt'):
-    f = [x.strip() for x in line.split(' Ta ')]
-    rng = f[2].replace(', ', '|').replace(' or ', '|')
-    man[f[0]] = (f[1], [num(x) for x in rng.replace('..', '|').split('|')], num(f[3]))
-got = {}
-for line in open('params-all.txt').readlines()[1:]:
-    f = line.split()
-    got[f[0]] = (f[2], [num(x) for x in f[3].replace('..', '|').split('|')], num(f[1]))
-bad = [k for k in set(man) | set(got) if man.get(k) != got.get(k)]
-assert not bad and len(man) == 21, [(k, man.get(k), got.get(k)) for k in bad]
-"
+	ok "benchtop(1) 'The modal bench' gives each parameter's unit, range and default as params prints them" \
+		man_params_match modal "$MAN" 21
 fi
 
 finish

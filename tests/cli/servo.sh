@@ -372,31 +372,8 @@ assert d['responses'] == []
 "
 
 # --- benchtop(1)'s table of the bench's parameters is what params says ----
-"$B" run servo -e params >params-all.txt
-awk '$0 == ".Ss The servo bench" { on = 1 } on && /^\.Sh / { exit }
-	on && /^\.Bl -column/ { t = 1; next } t && /^\.El/ { exit }
-	t && /^\.It Ar / { sub(/^\.It Ar /, ""); gsub(/\\&/, ""); gsub(/\\-/, "-"); print }' "$MAN" >man-params.txt
-ok "benchtop(1) 'The servo bench' gives each parameter's unit, range and default as params prints them" python3 -c "
-import sys
-def num(v):
-    try:
-        return float(v)
-    except ValueError:
-        return v
-man = {}
-for line in open('man-params.txt'):
-    f = [x.strip() for x in line.split(' Ta ')]
-    rng = f[2].replace(', ', '|').replace(' or ', '|')
-    man[f[0]] = (f[1], [num(x) for x in rng.replace('..', '|').split('|')], num(f[3]))
-got = {}
-for line in open('params-all.txt').readlines()[1:]:
-    f = line.split()
-    got[f[0]] = (f[2], [num(x) for x in f[3].replace('..', '|').split('|')], num(f[1]))
-bad = [k for k in set(man) | set(got) if man.get(k) != got.get(k)]
-for k in bad:
-    print(k, 'man:', man.get(k), 'params:', got.get(k), file=sys.stderr)
-sys.exit(1 if bad or len(man) < 19 else 0)
-"
+ok "benchtop(1) 'The servo bench' gives each parameter's unit, range and default as params prints them" \
+	man_params_match servo "$MAN" 19
 
 # --- eq (5) where it holds: a far zero and a stiff drive -----------------
 # With cg 1e4 the gear's zero Cr/cg = 5200 rad/s lies above 20 sqrt(Cr/J2)

@@ -6,6 +6,8 @@
  * each action runs
  * its own handler: its index in the table is the one the lab switches on.
  */
+#include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -108,8 +110,32 @@ static void test_dispatch(void)
 	      "each bench's action table is as long as its enum of actions");
 }
 
+/* A scope's full scale, the one the benches' views share: 1, 2 or 5 a
+ * decade at or above the value, never below the least. */
+static void test_full_scale(void)
+{
+	static const double in[][3] = {
+		{ 0.7, 0.01, 1 }, { 1, 0.01, 1 },      { 1.01, 0.01, 2 }, { 3.2, 0.01, 5 },
+		{ 5, 0.01, 5 },   { 5.5, 0.01, 10 },   { 0.0004, 0.01, 0.01 },
+		{ 0, 0.01, 0.01 }, { NAN, 0.05, 0.05 }, { 2e-5, 5e-5, 5e-5 }, { 230, 1, 500 },
+	};
+	int bad = 0;
+
+	for (size_t k = 0; k < sizeof in / sizeof in[0]; k++) {
+		double got = lab_full_scale(in[k][0], in[k][1]);
+
+		if (fabs(got - in[k][2]) > 1e-12 * in[k][2]) {
+			printf("# lab_full_scale(%g, %g) = %g, not %g\n", in[k][0], in[k][1], got,
+			       in[k][2]);
+			bad = 1;
+		}
+	}
+	check(!bad, "lab_full_scale: 1, 2 or 5 a decade at or above, the least below");
+}
+
 int main(void)
 {
+	test_full_scale();
 	for (size_t i = 0; i < lab_count; i++)
 		if (lab_all[i]->ready)
 			test_tables(lab_all[i]);
