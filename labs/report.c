@@ -200,10 +200,10 @@ distinct:
 
 /* ------------------------------------------------------------------ graphs */
 
-#define RP_WIDTH   78
-#define RP_HEIGHT  16
+#define RP_WIDTH 78
+#define RP_HEIGHT 16
 #define RP_OVERLAP '*'
-#define RP_JOIN    '.'
+#define RP_JOIN '.'
 
 /* Heckbert's nice numbers: the step rounded to 1, 2 or 5 times a power of
  * ten, so tick labels are short and easy to read off. */
@@ -479,7 +479,7 @@ static void rp_rows(strbuf *out, const rp_grid *g, const rp_axis *ay, int lw, in
 {
 	char *line = xmalloc((size_t)(lw + 2 + g->w) + 1);
 	int *tick = xcalloc((size_t)g->h, sizeof *tick);
-	char(*lab)[32] = xcalloc((size_t)g->h, sizeof *lab);
+	char (*lab)[32] = xcalloc((size_t)g->h, sizeof *lab);
 
 	for (int k = 0; k < rp_nticks(ay); k++) {
 		double v = rp_tick(ay, k);

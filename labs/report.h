@@ -17,10 +17,10 @@ typedef struct json_writer {
 } json_writer;
 
 void jw_init(json_writer *w, strbuf *out);
-void jw_obj(json_writer *w);     /* { */
-void jw_obj_end(json_writer *w); /* } */
-void jw_arr(json_writer *w);     /* [ */
-void jw_arr_end(json_writer *w); /* ] */
+void jw_obj(json_writer *w);       /* { */
+void jw_obj_end(json_writer *w);   /* } */
+void jw_arr(json_writer *w);       /* [ */
+void jw_arr_end(json_writer *w);   /* ] */
 void jw_key(json_writer *w, const char *key);
 void jw_num(json_writer *w, double v); /* null when not finite */
 void jw_int(json_writer *w, long v);
@@ -73,7 +73,7 @@ typedef struct rp_series {
 typedef struct rp_rule {
 	int vertical; /* 1: the line x = at; 0: the line y = at */
 	double at;
-	char mark;         /* ':' or '-' */
+	char mark; /* ':' or '-' */
 	const char *label; /* in the legend; NULL leaves it out */
 } rp_rule;
 
@@ -81,8 +81,8 @@ typedef struct rp_plot_spec {
 	const char *title;  /* first line; NULL for none */
 	const char *xlabel; /* centred under the x axis */
 	const char *ylabel; /* above the y axis */
-	int width;          /* no line of the graph is longer; 0: 78 */
-	int height;         /* rows of the plotting area, axes and legend apart; 0: 16 */
+	int width;  /* no line of the graph is longer; 0: 78 */
+	int height; /* rows of the plotting area, axes and legend apart; 0: 16 */
 	/* Axis ranges: given when min < max; otherwise from the data (and the
 	 * rules), widened to whole tick steps. */
 	double xmin, xmax, ymin, ymax;
