@@ -571,10 +571,12 @@ static void sa_text_table(const sa_response *u, strbuf *out)
 
 static void sa_text_response(const sa_response *u, strbuf *out)
 {
-	rp_wrapf(out, SA_COLUMNS, 4, "%s (%c): %zu point%s", u->label, u->mark, u->n, u->n == 1 ? "" : "s");
+	rp_wrapf(out, SA_COLUMNS, 4, "%s (%c): %zu point%s", u->label, u->mark, u->n,
+		 u->n == 1 ? "" : "s");
 	if (u->skipped)
-		rp_wrapf(out, SA_COLUMNS, 4, "  (%zu analyser reading%s with a ratio missing left out)",
-			 u->skipped, u->skipped == 1 ? "" : "s");
+		rp_wrapf(out, SA_COLUMNS, 4,
+			 "  (%zu analyser reading%s with a ratio missing left out)", u->skipped,
+			 u->skipped == 1 ? "" : "s");
 	if (u->n)
 		sa_text_table(u, out);
 	if (u->fitted) {
@@ -628,7 +630,8 @@ static void sa_text_response(const sa_response *u, strbuf *out)
 			 sf_design_ok(u->fit.g.omega_n, u->m.gain_crossover_hz) ? "meets" : "FAILS",
 			 SF_DESIGN_RATIO);
 	else
-		rp_wrapf(out, SA_COLUMNS, 4, "Design check: needs the fit and a cut-off in the sweep.");
+		rp_wrapf(out, SA_COLUMNS, 4,
+			 "Design check: needs the fit and a cut-off in the sweep.");
 	sb_addc(out, '\n');
 }
 
@@ -824,7 +827,8 @@ static void sa_text(const sa_result *res, strbuf *out)
 		sa_text_response(&res->resp[i], out);
 	if (res->nresp) {
 		if (res->nresp > SA_MAX_MARKS)
-			rp_wrapf(out, SA_COLUMNS, 0, "The graphs show the first %d responses.", SA_MAX_MARKS);
+			rp_wrapf(out, SA_COLUMNS, 0, "The graphs show the first %d responses.",
+				 SA_MAX_MARKS);
 		sa_plot(res, SA_GT, 0, "Graph 1: gain of gyro/tacho (the seed's Fig. 7)", out);
 		sa_plot(res, SA_GT, 1, "Graph 2: phase of gyro/tacho", out);
 		sa_plot(res, SA_GP, 0, "Graph 3: gain of gyro/pump, with eq (5) fitted", out);
