@@ -113,56 +113,86 @@ static double complex ma_term(double phi1, double m, double wr, double zeta, dou
 	return -w * w * phi1 * phi1 / (k - w * w * m + I * w * c);
 }
 
-/* |A_11| at the rigid (or support) mode's frequency with every mode (T),
- * the rigid mode neglected (N), mass only (M) and mass on the supports (S),
- * into at[4], and that frequency into *hz: 0, or -1 when the reading has
- * no rigid mode to study. The same synthesis as ma_plot_rigid's. */
-int ma_rigid_at(const ma_low *lo, double at[4], double *hz)
+/* The rigid-body study's modal data: the rigid (or support) mode from the
+ * table when it was found, else from the eigen-solution; M_rb, K_rb, C_rb
+ * the total mass and the supports' sums (phi_rb = {1, 1, 1}: the chain's
+ * own springs, and the damping in proportion to them, sum to 0). */
+typedef struct ma_rigid {
+	double mrb, krb, crb;
+	double hz, m, zeta, phi1; /* the rigid mode's */
+	int from_table;
+} ma_rigid;
+
+/* 0, or -1 when the reading has no rigid mode to study. */
+static int ma_rigid_of(const ma_low *lo, ma_rigid *rb)
 {
 	const modal_struct *s = &lo->t.s;
 	const modal_modes *md = &lo->t.md;
-	double mrb = 0, krb = 0, crb = 0, rb_hz, rb_m, rb_zeta, rb_phi1, w;
-	double complex flex = 0, a[4];
 
+	memset(rb, 0, sizeof *rb);
 	if (!lo->t.ok || !s->rigid || lo->nm == 0)
 		return -1;
 	for (int i = 0; i < s->n; i++) {
-		mrb += s->M[i][i];
+		rb->mrb += s->M[i][i];
 		for (int j = 0; j < s->n; j++) {
-			krb += s->K[i][j];
-			crb += s->C[i][j];
+			rb->krb += s->K[i][j];
+			rb->crb += s->C[i][j];
 		}
 	}
-	rb_hz = md->freq_hz[0], rb_m = md->m[0], rb_zeta = md->zeta[0], rb_phi1 = md->phi[0][0];
-	for (int r = 0; r < lo->nm; r++)
-		if (lo->mode[r].truth == 0 && isfinite(lo->mode[r].hz))
-			rb_hz = lo->mode[r].hz, rb_m = lo->mode[r].m, rb_zeta = lo->mode[r].zeta,
-			rb_phi1 = lo->mode[r].phi[0];
-	if (!(rb_hz > 0))
-		return -1;
-	w = 2 * M_PI * rb_hz;
-	for (int r = 0; r < lo->nm; r++)
-		if (lo->mode[r].truth != 0 && isfinite(lo->mode[r].hz))
-			flex += ma_term(lo->mode[r].phi[0], lo->mode[r].m, 2 * M_PI * lo->mode[r].hz,
-					lo->mode[r].zeta, w);
-	a[0] = flex + ma_term(rb_phi1, rb_m, w, rb_zeta, w);
+	rb->hz = md->freq_hz[0], rb->m = md->m[0], rb->zeta = md->zeta[0];
+	rb->phi1 = md->phi[0][0];
+	for (int r = 0; r < lo->nm; r++) {
+		const ma_mode *q = &lo->mode[r];
+
+		if (q->truth == 0 && isfinite(q->hz)) {
+			rb->hz = q->hz, rb->m = q->m, rb->zeta = q->zeta, rb->phi1 = q->phi[0];
+			rb->from_table = 1;
+		}
+	}
+	return 0;
+}
+
+/* A_11 at w with every mode (a[0], T), the rigid mode neglected (N), mass
+ * only (M) and mass on the supports (S). */
+static void ma_rigid_a11(const ma_low *lo, const ma_rigid *rb, double w, double complex a[4])
+{
+	double complex flex = 0;
+
+	for (int r = 0; r < lo->nm; r++) {
+		const ma_mode *q = &lo->mode[r];
+
+		if (q->truth != 0 && isfinite(q->hz))
+			flex += ma_term(q->phi[0], q->m, 2 * M_PI * q->hz, q->zeta, w);
+	}
+	a[0] = flex + ma_term(rb->phi1, rb->m, 2 * M_PI * rb->hz, rb->zeta, w);
 	a[1] = flex;
-	a[2] = flex + 1 / mrb;
-	a[3] = flex - w * w / (krb - w * w * mrb + I * w * crb);
+	a[2] = flex + 1 / rb->mrb;
+	a[3] = flex - w * w / (rb->krb - w * w * rb->mrb + I * w * rb->crb);
+}
+
+/* |A_11| at the rigid (or support) mode's frequency, T, N, M and S, into
+ * at[4], and that frequency into *hz: 0, or -1 when the reading has no
+ * rigid mode to study. */
+int ma_rigid_at(const ma_low *lo, double at[4], double *hz)
+{
+	ma_rigid rb;
+	double complex a[4];
+
+	if (ma_rigid_of(lo, &rb) || !(rb.hz > 0))
+		return -1;
+	ma_rigid_a11(lo, &rb, 2 * M_PI * rb.hz, a);
 	for (int c = 0; c < 4; c++)
 		at[c] = cabs(a[c]);
-	*hz = rb_hz;
+	*hz = rb.hz;
 	return 0;
 }
 
 void ma_plot_rigid(const ma_low *lo, strbuf *out)
 {
 	const modal_struct *s = &lo->t.s;
-	const modal_modes *md = &lo->t.md;
-	double mrb = 0, krb, crb, top = 0, x[MA_RIGID_STEPS], y[4][MA_RIGID_STEPS];
-	double rb_hz, rb_m, rb_zeta, rb_phi1, at_rb[4], band[4] = { 0 };
-	double complex rb_at[4];
-	int from_table = 0, nband = 0;
+	double top = 0, x[MA_RIGID_STEPS], y[4][MA_RIGID_STEPS], at_rb[4], band[4] = { 0 }, rb_hz;
+	int nband = 0;
+	ma_rigid rb;
 	static const char marks[4] = { 'T', 'N', 'M', 'S' };
 	static const char *const names[4] = { "T = true (every mode)", "N = rigid mode neglected",
 					      "M = mass only, 1/M_rb", "S = mass + support, K_rb" };
@@ -172,51 +202,19 @@ void ma_plot_rigid(const ma_low *lo, strbuf *out)
 			    .xlabel = "log10(f / 1 Hz): 0 is 1 Hz, 1 is 10 Hz",
 			    .ylabel = "log10 |A_11 / (1 m/s^2/N)|" };
 
-	if (!lo->t.ok || !s->rigid || lo->nm == 0)
+	if (ma_rigid_of(lo, &rb))
 		return;
-	for (int i = 0; i < s->n; i++)
-		mrb += s->M[i][i];
-	/* phi_rb^T K phi_rb and phi_rb^T C phi_rb with phi_rb = {1, 1, 1}: the
-	 * chain's own springs (and the damping in proportion to them) sum to 0,
-	 * leaving the supports' */
-	krb = 0;
-	crb = 0;
-	for (int i = 0; i < s->n; i++)
-		for (int j = 0; j < s->n; j++) {
-			krb += s->K[i][j];
-			crb += s->C[i][j];
-		}
-	rb_hz = md->freq_hz[0];
-	rb_m = md->m[0];
-	rb_zeta = md->zeta[0];
-	rb_phi1 = md->phi[0][0];
-	for (int r = 0; r < lo->nm; r++) {
-		const ma_mode *q = &lo->mode[r];
-
-		top = fmax(top, q->hz);
-		if (q->truth == 0) {
-			rb_hz = q->hz, rb_m = q->m, rb_zeta = q->zeta, rb_phi1 = q->phi[0];
-			from_table = 1;
-		}
-	}
+	for (int r = 0; r < lo->nm; r++)
+		top = fmax(top, lo->mode[r].hz);
 	if (!(top > 0))
 		return;
+	rb_hz = rb.hz;
 	for (int j = 0; j < MA_RIGID_STEPS; j++) {
 		double lf0 = log10(MA_RIGID_FLO), lf1 = log10(MA_RIGID_TOP * top);
-		double lf = lf0 + (lf1 - lf0) * j / (MA_RIGID_STEPS - 1),
-		       w = 2 * M_PI * pow(10, lf);
-		double complex flex = 0, a[4];
+		double lf = lf0 + (lf1 - lf0) * j / (MA_RIGID_STEPS - 1);
+		double complex a[4];
 
-		for (int r = 0; r < lo->nm; r++) {
-			const ma_mode *q = &lo->mode[r];
-
-			if (q->truth != 0)
-				flex += ma_term(q->phi[0], q->m, 2 * M_PI * q->hz, q->zeta, w);
-		}
-		a[0] = flex + ma_term(rb_phi1, rb_m, 2 * M_PI * rb_hz, rb_zeta, w);
-		a[1] = flex;
-		a[2] = flex + 1 / mrb;
-		a[3] = flex - w * w / (krb - w * w * mrb + I * w * crb);
+		ma_rigid_a11(lo, &rb, 2 * M_PI * pow(10, lf), a);
 		x[j] = lf;
 		for (int c = 0; c < 4; c++)
 			y[c][j] = log10(cabs(a[c]));
@@ -228,19 +226,11 @@ void ma_plot_rigid(const ma_low *lo, strbuf *out)
 		}
 	}
 	{
-		double w = 2 * M_PI * rb_hz;
-		double complex flex = 0;
+		double complex a[4];
 
-		for (int r = 0; r < lo->nm; r++)
-			if (lo->mode[r].truth != 0)
-				flex += ma_term(lo->mode[r].phi[0], lo->mode[r].m,
-						2 * M_PI * lo->mode[r].hz, lo->mode[r].zeta, w);
-		rb_at[0] = flex + ma_term(rb_phi1, rb_m, w, rb_zeta, w);
-		rb_at[1] = flex;
-		rb_at[2] = flex + 1 / mrb;
-		rb_at[3] = flex - w * w / (krb - w * w * mrb + I * w * crb);
+		ma_rigid_a11(lo, &rb, 2 * M_PI * rb_hz, a);
 		for (int c = 0; c < 4; c++)
-			at_rb[c] = cabs(rb_at[c]);
+			at_rb[c] = cabs(a[c]);
 	}
 	/* T last: drawn over the others where they coincide */
 	for (int c = 0; c < 4; c++)
@@ -257,8 +247,8 @@ void ma_plot_rigid(const ma_low *lo, strbuf *out)
 		 "M_rb = %.4g kg, K_rb = %.4g N/m, C_rb = %.4g N s/m; the %s mode %s. At its "
 		 "%.3f Hz, |A_11| [m/s^2/N]: T %.4g, N %.4g, M %.4g, S %.4g. rms dB from T "
 		 "above %.3f Hz: N %.2f, M %.2f, S %.2f.",
-		 mrb, krb, crb, s->kase == MODAL_SUPPORTED ? "support" : "rigid-body",
-		 from_table ? "from the table" : "from the eigen-solution (not in the table)",
+		 rb.mrb, rb.krb, rb.crb, s->kase == MODAL_SUPPORTED ? "support" : "rigid-body",
+		 rb.from_table ? "from the table" : "from the eigen-solution (not in the table)",
 		 rb_hz, at_rb[0], at_rb[1], at_rb[2], at_rb[3], 2 * rb_hz,
 		 nband ? sqrt(band[1] / nband) : NAN, nband ? sqrt(band[2] / nband) : NAN,
 		 nband ? sqrt(band[3] / nband) : NAN);
