@@ -34,11 +34,18 @@ quiet() {
 	return 1
 }
 
-# busy PID: more than 20 wake-ups in half a second
+# busy PID: more than 20 wake-ups in some half second, within 5 s (on a
+# loaded machine the first half second after Space can fall short: the
+# engine's first ticks wait for a processor)
 busy() {
-	a=$(switches "$1")
-	sleep 0.5
-	[ $(($(switches "$1") - a)) -gt 20 ]
+	n=10
+	while [ "$n" -gt 0 ]; do
+		a=$(switches "$1")
+		sleep 0.5
+		[ $(($(switches "$1") - a)) -gt 20 ] && return 0
+		n=$((n - 1))
+	done
+	return 1
 }
 
 bench --new free
