@@ -233,9 +233,11 @@ void modal_lowlevel_free(lab_model *m);
 #define MODAL_MMIF_DIP 0.5 /* an MMIF dip below this is a mode */
 /* The closed-form receptance (K - w^2 M + j w C)^-1 of s at w rad/s. */
 void modal_receptance(const modal_struct *s, double w, double complex X[3][3]);
-/* Mode r of fd from the FRF matrix f at line k (frf_mode_at), its modal
- * mass and lines: 0, or -1 with *why. */
-int modal_fit_mode(modal_found *fd, int r, const frf_matrix *f, size_t k, const char **why);
+/* Mode r of fd from the FRF matrix f at line k, its modal mass and lines:
+ * under force (ni entries; frf_mode_under), or with NULL the MMIF's at the
+ * line (frf_mode_at). 0, or -1 with *why. */
+int modal_fit_mode(modal_found *fd, int r, const frf_matrix *f, size_t k, const double *force,
+		   const char **why);
 /* The modes of fd->frf, the support mode from the zoom z: 0, or -1. */
 int modal_find_modes(lab_model *m, modal_found *fd, const frf_matrix *z, const char **why);
 /* Hands a finished test to the bench (found, the appropriated forces, a

@@ -450,8 +450,26 @@ static int frf_lsq(gsl_matrix *A, gsl_vector *b, gsl_vector *x)
 
 int frf_mode_at(const frf_matrix *f, size_t k, size_t halfband, frf_mode *m, const char **why)
 {
+	double lam[FRF_MAX_CH], fr[FRF_MAX_CH];
+
+	if (!f || !f->H || !m) {
+		*why = "no FRF or no mode to fill";
+		return -1;
+	}
+	if (k < 1 || k + 1 >= f->nline) {
+		*why = "the dip is not inside the FRF's lines";
+		return -1;
+	}
+	if (frf_mmif_line(f->H + k * f->no * f->ni, f->no, f->ni, lam, fr, why))
+		return -1;
+	return frf_mode_under(f, k, halfband, fr, m, why);
+}
+
+int frf_mode_under(const frf_matrix *f, size_t k, size_t halfband, const double *force, frf_mode *m,
+		   const char **why)
+{
 	size_t ni, no, k0, k1, nl = 0, cols, rows;
-	double lam[FRF_MAX_CH], fr[FRF_MAX_CH], p, q, wk, num = 0, den = 0;
+	double fr[FRF_MAX_CH], p, q, wk, num = 0, den = 0;
 	double complex *y, B[FRF_MAX_CH], acc = 0;
 	double *w;
 	frf_mode r;
@@ -473,8 +491,17 @@ int frf_mode_at(const frf_matrix *f, size_t k, size_t halfband, frf_mode *m, con
 		*why = "the fitted band must reach at least 2 lines each side of the dip";
 		return -1;
 	}
-	if (frf_mmif_line(f->H + k * no * ni, no, ni, lam, fr, why))
+	if (!force || ni > FRF_MAX_CH || no > FRF_MAX_CH) {
+		*why = "no force, or more channels than the fit holds";
 		return -1;
+	}
+	for (size_t i = 0; i < ni; i++) {
+		if (!isfinite(force[i])) {
+			*why = "the force has an entry that is not a number";
+			return -1;
+		}
+		fr[i] = force[i];
+	}
 
 	k0 = k > halfband ? k - halfband : 1;
 	k1 = k + halfband < f->nline - 1 ? k + halfband : f->nline - 1;

@@ -87,6 +87,12 @@ typedef struct frf_mode {
  * once by rational-fraction least squares. 0, or -1 with *why. */
 int frf_mode_at(const frf_matrix *f, size_t k, size_t halfband, frf_mode *m, const char **why);
 
+/* The same fit with a force of the caller's (ni entries) in place of the
+ * MMIF's at line k: a force nearer the one that excites the mode alone
+ * leaves less of the other modes in y, and so in the shape. */
+int frf_mode_under(const frf_matrix *f, size_t k, size_t halfband, const double *force, frf_mode *m,
+		   const char **why);
+
 /* The modal assurance criterion |a^H b|^2 / ((a^H a)(b^H b)) of two
  * shapes of n entries, real (frf_mac) or complex (frf_mac_c); 0 when either
  * is zero. */

@@ -3,20 +3,23 @@
  * force appropriation and the low-level reading
  * (labs/modal.md, "Procedure").
  *
- * random LEVEL SECONDS: an independent Gaussian white force of LEVEL N rms
- * on each shaker, sampled at fs, through the shaker's drive filter (ideal
- * 0), for SECONDS. At its end the record is cut into MODAL_SEGMENTS
- * records overlapping by MODAL_OVERLAP (7 Hann-windowed averages) for H1
- * (labs/modal_frf.h); the MMIF's dips give the modes (frf_mode_at). The
- * lowest mode of the chain on supports (about 0.4 Hz) has a half-power
- * band far narrower than a line, so it is looked for in a zoom: the same
- * record in segments twice as long (overlapping by three quarters: 5
- * averages), which halves df. The free-free chain's rigid mode is at 0 Hz
- * and has no dip: it is read from the accelerance's mass line below the
- * first flexible mode (H -> phi phi^T / m_rb there).
+ * random LEVEL SECONDS: an independent Gaussian force of LEVEL N rms on
+ * each shaker, made at MODAL_FORCE_OVER fs and band-limited to
+ * MODAL_FORCE_BAND fs, through the shaker's drive filter (ideal 0), for
+ * SECONDS after the structure has settled. At its end the record is cut
+ * into Hann records of a quarter of it overlapping by MODAL_RANDOM_OVERLAP
+ * (13 averages) for H1 (labs/modal_frf.h); the MMIF's dips give the modes (frf_mode_at). The lowest mode of the chain
+ * on supports (about 0.4 Hz) has a half-power band far narrower than a
+ * line, so it is looked for in a zoom: the same record in records twice
+ * as long (MODAL_ZOOM_AVG averages), which halves df. The free-free
+ * chain's rigid mode is at 0 Hz and has no dip: it is read from the
+ * accelerance's mass line below the first flexible mode (H -> phi phi^T /
+ * m_rb there).
  *
  * Each mode is fitted at its dip by labs/modal_rigid.c's modal_fit_mode,
- * which the support mode's zoom uses too.
+ * which the support mode's zoom uses too; each flexible mode is then
+ * fitted again under the force the modes found say excites it alone
+ * (refit_mode).
  */
 #include "modal_bench.h"
 
@@ -42,6 +45,7 @@
 #define MODAL_DIP_GUARD_HZ 0.1 /* Hz: a dip is the lowest within this either side */
 #define MODAL_DIPS_MAX     16  /* MMIF dips looked at, deepest first */
 #define MODAL_FRF_SPAN     2.5 /* the reading's frf trace reaches this times the highest mode */
+#define MODAL_REFIT_PASSES 2   /* the flexible modes fitted again under the tuned force */
 
 /* ------------------------------------------------------------ helpers */
 
@@ -377,6 +381,43 @@ static double coh_min(const modal_found *fd)
 
 /* The modes of fd->frf (and the zoom z for a support mode): 0, or -1 with
  * a sentence in *why. */
+static void tune_force(const modal_found *fd, int r, double *force);
+
+/*
+ * Flexible mode r of fd fitted again under the force that the modes found
+ * say excites it alone (tune_force). The MMIF's force at the dip is poorly
+ * held: the resonant mode's real part vanishes there and the others' is
+ * small beside its peak, so that the estimate's ripple (some per cent at
+ * the peak with 256 s) turns it freely; the grounded chain's [0.71, 1,
+ * 0.71] mode came out under [0.84, 0.10, 1], which excites its third mode
+ * nearly as much, and the fitted shape 0.2 % off, its cubic spring's
+ * stretch 0.6 %. Under the tuned force the other modes drop out of the
+ * response, and the shape follows the lines' own ratios (to 0.01 %). The
+ * fit stands only where it lands on the mode's band.
+ */
+static void refit_mode(modal_found *fd, int r)
+{
+	const frf_matrix *f = &fd->frf;
+	double force[FRF_MAX_CH];
+	const char *why = NULL;
+	modal_found one;
+	size_t k;
+
+	if (!isfinite(fd->mode[r].freq_hz) || !(fd->m[r] > 0))
+		return;
+	k = (size_t)lround(fd->mode[r].freq_hz / f->df);
+	memcpy(force, fd->mode[r].force, sizeof force);
+	tune_force(fd, r, force);
+	memset(&one, 0, sizeof one);
+	if (modal_fit_mode(&one, 0, f, k, force, &why) == 0 && one.m[0] > 0 && isfinite(one.m[0]) &&
+	    one.mode[0].zeta > 0 &&
+	    fabs(one.mode[0].freq_hz / f->df - (double)k) <= MODAL_FIT_BAND * (double)k + 2) {
+		fd->mode[r] = one.mode[0];
+		fd->m[r] = one.m[0];
+		fd->lines[r] = one.lines[0];
+	}
+}
+
 int modal_find_modes(lab_model *m, modal_found *fd, const frf_matrix *z, const char **why)
 {
 	const modal_struct *s = modal_model_structure(m->mm);
@@ -411,7 +452,7 @@ int modal_find_modes(lab_model *m, modal_found *fd, const frf_matrix *z, const c
 		memset(&one, 0, sizeof one);
 		int same = 0;
 
-		if (modal_fit_mode(&one, 0, f, lines[d], why) ||
+		if (modal_fit_mode(&one, 0, f, lines[d], NULL, why) ||
 		    fabs(one.mode[0].freq_hz / f->df - (double)lines[d]) >
 			MODAL_FIT_BAND * lines[d] + 2)
 			continue;
@@ -448,14 +489,15 @@ int modal_find_modes(lab_model *m, modal_found *fd, const frf_matrix *z, const c
 		fd->lines[first + r] = cl[nc - nflex + r];
 	}
 	fd->n = n;
-	if (!s->rigid)
-		return 0;
-	if (s->kase == MODAL_FREEFREE) {
+	if (s->rigid && s->kase == MODAL_FREEFREE)
 		modal_mass_line(fd, f, 2 * free_hp_hz(m), 0.5 * fd->mode[1].freq_hz);
-		return 0;
-	}
-	/* the support mode, in the zoom, below half the first flexible mode */
-	modal_support_mode(m, fd, z, why);
+	else if (s->rigid)
+		/* the support mode, in the zoom, below half the first flexible
+		 * mode */
+		modal_support_mode(m, fd, z, why);
+	for (int pass = 0; pass < MODAL_REFIT_PASSES; pass++)
+		for (int r = first; r < n; r++)
+			refit_mode(fd, r);
 	return 0;
 }
 

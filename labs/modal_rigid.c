@@ -42,7 +42,8 @@ static double modal_mass_of(const frf_mode *md, size_t no, size_t ni)
 }
 
 /* The mode at line k of f into mode r of fd. */
-int modal_fit_mode(modal_found *fd, int r, const frf_matrix *f, size_t k, const char **why)
+int modal_fit_mode(modal_found *fd, int r, const frf_matrix *f, size_t k, const double *force,
+		   const char **why)
 {
 	size_t half = (size_t)lround(MODAL_FIT_BAND * (double)k);
 
@@ -51,14 +52,15 @@ int modal_fit_mode(modal_found *fd, int r, const frf_matrix *f, size_t k, const 
 	/* a dip a line or two off its resonance can leave the band's fit with
 	 * none inside it (one realisation in some tens of the 3:1 pair's mode
 	 * 1): the band twice as wide finds it */
-	if (frf_mode_at(f, k, half, &fd->mode[r], why) &&
-	    frf_mode_at(f, k, 2 * half, &fd->mode[r], why))
+	if (force ? frf_mode_under(f, k, half, force, &fd->mode[r], why) &&
+			frf_mode_under(f, k, 2 * half, force, &fd->mode[r], why)
+		  : frf_mode_at(f, k, half, &fd->mode[r], why) &&
+			frf_mode_at(f, k, 2 * half, &fd->mode[r], why))
 		return -1;
 	fd->m[r] = modal_mass_of(&fd->mode[r], f->no, f->ni);
 	fd->lines[r] = 2 * fd->mode[r].zeta * fd->mode[r].freq_hz / f->df;
 	return 0;
 }
-
 
 /* The free-free rigid mode from the mass line: Re H = A + B w^2 + C w^4
  * fitted entry by entry on the lines from twice the force's high-pass to
@@ -145,7 +147,7 @@ void modal_support_mode(lab_model *m, modal_found *fd, const frf_matrix *z, cons
 
 	if (frf_mmif(z, zm, why) == 0 &&
 	    (nzd = frf_dips(zm, z->ni, 0, kmax, MODAL_MMIF_DIP, 2, zl, NULL, 1)) == 1)
-		rc = modal_fit_mode(fd, 0, z, zl[0], why);
+		rc = modal_fit_mode(fd, 0, z, zl[0], NULL, why);
 	/* a fit at the dip that gives no positive modal mass found no mode
 	 * there: the force, below the shakers' roll-off and less the
 	 * armatures' push at the resonance, is near the gauges' floor */

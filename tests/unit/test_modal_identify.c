@@ -28,9 +28,14 @@
  * here to what it reaches.
  *
  * Figures reached (four seeds): k_r/m_r within 0.02 %, c_r/m_r within
- * 0.07 %, the direct cubics within 4.2 %, but the grounded chain's first
- * mode's, which bends the cubic spring by (1 - 1/sqrt2)^4 = 0.7 % of knl
- * and shows it least: up to 5.7 %, held to 8 %, past the issue's 5 %.
+ * 0.06 %, the modal masses within 1.1 %, the direct cubics within 0.3 % on
+ * the grounded chain and 3.9 % on the supported one (its third mode, whose
+ * cubic the coupling terms share), against the issue's 5 %. The grounded
+ * chain's first mode bends the cubic spring by (1 - 1/sqrt2)^4 = 0.7 % of
+ * knl, so its direct cubic moves four times as much as the shape's
+ * phi_2 - phi_3: it was 5.7 % off before the modes were fitted again
+ * under the tuned force (labs/modal.md, "Signal processing and the fit:
+ * how, and why"), and it is the mutant this case is here to catch.
  */
 #include <gsl/gsl_errno.h>
 #include <math.h>
@@ -177,6 +182,18 @@ static double pct(double a, double b)
 	return 100 * (a - b) / b;
 }
 
+/* "mode<r+1>_<what>", the low-level reading's key (static: two at a time
+ * would share it, so each is read before the next is made). */
+static const char *mode_key(int r, const char *what)
+{
+	static char key[2][48];
+	static int which;
+
+	which ^= 1;
+	snprintf(key[which], sizeof key[which], "mode%d_%s", r + 1, what);
+	return key[which];
+}
+
 /* The whole identification of structure p (ideal 1, all modes kept) and
  * its fits against the truth t; first is the first flexible mode (0 or 1).
  * tol_k, tol_c, tol_a: % on k/m, c/m, A/m; tol_m: % on the modal mass. */
@@ -218,6 +235,22 @@ static void identify(const char *what, double *p, const truth *t, int first, con
 		      "%s, seed %lu: each flexible mode's appropriated force is M phi_r (least MAC "
 		      "%.6f)",
 		      what, seed, worst);
+		/* the cubic spring's stretch in each mode, |phi_2r - phi_3r|, on
+		 * which the direct cubic rests as its fourth power: reached to
+		 * 0.012 % (fitted under the MMIF's force at the dip alone, 0.6 %) */
+		for (int r = first; ok && r < t->n; r++) {
+			/* the sizes: the sign is the shape's, which the cubic's
+			 * even power forgets */
+			double d = fabs(reading_get(lo, mode_key(r, "phi2"), NAN) -
+					reading_get(lo, mode_key(r, "phi3"), NAN)),
+			       dt = fabs(t->phi[r][1] - t->phi[r][2]);
+
+			check(fabs(pct(d, dt)) < 0.05,
+			      "%s, seed %lu: mode %d's |phi_2 - phi_3| = %.6f, true %.6f, within "
+			      "0.05 %% "
+			      "(%+.4f %%)",
+			      what, seed, r + 1, d, dt, pct(d, dt));
+		}
 		reading_free(lo);
 		sb_clear(&out);
 	}
@@ -230,14 +263,9 @@ static void identify(const char *what, double *p, const truth *t, int first, con
 	      secs);
 	for (int r = first; ok && r < t->n; r++) {
 		char key[64];
-		double fm, fk, fc, fa = NAN, tol_r = tol_a;
+		double fm, fk, fc, fa = NAN;
 		int nt;
 
-		/* a mode that bends the cubic spring little (the grounded
-		 * chain's first: (1 - 1/sqrt2)^4 = 0.7 % of knl) shows its cubic
-		 * least in its decay: what the fit reaches there, held apart */
-		if (t->cubic[r] < 0.01 * p[MODAL_KNL])
-			tol_r = 8;
 		snprintf(key, sizeof key, "fit%d_ok", r + 1);
 		if (!check(reading_get(rd, key, 0) == 1, "%s: mode %d is fitted", what, r + 1))
 			continue;
@@ -272,10 +300,10 @@ static void identify(const char *what, double *p, const truth *t, int first, con
 		      "%g %% (%+.3f %%)",
 		      what, r + 1, fc, fm * t->c[r] / t->m[r], tol_c,
 		      pct(fc / fm, t->c[r] / t->m[r]));
-		check(isfinite(fa) && fabs(pct(fa / fm, t->cubic[r] / t->m[r])) < tol_r,
+		check(isfinite(fa) && fabs(pct(fa / fm, t->cubic[r] / t->m[r])) < tol_a,
 		      "%s: mode %d's direct cubic p%d^3 = %.5g is knl (phi_2r - phi_3r)^4 = %.5g "
 		      "(over m_r) within %g %% (%+.3f %%)",
-		      what, r + 1, r + 1, fa, fm * t->cubic[r] / t->m[r], tol_r,
+		      what, r + 1, r + 1, fa, fm * t->cubic[r] / t->m[r], tol_a,
 		      pct(fa / fm, t->cubic[r] / t->m[r]));
 	}
 	free(cause);
@@ -309,11 +337,14 @@ int main(void)
 	p[MODAL_LEVEL] = 0.4;
 	grounded(1.5, 2000, 0.015, 8e6, &t);
 	/* four low-level tests (the random force's seed): the shapes' small
-	 * errors move the direct cubics by a few per cent from one to the
-	 * next, so one seed says little */
+	 * errors move the direct cubics from one to the next, so one seed
+	 * says little. k_r and c_r held to 0.1 and 0.5 %, five times what
+	 * they reach and inside the issue's 0.5 and 5 %; the direct cubics to
+	 * 2.5 % here (they reach 1.7 %), where fitting the low-level modes
+	 * under the MMIF's force at the dip alone gave up to 5.7 % */
 	for (size_t i = 0; i < sizeof seeds / sizeof seeds[0]; i++)
 		identify("grounded, m 1.5, k 2000, zeta 1.5 %, level 0.4", p, &t, 0, "256",
-			 seeds[i], 0.5, 5, 5, 5);
+			 seeds[i], 0.1, 0.5, 2.5, 5);
 
 	/* supported, heavier middle mass, stiffer supports */
 	defaults(p);
@@ -329,7 +360,7 @@ int main(void)
 	      "Hz)",
 	      sqrt(t.w2[0]) / (2 * M_PI), sqrt(t.w2[1]) / (2 * M_PI), sqrt(t.w2[2]) / (2 * M_PI));
 	for (size_t i = 0; i < sizeof seeds / sizeof seeds[0]; i++)
-		identify("supported, m 0.8/1.6/0.8, k 1500, ks 15", p, &t, 1, "256", seeds[i], 0.5,
-			 5, 5, 5);
+		identify("supported, m 0.8/1.6/0.8, k 1500, ks 15", p, &t, 1, "256", seeds[i], 0.1,
+			 0.5, 5, 5);
 	return check_done();
 }
