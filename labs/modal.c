@@ -112,6 +112,7 @@ static void modal_destroy(lab_model *m)
 		trace_free(m->val.overlay);
 	noise_free(m->rng_force);
 	noise_free(m->sens.rng_noise);
+	aa_free(&m->sens.aa);
 	free(m->view_x);
 	free(m->view_f);
 	sb_free(&m->said);

@@ -143,6 +143,9 @@ void modal_acq_start(lab_model *m, modal_acq *a, size_t n)
 	a->on = 1;
 	a->t0 = m->sig.tick + 1;
 	a->every = modal_every(m);
+	/* the filter's delay as it will be when the samples are taken (the
+	 * tick function designs it for this fs) */
+	a->lag = m->p[MODAL_IDEAL] != 0 ? 0 : AA_DELAY * a->every;
 	a->nch = modal_ndof(m);
 	a->cap = n > 16 ? n : 16;
 	for (int c = 0; c < MODAL_NSHAKERS; c++) {
@@ -172,7 +175,8 @@ void modal_sensors_tick(lab_model *m, const modal_signals *s)
 	int ideal = m->p[MODAL_IDEAL] != 0, noisy = !ideal && m->p[MODAL_NOISE] != 0;
 	int piezo = !ideal && (int)m->p[MODAL_SENSOR] == MODAL_PIEZO;
 	double rc = 1 / (2 * M_PI * MODAL_PIEZO_HZ), alpha = rc / (rc + LAB_DT);
-	double acc[MODAL_NSHAKERS] = { 0 };
+	double acc[MODAL_NSHAKERS] = { 0 }, in[2 * MODAL_NSHAKERS];
+	long tr;
 
 	/* the piezo's high-pass runs all the time, as the real one does, so
 	 * that it has settled when a test starts */
@@ -185,13 +189,27 @@ void modal_sensors_tick(lab_model *m, const modal_signals *s)
 		acc[c] = piezo ? z->hp_y[c] : s->a[c];
 	}
 	z->hp_live = piezo;
-	if (!a->on || s->tick < a->t0 || (s->tick - a->t0) % a->every)
+	/* the analyser's anti-alias filter, on every tick (settled when a test
+	 * starts, as the piezo's high-pass is), read with ideal 0 */
+	if (aa_setup(&z->aa, modal_every(m)) == 0) {
+		for (int c = 0; c < s->n; c++) {
+			in[c] = s->f[c];
+			in[s->n + c] = acc[c];
+		}
+		aa_push(&z->aa, in, 2 * s->n);
+	}
+	tr = s->tick - a->lag;
+	if (!a->on || tr < a->t0 || (tr - a->t0) % a->every)
 		return;
 	if (a->n == a->cap)
 		acq_grow(a);
 	for (int c = 0; c < a->nch; c++) {
 		double f = s->f[c], ac = acc[c];
 
+		if (a->lag > 0) {
+			f = aa_out(&z->aa, c);
+			ac = aa_out(&z->aa, s->n + c);
+		}
 		if (fabs(s->x[c]) > a->peak_stroke && (m->hand_amp[c] != 0 || s->f[c] != 0))
 			a->peak_stroke = fabs(s->x[c]);
 		if (noisy) {

@@ -8,7 +8,9 @@
  *   labs/modal_bench.c     lines for the front end, the parameters every
  *                          reading keeps, numbers from words, the
  *                          instruments (shaker stroke, accelerometers,
- *                          noise, ADC) and the acquisition buffer
+ *                          anti-alias filter (labs/modal_antialias.h, a
+ *                          pure library like modal_frf.h), noise, ADC)
+ *                          and the acquisition buffer
  *   labs/modal_lowlevel.c  the random test: the FRF matrix by H1, the MMIF,
  *                          the modes; appropriate; the low-level reading
  *   labs/modal_stepped.c   the stepped-sine test
@@ -30,6 +32,7 @@
 #include <gsl/gsl_rng.h>
 
 #include "modal.h"
+#include "modal_antialias.h"
 #include "modal_fit.h"
 #include "modal_frf.h"
 
@@ -48,13 +51,19 @@ enum modal_last { MODAL_LAST_NONE, MODAL_LAST_LOWLEVEL, MODAL_LAST_BURST, MODAL_
 
 /*
  * The acquisition: force gauges and accelerometers sampled at fs, through
- * the instruments (modal_bench.c), into a growing buffer. Sample k was
- * taken at tick t0 + k * every.
+ * the instruments (modal_bench.c), into a growing buffer. Sample k stands
+ * for tick t0 + k * every and is taken lag ticks later, when the
+ * anti-alias filter's output holds it: every channel alike, so that the
+ * samples are stamped with the time they stand for, as an analyser that
+ * knows its filter's delay stamps them. A task that must hold samples to
+ * tick T runs to T + lag.
  */
 typedef struct modal_acq {
 	int on;
-	long t0;    /* tick of sample 0 */
+	long t0;    /* the tick sample 0 stands for */
 	long every; /* ticks between samples: 1000 / fs */
+	long lag;   /* ticks each sample is taken after the tick it stands for:
+		     * the anti-alias filter's delay (0 with ideal 1) */
 	size_t n, cap;
 	int nch;                   /* channels each side: the structure's masses */
 	double *f[MODAL_NSHAKERS]; /* N, as the force gauges read */
@@ -63,11 +72,13 @@ typedef struct modal_acq {
 } modal_acq;
 
 /* The instruments' state between samples (ideal 0): each accelerometer's
- * high-pass (piezo), the generators of noise. */
+ * high-pass (piezo), the analyser's anti-alias filter on every channel
+ * (forces first, then accelerations), the generators of noise. */
 typedef struct modal_sensors {
 	double hp_y[MODAL_NSHAKERS],
 	    hp_u[MODAL_NSHAKERS]; /* the high-pass's output and input a tick ago */
 	int hp_live;
+	aa_filter aa;
 	gsl_rng *rng_noise;
 } modal_sensors;
 

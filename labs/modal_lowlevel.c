@@ -8,7 +8,8 @@
  * MODAL_FORCE_BAND fs, through the shaker's drive filter (ideal 0), for
  * SECONDS after the structure has settled. At its end the record is cut
  * into Hann records of a quarter of it overlapping by MODAL_RANDOM_OVERLAP
- * (13 averages) for H1 (labs/modal_frf.h); the MMIF's dips give the modes (frf_mode_at). The lowest mode of the chain
+ * (13 averages) for H1 (labs/modal_frf.h); the MMIF's dips below the
+ * force's band give the modes (frf_mode_at). The lowest mode of the chain
  * on supports (about 0.4 Hz) has a half-power band far narrower than a
  * line, so it is looked for in a zoom: the same record in records twice
  * as long (MODAL_ZOOM_AVG averages), which halves df. The free-free
@@ -383,6 +384,19 @@ static double coh_min(const modal_found *fd)
  * a sentence in *why. */
 static void tune_force(const modal_found *fd, int r, double *force);
 
+/* The highest line of the band the random force drives (MODAL_FORCE_BAND
+ * fs, the anti-alias filter's passband too): above it the force is what
+ * the filter's stopband and the converters' steps leave, and H1 the ratio
+ * of two such remnants, whose MMIF dips are no modes. A stepped test's
+ * lines are its own grid, every one driven. */
+static size_t band_line(const modal_found *fd)
+{
+	const frf_matrix *f = &fd->frf;
+	size_t k = (size_t)floor(MODAL_FORCE_BAND * f->fs / f->df);
+
+	return fd->stepped || k >= f->nline ? f->nline - 1 : k;
+}
+
 /*
  * Flexible mode r of fd fitted again under the force that the modes found
  * say excites it alone (tune_force). The MMIF's force at the dip is poorly
@@ -433,7 +447,7 @@ int modal_find_modes(lab_model *m, modal_found *fd, const frf_matrix *z, const c
 	fd->mmif = xmalloc(f->nline * f->ni * sizeof *fd->mmif);
 	if (frf_mmif(f, fd->mmif, why))
 		return -1;
-	nd = frf_dips(fd->mmif, f->ni, 0, f->nline - 1, MODAL_MMIF_DIP, guard, lines, at,
+	nd = frf_dips(fd->mmif, f->ni, 0, band_line(fd), MODAL_MMIF_DIP, guard, lines, at,
 		      sizeof lines / sizeof lines[0]);
 	/* each dip the mode fit takes is a candidate, deepest first; a dip the
 	 * fit finds no resonance at (a numerical one, far from any mode) is
@@ -706,7 +720,7 @@ int modal_lowlevel_step(lab_model *m, char **cause)
 	if (m->task == MODAL_TASK_RANDOM && m->phase == 0) {
 		/* settled: acquire */
 		modal_acq_start(m, &m->acq, m->ll_n);
-		m->task_end = m->acq.t0 + (long)(m->ll_n - 1) * m->acq.every;
+		m->task_end = m->acq.t0 + (long)(m->ll_n - 1) * m->acq.every + m->acq.lag;
 		m->phase = 1;
 		return 0;
 	}
@@ -816,9 +830,9 @@ void modal_lowlevel_record(const lab_model *m, lab_reading *r, strbuf *out)
 		reading_num(r, "coh_min", m->ll_coh);
 	/* the traces: the useful band only, to MODAL_FRF_SPAN times the
 	 * highest mode (a 2048 s test has 64 k lines to fs/2) */
-	kmax = (size_t)ceil(fmin(f->fs / 2, MODAL_FRF_SPAN * top) / f->df);
-	if (kmax >= f->nline)
-		kmax = f->nline - 1;
+	kmax = (size_t)ceil(MODAL_FRF_SPAN * top / f->df);
+	if (kmax > band_line(fd))
+		kmax = band_line(fd);
 	{
 		size_t nc = 1 + 2 * no * ni + no, c = 0;
 		char **cols = xcalloc(nc, sizeof *cols);

@@ -56,7 +56,7 @@ const lab_param modal_params[MODAL_NPARAMS] = {
 	[MODAL_NOISE] = { "noise", "", 0, 1, 1, LAB_SWITCH, lab_off_on,
 			  "sensor noise floor on the readings (0: none)" },
 	[MODAL_IDEAL] = { "ideal", "", 0, 1, 0, LAB_SWITCH, lab_off_on,
-			  "1: ideal shakers and sensors, no noise, no quantisation" },
+			  "1: ideal shakers and sensors, no noise, no quantisation, no filter" },
 	[MODAL_CUBIC] = { "cubic", "", 0, 1, MODAL_CUBIC_SPRING, LAB_CHOICE, cubics,
 			  "the cubic: spring (knl (x2 - x3)^3) or modal (its direct terms A_r "
 			  "p_r^3 alone, no coupling between modes)" },

@@ -296,7 +296,7 @@ int modal_stepped_step(lab_model *m)
 		size_t n = (size_t)lround(measure_s(hz) * fs);
 
 		modal_acq_start(m, &m->acq, n);
-		m->task_end = m->acq.t0 + (long)(n - 1) * m->acq.every;
+		m->task_end = m->acq.t0 + (long)(n - 1) * m->acq.every + m->acq.lag;
 		m->phase++;
 		return 0;
 	}

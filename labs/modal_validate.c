@@ -296,7 +296,7 @@ int modal_act_validate(lab_model *m, int argc, char **argv, strbuf *out, char **
 	modal_acq_start(m, &m->acq, ns);
 	m->acq.t0 = m->sig.tick + every; /* on knot 1 */
 	m->task = MODAL_TASK_VALIDATE;
-	m->task_end = m->sig.tick + (long)ns * every;
+	m->task_end = m->sig.tick + (long)ns * every + m->acq.lag;
 	m->task_s = secs;
 	m->task_level = level;
 	m->phase = 0;
