@@ -12,10 +12,12 @@
  * shapes, p'' = [m]^-1 Phi^T M a.
  *
  * The low-level test is filled white-box from the true modes (m->found,
- * m->approp), as tests/unit/test_modal_decay.c does: the real `random`
- * test finds these modes well with ideal 1 (256 s: frequencies within
- * 0.01 %, m_r within 0.3 %, 1 - MAC < 1e-5) but its mode-1 force pattern
- * is at present far from phi_1, and a burst on it is not a burst of mode 1.
+ * m->approp), as tests/unit/test_modal_decay.c does, so that what moves
+ * with detune is the truncation's alone: the real `random` test finds
+ * these modes well with ideal 1 (256 s: frequencies within 0.001 %, m_r
+ * within 0.04 %, the force M phi_1 to 1e-5), but each detune's test has
+ * its own modal mass error, which scales c_1 by as much as a third of the
+ * finding's 0.13 %.
  *
  * What the bench shows, and is asserted (figures at level 0.2 N, knl 1e7):
  * - both modes kept: mode 1's k_1, c_1 and p1^3 are unaffected at every
