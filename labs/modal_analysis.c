@@ -466,13 +466,23 @@ static void ma_true_shape(const ma_low *lo, int t, double *phi)
 
 static void ma_text_table(const ma_low *lo, strbuf *out)
 {
-	rp_wrapf(out, MA_COLUMNS, 0,
-		 "Modal table (%s: case %s, %s test, %g s, %g averages, lines %.4g Hz apart; "
-		 "least coherence %.4f). True: the eigen-solution of the reading's M and K.",
-		 lo->label, ma_choice(MODAL_CASE, lo->p[MODAL_CASE]),
-		 reading_word(lo->r, "excitation") ? reading_word(lo->r, "excitation") : "?",
-		 reading_get(lo->r, "test_s", NAN), reading_get(lo->r, "nseg", NAN),
-		 reading_get(lo->r, "df_hz", NAN), reading_get(lo->r, "coh_min", NAN));
+	const char *ex = reading_word(lo->r, "excitation");
+
+	/* a stepped sine has neither averages nor a coherence */
+	if (ex && strcmp(ex, "stepped") == 0)
+		rp_wrapf(out, MA_COLUMNS, 0,
+			 "Modal table (%s: case %s, stepped test, %g s, lines %.4g Hz apart). "
+			 "True: the eigen-solution of the reading's M and K.",
+			 lo->label, ma_choice(MODAL_CASE, lo->p[MODAL_CASE]),
+			 reading_get(lo->r, "test_s", NAN), reading_get(lo->r, "df_hz", NAN));
+	else
+		rp_wrapf(out, MA_COLUMNS, 0,
+			 "Modal table (%s: case %s, %s test, %g s, %g averages, lines %.4g Hz "
+			 "apart; least coherence %.4f). True: the eigen-solution of the "
+			 "reading's M and K.",
+			 lo->label, ma_choice(MODAL_CASE, lo->p[MODAL_CASE]), ex ? ex : "?",
+			 reading_get(lo->r, "test_s", NAN), reading_get(lo->r, "nseg", NAN),
+			 reading_get(lo->r, "df_hz", NAN), reading_get(lo->r, "coh_min", NAN));
 	if (lo->nm == 0) {
 		sb_add(out, "  No mode found.\n\n");
 		return;
@@ -782,20 +792,22 @@ static void ma_disc_a34(const ma_result *res, strbuf *out)
 			if (res->low[i].t.ok && res->low[i].t.s.kase == MODAL_SUPPORTED)
 				lo = &res->low[i];
 		if (lo && ma_rigid_at(lo, at, &hz) == 0)
-			rp_wrapf(out, MA_COLUMNS, 2,
-				 "- A4 (mass substitution, %s and %s; FRF error %.4f mass only, %.4f "
-				 "with K_rb): at the %.3f Hz support mode |A_11| is %.4g with every "
-				 "mode, %.4g with the mass alone, %.4g with K_rb: %s.",
-				 lb[2], lb[3], e[2], e[3], hz, at[0], at[2], at[3],
-				 fabs(at[3] - at[0]) < fabs(at[2] - at[0])
-				     ? "the mass alone levels off lower at the rigid peak, and adding "
-				       "K_rb restores the level there"
-				     : "adding K_rb did not bring the peak closer than the mass alone");
+			rp_wrapf(
+			    out, MA_COLUMNS, 2,
+			    "- A4 (mass substitution, %s and %s; FRF error %.4f mass only, %.4f "
+			    "with K_rb): at the %.3f Hz support mode |A_11| is %.4g with every "
+			    "mode, %.4g with the mass alone, %.4g with K_rb: %s.",
+			    lb[2], lb[3], e[2], e[3], hz, at[0], at[2], at[3],
+			    fabs(at[3] - at[0]) < fabs(at[2] - at[0])
+				? "the mass alone levels off lower at the rigid peak, and adding "
+				  "K_rb restores the level there"
+				: "adding K_rb did not bring the peak closer than the mass alone");
 		else
-			rp_wrapf(out, MA_COLUMNS, 2,
-				 "- A4 (mass substitution, %s and %s): FRF error %.4f mass only, %.4f "
-				 "with K_rb, away from the rigid peak.",
-				 lb[2], lb[3], e[2], e[3]);
+			rp_wrapf(
+			    out, MA_COLUMNS, 2,
+			    "- A4 (mass substitution, %s and %s): FRF error %.4f mass only, %.4f "
+			    "with K_rb, away from the rigid peak.",
+			    lb[2], lb[3], e[2], e[3]);
 	}
 }
 

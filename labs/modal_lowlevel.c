@@ -46,7 +46,10 @@
 #define MODAL_DIP_GUARD_HZ 0.1 /* Hz: a dip is the lowest within this either side */
 #define MODAL_DIPS_MAX     16  /* MMIF dips looked at, deepest first */
 #define MODAL_FRF_SPAN     2.5 /* the reading's frf trace reaches this times the highest mode */
-#define MODAL_REFIT_PASSES 2   /* the flexible modes fitted again under the tuned force */
+/* two dips' fits within a half-power band are one mode if their shapes'
+ * MAC is above this */
+#define MODAL_SAME_MAC     0.9
+#define MODAL_REFIT_PASSES 2 /* the flexible modes fitted again under the tuned force */
 
 /* ------------------------------------------------------------ helpers */
 
@@ -466,15 +469,25 @@ int modal_find_modes(lab_model *m, modal_found *fd, const frf_matrix *z, const c
 		memset(&one, 0, sizeof one);
 		int same = 0;
 
+		/* a fit with no positive modal mass found no mode there (a dip
+		 * at the lowest lines, where a grounded chain's accelerance goes
+		 * as w^2 and the coherence is poor, fitted -2e4 kg) */
 		if (modal_fit_mode(&one, 0, f, lines[d], NULL, why) ||
 		    fabs(one.mode[0].freq_hz / f->df - (double)lines[d]) >
-			MODAL_FIT_BAND * lines[d] + 2)
+			MODAL_FIT_BAND * lines[d] + 2 ||
+		    !(one.m[0] > 0 && isfinite(one.m[0])))
 			continue;
 		/* a second dip on one mode's band (the estimate's ripple) fits the
-		 * same mode: the deeper dip, met first, stands */
+		 * same mode, within its half-power band and with its shape: the
+		 * deeper dip, met first, stands. The shape too: a heavily damped
+		 * mode's band (12 % at 9.3 Hz, 2.2 Hz wide) reaches its
+		 * neighbour's dip (7.1 Hz), whose fit is a mode of its own, and
+		 * modes' shapes are apart (mass-orthogonal) */
 		for (int c = 0; c < nc; c++)
-			same = same || fabs(one.mode[0].freq_hz - cand[c].freq_hz) <=
-					   fmax(2 * f->df, 2 * cand[c].zeta * cand[c].freq_hz);
+			same = same ||
+			       (fabs(one.mode[0].freq_hz - cand[c].freq_hz) <=
+				    fmax(2 * f->df, 2 * cand[c].zeta * cand[c].freq_hz) &&
+				frf_mac(one.mode[0].shape, cand[c].shape, f->no) > MODAL_SAME_MAC);
 		if (!same) {
 			cand[nc] = one.mode[0];
 			cm[nc] = one.m[0];
@@ -673,9 +686,14 @@ void modal_publish(lab_model *m, modal_found *fd)
 			  : fd->lines[r] < 2 ? " (under 2 lines: damping not resolved)"
 					     : "");
 	}
-	modal_tell(m, "%s test: %d modes (%s), least coherence %.3f",
-		   fd->stepped ? "stepped-sine" : "random", modes_found(fd), sb.s ? sb.s : "",
-		   isfinite(m->ll_coh) ? m->ll_coh : 1.0);
+	/* a stepped sine has no averages, and so no coherence to give */
+	if (isfinite(m->ll_coh))
+		modal_tell(m, "%s test: %d modes (%s), least coherence %.3f",
+			   fd->stepped ? "stepped-sine" : "random", modes_found(fd),
+			   sb.s ? sb.s : "", m->ll_coh);
+	else
+		modal_tell(m, "%s test: %d modes (%s)", fd->stepped ? "stepped-sine" : "random",
+			   modes_found(fd), sb.s ? sb.s : "");
 	sb_free(&sb);
 }
 
@@ -834,7 +852,11 @@ void modal_lowlevel_record(const lab_model *m, lab_reading *r, strbuf *out)
 	if (kmax > band_line(fd))
 		kmax = band_line(fd);
 	{
-		size_t nc = 1 + 2 * no * ni + no, c = 0;
+		/* a stepped test's lines are its grid's, and it has no averages
+		 * to give a coherence: its trace holds those lines and H alone
+		 * (a row with a value that is not a number is not saved) */
+		int coh = !fd->stepped;
+		size_t nc = 1 + 2 * no * ni + (coh ? no : 0), c = 0, k0 = 0;
 		char **cols = xcalloc(nc, sizeof *cols);
 		double *row = xmalloc(nc * sizeof *row);
 		lab_trace *t;
@@ -845,10 +867,12 @@ void modal_lowlevel_record(const lab_model *m, lab_reading *r, strbuf *out)
 				cols[c++] = xasprintf("H%zu%zu_re", o + 1, i + 1);
 				cols[c++] = xasprintf("H%zu%zu_im", o + 1, i + 1);
 			}
-		for (size_t o = 0; o < no; o++)
+		for (size_t o = 0; coh && o < no; o++)
 			cols[c++] = xasprintf("coh%zu", o + 1);
 		t = trace_new("frf", nc, (const char *const *)cols);
-		for (size_t k = 0; k <= kmax; k++) {
+		while (fd->stepped && k0 < kmax && !isfinite(creal(f->H[k0 * no * ni])))
+			k0++;
+		for (size_t k = k0; k <= kmax; k++) {
 			double complex h;
 
 			c = 0;
@@ -859,7 +883,7 @@ void modal_lowlevel_record(const lab_model *m, lab_reading *r, strbuf *out)
 					row[c++] = creal(h);
 					row[c++] = cimag(h);
 				}
-			for (size_t o = 0; o < no; o++)
+			for (size_t o = 0; coh && o < no; o++)
 				row[c++] = f->coh[k * no + o];
 			trace_push(t, row);
 		}
@@ -884,10 +908,11 @@ void modal_lowlevel_record(const lab_model *m, lab_reading *r, strbuf *out)
 		free(cols);
 		free(row);
 	}
-	sb_printf(out, "%s test: %d modes%s, df %.4g Hz, %zu averages",
-		  fd->stepped ? "stepped-sine" : "random", modes_found(fd),
-		  modes_found(fd) < fd->n ? " (mode 1, the support mode, not found)" : "", f->df,
-		  f->nseg);
+	sb_printf(out, "%s test: %d modes%s, df %.4g Hz", fd->stepped ? "stepped-sine" : "random",
+		  modes_found(fd),
+		  modes_found(fd) < fd->n ? " (mode 1, the support mode, not found)" : "", f->df);
+	if (!fd->stepped)
+		sb_printf(out, ", %zu averages", f->nseg);
 }
 
 void modal_found_free(modal_found *f)

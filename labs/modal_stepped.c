@@ -8,7 +8,12 @@
  * least-squares fit of a sine (which, over whole periods, is the DFT at
  * that frequency, and is not spoilt when a period is not a whole number
  * of samples). The sweep keeps the sine's phase continuous from one
- * frequency to the next, so what must settle is only the change. At the
+ * frequency to the next, so what must settle is only the change; and it
+ * is read again, block after block, until two readings agree to
+ * MODAL_STEP_TOL, as a stepped-sine controller's convergence test does: a
+ * fixed settling of 3 s left 0.8 % of the change in H at a 5 % mode's
+ * peak, and more at lighter damping, where the settling takes longer
+ * (1 / (zeta w), 4 s at 1 % and 4 Hz). At the
  * end H = A F^-1 line by line, and the modes are found as the random
  * test's are (labs/modal_lowlevel.c, modal_find_modes), the grid its own
  * zoom.
@@ -21,10 +26,18 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define MODAL_STEP_SETTLE 3.0  /* s: stepped, the settling at each frequency */
+#define MODAL_STEP_SETTLE 1.0  /* s: stepped, the settling at each frequency at least */
 #define MODAL_STEP_CYCLES 8.0  /* and at least this many periods, measured as many */
 #define MODAL_STEP_MIN_S  1.0  /* s: stepped, the measurement at least (whole periods) */
 #define MODAL_STEP_MAXPTS 2000 /* stepped: points at most */
+/* a point is read until two readings in a row agree to this part of the
+ * largest channel's, its forces and its accelerations alike ... */
+#define MODAL_STEP_TOL 3e-4
+/* ... or this many readings have been taken at it */
+#define MODAL_STEP_TRIES 64
+/* a channel's reading agrees with the last within this many standard
+ * errors of their difference */
+#define MODAL_STEP_SIGMA 4.0
 
 /* ------------------------------------------------------------- stepped */
 
@@ -36,6 +49,10 @@ struct stepped_run {
 	double df, level;
 	double phase;          /* rad: the sine's phase now, kept continuous */
 	double complex *F, *A; /* points x shakers(driven) x channel */
+	int tries;             /* readings taken at the point under way */
+	int unsettled;         /* points left still moving */
+	long t_start;          /* the test's first tick */
+	double left;           /* s: what the points not yet begun take at least */
 };
 typedef struct stepped_run stepped_run;
 
@@ -70,6 +87,12 @@ static double measure_s(double hz)
 	double per = ceil(fmax(MODAL_STEP_MIN_S * hz, MODAL_STEP_CYCLES));
 
 	return per / hz;
+}
+
+/* A point's time at least: its settling and two readings. */
+static double point_min_s(double hz)
+{
+	return (double)settle_ticks(hz) / LAB_TICKS_PER_S + 2 * measure_s(hz);
 }
 
 /* Drives shaker c at hz, phase-continuous with the sine it had. */
@@ -122,7 +145,7 @@ int modal_act_stepped(lab_model *m, int argc, char **argv, strbuf *out, char **c
 	for (int p = 0; p < (int)pts; p++) {
 		double hz = (k0 + p) * df;
 
-		total += (settle_ticks(hz) / (double)LAB_TICKS_PER_S + measure_s(hz)) * nch;
+		total += point_min_s(hz) * nch;
 	}
 	if (total > MODAL_TEST_MAX_S) {
 		*cause = xasprintf("stepped: %g points on %d shakers would take %.0f s, past the "
@@ -168,20 +191,24 @@ int modal_act_stepped(lab_model *m, int argc, char **argv, strbuf *out, char **c
 	m->task_level = level;
 	m->task_s = total;
 	m->phase = 0;
+	sr->t_start = m->sig.tick;
+	sr->left = total;
 	step_drive(m, sr, 0, step_hz(sr, 0), 0);
 	m->task_end = m->sig.tick + settle_ticks(step_hz(sr, 0));
 	sb_printf(out,
 		  "stepped: %d points from %.4g to %g Hz (df %.4g Hz), each shaker in turn at "
-		  "%g N rms: %.0f s",
+		  "%g N rms: %.0f s at least (each point read until two readings agree)",
 		  sr->points, step_hz(sr, 0), to, df, level, total);
 	return 0;
 }
 
 /* The phasor of x over n samples at hz (sample k at tk0 + k / fs s): the
  * least-squares a cos + b sin + c, as a - j b (the sine's amplitude and
- * phase as a complex number on cos(w t)). */
-static double complex phasor(const double *x, size_t n, double hz, double t0, double fs)
+ * phase as a complex number on cos(w t)); *sd its standard error, from
+ * the fit's residual (a and b each have variance s^2 2 / n). */
+static double complex phasor(const double *x, size_t n, double hz, double t0, double fs, double *sd)
 {
+	double res = 0;
 	double S[3][4] = { { 0 } }, v[3] = { 0 };
 
 	for (size_t k = 0; k < n; k++) {
@@ -207,6 +234,13 @@ static double complex phasor(const double *x, size_t n, double hz, double t0, do
 			s -= S[c][j] * v[j];
 		v[c] = S[c][c] != 0 ? s / S[c][c] : 0;
 	}
+	for (size_t k = 0; k < n; k++) {
+		double w = 2 * M_PI * hz * (t0 + (double)k / fs);
+		double e = x[k] - v[0] * cos(w) - v[1] * sin(w) - v[2];
+
+		res += e * e;
+	}
+	*sd = n > 3 ? sqrt(res / (double)(n - 3) * 4 / (double)n) : 0;
 	return v[0] - I * v[1];
 }
 
@@ -221,7 +255,13 @@ static int end_stepped(lab_model *m)
 	memset(&fd, 0, sizeof fd);
 	fd.stepped = 1;
 	fd.level = sr->level;
-	fd.seconds = m->task_s;
+	fd.seconds = (double)(m->sig.tick - sr->t_start) / LAB_TICKS_PER_S;
+	if (sr->unsettled)
+		modal_tell(m,
+			   "stepped: %d of %d points were still moving when their readings "
+			   "(%d at most) or the test's %g s ran out: their H is as the last "
+			   "reading left it",
+			   sr->unsettled, P * nch, MODAL_STEP_TRIES, MODAL_TEST_MAX_S);
 	f->ni = f->no = (size_t)nch;
 	f->nline = (size_t)(sr->k0 + P);
 	f->nfft = 2 * (f->nline - 1);
@@ -302,13 +342,47 @@ int modal_stepped_step(lab_model *m)
 	}
 	{
 		modal_acq *a = &m->acq;
-		double t0 = (double)a->t0 / LAB_TICKS_PER_S;
+		double t0 = (double)a->t0 / LAB_TICKS_PER_S, bF = 0, bA = 0, sF[3], sA[3];
+		double complex *F = sr->F + (p * nch + c) * nch, *A = sr->A + (p * nch + c) * nch;
+		double complex f[3], x[3];
+		int moved = 0;
 
 		for (int ch = 0; ch < nch; ch++) {
-			sr->F[(p * nch + c) * nch + ch] = phasor(a->f[ch], a->n, hz, t0, fs);
-			sr->A[(p * nch + c) * nch + ch] = phasor(a->a[ch], a->n, hz, t0, fs);
+			f[ch] = phasor(a->f[ch], a->n, hz, t0, fs, &sF[ch]);
+			x[ch] = phasor(a->a[ch], a->n, hz, t0, fs, &sA[ch]);
+			bF = fmax(bF, cabs(f[ch]));
+			bA = fmax(bA, cabs(x[ch]));
+		}
+		/* settled when no channel moved from the last reading by more
+		 * than MODAL_STEP_TOL of the largest, or than its noise allows
+		 * (MODAL_STEP_SIGMA standard errors of the difference of two
+		 * readings): a noisy channel agrees to its noise, no better */
+		for (int ch = 0; ch < nch; ch++) {
+			moved = moved ||
+				cabs(f[ch] - F[ch]) > fmax(MODAL_STEP_TOL * bF,
+							   MODAL_STEP_SIGMA * M_SQRT2 * sF[ch]) ||
+				cabs(x[ch] - A[ch]) >
+				    fmax(MODAL_STEP_TOL * bA, MODAL_STEP_SIGMA * M_SQRT2 * sA[ch]);
+			F[ch] = f[ch];
+			A[ch] = x[ch];
 		}
 		a->on = 0;
+		sr->tries++;
+		sr->left -= point_min_s(hz) * (sr->tries == 1);
+		/* not yet settled: another block of whole periods, at once, while
+		 * the test's time allows what the points left must take */
+		if ((sr->tries < 2 || moved) && sr->tries < MODAL_STEP_TRIES &&
+		    (double)(m->sig.tick - sr->t_start) / LAB_TICKS_PER_S + measure_s(hz) +
+			    sr->left <=
+			MODAL_TEST_MAX_S) {
+			size_t n = (size_t)lround(measure_s(hz) * fs);
+
+			modal_acq_start(m, &m->acq, n);
+			m->task_end = m->acq.t0 + (long)(n - 1) * m->acq.every + m->acq.lag;
+			return 0;
+		}
+		sr->unsettled += moved;
+		sr->tries = 0;
 	}
 	m->phase++;
 	idx++;

@@ -9,7 +9,9 @@
  * labs/modal.md "Model" says, the shapes by MAC, the modal masses; H1
  * against the closed-form accelerance -w^2 (K - w^2 M + j w C)^-1; the
  * support mode and its lines; the free-free rigid mode from the mass line;
- * appropriate; stepped; and each refusal changes nothing.
+ * appropriate; a heavily damped chain; the stepped-sine test's H against
+ * the closed form, with ideal 1 and with the real instruments; and each
+ * refusal changes nothing.
  */
 #include <complex.h>
 #include <gsl/gsl_eigen.h>
@@ -521,6 +523,114 @@ static void test_freefree(void)
 }
 
 /* Every field of a and b the same, by name and value. */
+/* A grounded chain damped heavily (C = beta K: 5 % at mode 1, 9.2 % and
+ * 12.1 % above): mode 3's half-power band, 2.2 Hz, reaches mode 2's dip at
+ * 7.1 Hz, which was once merged into mode 3's as its ripple, and a dip at
+ * the lowest lines (a grounded accelerance goes as w^2 there, the
+ * coherence 0.6) was fitted as a mode of -2e4 kg and taken in its place. */
+static const char *const heavy[] = { "ideal", "1",    "case", "grounded", "k12", "1000",
+				     "k23",   "1000", "zeta", "0.05",     NULL };
+
+static void test_heavy_damping(void)
+{
+	lab_model *m = bench(heavy);
+	double p[MODAL_NPARAMS];
+	truth t;
+	lab_reading *r;
+
+	params_of(m, p);
+	build(p, &t);
+	check(t.zeta[2] > 0.12 && 2 * t.zeta[2] * t.f[2] > t.f[2] - t.f[1],
+	      "heavy damping: mode 3's half-power band (%.2f Hz) spans the gap to mode 2 (%.2f "
+	      "Hz)",
+	      2 * t.zeta[2] * t.f[2], t.f[2] - t.f[1]);
+	r = run(m, "random 0.1 256");
+	check_modes("grounded, zeta 5 to 12 %", r, &t);
+	reading_free(r);
+	lab_modal.destroy(m);
+}
+
+/* The stepped-sine test's H = A F^-1 on its grid against the closed form,
+ * each entry relative to the largest of its line (so that antiresonances
+ * count for what they weigh): a steady sine over whole periods has no
+ * leakage, and each point is read until it has settled, so what is left
+ * is small (0.04 % reached, with ideal 1 and 0; a fixed 3 s settling left
+ * 0.8 % at mode 1's peak). */
+static void check_stepped_h(const char *what, const lab_reading *r, const truth *t, double tol)
+{
+	const lab_trace *tr = reading_trace(r, "frf");
+	double worst = 0, wf = 0;
+
+	if (!check(tr && tr->ncols == 19 && tr->nrows > 0,
+		   "%s: the frf trace holds the grid's lines and H, no coherence (%zu columns, "
+		   "%zu rows)",
+		   what, tr ? tr->ncols : 0, tr ? tr->nrows : 0))
+		return;
+	for (size_t k = 0; k < tr->nrows; k++) {
+		double f = trace_at(tr, k, 0), big = 0;
+		double complex H[3][3];
+
+		accelerance(t, f, H);
+		for (int o = 0; o < 3; o++)
+			for (int i = 0; i < 3; i++)
+				big = fmax(big, cabs(H[o][i]));
+		for (int o = 0; o < 3; o++)
+			for (int i = 0; i < 3; i++) {
+				double complex h = trace_at(tr, k, 1 + 2 * (size_t)(o * 3 + i)) +
+						   I * trace_at(tr, k, 2 + 2 * (size_t)(o * 3 + i));
+				double e = cabs(h - H[o][i]) / big;
+
+				if (e > worst)
+					worst = e, wf = f;
+			}
+	}
+	check(worst < tol,
+	      "%s: H = A F^-1 within %g %% of -w^2 (K - w^2 M + j w C)^-1 (of the line's "
+	      "largest entry) on all %zu lines (worst %.4f %% at %.2f Hz)",
+	      what, 100 * tol, tr->nrows, 100 * worst, wf);
+}
+
+static void test_stepped(void)
+{
+	static const char *const real[] = { "ideal", "0",    "noise",    "0",    "sensor",
+					    "dc",    "case", "grounded", "k12",  "1000",
+					    "k23",   "1000", "zeta",     "0.05", NULL };
+	lab_model *m = bench(heavy);
+	double p[MODAL_NPARAMS];
+	truth t;
+	lab_reading *r;
+
+	params_of(m, p);
+	build(p, &t);
+	/* 81 lines 0.1 Hz apart over the three modes: mode 1's half-power
+	 * band spans 3.9 of them */
+	r = run(m, "stepped 3 11 81 0.1");
+	check(strcmp(reading_word(r, "excitation") ? reading_word(r, "excitation") : "",
+		     "stepped") == 0,
+	      "stepped: the reading says the test was stepped");
+	check_modes("stepped, grounded, zeta 5 to 12 %", r, &t);
+	check_stepped_h("stepped, ideal 1", r, &t, 0.001);
+	reading_free(r);
+	lab_modal.destroy(m);
+
+	/* ideal 0 with DC accelerometers and no noise: the shakers' roll-off
+	 * and their armatures' push, the anti-alias filter's delay (40
+	 * samples on every channel) and the converters' steps. The gauges
+	 * sit between the shakers and the masses and read what the structure
+	 * gets, the armatures' push taken off (labs/modal.md, "Beyond the
+	 * textbook"), and the filter and its delay are alike on force and
+	 * acceleration: all of it drops out of A F^-1, whose truth is the bare
+	 * structure's */
+	m = bench(real);
+	params_of(m, p);
+	build(p, &t);
+	r = run(m, "stepped 3 11 81 0.1");
+	check(reading_get(r, "modes_found", 0) == 3, "stepped, ideal 0: 3 modes found");
+	check_stepped_h("stepped, ideal 0", r, &t, 0.001);
+	reading_free(r);
+	lab_modal.destroy(m);
+}
+
 static int same(const lab_reading *a, const lab_reading *b)
 {
 	if (a->nfields != b->nfields || a->ntraces != b->ntraces)
@@ -572,8 +682,8 @@ static void test_refusals(void)
 		cause = NULL;
 		sb_clear(&out);
 		rc = act(m, bad[k], &out, &cause);
-		check(rc == -1 && cause && !lab_modal.busy(m),
-		      "'%s' is refused: %s", bad[k], cause ? cause : "(accepted)");
+		check(rc == -1 && cause && !lab_modal.busy(m), "'%s' is refused: %s", bad[k],
+		      cause ? cause : "(accepted)");
 		free(cause);
 		settle(m);
 		after = record(m);
@@ -599,6 +709,8 @@ int main(void)
 	test_support_defaults();
 	test_support_not_found();
 	test_freefree();
+	test_heavy_damping();
+	test_stepped();
 	test_refusals();
 	return check_done();
 }
