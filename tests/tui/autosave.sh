@@ -96,7 +96,9 @@ ok "the shell says where it autosaves" \
 ok "and keeps the last autosave of that slot aside" see sh1 "the last autosaved free session is kept as"
 tmx send-keys -t sh1 'hang 3' Enter
 ok "the shell takes a command" see sh1 "hanger 3.00 kg"
-ok "and autosaves it at once to its own slot" sh -c "grep -q '^log .* hang 3\$' '$SLOT2'"
+# the shell echoes the command before the autosave is on disk: wait for
+# the file (a loaded CI machine saw the grep come first)
+ok "and autosaves it at once to its own slot" within 5 sh -c "grep -q '^log .* hang 3\$' '$SLOT2'"
 tmx send-keys -t sh1 'quit' Enter
 ok "the shell quits (0)" ended sh1 0
 ok "the second screen's autosave was set aside, not lost" \
