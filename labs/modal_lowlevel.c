@@ -507,6 +507,20 @@ int modal_find_modes(lab_model *m, modal_found *fd, const frf_matrix *z, const c
 				cand[b] = t, cm[b] = tm, cl[b] = tl;
 			}
 	if (nc < nflex) {
+		const modal_modes *tm = modal_model_modes(m->mm);
+		double top = 0, band = fd->stepped ? (double)(f->nline - 1) * f->df
+						   : MODAL_FORCE_BAND * f->fs;
+
+		for (int r = 0; r < tm->n; r++)
+			top = fmax(top, tm->freq_hz[r]);
+		/* what a teacher would say: the mode is there, past the band */
+		if (top > band)
+			modal_tell(m,
+				   "the structure's highest mode, at %.3g Hz, lies above the band "
+				   "the %s reaches (%.3g Hz): %s",
+				   top, fd->stepped ? "stepped test" : "random force", band,
+				   fd->stepped ? "a test to a higher TO_HZ, or a higher fs"
+					       : "a higher fs (the band is 0.4 fs)");
 		*why = "the MMIF shows fewer dips than the structure has flexible modes";
 		return -1;
 	}

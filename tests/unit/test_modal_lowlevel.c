@@ -631,6 +631,52 @@ static void test_stepped(void)
 	lab_modal.destroy(m);
 }
 
+/* Modes above the band the random force drives (0.4 fs): the stiff light
+ * grounded chain's second and third modes, 22.5 and 29.4 Hz, with fs 50
+ * (band 20 Hz). The test finds no modes and says why and what to do; with
+ * fs 100 it finds all three. */
+static void test_above_band(void)
+{
+	static const char *const sets[] = { "ideal", "1",    "case", "grounded", "m1",  "0.5",
+					    "m2",    "0.5",  "m3",   "0.5",      "k12", "5000",
+					    "k23",   "5000", "fs",   "50",       NULL };
+	lab_model *m = bench(sets);
+	double p[MODAL_NPARAMS];
+	strbuf out;
+	char *cause = NULL;
+	truth t;
+	lab_reading *r;
+
+	params_of(m, p);
+	build(p, &t);
+	check(t.f[2] > 0.5 * 50 && t.f[1] > 0.4 * 50 && t.f[0] < 0.4 * 50,
+	      "above the band: mode 1 (%.2f Hz) in the 20 Hz band, mode 2 (%.2f Hz) past it, mode "
+	      "3 (%.2f Hz) past fs/2",
+	      t.f[0], t.f[1], t.f[2]);
+	sb_init(&out);
+	check(act(m, "random 0.1 128", &out, &cause) == 0, "above the band: random 0.1 128 runs");
+	settle(m);
+	sb_clear(&out);
+	lab_modal.notices(m, &out);
+	check(out.s && strstr(out.s, "highest mode, at 29.4 Hz, lies above the band the random "
+				     "force reaches (20 Hz): a higher fs"),
+	      "above the band: the test says the highest mode lies above the band, and to raise "
+	      "fs (%s)",
+	      out.s ? out.s : "nothing");
+	check(out.s && strstr(out.s, "random test: no modes"),
+	      "above the band: and that it found no modes");
+	sb_free(&out);
+	lab_modal.destroy(m);
+
+	m = bench(sets);
+	if (lab_modal.set(m, (size_t)lab_param_index(&lab_modal, "fs"), 100, &cause))
+		check(0, "set fs 100: %s", cause);
+	r = run(m, "random 0.1 128");
+	check_modes("above the band, fs 100", r, &t);
+	reading_free(r);
+	lab_modal.destroy(m);
+}
+
 static int same(const lab_reading *a, const lab_reading *b)
 {
 	if (a->nfields != b->nfields || a->ntraces != b->ntraces)
@@ -711,6 +757,7 @@ int main(void)
 	test_freefree();
 	test_heavy_damping();
 	test_stepped();
+	test_above_band();
 	test_refusals();
 	return check_done();
 }
