@@ -61,10 +61,10 @@
  * passes it in a few e-foldings, long before its numbers fail. */
 #define SERVO_RUNAWAY (100 * SERVO_RATE_MAX)
 #define NMARGINS      4 /* the teeth, the load's friction, the dead zone, the runaway */
-/* The rig's gear imperfections, on with ideal 0 (labs/servo.md, "Beyond
- * the textbook"): the mesh stiffness ripples at the tooth-pass frequency,
- * teeth x the load's angle, and the play varies once a load revolution
- * with the wheel's eccentricity. */
+/* The rig's gear imperfections, on with ideal 0
+ * (labs/servo.md, "Beyond the textbook"): the mesh stiffness ripples at
+ * the tooth-pass frequency, teeth x the load's angle, and the play varies
+ * once a load revolution with the wheel's eccentricity. */
 #define SERVO_MESH_TEETH  160.0 /* teeth on the load's wheel */
 #define SERVO_MESH_RIPPLE 0.01  /* of the mesh stiffness, either way */
 #define SERVO_ECCENTRIC   0.2   /* of the half-play, either way, once a revolution */

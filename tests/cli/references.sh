@@ -53,7 +53,7 @@ ok "every labs/*.md cited exists, with every heading cited ($(wc -l <"$T/cites")
 	[ ! -s "$T/bad-cites" ]
 show "$T/bad-cites"
 
-xargs grep -HnE '\.md,? *sections? *[0-9]|labs/[A-Za-z0-9_]+\.md,[[:space:]]*$' \
+xargs grep -HnE '\.md,? *sections? *[0-9]|labs/[A-Za-z0-9_]+\.md,[[:space:]]*$|labs/[A-Za-z0-9_]+\.md,? "[^"]*$' \
 	<"$T/files" >"$T/numbered"
 ok "no citation names a section by number or leaves its heading for the next line" \
 	[ ! -s "$T/numbered" ]

@@ -34,8 +34,9 @@
  * chain's first mode bends the cubic spring by (1 - 1/sqrt2)^4 = 0.7 % of
  * knl, so its direct cubic moves four times as much as the shape's
  * phi_2 - phi_3: it was 5.7 % off before the modes were fitted again
- * under the tuned force (labs/modal.md, "Signal processing and the fit:
- * how, and why"), and it is the mutant this case is here to catch.
+ * under the tuned force
+ * (labs/modal.md, "Signal processing and the fit: how, and why"),
+ * and it is the mutant this case is here to catch.
  */
 #include <gsl/gsl_errno.h>
 #include <math.h>

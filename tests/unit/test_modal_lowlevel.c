@@ -617,10 +617,10 @@ static void test_stepped(void)
 	 * and their armatures' push, the anti-alias filter's delay (40
 	 * samples on every channel) and the converters' steps. The gauges
 	 * sit between the shakers and the masses and read what the structure
-	 * gets, the armatures' push taken off (labs/modal.md, "Beyond the
-	 * textbook"), and the filter and its delay are alike on force and
-	 * acceleration: all of it drops out of A F^-1, whose truth is the bare
-	 * structure's */
+	 * gets, the armatures' push taken off
+	 * (labs/modal.md, "Beyond the textbook"), and the filter and its
+	 * delay are alike on force and acceleration: all of it drops out of
+	 * A F^-1, whose truth is the bare structure's */
 	m = bench(real);
 	params_of(m, p);
 	build(p, &t);

@@ -5,8 +5,8 @@
  *
  *  - on the textbook rig (ideal 1, Tf 0, no noise) every peak and trough
  *    is where the closed form of a damped free vibration puts it, over the
- *    corners of mass, damping and release (labs/free.md, "Equation of
- *    motion"): y_n = R (-1)^n exp(-n delta / 2) at x_n = v n pi / wd, n
+ *    corners of mass, damping and release
+ *    (labs/free.md, "Equation of motion"): y_n = R (-1)^n exp(-n delta / 2) at x_n = v n pi / wd, n
  *    half cycles after the release, so that successive peak-to-peak
  *    amplitudes fall by exp(-delta) a cycle; the cycles are numbered as
  *    lab.h says, the row is the one nearest, and max is honoured;
