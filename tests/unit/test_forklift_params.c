@@ -24,14 +24,14 @@
 static const struct {
 	const char *name, *unit;
 } contract[] = {
-	{ "k1", "N/m" },     { "k2", "N/m" },       { "k3", "N/m" },      { "c1", "N*s/m" },
-	{ "c2", "N*s/m" },   { "c3", "N*s/m" },     { "model", "" },      { "elements", "" },
-	{ "m", "kg" },       { "m1", "kg" },        { "m2", "kg" },       { "IC", "kg*m^2" },
-	{ "IB", "kg*m^2" },  { "l1", "m" },         { "l2", "m" },        { "l3", "m" },
-	{ "l6", "m" },       { "h3", "m" },         { "h4", "m" },        { "L", "m" },
-	{ "alpha", "deg" },  { "beta", "deg" },     { "BC", "m" },        { "E", "Pa" },
-	{ "rho", "kg/m^3" }, { "A", "m^2" },        { "Iy", "m^4" },      { "zd", "m" },
-	{ "I2", "kg*m^2" },  { "noise", "" },       { "ideal", "" },
+	{ "k1", "N/m" },     { "k2", "N/m" },   { "k3", "N/m" }, { "c1", "N*s/m" },
+	{ "c2", "N*s/m" },   { "c3", "N*s/m" }, { "model", "" }, { "elements", "" },
+	{ "m", "kg" },       { "m1", "kg" },    { "m2", "kg" },  { "IC", "kg*m^2" },
+	{ "IB", "kg*m^2" },  { "l1", "m" },     { "l2", "m" },   { "l3", "m" },
+	{ "l6", "m" },       { "h3", "m" },     { "h4", "m" },   { "L", "m" },
+	{ "alpha", "deg" },  { "beta", "deg" }, { "BC", "m" },   { "E", "Pa" },
+	{ "rho", "kg/m^3" }, { "A", "m^2" },    { "Iy", "m^4" }, { "zd", "m" },
+	{ "I2", "kg*m^2" },  { "noise", "" },   { "ideal", "" },
 };
 
 static const lab_param *P = forklift_params;
@@ -72,7 +72,8 @@ static void test_sound(void)
 		}
 		if (!(p->def >= p->min && p->def <= p->max)) {
 			inside = 0;
-			printf("  %s: default %g outside %g..%g\n", p->name, p->def, p->min, p->max);
+			printf("  %s: default %g outside %g..%g\n", p->name, p->def, p->min,
+			       p->max);
 		}
 		/* the screen shows the help on one line beside the value */
 		helped &= p->help && *p->help && strlen(p->help) <= 80;
@@ -100,8 +101,8 @@ static void test_kinds(void)
 	const lab_param *mo = &P[FORKLIFT_MODEL], *el = &P[FORKLIFT_ELEMENTS];
 
 	check(mo->kind == LAB_CHOICE && mo->choices && mo->choices[0] && mo->choices[1] &&
-		      !mo->choices[2] && strcmp(mo->choices[FORKLIFT_RIGID], "rigid") == 0 &&
-		      strcmp(mo->choices[FORKLIFT_FE], "fe") == 0 && mo->min == 0 && mo->max == 1,
+		  !mo->choices[2] && strcmp(mo->choices[FORKLIFT_RIGID], "rigid") == 0 &&
+		  strcmp(mo->choices[FORKLIFT_FE], "fe") == 0 && mo->min == 0 && mo->max == 1,
 	      "model is a choice of rigid and fe, in enum forklift_model's order");
 	check(el->kind == LAB_REAL && el->min == 2 && el->max == 200 && el->def == 30,
 	      "elements 2 to 200, default 30 (the seed's N)");
@@ -126,12 +127,12 @@ static void test_starts(void)
 	}
 	/* the bounds of the reference (labs/forklift.md, "Defaults") */
 	check(P[FORKLIFT_K1].min == 0.5e6 && P[FORKLIFT_K1].max == 10e6 &&
-		      P[FORKLIFT_K2].min == 0.5e6 && P[FORKLIFT_K2].max == 10e6 &&
-		      P[FORKLIFT_K3].min == 1e6 && P[FORKLIFT_K3].max == 20e6,
+		  P[FORKLIFT_K2].min == 0.5e6 && P[FORKLIFT_K2].max == 10e6 &&
+		  P[FORKLIFT_K3].min == 1e6 && P[FORKLIFT_K3].max == 20e6,
 	      "k1, k2 within 0.5e6..10e6 N/m, k3 within 1e6..20e6 N/m");
 	check(P[FORKLIFT_C1].min == 500 && P[FORKLIFT_C1].max == 10e3 &&
-		      P[FORKLIFT_C2].min == 500 && P[FORKLIFT_C2].max == 10e3 &&
-		      P[FORKLIFT_C3].min == 2e3 && P[FORKLIFT_C3].max == 2e5,
+		  P[FORKLIFT_C2].min == 500 && P[FORKLIFT_C2].max == 10e3 &&
+		  P[FORKLIFT_C3].min == 2e3 && P[FORKLIFT_C3].max == 2e5,
 	      "c1, c2 within 500..10e3 N*s/m, c3 within 2e3..2e5 N*s/m");
 }
 
@@ -147,7 +148,7 @@ static void test_recon(void)
 	check_rel(P[FORKLIFT_IB].def, ib, 1e-12, "IB is the rigid mast and load's about B");
 	/* between the parallel-axis bound and the most the masses allow */
 	check(P[FORKLIFT_IB].def >= (m1 + m2) * pow(P[FORKLIFT_BC].def, 2) &&
-		      P[FORKLIFT_IB].def <= (m1 + m2) * (L * L + l6 * l6) + I2,
+		  P[FORKLIFT_IB].def <= (m1 + m2) * (L * L + l6 * l6) + I2,
 	      "IB between m_M BC^2 and (m1 + m2)(L^2 + l6^2) + I2");
 	check_rel(P[FORKLIFT_A].def, m1 / (P[FORKLIFT_RHO].def * L), 5e-3,
 		  "A is m1 / (rho L) to three figures");
@@ -169,7 +170,8 @@ static int defaults_rows(const char *md)
 		size_t len = end ? (size_t)(end - line) : strlen(line);
 
 		if (len >= 3 && strncmp(line, "## ", 3) == 0)
-			in_sec = len == strlen("## Defaults") && strncmp(line, "## Defaults", len) == 0;
+			in_sec =
+			    len == strlen("## Defaults") && strncmp(line, "## Defaults", len) == 0;
 		else if (in_sec && line[0] == '|') {
 			const char *q = line + 1;
 			int c = 0;
@@ -264,9 +266,10 @@ static void test_reference(void)
 	      REFERENCE);
 	/* the headings tests/cli/references.sh asks of a built bench's */
 	{
-		static const char *const heads[] = { "Apparatus", "Model", "Defaults",
-						     "Constants", "Beyond the textbook",
-						     "Procedure", "Analysis", "Decisions" };
+		static const char *const heads[] = {
+			"Apparatus",           "Model",     "Defaults", "Constants",
+			"Beyond the textbook", "Procedure", "Analysis", "Decisions"
+		};
 		int all = 1;
 
 		for (size_t k = 0; k < sizeof heads / sizeof heads[0]; k++) {
