@@ -1,0 +1,648 @@
+/*
+ * labs/forklift_model.c - the forklift bench's physics (labs/forklift_model.h).
+ *
+ * Rigid mast: eqs 2.1 to 2.3 of the reference as printed there, made
+ * symmetric as it says: (2.1) and (2.2) gain the mast's coupling m_M BC
+ * sin(beta) psi'' and l1 m_M BC sin(beta) psi'', (2.3) gains k3 h phi and
+ * c3 h phi'. Nothing else is added: in particular not the cylinder's phi^2
+ * stiffness k3 h^2 / (h4 cos(alpha))^2 that the energies give (below).
+ *
+ * Elastic mast, from the energies (linearised Lagrange), so that M, C and K
+ * are symmetric by construction:
+ *   T = m z'^2/2 + IC phi'^2/2                       body
+ *     + m1 (z' + l1 phi')^2/2                        mast moving up with the pin
+ *     + int rho A w'^2/2 dx                          mast, horizontally (FE)
+ *     + m2 w_L'^2/2 + m2 (z' + l1 phi' + l6 th_L')^2/2 + I2 th_L'^2/2   load
+ *   V = k1 (z + l1 phi)^2/2 + k2 (z - l2 phi)^2/2    tyres (k_K = l1 k1 - l2 k2)
+ *     + int E Iy w_xx^2/2 dx                         mast bending (FE)
+ *     + k3 s^2/2,  s = cos(alpha) w(h4) + h / (h4 cos(alpha)) phi   cylinder
+ * and the dissipation the same with c1, c2, c3, plus the mast's Rayleigh
+ * damping a M_b + b K_b. In the rigid limit w = x psi the cylinder's stretch
+ * gives the rigid model's h4^2 cos^2(alpha) k3 psi^2 and k3 h phi psi, and
+ * also k3 h^2 / (h4 cos(alpha))^2 phi^2, which is kept: it is the
+ * cylinder's own stiffness against the body's pitch, and it keeps K a sum
+ * of squares (positive definite at every corner of the parameters, where
+ * the rigid model's need not be). The load's vertical inertia gives the
+ * coupling m2 l6 (where the rigid model has m_M BC sin(beta)) and the mast's
+ * inertia about B comes to rho A L^3/3 + m2 L^2 + I2 + m2 l6^2.
+ *
+ * The mesh puts a node at h4 (the cylinder's spring acts on it and the
+ * gauge reads there): N1 equal elements below, N - N1 above.
+ *
+ * Rayleigh damping: M_b is the mast's consistent mass with the load's
+ * horizontal mass on w_L and I2 + m2 l6^2 on theta_L, K_b its bending
+ * stiffness; a and b give zeta_beam at the two lowest modes of the mast
+ * alone (the body held) on its cylinder, k3 cos^2(alpha) at h4: its
+ * rotation on the cylinder and its first bending mode.
+ *
+ * The knock: v' = D v with D = [[0, I], [-M^-1 K, -M^-1 C]] is linear and
+ * autonomous, so v((k+1)/rate) = Phi v(k/rate) with Phi = expm(D / rate),
+ * exact but for rounding at any rate.
+ */
+#include "forklift_model.h"
+
+#include <gsl/gsl_blas.h>
+#include <gsl/gsl_eigen.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_linalg.h>
+#include <gsl/gsl_sort.h>
+#include <gsl/gsl_sort_vector.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void say(const char **why, const char *s)
+{
+	if (why)
+		*why = s;
+}
+
+void fk_truck_defaults(fk_truck *t)
+{
+	const double deg = M_PI / 180;
+
+	memset(t, 0, sizeof *t);
+	t->k1 = 3.8e6;
+	t->k2 = 4.2e6;
+	t->k3 = 8.8e6;
+	t->c1 = 3.2e3;
+	t->c2 = 2.8e3;
+	t->c3 = 2e4;
+	t->m = 2300;
+	t->m1 = 250;
+	t->m2 = 600;
+	t->IC = 1100;
+	t->IB = 6400;
+	t->l1 = 1.15;
+	t->l2 = 0.2;
+	t->l3 = 0.9;
+	t->l6 = 0.5;
+	t->h3 = 0.4;
+	t->h4 = 0.5;
+	t->L = 3;
+	t->alpha = 18 * deg;
+	t->beta = 7.5 * deg;
+	t->BC = 2.5;
+	t->E = 2e11;
+	t->rho = 7850;
+	t->A = 1.06e-2;
+	t->Iy = 3.0e-5;
+	t->zd = 0.075;
+	t->I2 = 100;
+	t->zeta_beam = 0.01;
+	t->N = 30;
+}
+
+int fk_check(const fk_truck *t, const char **why)
+{
+	const double pos[] = {t->k1, t->k2, t->k3, t->m, t->m1, t->m2, t->IC, t->IB,
+			      t->L,  t->E,  t->rho, t->A, t->Iy};
+	const double nonneg[] = {t->c1, t->c2, t->c3, t->zeta_beam, t->I2};
+	const double all[] = {t->l1, t->l2, t->l3, t->l6, t->h3, t->h4,
+			      t->alpha, t->beta, t->BC, t->zd};
+
+	if (!t) {
+		say(why, "no truck");
+		return -1;
+	}
+	for (size_t i = 0; i < sizeof pos / sizeof *pos; i++)
+		if (!(pos[i] > 0) || !isfinite(pos[i])) {
+			say(why, "masses, inertias, stiffnesses, E, rho, A, Iy and L must be positive");
+			return -1;
+		}
+	for (size_t i = 0; i < sizeof nonneg / sizeof *nonneg; i++)
+		if (!(nonneg[i] >= 0) || !isfinite(nonneg[i])) {
+			say(why, "dampers, zeta_beam and I2 must not be negative");
+			return -1;
+		}
+	for (size_t i = 0; i < sizeof all / sizeof *all; i++)
+		if (!isfinite(all[i])) {
+			say(why, "a length or angle is not a number");
+			return -1;
+		}
+	if (!(t->h4 > 0 && t->h4 < t->L)) {
+		say(why, "the cylinder's height h4 must lie between the pin and the tip");
+		return -1;
+	}
+	if (fabs(cos(t->alpha)) < 1e-6) {
+		say(why, "a cylinder at 90 degrees does not hold the mast");
+		return -1;
+	}
+	if (t->N < FK_N_MIN || t->N > FK_N_MAX) {
+		say(why, "the number of elements N must be 2 to 200");
+		return -1;
+	}
+	return 0;
+}
+
+size_t fk_dof(const fk_truck *t, int elastic)
+{
+	if (fk_check(t, NULL))
+		return 0;
+	return elastic ? (size_t)(2 * t->N + 3) : 3;
+}
+
+int fk_node_h4(const fk_truck *t)
+{
+	int n1 = (int)lround(t->N * t->h4 / t->L);
+
+	if (n1 < 1)
+		n1 = 1;
+	if (n1 > t->N - 1)
+		n1 = t->N - 1;
+	return n1;
+}
+
+/* x of node i */
+static double node_x(const fk_truck *t, int i)
+{
+	int n1 = fk_node_h4(t);
+
+	if (i <= n1)
+		return t->h4 * i / n1;
+	return t->h4 + (t->L - t->h4) * (i - n1) / (t->N - n1);
+}
+
+/* Hermite cubic element of length l on (w1, th1, w2, th2). */
+static void element(double EI, double rhoA, double l, double ke[16], double me[16])
+{
+	const double k[16] = {12,     6 * l,     -12,    6 * l,     6 * l, 4 * l * l,
+			      -6 * l, 2 * l * l, -12,    -6 * l,    12,    -6 * l,
+			      6 * l,  2 * l * l, -6 * l, 4 * l * l};
+	const double m[16] = {156,     22 * l,     54,      -13 * l,   22 * l, 4 * l * l,
+			      13 * l,  -3 * l * l, 54,      13 * l,    156,    -22 * l,
+			      -13 * l, -3 * l * l, -22 * l, 4 * l * l};
+
+	for (int i = 0; i < 16; i++) {
+		ke[i] = EI / (l * l * l) * k[i];
+		me[i] = rhoA * l / 420 * m[i];
+	}
+}
+
+/* Global index of w_i (d = 0) or theta_i (d = 1) in the elastic model; -1
+ * for w_0, which the pin removes. */
+static int eidx(int i, int d)
+{
+	if (i == 0)
+		return d ? 2 : -1;
+	return 2 * i + 1 + d;
+}
+
+/* Adds w a a^T over the index list ix (entries -1 skipped). */
+static void add_outer(double *X, size_t n, const int *ix, const double *a, int na, double w)
+{
+	for (int i = 0; i < na; i++)
+		for (int j = 0; j < na; j++)
+			if (ix[i] >= 0 && ix[j] >= 0)
+				X[ix[i] * n + ix[j]] += w * a[i] * a[j];
+}
+
+/* The mast's FE matrices on the elastic model's indices (of an n x n). */
+static void assemble_beam(const fk_truck *t, size_t n, double *Mb, double *Kb)
+{
+	double ke[16], me[16];
+
+	for (int e = 0; e < t->N; e++) {
+		const int ix[4] = {eidx(e, 0), eidx(e, 1), eidx(e + 1, 0), eidx(e + 1, 1)};
+
+		element(t->E * t->Iy, t->rho * t->A, node_x(t, e + 1) - node_x(t, e), ke, me);
+		for (int i = 0; i < 4; i++)
+			for (int j = 0; j < 4; j++)
+				if (ix[i] >= 0 && ix[j] >= 0) {
+					if (Mb)
+						Mb[ix[i] * n + ix[j]] += me[i * 4 + j];
+					if (Kb)
+						Kb[ix[i] * n + ix[j]] += ke[i * 4 + j];
+				}
+	}
+}
+
+static double h_arm(const fk_truck *t)
+{
+	return 0.5 * (t->l3 - t->l1) * t->h4 * sin(t->alpha) + t->h3 * t->h4 * cos(t->alpha);
+}
+
+static void rigid(const fk_truck *t, double *M, double *C, double *K)
+{
+	const double mM = t->m1 + t->m2, h = h_arm(t), l1 = t->l1, l2 = t->l2;
+	const double cpl = mM * t->BC * sin(t->beta);
+	const double hc2 = t->h4 * t->h4 * cos(t->alpha) * cos(t->alpha);
+	const double m[9] = {t->m + mM, l1 * mM,  cpl,     l1 * mM, t->IC + l1 * l1 * mM,
+			     l1 * cpl,  cpl,      l1 * cpl, t->IB};
+	const double c[9] = {t->c1 + t->c2,
+			     l1 * t->c1 - l2 * t->c2,
+			     0,
+			     l1 * t->c1 - l2 * t->c2,
+			     l1 * l1 * t->c1 + l2 * l2 * t->c2,
+			     t->c3 * h,
+			     0,
+			     t->c3 * h,
+			     hc2 * t->c3};
+	const double k[9] = {t->k1 + t->k2,
+			     l1 * t->k1 - l2 * t->k2,
+			     0,
+			     l1 * t->k1 - l2 * t->k2,
+			     l1 * l1 * t->k1 + l2 * l2 * t->k2,
+			     t->k3 * h,
+			     0,
+			     t->k3 * h,
+			     hc2 * t->k3};
+
+	if (M)
+		memcpy(M, m, sizeof m);
+	if (C)
+		memcpy(C, c, sizeof c);
+	if (K)
+		memcpy(K, k, sizeof k);
+}
+
+/* Lowest two natural frequencies (rad/s) of the mast alone, the body held,
+ * on its cylinder: for the Rayleigh coefficients. */
+static int mast_alone(const fk_truck *t, const double *Mb, const double *Kb, size_t n,
+		      double *w1, double *w2)
+{
+	const size_t nb = n - 2; /* theta_0 .. theta_N at indices 2 .. n-1 */
+	const int wh = eidx(fk_node_h4(t), 0) - 2;
+	gsl_matrix *A = gsl_matrix_alloc(nb, nb), *B = gsl_matrix_alloc(nb, nb);
+	gsl_vector *ev = gsl_vector_alloc(nb);
+	gsl_eigen_gensymm_workspace *ws = gsl_eigen_gensymm_alloc(nb);
+	int rc;
+
+	for (size_t i = 0; i < nb; i++)
+		for (size_t j = 0; j < nb; j++) {
+			gsl_matrix_set(A, i, j, Kb[(i + 2) * n + j + 2]);
+			gsl_matrix_set(B, i, j, Mb[(i + 2) * n + j + 2]);
+		}
+	*gsl_matrix_ptr(A, wh, wh) += t->k3 * cos(t->alpha) * cos(t->alpha);
+	rc = gsl_eigen_gensymm(A, B, ev, ws);
+	if (!rc) {
+		gsl_sort_vector(ev);
+		*w1 = sqrt(gsl_vector_get(ev, 0));
+		*w2 = sqrt(gsl_vector_get(ev, 1));
+	}
+	gsl_eigen_gensymm_free(ws);
+	gsl_vector_free(ev);
+	gsl_matrix_free(B);
+	gsl_matrix_free(A);
+	return rc;
+}
+
+static int elastic(const fk_truck *t, double *M, double *C, double *K)
+{
+	const size_t n = (size_t)(2 * t->N + 3);
+	const int iz = 0, ip = 1, wL = eidx(t->N, 0), thL = eidx(t->N, 1);
+	const int wh = eidx(fk_node_h4(t), 0);
+	const double ca = cos(t->alpha), h = h_arm(t);
+	double *Mb = calloc(n * n, sizeof *Mb), *Kb = calloc(n * n, sizeof *Kb);
+	double w1 = 0, w2 = 0;
+	int rc = 0;
+
+	if (!Mb || !Kb) {
+		free(Mb);
+		free(Kb);
+		return -1;
+	}
+	assemble_beam(t, n, Mb, Kb);
+	Mb[wL * n + wL] += t->m2;
+	Mb[thL * n + thL] += t->I2 + t->m2 * t->l6 * t->l6;
+
+	if (M) {
+		const int pin[2] = {iz, ip}, tip[3] = {iz, ip, thL};
+		const double a[2] = {1, t->l1}, b[3] = {1, t->l1, t->l6};
+
+		memcpy(M, Mb, n * n * sizeof *M);
+		/* Mb holds m2 l6^2 on theta_L, which the load's vertical
+		 * motion below gives again. */
+		M[thL * n + thL] -= t->m2 * t->l6 * t->l6;
+		M[iz * n + iz] += t->m;
+		M[ip * n + ip] += t->IC;
+		add_outer(M, n, pin, a, 2, t->m1);
+		add_outer(M, n, tip, b, 3, t->m2);
+	}
+	{
+		const int tyre[2] = {iz, ip}, cyl[2] = {wh, ip};
+		const double e1[2] = {1, t->l1}, e2[2] = {1, -t->l2};
+		const double s[2] = {ca, h / (t->h4 * ca)};
+
+		if (K) {
+			memcpy(K, Kb, n * n * sizeof *K);
+			add_outer(K, n, tyre, e1, 2, t->k1);
+			add_outer(K, n, tyre, e2, 2, t->k2);
+			add_outer(K, n, cyl, s, 2, t->k3);
+		}
+		if (C) {
+			double a = 0, b = 0;
+
+			if (t->zeta_beam > 0) {
+				if (mast_alone(t, Mb, Kb, n, &w1, &w2))
+					rc = -1;
+				a = 2 * t->zeta_beam * w1 * w2 / (w1 + w2);
+				b = 2 * t->zeta_beam / (w1 + w2);
+			}
+			for (size_t i = 0; i < n * n; i++)
+				C[i] = a * Mb[i] + b * Kb[i];
+			add_outer(C, n, tyre, e1, 2, t->c1);
+			add_outer(C, n, tyre, e2, 2, t->c2);
+			add_outer(C, n, cyl, s, 2, t->c3);
+		}
+	}
+	free(Mb);
+	free(Kb);
+	return rc;
+}
+
+int fk_matrices(const fk_truck *t, int el, double *M, double *C, double *K, const char **why)
+{
+	if (fk_check(t, why))
+		return -1;
+	if (!el) {
+		rigid(t, M, C, K);
+		return 0;
+	}
+	if (elastic(t, M, C, K)) {
+		say(why, "out of memory, or the mast's modes for its damping failed");
+		return -1;
+	}
+	return 0;
+}
+
+/* Generalised eigenvalues of (K, M), n x n row by row, as signed Hz sorted. */
+static int gen_modes(const double *M, const double *K, size_t n, double *hz)
+{
+	gsl_matrix_const_view mv = gsl_matrix_const_view_array(M, n, n);
+	gsl_matrix_const_view kv = gsl_matrix_const_view_array(K, n, n);
+	gsl_matrix *A = gsl_matrix_alloc(n, n), *B = gsl_matrix_alloc(n, n);
+	gsl_matrix *V = gsl_matrix_alloc(n, n);
+	gsl_vector *ev = gsl_vector_alloc(n);
+	gsl_eigen_gensymmv_workspace *ws = gsl_eigen_gensymmv_alloc(n);
+	int rc;
+
+	gsl_matrix_memcpy(A, &kv.matrix);
+	gsl_matrix_memcpy(B, &mv.matrix);
+	rc = gsl_eigen_gensymmv(A, B, ev, V, ws);
+	if (!rc) {
+		for (size_t i = 0; i < n; i++) {
+			double l = gsl_vector_get(ev, i);
+
+			hz[i] = (l >= 0 ? sqrt(l) : -sqrt(-l)) / (2 * M_PI);
+		}
+		gsl_sort(hz, 1, n);
+	}
+	gsl_eigen_gensymmv_free(ws);
+	gsl_vector_free(ev);
+	gsl_matrix_free(V);
+	gsl_matrix_free(B);
+	gsl_matrix_free(A);
+	return rc;
+}
+
+int fk_modes(const fk_truck *t, int el, double *hz, const char **why)
+{
+	size_t n = fk_dof(t, el);
+	double *M, *K;
+	int rc;
+
+	if (!n)
+		return fk_check(t, why);
+	M = calloc(n * n, sizeof *M);
+	K = calloc(n * n, sizeof *K);
+	rc = (!M || !K) ? -1 : fk_matrices(t, el, M, NULL, K, why);
+	if (!rc && gen_modes(M, K, n, hz)) {
+		say(why, "the eigenvalue solver failed (is M positive definite?)");
+		rc = -1;
+	}
+	free(M);
+	free(K);
+	return rc;
+}
+
+int fk_cantilever(double EI, double rhoA, double L, int N, double *hz, size_t nf, const char **why)
+{
+	size_t n = 2 * (size_t)N;
+	double ke[16], me[16], *M, *K, *all;
+	int rc = 0;
+
+	if (!(EI > 0 && rhoA > 0 && L > 0) || N < 1 || N > FK_N_MAX || nf < 1 || nf > 2 * (size_t)N) {
+		say(why, "EI, rhoA and L must be positive, N 1 to 200 and nf 1 to 2N");
+		return -1;
+	}
+	M = calloc(n * n, sizeof *M);
+	K = calloc(n * n, sizeof *K);
+	all = calloc(n, sizeof *all);
+	if (!M || !K || !all) {
+		rc = -1;
+		goto out;
+	}
+	element(EI, rhoA, L / N, ke, me);
+	for (int e = 0; e < N; e++)
+		for (int i = 0; i < 4; i++)
+			for (int j = 0; j < 4; j++) {
+				/* node e's (w, theta) at 2(e-1), 2(e-1)+1: node 0 clamped */
+				int gi = 2 * (e - 1) + i, gj = 2 * (e - 1) + j;
+
+				if (gi < 0 || gj < 0)
+					continue;
+				M[gi * n + gj] += me[i * 4 + j];
+				K[gi * n + gj] += ke[i * 4 + j];
+			}
+	if (gen_modes(M, K, n, all)) {
+		say(why, "the eigenvalue solver failed");
+		rc = -1;
+	} else
+		memcpy(hz, all, nf * sizeof *hz);
+out:
+	free(M);
+	free(K);
+	free(all);
+	return rc;
+}
+
+/* Moment at h4 per unit of EI w_xx: see fk_gauge. */
+double fk_gauge(const fk_truck *t, int el, const double *q, const double *qdd)
+{
+	double Mh;
+
+	if (fk_check(t, NULL))
+		return NAN;
+	if (el) {
+		/* A node is where the FE curvature jumps; the true moment is
+		 * continuous at the cylinder's point force, so the two sides'
+		 * mean is taken. */
+		const int j = fk_node_h4(t);
+		const double lb = node_x(t, j) - node_x(t, j - 1), la = node_x(t, j + 1) - node_x(t, j);
+		double w[3], th[3];
+
+		for (int k = 0; k < 3; k++) {
+			int iw = eidx(j - 1 + k, 0);
+
+			w[k] = iw < 0 ? 0 : q[iw];
+			th[k] = q[eidx(j - 1 + k, 1)];
+		}
+		/* w'' at the end (xi = 1) of the element below and the start
+		 * (xi = 0) of the one above, from the Hermite cubics. */
+		double below = (6 * w[0] + 2 * lb * th[0] - 6 * w[1] + 4 * lb * th[1]) / (lb * lb);
+		double above = (-6 * w[1] - 4 * la * th[1] + 6 * w[2] - 2 * la * th[2]) / (la * la);
+
+		return t->E * t->zd * 0.5 * (below + above) / 1e6;
+	}
+	/* d'Alembert on what lies above h4: the mast's line mass m1 / L at x
+	 * accelerating by x psi'' (lever x - h4; its vertical acceleration is
+	 * along its axis and bends nothing), the load horizontally (L psi'',
+	 * lever L - h4) and vertically (lever l6), its rotary inertia. The
+	 * sign is that of E Iy w_xx: a tip force in +w gives +F (L - h4). */
+	{
+		const double L = t->L, h4 = t->h4, pdd = qdd[2];
+		const double beam = t->m1 / L * (L * L * L / 3 - h4 * L * L / 2 + h4 * h4 * h4 / 6);
+		const double vert = qdd[0] + t->l1 * qdd[1] + t->l6 * pdd;
+
+		Mh = -(beam * pdd + t->m2 * L * (L - h4) * pdd + t->m2 * t->l6 * vert + t->I2 * pdd);
+	}
+	return Mh * t->zd / t->Iy / 1e6;
+}
+
+/* D = [[0, I], [-M^-1 K, -M^-1 C]] into the 2n x 2n matrix D. */
+static int first_order(const double *M, const double *C, const double *K, size_t n, gsl_matrix *D)
+{
+	gsl_matrix *Mi = gsl_matrix_alloc(n, n);
+	gsl_matrix_const_view kv = gsl_matrix_const_view_array(K, n, n);
+	gsl_matrix_const_view cv = gsl_matrix_const_view_array(C, n, n);
+	gsl_matrix_view lo = gsl_matrix_submatrix(D, n, 0, n, n);
+	gsl_matrix_view lr = gsl_matrix_submatrix(D, n, n, n, n);
+	int rc;
+
+	memcpy(Mi->data, M, n * n * sizeof *M);
+	gsl_matrix_set_zero(D);
+	for (size_t i = 0; i < n; i++)
+		gsl_matrix_set(D, i, n + i, 1);
+	rc = gsl_linalg_cholesky_decomp1(Mi);
+	if (!rc)
+		rc = gsl_linalg_cholesky_invert(Mi);
+	if (!rc) {
+		gsl_blas_dsymm(CblasLeft, CblasUpper, -1, Mi, &kv.matrix, 0, &lo.matrix);
+		gsl_blas_dsymm(CblasLeft, CblasUpper, -1, Mi, &cv.matrix, 0, &lr.matrix);
+	}
+	gsl_matrix_free(Mi);
+	return rc;
+}
+
+long fk_run(const fk_truck *t, int el, double tip_speed, double T, double rate, double *sigma,
+	    fk_frame *frames, size_t n, fk_sample_fn each, void *ctx, const char **why)
+{
+	size_t nq = fk_dof(t, el), nv = 2 * nq, count;
+	double *M = NULL, *C = NULL, *K = NULL;
+	gsl_matrix *D = NULL, *Phi = NULL, *vD = NULL;
+	gsl_vector *v = NULL, *vn = NULL, *acc = NULL;
+	long rc = -1;
+	int saved;
+
+	if (!nq)
+		return fk_check(t, why);
+	if (!(isfinite(tip_speed) && T >= 0 && isfinite(T) && rate > 0 && isfinite(rate)) ||
+	    T * rate > 1e8 || !sigma || n < 1) {
+		say(why, "the knock needs a finite tip speed, T >= 0, rate > 0 and room for a sample");
+		return -1;
+	}
+	count = (size_t)floor(T * rate + 1e-9) + 1;
+	if (count > n)
+		count = n;
+	M = calloc(nq * nq, sizeof *M);
+	C = calloc(nq * nq, sizeof *C);
+	K = calloc(nq * nq, sizeof *K);
+	D = gsl_matrix_alloc(nv, nv);
+	Phi = gsl_matrix_alloc(nv, nv);
+	vD = gsl_matrix_alloc(nv, nv);
+	v = gsl_vector_calloc(nv);
+	vn = gsl_vector_alloc(nv);
+	acc = gsl_vector_alloc(nv);
+	if (!M || !C || !K || !D || !Phi || !vD || !v || !vn || !acc) {
+		say(why, "out of memory");
+		goto out;
+	}
+	if (fk_matrices(t, el, M, C, K, why))
+		goto out;
+	if (first_order(M, C, K, nq, D)) {
+		say(why, "the mass matrix is not positive definite");
+		goto out;
+	}
+	{
+		/* GSL's handler would abort; the failure is reported instead. */
+		gsl_error_handler_t *old = gsl_set_error_handler_off();
+
+		gsl_matrix_memcpy(Phi, D);
+		gsl_matrix_scale(Phi, 1 / rate);
+		gsl_matrix_memcpy(vD, Phi);
+		saved = gsl_linalg_exponential_ss(vD, Phi, GSL_PREC_DOUBLE);
+		gsl_set_error_handler(old);
+	}
+	if (saved) {
+		say(why, "the matrix exponential failed");
+		goto out;
+	}
+	/* The knock: the mast turns about B at tip_speed / L. */
+	{
+		const double pd = tip_speed / t->L;
+
+		if (!el)
+			gsl_vector_set(v, nq + 2, pd);
+		else
+			for (int i = 0; i <= t->N; i++) {
+				if (i > 0)
+					gsl_vector_set(v, nq + eidx(i, 0), node_x(t, i) * pd);
+				gsl_vector_set(v, nq + eidx(i, 1), pd);
+			}
+	}
+	for (size_t k = 0; k < count; k++) {
+		const double *q = v->data;
+
+		if (!el) {
+			/* The rigid gauge needs the accelerations: D v's lower half. */
+			gsl_blas_dgemv(CblasNoTrans, 1, D, v, 0, acc);
+			sigma[k] = fk_gauge(t, 0, q, acc->data + nq);
+		} else
+			sigma[k] = fk_gauge(t, 1, q, NULL);
+		if (frames) {
+			fk_frame *f = &frames[k];
+
+			f->t = k / rate;
+			f->z = q[0];
+			f->phi = q[1];
+			if (!el) {
+				f->psi = q[2];
+				f->tip = t->L * q[2];
+			} else {
+				f->psi = q[eidx(fk_node_h4(t), 0)] / t->h4;
+				f->tip = q[eidx(t->N, 0)];
+			}
+		}
+		if (each)
+			each(ctx, k, v->data, nq);
+		if (k + 1 < count) {
+			gsl_blas_dgemv(CblasNoTrans, 1, Phi, v, 0, vn);
+			gsl_vector_memcpy(v, vn);
+		}
+	}
+	rc = (long)count;
+out:
+	free(M);
+	free(C);
+	free(K);
+	if (D)
+		gsl_matrix_free(D);
+	if (Phi)
+		gsl_matrix_free(Phi);
+	if (vD)
+		gsl_matrix_free(vD);
+	if (v)
+		gsl_vector_free(v);
+	if (vn)
+		gsl_vector_free(vn);
+	if (acc)
+		gsl_vector_free(acc);
+	return rc;
+}
+
+long fk_simulate(const fk_truck *t, int el, double tip_speed, double T, double rate, double *sigma,
+		 size_t n)
+{
+	return fk_run(t, el, tip_speed, T, rate, sigma, NULL, n, NULL, NULL, NULL);
+}
