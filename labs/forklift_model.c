@@ -525,6 +525,67 @@ static int first_order(const double *M, const double *C, const double *K, size_t
 	return rc;
 }
 
+/* 1-norm (largest column sum) of an n x n block of X at (r, c). */
+static double norm1(const gsl_matrix *X, size_t r, size_t c, size_t n)
+{
+	double best = 0;
+
+	for (size_t j = 0; j < n; j++) {
+		double sum = 0;
+
+		for (size_t i = 0; i < n; i++)
+			sum += fabs(gsl_matrix_get(X, r + i, c + j));
+		best = fmax(best, sum);
+	}
+	return best;
+}
+
+/* Phi = expm(D dt), D the 2n x 2n first-order matrix; W is workspace.
+ * GSL's exponential picks its scaling from the largest entry, not the
+ * norm, which for a mast of many elements leaves too few Taylor terms
+ * (energy drifted 1e-4 over a knock); so the state is first balanced
+ * (velocities over w_s, w_s ~ the highest natural frequency, so that both
+ * off-diagonal blocks are of w_s), the matrix scaled by 2^-s to a 1-norm
+ * below FK_EXPM_NORM, and the exponential squared s times. */
+#define FK_EXPM_NORM 0.25
+static int expm_step(const gsl_matrix *D, size_t n, double dt, gsl_matrix *Phi, gsl_matrix *W)
+{
+	double ws = sqrt(fmax(norm1(D, n, 0, n), 1e-300)), nrm;
+	int s = 0, rc;
+	gsl_error_handler_t *old;
+
+	for (size_t i = 0; i < 2 * n; i++)
+		for (size_t j = 0; j < 2 * n; j++) {
+			double d = gsl_matrix_get(D, i, j);
+
+			if (i < n && j >= n)
+				d *= ws;
+			else if (i >= n && j < n)
+				d /= ws;
+			gsl_matrix_set(W, i, j, d * dt);
+		}
+	nrm = norm1(W, 0, 0, 2 * n);
+	if (nrm > FK_EXPM_NORM)
+		s = (int)ceil(log2(nrm / FK_EXPM_NORM));
+	gsl_matrix_scale(W, ldexp(1, -s));
+	/* GSL's handler would abort; the failure is reported instead. */
+	old = gsl_set_error_handler_off();
+	rc = gsl_linalg_exponential_ss(W, Phi, GSL_PREC_DOUBLE);
+	gsl_set_error_handler(old);
+	for (int k = 0; k < s && !rc; k++) {
+		gsl_blas_dgemm(CblasNoTrans, CblasNoTrans, 1, Phi, Phi, 0, W);
+		gsl_matrix_memcpy(Phi, W);
+	}
+	for (size_t i = 0; i < 2 * n; i++)
+		for (size_t j = 0; j < 2 * n; j++) {
+			if (i < n && j >= n)
+				*gsl_matrix_ptr(Phi, i, j) /= ws;
+			else if (i >= n && j < n)
+				*gsl_matrix_ptr(Phi, i, j) *= ws;
+		}
+	return rc;
+}
+
 long fk_run(const fk_truck *t, int el, double tip_speed, double T, double rate, double *sigma,
 	    fk_frame *frames, size_t n, fk_sample_fn each, void *ctx, const char **why)
 {
@@ -564,16 +625,7 @@ long fk_run(const fk_truck *t, int el, double tip_speed, double T, double rate, 
 		say(why, "the mass matrix is not positive definite");
 		goto out;
 	}
-	{
-		/* GSL's handler would abort; the failure is reported instead. */
-		gsl_error_handler_t *old = gsl_set_error_handler_off();
-
-		gsl_matrix_memcpy(Phi, D);
-		gsl_matrix_scale(Phi, 1 / rate);
-		gsl_matrix_memcpy(vD, Phi);
-		saved = gsl_linalg_exponential_ss(vD, Phi, GSL_PREC_DOUBLE);
-		gsl_set_error_handler(old);
-	}
+	saved = expm_step(D, nq, 1 / rate, Phi, vD);
 	if (saved) {
 		say(why, "the matrix exponential failed");
 		goto out;
