@@ -80,7 +80,7 @@ static double charpoly(const double M[9], const double K[9], double lambda)
 static int roots_here(const double M[9], const double K[9], double *hz)
 {
 	int nr = 0;
-	double f0 = -50, lam = 0, p0;
+	double f0 = -50, p0;
 
 #define LAM(f) ((f) >= 0 ? 1 : -1) * (TWO_PI * (f)) * (TWO_PI * (f))
 	p0 = charpoly(M, K, LAM(f0));
@@ -104,7 +104,6 @@ static int roots_here(const double M[9], const double K[9], double *hz)
 		f0 = f1;
 		p0 = p1;
 	}
-	(void)lam;
 #undef LAM
 	return nr;
 }
