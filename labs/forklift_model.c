@@ -1,11 +1,14 @@
 /*
  * labs/forklift_model.c - the forklift bench's physics (labs/forklift_model.h).
  *
- * Rigid mast: eqs 2.1 to 2.3 of the reference as printed there, made
- * symmetric as it says: (2.1) and (2.2) gain the mast's coupling m_M BC
- * sin(beta) psi'' and l1 m_M BC sin(beta) psi'', (2.3) gains k3 h phi and
- * c3 h phi'. Nothing else is added: in particular not the cylinder's phi^2
- * stiffness k3 h^2 / (h4 cos(alpha))^2 that the energies give (below).
+ * Rigid mast: eqs 2.1 to 2.3 of the reference, made symmetric
+ * (labs/forklift.md, "Model"): (2.1) and (2.2) gain the mast's coupling
+ * m_M BC sin(beta) psi'' and l1 m_M BC sin(beta) psi'', (2.3) gains k3 h
+ * phi and c3 h phi', and (2.2) the cylinder's own stiffness and damping
+ * against the body's pitch, k3 b^2 phi and c3 b^2 phi' with b = h / (h4
+ * cos(alpha)), which the energies give (below) and the seed's k_KK lacks.
+ * Without them K is indefinite at a corner of the bounds (tyres 0.5e6,
+ * cylinder 20e6 N/m: a root of -3.76 Hz), a truck that falls over.
  *
  * Elastic mast, from the energies (linearised Lagrange), so that M, C and K
  * are symmetric by construction:
@@ -19,10 +22,10 @@
  * and the dissipation the same with c1, c2, c3, plus the mast's Rayleigh
  * damping a M_b + b K_b. In the rigid limit w = x psi the cylinder's stretch
  * gives the rigid model's h4^2 cos^2(alpha) k3 psi^2 and k3 h phi psi, and
- * also k3 h^2 / (h4 cos(alpha))^2 phi^2, which is kept: it is the
- * cylinder's own stiffness against the body's pitch, and it keeps K a sum
- * of squares (positive definite at every corner of the parameters, where
- * the rigid model's need not be). The load's vertical inertia gives the
+ * also k3 h^2 / (h4 cos(alpha))^2 phi^2: the cylinder's own stiffness
+ * against the body's pitch, which keeps K a sum of squares (positive
+ * definite at every corner of the parameters), and which the rigid model
+ * takes too. The load's vertical inertia gives the
  * coupling m2 l6 (where the rigid model has m_M BC sin(beta)) and the mast's
  * inertia about B comes to rho A L^3/3 + m2 L^2 + I2 + m2 l6^2.
  *
@@ -95,19 +98,20 @@ void fk_truck_defaults(fk_truck *t)
 
 int fk_check(const fk_truck *t, const char **why)
 {
-	const double pos[] = {t->k1, t->k2, t->k3, t->m, t->m1, t->m2, t->IC, t->IB,
-			      t->L,  t->E,  t->rho, t->A, t->Iy};
-	const double nonneg[] = {t->c1, t->c2, t->c3, t->zeta_beam, t->I2};
-	const double all[] = {t->l1, t->l2, t->l3, t->l6, t->h3, t->h4,
-			      t->alpha, t->beta, t->BC, t->zd};
-
 	if (!t) {
 		say(why, "no truck");
 		return -1;
 	}
+	const double pos[] = { t->k1, t->k2, t->k3, t->m,   t->m1, t->m2, t->IC,
+			       t->IB, t->L,  t->E,  t->rho, t->A,  t->Iy };
+	const double nonneg[] = { t->c1, t->c2, t->c3, t->zeta_beam, t->I2 };
+	const double all[] = { t->l1, t->l2,    t->l3,   t->l6, t->h3,
+			       t->h4, t->alpha, t->beta, t->BC, t->zd };
+
 	for (size_t i = 0; i < sizeof pos / sizeof *pos; i++)
 		if (!(pos[i] > 0) || !isfinite(pos[i])) {
-			say(why, "masses, inertias, stiffnesses, E, rho, A, Iy and L must be positive");
+			say(why,
+			    "masses, inertias, stiffnesses, E, rho, A, Iy and L must be positive");
 			return -1;
 		}
 	for (size_t i = 0; i < sizeof nonneg / sizeof *nonneg; i++)
@@ -166,12 +170,10 @@ static double node_x(const fk_truck *t, int i)
 /* Hermite cubic element of length l on (w1, th1, w2, th2). */
 static void element(double EI, double rhoA, double l, double ke[16], double me[16])
 {
-	const double k[16] = {12,     6 * l,     -12,    6 * l,     6 * l, 4 * l * l,
-			      -6 * l, 2 * l * l, -12,    -6 * l,    12,    -6 * l,
-			      6 * l,  2 * l * l, -6 * l, 4 * l * l};
-	const double m[16] = {156,     22 * l,     54,      -13 * l,   22 * l, 4 * l * l,
-			      13 * l,  -3 * l * l, 54,      13 * l,    156,    -22 * l,
-			      -13 * l, -3 * l * l, -22 * l, 4 * l * l};
+	const double k[16] = { 12,  6 * l,  -12, 6 * l,  6 * l, 4 * l * l, -6 * l, 2 * l * l,
+			       -12, -6 * l, 12,  -6 * l, 6 * l, 2 * l * l, -6 * l, 4 * l * l };
+	const double m[16] = { 156, 22 * l, 54,  -13 * l, 22 * l,  4 * l * l,  13 * l,  -3 * l * l,
+			       54,  13 * l, 156, -22 * l, -13 * l, -3 * l * l, -22 * l, 4 * l * l };
 
 	for (int i = 0; i < 16; i++) {
 		ke[i] = EI / (l * l * l) * k[i];
@@ -203,7 +205,7 @@ static void assemble_beam(const fk_truck *t, size_t n, double *Mb, double *Kb)
 	double ke[16], me[16];
 
 	for (int e = 0; e < t->N; e++) {
-		const int ix[4] = {eidx(e, 0), eidx(e, 1), eidx(e + 1, 0), eidx(e + 1, 1)};
+		const int ix[4] = { eidx(e, 0), eidx(e, 1), eidx(e + 1, 0), eidx(e + 1, 1) };
 
 		element(t->E * t->Iy, t->rho * t->A, node_x(t, e + 1) - node_x(t, e), ke, me);
 		for (int i = 0; i < 4; i++)
@@ -226,27 +228,27 @@ static void rigid(const fk_truck *t, double *M, double *C, double *K)
 {
 	const double mM = t->m1 + t->m2, h = h_arm(t), l1 = t->l1, l2 = t->l2;
 	const double cpl = mM * t->BC * sin(t->beta);
-	const double hc2 = t->h4 * t->h4 * cos(t->alpha) * cos(t->alpha);
-	const double m[9] = {t->m + mM, l1 * mM,  cpl,     l1 * mM, t->IC + l1 * l1 * mM,
-			     l1 * cpl,  cpl,      l1 * cpl, t->IB};
-	const double c[9] = {t->c1 + t->c2,
-			     l1 * t->c1 - l2 * t->c2,
-			     0,
-			     l1 * t->c1 - l2 * t->c2,
-			     l1 * l1 * t->c1 + l2 * l2 * t->c2,
-			     t->c3 * h,
-			     0,
-			     t->c3 * h,
-			     hc2 * t->c3};
-	const double k[9] = {t->k1 + t->k2,
-			     l1 * t->k1 - l2 * t->k2,
-			     0,
-			     l1 * t->k1 - l2 * t->k2,
-			     l1 * l1 * t->k1 + l2 * l2 * t->k2,
-			     t->k3 * h,
-			     0,
-			     t->k3 * h,
-			     hc2 * t->k3};
+	const double hc2 = t->h4 * t->h4 * cos(t->alpha) * cos(t->alpha), b2 = h * h / hc2;
+	const double m[9] = { t->m + mM, l1 * mM, cpl,      l1 * mM, t->IC + l1 * l1 * mM,
+			      l1 * cpl,  cpl,     l1 * cpl, t->IB };
+	const double c[9] = { t->c1 + t->c2,
+			      l1 * t->c1 - l2 * t->c2,
+			      0,
+			      l1 * t->c1 - l2 * t->c2,
+			      l1 * l1 * t->c1 + l2 * l2 * t->c2 + b2 * t->c3,
+			      t->c3 * h,
+			      0,
+			      t->c3 * h,
+			      hc2 * t->c3 };
+	const double k[9] = { t->k1 + t->k2,
+			      l1 * t->k1 - l2 * t->k2,
+			      0,
+			      l1 * t->k1 - l2 * t->k2,
+			      l1 * l1 * t->k1 + l2 * l2 * t->k2 + b2 * t->k3,
+			      t->k3 * h,
+			      0,
+			      t->k3 * h,
+			      hc2 * t->k3 };
 
 	if (M)
 		memcpy(M, m, sizeof m);
@@ -258,8 +260,8 @@ static void rigid(const fk_truck *t, double *M, double *C, double *K)
 
 /* Lowest two natural frequencies (rad/s) of the mast alone, the body held,
  * on its cylinder: for the Rayleigh coefficients. */
-static int mast_alone(const fk_truck *t, const double *Mb, const double *Kb, size_t n,
-		      double *w1, double *w2)
+static int mast_alone(const fk_truck *t, const double *Mb, const double *Kb, size_t n, double *w1,
+		      double *w2)
 {
 	const size_t nb = n - 2; /* theta_0 .. theta_N at indices 2 .. n-1 */
 	const int wh = eidx(fk_node_h4(t), 0) - 2;
@@ -307,8 +309,8 @@ static int elastic(const fk_truck *t, double *M, double *C, double *K)
 	Mb[thL * n + thL] += t->I2 + t->m2 * t->l6 * t->l6;
 
 	if (M) {
-		const int pin[2] = {iz, ip}, tip[3] = {iz, ip, thL};
-		const double a[2] = {1, t->l1}, b[3] = {1, t->l1, t->l6};
+		const int pin[2] = { iz, ip }, tip[3] = { iz, ip, thL };
+		const double a[2] = { 1, t->l1 }, b[3] = { 1, t->l1, t->l6 };
 
 		memcpy(M, Mb, n * n * sizeof *M);
 		/* Mb holds m2 l6^2 on theta_L, which the load's vertical
@@ -320,9 +322,9 @@ static int elastic(const fk_truck *t, double *M, double *C, double *K)
 		add_outer(M, n, tip, b, 3, t->m2);
 	}
 	{
-		const int tyre[2] = {iz, ip}, cyl[2] = {wh, ip};
-		const double e1[2] = {1, t->l1}, e2[2] = {1, -t->l2};
-		const double s[2] = {ca, h / (t->h4 * ca)};
+		const int tyre[2] = { iz, ip }, cyl[2] = { wh, ip };
+		const double e1[2] = { 1, t->l1 }, e2[2] = { 1, -t->l2 };
+		const double s[2] = { ca, h / (t->h4 * ca) };
 
 		if (K) {
 			memcpy(K, Kb, n * n * sizeof *K);
@@ -422,7 +424,8 @@ int fk_cantilever(double EI, double rhoA, double L, int N, double *hz, size_t nf
 	double ke[16], me[16], *M, *K, *all;
 	int rc = 0;
 
-	if (!(EI > 0 && rhoA > 0 && L > 0) || N < 1 || N > FK_N_MAX || nf < 1 || nf > 2 * (size_t)N) {
+	if (!(EI > 0 && rhoA > 0 && L > 0) || N < 1 || N > FK_N_MAX || nf < 1 ||
+	    nf > 2 * (size_t)N) {
 		say(why, "EI, rhoA and L must be positive, N 1 to 200 and nf 1 to 2N");
 		return -1;
 	}
@@ -469,7 +472,8 @@ double fk_gauge(const fk_truck *t, int el, const double *q, const double *qdd)
 		 * continuous at the cylinder's point force, so the two sides'
 		 * mean is taken. */
 		const int j = fk_node_h4(t);
-		const double lb = node_x(t, j) - node_x(t, j - 1), la = node_x(t, j + 1) - node_x(t, j);
+		const double lb = node_x(t, j) - node_x(t, j - 1),
+			     la = node_x(t, j + 1) - node_x(t, j);
 		double w[3], th[3];
 
 		for (int k = 0; k < 3; k++) {
@@ -495,7 +499,8 @@ double fk_gauge(const fk_truck *t, int el, const double *q, const double *qdd)
 		const double beam = t->m1 / L * (L * L * L / 3 - h4 * L * L / 2 + h4 * h4 * h4 / 6);
 		const double vert = qdd[0] + t->l1 * qdd[1] + t->l6 * pdd;
 
-		Mh = -(beam * pdd + t->m2 * L * (L - h4) * pdd + t->m2 * t->l6 * vert + t->I2 * pdd);
+		Mh =
+		    -(beam * pdd + t->m2 * L * (L - h4) * pdd + t->m2 * t->l6 * vert + t->I2 * pdd);
 	}
 	return Mh * t->zd / t->Iy / 1e6;
 }
@@ -600,7 +605,8 @@ long fk_run(const fk_truck *t, int el, double tip_speed, double T, double rate, 
 		return fk_check(t, why);
 	if (!(isfinite(tip_speed) && T >= 0 && isfinite(T) && rate > 0 && isfinite(rate)) ||
 	    T * rate > 1e8 || !sigma || n < 1) {
-		say(why, "the knock needs a finite tip speed, T >= 0, rate > 0 and room for a sample");
+		say(why,
+		    "the knock needs a finite tip speed, T >= 0, rate > 0 and room for a sample");
 		return -1;
 	}
 	count = (size_t)floor(T * rate + 1e-9) + 1;

@@ -72,25 +72,23 @@ size_t fk_dof(const fk_truck *t, int elastic);
  * (at least 1, at most N - 1) equal elements below h4, N - N1 above. */
 int fk_node_h4(const fk_truck *t);
 
-/* M, C, K (each n x n, any may be NULL). Rigid: eqs 2.1 to 2.3 with the
- * reference's symmetrisation. Elastic: from the energies (see the .c).
- * 0, or -1 with *why. */
-int fk_matrices(const fk_truck *t, int elastic, double *M, double *C, double *K,
-		const char **why);
+/* M, C, K (each n x n, any may be NULL). Rigid: eqs 2.1 to 2.3 made
+ * symmetric, with the cylinder's pitch stiffness (see the .c). Elastic:
+ * from the energies. 0, or -1 with *why. */
+int fk_matrices(const fk_truck *t, int elastic, double *M, double *C, double *K, const char **why);
 
 /* The undamped natural frequencies in Hz, lowest first, n of them into hz.
- * An eigenvalue of K - lambda M below zero (an unstable truck: the rigid
- * model's K, which lacks the cylinder's phi^2 term, can lose definiteness at
- * a corner of the parameters) is returned as -sqrt(-lambda) / 2 pi, so
- * that it sorts first and shows. 0, or -1 with *why. */
+ * An eigenvalue of K - lambda M below zero (an unstable truck, which the
+ * models' K, sums of springs' squares, cannot give) would be returned as
+ * -sqrt(-lambda) / 2 pi, so that it sorts first and shows. 0, or -1 with
+ * *why. */
 int fk_modes(const fk_truck *t, int elastic, double *hz, const char **why);
 
 /* The mast's element matrices alone, clamped at x = 0 and free at L
  * (w_0 = theta_0 = 0): N equal elements of bending stiffness EI and mass
  * per length rhoA; the nf lowest frequencies in Hz (nf <= 2N). For testing
  * the element against the cantilever's closed form. 0, or -1 with *why. */
-int fk_cantilever(double EI, double rhoA, double L, int N, double *hz, size_t nf,
-		  const char **why);
+int fk_cantilever(double EI, double rhoA, double L, int N, double *hz, size_t nf, const char **why);
 
 /* The stress at the gauge (x = h4, z_d from the neutral axis) in MPa.
  * Elastic: E z_d w_xx(h4) from the displacements q (the mean of the
@@ -107,9 +105,8 @@ double fk_gauge(const fk_truck *t, int elastic, const double *q, const double *q
  * gauge's stress (MPa) into sigma, the frames into frames (if not NULL),
  * and each state to each (if not NULL). The number of samples written, or
  * -1 with *why. */
-long fk_run(const fk_truck *t, int elastic, double tip_speed, double T, double rate,
-	    double *sigma, fk_frame *frames, size_t n, fk_sample_fn each, void *ctx,
-	    const char **why);
+long fk_run(const fk_truck *t, int elastic, double tip_speed, double T, double rate, double *sigma,
+	    fk_frame *frames, size_t n, fk_sample_fn each, void *ctx, const char **why);
 
 /* fk_run for the stress alone. */
 long fk_simulate(const fk_truck *t, int elastic, double tip_speed, double T, double rate,

@@ -4,16 +4,18 @@
  * written here:
  *
  *  - the rigid model's frequencies are the roots of det(K - lambda M) = 0
- *    with M and K written out here from eqs 2.1 to 2.3 (symmetrised), found
- *    by a sign scan and bisection of the 3 x 3 determinant: on the defaults,
- *    on a corner of the bounds, and on the corner (soft tyres, stiff
- *    cylinder) where that K is indefinite and one root is negative;
+ *    with M and K written out here from eqs 2.1 to 2.3 (symmetrised, with
+ *    the cylinder's pitch stiffness k3 b^2, b = h / (h4 cos(alpha))), found
+ *    by a sign scan and bisection of the 3 x 3 determinant: on the defaults
+ *    and on two corners of the bounds; at all 64 corners of the six
+ *    values, both models' roots are positive (without k3 b^2, the corner of
+ *    soft tyres and a stiff cylinder had a root of -3.76 Hz);
  *  - the mast's Hermite element, clamped-free, against the cantilever's
  *    beta_n L = 1.87510, 4.69409, 7.85476: from above, converging;
  *  - the elastic model at N = 10, 20, 40: from above, differences shrinking;
  *  - the rigid limit (E x 1e4): the three low modes are the roots of the
- *    rigid model rebuilt here with the energies' I_B, coupling m2 l6 and
- *    the cylinder's phi^2 term; the elastic mast lowers the mast mode;
+ *    rigid model rebuilt here with the energies' I_B and coupling m2 l6; the elastic mast lowers
+ * the mast mode;
  *  - the knock: undamped, the energy is kept to near rounding over 5 s;
  *    damped, it never grows; a static tip force and tip moment give the
  *    gauge's stress F (L - h4) z_d / I_y and M z_d / I_y; the rigid gauge
@@ -41,19 +43,26 @@ static void rigid_here(const fk_truck *t, int energies, double M[9], double K[9]
 	double mM = t->m1 + t->m2, l1 = t->l1, l2 = t->l2, ca = cos(t->alpha);
 	double h = 0.5 * (t->l3 - t->l1) * t->h4 * sin(t->alpha) + t->h3 * t->h4 * ca;
 	double cpl = mM * t->BC * sin(t->beta), IB = t->IB;
-	double kKK = l1 * l1 * t->k1 + l2 * l2 * t->k2;
+	/* the tyres' pitch stiffness and the cylinder's, k3 b^2 */
+	double kKK = l1 * l1 * t->k1 + l2 * l2 * t->k2 + t->k3 * h * h / (t->h4 * t->h4 * ca * ca);
 
 	if (energies) {
 		double L = t->L;
 
 		cpl = t->m2 * t->l6;
 		IB = t->rho * t->A * L * L * L / 3 + t->m2 * L * L + t->I2 + t->m2 * t->l6 * t->l6;
-		kKK += t->k3 * h * h / (t->h4 * t->h4 * ca * ca);
 	}
-	double m[9] = {t->m + mM, l1 * mM, cpl, l1 * mM, t->IC + l1 * l1 * mM, l1 * cpl,
-		       cpl,       l1 * cpl, IB};
-	double k[9] = {t->k1 + t->k2, l1 * t->k1 - l2 * t->k2, 0, l1 * t->k1 - l2 * t->k2, kKK,
-		       t->k3 * h,     0, t->k3 * h, t->h4 * t->h4 * ca * ca * t->k3};
+	double m[9] = { t->m + mM, l1 * mM, cpl,      l1 * mM, t->IC + l1 * l1 * mM,
+			l1 * cpl,  cpl,     l1 * cpl, IB };
+	double k[9] = { t->k1 + t->k2,
+			l1 * t->k1 - l2 * t->k2,
+			0,
+			l1 * t->k1 - l2 * t->k2,
+			kKK,
+			t->k3 * h,
+			0,
+			t->k3 * h,
+			t->h4 * t->h4 * ca * ca * t->k3 };
 
 	memcpy(M, m, sizeof m);
 	memcpy(K, k, sizeof k);
@@ -114,9 +123,10 @@ static void test_rigid_modes(void)
 		const char *name;
 		double k1, k2, k3, c1, c2, c3;
 	} set[] = {
-		{"defaults", 3.8e6, 4.2e6, 8.8e6, 3.2e3, 2.8e3, 2e4},
-		{"corner stiff front, soft rear and cylinder", 10e6, 0.5e6, 1e6, 10e3, 0.5e3, 2e5},
-		{"corner soft tyres, stiff cylinder", 0.5e6, 0.5e6, 20e6, 0.5e3, 10e3, 2e3},
+		{ "defaults", 3.8e6, 4.2e6, 8.8e6, 3.2e3, 2.8e3, 2e4 },
+		{ "corner stiff front, soft rear and cylinder", 10e6, 0.5e6, 1e6, 10e3, 0.5e3,
+		  2e5 },
+		{ "corner soft tyres, stiff cylinder", 0.5e6, 0.5e6, 20e6, 0.5e3, 10e3, 2e3 },
 	};
 
 	for (size_t s = 0; s < sizeof set / sizeof *set; s++) {
@@ -133,25 +143,59 @@ static void test_rigid_modes(void)
 		check(fk_modes(&t, 0, got, &why) == 0, "rigid modes, %s (%s)", set[s].name,
 		      why ? why : "");
 		for (int i = 0; i < 3; i++)
-			check_rel(got[i], want[i], 1e-6, "rigid, %s: mode %d, Hz", set[s].name, i + 1);
-		if (s == 2)
-			check(det3(K) < 0 && got[0] < 0,
-			      "rigid, %s: eqs 2.1-2.3's K is indefinite (det %g), shown as a negative "
-			      "frequency",
-			      set[s].name, det3(K));
+			check_rel(got[i], want[i], 1e-6, "rigid, %s: mode %d, Hz", set[s].name,
+				  i + 1);
+
 		if (s == 0)
 			printf("  rigid model on the defaults: %.4f %.4f %.4f Hz\n", got[0], got[1],
 			       got[2]);
 	}
 }
 
+/* ---- every corner of the six values: a truck that stands ---- */
+
+static void test_corners(void)
+{
+	const double lo[6] = { 0.5e6, 0.5e6, 1e6, 0.5e3, 0.5e3, 2e3 };
+	const double hi[6] = { 10e6, 10e6, 20e6, 10e3, 10e3, 2e5 };
+	int bad_here = 0, bad_rigid = 0, bad_fe = 0;
+	double least = INFINITY;
+
+	for (int c = 0; c < 64; c++) {
+		double v[6], M[9], K[9], hz[3 + 2 * 10 + 1];
+		const char *why = NULL;
+		fk_truck t;
+
+		for (int i = 0; i < 6; i++)
+			v[i] = (c >> i) & 1 ? hi[i] : lo[i];
+		fk_truck_defaults(&t);
+		t.k1 = v[0], t.k2 = v[1], t.k3 = v[2], t.c1 = v[3], t.c2 = v[4], t.c3 = v[5];
+		t.N = 10;
+		/* K written here is positive definite: its leading minors */
+		rigid_here(&t, 0, M, K);
+		bad_here += !(K[0] > 0 && K[0] * K[4] - K[1] * K[3] > 0 && det3(K) > 0);
+		if (fk_modes(&t, 0, hz, &why) || !(hz[0] > 0))
+			bad_rigid++;
+		else
+			least = fmin(least, hz[0]);
+		if (fk_modes(&t, 1, hz, &why) || !(hz[0] > 0))
+			bad_fe++;
+	}
+	check(bad_here == 0 && bad_rigid == 0 && bad_fe == 0,
+	      "at all 64 corners of k1, k2, k3, c1, c2, c3 the truck stands: K positive definite "
+	      "(%d not), every rigid (%d not) and elastic (%d not) frequency positive; the lowest "
+	      "%.3f Hz",
+	      bad_here, bad_rigid, bad_fe, least);
+}
+
 /* ---- the beam element against the cantilever ---- */
 
 static void test_cantilever(void)
 {
-	const double bl[3] = {1.87510407, 4.69409113, 7.85475744};
+	const double bl[3] = { 1.87510407, 4.69409113, 7.85475744 };
 	const double EI = 2e11 * 3e-5, rhoA = 7850 * 1.06e-2, L = 3;
-	double prev[3] = {INFINITY, INFINITY, INFINITY}, prev_err[3] = {INFINITY, INFINITY, INFINITY};
+	double prev[3] = { INFINITY, INFINITY, INFINITY },
+	       prev_err[3] = { INFINITY, INFINITY, INFINITY };
 
 	for (int N = 2; N <= 16; N *= 2) {
 		double hz[3];
@@ -164,19 +208,21 @@ static void test_cantilever(void)
 			double want = bl[i] * bl[i] / (L * L) * sqrt(EI / rhoA) / TWO_PI;
 			double err = (hz[i] - want) / want;
 
-			check(err > -1e-9 && hz[i] < prev[i] && err < prev_err[i] / 4,
-			      "cantilever N=%d mode %d: %.6f Hz against %.6f, error %.2e from above, "
-			      "down at least 4x on halving the elements",
-			      N, i + 1, hz[i], want, err);
+			check(
+			    err > -1e-9 && hz[i] < prev[i] && err < prev_err[i] / 4,
+			    "cantilever N=%d mode %d: %.6f Hz against %.6f, error %.2e from above, "
+			    "down at least 4x on halving the elements",
+			    N, i + 1, hz[i], want, err);
 			prev[i] = hz[i];
 			prev_err[i] = err;
 		}
 		if (N == 16) {
-			const double reach[3] = {2e-7, 1e-5, 1e-4};
+			const double reach[3] = { 2e-7, 1e-5, 1e-4 };
 
 			for (int i = 0; i < 3; i++)
-				check(prev_err[i] < reach[i], "cantilever N=16 mode %d within %.0e (%.2e)",
-				      i + 1, reach[i], prev_err[i]);
+				check(prev_err[i] < reach[i],
+				      "cantilever N=16 mode %d within %.0e (%.2e)", i + 1, reach[i],
+				      prev_err[i]);
 		}
 	}
 }
@@ -185,7 +231,7 @@ static void test_cantilever(void)
 
 static void test_convergence(void)
 {
-	const int Ns[3] = {10, 20, 40};
+	const int Ns[3] = { 10, 20, 40 };
 	double hz[3][8];
 	fk_truck t;
 
@@ -209,12 +255,13 @@ static void test_convergence(void)
 		 * ratio of the highest eigenvalue to theirs, about 1e-7 */
 		double tol = 1e-7 * hz[0][i];
 
-		check(d1 > -tol && d2 > -tol, "elastic mode %d comes down from above (%.3g, %.3g Hz)",
-		      i + 1, d1, d2);
+		check(d1 > -tol && d2 > -tol,
+		      "elastic mode %d comes down from above (%.3g, %.3g Hz)", i + 1, d1, d2);
 		if (i >= 3)
-			check(d1 > 0 && d2 < d1 / 4,
-			      "elastic mode %d: N 20 to 40 moves it less than a quarter of 10 to 20",
-			      i + 1);
+			check(
+			    d1 > 0 && d2 < d1 / 4,
+			    "elastic mode %d: N 20 to 40 moves it less than a quarter of 10 to 20",
+			    i + 1);
 	}
 }
 
@@ -223,7 +270,7 @@ static void test_convergence(void)
  * lowest eigenvalue, which grows with E and N^4) away from rounding. */
 static void test_rigid_limit(void)
 {
-	const double sets[2][3] = {{3.8e6, 4.2e6, 8.8e6}, {0.5e6, 0.5e6, 20e6}};
+	const double sets[2][3] = { { 3.8e6, 4.2e6, 8.8e6 }, { 0.5e6, 0.5e6, 20e6 } };
 
 	for (int s = 0; s < 2; s++) {
 		fk_truck t;
@@ -241,24 +288,31 @@ static void test_rigid_limit(void)
 			double err = 0;
 
 			t.E = 2e11 * f;
-			check(fk_modes(&t, 1, hz, NULL) == 0, "set %d: elastic modes, E x %.0e", s, f);
+			check(fk_modes(&t, 1, hz, NULL) == 0, "set %d: elastic modes, E x %.0e", s,
+			      f);
 			for (int i = 0; i < 3; i++)
 				err = fmax(err, fabs(hz[i] - want[i]) / want[i]);
 			check(err < 3e-4 / (f / 1e3) && err < err_prev / 5,
-			      "set %d, E x %.0e: the 3 low modes within %.2e of the energies' rigid model "
+			      "set %d, E x %.0e: the 3 low modes within %.2e of the energies' "
+			      "rigid model "
 			      "(%.5f %.5f %.5f Hz), down as 1/E",
 			      s, f, err, want[0], want[1], want[2]);
-			check(hz[3] > 30 * hz[2], "set %d, E x %.0e: bending far above (%.0f Hz)", s, f,
-			      hz[3]);
+			check(hz[3] > 30 * hz[2], "set %d, E x %.0e: bending far above (%.0f Hz)",
+			      s, f, hz[3]);
 			err_prev = err;
 		}
 		/* The mast mode is the lowest; its flexibility lowers it. */
-		check(soft < want[0], "set %d: the elastic mast's mode %.4f Hz below its rigid "
-		                      "limit %.4f Hz", s, soft, want[0]);
+		check(soft < want[0],
+		      "set %d: the elastic mast's mode %.4f Hz below its rigid "
+		      "limit %.4f Hz",
+		      s, soft, want[0]);
 		if (s == 0) {
-			check(soft < ref[0], "defaults: the elastic mast's mode %.4f Hz below the "
-			                     "rigid model's %.4f Hz", soft, ref[0]);
-			printf("  rigid limit (energies): %.4f %.4f %.4f Hz\n", want[0], want[1], want[2]);
+			check(soft < ref[0],
+			      "defaults: the elastic mast's mode %.4f Hz below the "
+			      "rigid model's %.4f Hz",
+			      soft, ref[0]);
+			printf("  rigid limit (energies): %.4f %.4f %.4f Hz\n", want[0], want[1],
+			       want[2]);
 		}
 	}
 }
@@ -303,7 +357,7 @@ static void test_energy(void)
 			fk_truck t;
 			size_t n;
 			double *M, *K, *sigma = malloc(2501 * sizeof *sigma);
-			struct energy e = {0};
+			struct energy e = { 0 };
 			long got;
 
 			fk_truck_defaults(&t);
@@ -329,11 +383,13 @@ static void test_energy(void)
 				/* rounding, doubled by each squaring of the exponential
 				 * and summed over 2500 steps: rigid 1e-11, elastic 1e-8 */
 				check(e.drift < (el ? 3e-8 : 1e-10),
-				      "%s, undamped: energy kept over 5 s (worst drift %.2e of %.4g J)",
+				      "%s, undamped: energy kept over 5 s (worst drift %.2e of "
+				      "%.4g J)",
 				      el ? "elastic" : "rigid", e.drift, e.e0);
 			else
 				check(e.rise < 1e-12 && e.prev < 0.5 * e.e0,
-				      "%s, damped: energy never grows (largest step up %.2e), %.3g of it "
+				      "%s, damped: energy never grows (largest step up %.2e), %.3g "
+				      "of it "
 				      "left at 5 s",
 				      el ? "elastic" : "rigid", e.rise, e.prev / e.e0);
 			free(M);
@@ -351,7 +407,7 @@ static void test_static_stress(void)
 	const struct {
 		int N;
 		double h4;
-	} mesh[] = {{10, 0.5}, {30, 0.5}, {7, 0.8}, {2, 2.9}};
+	} mesh[] = { { 10, 0.5 }, { 30, 0.5 }, { 7, 0.8 }, { 2, 2.9 } };
 
 	for (size_t s = 0; s < sizeof mesh / sizeof *mesh; s++)
 		for (int load = 0; load < 2; load++) {
@@ -380,7 +436,8 @@ static void test_static_stress(void)
 			}
 			got = fk_gauge(&t, 1, f, NULL);
 			want = (load ? Q : P * (t.L - t.h4)) * t.zd / t.Iy / 1e6;
-			check_rel(got, want, 1e-8, "static tip %s, N=%d, h4=%.1f: gauge stress, MPa",
+			check_rel(got, want, 1e-8,
+				  "static tip %s, N=%d, h4=%.1f: gauge stress, MPa",
 				  load ? "moment" : "force", t.N, t.h4);
 			free(K);
 			free(f);
@@ -415,7 +472,7 @@ static void test_gauges_agree(void)
 		peak = fmax(peak, fabs(sr[k]));
 	for (int j = 0; j < 3; j++) {
 		/* what is reached: 4.2e-2, 4.5e-3, 6.4e-4 of the peak */
-		const double f = pow(10, 2 + j), bound[3] = {4.8e-2, 5.2e-3, 8e-4};
+		const double f = pow(10, 2 + j), bound[3] = { 4.8e-2, 5.2e-3, 8e-4 };
 		double worst = 0;
 
 		t.E = 2e11 * f;
@@ -425,7 +482,8 @@ static void test_gauges_agree(void)
 			worst = fmax(worst, fabs(se[k] - sr[k]));
 		check(peak > 10 && worst < bound[j] * peak,
 		      "E x %.0e: elastic gauge within %.3f MPa of the rigid one (peak %.2f MPa), "
-		      "down as 1/E", f, worst, peak);
+		      "down as 1/E",
+		      f, worst, peak);
 	}
 	free(se);
 	free(sr);
@@ -447,7 +505,7 @@ static void test_figures(void)
 	for (long k = 0; k < n; k++)
 		pe = fmax(pe, fabs(s[k]));
 	check(n == 2501 && fr[0].t == 0 && fabs(fr[2500].t - 5) < 1e-12 &&
-		      fabs(fr[0].tip) < 1e-300 && fr[1].tip > 0,
+		  fabs(fr[0].tip) < 1e-300 && fr[1].tip > 0,
 	      "knock: frames from t = 0 to 5 s, the tip moving forward first");
 	/* 0.2 s is the target on an idle machine; the sanitizers are 5-10x. */
 	check(secs < 2, "elastic N=30, 5 s at 500 Hz in %.3f s", secs);
@@ -466,52 +524,67 @@ static void test_refusals(void)
 		const char *what;
 		void (*spoil)(fk_truck *);
 	} bad[] = {
-		{"N = 1", NULL},        {"N = 201", NULL},      {"m = 0", NULL},
-		{"m2 < 0", NULL},       {"k3 = 0", NULL},       {"E = 0", NULL},
-		{"c3 < 0", NULL},       {"h4 = L", NULL},
+		{ "N = 1", NULL },  { "N = 201", NULL }, { "m = 0", NULL },  { "m2 < 0", NULL },
+		{ "k3 = 0", NULL }, { "E = 0", NULL },   { "c3 < 0", NULL }, { "h4 = L", NULL },
 	};
 
 	for (size_t i = 0; i < sizeof bad / sizeof *bad; i++) {
 		fk_truck t;
-		double hz[8] = {42, 42, 42, 42, 42, 42, 42, 42}, sig[4] = {42, 42, 42, 42};
-		double M[9] = {42};
+		double hz[8] = { 42, 42, 42, 42, 42, 42, 42, 42 }, sig[4] = { 42, 42, 42, 42 };
+		double M[9] = { 42 };
 		const char *why = NULL, *why2 = NULL;
 
 		fk_truck_defaults(&t);
 		switch (i) {
-		case 0: t.N = 1; break;
-		case 1: t.N = 201; break;
-		case 2: t.m = 0; break;
-		case 3: t.m2 = -1; break;
-		case 4: t.k3 = 0; break;
-		case 5: t.E = 0; break;
-		case 6: t.c3 = -1; break;
-		default: t.h4 = t.L; break;
+		case 0:
+			t.N = 1;
+			break;
+		case 1:
+			t.N = 201;
+			break;
+		case 2:
+			t.m = 0;
+			break;
+		case 3:
+			t.m2 = -1;
+			break;
+		case 4:
+			t.k3 = 0;
+			break;
+		case 5:
+			t.E = 0;
+			break;
+		case 6:
+			t.c3 = -1;
+			break;
+		default:
+			t.h4 = t.L;
+			break;
 		}
 		check(fk_check(&t, &why) == -1 && why && fk_dof(&t, 1) == 0 &&
-			      fk_modes(&t, i > 1 ? 0 : 1, hz, &why2) == -1 && why2 &&
-			      fk_matrices(&t, 0, M, NULL, NULL, NULL) == -1 &&
-			      fk_simulate(&t, 1, 0.8, 0.002, 500, sig, 4) == -1 && hz[0] == 42 &&
-			      M[0] == 42 && sig[0] == 42 && isnan(fk_gauge(&t, 0, hz, hz)),
+			  fk_modes(&t, i > 1 ? 0 : 1, hz, &why2) == -1 && why2 &&
+			  fk_matrices(&t, 0, M, NULL, NULL, NULL) == -1 &&
+			  fk_simulate(&t, 1, 0.8, 0.002, 500, sig, 4) == -1 && hz[0] == 42 &&
+			  M[0] == 42 && sig[0] == 42 && isnan(fk_gauge(&t, 0, hz, hz)),
 		      "refused: %s (%s), nothing written", bad[i].what, why ? why : "");
 	}
 	{
 		fk_truck t;
-		double sig[2] = {42, 42};
+		double sig[2] = { 42, 42 };
 
 		fk_truck_defaults(&t);
 		check(fk_simulate(&t, 0, 0.8, 1, 0, sig, 2) == -1 &&
-			      fk_simulate(&t, 0, NAN, 1, 500, sig, 2) == -1 && sig[0] == 42,
+			  fk_simulate(&t, 0, NAN, 1, 500, sig, 2) == -1 && sig[0] == 42,
 		      "refused: a knock at rate 0 or of no speed");
 		check(fk_simulate(&t, 0, 0.8, 1, 500, sig, 2) == 2,
 		      "a knock of 1 s into 2 samples writes 2");
 	}
 	{
-		double hz[3] = {42, 42, 42};
+		double hz[3] = { 42, 42, 42 };
 
 		check(fk_cantilever(1, 1, 1, 0, hz, 1, NULL) == -1 &&
-			      fk_cantilever(1, 1, 1, 2, hz, 5, NULL) == -1 &&
-			      fk_cantilever(-1, 1, 1, 2, hz, 1, NULL) == -1 && hz[0] == 42,
+			  fk_cantilever(1, 1, 1, 2, hz, 5, NULL) == -1 &&
+			  fk_cantilever(-1, 1, 1, 2, hz, 1, NULL) == -1 && hz[0] == 42,
 		      "cantilever refused: N 0, nf > 2N, EI < 0");
 	}
 }
@@ -519,6 +592,7 @@ static void test_refusals(void)
 int main(void)
 {
 	test_rigid_modes();
+	test_corners();
 	test_cantilever();
 	test_convergence();
 	test_rigid_limit();
