@@ -50,6 +50,10 @@ typedef struct lab_action {
 	const char *usage; /* the arguments, "MM" or "on|off" */
 	int min_args, max_args;
 	const char *help;
+	/* 1: it runs at once, even while an action is under way (busy): it
+	 * stops or steers that action, and the lab refuses what it cannot do
+	 * then. 0: on the screen it waits behind the action, as typed. */
+	int now;
 } lab_action;
 
 /* How an instrument on the bench's schematic shows a readout. The screen

@@ -222,7 +222,26 @@ static void queued_text(eng_thread *t, char *buf, size_t n)
 	}
 }
 
-/* Whether the next queued statement may run now; the caller holds mu. */
+/* Whether statement s is one of the lab's actions that run at once (its
+ * first word names it: lab_action.now). */
+static int runs_now(const lab_ops *lab, const char *s)
+{
+	size_t n;
+
+	while (*s == ' ' || *s == '\t')
+		s++;
+	n = strcspn(s, " \t;");
+	for (size_t i = 0; i < lab->nactions; i++)
+		if (lab->actions[i].now && strlen(lab->actions[i].name) == n &&
+		    strncmp(lab->actions[i].name, s, n) == 0)
+			return 1;
+	return 0;
+}
+
+/* Whether the next queued statement may run now; the caller holds mu.
+ * An action that runs at once (a stop) does not wait behind the action it
+ * is there to end, nor behind what was typed before it and waits for that
+ * action: it goes first. */
 static int ready(eng_thread *t)
 {
 	eng_bench *b = t->b;
@@ -232,7 +251,17 @@ static int ready(eng_thread *t)
 		return 0;
 	if (b->sess->tick < b->hold)
 		return 0;
-	return !b->lab->busy || !b->lab->busy(b->model);
+	if (!b->lab->busy || !b->lab->busy(b->model))
+		return 1;
+	for (size_t i = 0; i < t->nq; i++)
+		if (runs_now(b->lab, t->q[i])) {
+			char *stop = t->q[i];
+
+			memmove(t->q + 1, t->q, i * sizeof *t->q);
+			t->q[0] = stop;
+			return 1;
+		}
+	return 0;
 }
 
 /* Runs the statements whose turn has come. mu is held on entry and exit and

@@ -39,6 +39,11 @@ static const lab_action modal_actions[MODAL_NACTIONS] = {
 	[MODAL_ACT_VALIDATE] = { "validate", "SECONDS", 1, 1,
 				 "a new random excitation at level for SECONDS: the identified "
 				 "model against the structure" },
+	/* at once, even while a test runs: it is there to end one */
+	[MODAL_ACT_STOP] = { "stop", "", 0, 0,
+			     "end the test under way now: a random test is analysed on the "
+			     "records it has, a decay fitted as far as it went",
+			     1 },
 };
 
 static const lab_readout modal_readouts[MODAL_NREADOUTS] = {
@@ -244,8 +249,13 @@ static int act_shake(lab_model *m, int argc, char **argv, strbuf *out, char **ca
 	return 0;
 }
 
+static int modal_stop(lab_model *m, strbuf *out);
+
 static int modal_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out, char **cause)
 {
+	/* the one action for while a test runs */
+	if (i == MODAL_ACT_STOP)
+		return modal_stop(m, out);
 	if (m->task != MODAL_TASK_NONE) {
 		*cause = xasprintf("%s is under way (%.0f s left): wait for it to end",
 				   task_name(m->task),
@@ -265,6 +275,7 @@ static int modal_act(lab_model *m, size_t i, int argc, char **argv, strbuf *out,
 		return act_shake(m, argc, argv, out, cause);
 	case MODAL_ACT_VALIDATE:
 		return modal_act_validate(m, argc, argv, out, cause);
+	case MODAL_ACT_STOP:
 	case MODAL_NACTIONS:
 		break;
 	}
@@ -311,6 +322,40 @@ static int modal_advance(lab_model *m, long ticks, char **cause)
 static int modal_busy(const lab_model *m)
 {
 	return m->task != MODAL_TASK_NONE;
+}
+
+/* stop: a random test is analysed on the records it has, a burst's decay
+ * fitted as far as it went; a stepped test, a burst still driving and a
+ * validation keep nothing (their results need the whole of them). */
+static int modal_stop(lab_model *m, strbuf *out)
+{
+	const char *what = NULL;
+
+	switch (m->task) {
+	case MODAL_TASK_NONE:
+		sb_add(out, "nothing under way to stop");
+		return 0;
+	case MODAL_TASK_RANDOM:
+		return modal_lowlevel_stop(m, out);
+	case MODAL_TASK_BURST:
+		if (modal_burst_stop(m, out) == 0)
+			return 0;
+		what = "the burst, still driving, is dropped: there is no decay to fit";
+		break;
+	case MODAL_TASK_STEPPED:
+		modal_lowlevel_free(m);
+		what = "the stepped-sine test is dropped: its modes need every line";
+		break;
+	case MODAL_TASK_VALIDATE:
+		what = "the validation is dropped: it compares the whole record";
+		break;
+	}
+	m->acq.on = 0;
+	modal_shakers_off(m, &(char *){ NULL });
+	m->task = MODAL_TASK_NONE;
+	m->phase = 0;
+	sb_printf(out, "stopped: %s", what);
+	return 0;
 }
 
 static void modal_notices(lab_model *m, strbuf *out)

@@ -232,6 +232,9 @@ int modal_act_stepped(lab_model *m, int argc, char **argv, strbuf *out, char **c
 int modal_act_appropriate(lab_model *m, int argc, char **argv, strbuf *out, char **cause);
 /* The task's boundary (task_end reached) during a low-level test. */
 int modal_lowlevel_step(lab_model *m, char **cause);
+/* stop during a random test: analysed on the records it has, or nothing
+ * kept while it settles or with less than a record; says which. 0. */
+int modal_lowlevel_stop(lab_model *m, strbuf *out);
 /* The low-level test's reading. */
 void modal_lowlevel_record(const lab_model *m, lab_reading *r, strbuf *out);
 void modal_found_free(modal_found *f);
@@ -267,6 +270,9 @@ void modal_support_mode(lab_model *m, modal_found *fd, const frf_matrix *z, cons
 
 /* labs/modal_decay.c */
 int modal_act_burst(lab_model *m, int argc, char **argv, strbuf *out, char **cause);
+/* stop during a burst's decay: the decay fitted as far as it was
+ * recorded, 0; -1 (nothing done) while the burst still drives. */
+int modal_burst_stop(lab_model *m, strbuf *out);
 int modal_burst_step(lab_model *m, char **cause);
 /* Fits every mode that has a decay again, under the bench's modes and
  * rigid settings now (a change of either calls it). */

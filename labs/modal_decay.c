@@ -280,6 +280,18 @@ static void burst_end(lab_model *m)
 	fit_tell(m, r);
 }
 
+int modal_burst_stop(lab_model *m, strbuf *out)
+{
+	double t = (double)(m->sig.tick - m->burst.stop_tick) / LAB_TICKS_PER_S;
+
+	if (m->phase != BURST_DECAY)
+		return -1;
+	sb_printf(out, "stopped: burst %d's decay, %.3g s of it, is fitted as far as it went",
+		  m->burst.mode + 1, t);
+	burst_end(m);
+	return 0;
+}
+
 int modal_burst_step(lab_model *m, char **cause)
 {
 	long now = m->sig.tick;

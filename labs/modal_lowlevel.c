@@ -746,6 +746,30 @@ static int end_random(lab_model *m)
 	return 0;
 }
 
+int modal_lowlevel_stop(lab_model *m, strbuf *out)
+{
+	modal_acq *a = &m->acq;
+	double fs = m->p[MODAL_FS], got = m->phase == 1 ? (double)a->n / fs : 0;
+
+	/* H1 with three forces needs at least three averages: what frf_h1
+	 * refuses is said by end_random */
+	if (m->phase == 1 && a->n >= m->ll_nfft) {
+		sb_printf(out,
+			  "stopped: the random test after %.4g s of %g, analysed on the "
+			  "records it has",
+			  got, m->task_s);
+		m->task_s = got;
+		return end_random(m);
+	}
+	a->on = 0;
+	modal_shakers_off(m, &(char *){ NULL });
+	m->task = MODAL_TASK_NONE;
+	m->phase = 0;
+	sb_printf(out, "stopped: the random test, %s: nothing kept",
+		  got > 0 ? "with less than one record" : "still settling");
+	return 0;
+}
+
 int modal_lowlevel_step(lab_model *m, char **cause)
 {
 	(void)cause;

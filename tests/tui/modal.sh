@@ -56,6 +56,18 @@ check "the harmonic case: two masses, the cubic spring on k1" on_screen '▒∿+
 check "and no third shaker" sh -c "! tmux -L $SOCK capture-pane -p | grep -q ' S3'"
 tmx send-keys ':set case supported' Enter
 
+# A long test stopped: what is typed while it runs waits behind it, but
+# stop goes first, ends it, and lets the rest run
+tmx send-keys ':set ideal 1; speed 10; random 0.05 2048' Enter
+check "a long random test is under way" wait_for "random: 0.05 N rms on 3 shakers"
+tmx send-keys ':get fs' Enter
+check "a statement typed meanwhile waits behind it" \
+	wait_for "queued until the action under way ends: get fs"
+tmx send-keys ':stop' Enter
+check "stop ends the test at once" wait_for "stopped: the random test"
+check "and the statement held behind it then runs" on_screen 'fs = 250 Hz'
+tmx send-keys ':speed 1' Enter
+
 tmx resize-window -x 120 -y 36
 check "at 120x36 the chain is drawn whole" on_screen '│m1├(╱╲)+╱?┤m2├(╱╲)+╱?┤m3│'
 check "the status line reads whole" on_screen 'no test yet: random LEVEL SECONDS is the first'

@@ -677,6 +677,92 @@ static void test_above_band(void)
 	lab_modal.destroy(m);
 }
 
+/* stop, through lab_modal's ops: a random test stopped part-way is analysed
+ * on the records it has (its reading says how long it ran and how many
+ * averages it got); one stopped while settling keeps nothing; a burst
+ * stopped in its decay is fitted on what was recorded, one stopped while
+ * driving is dropped; with nothing under way stop says so. */
+static void stop_notices(lab_model *m, strbuf *out)
+{
+	char *cause = NULL;
+
+	sb_clear(out);
+	check(act(m, "stop", out, &cause) == 0, "stop runs (%s)", cause ? cause : "");
+	lab_modal.notices(m, out);
+	printf("# stop: %s\n", out->s ? out->s : "");
+}
+
+static void advance_s(lab_model *m, double s)
+{
+	char *cause = NULL;
+
+	if (lab_modal.advance(m, (long)(s * LAB_TICKS_PER_S), &cause))
+		check(0, "advance: %s", cause);
+}
+
+static void test_stop(void)
+{
+	static const char *const sets[] = { "ideal", "1",     "case", "grounded", "m1",  "0.3",
+					    "m2",    "1",     "m3",   "4",        "k12", "8000",
+					    "k23",   "20000", "zeta", "0.03",     NULL };
+	lab_model *m = bench(sets);
+	strbuf out;
+	char *cause = NULL;
+	lab_reading *r;
+	double p[MODAL_NPARAMS];
+	truth t;
+
+	params_of(m, p);
+	build(p, &t);
+	sb_init(&out);
+	stop_notices(m, &out);
+	check(out.s && strstr(out.s, "nothing under way to stop"), "stop with nothing under way "
+								   "says so");
+	/* a 256 s test stopped 150 s in: 64 s records, 16 s apart, so
+	 * (150 - settling - 64) / 16 + 1 = 6 averages of 13 (H1 with three
+	 * forces needs four at least) */
+	check(act(m, "random 0.05 256", &out, &cause) == 0, "random 0.05 256 starts");
+	advance_s(m, 150);
+	check(lab_modal.busy(m), "still under way at 150 s");
+	stop_notices(m, &out);
+	check(!lab_modal.busy(m) && out.s && strstr(out.s, "stopped: the random test after") &&
+		  strstr(out.s, "random test: 3 modes"),
+	      "stopped at 150 s of 256: analysed on the records it has, 3 modes");
+	r = record(m);
+	check(reading_get(r, "test_s", NAN) < 150 && reading_get(r, "test_s", NAN) > 128,
+	      "its reading's test_s is what ran (%g s)", reading_get(r, "test_s", NAN));
+	check(reading_get(r, "nseg", 0) == 6, "and its averages what it got (%g of 13)",
+	      reading_get(r, "nseg", 0));
+	check_modes("stopped at 150 s", r, &t);
+	reading_free(r);
+
+	check(act(m, "random 0.05 256", &out, &cause) == 0, "a second random test starts");
+	advance_s(m, 0.5);
+	stop_notices(m, &out);
+	check(!lab_modal.busy(m) && out.s && strstr(out.s, "still settling: nothing kept"),
+	      "stopped while settling: nothing kept");
+	r = record(m);
+	check(reading_get(r, "test_s", NAN) < 150,
+	      "and the last test's reading is still the stopped one's (test_s %g)",
+	      reading_get(r, "test_s", NAN));
+	reading_free(r);
+
+	check(act(m, "burst 1 5", &out, &cause) == 0, "burst 1 5 starts");
+	advance_s(m, 2);
+	stop_notices(m, &out);
+	check(!lab_modal.busy(m) && out.s && strstr(out.s, "still driving, is dropped"),
+	      "a burst stopped while driving is dropped");
+	check(act(m, "burst 1 5", &out, &cause) == 0, "burst 1 5 again");
+	advance_s(m, 7);
+	check(lab_modal.busy(m), "its decay under way at 7 s");
+	stop_notices(m, &out);
+	check(!lab_modal.busy(m) && out.s && strstr(out.s, "decay, 1.96 s of it") &&
+		  strstr(out.s, "fitted as far as it went") && strstr(out.s, "mode 1 fit"),
+	      "a burst stopped 2 s into its decay is fitted on it");
+	sb_free(&out);
+	lab_modal.destroy(m);
+}
+
 static int same(const lab_reading *a, const lab_reading *b)
 {
 	if (a->nfields != b->nfields || a->ntraces != b->ntraces)
@@ -758,6 +844,7 @@ int main(void)
 	test_heavy_damping();
 	test_stepped();
 	test_above_band();
+	test_stop();
 	test_refusals();
 	return check_done();
 }

@@ -32,8 +32,8 @@ static const lab_param fake_params[] = {
 };
 
 static const lab_action fake_actions[] = {
-	{ "spin", "", 0, 0, "busy for ever" },
-	{ "run", "", 0, 0, "busy for 2 s" },
+	{ "spin", "", 0, 0, "busy for ever", 0 },
+	{ "run", "", 0, 0, "busy for 2 s", 0 },
 };
 
 static lab_model *fake_create(const double *params, unsigned long seed)
