@@ -118,6 +118,9 @@ typedef struct red {
 	double *Cr;         /* r x r */
 	double *R;          /* CH_N x r: rows z, phi, w(h4), w(L) of Phi */
 	double *g;          /* r: the gauge's row, MPa */
+	/* the modes left out, quasi-static: K^-1 - Phi Omega^-2 Phi^T from
+	 * the four coordinates' forces to their positions and the gauge */
+	double Fres[(CH_N + 1) * CH_N];
 	double l1, l2, ca, b;
 	double k[3], c[3];  /* tyres, cylinder */
 	double P[3];        /* static loads */
@@ -168,6 +171,19 @@ static void departures(const red *m, const double x[CH_N], const double v[CH_N],
 		Q[CH_WL] -= m->fx.friction * tanh(v[CH_WL] / FKT_FRICTION_V);
 }
 
+/* The departures at x, v, with the left-out modes' quasi-static answer to
+ * them added to x once (their feedback is second order in the effects);
+ * x is updated. */
+static void forces(const red *m, double x[CH_N], const double v[CH_N], double Q[CH_N],
+		   double tot[2])
+{
+	departures(m, x, v, Q, NULL);
+	for (int c = 0; c < CH_N; c++)
+		for (int d = 0; d < CH_N; d++)
+			x[c] += m->Fres[c * CH_N + d] * Q[d];
+	departures(m, x, v, Q, tot);
+}
+
 static void physical(const red *m, const double *e, double out[CH_N])
 {
 	for (int c = 0; c < CH_N; c++) {
@@ -209,7 +225,7 @@ static int rhs(double t, const double y[], double dy[], void *p)
 		x[c] += lin[c];
 		v[c] += lin[CH_N + c];
 	}
-	departures(m, x, v, Q, NULL);
+	forces(m, x, v, Q, NULL);
 	for (size_t i = 0; i < r; i++) {
 		double a = -m->om2[i] * y[i];
 
@@ -250,7 +266,9 @@ static void sample(void *ctx, long k, const double *y)
 		x[c] += lin[c];
 		v[c] += lin[CH_N + c];
 	}
-	departures(m, x, v, Q, tot);
+	forces(m, x, v, Q, tot);
+	for (int d = 0; d < CH_N; d++)
+		g += m->Fres[CH_N * CH_N + d] * Q[d];
 	for (int i = 0; i < 2; i++) {
 		if (tot[i] <= 0)
 			m->lifted[i]++;
@@ -477,6 +495,37 @@ static int reduce(const fk_truck *t, double tip_speed, red *m, double **ed)
 			m->R[CH_PHI * r + i] = Phi[1 * r + i];
 			m->R[CH_WH * r + i] = Phi[iwh * r + i];
 			m->R[CH_WL * r + i] = Phi[iwl * r + i];
+		}
+		{
+			const size_t rows[CH_N] = { 0, 1, iwh, iwl };
+			gsl_matrix *Ki = gsl_matrix_alloc(n, n);
+
+			if (!Ki) {
+				free(Phi);
+				goto out;
+			}
+			memcpy(Ki->data, K, n * n * sizeof *K);
+			if (gsl_linalg_cholesky_decomp1(Ki) || gsl_linalg_cholesky_invert(Ki)) {
+				gsl_matrix_free(Ki);
+				free(Phi);
+				goto out;
+			}
+			for (int d = 0; d < CH_N; d++) {
+				for (int c = 0; c <= CH_N; c++) {
+					double f = 0;
+
+					if (c < CH_N)
+						f = gsl_matrix_get(Ki, rows[c], rows[d]);
+					else
+						for (size_t a = 0; a < n; a++)
+							f += gq[a] * gsl_matrix_get(Ki, a, rows[d]);
+					for (size_t j = 0; j < r; j++)
+						f -= (c < CH_N ? Phi[rows[c] * r + j] : m->g[j]) *
+						     Phi[rows[d] * r + j] / m->om2[j];
+					m->Fres[c * CH_N + d] = f;
+				}
+			}
+			gsl_matrix_free(Ki);
 		}
 		free(Phi);
 	}
