@@ -22,21 +22,28 @@
 #include <stdlib.h>
 #include <string.h>
 
-/* A start's end: GSL's test on the step (|du_i| <= FKF_XTOL (|u_i| +
+/* A window's end: GSL's test on the step (|du_i| <= FKF_XTOL (|u_i| +
  * FKF_XTOL): the parameters move by less than 1e-8 of themselves) and on
- * the scaled gradient; ftol is not used (GSL's own advice). FKF_ITER_MAX
- * caps a start that crawls along the tyres' flat valley. */
+ * the scaled gradient (GSL's ftol is not used), or an iteration that
+ * lowers S by less than FKF_FTOL of itself: on a record with noise, or
+ * with the elastic model's rounding (below), S stops falling long before
+ * the step is 1e-8, and that gain is far below any standard error.
+ * FKF_ITER_MAX caps the whole record's iterations of a start that crawls
+ * along the tyres' flat valley. */
 #define FKF_XTOL 1e-8
 #define FKF_GTOL 1e-8
+#define FKF_FTOL 1e-6
 #define FKF_ITER_MAX 100
-/* The Jacobian's forward-difference step in u: about the square root of
- * the simulation's relative rounding (the exact exponential stepped over
- * 2500 samples keeps ~1e-12), so truncation and rounding errors balance
- * near 1e-6 of the derivative. */
-#define FKF_DU 1e-6
-/* The covariance's central-difference step in log p: truncation h^2 ~
- * 1e-10, rounding 1e-12 / h ~ 1e-7 of the derivative. */
-#define FKF_DLOG 1e-5
+/* The Jacobian's forward-difference step in u (log p moves by up to 2.3
+ * times this). Not sqrt(eps): the elastic model's stress at N = 30 moves
+ * by ~3e-6 of itself, at random, for a change of k3 by 1e-9 (the
+ * exponential's rounding), so the step must be large enough that this
+ * noise is a small part of the difference (3e-6 / 1e-3: 0.3 %) and small
+ * enough that the curvature's part is too (about 1e-3). */
+#define FKF_DU 1e-3
+/* The covariance's central-difference step in log p, for the same noise:
+ * rounding 3e-6 / 1e-3 and truncation 1e-6 of the derivative. */
+#define FKF_DLOG 1e-3
 /* A start is kept within this fraction of the half-width of its log
  * bounds from the middle: sin's slope is zero on a bound, and a parameter
  * started there would never move (0.999: 0.1 % of the way in). */
@@ -453,8 +460,11 @@ int fkf_step(fkf_fit *f)
 	f->stage_iter++;
 	f->total_iter++;
 	if (rc == GSL_SUCCESS) {
+		double before = f->S_now;
+
 		consider(f);
-		end = gsl_multifit_nlinear_test(FKF_XTOL, FKF_GTOL, 0, &info, f->w) == GSL_SUCCESS;
+		end = gsl_multifit_nlinear_test(FKF_XTOL, FKF_GTOL, 0, &info, f->w) == GSL_SUCCESS ||
+		      !(f->S_now < before * (1 - FKF_FTOL));
 	} else
 		end = 1; /* GSL_ENOPROG: no step lowers S; or the model failed */
 	gsl_set_error_handler(old);
