@@ -33,7 +33,7 @@
 #define FKF_XTOL 1e-8
 #define FKF_GTOL 1e-8
 #define FKF_FTOL 1e-6
-#define FKF_ITER_MAX 100
+#define FKF_ITER_MAX 50
 /* The Jacobian's forward-difference step in u (log p moves by up to 2.3
  * times this). Not sqrt(eps): the elastic model's stress at N = 30 moves
  * by ~3e-6 of itself, at random, for a change of k3 by 1e-9 (the
@@ -53,11 +53,16 @@
  * end (at most FKF_WINDOW_ITER iterations on each but the whole record).
  * A model whose mast rings at another frequency than the record's slips
  * by a cycle within a few seconds, and S over the whole record is then a
- * washboard of local minima in k3; over 0.5 s (about four cycles of the
- * mast's 8 Hz) the phase slips by less than a cycle from the middle of the
- * bounds, and each doubling starts within the next window's valley. */
-#define FKF_WINDOW0 0.5
-#define FKF_WINDOW_ITER 30
+ * washboard of local minima in k3 (from the middle of the bounds, the
+ * whole record's fit alone stopped at S 15 of 2100, k3 18 % off). 0.25 s
+ * is two periods of the mast's 8 Hz: the phase slips by less than a
+ * cycle from the middle of the bounds, and each doubling starts within
+ * the next window's valley. It is not a cure: the first window's S has
+ * local minima of its own, and which start falls into one changes with
+ * the window (0.1 to 0.7 s tried; labs/forklift.md, "The fit"), which is
+ * what the further starts are for. */
+#define FKF_WINDOW0 0.25
+#define FKF_WINDOW_ITER 20
 
 struct fkf_fit {
 	fkf_problem pb;
