@@ -496,6 +496,11 @@ int fkf_iteration(const fkf_fit *f)
 	return f->iter;
 }
 
+double fkf_window(const fkf_fit *f)
+{
+	return (double)(f->nw - 1) / f->pb.rate;
+}
+
 int fkf_done(const fkf_fit *f)
 {
 	return f->done;

@@ -14,9 +14,13 @@
  * The fit is GSL's trust-region Levenberg-Marquardt on unbounded u with
  * log p = mid + half sin(u) (mid, half: the middle and half width of
  * [log lo, log hi]), its Jacobian by forward differences in u of step
- * FKF_DU; a start is the given one, then STARTS more drawn log-uniformly
- * within the bounds by a GSL RNG seeded with the seed; the best over all
- * starts is kept.
+ * FKF_DU. Each start fits the record's first FKF_WINDOW0 seconds, then
+ * windows twice as long from where the last one ended, up to the whole
+ * record (the mast's phase cannot slip by a cycle in the first window,
+ * as it does over 5 s). The starts: the given one, then STARTS more drawn
+ * log-uniformly within the bounds by a GSL RNG (MT19937) seeded with the
+ * seed, so a fit is reproducible; the best over all starts, by S over the
+ * whole record, is kept.
  *
  * The six are in the order k1, k2, k3 (N/m), c1, c2, c3 (N s/m), the
  * indices FKF_K1 .. FKF_C3. Every function that can refuse returns -1 (or
@@ -85,13 +89,18 @@ int fkf_objective(const fkf_problem *pb, const double p[FKF_NP], double *S, doub
 fkf_fit *fkf_begin(const fkf_problem *pb, const double start[FKF_NP], const double lo[FKF_NP],
 		   const double hi[FKF_NP], int starts, unsigned long seed, const char **why);
 
-/* One slice: a start's set-up (its S evaluated and its first Jacobian:
- * FKF_NP + 1 simulations), or one LM iteration (one trial step and, if
- * it is taken, a new Jacobian: up to FKF_NP + 1 simulations). 1 while
- * there is more to do, 0 when the fit is over (all starts run, or
- * stopped). A start ends on GSL's test with FKF_XTOL and FKF_GTOL, when
- * GSL finds no further progress, or at FKF_ITER_MAX iterations; a
- * simulation that fails ends that start (its best so far kept). */
+/* One slice: a start's set-up (its first window's S and Jacobian:
+ * FKF_NP + 1 simulations, and S over the whole record), or one LM
+ * iteration (a trial step, more if GSL rejects it, and a new Jacobian:
+ * FKF_NP + 1 simulations or so), with the next window's set-up if this
+ * window is done. 1 while there is more to do, 0 when the fit is over
+ * (all starts run, or stopped). A window ends on GSL's test with
+ * FKF_XTOL and FKF_GTOL, on an iteration that lowers S by less than
+ * FKF_FTOL of itself, when GSL finds no step that lowers S, or after
+ * FKF_WINDOW_ITER iterations (the whole record: FKF_ITER_MAX); a
+ * simulation that fails ends that start (its best so far kept). Each
+ * point the iteration reaches is offered as the best with its S over the
+ * whole record (on a shorter window, at the window's end). */
 int fkf_step(fkf_fit *f);
 
 /* Ends a fit under way: fkf_step returns 0 from now on, and the best so
@@ -100,12 +109,15 @@ void fkf_stop(fkf_fit *f);
 
 /* What a front end shows. fkf_start_no: the start under way, 0 the given
  * one (-1 before the first step); fkf_iteration: its iterations so far;
- * fkf_S: S at its current point (NAN before its set-up); fkf_S_start: S
+ * fkf_S: S at its current point over the window in use (fkf_window, in
+ * seconds; NAN before its set-up), which rises when the window grows;
+ * fkf_S_start: S
  * at the given start (NAN before the first step); fkf_best_S: the least S
  * so far (NAN before the first step), with its parameters into p and its
  * q; fkf_done: 1 once fkf_step has nothing more to do. */
 int fkf_start_no(const fkf_fit *f);
 int fkf_iteration(const fkf_fit *f);
+double fkf_window(const fkf_fit *f);
 int fkf_done(const fkf_fit *f);
 double fkf_S(const fkf_fit *f);
 double fkf_S_start(const fkf_fit *f);
