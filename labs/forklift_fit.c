@@ -30,9 +30,9 @@
  * the step is 1e-8, and that gain is far below any standard error.
  * FKF_ITER_MAX caps the whole record's iterations of a start that crawls
  * along the tyres' flat valley. */
-#define FKF_XTOL 1e-8
-#define FKF_GTOL 1e-8
-#define FKF_FTOL 1e-6
+#define FKF_XTOL     1e-8
+#define FKF_GTOL     1e-8
+#define FKF_FTOL     1e-6
 #define FKF_ITER_MAX 50
 /* The Jacobian's forward-difference step in u (log p moves by up to 2.3
  * times this). Not sqrt(eps): the elastic model's stress at N = 30 moves
@@ -61,7 +61,7 @@
  * local minima of its own, and which start falls into one changes with
  * the window (0.1 to 0.7 s tried; labs/forklift.md, "The fit"), which is
  * what the further starts are for. */
-#define FKF_WINDOW0 0.25
+#define FKF_WINDOW0     0.25
 #define FKF_WINDOW_ITER 20
 
 struct fkf_fit {
@@ -143,9 +143,9 @@ static int problem_ok(const fkf_problem *pb, const char **why)
 		say(why, "the record is too short to fit (fewer than 20 samples)");
 		return -1;
 	}
-	if (!(pb->rate > 0 && isfinite(pb->rate) && pb->tip_speed > 0 &&
+	if (!(pb->rate > 0 && isfinite(pb->rate) && pb->tip_speed != 0 &&
 	      isfinite(pb->tip_speed))) {
-		say(why, "the record's rate and the knock's tip speed must be positive");
+		say(why, "the record's rate must be positive and the knock's tip speed not zero");
 		return -1;
 	}
 	for (size_t k = 0; k < pb->n; k++) {
@@ -271,8 +271,7 @@ static int cb_df(const gsl_vector *x, void *ctx, gsl_matrix *J)
 		if (eval(f, u, f->tmp, &q))
 			return GSL_EBADFUNC;
 		for (size_t k = 0; k < n; k++)
-			gsl_matrix_set(J, k, (size_t)j,
-				       (f->tmp[k] - f->r0[k]) / FKF_DU);
+			gsl_matrix_set(J, k, (size_t)j, (f->tmp[k] - f->r0[k]) / FKF_DU);
 	}
 	return GSL_SUCCESS;
 }
@@ -468,8 +467,9 @@ int fkf_step(fkf_fit *f)
 		double before = f->S_now;
 
 		consider(f);
-		end = gsl_multifit_nlinear_test(FKF_XTOL, FKF_GTOL, 0, &info, f->w) == GSL_SUCCESS ||
-		      !(f->S_now < before * (1 - FKF_FTOL));
+		end =
+		    gsl_multifit_nlinear_test(FKF_XTOL, FKF_GTOL, 0, &info, f->w) == GSL_SUCCESS ||
+		    !(f->S_now < before * (1 - FKF_FTOL));
 	} else
 		end = 1; /* GSL_ENOPROG: no step lowers S; or the model failed */
 	gsl_set_error_handler(old);
@@ -630,8 +630,8 @@ void fkf_free(fkf_fit *f)
 	free(f);
 }
 
-int fkf_sensitivity(const fkf_problem *pb, const double p[FKF_NP], double *S0,
-		    double S[2 * FKF_NP], const char **why)
+int fkf_sensitivity(const fkf_problem *pb, const double p[FKF_NP], double *S0, double S[2 * FKF_NP],
+		    const char **why)
 {
 	double s0, out[2 * FKF_NP], pp[FKF_NP];
 

@@ -59,16 +59,16 @@ typedef struct fkf_problem {
 
 /* The end of a fit. */
 typedef struct fkf_result {
-	double p[FKF_NP];          /* the best parameters found */
-	double q;                  /* the gauge's best scale there */
-	double S_start, S;         /* S at the given start and at the best */
-	double sd[FKF_NP];         /* standard errors, in the parameters' units */
+	double p[FKF_NP];             /* the best parameters found */
+	double q;                     /* the gauge's best scale there */
+	double S_start, S;            /* S at the given start and at the best */
+	double sd[FKF_NP];            /* standard errors, in the parameters' units */
 	double corr[FKF_NP * FKF_NP]; /* correlations, row by row */
-	int iterations;            /* LM iterations over all starts */
-	int starts;                /* starts run (begun), the given one among them */
-	int best_start;            /* the start that gave the best (0: the given one) */
-	int stopped;               /* 1 if fkf_stop ended it early */
-	int have_errors;           /* 0 if the covariance could not be had */
+	int iterations;               /* LM iterations over all starts */
+	int starts;                   /* starts run (begun), the given one among them */
+	int best_start;               /* the start that gave the best (0: the given one) */
+	int stopped;                  /* 1 if fkf_stop ended it early */
+	int have_errors;              /* 0 if the covariance could not be had */
 } fkf_result;
 
 typedef struct fkf_fit fkf_fit;
@@ -82,8 +82,8 @@ int fkf_objective(const fkf_problem *pb, const double p[FKF_NP], double *S, doub
  * within [lo, hi]), the bounds (0 < lo < hi, each finite), STARTS further
  * starts (0 .. FKF_STARTS_MAX) and the RNG's seed. Nothing is computed
  * until fkf_step. Refused: no record, a record shorter than
- * FKF_MIN_SAMPLES or not finite or all zero, rate or tip speed not
- * positive and finite, the truck refused by fk_check, bounds with lo <= 0
+ * FKF_MIN_SAMPLES or not finite or all zero, a rate not positive and
+ * finite, a tip speed zero or not finite, the truck refused by fk_check, bounds with lo <= 0
  * or lo >= hi, a start outside its bounds, STARTS out of range, out of
  * memory. */
 fkf_fit *fkf_begin(const fkf_problem *pb, const double start[FKF_NP], const double lo[FKF_NP],
@@ -141,7 +141,7 @@ void fkf_free(fkf_fit *f);
  * S[2 i + 1] at +20 % (S has 2 FKF_NP). The changed values may leave the
  * fit's bounds: this is the model's S, not the fit's. 0, or -1 with *why. */
 #define FKF_SENS_CHANGE 0.2
-int fkf_sensitivity(const fkf_problem *pb, const double p[FKF_NP], double *S0,
-		    double S[2 * FKF_NP], const char **why);
+int fkf_sensitivity(const fkf_problem *pb, const double p[FKF_NP], double *S0, double S[2 * FKF_NP],
+		    const char **why);
 
 #endif

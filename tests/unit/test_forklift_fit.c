@@ -5,20 +5,23 @@
  * noise and a gauge scale this file adds, and S recomputed here from its
  * definition (q* = sum s e / sum s^2, S = sum (q* s - e)^2 dt):
  *
- *  - no noise, starts at the bounds' geometric middle: k3 and c3 within
+ *  - no noise, a start at the bounds' geometric middle: k3 and c3 within
  *    1 %, the tyres within 10 %, S down by 1e4 at least, for the rigid
- *    model on two trucks and for the elastic one at N = 6 (the bench's 30
- *    takes 60 ms a simulation; 6 takes 2 ms and keeps the test short);
+ *    model and for the elastic one at N = 6 (the bench's 30 takes 60 ms a
+ *    simulation and 8 s a start; 6 takes 2 ms and keeps the test short);
  *  - gauge noise of 0.5 MPa rms (this file's own RNG) and a gauge reading
  *    1 / 1.1 of the stress: k3 and c3 within 3 %, every value within 3 of
- *    its standard errors, q within 1 % of 1 / 1.1;
+ *    its standard errors, q within 1 % of 1 / 1.1, S the noise's;
  *  - fkf_stop after a few steps: the best so far stands, S never rose, and
  *    the parameters kept give the S kept;
- *  - multi-start from a poor start: no worse than that start alone, and
- *    the same seed gives the same fit, bit for bit;
- *  - sensitivity at the truth: every +-20 % raises S, and k3 and c3 raise
- *    it more than any tyre value does;
- *  - refusals, with nothing returned.
+ *  - multi-start from a poor start on a truck toward the corners (soft
+ *    front tyres and cylinder) that the poor start alone misses: no worse
+ *    than that start, the truck found, and the same seed gives the same
+ *    fit, bit for bit;
+ *  - sensitivity at the truth: every +-20 % raises S, k3 more than either
+ *    tyre's k and c3 more than either tyre's c;
+ *  - refusals, with nothing returned; a start on the bounds is taken and
+ *    moves off them.
  *
  * The records are the bench's 5 s at 500 Hz (2501 samples).
  */
@@ -33,10 +36,10 @@
 #include "../../labs/forklift_fit.h"
 #include "check.h"
 
-#define RATE 500.0
+#define RATE  500.0
 #define T_REC 5.0
-#define NS 2501 /* T_REC * RATE + 1 */
-#define TIP 0.8
+#define NS    2501 /* T_REC * RATE + 1 */
+#define TIP   0.8
 
 static const char *const names[FKF_NP] = { "k1", "k2", "k3", "c1", "c2", "c3" };
 /* The fit's bounds, as labs/forklift_params.c has them. */
@@ -135,8 +138,8 @@ static void exact(const char *label, int elastic, int N, const double truth[FKF_
 	t0 = now();
 	if (fit(&pb, start, 0, 1, &r))
 		return;
-	printf("# %s: %d iterations, S %.4g -> %.4g, %.3f s\n", label, r.iterations, r.S_start,
-	       r.S, now() - t0);
+	printf("# %s: %d iterations, S %.4g -> %.4g, %.3f s\n", label, r.iterations, r.S_start, r.S,
+	       now() - t0);
 	for (int j = 0; j < FKF_NP; j++)
 		check_rel(r.p[j], truth[j], j == FKF_K3 || j == FKF_C3 ? 0.01 : 0.10,
 			  "%s, exact record from the middle: %s", label, names[j]);
@@ -275,7 +278,7 @@ static void multistart(void)
 	check_rel(many.p[FKF_K3], truth[FKF_K3], 0.01, "multi-start: k3");
 	check_rel(many.p[FKF_C3], truth[FKF_C3], 0.01, "multi-start: c3");
 	check(!memcmp(many.p, again.p, sizeof many.p) && many.S == again.S &&
-	      many.iterations == again.iterations,
+		  many.iterations == again.iterations,
 	      "multi-start: the same seed gives the same fit");
 }
 
@@ -344,6 +347,25 @@ static void refusals(void)
 	f = fkf_begin(&pb, start, LO, HI, 0, 1, &why);
 	check(!f && why, "refused: a record of 5 samples (%s)", why ? why : "");
 	pb.n = NS;
+	{
+		static double bad[NS];
+
+		pb.record = bad; /* all zero */
+		why = NULL;
+		f = fkf_begin(&pb, start, LO, HI, 0, 1, &why);
+		check(!f && why, "refused: a record of zeros (%s)", why ? why : "");
+		memcpy(bad, rec, sizeof bad);
+		bad[100] = NAN;
+		why = NULL;
+		f = fkf_begin(&pb, start, LO, HI, 0, 1, &why);
+		check(!f && why, "refused: a record with a NaN (%s)", why ? why : "");
+		pb.record = rec;
+		pb.tip_speed = 0;
+		why = NULL;
+		f = fkf_begin(&pb, start, LO, HI, 0, 1, &why);
+		check(!f && why, "refused: a knock of no speed (%s)", why ? why : "");
+		pb.tip_speed = TIP;
+	}
 	start[FKF_K3] = 1.01 * HI[FKF_K3];
 	why = NULL;
 	f = fkf_begin(&pb, start, LO, HI, 0, 1, &why);
@@ -366,9 +388,22 @@ static void refusals(void)
 	why = NULL;
 	f = fkf_begin(&pb, start, LO, HI, -1, 1, &why);
 	check(!f && why, "refused: -1 further starts (%s)", why ? why : "");
-	/* at the bounds themselves it is taken */
+	/* at the bounds themselves it is taken, and the fit moves off them
+	 * (sin's slope is zero on a bound: the start is moved in) */
 	f = fkf_begin(&pb, LO, LO, HI, 0, 1, &why);
-	check(f != NULL, "taken: a start on the lower bounds");
+	if (check(f != NULL, "taken: a start on the lower bounds")) {
+		double p[FKF_NP];
+		int moved = 1;
+
+		for (int i = 0; i < 4 && fkf_step(f); i++)
+			;
+		fkf_best(f, p);
+		for (int j = 0; j < FKF_NP; j++)
+			moved &= p[j] > 1.01 * LO[j] && p[j] < HI[j];
+		check(moved && fkf_best_S(f) < fkf_S_start(f),
+		      "from the lower bounds every value moves in, and S falls (%.4g -> %.4g)",
+		      fkf_S_start(f), fkf_best_S(f));
+	}
 	fkf_free(f);
 	f = fkf_begin(&pb, HI, LO, HI, FKF_STARTS_MAX, 1, &why);
 	check(f != NULL, "taken: a start on the upper bounds, the most further starts");
