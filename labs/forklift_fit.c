@@ -36,13 +36,14 @@
 #define FKF_ITER_MAX 50
 /* The Jacobian's forward-difference step in u (log p moves by up to 2.3
  * times this). Not sqrt(eps): the elastic model's stress at N = 30 moves
- * by ~3e-6 of itself, at random, for a change of k3 by 1e-9 (the
- * exponential's rounding), so the step must be large enough that this
- * noise is a small part of the difference (3e-6 / 1e-3: 0.3 %) and small
- * enough that the curvature's part is too (about 1e-3). */
+ * at random by up to 1.4e-5 of its rms for changes of k3 of 1e-9 to 1e-7
+ * (the exponential's rounding; a smooth response would move by 6e-9 to
+ * 6e-7), so the step must be large enough that this noise is a small part
+ * of the difference (1e-5 against 6e-3: 0.2 %) and small enough that the
+ * curvature's part is too (about 1e-3). */
 #define FKF_DU 1e-3
 /* The covariance's central-difference step in log p, for the same noise:
- * rounding 3e-6 / 1e-3 and truncation 1e-6 of the derivative. */
+ * rounding 1e-5 / 6e-3 and truncation 1e-6 of the derivative. */
 #define FKF_DLOG 1e-3
 /* A start is kept within this fraction of the half-width of its log
  * bounds from the middle: sin's slope is zero on a bound, and a parameter
