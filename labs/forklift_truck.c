@@ -45,18 +45,18 @@
 #include "../engine/noise.h"
 #include "../engine/ode.h"
 
-#define FKT_G            9.81   /* m/s^2 */
-#define FKT_F_CUT        400.0  /* Hz: the basis's top */
-#define FKT_EPS          1e-9   /* the driver's relative tolerance */
-#define FKT_TYRE_HARDEN  0.1    /* tyres: tangent +-20 % at one static deflection */
-#define FKT_CYL_SOFT     0.02   /* cylinder: 2 % softer than k3 */
-#define FKT_CYL_HARDEN   0.05   /* ... and its tangent +-10 % at FKT_CYL_SREF */
-#define FKT_CYL_SREF     0.01   /* m */
-#define FKT_FRICTION     6.0    /* N: the rollers' Coulomb force */
-#define FKT_FRICTION_V   1e-3   /* m/s: the speed over which it turns */
-#define FKT_NOISE_MPA    0.5    /* MPa rms */
-#define FKT_DRIFT_MPA_S  0.1    /* MPa/s */
-#define FKT_CAL          0.97   /* the gauge's calibration */
+#define FKT_G           9.81  /* m/s^2 */
+#define FKT_F_CUT       400.0 /* Hz: the basis's top */
+#define FKT_EPS         1e-9  /* the driver's relative tolerance */
+#define FKT_TYRE_HARDEN 0.1   /* tyres: tangent +-20 % at one static deflection */
+#define FKT_CYL_SOFT    0.02  /* cylinder: 2 % softer than k3 */
+#define FKT_CYL_HARDEN  0.05  /* ... and its tangent +-10 % at FKT_CYL_SREF */
+#define FKT_CYL_SREF    0.01  /* m */
+#define FKT_FRICTION    6.0   /* N: the rollers' Coulomb force */
+#define FKT_FRICTION_V  1e-3  /* m/s: the speed over which it turns */
+#define FKT_NOISE_MPA   0.5   /* MPa rms */
+#define FKT_DRIFT_MPA_S 0.1   /* MPa/s */
+#define FKT_CAL         0.97  /* the gauge's calibration */
 
 /* The seed's streams (engine/noise.h): one for each source. */
 enum { STREAM_NOISE, STREAM_DRIFT };
@@ -113,18 +113,18 @@ int fkt_static_loads(const fk_truck *t, double P[3], const char **why)
 
 /* The reduced truck. */
 typedef struct red {
-	size_t r;           /* modes */
-	double *om2;        /* r: Omega^2 */
-	double *Cr;         /* r x r */
-	double *R;          /* CH_N x r: rows z, phi, w(h4), w(L) of Phi */
-	double *g;          /* r: the gauge's row, MPa */
+	size_t r;    /* modes */
+	double *om2; /* r: Omega^2 */
+	double *Cr;  /* r x r */
+	double *R;   /* CH_N x r: rows z, phi, w(h4), w(L) of Phi */
+	double *g;   /* r: the gauge's row, MPa */
 	/* the modes left out, quasi-static: K^-1 - Phi Omega^-2 Phi^T from
 	 * the four coordinates' forces to their positions and the gauge */
 	double Fres[(CH_N + 1) * CH_N];
 	double l1, l2, ca, b;
-	double k[3], c[3];  /* tyres, cylinder */
-	double P[3];        /* static loads */
-	double dir;         /* the cylinder's static force's sign in s */
+	double k[3], c[3]; /* tyres, cylinder */
+	double P[3];       /* static loads */
+	double dir;        /* the cylinder's static force's sign in s */
 	/* the linear truck's exact response, from its complex modes: channel
 	 * c's position (c) and rate (CH_N + c) and the gauge (2 CH_N) are
 	 * Re sum_j w[j][.] exp(lam[j] t), over the nl modes with Im >= 0 (a
@@ -162,7 +162,8 @@ static void departures(const red *m, const double x[CH_N], const double v[CH_N],
 	{
 		double s = m->ca * x[CH_WH] + m->b * x[CH_PHI];
 		double kc = m->k[2] * (1 - m->fx.cyl_soft);
-		double dev = kc * s * (1 + m->fx.cyl_harden * m->dir * s / FKT_CYL_SREF) - m->k[2] * s;
+		double dev =
+		    kc * s * (1 + m->fx.cyl_harden * m->dir * s / FKT_CYL_SREF) - m->k[2] * s;
 
 		Q[CH_WH] -= dev * m->ca;
 		Q[CH_PHI] -= dev * m->b;
@@ -348,7 +349,8 @@ static int linear_modes(const double *M, const double *C, const double *K, const
 	m->nl = 0;
 	for (size_t j = 0; j < nv; j++) {
 		gsl_complex l = gsl_vector_complex_get(ev, j), c = gsl_vector_complex_get(cf, j);
-		double complex lam = GSL_REAL(l) + I * GSL_IMAG(l), cj = GSL_REAL(c) + I * GSL_IMAG(c);
+		double complex lam = GSL_REAL(l) + I * GSL_IMAG(l),
+			       cj = GSL_REAL(c) + I * GSL_IMAG(c);
 		double f;
 
 		if (GSL_IMAG(l) < 0)
@@ -724,8 +726,7 @@ long fkt_record_with(const fk_truck *bench, const fkt_hidden *h, const fkt_effec
 			}
 			s.sigma = tmp;
 			sample(&s, 0, y);
-			if (count > 1 &&
-			    eng_ode_advance(o, (long)count - 1, sample, &s, &cause)) {
+			if (count > 1 && eng_ode_advance(o, (long)count - 1, sample, &s, &cause)) {
 				free(cause);
 				free(tmp);
 				say(why, "the real truck's integration diverged");
@@ -759,9 +760,9 @@ out:
 	return rc;
 }
 
-long fkt_record(const fk_truck *bench, const fkt_hidden *h, int elastic, double tip_speed,
-		double T, double rate, unsigned long seed, int ideal, int noise, double *sigma,
-		size_t n, const char **why)
+long fkt_record(const fk_truck *bench, const fkt_hidden *h, int elastic, double tip_speed, double T,
+		double rate, unsigned long seed, int ideal, int noise, double *sigma, size_t n,
+		const char **why)
 {
 	fk_truck t;
 

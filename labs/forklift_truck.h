@@ -28,11 +28,11 @@
 
 #include "forklift_model.h"
 
-#define FKT_N        30    /* the real truck's mast elements (ideal 0) */
-#define FKT_T_MAX    60.0  /* s: the longest record */
-#define FKT_RATE_MIN 50.0  /* Hz: the slowest sampling */
-#define FKT_RATE_MAX 1e4   /* Hz: the fastest */
-#define FKT_TIP_MAX  10.0  /* m/s: the hardest knock */
+#define FKT_N        30   /* the real truck's mast elements (ideal 0) */
+#define FKT_T_MAX    60.0 /* s: the longest record */
+#define FKT_RATE_MIN 50.0 /* Hz: the slowest sampling */
+#define FKT_RATE_MAX 1e4  /* Hz: the fastest */
+#define FKT_TIP_MAX  10.0 /* m/s: the hardest knock */
 
 /* The six values the student does not see. */
 typedef struct fkt_hidden {
@@ -56,11 +56,12 @@ typedef struct fkt_effects {
 
 /* What an ideal-0 record did (fkt_record_with fills it if not NULL). */
 typedef struct fkt_info {
-	int modes;                /* modes kept in the basis */
-	double f_top_hz;          /* the highest of them */
-	unsigned long steps;      /* the driver's steps, rejected ones among them */
+	int modes;           /* modes kept in the basis */
+	double f_top_hz;     /* the highest of them */
+	unsigned long steps; /* the driver's steps, rejected ones among them */
 	unsigned long rejected;
-	long lifted[2];           /* samples with the front, rear tyre's total force <= 0 (off, with lift-off) */
+	long lifted[2]; /* samples with the front, rear tyre's total force <= 0 (off, with lift-off)
+			 */
 	double min_tyre_force[2]; /* N: the least total force of each tyre at a sample */
 	double drift_sign;        /* +1 or -1: the drift's sign this seed drew */
 } fkt_info;
@@ -90,9 +91,9 @@ int fkt_static_loads(const fk_truck *t, double P[3], const char **why);
  * value, T outside (0, FKT_T_MAX], rate outside [FKT_RATE_MIN,
  * FKT_RATE_MAX], |tip_speed| above FKT_TIP_MAX, no room, a truck refused,
  * or a driver that diverged. */
-long fkt_record(const fk_truck *bench, const fkt_hidden *h, int elastic, double tip_speed,
-		double T, double rate, unsigned long seed, int ideal, int noise, double *sigma,
-		size_t n, const char **why);
+long fkt_record(const fk_truck *bench, const fkt_hidden *h, int elastic, double tip_speed, double T,
+		double rate, unsigned long seed, int ideal, int noise, double *sigma, size_t n,
+		const char **why);
 
 /* The ideal-0 record with the effects fx (for the tests and for a bench
  * that wants one effect alone); info may be NULL. */

@@ -160,10 +160,11 @@ int main(void)
 		e = max_diff(a, b, n);
 		/* measured 2.7e-4 MPa of a 44.8 MPa peak: the complex modes'
 		 * conditioning, not the stepping (nothing is stepped here) */
-		check(n == ne && e < 1e-3, "effects off = the exact linear response: %.2e MPa of %.1f",
-		      e, peak(b, n));
-		printf("# effects off, 5 s at 500 Hz: %.3f s, %d modes in the basis (top %.0f Hz)\n",
-		       sec, info.modes, info.f_top_hz);
+		check(n == ne && e < 1e-3,
+		      "effects off = the exact linear response: %.2e MPa of %.1f", e, peak(b, n));
+		printf(
+		    "# effects off, 5 s at 500 Hz: %.3f s, %d modes in the basis (top %.0f Hz)\n",
+		    sec, info.modes, info.f_top_hz);
 		check(info.modes >= 4 && info.f_top_hz < 400,
 		      "the basis holds the truck's modes below 400 Hz: %d", info.modes);
 
@@ -196,8 +197,9 @@ int main(void)
 		/* measured 0.112 MPa (of the softening's 3 MPa rms effect, a
 		 * 44.8 MPa peak): the correction on 6 modes and the left-out
 		 * modes' quasi-static part; 0.080 with 8 modes, 0.077 with 11 */
-		check(n == ne && e < 0.15, "stepped: a 2 %% softer cylinder = fk_simulate with 0.98 k3: "
-					   "%.2e MPa (%lu steps)",
+		check(n == ne && e < 0.15,
+		      "stepped: a 2 %% softer cylinder = fk_simulate with 0.98 k3: "
+		      "%.2e MPa (%lu steps)",
 		      e, info.steps);
 		t = with_hidden(&bench, h, FKT_N);
 		fk_simulate(&t, 1, 0.8, 5, RATE, c, NS);
@@ -225,9 +227,8 @@ int main(void)
 		P[1] = W - P[0];
 		int ok = fkt_static_loads(&t, Pl, NULL) == 0;
 
-		check(ok && fabs(Pl[0] - P[0]) < 1e-9 * W &&
-			      fabs(Pl[1] - P[1]) < 1e-9 * W &&
-			      fabs(Pl[2] - t.m2 * g * t.l6 / (t.h4 * cos(t.alpha))) < 1e-9 * W,
+		check(ok && fabs(Pl[0] - P[0]) < 1e-9 * W && fabs(Pl[1] - P[1]) < 1e-9 * W &&
+			  fabs(Pl[2] - t.m2 * g * t.l6 / (t.h4 * cos(t.alpha))) < 1e-9 * W,
 		      "static loads %.0f, %.0f N (cylinder %.0f N)", P[0], P[1], Pl[2]);
 		fk_run(&t, 1, 1.0, 5, RATE, a, NULL, NS, tyre_sample, &ty, NULL);
 		for (int i = 0; i < 2; i++)
@@ -245,14 +246,16 @@ int main(void)
 			e = max_diff(a, b, n);
 			if (!side)
 				check(info.lifted[0] + info.lifted[1] == 0 && e < 1e-3,
-				      "at %.3f m/s no tyre lifts, and the record is linear (%.1e MPa)",
+				      "at %.3f m/s no tyre lifts, and the record is linear (%.1e "
+				      "MPa)",
 				      v, e);
 			else
-				check(info.lifted[0] + info.lifted[1] > 0 && e > 1e-2 &&
-					      fmin(info.min_tyre_force[0], info.min_tyre_force[1]) >= 0,
-				      "at %.3f m/s a tyre lifts (%ld, %ld samples), never pulls, and "
-				      "the record departs by %.3f MPa",
-				      v, info.lifted[0], info.lifted[1], e);
+				check(
+				    info.lifted[0] + info.lifted[1] > 0 && e > 1e-2 &&
+					fmin(info.min_tyre_force[0], info.min_tyre_force[1]) >= 0,
+				    "at %.3f m/s a tyre lifts (%ld, %ld samples), never pulls, and "
+				    "the record departs by %.3f MPa",
+				    v, info.lifted[0], info.lifted[1], e);
 		}
 	}
 
@@ -275,7 +278,8 @@ int main(void)
 		}
 		/* a second-order term: the departure's leading part is v^2 */
 		check_rel(dep[1] / dep[0], 4, 0.1, "%s: departure %.2e -> %.2e MPa as v doubles",
-			  which ? "the cylinder's hardening" : "the tyres' hardening", dep[0], dep[1]);
+			  which ? "the cylinder's hardening" : "the tyres' hardening", dep[0],
+			  dep[1]);
 	}
 
 	/* ---- friction: the same decrement at any amplitude ---- */
@@ -353,7 +357,8 @@ int main(void)
 	n = fkt_record(&bench, h, 1, 0.8, 1, RATE, 3, 0, 1, a, NS, &why);
 	fkt_record(&bench, h, 1, 0.8, 1, RATE, 3, 0, 1, b, NS, &why);
 	fkt_record(&bench, h, 1, 0.8, 1, RATE, 4, 0, 1, c, NS, &why);
-	check(n == 501 && memcmp(a, b, (size_t)n * sizeof *a) == 0, "the same seed, the same record");
+	check(n == 501 && memcmp(a, b, (size_t)n * sizeof *a) == 0,
+	      "the same seed, the same record");
 	check(rms_diff(a, c, n) > 0.3, "another seed, another record (%.2f MPa rms apart)",
 	      rms_diff(a, c, n));
 
