@@ -58,11 +58,22 @@ for t in tests/cli/*.sh tests/tui/*.sh tests/expect/*.exp; do
 	printf '%s %s\n' "$(basename "$(dirname "$t")")-$(basename "${t%.*}")" "$t"
 done >>"$list"
 
-# The workers: JOBS at a time. The long ones (whole labs, then screens)
-# start first, so that the run does not end on one of them alone.
-awk '$2 ~ /^tests\/expect\// { print }' "$list" >"$list.order"
-awk '$2 ~ /^tests\/tui\// { print }' "$list" >>"$list.order"
-awk '$2 !~ /^tests\/(expect|tui)\// { print }' "$list" >>"$list.order"
+# The workers: JOBS at a time. The long ones start first, so that the run
+# does not end on one of them alone: the whole labs and the screens, which
+# mostly wait on the bench's clock, each beside one of the programs that
+# compute longest (the modal bench's identifications, the replays: a
+# minute or more each under the thread sanitizer, and CPU all the way),
+# then the rest.
+heavy='test_modal_lowlevel test_modal_identify test_replay test_servo_model test_corners'
+for h in $heavy; do awk -v h="$h" '$1 == h { print }' "$list"; done >"$list.heavy"
+awk '$2 ~ /^tests\/expect\// { print }' "$list" >"$list.waits"
+awk '$2 ~ /^tests\/tui\// { print }' "$list" >>"$list.waits"
+awk 'NR == FNR { h[++nh] = $0; next } { w[++nw] = $0 }
+	END { for (i = 1; i <= nh || i <= nw; i++) { if (i <= nh) print h[i]; if (i <= nw) print w[i] } }' \
+	"$list.heavy" "$list.waits" >"$list.order"
+for h in $heavy; do printf '%s\n' "$h"; done >"$list.heavy-names"
+awk 'NR == FNR { skip[$1] = 1; next } $2 !~ /^tests\/(expect|tui)\// && !($1 in skip) { print }' \
+	"$list.heavy-names" "$list" >>"$list.order"
 xargs -n 2 -P "$jobs" sh "$0" --one "$logs" <"$list.order" &
 workers=$!
 
@@ -123,6 +134,6 @@ while read -r name _; do
 	report "$name"
 done <"$list"
 wait "$workers"
-rm -f "$list" "$list.order"
+rm -f "$list" "$list.order" "$list.heavy" "$list.waits" "$list.heavy-names"
 echo "$passed passed, $failed failed"
 [ "$failed" -eq 0 ]

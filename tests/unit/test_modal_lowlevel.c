@@ -523,13 +523,14 @@ static void test_freefree(void)
 }
 
 /* Every field of a and b the same, by name and value. */
-/* A grounded chain damped heavily (C = beta K: 5 % at mode 1, 9.2 % and
- * 12.1 % above): mode 3's half-power band, 2.2 Hz, reaches mode 2's dip at
- * 7.1 Hz, which was once merged into mode 3's as its ripple, and a dip at
- * the lowest lines (a grounded accelerance goes as w^2 there, the
- * coherence 0.6) was fitted as a mode of -2e4 kg and taken in its place. */
+/* A grounded chain damped heavily (C = beta K: 6 % at mode 1, 11 % and
+ * 14.5 % above): mode 3's half-power band, 2.7 Hz, reaches mode 2's dip at
+ * 7.1 Hz. At 5 % (a 2.2 Hz band) that dip was once merged into mode 3's as
+ * its ripple, and a dip at the lowest lines (a grounded accelerance goes
+ * as w^2 there, the coherence 0.6) was fitted as a mode of -2e4 kg and
+ * taken in its place. */
 static const char *const heavy[] = { "ideal", "1",    "case", "grounded", "k12", "1000",
-				     "k23",   "1000", "zeta", "0.05",     NULL };
+				     "k23",   "1000", "zeta", "0.06",     NULL };
 
 static void test_heavy_damping(void)
 {
@@ -544,8 +545,8 @@ static void test_heavy_damping(void)
 	      "heavy damping: mode 3's half-power band (%.2f Hz) spans the gap to mode 2 (%.2f "
 	      "Hz)",
 	      2 * t.zeta[2] * t.f[2], t.f[2] - t.f[1]);
-	r = run(m, "random 0.1 256");
-	check_modes("grounded, zeta 5 to 12 %", r, &t);
+	r = run(m, "random 0.1 128");
+	check_modes("grounded, zeta 6 to 14.5 %", r, &t);
 	reading_free(r);
 	lab_modal.destroy(m);
 }
@@ -594,7 +595,7 @@ static void test_stepped(void)
 {
 	static const char *const real[] = { "ideal", "0",    "noise",    "0",    "sensor",
 					    "dc",    "case", "grounded", "k12",  "1000",
-					    "k23",   "1000", "zeta",     "0.05", NULL };
+					    "k23",   "1000", "zeta",     "0.06", NULL };
 	lab_model *m = bench(heavy);
 	double p[MODAL_NPARAMS];
 	truth t;
@@ -602,13 +603,13 @@ static void test_stepped(void)
 
 	params_of(m, p);
 	build(p, &t);
-	/* 81 lines 0.1 Hz apart over the three modes: mode 1's half-power
-	 * band spans 3.9 of them */
-	r = run(m, "stepped 3 11 81 0.1");
+	/* 41 lines 0.2 Hz apart over the three modes: mode 1's half-power
+	 * band spans 2.3 of them */
+	r = run(m, "stepped 3 11 41 0.1");
 	check(strcmp(reading_word(r, "excitation") ? reading_word(r, "excitation") : "",
 		     "stepped") == 0,
 	      "stepped: the reading says the test was stepped");
-	check_modes("stepped, grounded, zeta 5 to 12 %", r, &t);
+	check_modes("stepped, grounded, zeta 6 to 14.5 %", r, &t);
 	check_stepped_h("stepped, ideal 1", r, &t, 0.001);
 	reading_free(r);
 	lab_modal.destroy(m);
@@ -624,7 +625,7 @@ static void test_stepped(void)
 	m = bench(real);
 	params_of(m, p);
 	build(p, &t);
-	r = run(m, "stepped 3 11 81 0.1");
+	r = run(m, "stepped 3 11 41 0.1");
 	check(reading_get(r, "modes_found", 0) == 3, "stepped, ideal 0: 3 modes found");
 	check_stepped_h("stepped, ideal 0", r, &t, 0.001);
 	reading_free(r);
@@ -654,7 +655,7 @@ static void test_above_band(void)
 	      "3 (%.2f Hz) past fs/2",
 	      t.f[0], t.f[1], t.f[2]);
 	sb_init(&out);
-	check(act(m, "random 0.1 128", &out, &cause) == 0, "above the band: random 0.1 128 runs");
+	check(act(m, "random 0.1 64", &out, &cause) == 0, "above the band: random 0.1 64 runs");
 	settle(m);
 	sb_clear(&out);
 	lab_modal.notices(m, &out);
@@ -671,7 +672,7 @@ static void test_above_band(void)
 	m = bench(sets);
 	if (lab_modal.set(m, (size_t)lab_param_index(&lab_modal, "fs"), 100, &cause))
 		check(0, "set fs 100: %s", cause);
-	r = run(m, "random 0.1 128");
+	r = run(m, "random 0.1 64");
 	check_modes("above the band, fs 100", r, &t);
 	reading_free(r);
 	lab_modal.destroy(m);
