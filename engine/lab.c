@@ -28,6 +28,22 @@ void lab_scope_put(lab_scope *s, double x, double y)
 	s->head = bin;
 }
 
+void lab_scope_over(lab_scope *s, double x, double y)
+{
+	size_t bin = x > 0 ? (size_t)(x / s->xspan * (double)s->nbins) : 0;
+
+	if (bin >= s->nbins)
+		bin = s->nbins - 1;
+	if (!s->over_used[bin]) {
+		s->over_used[bin] = 1;
+		s->over_lo[bin] = s->over_hi[bin] = (float)y;
+	} else if (y < s->over_lo[bin]) {
+		s->over_lo[bin] = (float)y;
+	} else if (y > s->over_hi[bin]) {
+		s->over_hi[bin] = (float)y;
+	}
+}
+
 void lab_art_copy_in(lab_art *a, const void *p, size_t size)
 {
 	/* lab_art_put checks the size at build time; a call of its own is

@@ -128,6 +128,13 @@ typedef struct lab_scope {
 	size_t head;       /* bin being written now; nbins when the pen is up */
 	unsigned char used[LAB_SCOPE_BINS];
 	float lo[LAB_SCOPE_BINS], hi[LAB_SCOPE_BINS];
+	/* A second trace over the first, in a pen of its own: a model's over
+	 * the record it is fitted to. Kept as bands too, over_used[bin] 0
+	 * where it has none; over_title names it on the label row (NULL: the
+	 * scope has no second trace). */
+	const char *over_title;
+	unsigned char over_used[LAB_SCOPE_BINS];
+	float over_lo[LAB_SCOPE_BINS], over_hi[LAB_SCOPE_BINS];
 } lab_scope;
 
 /*
@@ -268,6 +275,9 @@ typedef struct lab_ops {
 /* Writes y at x (0 .. xspan) into the scope's bins, widening the bin's band,
  * and moves the pen there. */
 void lab_scope_put(lab_scope *s, double x, double y);
+
+/* Writes y at x into the second trace's bins (the pen does not move). */
+void lab_scope_over(lab_scope *s, double x, double y);
 
 /* A scope's full scale: 1, 2 or 5 times a power of ten at or above v, and
  * at least least (a recorder's ranges). */

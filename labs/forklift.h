@@ -3,9 +3,12 @@
  * raised mast, the stress at the tilting cylinder's height recorded, and
  * the tyres' and the cylinder's stiffness and damping identified from it
  * (labs/forklift.md: the physics, the procedure, and where every number
- * comes from). This header holds, so far, the parameters, the actions and
- * the two models a student chooses between; the physics apart from the
- * bench is labs/forklift_model.h.
+ * comes from). This header is what the rest of the program shares with
+ * the bench: lab_forklift, the enums indexing its tables, and
+ * forklift_art, the struct its schematic (tui/forklift_art.c) is drawn
+ * from. The physics apart from the bench is labs/forklift_model.h, the
+ * real truck labs/forklift_truck.h, the identification
+ * labs/forklift_fit.h; the bench's own files share labs/forklift_bench.h.
  */
 #ifndef LAB_FORKLIFT_H
 #define LAB_FORKLIFT_H
@@ -50,6 +53,8 @@ enum forklift_param {
 	FORKLIFT_NPARAMS
 };
 extern const lab_param forklift_params[FORKLIFT_NPARAMS];
+extern const lab_ops lab_forklift;
+extern const char forklift_sheet[];
 
 /* The mast the model takes (labs/forklift.md, "Model"): rigid, the 3-DOF
  * equations 2.1 to 2.3; fe, the elastic beam of `elements` elements
@@ -66,5 +71,54 @@ enum forklift_action {
 	FORKLIFT_ACT_TRUCK,       /* truck K1 K2 K3 C1 C2 C3: a hidden truck */
 	FORKLIFT_NACTIONS
 };
+
+/* Readouts, in the row under the schematic. */
+enum forklift_readout {
+	FORKLIFT_RO_GAUGE, /* MPa: the strain gauge now (the record played back) */
+	FORKLIFT_RO_TIP,   /* mm: the mast tip's horizontal displacement now */
+	FORKLIFT_RO_S,     /* the last simulation's or fit's S, MPa^2 s */
+	FORKLIFT_RO_Q,     /* its gauge scale q */
+	FORKLIFT_RO_ITER,  /* the fit's iterations, all starts */
+	FORKLIFT_NREADOUTS
+};
+
+/* Scopes: the gauge's record with the model's stress over it (the
+ * record's first FORKLIFT_SCOPE_S seconds, where a cycle is wide enough
+ * to see the phase), and log10 S against the fit's steps. */
+enum forklift_scope { FORKLIFT_SC_GAUGE, FORKLIFT_SC_S, FORKLIFT_NSCOPES };
+#define FORKLIFT_SCOPE_S 1.0
+
+/* Points along the mast at which the schematic is given its deflection:
+ * x = L k / (FORKLIFT_ART_PTS - 1), k = 0 (the pin B) .. the tip. */
+#define FORKLIFT_ART_PTS 9
+
+/*
+ * What the schematic (tui/forklift_art.c) is drawn from, in lab_view.art.
+ * The truck side-on, load to the right: the body a bar on its two tyres,
+ * the mast pinned at B above the front tyre, the tilting cylinder from
+ * the body to the mast at h4, the load at the tip l6 ahead of the mast.
+ * The motion is the truck's after a knock (played back as it was
+ * recorded, at the bench's pace), times scale so that it shows.
+ */
+typedef struct forklift_art {
+	/* geometry as the parameters give it, m and rad */
+	float l1, l2, h4, L, l6, alpha;
+	/* the motion now, unscaled: the body's bounce z (m, up) and pitch
+	 * phi (rad, the sign of the model's: positive lifts the front), and
+	 * the mast's horizontal deflection w at the FORKLIFT_ART_PTS points
+	 * (m, positive toward the load); w[0] = 0 at the pin. For the rigid
+	 * model w is the straight line x psi. */
+	float z, phi;
+	float w[FORKLIFT_ART_PTS];
+	float scale;     /* the drawing's exaggeration of the motion, 0: at rest */
+	int moving;      /* 1 while a knock plays back */
+	int elastic;     /* 1: the motion is of an elastic mast (it bends) */
+	int knocked;     /* 1 once a record exists */
+	float gauge_mpa; /* the gauge now, MPa */
+	/* a fit under way: start (0 the given one) of starts, its
+	 * iteration, and S now; fitting 0 when none */
+	int fitting, start, starts, iteration;
+	float S;
+} forklift_art;
 
 #endif
