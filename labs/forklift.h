@@ -54,6 +54,10 @@ enum forklift_param {
 };
 extern const lab_param forklift_params[FORKLIFT_NPARAMS];
 extern const lab_ops lab_forklift;
+/* The truck behind the record until `truck` puts another on the bench:
+ * k1, k2, k3 (N/m), c1, c2, c3 (N*s/m), hidden from the student
+ * (labs/forklift_params.c). */
+extern const double forklift_truck_default[6];
 extern const char forklift_sheet[];
 
 /* The mast the model takes (labs/forklift.md, "Model"): rigid, the 3-DOF

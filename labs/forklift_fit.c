@@ -166,6 +166,12 @@ static int problem_ok(const fkf_problem *pb, const char **why)
 int fkf_objective(const fkf_problem *pb, const double p[FKF_NP], double *S, double *q,
 		  const char **why)
 {
+	return fkf_response(pb, p, NULL, S, q, why);
+}
+
+int fkf_response(const fkf_problem *pb, const double p[FKF_NP], double *model, double *S,
+		 double *q, const char **why)
+{
 	double *sig, qs, s;
 
 	if (problem_ok(pb, why))
@@ -186,6 +192,9 @@ int fkf_objective(const fkf_problem *pb, const double p[FKF_NP], double *S, doub
 		return -1;
 	}
 	s = project(pb->record, sig, pb->n, pb->rate, NULL, &qs);
+	if (model)
+		for (size_t k = 0; k < pb->n; k++)
+			model[k] = qs * sig[k];
 	free(sig);
 	if (S)
 		*S = s;

@@ -78,6 +78,11 @@ typedef struct fkf_fit fkf_fit;
 int fkf_objective(const fkf_problem *pb, const double p[FKF_NP], double *S, double *q,
 		  const char **why);
 
+/* fkf_objective, and the model's stress as it is compared, q sigma_k
+ * (MPa, pb->n of them), into model (may be NULL). */
+int fkf_response(const fkf_problem *pb, const double p[FKF_NP], double *model, double *S,
+		 double *q, const char **why);
+
 /* A fit begun: the problem (its record copied), the start values (each
  * within [lo, hi]), the bounds (0 < lo < hi, each finite), STARTS further
  * starts (0 .. FKF_STARTS_MAX) and the RNG's seed. Nothing is computed
