@@ -15,6 +15,15 @@
  * part-way (a new release on a drum) still clears what is ahead. A sweep
  * restarting faster than the eye could follow has no spot to mark, and its
  * trace is drawn again a few times a second rather than at every frame.
+ *
+ * A scope with a second trace (over_title set: a model over its record) has
+ * it drawn over the first in a pen of its own, to the same half rows: a
+ * cell only the record crosses keeps the record's band glyph, one only the
+ * second trace crosses shows the second pen's glyph ('+', in the pen's
+ * colour where there is colour), and one both cross a third ('#'), so that
+ * neither hides the other. The label row names both pens and their glyphs.
+ * A column is drawn again when either trace's band in it changed. Without
+ * over_title the scope draws exactly as one with a single trace.
  */
 #ifndef TUI_SCOPE_H
 #define TUI_SCOPE_H
@@ -36,6 +45,8 @@ typedef struct tui_scope {
 	double frame_s; /* simulated seconds a frame covers; 0 paused */
 	unsigned held;  /* frames since a fast sweep was last drawn */
 	short lo[LAB_SCOPE_BINS], hi[LAB_SCOPE_BINS]; /* half-rows drawn; lo -1: none */
+	int over; /* 1: the second trace is drawn (over_title was set) */
+	short olo[LAB_SCOPE_BINS], ohi[LAB_SCOPE_BINS]; /* ... its half-rows drawn */
 } tui_scope;
 
 /* Puts the scope in a region; everything is drawn at the next scope_draw. */
