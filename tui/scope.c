@@ -125,7 +125,8 @@ static void draw_column(const tui_scope *c, int col, short lo, short hi, short o
 
 			attr_get(&a0, &p0, NULL);
 			attrset(screen_attr(EL_PEN));
-			mvaddstr(c->y + 1 + r, c->x0 + col, top || bot ? both_glyph() : over_glyph());
+			mvaddstr(c->y + 1 + r, c->x0 + col,
+				 top || bot ? both_glyph() : over_glyph());
 			attr_set(a0, p0, NULL);
 			continue;
 		}
@@ -199,8 +200,8 @@ static void draw_label(const tui_scope *c, const lab_scope *s)
 		snprintf(name, sizeof name, "%s %s  %s %s  both %s", s->title,
 			 screen_glyph(GL_BAND), s->over_title, over_glyph(), both_glyph());
 		if (!make_label(c, s, name, label, sizeof label)) {
-			snprintf(name, sizeof name, "%s %s  %s %s", s->title,
-				 screen_glyph(GL_BAND), s->over_title, over_glyph());
+			snprintf(name, sizeof name, "%s %s  %s %s", s->title, screen_glyph(GL_BAND),
+				 s->over_title, over_glyph());
 			make_label(c, s, name, label, sizeof label);
 		}
 		/* where the second pen's glyph is, to show it in that pen */
@@ -335,8 +336,9 @@ void scope_draw(tui_scope *c, const lab_scope *s)
 			for (int i = 0; i < c->w; i++)
 				addch(' ');
 		}
+		/* -2 differs from any band */
 		for (int i = 0; i < c->cols; i++)
-			c->lo[i] = c->hi[i] = c->olo[i] = c->ohi[i] = -2; /* differs from any band */
+			c->lo[i] = c->hi[i] = c->olo[i] = c->ohi[i] = -2;
 		c->head = -2;
 		if (!c->rescaled) {
 			c->sweep = c->fast = 0;

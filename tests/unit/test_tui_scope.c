@@ -16,12 +16,12 @@
 #include "../tui/screen.h"
 #include "check.h"
 
-#define Y0    2
-#define X0    3
-#define H     7 /* the label row and 6 band rows */
-#define W     20
-#define ROWS  (H - 1)
-#define NONE  (-1)
+#define Y0   2
+#define X0   3
+#define H    7 /* the label row and 6 band rows */
+#define W    20
+#define ROWS (H - 1)
+#define NONE (-1)
 
 /* Half rows of each column: the record's band lo..hi, and the second
  * trace's (NONE: that trace has nothing there). */
@@ -95,7 +95,8 @@ static int band_wrong(int y0, int with_over)
 			char got = cell_at(y0 + 1 + r, X0 + i), want = wanted(i, r, with_over);
 
 			if (got != want && bad++ == 0)
-				printf("    column %d row %d: got '%c', want '%c'\n", i, r, got, want);
+				printf("    column %d row %d: got '%c', want '%c'\n", i, r, got,
+				       want);
 		}
 	return bad;
 }
@@ -222,7 +223,8 @@ static void test_without(void)
 				same = 0;
 	label_row(ya, la, sizeof la);
 	label_row(yb, lb, sizeof lb);
-	check(same, "and every cell, attributes and label too, as a scope without the model's bins");
+	check(same,
+	      "and every cell, attributes and label too, as a scope without the model's bins");
 	check(strstr(la, "model") == NULL && strstr(la, "rec") != NULL,
 	      "its label names the record alone (\"%s\")", la);
 
