@@ -305,25 +305,13 @@ static void art_draw(void *p, const lab_view *v, const art_clock *clk)
 	canvas_flush(&a->cv);
 }
 
-/* Registered against the very table the bench list holds, found once
- * before main(): while the bench is the coming stub in labs/labs.c (a
- * static table, no lab_forklift to link against) that is the stub, and
- * once labs/forklift.c defines lab_forklift it is that. Then
- * `.lab = &lab_forklift` and ART_REGISTER, as the other schematics have,
- * say the same. The table is still what finds the schematic: one that only
- * shares the id (a test's stand-in) gets none. */
-static tui_art_ops forklift_art_ops = {
+static const tui_art_ops forklift_art_ops = {
+	.lab = &lab_forklift,
 	.min_w = ART_MIN_W,
 	.create = art_create,
 	.destroy = free, /* the state is one allocation */
 	.place = art_place,
 	.draw = art_draw,
 };
-static art_entry forklift_art_entry = { &forklift_art_ops, NULL };
 
-__attribute__((constructor)) static void forklift_art_register(void)
-{
-	forklift_art_ops.lab = lab_find("forklift");
-	if (forklift_art_ops.lab)
-		art_register(&forklift_art_entry);
-}
+ART_REGISTER(forklift_art_ops)
