@@ -561,6 +561,50 @@ static int log_jacobian(fkf_fit *f, gsl_matrix *J)
 	return 0;
 }
 
+/*
+ * The residuals' integrated autocorrelation time at the best, in samples:
+ * 1 for white residuals, more when the misfit is a slow wave (a model
+ * short of the real truck leaves one; the gauge's noise alone does not).
+ * Least squares' covariance counts every sample as independent, and so
+ * claims errors sqrt(tau) times too small when they are not: the standard
+ * errors are scaled by it. Geyer's initial positive sequence: the sums of
+ * neighbouring autocorrelations, rho(2m) + rho(2m + 1), added while they
+ * stay positive, tau = 2 sum - 1, at least 1.
+ */
+static double residual_tau(fkf_fit *f)
+{
+	size_t n = f->pb.n;
+	double mean = 0, c0 = 0, sum = 0;
+
+	if (model_sigma(&f->pb, f->best_p, n, f->sig))
+		return 1;
+	for (size_t k = 0; k < n; k++) {
+		f->tmp[k] = f->best_q * f->sig[k] - f->rec[k];
+		mean += f->tmp[k] / (double)n;
+	}
+	for (size_t k = 0; k < n; k++) {
+		f->tmp[k] -= mean;
+		c0 += f->tmp[k] * f->tmp[k];
+	}
+	if (!(c0 > 0))
+		return 1;
+	for (size_t m = 0; 2 * m + 1 < n; m++) {
+		double g = 0;
+
+		for (size_t l = 2 * m; l <= 2 * m + 1; l++) {
+			double c = 0;
+
+			for (size_t k = 0; k + l < n; k++)
+				c += f->tmp[k] * f->tmp[k + l];
+			g += c / c0;
+		}
+		if (g <= 0)
+			break;
+		sum += g;
+	}
+	return fmax(1, 2 * sum - 1);
+}
+
 int fkf_end(fkf_fit *f, fkf_result *r, const char **why)
 {
 	gsl_matrix *J, *cov;
@@ -596,8 +640,12 @@ int fkf_end(fkf_fit *f, fkf_result *r, const char **why)
 		gsl_set_error_handler(old);
 	}
 	if (ok) {
-		/* the residual variance per degree of freedom: six and q fitted */
-		double s2 = f->best_S / (double)(n - FKF_NP - 1);
+		/* the residual variance per degree of freedom (six and q
+		 * fitted), times the samples each independent one spans */
+		double s2;
+
+		r->tau = residual_tau(f);
+		s2 = r->tau * f->best_S / (double)(n - FKF_NP - 1);
 
 		for (int i = 0; i < FKF_NP; i++)
 			ok = ok && gsl_matrix_get(cov, (size_t)i, (size_t)i) > 0 &&

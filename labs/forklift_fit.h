@@ -69,6 +69,7 @@ typedef struct fkf_result {
 	int best_start;               /* the start that gave the best (0: the given one) */
 	int stopped;                  /* 1 if fkf_stop ended it early */
 	int have_errors;              /* 0 if the covariance could not be had */
+	double tau; /* the residuals' autocorrelation time at the best, samples (>= 1) */
 } fkf_result;
 
 typedef struct fkf_fit fkf_fit;
@@ -134,7 +135,9 @@ double fkf_best(const fkf_fit *f, double p[FKF_NP]); /* returns its q */
  * and correlations from the covariance at the best: central differences
  * of step FKF_DLOG in log p give J, gsl_multifit_nlinear_covar gives
  * (J^T J)^-1 on the log-parameters, scaled by S / (n - 7) (six and q
- * fitted), and sd(p) = p sd(log p). 2 FKF_NP simulations. 0, or -1 with
+ * fitted) and by the residuals' autocorrelation time tau (samples: 1 for
+ * white residuals; a slow misfit makes fewer samples independent), and
+ * sd(p) = p sd(log p). 2 FKF_NP + 1 simulations. 0, or -1 with
  * *why when no start has been evaluated (nothing written). */
 int fkf_end(fkf_fit *f, fkf_result *r, const char **why);
 
