@@ -119,8 +119,8 @@ typedef struct forklift_art {
 	int elastic;     /* 1: the motion is of an elastic mast (it bends) */
 	int knocked;     /* 1 once a record exists */
 	float gauge_mpa; /* the gauge now, MPa */
-	/* a fit under way: start (0 the given one) of starts, its
-	 * iteration, and S now; fitting 0 when none */
+	/* a fit under way: start (1 the given one) of starts (the given one
+	 * among them), its iteration, and S now; fitting 0 when none */
 	int fitting, start, starts, iteration;
 	float S;
 } forklift_art;

@@ -37,7 +37,7 @@
 /* The bench's time a slice of the fit takes (a start's set-up or one
  * Levenberg-Marquardt iteration): a fixed cost, so that a `fit stop` at a
  * given tick ends the same fit at the same slice on every replay. */
-#define FORKLIFT_STEP_TICKS 100
+#define FORKLIFT_STEP_TICKS 20
 /* Slices of the fit kept for S against step (the screen's scope and the
  * reading's trace); a fit of more keeps its first ones. */
 #define FORKLIFT_HIST_MAX 4000

@@ -129,14 +129,14 @@ void forklift_view(const lab_model *m, lab_view *v)
 		const forklift_slice *h = &m->hist[m->nhist - 1];
 
 		a.fitting = 1;
-		a.start = h->start;
+		a.start = h->start + 1;
 		a.starts = m->fit_asked + 1;
 		a.iteration = h->iteration;
 		a.S = (float)h->S;
 	}
 	lab_art_put(v, &a);
 
-	v->readouts[FORKLIFT_RO_GAUGE] = a.gauge_mpa;
+	v->readouts[FORKLIFT_RO_GAUGE] = played ? m->rec[played - 1] : 0;
 	v->readouts[FORKLIFT_RO_TIP] = f ? 1e3 * f->w[FORKLIFT_ART_PTS - 1] : 0;
 	v->readouts[FORKLIFT_RO_S] = m->nsim && m->sim_bump == m->bumps ? m->S : NAN;
 	v->readouts[FORKLIFT_RO_Q] = m->nsim && m->sim_bump == m->bumps ? m->q : NAN;
