@@ -7,10 +7,11 @@
  * frequencies of the rigid and the elastic model at each fit's values,
  * and what they say about identifiability and the elastic mast.
  *
- * A record, a fit and a sensitivity are numbered on the bench, and a
- * reading carries the latest of each; a student records again after the
- * same fit, so each is taken once, from the last reading that holds it.
- * The numbers only grow, so one pass in order finds them.
+ * A record, a simulation, a fit and a sensitivity are numbered on the
+ * bench, and a reading carries the latest of each; a student records
+ * again after the same fit, so each is taken once, from the first reading
+ * that holds it (the one taken after it, which names it). The numbers
+ * only grow, so one pass in order finds them.
  */
 #include <math.h>
 #include <stdio.h>
@@ -21,7 +22,7 @@
 #include "forklift_bench.h"
 #include "report.h"
 
-/* One of each thing numbered, and the last reading that holds it. */
+/* One of each thing numbered, and the first reading that holds it. */
 typedef struct taken {
 	const lab_reading **r;
 	size_t n;
@@ -33,10 +34,9 @@ static void take(taken *t, const lab_reading *r, const char *field)
 
 	if (!(no > 0))
 		return;
-	if (t->n && reading_get(t->r[t->n - 1], field, NAN) == no) {
-		t->r[t->n - 1] = r;
+	/* the same one recorded again: every field of it is as it was */
+	if (t->n && reading_get(t->r[t->n - 1], field, NAN) == no)
 		return;
-	}
 	t->r = xrealloc(t->r, (t->n + 1) * sizeof *t->r);
 	t->r[t->n++] = r;
 }
@@ -156,8 +156,7 @@ static void text_s_plot(const lab_reading *f, strbuf *out)
 	double *v, *x, *y, *b;
 	size_t n;
 	rp_series sr[2];
-	rp_plot_spec sp = { .title = "  log10 S against the fit's slices ('.' the point's S on "
-				     "its window, '+' the best over the record)",
+	rp_plot_spec sp = { .title = "  log10 S against the fit's slices",
 			    .xlabel = "slice (a start's set-up or one iteration)",
 			    .ylabel = "log10 S",
 			    .height = 10 };
@@ -203,20 +202,15 @@ static void text_fit(const lab_reading *f, strbuf *out)
 		  reading_get(f, "fit_iterations", NAN), S0, S, S0 / S);
 	sb_printf(out, "  the best came from %s\n",
 		  best ? "a further (random) start" : "the given start");
-	sb_printf(out, "  param  unit        start      fitted   std error  sd %%%s\n",
-		  truck ? "      truck  error %" : "");
+	sb_printf(out, "  param  unit        start      fitted   std error     sd %%%s\n",
+		  truck ? "       truck  error %" : "");
 	for (int j = 0; j < FKF_NP; j++) {
 		double p = six_of(f, "fit_", j), tv = six_of(f, "truck_", j);
 
-		sb_printf(out, "  %-5s  %-6s", forklift_six[j], units[j]);
-		rp_cell(out, six_of(f, "fit_start_", j), 11, 0);
-		rp_cell(out, p, 12, 0);
-		rp_cell(out, six_of(f, "fit_sd_", j), 12, 0);
-		rp_cell(out, sd_pct(f, j), 6, 2);
-		if (truck) {
-			rp_cell(out, tv, 11, 0);
-			rp_cell(out, 100 * (p - tv) / tv, 9, 2);
-		}
+		sb_printf(out, "  %-5s  %-6s %10.5g  %10.5g  %10.3g  %7.3g", forklift_six[j], units[j],
+			  six_of(f, "fit_start_", j), p, six_of(f, "fit_sd_", j), sd_pct(f, j));
+		if (truck)
+			sb_printf(out, "  %10.5g %8.3f", tv, 100 * (p - tv) / tv);
 		sb_add(out, "\n");
 	}
 	sb_printf(out, "  q (the gauge's scale) %.4f\n", reading_get(f, "fit_q", NAN));
@@ -323,9 +317,12 @@ static void text_discussion(const taken *fits, strbuf *out)
 {
 	const lab_reading *f = NULL;
 
-	for (size_t i = fits->n; i-- > 0 && !f;)
-		if (isfinite(reading_get(fits->r[i], "fit_sd_k3", NAN)))
-			f = fits->r[i];
+	/* the latest fit to a real truck's record says most; else the latest */
+	for (int real = 1; real >= 0 && !f; real--)
+		for (size_t i = fits->n; i-- > 0 && !f;)
+			if (isfinite(reading_get(fits->r[i], "fit_sd_k3", NAN)) &&
+			    (!real || reading_get(fits->r[i], "record_ideal", 1) == 0))
+				f = fits->r[i];
 	sb_add(out, "Discussion\n");
 	if (f) {
 		int order[FKF_NP];

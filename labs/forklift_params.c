@@ -74,6 +74,6 @@ const lab_param forklift_params[FORKLIFT_NPARAMS] = {
 			     "1: the truck is the model itself, no noise: a fit is exact" },
 };
 
-/* The seed's identified values where legible (labs/forklift.md,
- * "Defaults"): never shown, and not the fit's start. */
+/* The seed's identified values where legible, never shown, and not the
+ * fit's start: labs/forklift.md, "Defaults". */
 const double forklift_truck_default[6] = { 3.8e6, 4.2e6, 8.8e6, 3.2e3, 2.8e3, 2.2e4 };

@@ -6,7 +6,8 @@
 # saved session must give the analysis, and its key figures must agree with
 # the closed forms of each bench's reference (labs/free.md, "Model";
 # labs/forced.md, "Model"; labs/gear.md, "Constants";
-# labs/servo.md, "Model" and "Rate loop"; labs/modal.md, "Model"), worked
+# labs/servo.md, "Model" and "Rate loop"; labs/modal.md, "Model";
+# labs/forklift.md, "The rigid mast" and "Defaults"), worked
 # out here from the rig's
 # parameters as `params` lists them.
 . "$(dirname "$0")/lib.sh"
@@ -54,7 +55,7 @@ show() { # on a failure, what the student would have seen
 	return 0
 }
 
-for lab in free forced gear servo modal; do
+for lab in free forced gear servo modal forklift; do
 	procedure "$lab"
 	check "$lab: the sheet's procedure gives the commands to type (lines '  > ')" \
 		grep -q record "$T/$lab.cmds"
@@ -299,4 +300,96 @@ check "modal: with the cubic in modal space, it does not (B1)" \
 	show "$T/modal.disc"
 check "modal: mode 1 alone errs most at exactly 3:1 (B2)" \
 	grep -q "^- B2 .*largest at detune +0, exactly 3:1" "$T/modal.disc" || show "$T/modal.disc"
+
+# --- forklift: a knock, the rigid and the elastic fit, a truck of known values
+run_sheet forklift
+check "forklift: every command of the sheet is taken" taken forklift || show "$T/forklift.err"
+check "forklift: the analysis comes out" analysed forklift || show "$T/forklift.an.err"
+"$BENCHTOP" analyze --json "$T/forklift.bts" >"$T/forklift.json" 2>&1
+# the truck the sheet puts in, from the sheet's own line
+truck=$(sed -n 's/^truck //p' "$T/forklift.cmds")
+check "forklift: the sheet puts in a truck of six values" [ "$(echo $truck | wc -w)" -eq 6 ]
+# step 6: ideal 1, from the middle of the ranges: k3 and c3 within 1 %, the
+# tyres within 10 %, S down by 10^4 at least (the issue's)
+check "forklift: with ideal 1 the fit finds the truck put in (k3, c3 1 %, tyres 10 %, S / 1e4)" \
+	python3 -c "
+import json
+d = json.load(open('$T/forklift.json'))
+f = d['fits'][-1]
+want = dict(zip(['k1', 'k2', 'k3', 'c1', 'c2', 'c3'], [float(v) for v in '$truck'.split()]))
+tol = {'k1': .1, 'k2': .1, 'k3': .01, 'c1': .1, 'c2': .1, 'c3': .01}
+bad = [(k, f['params'][k], w) for k, w in want.items() if abs(f['params'][k] / w - 1) > tol[k]]
+assert not bad and f['S_start'] >= 1e4 * f['S'] and f['start']['k3'] == $(param forklift k3), (bad, f['S_start'], f['S'])
+" || show "$T/forklift.an"
+# step 5: the elastic fit to the real truck, whose values are the
+# reference's (labs/forklift.md, \"Defaults\"): k3 8.8e6 N/m, its cylinder
+# 2 % softer at small motion (FKT_CYL_SOFT), c3 2.2e4 N*s/m
+check "forklift: the elastic fit's k3 and c3 are the real truck's within 3 % and 6 %" \
+	python3 -c "
+import json
+f = [f for f in json.load(open('$T/forklift.json'))['fits'] if f['model'] == 'fe'][-1]
+p = f['params']
+assert abs(p['k3'] / 8.8e6 - 1) < 0.03 and abs(p['c3'] / 2.2e4 - 1) < 0.06, p
+" || show "$T/forklift.an"
+check "forklift: and their standard errors cover the truck's (0.98 k3 and c3, 2 of them)" \
+	python3 -c "
+import json
+f = [f for f in json.load(open('$T/forklift.json'))['fits'] if f['model'] == 'fe'][-1]
+p, e = f['params'], f['std_error']
+assert abs(p['k3'] - 0.98 * 8.8e6) < 2 * e['k3'] and abs(p['c3'] - 2.2e4) < 2 * e['c3'], (p, e)
+" || show "$T/forklift.an"
+# the rigid model's frequencies at the found truck: det(K - w^2 M) = 0 with
+# M and K of labs/forklift.md, "The rigid mast", written out here and
+# solved by a sign scan and bisection
+check "forklift: the rigid model's frequencies at the truck found are those of eqs 2.1 to 2.3" \
+	python3 -c "
+import json, math
+d = json.load(open('$T/forklift.json'))
+f = d['fits'][-1]
+g = {l.split()[0]: float(l.split()[1]) for l in open('$T/forklift.params') if l.split() and l.split()[0] != 'name' and l.split()[1][0] in '0123456789'}
+k1, k2, k3 = f['params']['k1'], f['params']['k2'], f['params']['k3']
+a, b_ = math.radians(g['alpha']), math.radians(g['beta'])
+mM = g['m1'] + g['m2']
+h = 0.5 * (g['l3'] - g['l1']) * g['h4'] * math.sin(a) + g['h3'] * g['h4'] * math.cos(a)
+b = h / (g['h4'] * math.cos(a))
+sB = mM * g['BC'] * math.sin(b_)
+l1, l2 = g['l1'], g['l2']
+M = [[g['m'] + mM, l1 * mM, sB], [l1 * mM, g['IC'] + l1 * l1 * mM, l1 * sB], [sB, l1 * sB, g['IB']]]
+K = [[k1 + k2, l1 * k1 - l2 * k2, 0], [l1 * k1 - l2 * k2, l1 * l1 * k1 + l2 * l2 * k2 + b * b * k3, k3 * h],
+     [0, k3 * h, g['h4'] ** 2 * math.cos(a) ** 2 * k3]]
+def det(fz):
+    lam = (2 * math.pi * fz) ** 2
+    A = [[K[i][j] - lam * M[i][j] for j in range(3)] for i in range(3)]
+    return (A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) - A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0])
+            + A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]))
+roots, fz = [], 0.01
+while fz < 100:
+    if det(fz) * det(fz * 1.001) <= 0:
+        lo, hi = fz, fz * 1.001
+        for _ in range(60):
+            mid = (lo + hi) / 2
+            lo, hi = (mid, hi) if det(lo) * det(mid) > 0 else (lo, mid)
+        roots.append((lo + hi) / 2)
+    fz *= 1.001
+got = [m for m in d['modes'] if m['fit'] == f['label'] and m['model'] == 'rigid'][0]['freq_hz']
+assert len(roots) == 3 and all(abs(x / y - 1) < 1e-6 for x, y in zip(got, roots)), (got, roots)
+" || show "$T/forklift.an"
+check "forklift: the elastic mast lowers the lowest mode below the rigid one's at every fit" \
+	python3 -c "
+import json
+d = json.load(open('$T/forklift.json'))
+for f in d['fits']:
+    r = [m['freq_hz'][0] for m in d['modes'] if m['fit'] == f['label'] and m['model'] == 'rigid'][0]
+    e = [m['freq_hz'][0] for m in d['modes'] if m['fit'] == f['label'] and m['model'] == 'fe'][0]
+    assert 0.8 * r < e < r, (f['label'], r, e)
+" || show "$T/forklift.an"
+check "forklift: the sensitivity has twelve rows, each S above S at the values" \
+	python3 -c "
+import json
+s = json.load(open('$T/forklift.json'))['sensitivity']
+assert len(s) == 12 and all(r['S'] > r['S_at_values'] for r in s) and {r['change'] for r in s} == {-0.2, 0.2}, s
+" || show "$T/forklift.an"
+check "forklift: the analysis says which values the record determines" \
+	grep -q "^- Identifiability (fit 2): from best to worst determined, k3" "$T/forklift.an" ||
+	show "$T/forklift.an"
 finish
