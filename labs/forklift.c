@@ -211,8 +211,19 @@ static int forklift_record(lab_model *m, lab_reading *r, strbuf *out, char **cau
 				   ? xasprintf("%s %d", labels[m->last], nos[m->last])
 				   : xstrdup("state");
 	}
-	if (!m->nrec)
+	/* what the reading holds, in a line */
+	if (!m->nrec) {
 		sb_add(out, "no record yet: the parameters only (bump 0.8 knocks the mast)");
+		return 0;
+	}
+	sb_printf(out, "record %d (%g m/s, peak %.2f MPa)", m->bumps, m->tip_speed, m->peak);
+	if (m->nsim && m->sim_bump == m->bumps)
+		sb_printf(out, "; the %s model: S %.5g, q %.4f", m->sim_model ? "fe" : "rigid", m->S,
+			  m->q);
+	if (m->fits)
+		sb_printf(out, "; fit %d: S %.5g -> %.5g", m->fits, m->res.S_start, m->res.S);
+	if (m->sens)
+		sb_printf(out, "; sensitivity %d", m->sens);
 	return 0;
 }
 
