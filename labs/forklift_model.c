@@ -40,11 +40,16 @@
  *
  * The knock: v' = D v with D = [[0, I], [-M^-1 K, -M^-1 C]] is linear and
  * autonomous, so v((k+1)/rate) = Phi v(k/rate) with Phi = expm(D / rate),
- * exact but for rounding at any rate.
+ * exact but for rounding at any rate. The stress alone (no frames, no
+ * state asked) is had more cheaply from D's complex modes: sigma(t) =
+ * Re sum_j w_j exp(lam_j t), w_j = (g . u_j) c_j with U c = v(0), as exact;
+ * at N = 30 the modes cost less than half the exponential and each sample
+ * O(n) against its O(n^2) (labs/forklift.md, "The fit").
  */
 #include "forklift_model.h"
 
 #include <gsl/gsl_blas.h>
+#include <gsl/gsl_complex_math.h>
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
@@ -591,6 +596,285 @@ static int expm_step(const gsl_matrix *D, size_t n, double dt, gsl_matrix *Phi, 
 	return rc;
 }
 
+/* A basis whose weights grow past this many times the state they add up
+ * to loses that many of its digits to cancellation: near-dependent modes,
+ * a defective D. */
+#define FK_MODES_GROWTH 1e8
+
+int fk_first_order_modes(const double *M, const double *C, const double *K, size_t n,
+			 const double *v0, const double *F, size_t nr, size_t *nl,
+			 double complex *lam, double complex *w, const char **why)
+{
+	const size_t nv = 2 * n;
+	gsl_matrix *D = gsl_matrix_alloc(nv, nv);
+	gsl_vector_complex *ev = gsl_vector_complex_alloc(nv);
+	gsl_matrix_complex *U = gsl_matrix_complex_alloc(nv, nv);
+	gsl_matrix_complex *LU = gsl_matrix_complex_alloc(nv, nv);
+	gsl_vector_complex *b = gsl_vector_complex_alloc(nv), *cf = gsl_vector_complex_alloc(nv);
+	gsl_permutation *perm = gsl_permutation_alloc(nv);
+	gsl_eigen_nonsymmv_workspace *ws = gsl_eigen_nonsymmv_alloc(nv);
+	gsl_error_handler_t *old = gsl_set_error_handler_off();
+	double wsc, vmax = 0, grow = 0;
+	int rc = -1, sgn;
+
+	if (!D || !ev || !U || !LU || !b || !cf || !perm || !ws) {
+		say(why, "out of memory");
+		goto out;
+	}
+	if (first_order(M, C, K, n, D)) {
+		say(why, "the mass matrix is not positive definite");
+		goto out;
+	}
+	/* The state {q, q' / wsc}, wsc ~ the highest natural frequency, as
+	 * for the exponential: D's blocks of one size, its eigenvectors well
+	 * conditioned. */
+	wsc = sqrt(fmax(norm1(D, n, 0, n), 1e-300));
+	for (size_t i = 0; i < n; i++) {
+		gsl_matrix_set(D, i, n + i, wsc);
+		for (size_t j = 0; j < n; j++)
+			*gsl_matrix_ptr(D, n + i, j) /= wsc;
+	}
+	gsl_eigen_nonsymmv_params(1, ws);
+	if (gsl_eigen_nonsymmv(D, ev, U, ws)) {
+		say(why, "the eigensolver failed");
+		goto out;
+	}
+	/* the initial state's coefficients: U c = v0 (scaled) */
+	for (size_t i = 0; i < nv; i++) {
+		double x = i < n ? v0[i] : v0[i] / wsc;
+
+		gsl_vector_complex_set(b, i, gsl_complex_rect(x, 0));
+		vmax = fmax(vmax, fabs(x));
+	}
+	gsl_matrix_complex_memcpy(LU, U);
+	if (gsl_linalg_complex_LU_decomp(LU, perm, &sgn) ||
+	    gsl_linalg_complex_LU_solve(LU, perm, b, cf)) {
+		say(why, "the modes are dependent");
+		goto out;
+	}
+	*nl = 0;
+	for (size_t j = 0; j < nv; j++) {
+		gsl_complex l = gsl_vector_complex_get(ev, j), c = gsl_vector_complex_get(cf, j);
+		const double complex cj = GSL_REAL(c) + I * GSL_IMAG(c);
+		const double f = GSL_IMAG(l) > 0 ? 2 : 1;
+		double umax = 0;
+
+		for (size_t i = 0; i < nv; i++)
+			umax = fmax(umax, gsl_complex_abs(gsl_matrix_complex_get(U, i, j)));
+		grow = fmax(grow, cabs(cj) * umax);
+		if (GSL_IMAG(l) < 0)
+			continue; /* its conjugate carries it */
+		lam[*nl] = GSL_REAL(l) + I * GSL_IMAG(l);
+		for (size_t r = 0; r < nr; r++) {
+			double complex s = 0;
+
+			for (size_t i = 0; i < nv; i++) {
+				gsl_complex u = gsl_matrix_complex_get(U, i, j);
+				double fr = F[r * nv + i] * (i < n ? 1 : wsc);
+
+				if (fr != 0)
+					s += fr * (GSL_REAL(u) + I * GSL_IMAG(u));
+			}
+			w[*nl * nr + r] = f * cj * s;
+		}
+		(*nl)++;
+	}
+	if (!(grow <= FK_MODES_GROWTH * vmax)) {
+		say(why, "the modes are too near to dependent");
+		goto out;
+	}
+	rc = 0;
+out:
+	gsl_set_error_handler(old);
+	if (D)
+		gsl_matrix_free(D);
+	if (ev)
+		gsl_vector_complex_free(ev);
+	if (U)
+		gsl_matrix_complex_free(U);
+	if (LU)
+		gsl_matrix_complex_free(LU);
+	if (b)
+		gsl_vector_complex_free(b);
+	if (cf)
+		gsl_vector_complex_free(cf);
+	if (perm)
+		gsl_permutation_free(perm);
+	if (ws)
+		gsl_eigen_nonsymmv_free(ws);
+	return rc;
+}
+
+/* M, C, K, the knock v0 and the gauge's row F (2 nq) into the undamped
+ * modes' coordinates q = Phi eta (Phi^T M Phi = I, Phi^T K Phi = Omega^2,
+ * both from gsl_eigen_gensymmv): M becomes I, K diagonal, C Phi^T C Phi,
+ * v0's velocities Phi^T M q'(0), F's displacement part F Phi. The damped
+ * system's eigenvectors in them are nearly orthogonal (light damping), so
+ * its weights lose fewer digits than in the nodal coordinates, whose
+ * curvature-weighted gauge reads the mast's top modes: at N = 30 the stress
+ * agreed with the undamped closed form to 4e-6 of its rms in the nodal
+ * coordinates, to 7e-14 in these (the exponential: 9e-7). 0, or -1. */
+static int undamped_basis(double *M, double *C, double *K, size_t n, double *v0, double *F)
+{
+	gsl_matrix *A = gsl_matrix_alloc(n, n), *B = gsl_matrix_alloc(n, n);
+	gsl_matrix *V = gsl_matrix_alloc(n, n), *T = gsl_matrix_alloc(n, n);
+	gsl_vector *ev = gsl_vector_alloc(n), *x = gsl_vector_alloc(n), *y = gsl_vector_alloc(n);
+	gsl_eigen_gensymmv_workspace *ws = gsl_eigen_gensymmv_alloc(n);
+	gsl_matrix_view Cv = gsl_matrix_view_array(C, n, n), Mv = gsl_matrix_view_array(M, n, n);
+	int rc = -1;
+
+	if (!A || !B || !V || !T || !ev || !x || !y || !ws)
+		goto out;
+	memcpy(A->data, K, n * n * sizeof *K);
+	memcpy(B->data, M, n * n * sizeof *M);
+	if (gsl_eigen_gensymmv(A, B, ev, V, ws))
+		goto out;
+	/* unit modal mass, whatever GSL's normalisation */
+	gsl_blas_dgemm(CblasNoTrans, CblasNoTrans, 1, &Mv.matrix, V, 0, T);
+	for (size_t j = 0; j < n; j++) {
+		gsl_vector_view vj = gsl_matrix_column(V, j), tj = gsl_matrix_column(T, j);
+		double mm;
+
+		gsl_blas_ddot(&vj.vector, &tj.vector, &mm);
+		gsl_vector_scale(&vj.vector, 1 / sqrt(mm));
+	}
+	/* v0's velocities: Phi^T M q'(0); F: F Phi */
+	memcpy(x->data, v0 + n, n * sizeof *v0);
+	gsl_blas_dsymv(CblasUpper, 1, &Mv.matrix, x, 0, y);
+	gsl_blas_dgemv(CblasTrans, 1, V, y, 0, x);
+	memcpy(v0 + n, x->data, n * sizeof *v0);
+	memcpy(y->data, F, n * sizeof *F);
+	gsl_blas_dgemv(CblasTrans, 1, V, y, 0, x);
+	memcpy(F, x->data, n * sizeof *F);
+	memset(v0, 0, n * sizeof *v0); /* the knock moves nothing at t = 0 */
+	/* C: Phi^T C Phi */
+	gsl_blas_dgemm(CblasNoTrans, CblasNoTrans, 1, &Cv.matrix, V, 0, T);
+	gsl_blas_dgemm(CblasTrans, CblasNoTrans, 1, V, T, 0, &Cv.matrix);
+	memset(M, 0, n * n * sizeof *M);
+	memset(K, 0, n * n * sizeof *K);
+	for (size_t i = 0; i < n; i++) {
+		M[i * n + i] = 1;
+		K[i * n + i] = gsl_vector_get(ev, i);
+	}
+	rc = 0;
+out:
+	if (A)
+		gsl_matrix_free(A);
+	if (B)
+		gsl_matrix_free(B);
+	if (V)
+		gsl_matrix_free(V);
+	if (T)
+		gsl_matrix_free(T);
+	if (ev)
+		gsl_vector_free(ev);
+	if (x)
+		gsl_vector_free(x);
+	if (y)
+		gsl_vector_free(y);
+	if (ws)
+		gsl_eigen_gensymmv_free(ws);
+	return rc;
+}
+
+/* The knock's initial state v = {0, q'(0)} (2 nq). */
+static void knock(const fk_truck *t, int el, size_t nq, double tip_speed, double *v)
+{
+	const double pd = tip_speed / t->L;
+
+	memset(v, 0, 2 * nq * sizeof *v);
+	if (!el)
+		v[nq + 2] = pd;
+	else
+		for (int i = 0; i <= t->N; i++) {
+			if (i > 0)
+				v[nq + eidx(i, 0)] = node_x(t, i) * pd;
+			v[nq + eidx(i, 1)] = pd;
+		}
+}
+
+/* Samples a mode's exp(lam k dt) is carried by multiplication before it
+ * is taken afresh from cexp, so that rounding cannot gather over a long
+ * record (at most this many roundings of a product). */
+#define FK_MODES_ANCHOR 64
+
+/* The elastic stress of the knock from the complex modes into sigma
+ * (count samples at rate); 0, or -1 if the modes were refused (sigma
+ * not written, but M, C, K changed). */
+static int modal_stress(const fk_truck *t, double *M, double *C, double *K, size_t nq,
+			double tip_speed, double rate, size_t count, double *sigma)
+{
+	const size_t nv = 2 * nq;
+	double *v0 = calloc(nv, sizeof *v0), *F = calloc(nv, sizeof *F);
+	double complex *lam = calloc(nv, sizeof *lam), *w = calloc(nv, sizeof *w);
+	double *mr = calloc(nv, sizeof *mr), *mi = calloc(nv, sizeof *mi);
+	double *zr = calloc(nv, sizeof *zr), *zi = calloc(nv, sizeof *zi);
+	double *wr = calloc(nv, sizeof *wr), *wi = calloc(nv, sizeof *wi);
+	size_t nl = 0;
+	double s0;
+	int rc = -1;
+
+	if (!v0 || !F || !lam || !w || !mr || !mi || !zr || !zi || !wr || !wi)
+		goto out;
+	knock(t, 1, nq, tip_speed, v0);
+	/* the gauge is linear in q: its row from unit displacements */
+	for (size_t i = 0; i < nq; i++) {
+		v0[i] = 1;
+		F[i] = fk_gauge(t, 1, v0, NULL);
+		v0[i] = 0;
+	}
+	s0 = fk_gauge(t, 1, v0, NULL); /* t = 0: the displacements all zero */
+	if (undamped_basis(M, C, K, nq, v0, F) ||
+	    fk_first_order_modes(M, C, K, nq, v0, F, 1, &nl, lam, w, NULL))
+		goto out;
+	for (size_t j = 0; j < nl; j++) {
+		double complex m = cexp(lam[j] / rate);
+
+		mr[j] = creal(m);
+		mi[j] = cimag(m);
+		wr[j] = creal(w[j]);
+		wi[j] = cimag(w[j]);
+	}
+	sigma[0] = s0;
+	for (size_t k = 1; k < count; k++) {
+		double s = 0;
+
+		if (k % FK_MODES_ANCHOR == 1)
+			for (size_t j = 0; j < nl; j++) {
+				/* a mode long decayed would only make subnormals */
+				double complex z =
+				    creal(lam[j]) * (double)(k - 1) / rate < -700
+					? 0
+					: cexp(lam[j] * ((double)(k - 1) / rate));
+
+				zr[j] = creal(z);
+				zi[j] = cimag(z);
+			}
+		for (size_t j = 0; j < nl; j++) {
+			double a = zr[j] * mr[j] - zi[j] * mi[j];
+			double b = zr[j] * mi[j] + zi[j] * mr[j];
+
+			zr[j] = a;
+			zi[j] = b;
+			s += wr[j] * a - wi[j] * b;
+		}
+		sigma[k] = s;
+	}
+	rc = 0;
+out:
+	free(v0);
+	free(F);
+	free(lam);
+	free(w);
+	free(mr);
+	free(mi);
+	free(zr);
+	free(zi);
+	free(wr);
+	free(wi);
+	return rc;
+}
+
 long fk_run(const fk_truck *t, int el, double tip_speed, double T, double rate, double *sigma,
 	    fk_frame *frames, size_t n, fk_sample_fn each, void *ctx, const char **why)
 {
@@ -627,6 +911,15 @@ long fk_run(const fk_truck *t, int el, double tip_speed, double T, double rate, 
 	}
 	if (fk_matrices(t, el, M, C, K, why))
 		goto out;
+	if (el && !frames && !each) {
+		if (!modal_stress(t, M, C, K, nq, tip_speed, rate, count, sigma)) {
+			rc = (long)count;
+			goto out;
+		}
+		/* refused: M, C, K were changed to the modes' coordinates */
+		if (fk_matrices(t, el, M, C, K, why))
+			goto out;
+	}
 	if (first_order(M, C, K, nq, D)) {
 		say(why, "the mass matrix is not positive definite");
 		goto out;
@@ -637,18 +930,7 @@ long fk_run(const fk_truck *t, int el, double tip_speed, double T, double rate, 
 		goto out;
 	}
 	/* The knock: the mast turns about B at tip_speed / L. */
-	{
-		const double pd = tip_speed / t->L;
-
-		if (!el)
-			gsl_vector_set(v, nq + 2, pd);
-		else
-			for (int i = 0; i <= t->N; i++) {
-				if (i > 0)
-					gsl_vector_set(v, nq + eidx(i, 0), node_x(t, i) * pd);
-				gsl_vector_set(v, nq + eidx(i, 1), pd);
-			}
-	}
+	knock(t, el, nq, tip_speed, v->data);
 	for (size_t k = 0; k < count; k++) {
 		const double *q = v->data;
 

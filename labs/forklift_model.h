@@ -20,6 +20,7 @@
 #ifndef LAB_FORKLIFT_MODEL_H
 #define LAB_FORKLIFT_MODEL_H
 
+#include <complex.h>
 #include <stddef.h>
 
 #define FK_N_MIN 2   /* elements: one below h4 and one above at least */
@@ -103,10 +104,27 @@ double fk_gauge(const fk_truck *t, int elastic, const double *q, const double *q
  * first-order system over each sample period 1 / rate. Samples k = 0, 1,
  * ..., K at t = k / rate with K = floor(T rate), at most n of them: the
  * gauge's stress (MPa) into sigma, the frames into frames (if not NULL),
- * and each state to each (if not NULL). The number of samples written, or
- * -1 with *why. */
+ * and each state to each (if not NULL). With neither frames nor each, the
+ * elastic model's stress is summed from its complex modes instead
+ * (fk_first_order_modes: as exact, and O(n) a sample once the modes are
+ * had, against the exponential's O(n^2)); if they are refused, the
+ * exponential steps it. The number of samples written, or -1 with *why. */
 long fk_run(const fk_truck *t, int elastic, double tip_speed, double T, double rate, double *sigma,
 	    fk_frame *frames, size_t n, fk_sample_fn each, void *ctx, const char **why);
+
+/* The complex modes of v' = D v, D = [[0, I], [-M^-1 K, -M^-1 C]] (M, C, K
+ * n x n row by row, M positive definite), and an initial state's weights
+ * on nr outputs: output r of the free response from v(0) = v0 (2n) is
+ * y_r(t) = F_r . v(t) = Re sum_j w[j nr + r] exp(lam[j] t), F nr rows of 2n
+ * row by row. Only the modes with Im lam >= 0 are kept, *nl of them (a
+ * pair's other half is the conjugate; its weight is doubled in). lam has
+ * room for 2n and w for 2n nr. Exact but for rounding at any t; refused
+ * (-1 with *why) when M is not positive definite, the eigensolver fails or
+ * the modes are too near to dependent (a defective D) for the weights to
+ * mean anything. */
+int fk_first_order_modes(const double *M, const double *C, const double *K, size_t n,
+			 const double *v0, const double *F, size_t nr, size_t *nl,
+			 double complex *lam, double complex *w, const char **why);
 
 /* fk_run for the stress alone. */
 long fk_simulate(const fk_truck *t, int elastic, double tip_speed, double T, double rate,

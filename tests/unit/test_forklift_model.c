@@ -22,6 +22,8 @@
  *    (from inertia) agrees with the elastic one in the stiff limit;
  *  - refusals, with nothing written.
  */
+#include <gsl/gsl_blas.h>
+#include <gsl/gsl_eigen.h>
 #include <gsl/gsl_linalg.h>
 #include <math.h>
 #include <stdio.h>
@@ -33,6 +35,7 @@
 #include "check.h"
 
 #define TWO_PI (2 * M_PI)
+#define TOL_DAMPED 3e-8
 
 /* ---- the rigid model written out here ---- */
 
@@ -589,6 +592,234 @@ static void test_refusals(void)
 	}
 }
 
+/* ---- the stress from the modes against solutions written here ---- */
+
+/* The knock's nodal velocities, as the header states them. */
+static void knock_here(const fk_truck *t, double tip, double *qd)
+{
+	const int n1 = fk_node_h4(t);
+
+	for (int i = 0; i <= t->N; i++) {
+		double x = i <= n1 ? t->h4 * i / n1 : t->h4 + (t->L - t->h4) * (i - n1) / (t->N - n1);
+
+		if (i > 0)
+			qd[2 * i + 1] = x * tip / t->L;
+		qd[i ? 2 * i + 2 : 2] = tip / t->L;
+	}
+}
+
+/* Undamped: sigma(t) = sum_j (g phi_j)(phi_j^T M q'(0)) / (m_j w_j) sin(w_j t),
+ * the modes of (K, M) from GSL's symmetric solver; into s[ns] at rate. */
+static void undamped_here(const fk_truck *t, double tip, double rate, double *s, size_t ns)
+{
+	const size_t n = fk_dof(t, 1);
+	double *M = calloc(n * n, sizeof *M), *K = calloc(n * n, sizeof *K);
+	double *q = calloc(n, sizeof *q), *g = calloc(n, sizeof *g), *qd = calloc(n, sizeof *qd);
+	double *amp = calloc(n, sizeof *amp), *om = calloc(n, sizeof *om);
+	gsl_matrix *A = gsl_matrix_alloc(n, n), *B = gsl_matrix_alloc(n, n), *V = gsl_matrix_alloc(n, n);
+	gsl_vector *e = gsl_vector_alloc(n);
+	gsl_eigen_gensymmv_workspace *w = gsl_eigen_gensymmv_alloc(n);
+
+	fk_matrices(t, 1, M, NULL, K, NULL);
+	for (size_t i = 0; i < n; i++) {
+		q[i] = 1;
+		g[i] = fk_gauge(t, 1, q, NULL);
+		q[i] = 0;
+	}
+	knock_here(t, tip, qd);
+	memcpy(A->data, K, n * n * sizeof *K);
+	memcpy(B->data, M, n * n * sizeof *M);
+	gsl_eigen_gensymmv(A, B, e, V, w);
+	for (size_t j = 0; j < n; j++) {
+		double mm = 0, pm = 0, gp = 0;
+
+		for (size_t a = 0; a < n; a++) {
+			double Mv = 0, Mp = 0;
+
+			for (size_t b = 0; b < n; b++) {
+				Mv += M[a * n + b] * qd[b];
+				Mp += M[a * n + b] * gsl_matrix_get(V, b, j);
+			}
+			mm += gsl_matrix_get(V, a, j) * Mp;
+			pm += gsl_matrix_get(V, a, j) * Mv;
+			gp += g[a] * gsl_matrix_get(V, a, j);
+		}
+		om[j] = sqrt(gsl_vector_get(e, j));
+		amp[j] = gp * pm / mm / om[j];
+	}
+	for (size_t k = 0; k < ns; k++) {
+		long double sum = 0;
+
+		for (size_t j = 0; j < n; j++)
+			sum += amp[j] * sinl((long double)om[j] * (long double)k / (long double)rate);
+		s[k] = (double)sum;
+	}
+	gsl_eigen_gensymmv_free(w);
+	gsl_vector_free(e);
+	gsl_matrix_free(V);
+	gsl_matrix_free(B);
+	gsl_matrix_free(A);
+	free(M);
+	free(K);
+	free(q);
+	free(g);
+	free(qd);
+	free(amp);
+	free(om);
+}
+
+/* Damped: v' = D v stepped by expm(D / rate), written here (GSL's
+ * exponential of D / rate scaled to a 1-norm of 1/8 with its velocities
+ * over w, the highest frequency's size, squared back); the stress into s. */
+static void expm_here(const fk_truck *t, double tip, double rate, double *s, size_t ns)
+{
+	const size_t n = fk_dof(t, 1), nv = 2 * n;
+	double *M = calloc(n * n, sizeof *M), *C = calloc(n * n, sizeof *C), *K = calloc(n * n, sizeof *K);
+	double *q = calloc(n, sizeof *q), *g = calloc(n, sizeof *g);
+	gsl_matrix *D = gsl_matrix_calloc(nv, nv), *P = gsl_matrix_alloc(nv, nv), *W = gsl_matrix_alloc(nv, nv);
+	gsl_matrix *Mc = gsl_matrix_alloc(n, n);
+	gsl_vector *v = gsl_vector_calloc(nv), *vn = gsl_vector_alloc(nv), *col = gsl_vector_alloc(n);
+	double wmax = 0, nrm = 0;
+	int sq = 0;
+
+	fk_matrices(t, 1, M, C, K, NULL);
+	for (size_t i = 0; i < n; i++) {
+		q[i] = 1;
+		g[i] = fk_gauge(t, 1, q, NULL);
+		q[i] = 0;
+	}
+	memcpy(Mc->data, M, n * n * sizeof *M);
+	gsl_linalg_cholesky_decomp1(Mc);
+	for (size_t j = 0; j < n; j++) /* column j of -M^-1 K and -M^-1 C */
+		for (int which = 0; which < 2; which++) {
+			const double *X = which ? C : K;
+
+			for (size_t i = 0; i < n; i++)
+				gsl_vector_set(col, i, -X[i * n + j]);
+			gsl_linalg_cholesky_svx(Mc, col);
+			for (size_t i = 0; i < n; i++)
+				gsl_matrix_set(D, n + i, which * n + j, gsl_vector_get(col, i));
+		}
+	for (size_t i = 0; i < n; i++)
+		wmax = fmax(wmax, fabs(gsl_matrix_get(D, n + i, i)));
+	wmax = sqrt(wmax);
+	for (size_t i = 0; i < nv; i++)
+		for (size_t j = 0; j < nv; j++) {
+			double d = i < n ? (i + n == j ? wmax : 0)
+					 : gsl_matrix_get(D, i, j) / (j < n ? wmax : 1);
+
+			gsl_matrix_set(W, i, j, d / rate);
+		}
+	for (size_t j = 0; j < nv; j++) {
+		double c = 0;
+
+		for (size_t i = 0; i < nv; i++)
+			c += fabs(gsl_matrix_get(W, i, j));
+		nrm = fmax(nrm, c);
+	}
+	while (ldexp(nrm, -sq) > 0.125)
+		sq++;
+	gsl_matrix_scale(W, ldexp(1, -sq));
+	gsl_linalg_exponential_ss(W, P, GSL_PREC_DOUBLE);
+	for (int k = 0; k < sq; k++) {
+		gsl_blas_dgemm(CblasNoTrans, CblasNoTrans, 1, P, P, 0, W);
+		gsl_matrix_memcpy(P, W);
+	}
+	/* state {q, q' / wmax} */
+	knock_here(t, tip, v->data + n);
+	gsl_vector_view vv = gsl_vector_subvector(v, n, n);
+	gsl_vector_scale(&vv.vector, 1 / wmax);
+	for (size_t k = 0; k < ns; k++) {
+		double sum = 0;
+
+		for (size_t i = 0; i < n; i++)
+			sum += g[i] * gsl_vector_get(v, i);
+		s[k] = sum;
+		gsl_blas_dgemv(CblasNoTrans, 1, P, v, 0, vn);
+		gsl_vector_memcpy(v, vn);
+	}
+	gsl_matrix_free(D);
+	gsl_matrix_free(P);
+	gsl_matrix_free(W);
+	gsl_matrix_free(Mc);
+	gsl_vector_free(v);
+	gsl_vector_free(vn);
+	gsl_vector_free(col);
+	free(M);
+	free(C);
+	free(K);
+	free(q);
+	free(g);
+}
+
+/* The largest difference over the rms of b. */
+static double rel_diff(const double *a, const double *b, size_t n)
+{
+	double d = 0, r = 0;
+
+	for (size_t k = 0; k < n; k++) {
+		d = fmax(d, fabs(a[k] - b[k]));
+		r += b[k] * b[k];
+	}
+	return d / sqrt(r / (double)n);
+}
+
+static void test_modal_path(void)
+{
+	enum { NS = 501 }; /* 1 s at 500 Hz */
+	static double a[NS], b[NS];
+	/* the six values' bounds, as labs/forklift_params.c has them */
+	const double lo[6] = { 0.5e6, 0.5e6, 1e6, 500, 500, 2e3 };
+	const double hi[6] = { 10e6, 10e6, 20e6, 10e3, 10e3, 2e5 };
+	const int Nu[3] = { 2, 30, 200 }, Nd[2] = { 2, 6 };
+	fk_truck t;
+
+	/* undamped: the closed form, N = 2, 30, 200 */
+	for (int i = 0; i < 3; i++) {
+		double worst;
+
+		fk_truck_defaults(&t);
+		t.N = Nu[i];
+		t.c1 = t.c2 = t.c3 = t.zeta_beam = 0;
+		undamped_here(&t, 0.8, 500, b, NS);
+		check(fk_simulate(&t, 1, 0.8, 1, 500, a, NS) == NS, "modal knock N=%d ran", Nu[i]);
+		worst = rel_diff(a, b, NS);
+		/* reached: 7e-15 (N 2), 1.3e-13 (30), 2.5e-12 (200), the
+		 * closed form's own sum over 403 modes among it */
+		check(worst < 1e-11, "modal knock undamped N=%d: the closed form to 1e-11 of rms (%.1e)",
+		      Nu[i], worst);
+	}
+	/* damped: the exponential written here, at the 64 corners, N = 2, 6 */
+	for (int i = 0; i < 2; i++) {
+		double worst = 0;
+
+		for (int c = 0; c < 64; c++) {
+			double p[6];
+
+			for (int j = 0; j < 6; j++)
+				p[j] = (c >> j) & 1 ? hi[j] : lo[j];
+			fk_truck_defaults(&t);
+			t.N = Nd[i];
+			t.k1 = p[0];
+			t.k2 = p[1];
+			t.k3 = p[2];
+			t.c1 = p[3];
+			t.c2 = p[4];
+			t.c3 = p[5];
+			expm_here(&t, 0.8, 500, b, NS);
+			if (fk_simulate(&t, 1, 0.8, 1, 500, a, NS) != NS) {
+				worst = INFINITY;
+				break;
+			}
+			worst = fmax(worst, rel_diff(a, b, NS));
+		}
+		/* reached: 4.7e-9 (N 2), 1.1e-8 (6): the stepped exponential's
+		 * rounding, gathered over 500 steps */
+		check(worst < TOL_DAMPED, "modal knock damped N=%d, 64 corners: the exponential to %.0e of rms (%.1e)",
+		      Nd[i], TOL_DAMPED, worst);
+	}
+}
+
 int main(void)
 {
 	test_rigid_modes();
@@ -600,6 +831,7 @@ int main(void)
 	test_static_stress();
 	test_gauges_agree();
 	test_figures();
+	test_modal_path();
 	test_refusals();
 	printf("%d checks, %d failed\n", check_count, check_failures);
 	return check_done();
