@@ -35,7 +35,6 @@
 #include "forklift_truck.h"
 
 #include <complex.h>
-#include <gsl/gsl_complex_math.h>
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_linalg.h>
 #include <math.h>
@@ -281,121 +280,29 @@ static void sample(void *ctx, long k, const double *y)
 	s->sigma[k] = g;
 }
 
-/* The complex modes of v' = D v, D = [[0, I], [-M^-1 K, -M^-1 C]] (n
- * coordinates), and the knock's weights on the rows rows[0..CH_N) and the
- * gauge gq. The velocities are scaled by a frequency of the system first,
- * as forklift_model.c does for its exponential, so that D's blocks are of
- * one size and its eigenvectors well conditioned. */
+/* The linear truck's complex modes (fk_first_order_modes) and the knock's
+ * weights on the rows rows[0..CH_N) (positions and rates) and the gauge gq. */
 static int linear_modes(const double *M, const double *C, const double *K, const double *gq,
 			const double *v0, size_t n, const size_t rows[CH_N], red *m)
 {
-	const size_t nv = 2 * n;
-	gsl_matrix *D = gsl_matrix_calloc(nv, nv), *Mi = gsl_matrix_alloc(n, n);
-	gsl_vector_complex *ev = gsl_vector_complex_alloc(nv);
-	gsl_matrix_complex *U = gsl_matrix_complex_alloc(nv, nv);
-	gsl_matrix_complex *LU = gsl_matrix_complex_alloc(nv, nv);
-	gsl_vector_complex *b = gsl_vector_complex_alloc(nv), *cf = gsl_vector_complex_alloc(nv);
-	gsl_permutation *perm = gsl_permutation_alloc(nv);
-	gsl_eigen_nonsymmv_workspace *ws = gsl_eigen_nonsymmv_alloc(nv);
-	double wsc = 0;
-	int rc = -1, sgn;
+	const size_t nv = 2 * n, nr = 2 * CH_N + 1;
+	double *F = calloc(nr * nv, sizeof *F), *v = calloc(nv, sizeof *v);
+	int rc = -1;
 
-	if (!D || !Mi || !ev || !U || !LU || !b || !cf || !perm || !ws)
-		goto out;
-	memcpy(Mi->data, M, n * n * sizeof *M);
-	if (gsl_linalg_cholesky_decomp1(Mi) || gsl_linalg_cholesky_invert(Mi))
-		goto out;
-	/* lower blocks -M^-1 K, -M^-1 C */
-	for (size_t i = 0; i < n; i++)
-		for (size_t j = 0; j < n; j++) {
-			double a = 0, c = 0;
-
-			for (size_t k = 0; k < n; k++) {
-				a += gsl_matrix_get(Mi, i, k) * K[k * n + j];
-				c += gsl_matrix_get(Mi, i, k) * C[k * n + j];
-			}
-			gsl_matrix_set(D, n + i, j, -a);
-			gsl_matrix_set(D, n + i, n + j, -c);
-		}
-	for (size_t j = 0; j < n; j++) {
-		double sum = 0;
-
-		for (size_t i = 0; i < n; i++)
-			sum += fabs(gsl_matrix_get(D, n + i, j));
-		wsc = fmax(wsc, sum);
-	}
-	wsc = sqrt(fmax(wsc, 1e-300));
-	/* state {q, q' / wsc}: D's upper right becomes wsc I, lower left / wsc */
-	for (size_t i = 0; i < n; i++) {
-		gsl_matrix_set(D, i, n + i, wsc);
-		for (size_t j = 0; j < n; j++)
-			*gsl_matrix_ptr(D, n + i, j) /= wsc;
-	}
-	gsl_eigen_nonsymmv_params(1, ws);
-	if (gsl_eigen_nonsymmv(D, ev, U, ws))
-		goto out;
-	/* the knock's coefficients: U c = v(0) */
-	gsl_vector_complex_set_zero(b);
-	for (size_t i = 0; i < n; i++)
-		gsl_vector_complex_set(b, n + i, gsl_complex_rect(v0[i] / wsc, 0));
-	gsl_matrix_complex_memcpy(LU, U);
-	if (gsl_linalg_complex_LU_decomp(LU, perm, &sgn) ||
-	    gsl_linalg_complex_LU_solve(LU, perm, b, cf))
-		goto out;
 	m->lam = calloc(nv, sizeof *m->lam);
 	m->w = calloc(nv, sizeof *m->w);
-	if (!m->lam || !m->w)
+	if (!F || !v || !m->lam || !m->w)
 		goto out;
-	m->nl = 0;
-	for (size_t j = 0; j < nv; j++) {
-		gsl_complex l = gsl_vector_complex_get(ev, j), c = gsl_vector_complex_get(cf, j);
-		double complex lam = GSL_REAL(l) + I * GSL_IMAG(l),
-			       cj = GSL_REAL(c) + I * GSL_IMAG(c);
-		double f;
-
-		if (GSL_IMAG(l) < 0)
-			continue; /* its conjugate carries it */
-		f = GSL_IMAG(l) > 0 ? 2 : 1;
-		m->lam[m->nl] = lam;
-		for (int ch = 0; ch < CH_N; ch++) {
-			gsl_complex up = gsl_matrix_complex_get(U, rows[ch], j);
-			gsl_complex uv = gsl_matrix_complex_get(U, n + rows[ch], j);
-
-			m->w[m->nl][ch] = f * cj * (GSL_REAL(up) + I * GSL_IMAG(up));
-			m->w[m->nl][CH_N + ch] = f * cj * wsc * (GSL_REAL(uv) + I * GSL_IMAG(uv));
-		}
-		{
-			double complex gs = 0;
-
-			for (size_t i = 0; i < n; i++) {
-				gsl_complex u = gsl_matrix_complex_get(U, i, j);
-
-				gs += gq[i] * (GSL_REAL(u) + I * GSL_IMAG(u));
-			}
-			m->w[m->nl][2 * CH_N] = f * cj * gs;
-		}
-		m->nl++;
+	for (int c = 0; c < CH_N; c++) {
+		F[c * nv + rows[c]] = 1;
+		F[(CH_N + c) * nv + n + rows[c]] = 1;
 	}
-	rc = 0;
+	memcpy(F + 2 * CH_N * nv, gq, n * sizeof *gq);
+	memcpy(v + n, v0, n * sizeof *v0);
+	rc = fk_first_order_modes(M, C, K, n, v, F, nr, &m->nl, m->lam, &m->w[0][0], NULL);
 out:
-	if (D)
-		gsl_matrix_free(D);
-	if (Mi)
-		gsl_matrix_free(Mi);
-	if (ev)
-		gsl_vector_complex_free(ev);
-	if (U)
-		gsl_matrix_complex_free(U);
-	if (LU)
-		gsl_matrix_complex_free(LU);
-	if (b)
-		gsl_vector_complex_free(b);
-	if (cf)
-		gsl_vector_complex_free(cf);
-	if (perm)
-		gsl_permutation_free(perm);
-	if (ws)
-		gsl_eigen_nonsymmv_free(ws);
+	free(F);
+	free(v);
 	return rc;
 }
 
