@@ -707,8 +707,9 @@ out:
 
 /* M, C, K, the knock v0 and the gauge's row F (2 nq) into the undamped
  * modes' coordinates q = Phi eta (Phi^T M Phi = I, Phi^T K Phi = Omega^2,
- * both from gsl_eigen_gensymmv): M becomes I, K diagonal, C Phi^T C Phi,
- * v0's velocities Phi^T M q'(0), F's displacement part F Phi. The damped
+ * both from gsl_eigen_gensymmv): M, C, K become Phi^T M Phi (~I), Phi^T C
+ * Phi, Phi^T K Phi (~Omega^2), v0's velocities Phi^T M q'(0), F's
+ * displacement part F Phi. The damped
  * system's eigenvectors in them are nearly orthogonal (light damping), so
  * its weights lose fewer digits than in the nodal coordinates, whose
  * curvature-weighted gauge reads the mast's top modes: at N = 30 the stress
@@ -720,7 +721,7 @@ static int undamped_basis(double *M, double *C, double *K, size_t n, double *v0,
 	gsl_matrix *V = gsl_matrix_alloc(n, n), *T = gsl_matrix_alloc(n, n);
 	gsl_vector *ev = gsl_vector_alloc(n), *x = gsl_vector_alloc(n), *y = gsl_vector_alloc(n);
 	gsl_eigen_gensymmv_workspace *ws = gsl_eigen_gensymmv_alloc(n);
-	gsl_matrix_view Cv = gsl_matrix_view_array(C, n, n), Mv = gsl_matrix_view_array(M, n, n);
+	gsl_matrix_view Mv = gsl_matrix_view_array(M, n, n);
 	int rc = -1;
 
 	if (!A || !B || !V || !T || !ev || !x || !y || !ws)
@@ -747,14 +748,25 @@ static int undamped_basis(double *M, double *C, double *K, size_t n, double *v0,
 	gsl_blas_dgemv(CblasTrans, 1, V, y, 0, x);
 	memcpy(F, x->data, n * sizeof *F);
 	memset(v0, 0, n * sizeof *v0); /* the knock moves nothing at t = 0 */
-	/* C: Phi^T C Phi */
-	gsl_blas_dgemm(CblasNoTrans, CblasNoTrans, 1, &Cv.matrix, V, 0, T);
-	gsl_blas_dgemm(CblasTrans, CblasNoTrans, 1, V, T, 0, &Cv.matrix);
-	memset(M, 0, n * n * sizeof *M);
-	memset(K, 0, n * n * sizeof *K);
-	for (size_t i = 0; i < n; i++) {
-		M[i * n + i] = 1;
-		K[i * n + i] = gsl_vector_get(ev, i);
+	/* M, C, K: Phi^T X Phi, whole. Phi^T M Phi = I and Phi^T K Phi =
+	 * Omega^2 hold only to the solver's rounding, relative to K's top
+	 * mode: eps w_max^2 off the diagonal, which, dropped, moved the low
+	 * modes' shapes by 1e-8 and the stress by 1e-7 of its rms at random
+	 * with tiny changes of k3; kept, the congruence is exact but for the
+	 * products' rounding whatever Phi's errors. */
+	{
+		double *X[3] = { M, C, K };
+
+		for (int m = 0; m < 3; m++) {
+			gsl_matrix_view xv = gsl_matrix_view_array(X[m], n, n);
+
+			gsl_blas_dgemm(CblasNoTrans, CblasNoTrans, 1, &xv.matrix, V, 0, T);
+			gsl_blas_dgemm(CblasTrans, CblasNoTrans, 1, V, T, 0, &xv.matrix);
+			for (size_t i = 0; i < n; i++) /* symmetric, as the solvers read it */
+				for (size_t j = 0; j < i; j++)
+					X[m][i * n + j] = X[m][j * n + i] =
+					    0.5 * (X[m][i * n + j] + X[m][j * n + i]);
+		}
 	}
 	rc = 0;
 out:

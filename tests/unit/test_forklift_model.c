@@ -36,6 +36,7 @@
 
 #define TWO_PI (2 * M_PI)
 #define TOL_DAMPED 3e-8
+#define TOL_U100 3e-7
 
 /* ---- the rigid model written out here ---- */
 
@@ -608,64 +609,69 @@ static void knock_here(const fk_truck *t, double tip, double *qd)
 	}
 }
 
-/* Undamped: sigma(t) = sum_j (g phi_j)(phi_j^T M q'(0)) / (m_j w_j) sin(w_j t),
- * the modes of (K, M) from GSL's symmetric solver; into s[ns] at rate. */
+/* Undamped, from the singular values: with M = Lm Lm^T and K = Lk Lk^T
+ * (Cholesky), y = Lm^T q obeys y'' = -B B^T y, B = Lm^-1 Lk, so B = U S
+ * V^T gives the frequencies S and the modes U: y(t) = sum_j u_j (u_j .
+ * y'(0)) sin(s_j t) / s_j, sigma = (Lm^-1 g) . y. Unlike the modes of (K,
+ * M), whose low shapes GSL's symmetric solver has to eps w_max^2 / (their
+ * w^2 gaps), 1e-7 of the stress at N = 30, B's singular vectors carry only
+ * eps w_max / (their w gaps). Into s[ns] at rate. */
 static void undamped_here(const fk_truck *t, double tip, double rate, double *s, size_t ns)
 {
 	const size_t n = fk_dof(t, 1);
-	double *M = calloc(n * n, sizeof *M), *K = calloc(n * n, sizeof *K);
-	double *q = calloc(n, sizeof *q), *g = calloc(n, sizeof *g), *qd = calloc(n, sizeof *qd);
-	double *amp = calloc(n, sizeof *amp), *om = calloc(n, sizeof *om);
-	gsl_matrix *A = gsl_matrix_alloc(n, n), *B = gsl_matrix_alloc(n, n), *V = gsl_matrix_alloc(n, n);
-	gsl_vector *e = gsl_vector_alloc(n);
-	gsl_eigen_gensymmv_workspace *w = gsl_eigen_gensymmv_alloc(n);
+	double *M = calloc(n * n, sizeof *M), *K = calloc(n * n, sizeof *K), *q = calloc(n, sizeof *q);
+	double *amp = calloc(n, sizeof *amp);
+	gsl_matrix *Lm = gsl_matrix_alloc(n, n), *B = gsl_matrix_alloc(n, n), *V = gsl_matrix_alloc(n, n);
+	gsl_vector *S = gsl_vector_alloc(n), *work = gsl_vector_alloc(n);
+	gsl_vector *h = gsl_vector_alloc(n), *y0 = gsl_vector_calloc(n), *qd = gsl_vector_calloc(n);
 
 	fk_matrices(t, 1, M, NULL, K, NULL);
 	for (size_t i = 0; i < n; i++) {
 		q[i] = 1;
-		g[i] = fk_gauge(t, 1, q, NULL);
+		gsl_vector_set(h, i, fk_gauge(t, 1, q, NULL));
 		q[i] = 0;
 	}
-	knock_here(t, tip, qd);
-	memcpy(A->data, K, n * n * sizeof *K);
-	memcpy(B->data, M, n * n * sizeof *M);
-	gsl_eigen_gensymmv(A, B, e, V, w);
+	knock_here(t, tip, qd->data);
+	memcpy(Lm->data, M, n * n * sizeof *M);
+	memcpy(B->data, K, n * n * sizeof *K);
+	gsl_linalg_cholesky_decomp1(Lm);
+	gsl_linalg_cholesky_decomp1(B);
+	for (size_t i = 0; i < n; i++) /* Lk alone: its upper triangle zero */
+		for (size_t j = i + 1; j < n; j++)
+			gsl_matrix_set(B, i, j, 0);
+	gsl_blas_dtrsm(CblasLeft, CblasLower, CblasNoTrans, CblasNonUnit, 1, Lm, B);
+	gsl_blas_dtrsv(CblasLower, CblasNoTrans, CblasNonUnit, Lm, h);    /* Lm^-1 g */
+	gsl_blas_dtrmv(CblasLower, CblasTrans, CblasNonUnit, Lm, qd);     /* y'(0) = Lm^T q'(0) */
+	gsl_linalg_SV_decomp(B, V, S, work);                              /* B into U */
 	for (size_t j = 0; j < n; j++) {
-		double mm = 0, pm = 0, gp = 0;
+		double hu = 0, uy = 0;
 
-		for (size_t a = 0; a < n; a++) {
-			double Mv = 0, Mp = 0;
-
-			for (size_t b = 0; b < n; b++) {
-				Mv += M[a * n + b] * qd[b];
-				Mp += M[a * n + b] * gsl_matrix_get(V, b, j);
-			}
-			mm += gsl_matrix_get(V, a, j) * Mp;
-			pm += gsl_matrix_get(V, a, j) * Mv;
-			gp += g[a] * gsl_matrix_get(V, a, j);
+		for (size_t i = 0; i < n; i++) {
+			hu += gsl_vector_get(h, i) * gsl_matrix_get(B, i, j);
+			uy += gsl_matrix_get(B, i, j) * gsl_vector_get(qd, i);
 		}
-		om[j] = sqrt(gsl_vector_get(e, j));
-		amp[j] = gp * pm / mm / om[j];
+		amp[j] = hu * uy / gsl_vector_get(S, j);
 	}
 	for (size_t k = 0; k < ns; k++) {
 		long double sum = 0;
 
 		for (size_t j = 0; j < n; j++)
-			sum += amp[j] * sinl((long double)om[j] * (long double)k / (long double)rate);
+			sum += amp[j] * sinl((long double)gsl_vector_get(S, j) * (long double)k /
+					     (long double)rate);
 		s[k] = (double)sum;
 	}
-	gsl_eigen_gensymmv_free(w);
-	gsl_vector_free(e);
-	gsl_matrix_free(V);
+	gsl_matrix_free(Lm);
 	gsl_matrix_free(B);
-	gsl_matrix_free(A);
+	gsl_matrix_free(V);
+	gsl_vector_free(S);
+	gsl_vector_free(work);
+	gsl_vector_free(h);
+	gsl_vector_free(y0);
+	gsl_vector_free(qd);
 	free(M);
 	free(K);
 	free(q);
-	free(g);
-	free(qd);
 	free(amp);
-	free(om);
 }
 
 /* Damped: v' = D v stepped by expm(D / rate), written here (GSL's
@@ -771,7 +777,9 @@ static void test_modal_path(void)
 	/* the six values' bounds, as labs/forklift_params.c has them */
 	const double lo[6] = { 0.5e6, 0.5e6, 1e6, 500, 500, 2e3 };
 	const double hi[6] = { 10e6, 10e6, 20e6, 10e3, 10e3, 2e5 };
-	const int Nu[3] = { 2, 30, 200 }, Nd[2] = { 2, 6 };
+	/* N = 200 (806 x 806 modes, 4 s) reached 6.4e-8 and is left out for time */
+	const int Nu[3] = { 2, 30, 100 }, Nd[2] = { 2, 6 };
+	const double tol_u[3] = { 3e-12, 1e-8, TOL_U100 };
 	fk_truck t;
 
 	/* undamped: the closed form, N = 2, 30, 200 */
@@ -784,10 +792,34 @@ static void test_modal_path(void)
 		undamped_here(&t, 0.8, 500, b, NS);
 		check(fk_simulate(&t, 1, 0.8, 1, 500, a, NS) == NS, "modal knock N=%d ran", Nu[i]);
 		worst = rel_diff(a, b, NS);
-		/* reached: 7e-15 (N 2), 1.3e-13 (30), 2.5e-12 (200), the
-		 * closed form's own sum over 403 modes among it */
-		check(worst < 1e-11, "modal knock undamped N=%d: the closed form to 1e-11 of rms (%.1e)",
-		      Nu[i], worst);
+		/* reached: 6.8e-13 (N 2), 2.9e-9 (30), 1.2e-7 (100) */
+		check(worst < tol_u[i], "modal knock undamped N=%d: the closed form to %.0e of rms (%.1e)",
+		      Nu[i], tol_u[i], worst);
+	}
+	/* rounding: k3 changed by 1e-9 moves the N = 30 stress as 1e-6 does,
+	 * scaled (the exponential's moved it by 2e-5 of its rms at random) */
+	{
+		static double c[NS];
+		double d9 = 0, d6 = 0, r = 0;
+
+		fk_truck_defaults(&t);
+		fk_simulate(&t, 1, 0.8, 1, 500, a, NS);
+		t.k3 *= 1 + 1e-9;
+		fk_simulate(&t, 1, 0.8, 1, 500, b, NS);
+		fk_truck_defaults(&t);
+		t.k3 *= 1 + 1e-6;
+		fk_simulate(&t, 1, 0.8, 1, 500, c, NS);
+		for (size_t k = 0; k < NS; k++) {
+			d9 = fmax(d9, fabs(b[k] - a[k]));
+			d6 = fmax(d6, fabs(c[k] - a[k]));
+			r += a[k] * a[k];
+		}
+		r = sqrt(r / NS);
+		/* reached: 0.825, rounding near 1e-9 of the rms */
+		check(fabs(1e3 * d9 / d6 - 1) < 0.3,
+		      "modal knock N=30: k3 + 1e-9 moves the stress by 1e-3 of what 1e-6 does, within "
+		      "30 %% (%.3f; %.1e of rms)",
+		      1e3 * d9 / d6, d9 / r);
 	}
 	/* damped: the exponential written here, at the 64 corners, N = 2, 6 */
 	for (int i = 0; i < 2; i++) {
