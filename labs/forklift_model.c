@@ -854,10 +854,9 @@ static int modal_stress(const fk_truck *t, double *M, double *C, double *K, size
 		if (k % FK_MODES_ANCHOR == 1)
 			for (size_t j = 0; j < nl; j++) {
 				/* a mode long decayed would only make subnormals */
-				double complex z =
-				    creal(lam[j]) * (double)(k - 1) / rate < -700
-					? 0
-					: cexp(lam[j] * ((double)(k - 1) / rate));
+				double complex z = creal(lam[j]) * (double)(k - 1) / rate < -700
+						       ? 0
+						       : cexp(lam[j] * ((double)(k - 1) / rate));
 
 				zr[j] = creal(z);
 				zi[j] = cimag(z);

@@ -20,6 +20,11 @@
  *    damped, it never grows; a static tip force and tip moment give the
  *    gauge's stress F (L - h4) z_d / I_y and M z_d / I_y; the rigid gauge
  *    (from inertia) agrees with the elastic one in the stiff limit;
+ *  - the stress from the complex modes (fk_simulate, elastic) against an
+ *    undamped closed form from the singular values of Lm^-1 Lk (N = 2, 30,
+ *    100) and against an exponential stepped here (the 64 corners of the
+ *    six values' bounds, N = 2 and 6); a change of k3 by 1e-9 moves it as
+ *    1e-6 does, scaled (no rounding noise to speak of);
  *  - refusals, with nothing written.
  */
 #include <gsl/gsl_blas.h>
@@ -34,9 +39,9 @@
 #include "../../labs/forklift_model.h"
 #include "check.h"
 
-#define TWO_PI (2 * M_PI)
+#define TWO_PI     (2 * M_PI)
 #define TOL_DAMPED 3e-8
-#define TOL_U100 3e-7
+#define TOL_U100   3e-7
 
 /* ---- the rigid model written out here ---- */
 
@@ -601,7 +606,8 @@ static void knock_here(const fk_truck *t, double tip, double *qd)
 	const int n1 = fk_node_h4(t);
 
 	for (int i = 0; i <= t->N; i++) {
-		double x = i <= n1 ? t->h4 * i / n1 : t->h4 + (t->L - t->h4) * (i - n1) / (t->N - n1);
+		double x =
+		    i <= n1 ? t->h4 * i / n1 : t->h4 + (t->L - t->h4) * (i - n1) / (t->N - n1);
 
 		if (i > 0)
 			qd[2 * i + 1] = x * tip / t->L;
@@ -619,9 +625,11 @@ static void knock_here(const fk_truck *t, double tip, double *qd)
 static void undamped_here(const fk_truck *t, double tip, double rate, double *s, size_t ns)
 {
 	const size_t n = fk_dof(t, 1);
-	double *M = calloc(n * n, sizeof *M), *K = calloc(n * n, sizeof *K), *q = calloc(n, sizeof *q);
+	double *M = calloc(n * n, sizeof *M), *K = calloc(n * n, sizeof *K),
+	       *q = calloc(n, sizeof *q);
 	double *amp = calloc(n, sizeof *amp);
-	gsl_matrix *Lm = gsl_matrix_alloc(n, n), *B = gsl_matrix_alloc(n, n), *V = gsl_matrix_alloc(n, n);
+	gsl_matrix *Lm = gsl_matrix_alloc(n, n), *B = gsl_matrix_alloc(n, n),
+		   *V = gsl_matrix_alloc(n, n);
 	gsl_vector *S = gsl_vector_alloc(n), *work = gsl_vector_alloc(n);
 	gsl_vector *h = gsl_vector_alloc(n), *y0 = gsl_vector_calloc(n), *qd = gsl_vector_calloc(n);
 
@@ -640,9 +648,9 @@ static void undamped_here(const fk_truck *t, double tip, double rate, double *s,
 		for (size_t j = i + 1; j < n; j++)
 			gsl_matrix_set(B, i, j, 0);
 	gsl_blas_dtrsm(CblasLeft, CblasLower, CblasNoTrans, CblasNonUnit, 1, Lm, B);
-	gsl_blas_dtrsv(CblasLower, CblasNoTrans, CblasNonUnit, Lm, h);    /* Lm^-1 g */
-	gsl_blas_dtrmv(CblasLower, CblasTrans, CblasNonUnit, Lm, qd);     /* y'(0) = Lm^T q'(0) */
-	gsl_linalg_SV_decomp(B, V, S, work);                              /* B into U */
+	gsl_blas_dtrsv(CblasLower, CblasNoTrans, CblasNonUnit, Lm, h); /* Lm^-1 g */
+	gsl_blas_dtrmv(CblasLower, CblasTrans, CblasNonUnit, Lm, qd);  /* y'(0) = Lm^T q'(0) */
+	gsl_linalg_SV_decomp(B, V, S, work);                           /* B into U */
 	for (size_t j = 0; j < n; j++) {
 		double hu = 0, uy = 0;
 
@@ -680,11 +688,14 @@ static void undamped_here(const fk_truck *t, double tip, double rate, double *s,
 static void expm_here(const fk_truck *t, double tip, double rate, double *s, size_t ns)
 {
 	const size_t n = fk_dof(t, 1), nv = 2 * n;
-	double *M = calloc(n * n, sizeof *M), *C = calloc(n * n, sizeof *C), *K = calloc(n * n, sizeof *K);
+	double *M = calloc(n * n, sizeof *M), *C = calloc(n * n, sizeof *C),
+	       *K = calloc(n * n, sizeof *K);
 	double *q = calloc(n, sizeof *q), *g = calloc(n, sizeof *g);
-	gsl_matrix *D = gsl_matrix_calloc(nv, nv), *P = gsl_matrix_alloc(nv, nv), *W = gsl_matrix_alloc(nv, nv);
+	gsl_matrix *D = gsl_matrix_calloc(nv, nv), *P = gsl_matrix_alloc(nv, nv),
+		   *W = gsl_matrix_alloc(nv, nv);
 	gsl_matrix *Mc = gsl_matrix_alloc(n, n);
-	gsl_vector *v = gsl_vector_calloc(nv), *vn = gsl_vector_alloc(nv), *col = gsl_vector_alloc(n);
+	gsl_vector *v = gsl_vector_calloc(nv), *vn = gsl_vector_alloc(nv),
+		   *col = gsl_vector_alloc(n);
 	double wmax = 0, nrm = 0;
 	int sq = 0;
 
@@ -793,8 +804,9 @@ static void test_modal_path(void)
 		check(fk_simulate(&t, 1, 0.8, 1, 500, a, NS) == NS, "modal knock N=%d ran", Nu[i]);
 		worst = rel_diff(a, b, NS);
 		/* reached: 6.8e-13 (N 2), 2.9e-9 (30), 1.2e-7 (100) */
-		check(worst < tol_u[i], "modal knock undamped N=%d: the closed form to %.0e of rms (%.1e)",
-		      Nu[i], tol_u[i], worst);
+		check(worst < tol_u[i],
+		      "modal knock undamped N=%d: the closed form to %.0e of rms (%.1e)", Nu[i],
+		      tol_u[i], worst);
 	}
 	/* rounding: k3 changed by 1e-9 moves the N = 30 stress as 1e-6 does,
 	 * scaled (the exponential's moved it by 2e-5 of its rms at random) */
@@ -817,7 +829,8 @@ static void test_modal_path(void)
 		r = sqrt(r / NS);
 		/* reached: 0.825, rounding near 1e-9 of the rms */
 		check(fabs(1e3 * d9 / d6 - 1) < 0.3,
-		      "modal knock N=30: k3 + 1e-9 moves the stress by 1e-3 of what 1e-6 does, within "
+		      "modal knock N=30: k3 + 1e-9 moves the stress by 1e-3 of what 1e-6 does, "
+		      "within "
 		      "30 %% (%.3f; %.1e of rms)",
 		      1e3 * d9 / d6, d9 / r);
 	}
@@ -847,7 +860,8 @@ static void test_modal_path(void)
 		}
 		/* reached: 4.7e-9 (N 2), 1.1e-8 (6): the stepped exponential's
 		 * rounding, gathered over 500 steps */
-		check(worst < TOL_DAMPED, "modal knock damped N=%d, 64 corners: the exponential to %.0e of rms (%.1e)",
+		check(worst < TOL_DAMPED,
+		      "modal knock damped N=%d, 64 corners: the exponential to %.0e of rms (%.1e)",
 		      Nd[i], TOL_DAMPED, worst);
 	}
 }
