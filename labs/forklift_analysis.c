@@ -218,6 +218,19 @@ static void text_fit(const lab_reading *f, strbuf *out)
 		       "tyres); k3-c3 %.2f\n",
 		  corr(f, FKF_K1, FKF_K2), corr(f, FKF_C1, FKF_C2), corr(f, FKF_K1, FKF_C1),
 		  corr(f, FKF_K2, FKF_C2), corr(f, FKF_K3, FKF_C3));
+	{
+		int bi = 0, bj = 1;
+
+		for (int i = 0; i < FKF_NP; i++)
+			for (int j = i + 1; j < FKF_NP; j++)
+				if (fabs(corr(f, i, j)) > fabs(corr(f, bi, bj))) {
+					bi = i;
+					bj = j;
+				}
+		if (isfinite(corr(f, bi, bj)))
+			sb_printf(out, "  the largest correlation: %s-%s %.2f\n", forklift_six[bi],
+				  forklift_six[bj], corr(f, bi, bj));
+	}
 	text_s_plot(f, out);
 	sb_add(out, "\n");
 }

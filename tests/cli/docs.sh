@@ -46,6 +46,7 @@ benchtop forced	opens the screen, which needs a terminal; tests/tui drive it in 
 benchtop gear	opens the screen, which needs a terminal; tests/tui drive it in tmux
 benchtop servo	opens the screen, which needs a terminal; tests/tui drive it in tmux
 benchtop modal	opens the screen, which needs a terminal; tests/tui drive it in tmux
+benchtop forklift	opens the screen, which needs a terminal; tests/tui drive it in tmux
 benchtop --recover *	opens the screen, which needs a terminal; tests/tui/session.sh and hangup.sh drive it in tmux
 EOF
 : >"$T/not-run.used"
