@@ -43,7 +43,7 @@
 #define FORKLIFT_HIST_MAX 4000
 /* The schematic's exaggeration: the largest tip motion of a knock is drawn
  * this long (m), the scale rounded down to 1, 2 or 5 times a power of ten. */
-#define FORKLIFT_ART_SWING 0.4
+#define FORKLIFT_ART_SWING 1.0
 
 /* What the bench is doing: each takes the bench's time, busy until done. */
 enum forklift_task {

@@ -40,12 +40,14 @@ static void problem(const lab_model *m, fkf_problem *pb)
 	forklift_truck_of(m, NULL, &pb->truck);
 }
 
+/* The model in a word or two: a line on the screen of a bench with many
+ * parameters has one row, and a longer one opens the history. */
 static const char *model_words(const lab_model *m, char *buf, size_t len)
 {
 	if (forklift_elastic(m))
-		snprintf(buf, len, "the elastic mast, %d elements", (int)m->p[FORKLIFT_ELEMENTS]);
+		snprintf(buf, len, "fe, %d elements", (int)m->p[FORKLIFT_ELEMENTS]);
 	else
-		snprintf(buf, len, "the rigid mast");
+		snprintf(buf, len, "rigid");
 	return buf;
 }
 
@@ -78,8 +80,8 @@ int forklift_act_simulate(lab_model *m, int argc, char **argv, strbuf *out, char
 		*cause = xasprintf("the model was not run: %s", why ? why : "it refused the truck");
 		return -1;
 	}
-	sb_printf(out, "simulation %d (%s) against record %d: S %.5g MPa^2*s with q %.4f",
-		  m->sims, model_words(m, buf, sizeof buf), m->bumps, m->S, m->q);
+	sb_printf(out, "simulation %d (%s), record %d: S %.5g MPa^2*s, q %.4f", m->sims,
+		  model_words(m, buf, sizeof buf), m->bumps, m->S, m->q);
 	return 0;
 }
 
@@ -193,9 +195,8 @@ int forklift_act_fit(lab_model *m, int argc, char **argv, strbuf *out, char **ca
 	m->fit_elements = (int)m->p[FORKLIFT_ELEMENTS];
 	m->task = FORKLIFT_TASK_FIT;
 	m->task_next = m->tick + FORKLIFT_STEP_TICKS;
-	sb_printf(out, "fit of %s to record %d: from the parameters now and %d further start%s; "
-		       "fit stop ends it with the best so far",
-		  model_words(m, buf, sizeof buf), m->bumps, (int)starts, starts == 1 ? "" : "s");
+	sb_printf(out, "fit (%s), record %d: the values now and %d random start%s", model_words(m, buf, sizeof buf),
+		  m->bumps, (int)starts, starts == 1 ? "" : "s");
 	return 0;
 }
 
@@ -214,9 +215,9 @@ int forklift_fit_step(lab_model *m, char **cause)
 			.best = fkf_best_S(m->fit),
 		};
 	if (fkf_start_no(m->fit) != was && fkf_start_no(m->fit) >= 0)
-		forklift_tell(m, "fit: start %d of %d%s, best S so far %.5g", fkf_start_no(m->fit) + 1,
-			      m->fit_asked + 1, fkf_start_no(m->fit) ? " (random)" : " (the given one)",
-			      fkf_best_S(m->fit));
+		forklift_tell(m, "fit: start %d of %d%s, best S so far %.5g; fit stop keeps it",
+			      fkf_start_no(m->fit) + 1, m->fit_asked + 1,
+			      fkf_start_no(m->fit) ? " (random)" : " (the given one)", fkf_best_S(m->fit));
 	if (!more)
 		fit_end(m);
 	else

@@ -195,16 +195,15 @@ int forklift_act_bump(lab_model *m, int argc, char **argv, strbuf *out, char **c
 	m->bump_tick = m->tick;
 	m->task = FORKLIFT_TASK_BUMP;
 	m->task_next = m->tick + (long)lround(FORKLIFT_T * LAB_TICKS_PER_S);
-	sb_printf(out, "knock %d: the mast's tip at %g m/s; the gauge records %g s at %g Hz",
-		  m->bumps, tip, FORKLIFT_T, FORKLIFT_RATE);
+	sb_printf(out, "knock %d: the tip at %g m/s; the gauge records %g s at %g Hz", m->bumps, tip,
+		  FORKLIFT_T, FORKLIFT_RATE);
 	return 0;
 }
 
 void forklift_bump_end(lab_model *m)
 {
 	m->task = FORKLIFT_TASK_NONE;
-	forklift_tell(m, "record %d: %zu samples over %g s, peak %.2f MPa; simulate runs the model "
-			 "against it",
+	forklift_tell(m, "record %d: %zu samples over %g s, peak %.2f MPa: simulate runs the model",
 		      m->bumps, m->nrec, FORKLIFT_T, m->peak);
 }
 

@@ -15,7 +15,7 @@ static void gauge_scope(const lab_model *m, lab_scope *s)
 	size_t played = forklift_played(m);
 	size_t first = (size_t)(FORKLIFT_SCOPE_S * FORKLIFT_RATE) + 1;
 
-	s->title = "strain gauge sigma(h4), the record's first second";
+	s->title = "gauge MPa, 1st s";
 	s->xunit = "s";
 	s->yunit = "MPa";
 	s->xspan = FORKLIFT_SCOPE_S;
@@ -41,7 +41,7 @@ static void s_scope(const lab_model *m, lab_scope *s)
 	size_t n = m->task == FORKLIFT_TASK_FIT ? m->nhist : m->res_nhist;
 	double lo = INFINITY, hi = -INFINITY;
 
-	s->title = "log10 S against the fit's slices";
+	s->title = "log10 S, fit slices";
 	s->xunit = "slice";
 	s->yunit = "log10 S";
 	s->xspan = lab_full_scale((double)n, 50);
@@ -62,7 +62,7 @@ static void s_scope(const lab_model *m, lab_scope *s)
 	}
 	s->ymin = floor(lo) - (floor(lo) == ceil(hi));
 	s->ymax = ceil(hi);
-	s->over_title = "best over the record";
+	s->over_title = "best";
 	for (size_t k = 0; k < n; k++) {
 		if (h[k].S > 0)
 			lab_scope_put(s, (double)k, log10(h[k].S));
