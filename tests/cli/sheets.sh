@@ -7,8 +7,9 @@
 # the closed forms of each bench's reference (labs/free.md, "Model";
 # labs/forced.md, "Model"; labs/gear.md, "Constants";
 # labs/servo.md, "Model" and "Rate loop"; labs/modal.md, "Model";
-# labs/forklift.md, "The rigid mast" and "Defaults"), worked
-# out here from the rig's
+# labs/forklift.md, "Defaults" and
+# labs/forklift.md, "The rigid mast (seed eqs 2.1 to 2.3)"), worked out
+# here from the rig's
 # parameters as `params` lists them.
 . "$(dirname "$0")/lib.sh"
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
@@ -339,8 +340,8 @@ p, e = f['params'], f['std_error']
 assert abs(p['k3'] - 0.98 * 8.8e6) < 2 * e['k3'] and abs(p['c3'] - 2.2e4) < 2 * e['c3'], (p, e)
 " || show "$T/forklift.an"
 # the rigid model's frequencies at the found truck: det(K - w^2 M) = 0 with
-# M and K of labs/forklift.md, "The rigid mast", written out here and
-# solved by a sign scan and bisection
+# M and K of labs/forklift.md, "The rigid mast (seed eqs 2.1 to 2.3)",
+# written out here and solved by a sign scan and bisection
 check "forklift: the rigid model's frequencies at the truck found are those of eqs 2.1 to 2.3" \
 	python3 -c "
 import json, math
