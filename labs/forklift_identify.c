@@ -195,8 +195,8 @@ int forklift_act_fit(lab_model *m, int argc, char **argv, strbuf *out, char **ca
 	m->fit_elements = (int)m->p[FORKLIFT_ELEMENTS];
 	m->task = FORKLIFT_TASK_FIT;
 	m->task_next = m->tick + FORKLIFT_STEP_TICKS;
-	sb_printf(out, "fit (%s), record %d: the values now and %d random start%s", model_words(m, buf, sizeof buf),
-		  m->bumps, (int)starts, starts == 1 ? "" : "s");
+	sb_printf(out, "fit (%s), record %d: start 1, the values now, and %d random", model_words(m, buf, sizeof buf),
+		  m->bumps, (int)starts);
 	return 0;
 }
 
@@ -214,10 +214,12 @@ int forklift_fit_step(lab_model *m, char **cause)
 			.S = fkf_S(m->fit),
 			.best = fkf_best_S(m->fit),
 		};
-	if (fkf_start_no(m->fit) != was && fkf_start_no(m->fit) >= 0)
-		forklift_tell(m, "fit: start %d of %d%s, best S so far %.5g; fit stop keeps it",
-			      fkf_start_no(m->fit) + 1, m->fit_asked + 1,
-			      fkf_start_no(m->fit) ? " (random)" : " (the given one)", fkf_best_S(m->fit));
+	/* a line as each further start begins (the fit's own line says the
+	 * first), short: two that come in one frame share the screen's one
+	 * message row */
+	if (fkf_start_no(m->fit) != was && fkf_start_no(m->fit) > 0)
+		forklift_tell(m, "fit: start %d of %d, best S %.5g", fkf_start_no(m->fit) + 1,
+			      m->fit_asked + 1, fkf_best_S(m->fit));
 	if (!more)
 		fit_end(m);
 	else

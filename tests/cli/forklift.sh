@@ -50,7 +50,9 @@ ok "a script's knock, fit and records are taken" [ $? -eq 0 -a ! -s fe.err ]
 ok "the reading after the knock is at its end, 5 s" grep -q '^reading 1 "record 1" at t=5.000 s' fe.out
 ok "the reading after the fit is at the fit's end, later" \
 	awk '/^reading 2 "fit 1" at t=/ { t = $0; sub(/.* at t=/, "", t); ok = t + 0 > 5 } END { exit !ok }' fe.out
-ok "a line is said as each start begins" [ "$(grep -c '^fit: start [12] of 2' fe.out)" -eq 2 ]
+ok "a line is said as each start begins" sh -c \
+	"grep -q '^fit (fe, 4 elements), record 1: start 1, the values now, and 1 random$' fe.out &&
+	[ \$(grep -c '^fit: start 2 of 2, best S ' fe.out) -eq 1 ]"
 ok "fit stop after the fit finds none under way, and says so" grep -qx 'no fit under way to stop' fe.out
 # what truck says is one line with no number in it
 ok "truck's values are not echoed" sh -c \
