@@ -208,8 +208,8 @@ static int forklift_record(lab_model *m, lab_reading *r, strbuf *out, char **cau
 	if (!*r->label) {
 		free(r->label);
 		r->label = m->last >= 0 && labels[m->last]
-				   ? xasprintf("%s %d", labels[m->last], nos[m->last])
-				   : xstrdup("state");
+			       ? xasprintf("%s %d", labels[m->last], nos[m->last])
+			       : xstrdup("state");
 	}
 	/* what the reading holds, in a line */
 	if (!m->nrec) {
@@ -218,8 +218,8 @@ static int forklift_record(lab_model *m, lab_reading *r, strbuf *out, char **cau
 	}
 	sb_printf(out, "record %d (%g m/s, peak %.2f MPa)", m->bumps, m->tip_speed, m->peak);
 	if (m->nsim && m->sim_bump == m->bumps)
-		sb_printf(out, "; the %s model: S %.5g, q %.4f", m->sim_model ? "fe" : "rigid", m->S,
-			  m->q);
+		sb_printf(out, "; the %s model: S %.5g, q %.4f", m->sim_model ? "fe" : "rigid",
+			  m->S, m->q);
 	if (m->fits)
 		sb_printf(out, "; fit %d: S %.5g -> %.5g", m->fits, m->res.S_start, m->res.S);
 	if (m->sens)

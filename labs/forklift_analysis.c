@@ -57,10 +57,10 @@ static int truck_of(const lab_reading *r, const char *prefix, int N, fk_truck *t
 		size_t off;
 	} geo[] = {
 #define G(n, f) { n, offsetof(fk_truck, f) }
-		G("m", m),     G("m1", m1), G("m2", m2),   G("IC", IC),     G("IB", IB),
-		G("l1", l1),   G("l2", l2), G("l3", l3),   G("l6", l6),     G("h3", h3),
-		G("h4", h4),   G("L", L),   G("BC", BC),   G("E", E),       G("rho", rho),
-		G("A", A),     G("Iy", Iy), G("zd", zd),   G("I2", I2),
+		G("m", m),   G("m1", m1), G("m2", m2), G("IC", IC), G("IB", IB),
+		G("l1", l1), G("l2", l2), G("l3", l3), G("l6", l6), G("h3", h3),
+		G("h4", h4), G("L", L),   G("BC", BC), G("E", E),   G("rho", rho),
+		G("A", A),   G("Iy", Iy), G("zd", zd), G("I2", I2),
 #undef G
 	};
 	const double deg = M_PI / 180;
@@ -129,8 +129,10 @@ static void text_records(const taken *rec, strbuf *out)
 		sb_printf(out, "  %-20s", r->label);
 		rp_cell(out, reading_get(r, "tip_speed", NAN), 8, 2);
 		rp_cell(out, reading_get(r, "peak_mpa", NAN), 10, 2);
-		sb_printf(out, "  %s%s\n", reading_get(r, "record_ideal", 0) ? "the model (ideal 1)" : "real",
-			  reading_get(r, "truck_no", 0) > 0 ? ", put in with truck" : ", the bench's");
+		sb_printf(out, "  %s%s\n",
+			  reading_get(r, "record_ideal", 0) ? "the model (ideal 1)" : "real",
+			  reading_get(r, "truck_no", 0) > 0 ? ", put in with truck"
+							    : ", the bench's");
 	}
 	sb_add(out, "\n");
 }
@@ -191,8 +193,9 @@ static void text_fit(const lab_reading *f, strbuf *out)
 	double S0 = reading_get(f, "fit_S_start", NAN), S = reading_get(f, "fit_S", NAN);
 	int best = (int)reading_get(f, "fit_best_start", 0);
 
-	sb_printf(out, "%s: the %s model%s, record %.0f; %.0f start%s of %.0f asked%s, %.0f "
-		       "iterations; S %.5g -> %.5g MPa^2*s (%.3g times less)\n",
+	sb_printf(out,
+		  "%s: the %s model%s, record %.0f; %.0f start%s of %.0f asked%s, %.0f "
+		  "iterations; S %.5g -> %.5g MPa^2*s (%.3g times less)\n",
 		  f->label, word_or(f, "fit_model", "?"),
 		  strcmp(word_or(f, "fit_model", ""), "fe") ? "" : " (elastic mast)",
 		  reading_get(f, "fit_record", NAN), reading_get(f, "fit_starts", NAN),
@@ -207,15 +210,17 @@ static void text_fit(const lab_reading *f, strbuf *out)
 	for (int j = 0; j < FKF_NP; j++) {
 		double p = six_of(f, "fit_", j), tv = six_of(f, "truck_", j);
 
-		sb_printf(out, "  %-5s  %-6s %10.5g  %10.5g  %10.3g  %7.3g", forklift_six[j], units[j],
-			  six_of(f, "fit_start_", j), p, six_of(f, "fit_sd_", j), sd_pct(f, j));
+		sb_printf(out, "  %-5s  %-6s %10.5g  %10.5g  %10.3g  %7.3g", forklift_six[j],
+			  units[j], six_of(f, "fit_start_", j), p, six_of(f, "fit_sd_", j),
+			  sd_pct(f, j));
 		if (truck)
 			sb_printf(out, "  %10.5g %8.3f", tv, 100 * (p - tv) / tv);
 		sb_add(out, "\n");
 	}
 	sb_printf(out, "  q (the gauge's scale) %.4f\n", reading_get(f, "fit_q", NAN));
-	sb_printf(out, "  correlations: k1-k2 %.2f, c1-c2 %.2f, k1-c1 %.2f, k2-c2 %.2f (the "
-		       "tyres); k3-c3 %.2f\n",
+	sb_printf(out,
+		  "  correlations: k1-k2 %.2f, c1-c2 %.2f, k1-c1 %.2f, k2-c2 %.2f (the "
+		  "tyres); k3-c3 %.2f\n",
 		  corr(f, FKF_K1, FKF_K2), corr(f, FKF_C1, FKF_C2), corr(f, FKF_K1, FKF_C1),
 		  corr(f, FKF_K2, FKF_C2), corr(f, FKF_K3, FKF_C3));
 	{
@@ -242,8 +247,9 @@ static void text_overlay(const lab_reading *r, strbuf *out)
 	double *v, *x, *e, *mdl;
 	rp_series sr[2];
 	char title[160];
-	rp_plot_spec sp = { .title = title, .xlabel = "t, s", .ylabel = "sigma(h4), MPa",
-			    .height = 12 };
+	rp_plot_spec sp = {
+		.title = title, .xlabel = "t, s", .ylabel = "sigma(h4), MPa", .height = 12
+	};
 
 	if (!t || t->ncols < 3)
 		return;
@@ -295,7 +301,8 @@ static void text_sens(const lab_reading *r, strbuf *out)
 		rp_cell(out, (fmin(lo, hi) - S0) / S0, 11, 3);
 		sb_add(out, "\n");
 	}
-	sb_add(out, "  (steepness: the smaller rise of S over S at the values, in units of that S)\n\n");
+	sb_add(out,
+	       "  (steepness: the smaller rise of S over S at the values, in units of that S)\n\n");
 }
 
 static void text_modes(const taken *fits, strbuf *out)
@@ -317,8 +324,9 @@ static void text_modes(const taken *fits, strbuf *out)
 			sb_printf(out, " ... (%zu below 250 Hz)", ne);
 		sb_add(out, "\n");
 		if (nr && ne)
-			sb_printf(out, "    the elastic mast moves the lowest mode from %.3f to %.3f Hz "
-				       "(%+.1f %%)\n",
+			sb_printf(out,
+				  "    the elastic mast moves the lowest mode from %.3f to %.3f Hz "
+				  "(%+.1f %%)\n",
 				  rh[0], eh[0], 100 * (eh[0] - rh[0]) / rh[0]);
 		free(rh);
 		free(eh);
@@ -344,7 +352,8 @@ static void text_discussion(const taken *fits, strbuf *out)
 			order[j] = j;
 		/* by relative standard error, best first */
 		for (int a = 1; a < FKF_NP; a++)
-			for (int b = a; b > 0 && sd_pct(f, order[b]) < sd_pct(f, order[b - 1]); b--) {
+			for (int b = a; b > 0 && sd_pct(f, order[b]) < sd_pct(f, order[b - 1]);
+			     b--) {
 				int t = order[b];
 
 				order[b] = order[b - 1];
@@ -481,7 +490,8 @@ static void write_json(const taken *rec, const taken *fits, const taken *sens, s
 		jw_obj(&w);
 		for (int a = 0; a < FKF_NP; a++)
 			for (int b = a + 1; b < FKF_NP; b++) {
-				snprintf(name, sizeof name, "%s_%s", forklift_six[a], forklift_six[b]);
+				snprintf(name, sizeof name, "%s_%s", forklift_six[a],
+					 forklift_six[b]);
 				jw_knum(&w, name, corr(f, a, b));
 			}
 		jw_obj_end(&w);

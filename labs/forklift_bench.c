@@ -87,5 +87,5 @@ char *forklift_busy_cause(const lab_model *m)
 		return xstrdup("a fit is under way: wait for it to end, or type fit stop");
 	return xasprintf("the knock is being recorded (%.1f s left): wait for it to end",
 			 (double)(m->bump_tick + (long)(FORKLIFT_T * LAB_TICKS_PER_S) - m->tick) /
-				 LAB_TICKS_PER_S);
+			     LAB_TICKS_PER_S);
 }

@@ -81,18 +81,18 @@ struct lab_model {
 	int bumps; /* knocks so far: the record's number */
 	double tip_speed;
 	double rec[FORKLIFT_SAMPLES];
-	size_t nrec;   /* 0: no record yet */
-	double peak;   /* MPa: its largest |sigma| */
-	long bump_tick; /* when the knock was given: the playback starts there */
+	size_t nrec;              /* 0: no record yet */
+	double peak;              /* MPa: its largest |sigma| */
+	long bump_tick;           /* when the knock was given: the playback starts there */
 	int rec_ideal, rec_noise; /* what it was taken with */
-	forklift_frame *frames; /* FORKLIFT_FRAMES of them, NULL until a knock */
+	forklift_frame *frames;   /* FORKLIFT_FRAMES of them, NULL until a knock */
 	size_t nframes;
 	int frames_elastic;
 	double scale; /* the schematic's exaggeration of this knock's motion */
 
 	/* the model's last response, to the record it was run against */
-	int sims;          /* simulations shown: its number */
-	int sim_bump;      /* the record's number it was run against, 0: none */
+	int sims;     /* simulations shown: its number */
+	int sim_bump; /* the record's number it was run against, 0: none */
 	int sim_model, sim_elements;
 	double sim[FORKLIFT_SAMPLES]; /* MPa, times q: as overlaid */
 	size_t nsim;
@@ -110,15 +110,15 @@ struct lab_model {
 	int fit_bump, fit_model, fit_elements;
 	forklift_slice *hist; /* FORKLIFT_HIST_MAX */
 	size_t nhist;
-	fkf_result res;            /* the last fit's, valid when fits > 0 */
-	forklift_slice *res_hist;  /* its slices, res_nhist of them */
+	fkf_result res;           /* the last fit's, valid when fits > 0 */
+	forklift_slice *res_hist; /* its slices, res_nhist of them */
 	size_t res_nhist;
 
 	/* what was done last (enum forklift_action, -1 nothing): a reading's label */
 	int last;
 
 	/* the last sensitivity */
-	int sens;     /* its number, 0: none */
+	int sens; /* its number, 0: none */
 	int sens_bump, sens_model, sens_elements;
 	double sens_at[FKF_NP], sens_S0, sens_S[2 * FKF_NP];
 };

@@ -65,9 +65,25 @@
 #define FKF_WINDOW0     0.25
 #define FKF_WINDOW_ITER 20
 
+/* A simulation kept: the stress over the whole record at p and, for the
+ * elastic model, its five exact derivatives (fk_simulate_sens). A
+ * simulation of the modes costs the same for 0.25 s as for the whole
+ * record, and the fit asks for one point more than once (the trial
+ * point's residuals, its Jacobian, its S over the whole record), so the
+ * last FKF_SIMS are kept. */
+typedef struct fkf_sim {
+	int ok, exact; /* simulated; with the derivatives */
+	double p[FKF_NP];
+	double *sig;  /* pb.n */
+	double *dsig; /* FK_NSENS rows of pb.n (elastic) */
+} fkf_sim;
+#define FKF_SIMS 2
+
 struct fkf_fit {
 	fkf_problem pb;
 	double *rec, *sig, *tmp, *r0;
+	fkf_sim sims[FKF_SIMS]; /* the last simulations, whole (see simulated()) */
+	int sim_next;
 	double lo[FKF_NP], hi[FKF_NP], mid[FKF_NP], half[FKF_NP], start[FKF_NP];
 	int nstarts, start_no, iter, stage_iter, total_iter, set_up, done, stopped;
 	size_t n0, nw; /* the first window's samples, the current window's */
@@ -132,6 +148,77 @@ static double project(const double *rec, const double *sig, size_t n, double rat
 	return S;
 }
 
+/* The simulation at p, done now or kept: NULL if the model fails. */
+static const fkf_sim *simulated(fkf_fit *f, const double p[FKF_NP])
+{
+	fk_truck t = f->pb.truck;
+	double T = (double)(f->pb.n - 1) / f->pb.rate;
+	fkf_sim *s;
+
+	for (int i = 0; i < FKF_SIMS; i++)
+		if (f->sims[i].ok && !memcmp(f->sims[i].p, p, sizeof f->sims[i].p))
+			return &f->sims[i];
+	s = &f->sims[f->sim_next];
+	f->sim_next = (f->sim_next + 1) % FKF_SIMS;
+	s->ok = s->exact = 0;
+	t.k1 = p[FKF_K1];
+	t.k2 = p[FKF_K2];
+	t.k3 = p[FKF_K3];
+	t.c1 = p[FKF_C1];
+	t.c2 = p[FKF_C2];
+	t.c3 = p[FKF_C3];
+	if (s->dsig && fk_simulate_sens(&t, f->pb.tip_speed, T, f->pb.rate, s->sig, s->dsig,
+					f->pb.n, NULL) == (long)f->pb.n)
+		s->exact = 1;
+	else if (fk_simulate(&t, f->pb.elastic, f->pb.tip_speed, T, f->pb.rate, s->sig, f->pb.n) !=
+		 (long)f->pb.n)
+		return NULL;
+	memcpy(s->p, p, sizeof s->p);
+	s->ok = 1;
+	return s;
+}
+
+/*
+ * The residuals' derivatives with respect to the six's logarithms, over
+ * the first n samples at p, into column j of J (n rows) scaled by
+ * scale[j] (d log p / d whatever the caller differentiates by), for the
+ * five whose derivatives the elastic model gives exactly
+ * (fk_simulate_sens); and r = sqrt(dt) (q sigma - e) and q into r0, *q.
+ * With variable projection r's derivative holds q's: r' = sqrt(dt) (q
+ * sigma' + q' sigma), q' = (sum sigma' e - 2 q sum sigma sigma') / sum
+ * sigma^2. 0, or -1 (a rigid model, or the modes refused: the caller
+ * differences instead). k3's column is not written.
+ */
+static int exact_columns(fkf_fit *f, const double p[FKF_NP], size_t n, const double scale[FKF_NP],
+			 gsl_matrix *J, double *r0, double *q)
+{
+	const double sdt = sqrt(1 / f->pb.rate);
+	const fkf_sim *s = simulated(f, p);
+	double ss = 0;
+
+	if (!s || !s->exact)
+		return -1;
+	project(f->rec, s->sig, n, f->pb.rate, r0, q);
+	for (size_t k = 0; k < n; k++)
+		ss += s->sig[k] * s->sig[k];
+	for (int j = 0; j < FKF_NP; j++) {
+		const double *ds = s->dsig + (size_t)j * f->pb.n;
+		double se = 0, sd = 0, dq;
+
+		if (j == FKF_K3)
+			continue;
+		for (size_t k = 0; k < n; k++) {
+			se += ds[k] * f->rec[k];
+			sd += s->sig[k] * ds[k];
+		}
+		dq = ss > 0 ? (se - 2 * *q * sd) / ss : 0;
+		for (size_t k = 0; k < n; k++)
+			gsl_matrix_set(J, k, (size_t)j,
+				       sdt * (*q * ds[k] + dq * s->sig[k]) * p[j] * scale[j]);
+	}
+	return 0;
+}
+
 static int problem_ok(const fkf_problem *pb, const char **why)
 {
 	double e2 = 0;
@@ -169,8 +256,8 @@ int fkf_objective(const fkf_problem *pb, const double p[FKF_NP], double *S, doub
 	return fkf_response(pb, p, NULL, S, q, why);
 }
 
-int fkf_response(const fkf_problem *pb, const double p[FKF_NP], double *model, double *S,
-		 double *q, const char **why)
+int fkf_response(const fkf_problem *pb, const double p[FKF_NP], double *model, double *S, double *q,
+		 const char **why)
 {
 	double *sig, qs, s;
 
@@ -225,10 +312,13 @@ static int eval(fkf_fit *f, const double *u, double *r, double *q)
 {
 	double p[FKF_NP];
 
+	const fkf_sim *s;
+
 	u_to_p(f, u, p);
-	if (model_sigma(&f->pb, p, f->nw, f->sig))
+	s = simulated(f, p);
+	if (!s)
 		return GSL_EBADFUNC;
-	project(f->rec, f->sig, f->nw, f->pb.rate, r, q);
+	project(f->rec, s->sig, f->nw, f->pb.rate, r, q);
 	for (size_t k = f->nw; k < f->pb.n; k++)
 		r[k] = 0;
 	return GSL_SUCCESS;
@@ -239,10 +329,13 @@ static int eval_full(fkf_fit *f, const double *u, double *S, double *q)
 {
 	double p[FKF_NP];
 
+	const fkf_sim *s;
+
 	u_to_p(f, u, p);
-	if (model_sigma(&f->pb, p, f->pb.n, f->sig))
+	s = simulated(f, p);
+	if (!s)
 		return -1;
-	*S = project(f->rec, f->sig, f->pb.n, f->pb.rate, NULL, q);
+	*S = project(f->rec, s->sig, f->pb.n, f->pb.rate, NULL, q);
 	return 0;
 }
 
@@ -261,12 +354,14 @@ static int cb_f(const gsl_vector *x, void *ctx, gsl_vector *r)
 	return rc;
 }
 
-/* Forward differences in u, the residuals at x given as r0. */
+/* The Jacobian in u at x: the exact columns where the model has them,
+ * forward differences for the rest from the residuals at x, r0. */
 static int cb_df(const gsl_vector *x, void *ctx, gsl_matrix *J)
 {
 	fkf_fit *f = ctx;
 	double u[FKF_NP], q;
 	size_t n = f->pb.n;
+	int exact;
 
 	if (!(f->last_ok && !memcmp(f->last_u, x->data, sizeof f->last_u))) {
 		f->last_ok = 0;
@@ -275,7 +370,23 @@ static int cb_df(const gsl_vector *x, void *ctx, gsl_matrix *J)
 		memcpy(f->last_u, x->data, sizeof f->last_u);
 		f->last_ok = 1;
 	}
+	/* the elastic model's five exact columns (d log p / du = half cos u),
+	 * k3's differenced; else all six differenced */
+	{
+		double p[FKF_NP], sc[FKF_NP];
+
+		u_to_p(f, x->data, p);
+		for (int j = 0; j < FKF_NP; j++)
+			sc[j] = f->half[j] * cos(x->data[j]);
+		exact = exact_columns(f, p, f->nw, sc, J, f->tmp, &q) == 0;
+		if (exact)
+			for (size_t k = f->nw; k < n; k++)
+				for (int j = 0; j < FKF_NP; j++)
+					gsl_matrix_set(J, k, (size_t)j, 0);
+	}
 	for (int j = 0; j < FKF_NP; j++) {
+		if (exact && j != FKF_K3)
+			continue;
 		memcpy(u, x->data, sizeof u);
 		u[j] += FKF_DU;
 		if (eval(f, u, f->tmp, &q))
@@ -324,6 +435,16 @@ fkf_fit *fkf_begin(const fkf_problem *pb, const double start[FKF_NP], const doub
 	f->sig = malloc(pb->n * sizeof *f->sig);
 	f->tmp = malloc(pb->n * sizeof *f->tmp);
 	f->r0 = malloc(pb->n * sizeof *f->r0);
+	for (int i = 0; i < FKF_SIMS; i++) {
+		f->sims[i].sig = malloc(pb->n * sizeof *f->sims[i].sig);
+		if (pb->elastic)
+			f->sims[i].dsig = malloc(FK_NSENS * pb->n * sizeof *f->sims[i].dsig);
+		if (!f->sims[i].sig || (pb->elastic && !f->sims[i].dsig)) {
+			fkf_free(f);
+			say(why, "out of memory");
+			return NULL;
+		}
+	}
 	f->rng = gsl_rng_alloc(gsl_rng_mt19937);
 	f->x = gsl_vector_alloc(FKF_NP);
 	par.trs = gsl_multifit_nlinear_trs_lm;
@@ -538,14 +659,20 @@ double fkf_best(const fkf_fit *f, double p[FKF_NP])
 	return f->best_q;
 }
 
-/* J of the residuals in log p at the best, by central differences (q at
- * its best at each point: the projected problem's Jacobian). */
+/* J of the residuals in log p at the best: exact where the model has it,
+ * else by central differences (q at its best at each point: the projected
+ * problem's Jacobian). */
 static int log_jacobian(fkf_fit *f, gsl_matrix *J)
 {
+	const double one[FKF_NP] = { 1, 1, 1, 1, 1, 1 };
 	double p[FKF_NP], q;
 	size_t n = f->pb.n;
+	/* the elastic model's five exact, k3 differenced; else all six */
+	int exact = exact_columns(f, f->best_p, n, one, J, f->tmp, &q) == 0;
 
 	for (int j = 0; j < FKF_NP; j++) {
+		if (exact && j != FKF_K3)
+			continue;
 		memcpy(p, f->best_p, sizeof p);
 		p[j] = f->best_p[j] * exp(FKF_DLOG);
 		if (model_sigma(&f->pb, p, n, f->sig))
@@ -685,6 +812,10 @@ void fkf_free(fkf_fit *f)
 	free(f->sig);
 	free(f->tmp);
 	free(f->r0);
+	for (int i = 0; i < FKF_SIMS; i++) {
+		free(f->sims[i].sig);
+		free(f->sims[i].dsig);
+	}
 	free(f);
 }
 

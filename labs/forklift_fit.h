@@ -13,14 +13,14 @@
  *
  * The fit is GSL's trust-region Levenberg-Marquardt on unbounded u with
  * log p = mid + half sin(u) (mid, half: the middle and half width of
- * [log lo, log hi]), its Jacobian by forward differences in u of step
- * FKF_DU. Each start fits the record's first FKF_WINDOW0 seconds, then
- * windows twice as long from where the last one ended, up to the whole
- * record (the mast's phase cannot slip by a cycle in the first window,
- * as it does over 5 s). The starts: the given one, then STARTS more drawn
- * log-uniformly within the bounds by a GSL RNG (MT19937) seeded with the
- * seed, so a fit is reproducible; the best over all starts, by S over the
- * whole record, is kept.
+ * [log lo, log hi]), its Jacobian exact for the elastic model's k1, k2,
+ * c1, c2 and c3 (fk_simulate_sens) and by forward differences in u of
+ * step FKF_DU for k3 and for the rigid model. Each start fits the record's first FKF_WINDOW0
+ * seconds, then windows twice as long from where the last one ended, up to the whole record (the
+ * mast's phase cannot slip by a cycle in the first window, as it does over 5 s). The starts: the
+ * given one, then STARTS more drawn log-uniformly within the bounds by a GSL RNG (MT19937) seeded
+ * with the seed, so a fit is reproducible; the best over all starts, by S over the whole record, is
+ * kept.
  *
  * The six are in the order k1, k2, k3 (N/m), c1, c2, c3 (N s/m), the
  * indices FKF_K1 .. FKF_C3. Every function that can refuse returns -1 (or
@@ -81,8 +81,8 @@ int fkf_objective(const fkf_problem *pb, const double p[FKF_NP], double *S, doub
 
 /* fkf_objective, and the model's stress as it is compared, q sigma_k
  * (MPa, pb->n of them), into model (may be NULL). */
-int fkf_response(const fkf_problem *pb, const double p[FKF_NP], double *model, double *S,
-		 double *q, const char **why);
+int fkf_response(const fkf_problem *pb, const double p[FKF_NP], double *model, double *S, double *q,
+		 const char **why);
 
 /* A fit begun: the problem (its record copied), the start values (each
  * within [lo, hi]), the bounds (0 < lo < hi, each finite), STARTS further
@@ -95,10 +95,11 @@ int fkf_response(const fkf_problem *pb, const double p[FKF_NP], double *model, d
 fkf_fit *fkf_begin(const fkf_problem *pb, const double start[FKF_NP], const double lo[FKF_NP],
 		   const double hi[FKF_NP], int starts, unsigned long seed, const char **why);
 
-/* One slice: a start's set-up (its first window's S and Jacobian:
- * FKF_NP + 1 simulations, and S over the whole record), or one LM
- * iteration (a trial step, more if GSL rejects it, and a new Jacobian:
- * FKF_NP + 1 simulations or so), with the next window's set-up if this
+/* One slice: a start's set-up (its first window's S and Jacobian, and
+ * S over the whole record: two simulations of the elastic model, seven
+ * of the rigid one), or one LM iteration (a trial step, more if GSL
+ * rejects it, and a new Jacobian: two or three simulations, or eight),
+ * with the next window's set-up if this
  * window is done. 1 while there is more to do, 0 when the fit is over
  * (all starts run, or stopped). A window ends on GSL's test with
  * FKF_XTOL and FKF_GTOL, on an iteration that lowers S by less than
@@ -132,13 +133,12 @@ double fkf_best(const fkf_fit *f, double p[FKF_NP]); /* returns its q */
 
 /* The result of a fit, ending it first as fkf_stop does if it is still
  * under way: the best's values, q, S's, counts, and the standard errors
- * and correlations from the covariance at the best: central differences
- * of step FKF_DLOG in log p give J, gsl_multifit_nlinear_covar gives
- * (J^T J)^-1 on the log-parameters, scaled by S / (n - 7) (six and q
- * fitted) and by the residuals' autocorrelation time tau (samples: 1 for
- * white residuals; a slow misfit makes fewer samples independent), and
- * sd(p) = p sd(log p). 2 FKF_NP + 1 simulations. 0, or -1 with
- * *why when no start has been evaluated (nothing written). */
+ * and correlations from the covariance at the best: J in log p, exact as
+ * the fit's is and central differences of step FKF_DLOG for the rest, gsl_multifit_nlinear_covar
+ * gives (J^T J)^-1 on the log-parameters, scaled by S / (n - 7) (six and q fitted) and by the
+ * residuals' autocorrelation time tau (samples: 1 for white residuals; a slow misfit makes fewer
+ * samples independent), and sd(p) = p sd(log p). Four simulations (the rigid model: 13). 0, or -1
+ * with *why when no start has been evaluated (nothing written). */
 int fkf_end(fkf_fit *f, fkf_result *r, const char **why);
 
 /* Frees a fit (NULL is taken). */

@@ -114,8 +114,9 @@ static void fit_end(lab_model *m)
 		m->nhist = 0;
 	}
 	memcpy(m->p + FORKLIFT_K1, r.p, sizeof r.p);
-	forklift_tell(m, "fit %d%s (%s): S %.5g -> %.5g MPa^2*s in %d iterations over %d start%s "
-			 "(the best: %s), q %.4f; the best values are set:",
+	forklift_tell(m,
+		      "fit %d%s (%s): S %.5g -> %.5g MPa^2*s in %d iterations over %d start%s "
+		      "(the best: %s), q %.4f; the best values are set:",
 		      m->fits, r.stopped ? ", stopped" : "", model_words(m, buf, sizeof buf),
 		      r.S_start, r.S, r.iterations, r.starts, r.starts == 1 ? "" : "s",
 		      r.best_start ? "a further start" : "the given start", r.q);
@@ -123,7 +124,8 @@ static void fit_end(lab_model *m)
 		const lab_param *p = &forklift_params[FORKLIFT_K1 + j];
 
 		if (r.have_errors)
-			forklift_tell(m, "  %-2s %10.5g +- %.2g %s", p->name, r.p[j], r.sd[j], p->unit);
+			forklift_tell(m, "  %-2s %10.5g +- %.2g %s", p->name, r.p[j], r.sd[j],
+				      p->unit);
 		else
 			forklift_tell(m, "  %-2s %10.5g %s", p->name, r.p[j], p->unit);
 	}
@@ -165,9 +167,10 @@ int forklift_act_fit(lab_model *m, int argc, char **argv, strbuf *out, char **ca
 		starts = strtod(argv[0], &end);
 		if (end == argv[0] || *end || starts != floor(starts) || starts < 0 ||
 		    starts > FKF_STARTS_MAX) {
-			*cause = xasprintf("fit takes the further starts, a whole number from 0 to %d, "
-					   "or stop; not '%.40s'",
-					   FKF_STARTS_MAX, argv[0]);
+			*cause =
+			    xasprintf("fit takes the further starts, a whole number from 0 to %d, "
+				      "or stop; not '%.40s'",
+				      FKF_STARTS_MAX, argv[0]);
 			return -1;
 		}
 	}
@@ -195,8 +198,8 @@ int forklift_act_fit(lab_model *m, int argc, char **argv, strbuf *out, char **ca
 	m->fit_elements = (int)m->p[FORKLIFT_ELEMENTS];
 	m->task = FORKLIFT_TASK_FIT;
 	m->task_next = m->tick + FORKLIFT_STEP_TICKS;
-	sb_printf(out, "fit (%s), record %d: start 1, the values now, and %d random", model_words(m, buf, sizeof buf),
-		  m->bumps, (int)starts);
+	sb_printf(out, "fit (%s), record %d: start 1, the values now, and %d random",
+		  model_words(m, buf, sizeof buf), m->bumps, (int)starts);
 	return 0;
 }
 
@@ -255,8 +258,9 @@ int forklift_act_sensitivity(lab_model *m, int argc, char **argv, strbuf *out, c
 	m->sens_bump = m->bumps;
 	m->sens_model = (int)m->p[FORKLIFT_MODEL];
 	m->sens_elements = (int)m->p[FORKLIFT_ELEMENTS];
-	sb_printf(out, "sensitivity %d (%s, record %d): S %.5g MPa^2*s at the parameters now; "
-		       "each changed alone:\n",
+	sb_printf(out,
+		  "sensitivity %d (%s, record %d): S %.5g MPa^2*s at the parameters now; "
+		  "each changed alone:\n",
 		  m->sens, model_words(m, buf, sizeof buf), m->bumps, m->sens_S0);
 	sb_printf(out, "  param   S at -%g %%     S at +%g %%", 100 * FKF_SENS_CHANGE,
 		  100 * FKF_SENS_CHANGE);
@@ -302,8 +306,8 @@ void forklift_identify_record(const lab_model *m, lab_reading *r)
 			put_six(r, "fit_sd_", res->sd);
 			for (int i = 0; i < FKF_NP; i++)
 				for (int j = i + 1; j < FKF_NP; j++) {
-					snprintf(name, sizeof name, "fit_corr_%s_%s", forklift_six[i],
-						 forklift_six[j]);
+					snprintf(name, sizeof name, "fit_corr_%s_%s",
+						 forklift_six[i], forklift_six[j]);
 					reading_num(r, name, res->corr[i * FKF_NP + j]);
 				}
 		}

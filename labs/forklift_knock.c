@@ -163,7 +163,8 @@ int forklift_act_bump(lab_model *m, int argc, char **argv, strbuf *out, char **c
 		       seed, (int)m->p[FORKLIFT_IDEAL], (int)m->p[FORKLIFT_NOISE], m->rec,
 		       FORKLIFT_SAMPLES, &why);
 	if (n < 0) {
-		*cause = xasprintf("the knock was not recorded: %s", why ? why : "the truck refused");
+		*cause =
+		    xasprintf("the knock was not recorded: %s", why ? why : "the truck refused");
 		m->nrec = 0;
 		return -1;
 	}
@@ -195,8 +196,8 @@ int forklift_act_bump(lab_model *m, int argc, char **argv, strbuf *out, char **c
 	m->bump_tick = m->tick;
 	m->task = FORKLIFT_TASK_BUMP;
 	m->task_next = m->tick + (long)lround(FORKLIFT_T * LAB_TICKS_PER_S);
-	sb_printf(out, "knock %d: the tip at %g m/s; the gauge records %g s at %g Hz", m->bumps, tip,
-		  FORKLIFT_T, FORKLIFT_RATE);
+	sb_printf(out, "knock %d: the tip at %g m/s; the gauge records %g s at %g Hz", m->bumps,
+		  tip, FORKLIFT_T, FORKLIFT_RATE);
 	return 0;
 }
 
@@ -252,8 +253,9 @@ int forklift_act_truck(lab_model *m, int argc, char **argv, strbuf *out, char **
 		/* the fit searches within the bounds: a truck outside them
 		 * could never be found */
 		if (v[j] < p->min || v[j] > p->max) {
-			*cause = xasprintf("truck: %s must lie within the fit's bounds, %g to %g %s",
-					   p->name, p->min, p->max, p->unit);
+			*cause =
+			    xasprintf("truck: %s must lie within the fit's bounds, %g to %g %s",
+				      p->name, p->min, p->max, p->unit);
 			return -1;
 		}
 	}

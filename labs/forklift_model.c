@@ -47,6 +47,7 @@
  * O(n) against its O(n^2) (labs/forklift.md, "The fit").
  */
 #include "forklift_model.h"
+#include "forklift_modes.h"
 
 #include <gsl/gsl_blas.h>
 #include <gsl/gsl_complex_math.h>
@@ -292,6 +293,21 @@ static int mast_alone(const fk_truck *t, const double *Mb, const double *Kb, siz
 	gsl_matrix_free(B);
 	gsl_matrix_free(A);
 	return rc;
+}
+
+void fk_spring_dirs(const fk_truck *t, double *g)
+{
+	const size_t n = (size_t)(2 * t->N + 3);
+	const double ca = cos(t->alpha);
+
+	memset(g, 0, 3 * n * sizeof *g);
+	g[0] = 1; /* the front tyres: z + l1 phi */
+	g[1] = t->l1;
+	g[n] = 1; /* the rear: z - l2 phi */
+	g[n + 1] = -t->l2;
+	/* the cylinder's stretch: cos(alpha) w(h4) + h / (h4 cos(alpha)) phi */
+	g[2 * n + (size_t)eidx(fk_node_h4(t), 0)] = ca;
+	g[2 * n + 1] = h_arm(t) / (t->h4 * ca);
 }
 
 static int elastic(const fk_truck *t, double *M, double *C, double *K)
@@ -601,23 +617,35 @@ static int expm_step(const gsl_matrix *D, size_t n, double dt, gsl_matrix *Phi, 
  * a defective D. */
 #define FK_MODES_GROWTH 1e8
 
-int fk_first_order_modes(const double *M, const double *C, const double *K, size_t n,
-			 const double *v0, const double *F, size_t nr, size_t *nl,
-			 double complex *lam, double complex *w, const char **why)
+void fk_eig_free(fk_eig *e)
+{
+	if (e->ev)
+		gsl_vector_complex_free(e->ev);
+	if (e->U)
+		gsl_matrix_complex_free(e->U);
+	if (e->LU)
+		gsl_matrix_complex_free(e->LU);
+	if (e->perm)
+		gsl_permutation_free(e->perm);
+	memset(e, 0, sizeof *e);
+}
+
+int fk_eig_of(const double *M, const double *C, const double *K, size_t n, fk_eig *e,
+	      const char **why)
 {
 	const size_t nv = 2 * n;
 	gsl_matrix *D = gsl_matrix_alloc(nv, nv);
-	gsl_vector_complex *ev = gsl_vector_complex_alloc(nv);
-	gsl_matrix_complex *U = gsl_matrix_complex_alloc(nv, nv);
-	gsl_matrix_complex *LU = gsl_matrix_complex_alloc(nv, nv);
-	gsl_vector_complex *b = gsl_vector_complex_alloc(nv), *cf = gsl_vector_complex_alloc(nv);
-	gsl_permutation *perm = gsl_permutation_alloc(nv);
 	gsl_eigen_nonsymmv_workspace *ws = gsl_eigen_nonsymmv_alloc(nv);
 	gsl_error_handler_t *old = gsl_set_error_handler_off();
-	double wsc, vmax = 0, grow = 0;
 	int rc = -1, sgn;
 
-	if (!D || !ev || !U || !LU || !b || !cf || !perm || !ws) {
+	memset(e, 0, sizeof *e);
+	e->n = n;
+	e->ev = gsl_vector_complex_alloc(nv);
+	e->U = gsl_matrix_complex_alloc(nv, nv);
+	e->LU = gsl_matrix_complex_alloc(nv, nv);
+	e->perm = gsl_permutation_alloc(nv);
+	if (!D || !ws || !e->ev || !e->U || !e->LU || !e->perm) {
 		say(why, "out of memory");
 		goto out;
 	}
@@ -628,55 +656,123 @@ int fk_first_order_modes(const double *M, const double *C, const double *K, size
 	/* The state {q, q' / wsc}, wsc ~ the highest natural frequency, as
 	 * for the exponential: D's blocks of one size, its eigenvectors well
 	 * conditioned. */
-	wsc = sqrt(fmax(norm1(D, n, 0, n), 1e-300));
+	e->wsc = sqrt(fmax(norm1(D, n, 0, n), 1e-300));
 	for (size_t i = 0; i < n; i++) {
-		gsl_matrix_set(D, i, n + i, wsc);
+		gsl_matrix_set(D, i, n + i, e->wsc);
 		for (size_t j = 0; j < n; j++)
-			*gsl_matrix_ptr(D, n + i, j) /= wsc;
+			*gsl_matrix_ptr(D, n + i, j) /= e->wsc;
 	}
 	gsl_eigen_nonsymmv_params(1, ws);
-	if (gsl_eigen_nonsymmv(D, ev, U, ws)) {
+	if (gsl_eigen_nonsymmv(D, e->ev, e->U, ws)) {
 		say(why, "the eigensolver failed");
 		goto out;
 	}
-	/* the initial state's coefficients: U c = v0 (scaled) */
-	for (size_t i = 0; i < nv; i++) {
-		double x = i < n ? v0[i] : v0[i] / wsc;
-
-		gsl_vector_complex_set(b, i, gsl_complex_rect(x, 0));
-		vmax = fmax(vmax, fabs(x));
+	gsl_matrix_complex_memcpy(e->LU, e->U);
+	if (gsl_linalg_complex_LU_decomp(e->LU, e->perm, &sgn)) {
+		say(why, "the modes are dependent");
+		goto out;
 	}
-	gsl_matrix_complex_memcpy(LU, U);
-	if (gsl_linalg_complex_LU_decomp(LU, perm, &sgn) ||
-	    gsl_linalg_complex_LU_solve(LU, perm, b, cf)) {
+	rc = 0;
+out:
+	gsl_set_error_handler(old);
+	if (D)
+		gsl_matrix_free(D);
+	if (ws)
+		gsl_eigen_nonsymmv_free(ws);
+	if (rc)
+		fk_eig_free(e);
+	return rc;
+}
+
+int fk_eig_solve(const fk_eig *e, const double *v, double complex *c)
+{
+	const size_t n = e->n, nv = 2 * n;
+	gsl_vector_complex *b = gsl_vector_complex_alloc(nv), *x = gsl_vector_complex_alloc(nv);
+	gsl_error_handler_t *old = gsl_set_error_handler_off();
+	int rc = -1;
+
+	if (b && x) {
+		for (size_t i = 0; i < nv; i++)
+			gsl_vector_complex_set(b, i,
+					       gsl_complex_rect(i < n ? v[i] : v[i] / e->wsc, 0));
+		rc = gsl_linalg_complex_LU_solve(e->LU, e->perm, b, x) ? -1 : 0;
+		for (size_t i = 0; !rc && i < nv; i++) {
+			gsl_complex z = gsl_vector_complex_get(x, i);
+
+			c[i] = GSL_REAL(z) + I * GSL_IMAG(z);
+		}
+	}
+	gsl_set_error_handler(old);
+	if (b)
+		gsl_vector_complex_free(b);
+	if (x)
+		gsl_vector_complex_free(x);
+	return rc;
+}
+
+double complex fk_eig_row(const fk_eig *e, const double *F, size_t j)
+{
+	const size_t n = e->n, nv = 2 * n;
+	double complex s = 0;
+
+	for (size_t i = 0; i < nv; i++) {
+		double fr = F[i] * (i < n ? 1 : e->wsc);
+
+		if (fr != 0) {
+			gsl_complex u = gsl_matrix_complex_get(e->U, i, j);
+
+			s += fr * (GSL_REAL(u) + I * GSL_IMAG(u));
+		}
+	}
+	return s;
+}
+
+double complex fk_eig_lam(const fk_eig *e, size_t j)
+{
+	gsl_complex l = gsl_vector_complex_get(e->ev, j);
+
+	return GSL_REAL(l) + I * GSL_IMAG(l);
+}
+
+int fk_first_order_modes(const double *M, const double *C, const double *K, size_t n,
+			 const double *v0, const double *F, size_t nr, size_t *nl,
+			 double complex *lam, double complex *w, const char **why)
+{
+	const size_t nv = 2 * n;
+	double complex *cf = calloc(nv, sizeof *cf);
+	double vmax = 0, grow = 0;
+	fk_eig e;
+	int rc = -1;
+
+	if (!cf) {
+		say(why, "out of memory");
+		return -1;
+	}
+	if (fk_eig_of(M, C, K, n, &e, why)) {
+		free(cf);
+		return -1;
+	}
+	/* the initial state's coefficients: U c = v0 (scaled) */
+	for (size_t i = 0; i < nv; i++)
+		vmax = fmax(vmax, fabs(i < n ? v0[i] : v0[i] / e.wsc));
+	if (fk_eig_solve(&e, v0, cf)) {
 		say(why, "the modes are dependent");
 		goto out;
 	}
 	*nl = 0;
 	for (size_t j = 0; j < nv; j++) {
-		gsl_complex l = gsl_vector_complex_get(ev, j), c = gsl_vector_complex_get(cf, j);
-		const double complex cj = GSL_REAL(c) + I * GSL_IMAG(c);
-		const double f = GSL_IMAG(l) > 0 ? 2 : 1;
+		const double complex l = fk_eig_lam(&e, j);
+		const double f = cimag(l) > 0 ? 2 : 1;
 		double umax = 0;
 
 		for (size_t i = 0; i < nv; i++)
-			umax = fmax(umax, gsl_complex_abs(gsl_matrix_complex_get(U, i, j)));
-		grow = fmax(grow, cabs(cj) * umax);
-		if (GSL_IMAG(l) < 0)
+			umax = fmax(umax, gsl_complex_abs(gsl_matrix_complex_get(e.U, i, j)));
+		grow = fmax(grow, cabs(cf[j]) * umax);
+		if (cimag(l) < 0)
 			continue; /* its conjugate carries it */
-		lam[*nl] = GSL_REAL(l) + I * GSL_IMAG(l);
-		for (size_t r = 0; r < nr; r++) {
-			double complex s = 0;
-
-			for (size_t i = 0; i < nv; i++) {
-				gsl_complex u = gsl_matrix_complex_get(U, i, j);
-				double fr = F[r * nv + i] * (i < n ? 1 : wsc);
-
-				if (fr != 0)
-					s += fr * (GSL_REAL(u) + I * GSL_IMAG(u));
-			}
-			w[*nl * nr + r] = f * cj * s;
-		}
+		lam[*nl] = l;
+		for (size_t r = 0; r < nr; r++)
+			w[*nl * nr + r] = f * cf[j] * fk_eig_row(&e, F + r * nv, j);
 		(*nl)++;
 	}
 	if (!(grow <= FK_MODES_GROWTH * vmax)) {
@@ -685,23 +781,8 @@ int fk_first_order_modes(const double *M, const double *C, const double *K, size
 	}
 	rc = 0;
 out:
-	gsl_set_error_handler(old);
-	if (D)
-		gsl_matrix_free(D);
-	if (ev)
-		gsl_vector_complex_free(ev);
-	if (U)
-		gsl_matrix_complex_free(U);
-	if (LU)
-		gsl_matrix_complex_free(LU);
-	if (b)
-		gsl_vector_complex_free(b);
-	if (cf)
-		gsl_vector_complex_free(cf);
-	if (perm)
-		gsl_permutation_free(perm);
-	if (ws)
-		gsl_eigen_nonsymmv_free(ws);
+	fk_eig_free(&e);
+	free(cf);
 	return rc;
 }
 
@@ -715,7 +796,8 @@ out:
  * curvature-weighted gauge reads the mast's top modes: at N = 30 the stress
  * agreed with the undamped closed form to 4e-6 of its rms in the nodal
  * coordinates, to 7e-14 in these (the exponential: 9e-7). 0, or -1. */
-static int undamped_basis(double *M, double *C, double *K, size_t n, double *v0, double *F)
+int fk_undamped_basis(double *M, double *C, double *K, size_t n, double *v0, double *F, double *G,
+		      size_t ng)
 {
 	gsl_matrix *A = gsl_matrix_alloc(n, n), *B = gsl_matrix_alloc(n, n);
 	gsl_matrix *V = gsl_matrix_alloc(n, n), *T = gsl_matrix_alloc(n, n);
@@ -747,6 +829,11 @@ static int undamped_basis(double *M, double *C, double *K, size_t n, double *v0,
 	memcpy(y->data, F, n * sizeof *F);
 	gsl_blas_dgemv(CblasTrans, 1, V, y, 0, x);
 	memcpy(F, x->data, n * sizeof *F);
+	for (size_t g = 0; g < ng; g++) { /* displacement rows, as F */
+		memcpy(y->data, G + g * n, n * sizeof *G);
+		gsl_blas_dgemv(CblasTrans, 1, V, y, 0, x);
+		memcpy(G + g * n, x->data, n * sizeof *G);
+	}
 	memset(v0, 0, n * sizeof *v0); /* the knock moves nothing at t = 0 */
 	/* M, C, K: Phi^T X Phi, whole. Phi^T M Phi = I and Phi^T K Phi =
 	 * Omega^2 hold only to the solver's rounding, relative to K's top
@@ -789,8 +876,7 @@ out:
 	return rc;
 }
 
-/* The knock's initial state v = {0, q'(0)} (2 nq). */
-static void knock(const fk_truck *t, int el, size_t nq, double tip_speed, double *v)
+void fk_knock(const fk_truck *t, int el, size_t nq, double tip_speed, double *v)
 {
 	const double pd = tip_speed / t->L;
 
@@ -828,7 +914,7 @@ static int modal_stress(const fk_truck *t, double *M, double *C, double *K, size
 
 	if (!v0 || !F || !lam || !w || !mr || !mi || !zr || !zi || !wr || !wi)
 		goto out;
-	knock(t, 1, nq, tip_speed, v0);
+	fk_knock(t, 1, nq, tip_speed, v0);
 	/* the gauge is linear in q: its row from unit displacements */
 	for (size_t i = 0; i < nq; i++) {
 		v0[i] = 1;
@@ -836,7 +922,7 @@ static int modal_stress(const fk_truck *t, double *M, double *C, double *K, size
 		v0[i] = 0;
 	}
 	s0 = fk_gauge(t, 1, v0, NULL); /* t = 0: the displacements all zero */
-	if (undamped_basis(M, C, K, nq, v0, F) ||
+	if (fk_undamped_basis(M, C, K, nq, v0, F, NULL, 0) ||
 	    fk_first_order_modes(M, C, K, nq, v0, F, 1, &nl, lam, w, NULL))
 		goto out;
 	for (size_t j = 0; j < nl; j++) {
@@ -941,7 +1027,7 @@ long fk_run(const fk_truck *t, int el, double tip_speed, double T, double rate, 
 		goto out;
 	}
 	/* The knock: the mast turns about B at tip_speed / L. */
-	knock(t, el, nq, tip_speed, v->data);
+	fk_knock(t, el, nq, tip_speed, v->data);
 	for (size_t k = 0; k < count; k++) {
 		const double *q = v->data;
 

@@ -126,6 +126,21 @@ int fk_first_order_modes(const double *M, const double *C, const double *K, size
 			 const double *v0, const double *F, size_t nr, size_t *nl,
 			 double complex *lam, double complex *w, const char **why);
 
+/* The six spring and damper values' order in fk_simulate_sens's rows:
+ * k1, k2, k3, c1, c2, c3 (the fit's FKF_K1 .. FKF_C3). */
+#define FK_NSENS 6
+
+/* The elastic model's stress (as fk_simulate gives it, from the complex
+ * modes) into sigma, and its derivatives with respect to k1, k2, c1, c2
+ * and c3 (MPa per N/m, per N s/m) into rows 0, 1, 3, 4, 5 of dsigma (row r
+ * at dsigma + r n); row 2 (k3, which also sets the mast's Rayleigh
+ * damping) is not written. Exact as the stress is (labs/forklift_sens.c
+ * says how). The number of samples, or -1 with *why: a truck refused, or
+ * modes refused or too near each other for the derivatives (then a caller
+ * differences the stress instead). */
+long fk_simulate_sens(const fk_truck *t, double tip_speed, double T, double rate, double *sigma,
+		      double *dsigma, size_t n, const char **why);
+
 /* fk_run for the stress alone. */
 long fk_simulate(const fk_truck *t, int elastic, double tip_speed, double T, double rate,
 		 double *sigma, size_t n);

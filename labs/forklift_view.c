@@ -85,19 +85,20 @@ static void status(const lab_model *m, lab_view *v)
 		const forklift_slice *h = m->nhist ? &m->hist[m->nhist - 1] : NULL;
 
 		if (h)
-			snprintf(s, z, "fit: start %d of %d, iteration %d, S %.4g on %g s; best %.4g",
-				 h->start + 1, m->fit_asked + 1, h->iteration, h->S, h->window,
-				 h->best);
+			snprintf(
+			    s, z, "fit: start %d of %d, iteration %d, S %.4g on %g s; best %.4g",
+			    h->start + 1, m->fit_asked + 1, h->iteration, h->S, h->window, h->best);
 		else
 			snprintf(s, z, "fit: setting up its first start");
 	} else if (!m->nrec) {
 		snprintf(s, z, "no record yet: bump 0.8 knocks the mast");
 	} else if (m->nsim && m->sim_bump == m->bumps) {
 		snprintf(s, z, "record %d (%g m/s, peak %.1f MPa); %s model: S %.4g, q %.4f",
-			 m->bumps, m->tip_speed, m->peak, m->sim_model ? "fe" : "rigid", m->S, m->q);
+			 m->bumps, m->tip_speed, m->peak, m->sim_model ? "fe" : "rigid", m->S,
+			 m->q);
 	} else {
-		snprintf(s, z, "record %d (%g m/s, peak %.1f MPa); simulate runs the model", m->bumps,
-			 m->tip_speed, m->peak);
+		snprintf(s, z, "record %d (%g m/s, peak %.1f MPa); simulate runs the model",
+			 m->bumps, m->tip_speed, m->peak);
 	}
 }
 
@@ -141,7 +142,7 @@ void forklift_view(const lab_model *m, lab_view *v)
 	v->readouts[FORKLIFT_RO_S] = m->nsim && m->sim_bump == m->bumps ? m->S : NAN;
 	v->readouts[FORKLIFT_RO_Q] = m->nsim && m->sim_bump == m->bumps ? m->q : NAN;
 	v->readouts[FORKLIFT_RO_ITER] = m->task == FORKLIFT_TASK_FIT && m->fit
-						? fkf_iteration(m->fit)
+					    ? fkf_iteration(m->fit)
 					: m->fits ? m->res.iterations
 						  : NAN;
 	gauge_scope(m, &v->scopes[FORKLIFT_SC_GAUGE]);

@@ -203,10 +203,14 @@ static void simulate(void)
 	}
 	check(fabs(se / ss - 1) < 1e-12, "simulate: the overlay is at its best scale (%.15g)",
 	      se / ss);
-	check(fabs(S - reading_get(r, "S", NAN)) < 1e-9 * S, "simulate: S is sum (q s - e)^2 dt "
-	      "(%.10g, %.10g)", S, reading_get(r, "S", NAN));
-	check(q > 0, "simulate: q is positive (%g): the start's phase drifts off the record's, "
-	      "so it is small", q);
+	check(fabs(S - reading_get(r, "S", NAN)) < 1e-9 * S,
+	      "simulate: S is sum (q s - e)^2 dt "
+	      "(%.10g, %.10g)",
+	      S, reading_get(r, "S", NAN));
+	check(q > 0,
+	      "simulate: q is positive (%g): the start's phase drifts off the record's, "
+	      "so it is small",
+	      q);
 	free(e);
 	free(s);
 	reading_free(r);
@@ -239,7 +243,7 @@ static void fit_stop_at(long at, double *left, double *S_left, int checks)
 		refused(m, "truck 5e6 3e6 12e6 2500 4000 4e4", "fit is under way");
 		refused(m, "fit 2", "fit is under way");
 		check(L->set(m, FORKLIFT_C3, 3e4, &why) == -1 && why &&
-			      strstr(why, "fit is under way"),
+			  strstr(why, "fit is under way"),
 		      "fit: a parameter is refused while it runs (%s)", why ? why : "taken");
 		free(why);
 		check(memcmp(before, p0, sizeof p0) != 0 && memcmp(during, before, sizeof p0) != 0,
@@ -284,8 +288,10 @@ static void fitting(void)
 
 	fit_stop_at(1000, a, &Sa, 1);
 	fit_stop_at(1000, b, &Sb, 0);
-	check(!memcmp(a, b, sizeof a) && Sa == Sb, "fit stop: a replay stopped at the same tick "
-	      "keeps the same values (k3 %.10g, %.10g)", a[2], b[2]);
+	check(!memcmp(a, b, sizeof a) && Sa == Sb,
+	      "fit stop: a replay stopped at the same tick "
+	      "keeps the same values (k3 %.10g, %.10g)",
+	      a[2], b[2]);
 
 	/* stopped before its first slice: nothing changes */
 	m = bench(NULL);
@@ -373,7 +379,7 @@ static void refusals(void)
 	/* truck's values are not echoed */
 	act_says(m, "truck 5.123e6 3.456e6 12.34e6 2512 4021 4.321e4", &said, NULL);
 	check(said && !strstr(said, "5.123") && !strstr(said, "3456") && !strstr(said, "4.321") &&
-		      !strstr(said, "43210") && !strstr(said, "2512"),
+		  !strstr(said, "43210") && !strstr(said, "2512"),
 	      "truck: its values are not said (%s)", said ? said : "");
 	free(said);
 	L->destroy(m);
