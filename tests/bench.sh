@@ -6,7 +6,8 @@
 # and friction on (tests/bench/bench_servo.c), its 40-point sweep and 60 s
 # reversal test in `benchtop run` and its screen with the scopes running,
 # the modal bench's speed against real time (tests/bench/bench_modal.c) and
-# a whole modal identification in `benchtop run`,
+# a whole modal identification in `benchtop run`, the forklift bench's
+# simulation and fit (tests/bench/bench_forklift.c and in `benchtop run`),
 # what a paused bench costs and how long the screen stalls
 # while it autosaves a big session (tests/bench/screen_probe.py), and what
 # the screen costs a remote user (start-up to the first frame, peak memory
@@ -210,6 +211,33 @@ else
 		"($(awk -v s="$msim" -v m="$mms" 'BEGIN { printf "%.0f", s / (m / 1000) }') x real time," \
 		"process start and analysis included; $(ratio "$mms" 3000))"
 fi
+
+echo "== engine: the forklift bench's model: one knock, the real truck's record, a whole"
+echo "   fit (tests/bench/bench_forklift.c)"
+"$build/tests/bench_forklift" 3
+
+echo "== benchtop run: the forklift bench (targets: one simulation of the elastic model,"
+echo "   N = 30, 5 s at 500 Hz, under 0.2 s, 200 ms; a whole fit with 4 further starts"
+echo "   under 20 s, 20000 ms); each the median process time less the same process"
+echo "   without it, side by side"
+# fkrun NAME COMMANDS RUNS: the median ms of RUNS runs of COMMANDS into $tmp/NAME.ms
+fkrun() {
+	: >"$tmp/$1.ms"
+	for i in $(seq "$3"); do
+		s=$(date +%s%N)
+		"$prog" run forklift --seed 7 -e "$2" >/dev/null 2>&1 || { echo "  NOT MEASURED: $2 failed"; return 1; }
+		e=$(date +%s%N)
+		echo $(((e - s) / 1000000)) >>"$tmp/$1.ms"
+	done
+	median <"$tmp/$1.ms"
+}
+base=$(fkrun base 'set model fe; bump 0.8' 7)
+sim=$(fkrun sim 'set model fe; bump 0.8; simulate' 7)
+echo "  knock and record alone: median ms = $base; with one simulate: $sim;" \
+	"the simulation: ms = $((sim - base)) ($(ratio "$((sim - base))" 200))"
+fit=$(fkrun fit 'set model fe; bump 0.8; fit 4' 3)
+echo "  with fit 4 from the middle of the ranges (real truck): median ms = $fit;" \
+	"the fit: ms = $((fit - base)) ($(ratio "$((fit - base))" 20000))"
 
 echo "== a paused bench over 10 s, all its threads (targets: 10 ms of CPU, 3 wake-ups/s;"
 echo "   an engine that woke every 10 ms took some 100 ms and 118 wake-ups/s)"
