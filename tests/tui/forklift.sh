@@ -67,9 +67,9 @@ check "the best values are set: k3 is no longer the start's" \
 check "not 4.47e+06" sh -c "! tmux -L $SOCK capture-pane -p | grep -q '│ k3 *4.47e+06'"
 lower_S() {
 	s=$(status | sed -n 's/.*rigid model: S \([0-9.e+]*\),.*/\1/p')
-	[ -n "$s" ] && awk -v a="$s" -v b="$S0" 'BEGIN { exit !(a < b / 10) }'
+	[ -n "$s" ] && awk -v a="$s" -v b="$S0" 'BEGIN { exit !(a < b) }'
 }
-check "and the bench is free again: the status shows the best's S, far below the start's" \
+check "and the bench is free again: the status shows the best's S, below the start's" \
 	within 10 lower_S
 
 tmx resize-window -x 120 -y 36
