@@ -15,7 +15,7 @@
  *   labs/forklift_identify.c  simulate, fit (a task of slices) and
  *                             sensitivity, and what record keeps of them
  *   labs/forklift_view.c      the screen's view
- *   labs/forklift.c           the lab_ops: dispatch, advance, record
+ *   labs/forklift_lab.c       the lab_ops: dispatch, advance, record
  * Each file includes this header and nothing of the others'.
  */
 #ifndef LAB_FORKLIFT_BENCH_H

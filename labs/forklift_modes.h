@@ -15,7 +15,6 @@
 #include <gsl/gsl_permutation.h>
 #include <gsl/gsl_vector.h>
 
-#include "forklift_model.h"
 
 /* The eigen-decomposition D_s = U diag(lam) U^-1 of the first-order matrix
  * of M, C, K (n x n) in the scaled state v_s = {q, q' / wsc} (wsc about the
@@ -46,13 +45,17 @@ double complex fk_eig_lam(const fk_eig *e, size_t j);
 int fk_undamped_basis(double *M, double *C, double *K, size_t n, double *v0, double *F, double *G,
 		      size_t ng);
 
+/* The truck (labs/forklift_model.h), which this header does not include:
+ * it lies below the model's file, which includes it. */
+struct fk_truck;
+
 /* The knock's initial state v = {0, q'(0)} (2 nq). */
-void fk_knock(const fk_truck *t, int el, size_t nq, double tip_speed, double *v);
+void fk_knock(const struct fk_truck *t, int el, size_t nq, double tip_speed, double *v);
 
 /* The elastic model's three springs' directions g (3 rows of 2N + 3): the
  * front tyres', the rear tyres' and the cylinder's stretch, each spring's
  * energy k (g . q)^2 / 2 and its damper's c (g . q')^2 / 2 (the same rows
  * labs/forklift_model.c's elastic() adds to K and C). */
-void fk_spring_dirs(const fk_truck *t, double *g);
+void fk_spring_dirs(const struct fk_truck *t, double *g);
 
 #endif

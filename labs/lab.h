@@ -13,7 +13,13 @@
  *                               its parameters, actions, readouts and
  *                               scopes; NAME_art, the struct its schematic
  *                               is drawn from
- *   labs/NAME.c                 the model and its const lab_ops lab_NAME,
+ *   labs/NAME.c                 the model and its const lab_ops lab_NAME
+ *                               (labs/NAME_lab.c when the bench's own files
+ *                               below it include NAME.h: NAME.h is then a
+ *                               room of its own at the bottom of the bench,
+ *                               not one with the file on top, and the
+ *                               includes all run down: modal, servo,
+ *                               forklift),
  *                               its tables sized with LAB_COUNT and LAB_FIT
  *                               (a bench past a ceiling does not compile);
  *                               its action table indexed by the enum, which

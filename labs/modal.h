@@ -165,7 +165,7 @@ double modal_model_energy(const modal_model *m);
 /* Steps taken by the driver, for make bench. */
 unsigned long modal_model_steps(const modal_model *m);
 
-/* ---- The bench around the model (labs/modal.c and modal_bench.h) ---- */
+/* ---- The bench around the model (labs/modal_lab.c and modal_bench.h) ---- */
 
 extern const lab_ops lab_modal;
 /* The lab sheet (labs/modal_sheet.c): lab_ops.sheet. */

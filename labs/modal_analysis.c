@@ -23,7 +23,7 @@
 #include <string.h>
 
 #include "../engine/session.h"
-#include "modal_analysis.h"
+#include "modal_analysis_plot.h"
 #include "modal_frf.h"
 #include "report.h"
 

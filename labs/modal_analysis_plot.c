@@ -20,7 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "modal_analysis.h"
+#include "modal_analysis_plot.h"
 #include "report.h"
 
 #define MA_RIGID_STEPS 160 /* points of each synthesised curve */

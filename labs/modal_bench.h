@@ -21,7 +21,7 @@
  *   labs/modal_validate.c  validate: the identified model against the
  *                          structure under a new excitation
  *   labs/modal_view.c      the screen's view
- *   labs/modal.c           the lab_ops: dispatch, advance, record
+ *   labs/modal_lab.c       the lab_ops: dispatch, advance, record
  * Each file includes this header and nothing of the others'.
  */
 #ifndef LAB_MODAL_BENCH_H

@@ -107,7 +107,7 @@ void servo_model_state(const servo_model *m, double y[SERVO_NSTATE]);
 /* Steps taken by the driver, for make bench. */
 unsigned long servo_model_steps(const servo_model *m);
 
-/* ---- The bench around the model (labs/servo.c) ---- */
+/* ---- The bench around the model (labs/servo_lab.c) ---- */
 
 extern const lab_ops lab_servo;
 /* The lab sheet (labs/servo_sheet.c): lab_ops.sheet. */

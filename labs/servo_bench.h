@@ -1,5 +1,5 @@
 /*
- * labs/servo_bench.h - what the servo bench's own files share (labs/servo.c,
+ * labs/servo_bench.h - what the servo bench's own files share (labs/servo_lab.c,
  * labs/servo_analyser.c, labs/servo_view.c): the bench's state behind
  * lab_model, the helpers of labs/servo_bench.c, and what the analyser lends
  * the bench and the view. Not for use

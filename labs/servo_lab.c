@@ -1,5 +1,5 @@
 /*
- * labs/servo.c - the servo bench: the model of labs/servo_model.c as an
+ * labs/servo_lab.c - the servo bench: the model of labs/servo_model.c as an
  * apparatus. A rate command (track), the analyser's sine (inject) and its
  * stepped sweep (labs/servo_analyser.c), a torque pulse on the load
  * (disturb); a four-channel recorder with pens, the torque sign-change

@@ -1,5 +1,5 @@
 /*
- * labs/modal.c - the modal bench: the structure of labs/modal_model.c as a
+ * labs/modal_lab.c - the modal bench: the structure of labs/modal_model.c as a
  * modal test rig. Three shakers with force gauges and three accelerometers
  * (the instruments: labs/modal_bench.c); the low-level tests and force
  * appropriation (labs/modal_lowlevel.c); resonant-decay bursts and the

@@ -1,5 +1,5 @@
 /*
- * labs/forklift.c - the forklift bench: a fork-lift truck knocked on its
+ * labs/forklift_lab.c - the forklift bench: a fork-lift truck knocked on its
  * raised mast (labs/forklift_knock.c), the model run against the gauge's
  * record and its six values identified (labs/forklift_identify.c), the
  * screen's view (labs/forklift_view.c). Here: the lab_ops, the dispatch,

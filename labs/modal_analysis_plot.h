@@ -1,10 +1,13 @@
 /*
- * labs/modal_analysis.h - what labs/modal_analysis.c (the readings, the
- * tables, the JSON, the discussion) and labs/modal_analysis_plot.c (the
- * MMIF plot and the FRF overlays) share. Private to the two.
+ * labs/modal_analysis_plot.h - what labs/modal_analysis.c (the readings,
+ * the tables, the JSON, the discussion) and labs/modal_analysis_plot.c (the
+ * MMIF plot, the FRF overlays, the rigid-body study) share: the results'
+ * types and the plots. Private to the two. Named for the plot's file, so
+ * that it is that file's header and the analysis above includes it: the
+ * two files' includes and calls then all run one way.
  */
-#ifndef LAB_MODAL_ANALYSIS_H
-#define LAB_MODAL_ANALYSIS_H
+#ifndef LAB_MODAL_ANALYSIS_PLOT_H
+#define LAB_MODAL_ANALYSIS_PLOT_H
 
 #include "../engine/reading.h"
 #include "modal.h"
