@@ -49,9 +49,9 @@ static void on_sample(void *p, size_t k, const double *v, size_t n)
 	frame_ctx *c = p;
 	forklift_frame *f;
 
-	if (k % FORKLIFT_FRAME_EVERY || k / FORKLIFT_FRAME_EVERY >= FORKLIFT_FRAMES)
+	if (k >= FORKLIFT_FRAMES)
 		return;
-	f = &c->m->frames[k / FORKLIFT_FRAME_EVERY];
+	f = &c->m->frames[k];
 	f->z = (float)v[0];
 	f->phi = (float)v[1];
 	for (int j = 0; j < FORKLIFT_ART_PTS; j++) {
@@ -76,7 +76,7 @@ static void on_sample(void *p, size_t k, const double *v, size_t n)
 		f->w[j] = (float)w;
 	}
 	f->energy = 0.5 * form(c->M, v + n, n) + 0.5 * form(c->K, v, n);
-	c->m->nframes = k / FORKLIFT_FRAME_EVERY + 1;
+	c->m->nframes = k + 1;
 }
 
 /* The elastic mesh's nodes, as labs/forklift_model.c lays them: N1 equal
@@ -103,7 +103,7 @@ static int motion(lab_model *m, fk_truck *t, int elastic, double tip, const char
 	size_t n = fk_dof(t, elastic);
 	double *M = calloc(n * n, sizeof *M), *K = calloc(n * n, sizeof *K);
 	double *nodes = calloc((size_t)t->N + 1, sizeof *nodes);
-	double *sigma = malloc(FORKLIFT_SAMPLES * sizeof *sigma);
+	double *sigma = malloc(FORKLIFT_FRAMES * sizeof *sigma);
 	frame_ctx c = { .m = m, .t = t, .elastic = elastic, .M = M, .K = K, .nodes = nodes };
 	long got = -1;
 	double most = 0;
@@ -120,8 +120,10 @@ static int motion(lab_model *m, fk_truck *t, int elastic, double tip, const char
 	if (!m->frames)
 		m->frames = xcalloc(FORKLIFT_FRAMES, sizeof *m->frames);
 	m->nframes = 0;
-	got = fk_run(t, elastic, tip, FORKLIFT_T, FORKLIFT_RATE, sigma, NULL, FORKLIFT_SAMPLES,
-		     on_sample, &c, why);
+	/* stepped at the frames' own rate: the exponential is exact at any
+	 * step, and a tenth of the record's steps is a tenth of the time */
+	got = fk_run(t, elastic, tip, FORKLIFT_T, FORKLIFT_RATE / FORKLIFT_FRAME_EVERY, sigma, NULL,
+		     FORKLIFT_FRAMES, on_sample, &c, why);
 	/* Energy never grows in a damped linear truck; what the products'
 	 * rounding adds at the end of a long decay is held off. */
 	for (size_t k = 1; k < m->nframes; k++) {
