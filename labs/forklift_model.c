@@ -876,6 +876,32 @@ out:
 	return rc;
 }
 
+size_t fk_samples(double tip_speed, double T, double rate, size_t n, const char **why)
+{
+	size_t count;
+
+	if (!(isfinite(tip_speed) && T >= 0 && isfinite(T) && rate > 0 && isfinite(rate)) ||
+	    T * rate > 1e8 || n < 1) {
+		say(why,
+		    "the knock needs a finite tip speed, T >= 0, rate > 0 and room for a sample");
+		return 0;
+	}
+	count = (size_t)floor(T * rate + 1e-9) + 1;
+	return count > n ? n : count;
+}
+
+double fk_gauge_row(const fk_truck *t, size_t nq, double *F, double *scratch)
+{
+	/* the gauge is linear in q: its row from unit displacements */
+	memset(scratch, 0, nq * sizeof *scratch);
+	for (size_t i = 0; i < nq; i++) {
+		scratch[i] = 1;
+		F[i] = fk_gauge(t, 1, scratch, NULL);
+		scratch[i] = 0;
+	}
+	return fk_gauge(t, 1, scratch, NULL); /* the displacements all zero */
+}
+
 void fk_knock(const fk_truck *t, int el, size_t nq, double tip_speed, double *v)
 {
 	const double pd = tip_speed / t->L;
@@ -914,14 +940,8 @@ static int modal_stress(const fk_truck *t, double *M, double *C, double *K, size
 
 	if (!v0 || !F || !lam || !w || !mr || !mi || !zr || !zi || !wr || !wi)
 		goto out;
+	s0 = fk_gauge_row(t, nq, F, v0);
 	fk_knock(t, 1, nq, tip_speed, v0);
-	/* the gauge is linear in q: its row from unit displacements */
-	for (size_t i = 0; i < nq; i++) {
-		v0[i] = 1;
-		F[i] = fk_gauge(t, 1, v0, NULL);
-		v0[i] = 0;
-	}
-	s0 = fk_gauge(t, 1, v0, NULL); /* t = 0: the displacements all zero */
 	if (fk_undamped_basis(M, C, K, nq, v0, F, NULL, 0) ||
 	    fk_first_order_modes(M, C, K, nq, v0, F, 1, &nl, lam, w, NULL))
 		goto out;
@@ -984,15 +1004,12 @@ long fk_run(const fk_truck *t, int el, double tip_speed, double T, double rate, 
 
 	if (!nq)
 		return fk_check(t, why);
-	if (!(isfinite(tip_speed) && T >= 0 && isfinite(T) && rate > 0 && isfinite(rate)) ||
-	    T * rate > 1e8 || !sigma || n < 1) {
-		say(why,
-		    "the knock needs a finite tip speed, T >= 0, rate > 0 and room for a sample");
+	count = sigma ? fk_samples(tip_speed, T, rate, n, why) : 0;
+	if (!count) {
+		if (!sigma)
+			say(why, "the knock needs room for a sample");
 		return -1;
 	}
-	count = (size_t)floor(T * rate + 1e-9) + 1;
-	if (count > n)
-		count = n;
 	M = calloc(nq * nq, sizeof *M);
 	C = calloc(nq * nq, sizeof *C);
 	K = calloc(nq * nq, sizeof *K);

@@ -15,7 +15,6 @@
 #include <gsl/gsl_permutation.h>
 #include <gsl/gsl_vector.h>
 
-
 /* The eigen-decomposition D_s = U diag(lam) U^-1 of the first-order matrix
  * of M, C, K (n x n) in the scaled state v_s = {q, q' / wsc} (wsc about the
  * highest natural frequency: D_s's blocks of one size), with U's LU. */
@@ -48,6 +47,15 @@ int fk_undamped_basis(double *M, double *C, double *K, size_t n, double *v0, dou
 /* The truck (labs/forklift_model.h), which this header does not include:
  * it lies below the model's file, which includes it. */
 struct fk_truck;
+
+/* The samples a knock of T seconds at rate has, k = 0 .. floor(T rate),
+ * at most n; 0 with *why for a tip speed, T or rate that cannot be. */
+size_t fk_samples(double tip_speed, double T, double rate, size_t n, const char **why);
+
+/* The elastic gauge's row F (nq, its stress per unit of each displacement)
+ * and its stress with every displacement zero, returned; scratch holds
+ * nq. */
+double fk_gauge_row(const struct fk_truck *t, size_t nq, double *F, double *scratch);
 
 /* The knock's initial state v = {0, q'(0)} (2 nq). */
 void fk_knock(const struct fk_truck *t, int el, size_t nq, double tip_speed, double *v);

@@ -77,15 +77,12 @@ long fk_simulate_sens(const fk_truck *t, double tip_speed, double T, double rate
 
 	if (!nq)
 		return fk_check(t, why);
-	if (!(isfinite(tip_speed) && T >= 0 && isfinite(T) && rate > 0 && isfinite(rate)) ||
-	    T * rate > 1e8 || !sigma || !dsigma || n < 1) {
-		say(why,
-		    "the knock needs a finite tip speed, T >= 0, rate > 0 and room for a sample");
+	count = sigma && dsigma ? fk_samples(tip_speed, T, rate, n, why) : 0;
+	if (!count) {
+		if (!sigma || !dsigma)
+			say(why, "the knock needs room for a sample");
 		return -1;
 	}
-	count = (size_t)floor(T * rate + 1e-9) + 1;
-	if (count > n)
-		count = n;
 	M = calloc(nq * nq, sizeof *M);
 	C = calloc(nq * nq, sizeof *C);
 	K = calloc(nq * nq, sizeof *K);
@@ -110,14 +107,9 @@ long fk_simulate_sens(const fk_truck *t, double tip_speed, double T, double rate
 	}
 	if (fk_matrices(t, 1, M, C, K, why))
 		goto out;
-	/* the knock, the gauge's row (linear in q), the springs */
+	/* the gauge's row (linear in q), the knock, the springs */
+	s0 = fk_gauge_row(t, nq, F, vec);
 	fk_knock(t, 1, nq, tip_speed, v0);
-	for (size_t i = 0; i < nq; i++) {
-		vec[i] = 1;
-		F[i] = fk_gauge(t, 1, vec, NULL);
-		vec[i] = 0;
-	}
-	s0 = fk_gauge(t, 1, vec, NULL);
 	fk_spring_dirs(t, G);
 	if (fk_undamped_basis(M, C, K, nq, v0, F, G, 3) || fk_eig_of(M, C, K, nq, &e, why)) {
 		say(why, "the modes were refused");
