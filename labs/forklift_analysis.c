@@ -129,10 +129,8 @@ static void text_records(const taken *rec, strbuf *out)
 		sb_printf(out, "  %-20s", r->label);
 		rp_cell(out, reading_get(r, "tip_speed", NAN), 8, 2);
 		rp_cell(out, reading_get(r, "peak_mpa", NAN), 10, 2);
-		sb_printf(out, "  %s%s\n",
-			  reading_get(r, "record_ideal", 0) ? "the model (ideal 1)" : "real",
-			  reading_get(r, "truck_no", 0) > 0 ? ", put in with truck"
-							    : ", the bench's");
+		sb_printf(out, "  %s, %s\n", reading_get(r, "record_ideal", 0) ? "ideal 1" : "real",
+			  reading_get(r, "truck_no", 0) > 0 ? "put in" : "the bench's");
 	}
 	sb_add(out, "\n");
 }
@@ -193,34 +191,33 @@ static void text_fit(const lab_reading *f, strbuf *out)
 	double S0 = reading_get(f, "fit_S_start", NAN), S = reading_get(f, "fit_S", NAN);
 	int best = (int)reading_get(f, "fit_best_start", 0);
 
-	sb_printf(out,
-		  "%s: the %s model%s, record %.0f; %.0f start%s of %.0f asked%s, %.0f "
-		  "iterations; S %.5g -> %.5g MPa^2*s (%.3g times less)\n",
-		  f->label, word_or(f, "fit_model", "?"),
-		  strcmp(word_or(f, "fit_model", ""), "fe") ? "" : " (elastic mast)",
-		  reading_get(f, "fit_record", NAN), reading_get(f, "fit_starts", NAN),
-		  reading_get(f, "fit_starts", 0) == 1 ? "" : "s",
-		  reading_get(f, "fit_starts_asked", NAN),
-		  reading_get(f, "fit_stopped", 0) ? ", stopped" : "",
-		  reading_get(f, "fit_iterations", NAN), S0, S, S0 / S);
+	/* every line within the analysis pane's 78 columns */
+	rp_wrapf(out, 78, 2,
+		 "%s: the %s model%s, record %.0f; %.0f start%s of %.0f asked%s, %.0f "
+		 "iterations; S %.5g -> %.5g MPa^2*s (%.3g times less)",
+		 f->label, word_or(f, "fit_model", "?"),
+		 strcmp(word_or(f, "fit_model", ""), "fe") ? "" : " (elastic mast)",
+		 reading_get(f, "fit_record", NAN), reading_get(f, "fit_starts", NAN),
+		 reading_get(f, "fit_starts", 0) == 1 ? "" : "s",
+		 reading_get(f, "fit_starts_asked", NAN),
+		 reading_get(f, "fit_stopped", 0) ? ", stopped" : "",
+		 reading_get(f, "fit_iterations", NAN), S0, S, S0 / S);
 	sb_printf(out, "  the best came from %s\n",
 		  best ? "a further (random) start" : "the given start");
-	sb_printf(out, "  param  unit        start      fitted   std error     sd %%%s\n",
-		  truck ? "       truck  error %" : "");
+	sb_printf(out, "  param unit       start      fitted  std error    sd %%%s\n",
+		  truck ? "      truck  error %" : "");
 	for (int j = 0; j < FKF_NP; j++) {
 		double p = six_of(f, "fit_", j), tv = six_of(f, "truck_", j);
 
-		sb_printf(out, "  %-5s  %-6s %10.5g  %10.5g  %10.3g  %7.3g", forklift_six[j],
-			  units[j], six_of(f, "fit_start_", j), p, six_of(f, "fit_sd_", j),
-			  sd_pct(f, j));
+		sb_printf(out, "  %-5s %-6s %10.4g  %10.5g  %9.3g %7.3g", forklift_six[j], units[j],
+			  six_of(f, "fit_start_", j), p, six_of(f, "fit_sd_", j), sd_pct(f, j));
 		if (truck)
-			sb_printf(out, "  %10.5g %8.3f", tv, 100 * (p - tv) / tv);
+			sb_printf(out, " %10.4g %8.3f", tv, 100 * (p - tv) / tv);
 		sb_add(out, "\n");
 	}
 	sb_printf(out, "  q (the gauge's scale) %.4f\n", reading_get(f, "fit_q", NAN));
 	sb_printf(out,
-		  "  correlations: k1-k2 %.2f, c1-c2 %.2f, k1-c1 %.2f, k2-c2 %.2f (the "
-		  "tyres); k3-c3 %.2f\n",
+		  "  correlations k1-k2 %.2f, c1-c2 %.2f, k1-c1 %.2f, k2-c2 %.2f, k3-c3 %.2f\n",
 		  corr(f, FKF_K1, FKF_K2), corr(f, FKF_C1, FKF_C2), corr(f, FKF_K1, FKF_C1),
 		  corr(f, FKF_K2, FKF_C2), corr(f, FKF_K3, FKF_C3));
 	{
@@ -317,10 +314,10 @@ static void text_modes(const taken *fits, strbuf *out)
 		sb_printf(out, "  %s: rigid", f->label);
 		for (size_t k = 0; k < nr; k++)
 			sb_printf(out, " %.3f", rh[k]);
-		sb_printf(out, "; fe, %d elements:", N);
-		for (size_t k = 0; k < ne && k < 6; k++)
+		sb_printf(out, "\n    fe, %d elements:", N);
+		for (size_t k = 0; k < ne && k < 5; k++)
 			sb_printf(out, " %.3f", eh[k]);
-		if (ne > 6)
+		if (ne > 5)
 			sb_printf(out, " ... (%zu below 250 Hz)", ne);
 		sb_add(out, "\n");
 		if (nr && ne)

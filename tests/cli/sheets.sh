@@ -390,6 +390,8 @@ import json
 s = json.load(open('$T/forklift.json'))['sensitivity']
 assert len(s) == 12 and all(r['S'] > r['S_at_values'] for r in s) and {r['change'] for r in s} == {-0.2, 0.2}, s
 " || show "$T/forklift.an"
+check "forklift: the analysis fits the analysis pane's 78 columns" \
+	awk 'length > 78 { print; bad = 1 } END { exit bad }' "$T/forklift.an"
 check "forklift: the analysis says which values the record determines" \
 	grep -q "^- Identifiability (fit 2): from best to worst determined, k3" "$T/forklift.an" ||
 	show "$T/forklift.an"
