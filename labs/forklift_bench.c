@@ -15,13 +15,11 @@ const char *const forklift_six[FKF_NP] = { "k1", "k2", "k3", "c1", "c2", "c3" };
 void forklift_tell(lab_model *m, const char *fmt, ...)
 {
 	va_list ap;
-	char *s;
 
 	va_start(ap, fmt);
-	s = xvasprintf(fmt, ap);
+	sb_vprintf(&m->said, fmt, ap);
 	va_end(ap);
-	sb_printf(&m->said, "%s\n", s);
-	free(s);
+	sb_addc(&m->said, '\n');
 }
 
 int forklift_elastic(const lab_model *m)

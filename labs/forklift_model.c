@@ -295,27 +295,41 @@ static int mast_alone(const fk_truck *t, const double *Mb, const double *Kb, siz
 	return rc;
 }
 
+/* The elastic model's three springs, each on two coordinates: the front
+ * tyres' z + l1 phi, the rear's z - l2 phi, the cylinder's stretch
+ * cos(alpha) w(h4) + h / (h4 cos(alpha)) phi. The one statement of them,
+ * for the matrices (elastic) and for the derivatives (fk_spring_dirs). */
+static void springs(const fk_truck *t, int ix[3][2], double a[3][2])
+{
+	const double ca = cos(t->alpha);
+
+	ix[0][0] = ix[1][0] = 0;
+	ix[0][1] = ix[1][1] = ix[2][1] = 1;
+	ix[2][0] = eidx(fk_node_h4(t), 0);
+	a[0][0] = a[1][0] = 1;
+	a[0][1] = t->l1;
+	a[1][1] = -t->l2;
+	a[2][0] = ca;
+	a[2][1] = h_arm(t) / (t->h4 * ca);
+}
+
 void fk_spring_dirs(const fk_truck *t, double *g)
 {
 	const size_t n = (size_t)(2 * t->N + 3);
-	const double ca = cos(t->alpha);
+	int ix[3][2];
+	double a[3][2];
 
+	springs(t, ix, a);
 	memset(g, 0, 3 * n * sizeof *g);
-	g[0] = 1; /* the front tyres: z + l1 phi */
-	g[1] = t->l1;
-	g[n] = 1; /* the rear: z - l2 phi */
-	g[n + 1] = -t->l2;
-	/* the cylinder's stretch: cos(alpha) w(h4) + h / (h4 cos(alpha)) phi */
-	g[2 * n + (size_t)eidx(fk_node_h4(t), 0)] = ca;
-	g[2 * n + 1] = h_arm(t) / (t->h4 * ca);
+	for (size_t r = 0; r < 3; r++)
+		for (int c = 0; c < 2; c++)
+			g[r * n + (size_t)ix[r][c]] = a[r][c];
 }
 
 static int elastic(const fk_truck *t, double *M, double *C, double *K)
 {
 	const size_t n = (size_t)(2 * t->N + 3);
 	const int iz = 0, ip = 1, wL = eidx(t->N, 0), thL = eidx(t->N, 1);
-	const int wh = eidx(fk_node_h4(t), 0);
-	const double ca = cos(t->alpha), h = h_arm(t);
 	double *Mb = calloc(n * n, sizeof *Mb), *Kb = calloc(n * n, sizeof *Kb);
 	double w1 = 0, w2 = 0;
 	int rc = 0;
@@ -343,15 +357,15 @@ static int elastic(const fk_truck *t, double *M, double *C, double *K)
 		add_outer(M, n, tip, b, 3, t->m2);
 	}
 	{
-		const int tyre[2] = { iz, ip }, cyl[2] = { wh, ip };
-		const double e1[2] = { 1, t->l1 }, e2[2] = { 1, -t->l2 };
-		const double s[2] = { ca, h / (t->h4 * ca) };
+		int ix[3][2];
+		double e[3][2];
 
+		springs(t, ix, e);
 		if (K) {
 			memcpy(K, Kb, n * n * sizeof *K);
-			add_outer(K, n, tyre, e1, 2, t->k1);
-			add_outer(K, n, tyre, e2, 2, t->k2);
-			add_outer(K, n, cyl, s, 2, t->k3);
+			add_outer(K, n, ix[0], e[0], 2, t->k1);
+			add_outer(K, n, ix[1], e[1], 2, t->k2);
+			add_outer(K, n, ix[2], e[2], 2, t->k3);
 		}
 		if (C) {
 			double a = 0, b = 0;
@@ -364,9 +378,9 @@ static int elastic(const fk_truck *t, double *M, double *C, double *K)
 			}
 			for (size_t i = 0; i < n * n; i++)
 				C[i] = a * Mb[i] + b * Kb[i];
-			add_outer(C, n, tyre, e1, 2, t->c1);
-			add_outer(C, n, tyre, e2, 2, t->c2);
-			add_outer(C, n, cyl, s, 2, t->c3);
+			add_outer(C, n, ix[0], e[0], 2, t->c1);
+			add_outer(C, n, ix[1], e[1], 2, t->c2);
+			add_outer(C, n, ix[2], e[2], 2, t->c3);
 		}
 	}
 	free(Mb);

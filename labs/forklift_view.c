@@ -105,7 +105,7 @@ static void status(const lab_model *m, lab_view *v)
 void forklift_view(const lab_model *m, lab_view *v)
 {
 	const forklift_frame *f = forklift_frame_now(m);
-	const double deg = 3.14159265358979323846 / 180;
+	const double deg = M_PI / 180;
 	size_t played = forklift_played(m);
 	forklift_art a;
 
