@@ -16,7 +16,7 @@ DOCDIR  ?= $(PREFIX)/share/doc/benchtop
 VERSION := 0.1.0
 
 CC      ?= cc
-PKGS    := ncursesw gsl zlib
+PKGS    := ncursesw gsl zlib nettle
 CSTD    := -std=c17 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE
 WARN    := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes
 OPT     ?= -O2 -g
@@ -67,7 +67,7 @@ TEST_PROG := $(BUILD)/benchtop-test
 all: $(BUILD)/.deps-ok $(PROG)
 
 # The libraries and tools benchtop needs, as Debian/Ubuntu packages.
-DEB_BUILD := build-essential pkg-config libncurses-dev libreadline-dev libgsl-dev zlib1g-dev
+DEB_BUILD := build-essential pkg-config libncurses-dev libreadline-dev libgsl-dev zlib1g-dev nettle-dev
 DEB_TEST  := tmux expect mandoc python3 locales
 deps:
 	@sh tests/deps.sh "$(DEB_BUILD)" "$(DEB_TEST)"

@@ -34,6 +34,14 @@ int cli_shell_start(const shell_start *st);
 int cli_analyze(int argc, char **argv);
 int cli_export(int argc, char **argv);
 int cli_script(int argc, char **argv);
+/* cli/class.c. benchtop class init|status|watch. */
+int cli_class(int argc, char **argv);
+/* Joins the class given (--class DIR, or NULL: $BENCHTOP_CLASS, then the
+ * system's default) as this user: 0, also when there is no class; 1 after
+ * saying why on standard error. */
+int cli_join(const char *given);
+/* benchtop submit FILE, in the class given or found. */
+int cli_submit(int argc, char **argv, const char *given);
 /* Reads a whole file ("-" is standard input). NULL and *cause on error. */
 char *cli_slurp(const char *path, size_t *len, char **cause);
 

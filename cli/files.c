@@ -53,7 +53,7 @@ int cli_analyze(int argc, char **argv)
 	if (!(s = load(path)))
 		return 1;
 	sb_init(&out);
-	rc = s->lab->analyze(s, json, &out, &cause);
+	rc = bench_analyze(s, json, &out, &cause);
 	if (rc) {
 		out_error("benchtop: %s: %s\n", path, cause);
 		free(cause);

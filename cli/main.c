@@ -10,6 +10,7 @@
 
 #include "../engine/bench.h"
 #include "../labs/lab.h"
+#include "../saves/class.h"
 #include "../saves/session_file.h"
 #include "../tui/tui.h"
 #include "cli.h"
@@ -20,7 +21,7 @@
 #endif
 
 static const char usage_text[] =
-	"usage: benchtop [--fps N] [--seed N] [--recover|--new] [LAB]\n"
+	"usage: benchtop [--class DIR] [--fps N] [--seed N] [--recover|--new] [LAB]\n"
 	"       benchtop open FILE\n"
 	"       benchtop shell [--recover|--new] [--seed N] [LAB|FILE]\n"
 	"       benchtop run LAB [-e COMMANDS]... [-f SCRIPT]... [-o FILE] [--seed N]\n"
@@ -28,6 +29,8 @@ static const char usage_text[] =
 	"       benchtop export FILE [-d DIR]\n"
 	"       benchtop script FILE\n"
 	"       benchtop commands [LAB]\n"
+	"       benchtop [--class DIR] submit FILE\n"
+	"       benchtop class init|status|watch DIR ...\n"
 	"       benchtop list | --help | --version\n";
 
 static void help(void)
@@ -46,10 +49,13 @@ static void help(void)
 	      "  export FILE      write its readings and traces as CSV\n"
 	      "  script FILE      print its command log as a script for run\n"
 	      "  commands [LAB]   the command language's commands (and LAB's actions)\n"
+	      "  submit FILE      put a session into the class's drop box\n"
+	      "  class ...        make a class, see who is where (benchtop-class(7))\n"
+	      "  --class DIR      work in the class at DIR (or BENCHTOP_CLASS=DIR)\n"
 	      "  --fps N          screen frames a second (1 to 60, default 20)\n"
 	      "  --seed N         seed the bench's random imperfections\n"
 	      "  --recover/--new  take or set aside an autosaved session without asking\n"
-	      "\nSee benchtop(1) and benchtop-session(5).\n",
+	      "\nSee benchtop(1), benchtop-session(5) and benchtop-class(7).\n",
 	      stdout);
 }
 
@@ -72,11 +78,35 @@ static int screen_or_shell(const lab_ops *lab, const eng_session *resume, const 
 	return cli_shell_start(&st);
 }
 
+/* The class given with --class DIR, wherever it stands among the
+ * arguments: taken out of argv, so that each front end sees its own. */
+static const char *class_arg;
+
+static int take_class_arg(int *argc, char **argv)
+{
+	for (int i = 1; i < *argc; i++) {
+		if (strcmp(argv[i], "--class") != 0)
+			continue;
+		if (i + 1 >= *argc)
+			return cli_usage_error(usage_text, "--class needs the class's DIR");
+		if (class_arg)
+			return cli_usage_error(usage_text, "one --class at a time");
+		class_arg = argv[i + 1];
+		memmove(argv + i, argv + i + 2, (size_t)(*argc - i - 2 + 1) * sizeof *argv);
+		*argc -= 2;
+		i--;
+	}
+	return 0;
+}
+
 static int dispatch(int argc, char **argv)
 {
 	tui_options opt = { .fps = 20 };
 	const char *word = NULL;
-	int i = 1;
+	int i = 1, class_rc = take_class_arg(&argc, argv);
+
+	if (class_rc)
+		return class_rc;
 
 	/* GSL's default handler aborts; every caller checks the status. */
 	gsl_set_error_handler_off();
@@ -120,6 +150,15 @@ static int dispatch(int argc, char **argv)
 			sb_free(&out);
 			return 0;
 		}
+		if (!strcmp(cmd, "class"))
+			return cli_class(argc - 2, argv + 2);
+		if (!strcmp(cmd, "submit"))
+			return cli_submit(argc - 2, argv + 2, class_arg);
+		/* Every front end that makes a bench makes it on the student's
+		 * rig, in a class. */
+		if ((!strcmp(cmd, "run") || !strcmp(cmd, "shell") || !strcmp(cmd, "open")) &&
+		    cli_join(class_arg))
+			return 1;
 		if (!strcmp(cmd, "run"))
 			return cli_run(argc - 2, argv + 2);
 		if (!strcmp(cmd, "analyze") || !strcmp(cmd, "analyse"))
@@ -156,6 +195,8 @@ static int dispatch(int argc, char **argv)
 		}
 	}
 	/* benchtop [options] [LAB], the options before or after LAB. */
+	if (cli_join(class_arg))
+		return 1;
 	for (; i < argc; i++) {
 		long v;
 
@@ -210,5 +251,10 @@ int main(int argc, char **argv)
 	/* save ~/lab.bts: the paths typed in commands expand as those on
 	 * the command line do. */
 	bench_save_hook = cli_save;
-	return out_finish(dispatch(argc, argv));
+	{
+		int rc = dispatch(argc, argv);
+
+		class_leave();
+		return out_finish(rc);
+	}
 }

@@ -12,6 +12,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "../saves/class.h"
 #include "../engine/bench.h"
 #include "../saves/session_file.h"
 #include "cli.h"
@@ -107,7 +108,7 @@ int cli_run(int argc, char **argv)
 			return cli_usage_error(run_usage, "run: unknown option %s", argv[i]);
 		}
 	}
-	b = bench_new(lab, seed, &cause);
+	b = class_bench_new(lab, seed, &cause);
 	if (!b) {
 		out_error("benchtop: %s\n", cause);
 		free(cause);

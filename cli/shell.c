@@ -22,6 +22,7 @@
 #include <readline/history.h>
 #include <readline/readline.h>
 
+#include "../saves/class.h"
 #include "../engine/bench.h"
 #include "../saves/autosave.h"
 #include "../saves/session_file.h"
@@ -205,7 +206,7 @@ static eng_bench *recover(int tty, const lab_ops *lab, const char *path)
 		return NULL;
 	} else {
 		session_drop_readings(s); /* the replay takes them again */
-		b = bench_from_session(s, &err);
+		b = class_bench_from_session(s, &err);
 		if (b) {
 			char *what = describe(b->sess);
 
@@ -239,7 +240,7 @@ static eng_bench *resume(int tty, const shell_start *st, const char *slot)
 {
 	char *err = NULL, *what, *msg;
 	const char *name = st->resume_path ? st->resume_path : "the session";
-	eng_bench *b = bench_from_session(st->resume, &err);
+	eng_bench *b = class_bench_from_session(st->resume, &err);
 
 	if (!b) {
 		out_error("benchtop: %s: %s\n", name, err);
@@ -367,7 +368,7 @@ int cli_shell_start(const shell_start *st)
 	} else if (tty && slot.path && access(slot.path, F_OK) == 0) {
 		set_aside(tty, lab, slot.path, NULL);
 	}
-	if (!b && !(b = bench_new(lab, st->seed_set ? st->seed : 1, &cause))) {
+	if (!b && !(b = class_bench_new(lab, st->seed_set ? st->seed : 1, &cause))) {
 		out_error("benchtop: %s\n", cause);
 		free(cause);
 		autosave_release(&slot);

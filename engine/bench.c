@@ -20,6 +20,7 @@
 
 
 int (*bench_save_hook)(const eng_session *s, const char *path, char **cause);
+int (*bench_submit_hook)(const eng_session *s, strbuf *out, char **cause);
 
 /* An action still running after this much simulated time is reported
  * rather than waited for forever. */
@@ -30,11 +31,22 @@ int (*bench_save_hook)(const eng_session *s, const char *path, char **cause);
 
 void (*bench_replay_progress)(long tick, long total);
 
+/* The model for b's parameters and seed, on b's rig. */
+static lab_model *make_model(const eng_bench *b, unsigned long seed)
+{
+	lab_model *m = b->lab->create(b->params, seed);
+
+	if (m && b->lab->rig && b->lab->nvary)
+		b->lab->rig(m, b->sess->rig.factor);
+	return m;
+}
+
 /* A bench for lab on a fresh session that starts from initial (the lab's
- * defaults when NULL) and seed. The model is made before anything is
- * kept, so a lab that cannot make it leaves nothing behind. */
+ * defaults when NULL), seed and rig (none when NULL). The model is made
+ * before anything is kept, so a lab that cannot make it leaves nothing
+ * behind. */
 static eng_bench *bench_make(const lab_ops *lab, unsigned long seed, const double *initial,
-			     char **cause)
+			     const eng_rig *rig, char **cause)
 {
 	eng_bench *b;
 
@@ -48,7 +60,9 @@ static eng_bench *bench_make(const lab_ops *lab, unsigned long seed, const doubl
 	if (initial)
 		memcpy(b->sess->initial, initial, sizeof b->sess->initial);
 	memcpy(b->params, b->sess->initial, sizeof b->params);
-	b->model = lab->create(b->params, seed);
+	if (rig)
+		session_take_rig(b->sess, rig);
+	b->model = make_model(b, seed);
 	if (!b->model) {
 		*cause = xasprintf("the %s bench could not be set up%s", lab->id,
 				   initial ? " with the parameters and seed it starts from" : "");
@@ -61,7 +75,13 @@ static eng_bench *bench_make(const lab_ops *lab, unsigned long seed, const doubl
 
 eng_bench *bench_new(const lab_ops *lab, unsigned long seed, char **cause)
 {
-	return bench_make(lab, seed, NULL, cause);
+	return bench_make(lab, seed, NULL, NULL, cause);
+}
+
+eng_bench *bench_new_rig(const lab_ops *lab, unsigned long seed, const eng_rig *rig,
+			 char **cause)
+{
+	return bench_make(lab, seed, NULL, rig, cause);
 }
 
 void bench_free(eng_bench *b)
@@ -207,7 +227,7 @@ eng_bench *bench_from_session(const eng_session *s, char **cause)
 		return NULL;
 	}
 	/* Rebuild from the initial parameters, then replay the log. */
-	b = bench_make(s->lab, s->seed, s->initial, cause);
+	b = bench_make(s->lab, s->seed, s->initial, &s->rig, cause);
 	if (!b)
 		return NULL;
 	sb_init(&out);
@@ -482,7 +502,7 @@ static int cmd_seed(const bench_call *c)
 		return -1;
 	}
 	/* The new model first: one the lab cannot make leaves the old one. */
-	m = b->lab->create(b->params, v);
+	m = make_model(b, v);
 	if (!m) {
 		*cause =
 		    xasprintf("the %s bench could not be set up with seed %lu: the seed stays %lu",
@@ -730,10 +750,168 @@ static int cmd_analyze(const bench_call *c)
 
 	if (json && strcmp(c->argv[1], "--json") != 0)
 		return usage_error(c->argv[0], c->cmd->usage, c->cmd->help, c->cause);
-	if (c->b->lab->analyze(c->b->sess, json, c->out, c->cause))
+	if (bench_analysis_closed(c->b, c->cause))
+		return -1;
+	if (bench_analyze(c->b->sess, json, c->out, c->cause))
 		return -1;
 	if (json)
 		sb_addc(c->out, '\n');
+	return 0;
+}
+
+/* Whether s holds an answer. */
+static int any_answer(const eng_session *s)
+{
+	for (size_t i = 0; i < s->lab->nanswers; i++)
+		if (s->answers[i].given)
+			return 1;
+	return 0;
+}
+
+int bench_analysis_closed(const eng_bench *b, char **cause)
+{
+	if (!b->analysis_locked || b->submitted)
+		return 0;
+	*cause = xstrdup("the analysis opens once you have submitted (the class's setting): "
+			 "answer, then submit");
+	return -1;
+}
+
+int bench_analyze(const eng_session *s, int json, strbuf *out, char **cause)
+{
+	size_t start = out->len;
+	char *end;
+
+	if (s->lab->analyze(s, json, out, cause))
+		return -1;
+	if (!any_answer(s))
+		return 0;
+	if (!json) {
+		sb_add(out, "\nAnswers given\n");
+		bench_show_answers(s, out);
+		return 0;
+	}
+	/* The bench's one object gains "answers" as its last key: names are
+	 * the bench's own identifiers and values numbers, so nothing here
+	 * needs escaping. */
+	end = strrchr(out->s + start, '}');
+	if (!end)
+		return 0;
+	{
+		strbuf a;
+		size_t at = (size_t)(end - out->s);
+		int first = 1;
+
+		sb_init(&a);
+		sb_add(&a, ",\"answers\":{");
+		for (size_t i = 0; i < s->lab->nanswers; i++) {
+			if (!s->answers[i].given)
+				continue;
+			sb_printf(&a, "%s\"%s\":{\"value\":", first ? "" : ",", s->lab->answers[i].name);
+			sb_add_double(&a, s->answers[i].value);
+			sb_printf(&a, ",\"unit\":\"%s\",\"t_s\":%.3f}", s->lab->answers[i].unit,
+				  (double)s->answers[i].tick / LAB_TICKS_PER_S);
+			first = 0;
+		}
+		sb_addc(&a, '}');
+		sb_add(&a, end);
+		out->len = at;
+		out->s[at] = '\0';
+		sb_add(out, a.s);
+		sb_free(&a);
+	}
+	return 0;
+}
+
+void bench_show_answers(const eng_session *s, strbuf *out)
+{
+	const lab_ops *lab = s->lab;
+
+	for (size_t i = 0; i < lab->nanswers; i++) {
+		const lab_answer *a = &lab->answers[i];
+		strbuf v;
+
+		sb_init(&v);
+		if (s->answers[i].given) {
+			sb_add_double(&v, s->answers[i].value);
+			if (*a->unit)
+				sb_printf(&v, " %s", a->unit);
+		} else {
+			sb_printf(&v, "(not given%s%s)", *a->unit ? ", " : "", a->unit);
+		}
+		sb_printf(out, "%-12s %s%-18s %s\n", a->name, s->answers[i].given ? "= " : "  ", v.s,
+			  a->help);
+		sb_free(&v);
+	}
+}
+
+/* answer: what the bench asks for; answer NAME VALUE: a result reported. */
+static int cmd_answer(const bench_call *c)
+{
+	eng_bench *b = c->b;
+	const lab_ops *lab = b->lab;
+	int a;
+	double v;
+
+	if (c->argc == 1) {
+		if (!lab->nanswers) {
+			sb_printf(c->out, "the %s bench asks for no answers\n", lab->id);
+			return 0;
+		}
+		bench_show_answers(b->sess, c->out);
+		return 0;
+	}
+	if (c->argc != 3)
+		return usage_error(c->argv[0], c->cmd->usage, c->cmd->help, c->cause);
+	a = lab_answer_index(lab, c->argv[1]);
+	if (a < 0) {
+		strbuf names;
+
+		sb_init(&names);
+		for (size_t i = 0; i < lab->nanswers; i++)
+			sb_printf(&names, "%s%s", i ? ", " : "", lab->answers[i].name);
+		*c->cause = lab->nanswers
+				    ? xasprintf("the %s bench asks for no answer '%.40s'; it asks for %s",
+						lab->id, c->argv[1], names.s)
+				    : xasprintf("the %s bench asks for no answers", lab->id);
+		sb_free(&names);
+		return -1;
+	}
+	if (parse_double(c->argv[2], &v) || !isfinite(v)) {
+		*c->cause = xasprintf("answer %s takes a number, not '%.40s'", lab->answers[a].name,
+				      c->argv[2]);
+		return -1;
+	}
+	b->sess->answers[a] = (eng_answer){ 1, v, b->sess->tick };
+	{
+		strbuf num;
+		char *lw[3] = { "answer", (char *)lab->answers[a].name, NULL };
+
+		/* The log spells the number as it reads back exactly. */
+		sb_init(&num);
+		sb_add_double(&num, v);
+		lw[2] = num.s;
+		log_words(b, 3, lw);
+		sb_free(&num);
+	}
+	if (!b->replaying) {
+		sb_printf(c->out, "answer %s = ", lab->answers[a].name);
+		sb_add_double(c->out, v);
+		sb_printf(c->out, "%s%s\n", *lab->answers[a].unit ? " " : "", lab->answers[a].unit);
+	}
+	return 0;
+}
+
+static int cmd_submit(const bench_call *c)
+{
+	if (!bench_submit_hook) {
+		*c->cause = xstrdup("this session is not in a class: submit puts a session into a "
+				    "class's drop box (benchtop --class DIR, benchtop-class(7))");
+		return -1;
+	}
+	if (bench_submit_hook(c->b->sess, c->out, c->cause))
+		return -1;
+	c->b->submitted = 1;
 	return 0;
 }
 
@@ -805,6 +983,10 @@ const bench_cmd bench_cmds[] = {
 	  "write the whole session to FILE", cmd_save },
 	{ "analyze", "analyse", "[--json]", 0, 1, 0, BENCH_COMPLETE_OPTION,
 	  "the analysis of the readings", cmd_analyze },
+	{ "answer", NULL, "[NAME VALUE]", 0, 2, LOGGED, BENCH_COMPLETE_NOTHING,
+	  "report a result (alone: what the bench asks for)", cmd_answer },
+	{ "submit", NULL, "", 0, 0, OUTSIDE, BENCH_COMPLETE_NOTHING,
+	  "put the session into the class's drop box", cmd_submit },
 	{ "help", NULL, "[TOPIC]", 0, 1, 0, BENCH_COMPLETE_TOPIC,
 	  "this list, or more on a command, a parameter or the sheet", cmd_help },
 	{ "quit", "exit", "", 0, 0, OUTSIDE, BENCH_COMPLETE_NOTHING,

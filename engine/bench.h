@@ -55,16 +55,27 @@ typedef struct eng_bench {
 	long hold;      /* realtime: statements wait until this tick */
 	int saved;      /* set by `save`: the session is on disk as it is now */
 	char *last_save; /* path of the last `save` */
+	/* A class's setting, set by the front end: the analysis is kept from
+	 * the student until the session has been submitted. */
+	int analysis_locked;
+	int submitted; /* `submit` has put the session in a drop box */
 } eng_bench;
 
 /* What `save FILE` calls to write the session. The runner knows no files:
  * the front ends point this at the file layer (session_save) before they
  * run anything. NULL: `save` says it cannot save here. */
 extern int (*bench_save_hook)(const eng_session *s, const char *path, char **cause);
+/* What `submit` calls to put the session into its class's drop box,
+ * saying the receipt into out. NULL: not in a class, and submit says so. */
+extern int (*bench_submit_hook)(const eng_session *s, strbuf *out, char **cause);
 
 /* A bench for lab with a fresh session. NULL (and *cause) if the lab is not
  * built yet or its model cannot be made. */
 eng_bench *bench_new(const lab_ops *lab, unsigned long seed, char **cause);
+/* The same on a rig of a class (engine/session.h): its factors go to the
+ * model before anything else. rig NULL: bench_new. */
+eng_bench *bench_new_rig(const lab_ops *lab, unsigned long seed, const eng_rig *rig,
+			 char **cause);
 /* A bench rebuilt from a session (read from a file): the log is replayed to
  * the session's time. s is copied, not taken. Every log entry must pass
  * bench_log_allowed, whatever the reader checked. The replay stops with an
@@ -95,6 +106,19 @@ void bench_notices(eng_bench *b, strbuf *out);
  * line holding a NUL byte is such an error. Output goes to out. */
 int bench_run_text(eng_bench *b, const char *source, const char *text, size_t len, int line0,
 		   strbuf *out, char **cause);
+
+/* The answers a session gives, one line each: the bench's answers in its
+ * order, "NAME = VALUE UNIT" for those given and "NAME    (not given)"
+ * otherwise, each with its help. What `answer` alone prints and the
+ * analysis shows. */
+void bench_show_answers(const eng_session *s, strbuf *out);
+/* The bench's analysis of s (lab_ops.analyze), and the answers given
+ * after it: a section of text, or an "answers" key in the JSON object.
+ * Every front end's analysis goes through it. */
+int bench_analyze(const eng_session *s, int json, strbuf *out, char **cause);
+/* -1 and *cause while the class keeps b's analysis from its student
+ * (analysis_locked, not yet submitted); 0 otherwise. */
+int bench_analysis_closed(const eng_bench *b, char **cause);
 
 /* Splits a line into statements: returns how many, puts copies in *stmts
  * (free each and the array). '#' starts a comment, ';' separates, double

@@ -80,6 +80,14 @@ int lab_action_index(const lab_ops *lab, const char *name)
 	return -1;
 }
 
+int lab_answer_index(const lab_ops *lab, const char *name)
+{
+	for (size_t i = 0; i < lab->nanswers; i++)
+		if (strcmp(lab->answers[i].name, name) == 0)
+			return (int)i;
+	return -1;
+}
+
 void lab_param_format(const lab_param *p, double value, strbuf *out)
 {
 	if (p->kind == LAB_CHOICE && p->choices) {

@@ -209,6 +209,46 @@ typedef struct lab_rule {
 typedef struct lab_model lab_model; /* each lab defines its own */
 struct eng_session;
 
+/*
+ * A rig of one's own. In a class (benchtop-class(7)) every student's bench
+ * differs a little from the next one's, so that each measures numbers of
+ * their own: a bench names here the hidden values of its apparatus that
+ * vary, and by how much. Each is a factor on the value the model uses,
+ * 1 + d with d drawn in [-spread, spread] from the student's rig number
+ * (engine/rig.h). What the student sees and sets (params, the labels on
+ * the apparatus) is the nominal value; the factor is never shown.
+ * Outside a class every factor is 1 and nothing changes.
+ */
+#define LAB_MAX_VARY 16
+typedef struct lab_vary {
+	const char *name;  /* "K", "oil_tellus": what a pin in the class names */
+	double spread;     /* the largest |d|, a fraction: 0.08 */
+	const char *help;  /* "the spring's rate against its label" */
+} lab_vary;
+
+/*
+ * A result a student reports with `answer NAME VALUE`, and how a grader
+ * judges it: against the truth of the student's own rig, and against what
+ * the student's own readings give through the bench's analysis.
+ */
+#define LAB_MAX_ANSWERS 16
+typedef struct lab_answer {
+	const char *name; /* "zeta" */
+	const char *unit; /* "" when dimensionless */
+	const char *help; /* what it is, and on which set-up: the sheet's words */
+	/* A mark for a value within tol of the truth: |value - truth| <=
+	 * tol * |truth| + tol_abs. */
+	double tol, tol_abs;
+	/* The true value on the rig whose factors are factor[] (lab_ops.nvary
+	 * of them), for session s (its initial parameters say the set-up the
+	 * student started from). -1 and *cause when there is none. */
+	int (*truth)(const double *factor, const struct eng_session *s, double *value,
+		     char **cause);
+	/* What s's own readings give, by the bench's analysis. -1 and *cause
+	 * when they give none (the readings it needs were not taken). */
+	int (*own)(const struct eng_session *s, double *value, char **cause);
+} lab_answer;
+
 typedef struct lab_ops {
 	const char *id;
 	const char *title;
@@ -270,6 +310,19 @@ typedef struct lab_ops {
 	size_t (*peaks)(const lab_reading *r, size_t k, lab_peak *out, size_t max);
 	/* With peaks: what its traces are read with. */
 	const lab_rule *rule;
+
+	/* A class's rigs: what varies from student to student (LAB_COUNT
+	 * against LAB_MAX_VARY), and rig(), which the runner calls once,
+	 * right after create, with one factor for each (all 1 outside a
+	 * class). The model keeps them through every set(). May be NULL and
+	 * 0: every student's rig is the same. */
+	const lab_vary *vary;
+	size_t nvary;
+	void (*rig)(lab_model *m, const double *factor);
+	/* What a student reports with `answer` (LAB_COUNT against
+	 * LAB_MAX_ANSWERS). May be NULL and 0. */
+	const lab_answer *answers;
+	size_t nanswers;
 } lab_ops;
 
 /* Writes y at x (0 .. xspan) into the scope's bins, widening the bin's band,
@@ -289,6 +342,7 @@ extern const char *const lab_off_on[];
 /* Index of a parameter or action by name, -1 if none. */
 int lab_param_index(const lab_ops *lab, const char *name);
 int lab_action_index(const lab_ops *lab, const char *name);
+int lab_answer_index(const lab_ops *lab, const char *name);
 /* Checks and converts text for parameter i: a number in range, 0/1 for a
  * switch, a choice by name. On error *cause names what would be accepted. */
 int lab_param_parse(const lab_param *p, const char *text, double *value, char **cause);

@@ -1,9 +1,12 @@
 /* engine/session.c - see session.h. */
 #include "session.h"
 
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "bench.h"
+#include "rig.h"
 #include "util.h"
 
 eng_session *session_new(const lab_ops *lab, unsigned long seed)
@@ -23,6 +26,7 @@ eng_session *session_new(const lab_ops *lab, unsigned long seed)
 	s->seed = seed;
 	for (size_t i = 0; i < lab->nparams; i++)
 		s->initial[i] = lab->params[i].def;
+	rig_draw(lab, NULL, s->rig.factor);
 	return s;
 }
 
@@ -36,6 +40,8 @@ void session_free(eng_session *s)
 	for (size_t i = 0; i < s->nreadings; i++)
 		reading_free(s->readings[i]);
 	free(s->readings);
+	free(s->rig.class_name);
+	free(s->rig.login);
 	free(s);
 }
 
@@ -62,4 +68,52 @@ void session_add_reading(eng_session *s, lab_reading *r)
 		s->readings = xrealloc(s->readings, s->capreadings * sizeof *s->readings);
 	}
 	s->readings[s->nreadings++] = r;
+}
+
+void session_set_rig(eng_session *s, const char *class_name, const char *login, const char *id)
+{
+	free(s->rig.class_name);
+	free(s->rig.login);
+	s->rig.class_name = class_name ? xstrdup(class_name) : NULL;
+	s->rig.login = login ? xstrdup(login) : NULL;
+	snprintf(s->rig.id, sizeof s->rig.id, "%s", id ? id : "");
+	rig_draw(s->lab, s->rig.id, s->rig.factor);
+	s->rig.pinned = 0;
+}
+
+int session_pin(eng_session *s, size_t j, double value)
+{
+	if (j >= s->lab->nvary || !(value > 0 && value <= RIG_PIN_MAX))
+		return -1;
+	s->rig.factor[j] = value;
+	s->rig.pinned |= 1u << j;
+	return 0;
+}
+
+void session_take_rig(eng_session *dst, const eng_rig *rig)
+{
+	/* rig may be dst's own: copy what it holds before freeing it */
+	eng_rig r = *rig;
+
+	r.class_name = rig->class_name ? xstrdup(rig->class_name) : NULL;
+	r.login = rig->login ? xstrdup(rig->login) : NULL;
+	free(dst->rig.class_name);
+	free(dst->rig.login);
+	dst->rig = r;
+}
+
+void session_answers_from_log(eng_session *s)
+{
+	memset(s->answers, 0, sizeof s->answers);
+	for (size_t i = 0; i < s->nlog; i++) {
+		char **w;
+		int n = cmd_words(s->log[i].cmd, &w), a;
+		double v;
+
+		if (n == 3 && strcmp(w[0], "answer") == 0 && (a = lab_answer_index(s->lab, w[1])) >= 0 &&
+		    parse_double(w[2], &v) == 0)
+			s->answers[a] = (eng_answer){ 1, v, s->log[i].tick };
+		if (n > 0)
+			cmd_free_words(n, w);
+	}
 }

@@ -51,6 +51,9 @@ struct lab_model {
 	/* equation of motion, from p */
 	double I, inv_I, ka2, c, tf, cq, wn;
 	double i_factor; /* bar non-uniformity, fixed for this rig */
+	/* A class's rig (free_vary): the spring's rate, the viscous damping
+	 * and the dry friction against their nominal values; 1 outside one. */
+	double rig[FREE_NVARY];
 	int mode;        /* +1/-1 slipping that way, 0 held by friction */
 	double scale[2]; /* of th and w, for the integrator's error test */
 	eng_system sys;
@@ -192,6 +195,12 @@ static double free_inertia(const double *p)
 	       p[FREE_MSTYLUS] * p[FREE_L] * p[FREE_L] + p[FREE_MSPRING] * p[FREE_A] * p[FREE_A] / 3;
 }
 
+/* The spring's true rate: its label K times the rig's factor. */
+static double spring_rate(const lab_model *m)
+{
+	return m->p[FREE_K] * m->rig[FREE_VARY_K];
+}
+
 static void derive(lab_model *m)
 {
 	m->ideal = m->p[FREE_IDEAL] != 0;
@@ -202,9 +211,9 @@ static void derive(lab_model *m)
 	m->I = free_inertia(m->p) +
 	       (m->ideal ? 0 : (m->i_factor - 1) * m->p[FREE_MBAR] * m->p[FREE_L] * m->p[FREE_L] / 3);
 	m->inv_I = 1 / m->I;
-	m->ka2 = m->p[FREE_K] * m->p[FREE_A] * m->p[FREE_A];
-	m->c = m->p[FREE_C];
-	m->tf = m->p[FREE_TF];
+	m->ka2 = spring_rate(m) * m->p[FREE_A] * m->p[FREE_A];
+	m->c = m->p[FREE_C] * m->rig[FREE_VARY_C];
+	m->tf = m->p[FREE_TF] * m->rig[FREE_VARY_TF];
 	m->cq = m->ideal ? 0 : AIR_QUADRATIC;
 	m->wn = sqrt(m->ka2 / m->I);
 }
@@ -238,10 +247,10 @@ static double scale_reading(lab_model *m)
 	if (m->load <= 0)
 		return 0;
 	if (m->ideal)
-		return 1000 * f / m->p[FREE_K];
+		return 1000 * f / spring_rate(m);
 	/* Coils pressed together hold the first newtons: the line only
 	 * straightens above about half a kilogram. */
-	ext = 1000 * (f - SPRING_PRELOAD * (1 - exp(-f / SPRING_PRELOAD))) / m->p[FREE_K];
+	ext = 1000 * (f - SPRING_PRELOAD * (1 - exp(-f / SPRING_PRELOAD))) / spring_rate(m);
 	if (m->noise)
 		ext += noise_gauss(m->rng_scale, SCALE_SCATTER);
 	return SCALE_STEP * round(ext / SCALE_STEP);
@@ -269,6 +278,8 @@ static lab_model *free_create(const double *params, unsigned long seed)
 	double y[2] = { 0, 0 };
 
 	memcpy(m->p, params, sizeof m->p);
+	for (size_t j = 0; j < FREE_NVARY; j++)
+		m->rig[j] = 1;
 	m->i_factor = 1 + noise_uniform(rig, 0.01);
 	m->drum_phase = 2 * M_PI * gsl_rng_uniform(rig);
 	noise_free(rig);
@@ -317,6 +328,16 @@ static int restart(lab_model *m, const double *y)
 	set_scale(m);
 	eng_ode_set_step(m->ode, step_for(m));
 	return eng_ode_set(m->ode, m->tick, y);
+}
+
+/* Called once, at rest before anything happens: the rig's factors. */
+static void free_rig(lab_model *m, const double *factor)
+{
+	double y[2] = { 0, 0 };
+
+	memcpy(m->rig, factor, sizeof m->rig);
+	derive(m);
+	restart(m, y);
 }
 
 static int free_set(lab_model *m, size_t i, double v, char **cause)
@@ -715,4 +736,9 @@ const lab_ops lab_free = {
 	.analyze = free_analyze,
 	.peaks = free_peaks,
 	.rule = &free_rule,
+	.vary = free_vary,
+	.nvary = LAB_COUNT(free_vary, LAB_MAX_VARY),
+	.rig = free_rig,
+	.answers = free_answers,
+	.nanswers = LAB_COUNT(free_answers, LAB_MAX_ANSWERS),
 };

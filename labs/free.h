@@ -28,6 +28,18 @@ enum free_param {
 	FREE_NPARAMS
 };
 extern const lab_param free_params[FREE_NPARAMS];
+
+/* What varies from rig to rig in a class, in the order of free_vary[]
+ * (labs/free_class.c). */
+enum free_vary_index { FREE_VARY_K, FREE_VARY_C, FREE_VARY_TF, FREE_NVARY };
+extern const lab_vary free_vary[FREE_NVARY];
+/* What a student reports (labs/free_class.c). */
+enum free_answer_index { FREE_ANS_K, FREE_NANSWERS };
+extern const lab_answer free_answers[FREE_NANSWERS];
+struct eng_session;
+/* The spring's stiffness, N/m, from the spring test's readings as the
+ * analysis fits it (labs/free_analysis.c): -1 and *cause without two. */
+int free_spring_rate(const struct eng_session *s, double *K, char **cause);
 extern const char free_sheet[];
 
 /* Actions: the index of each in free_actions[], which free_act switches on. */

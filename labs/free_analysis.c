@@ -318,6 +318,20 @@ static void write_text(const eng_session *s, const spring_fit *sp, const free_ca
 		    "nu = delta / sqrt(4 pi^2 + delta^2); delta from peak-to-peak amplitudes.\n");
 }
 
+int free_spring_rate(const eng_session *s, double *K, char **cause)
+{
+	spring_fit sp = fit_spring(s);
+
+	if (!isfinite(sp.K)) {
+		*cause = xasprintf("the spring test needs at least two loads recorded (hang KG, "
+				   "record); this session has %d",
+				   sp.points);
+		return -1;
+	}
+	*K = sp.K;
+	return 0;
+}
+
 int free_analyze(const struct eng_session *s, int json, strbuf *out, char **cause)
 {
 	spring_fit sp = fit_spring(s);

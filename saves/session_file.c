@@ -27,6 +27,7 @@
 #include <zlib.h>
 
 #include "../engine/bench.h"
+#include "../engine/rig.h"
 #include "../labs/lab.h"
 
 #define MAGIC "benchtop-session"
@@ -204,9 +205,27 @@ static void emit_session(const eng_session *s, sink *k)
 
 	sb_printf(out, "# benchtop session: %s, %s\n", lab->id, lab->title);
 	sb_add(out, "# the format is described in benchtop-session(5)\n");
-	sb_printf(out, "%s %d.%d\n", MAGIC, SESSION_FORMAT_MAJOR, SESSION_FORMAT_MINOR);
+	/* A session made outside a class is a 1.1 file still, as before
+	 * classes: only the rig's lines need 1.2. */
+	sb_printf(out, "%s %d.%d\n", MAGIC, SESSION_FORMAT_MAJOR,
+		  s->rig.class_name ? SESSION_FORMAT_MINOR : 1);
 	sb_printf(out, "lab %s\n", lab->id);
 	sb_printf(out, "seed %lu\n", s->seed);
+	if (s->rig.class_name) {
+		/* The rig, as its number and its pins: the factors follow from
+		 * them (engine/rig.h), and the file does not spell them out. */
+		sb_add(out, "class ");
+		add_word(out, s->rig.class_name);
+		sb_add(out, "\nlogin ");
+		add_word(out, s->rig.login ? s->rig.login : "");
+		sb_printf(out, "\nrig %s\n", s->rig.id);
+		for (size_t j = 0; j < lab->nvary; j++)
+			if (s->rig.pinned & (1u << j)) {
+				sb_printf(out, "pin %s ", lab->vary[j].name);
+				sb_add_double(out, s->rig.factor[j]);
+				sb_addc(out, '\n');
+			}
+	}
 	sb_add(out, "time ");
 	add_time(out, s->tick);
 	sb_addc(out, '\n');
@@ -265,6 +284,12 @@ typedef struct parser {
 	int ended;             /* the end-of-session line has been read */
 	int seen_seed, seen_time;
 	unsigned char seen_initial[LAB_MAX_PARAMS];
+	/* The rig's lines, applied at the end (a pin must follow the rig's
+	 * number, which draws the factors it replaces). */
+	char *class_name, *login;
+	char rig_id[RIG_ID_LEN + 1];
+	double pin[LAB_MAX_VARY];
+	unsigned pinned;
 	lab_reading *r; /* the reading being read, not yet in s */
 	lab_trace *t;   /* the trace being read, not yet in r */
 	size_t rows;    /* rows t still needs */
@@ -788,7 +813,56 @@ static int one_of(const char *key, const char *const *list)
 }
 
 static const char *const in_reading_keys[] = { "num", "word", "trace", "end", NULL };
-static const char *const top_keys[] = { "seed", "time", "initial", "log", "reading", END_KEY, NULL };
+static const char *const top_keys[] = { "seed",  "time", "initial", "log", "reading",
+					"class", "login", "rig", "pin", END_KEY, NULL };
+
+/* class NAME, login NAME, rig ID, pin NAME FACTOR (format 1.2): the rig
+ * the session ran on. */
+static int read_rig_line(parser *ps, const char *key)
+{
+	const lab_ops *lab = ps->s->lab;
+	char *w[2];
+
+	if (strcmp(key, "class") == 0 || strcmp(key, "login") == 0) {
+		char **to = key[0] == 'c' ? &ps->class_name : &ps->login;
+
+		if (*to)
+			return fail(ps, "a second '%s' line", key);
+		if (words(ps, key[0] == 'c' ? "class NAME" : "login NAME", 1, w))
+			return -1;
+		*to = xstrdup(w[0]);
+		return 0;
+	}
+	if (strcmp(key, "rig") == 0) {
+		if (ps->rig_id[0])
+			return fail(ps, "a second 'rig' line");
+		if (words(ps, "rig NUMBER", 1, w))
+			return -1;
+		if (rig_id_valid(w[0]))
+			return fail(ps, "a rig number is %d hexadecimal digits (lower case), not '%.40s'",
+				    RIG_ID_LEN, w[0]);
+		memcpy(ps->rig_id, w[0], RIG_ID_LEN + 1);
+		return 0;
+	}
+	{
+		double v;
+		int j = -1;
+
+		if (words(ps, "pin NAME FACTOR", 2, w))
+			return -1;
+		for (size_t k = 0; k < lab->nvary; k++)
+			if (strcmp(lab->vary[k].name, w[0]) == 0)
+				j = (int)k;
+		if (j < 0)
+			return fail(ps, "the %s bench's rig has no value '%.40s' to pin", lab->id, w[0]);
+		if (parse_double(w[1], &v) || !(v > 0 && v <= RIG_PIN_MAX))
+			return fail(ps, "a pin is a factor above 0 and at most %g, not '%.40s'",
+				    RIG_PIN_MAX, w[1]);
+		ps->pin[j] = v;
+		ps->pinned |= 1u << j;
+		return 0;
+	}
+}
 
 /* The end-of-session line: its checksum must be that of every line above
  * it. Without the checksum ("end-of-session" alone, for a file edited by
@@ -841,6 +915,9 @@ static int read_top(parser *ps, const char *key)
 		return read_time(ps);
 	if (strcmp(key, "initial") == 0)
 		return read_initial(ps);
+	if (strcmp(key, "class") == 0 || strcmp(key, "login") == 0 || strcmp(key, "rig") == 0 ||
+	    strcmp(key, "pin") == 0)
+		return read_rig_line(ps, key);
 	if (!ps->seen_time)
 		return fail(ps, "'%s' before the 'time' line", key);
 	return strcmp(key, "log") == 0 ? read_log(ps) : read_reading(ps);
@@ -926,6 +1003,16 @@ static int read_finish(parser *ps)
 	if (ps->minor >= 1 && !ps->ended)
 		return fail(ps, "the file stops here without its '" END_KEY "' line: it was cut "
 				"short");
+	if (ps->class_name || ps->login || ps->rig_id[0] || ps->pinned) {
+		if (!ps->class_name || !ps->login || !ps->rig_id[0])
+			return fail(ps, "a session made in a class has all three of its 'class', "
+					"'login' and 'rig' lines");
+		session_set_rig(ps->s, ps->class_name, ps->login, ps->rig_id);
+		for (size_t j = 0; j < ps->s->lab->nvary; j++)
+			if (ps->pinned & (1u << j))
+				session_pin(ps->s, j, ps->pin[j]);
+	}
+	session_answers_from_log(ps->s);
 	return 0;
 }
 
@@ -943,6 +1030,8 @@ static eng_session *parse(parser *ps, char **cause)
 	sb_free(&ps->in);
 	trace_free(ps->t);
 	reading_free(ps->r);
+	free(ps->class_name);
+	free(ps->login);
 	if (ps->cause) {
 		session_free(ps->s);
 		*cause = ps->cause;

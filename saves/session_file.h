@@ -28,7 +28,7 @@
 #include "../engine/util.h"
 
 #define SESSION_FORMAT_MAJOR 1
-#define SESSION_FORMAT_MINOR 1
+#define SESSION_FORMAT_MINOR 2
 /* The longest word (a label, a name, a text field) the reader takes: the
  * bench's longest label. With it every line the writer can make of what it
  * read stays under the reader's line limit. */

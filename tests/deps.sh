@@ -14,6 +14,7 @@ have_cmd pkg-config || missing="$missing pkg-config"
 have_pc ncursesw || missing="$missing libncurses-dev"
 have_pc gsl || missing="$missing libgsl-dev"
 have_pc zlib || missing="$missing zlib1g-dev"
+have_pc nettle || missing="$missing nettle-dev"
 { have_pc readline || [ -f /usr/include/readline/readline.h ]; } || missing="$missing libreadline-dev"
 for p in $test_pkgs; do
 	case $p in

@@ -18,6 +18,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "../saves/class.h"
 #include "../saves/autosave.h"
 #include "../saves/session_file.h"
 #include "dialog.h"
@@ -109,7 +110,7 @@ static eng_bench *replay(const eng_session *s, char **cause)
 
 	progress_next = mono_s() + PROGRESS_AFTER_S;
 	bench_replay_progress = show_progress;
-	b = bench_from_session(s, cause);
+	b = class_bench_from_session(s, cause);
 	bench_replay_progress = NULL;
 	return b;
 }
@@ -228,7 +229,7 @@ eng_bench *sessions_open(const lab_ops *lab, const eng_session *resume, const ch
 	}
 	free(err);
 	if (!b)
-		b = bench_new(lab, opt->seed_set ? opt->seed : fresh_seed(), cause);
+		b = class_bench_new(lab, opt->seed_set ? opt->seed : fresh_seed(), cause);
 	return b;
 }
 

@@ -106,7 +106,8 @@ static int run_analysis(eng_bench *b, void *ctx)
 {
 	struct analysis_job *j = ctx;
 
-	j->rc = b->lab->analyze(b->sess, 0, &j->text, &j->cause);
+	j->rc = bench_analysis_closed(b, &j->cause) ? -1
+						     : bench_analyze(b->sess, 0, &j->text, &j->cause);
 	return j->rc;
 }
 
