@@ -22,7 +22,7 @@ for lab in free forced gear; do
 	bench --new "$lab"
 	check "the $lab bench comes up" wait_for "a analyse"
 	tmx send-keys ':' Tab
-	check "  Tab on an empty line lists the commands" wait_for "analyze  at  "
+	check "  Tab on an empty line lists the commands" wait_for "analyze  answer  at  "
 	check "  every name from benchtop commands $lab is on the screen" all_shown "$lab"
 	# (the title row, line 1, is cut to leave room for the clock)
 	check "  and none is cut with an ellipsis" sh -c "! tmux -L $SOCK capture-pane -p | tail -n +2 | grep -q '…'"
@@ -39,7 +39,7 @@ check "help's topics are listed" wait_for "sheet  "
 # list is drawn, on a loaded machine)
 check "  every parameter, command and action, and sheet" within 10 sh -c "
 	for w in variac ambient ideal J set speed wait replace trim unlock sheet; do
-		tmux -L $SOCK capture-pane -p | tail -n +20 | tr -s ' ' '\n' | grep -qx \$w || exit 1
+		tmux -L $SOCK capture-pane -p | tail -n +19 | tr -s ' ' '\n' | grep -qx \$w || exit 1
 	done"
 check "  none cut with an ellipsis" sh -c "! tmux -L $SOCK capture-pane -p | tail -n +2 | grep -q '…'"
 tmx send-keys 'sheet' Enter
