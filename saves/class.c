@@ -27,7 +27,8 @@
 #define CONF_VERSION 1
 /* The modes class init sets, whatever the umask: see class.h. */
 #define MODE_DIR 02750
-#define MODE_BOX 03730
+#define MODE_LIVE 03730
+#define MODE_DROP 03733
 #define MODE_FILE 0640
 /* The largest class.conf or pins file read: a few hundred bytes a line. */
 #define MAX_CONF (1L << 20)
@@ -604,7 +605,13 @@ int class_init(const class_init_opts *o, strbuf *out, char **cause)
 	rc = -1;
 	{
 		char *box = join(real, CLASS_DROP), *live = join(real, CLASS_LIVE);
-		int bad = make_dir(box, MODE_BOX, gid, cause) || make_dir(live, MODE_BOX, gid, cause);
+		/* The drop box is the instructor's group's, not the students':
+		 * a submission (0640) inherits it, so no student can read
+		 * another's. The students reach it through the class
+		 * directory, which only their group may enter, and add to it
+		 * through its bits for others. */
+		int bad = make_dir(box, MODE_DROP, getegid(), cause) ||
+			  make_dir(live, MODE_LIVE, gid, cause);
 
 		free(box);
 		free(live);
@@ -642,10 +649,15 @@ int class_init(const class_init_opts *o, strbuf *out, char **cause)
 		sb_printf(out, "  group: %s\n", g ? g->gr_name : "(none)");
 		if (!o->group)
 			sb_printf(out,
-				  "give the directory the students' group (they must be in it, and you):\n"
-				  "  chgrp -R GROUP %s && chmod g+s %s\n"
-				  "or make the class with --group GROUP\n",
-				  real, real);
+				  "give the class the students' group (the students must be in it, and "
+				  "you), keeping its key:\n"
+				  "  benchtop class init %s --group GROUP\n",
+				  real);
+		else if (gid == getegid())
+			sb_printf(out, "warning: the students' group %s is your own primary group as "
+				       "well, which the drop box takes: students could read each "
+				       "other's submissions; use a group of the students' only\n",
+				  o->group);
 		sb_printf(out, "students join with: benchtop --class %s (or BENCHTOP_CLASS=%s)\n",
 			  real, real);
 	}

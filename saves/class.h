@@ -2,15 +2,20 @@
  * saves/class.h - a class: a directory an instructor makes with `benchtop
  * class init`, which students' benchtops join (benchtop-class(7)).
  *
+ *   DIR/            2750, the students' group: only they (and the
+ *                   instructor) may enter the class
  *   DIR/class.conf  the class's name, its random key, its benches, the
  *                   due date and its settings (0640: the students' group
  *                   reads it, for their benchtop draws their rig from it)
  *   DIR/roster      the logins expected, one a line (optional)
  *   DIR/pins        LOGIN LAB NAME FACTOR lines: a student's rig value
  *                   pinned by the instructor, which wins over the draw
- *   DIR/submit/     the drop box (3730: the group may add files but not
- *                   list, read, replace or remove them)
- *   DIR/live/       what each student's benchtop is doing (3730 as well)
+ *   DIR/submit/     the drop box, 3733 in the instructor's own group: the
+ *                   students (others to it) may add files, but not list,
+ *                   read, replace or remove them; each file inherits the
+ *                   instructor's group and is 0640
+ *   DIR/live/       what each student's benchtop is doing, 3730 in the
+ *                   students' group (nothing in it is secret)
  *
  * A rig number is HMAC-SHA256 of the student's login under the class's key,
  * cut to RIG_ID_LEN hex digits (engine/session.h): it names one student's

@@ -418,8 +418,8 @@ static void test_submit(void)
 	      "a submission lands, named for who and which bench, with a receipt");
 	check(count_files(box, "dave--free--") == 1 && count_files(box, ".part-") == 0,
 	      "one file, no temporary left");
-	check(stat(box, &st) == 0 && (st.st_mode & 07777) == 03730,
-	      "the drop box is 3730: the group adds, cannot list; sticky; the group kept (%o)",
+	check(stat(box, &st) == 0 && (st.st_mode & 07777) == 03733,
+	      "the drop box is 3733: others add, cannot list; sticky; its group kept (%o)",
 	      (unsigned)(st.st_mode & 07777));
 	check(class_submit(c, o, &out, &cause) == -1 && strstr(cause, "not on"),
 	      "a session on the rig of another class is refused (%s)", cause);
