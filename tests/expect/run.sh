@@ -6,14 +6,17 @@
 . "$(dirname "$0")/../cli/lib.sh"
 exp=$1
 lab=$(basename "$exp" .exp)
+# class.exp plays a student on the free bench in a class
+[ "$lab" = class ] && lab=free class=1
 if ! command -v expect >/dev/null; then
 	fail "expect is not installed (make deps installs it)"
 	finish
 	exit
 fi
 # the readings the lab takes, and a line its analysis must have
-case $lab in
+case $lab${class:+ class} in
 free) readings=9 result='through 6 points' ;;
+free\ class) readings=6 result='through 6 points' ;;
 forced) readings=14 result='^tellus +[0-9.]+ +[0-9.]+ +phase ' ;;
 gear) readings=4 result='^Circulating power: with 1 kg' ;;
 servo) readings=7 result='^Resonance \(peak of gyro/tacho' ;;
