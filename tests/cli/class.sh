@@ -38,6 +38,15 @@ ok "submit outside a class says so" grep -q 'not in a class' nosub.out
 rc=$?
 ok "a --class that is not a class stops with a clear message ($(cat nc.out))" \
 	[ $rc -eq 1 ] && grep -q "is not a class" nc.out
+"$B" class init "$T/closed" --hide-analysis >/dev/null 2>&1
+"$B" --class "$T/closed" run free -e "hang 1; record; analyze" >closed.out 2>&1
+rc=$?
+ok "with --hide-analysis, analyze is refused until the student submits" \
+	[ $rc -eq 1 ] && grep -q 'the analysis opens once you have submitted' closed.out
+"$B" --class "$T/closed" run free -e "hang 1; record; hang 2; record; submit; analyze" >open.out 2>&1
+ok "  and opens once submitted" grep -q '^Spring test: K = ' open.out
+"$B" --class "$T/solo" run free -e "hang 1; record; hang 2; record; analyze" >solo.out 2>&1
+ok "  while a class without it leaves the analysis open" grep -q '^Spring test: K = ' solo.out
 mkdir "$T/busy" && touch "$T/busy/x"
 "$B" class init "$T/busy" >busy.out 2>&1
 ok "class init refuses a directory that holds files and is not a class" \
