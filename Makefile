@@ -4,7 +4,7 @@
 #   make run      build and open the lab
 #   make test     build and run every test; ends with "N passed, N failed"
 #   make bench    speed, start-up and memory figures
-#   make install  PREFIX=/usr/local DESTDIR= : the program, its man pages and
+#   make install  PREFIX=/usr/local DESTDIR= : the program, its three man pages and
 #                 the benches' physics references (labs/*.md) in DOCDIR
 #   SAN=1         build with -fsanitize=address,undefined
 #   TSAN=1        build with -fsanitize=thread
@@ -133,22 +133,24 @@ $(BUILD)/tests/bench_%: tests/bench/bench_%.c $(CORE_O)
 
 install: all
 	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5 \
-	  $(DESTDIR)$(DOCDIR)
+	  $(DESTDIR)$(MANDIR)/man7 $(DESTDIR)$(DOCDIR)
 	install -m 755 $(PROG) $(DESTDIR)$(BINDIR)/benchtop
 	install -m 644 man/benchtop.1 $(DESTDIR)$(MANDIR)/man1/benchtop.1
 	install -m 644 man/benchtop-session.5 $(DESTDIR)$(MANDIR)/man5/benchtop-session.5
+	install -m 644 man/benchtop-class.7 $(DESTDIR)$(MANDIR)/man7/benchtop-class.7
 	install -m 644 $(REFS) $(DESTDIR)$(DOCDIR)
 
 uninstall:
 	rm -f $(DESTDIR)$(BINDIR)/benchtop $(DESTDIR)$(MANDIR)/man1/benchtop.1 \
 	      $(DESTDIR)$(MANDIR)/man5/benchtop-session.5 \
+	      $(DESTDIR)$(MANDIR)/man7/benchtop-class.7 \
 	      $(addprefix $(DESTDIR)$(DOCDIR)/,$(notdir $(REFS)))
 	rmdir $(DESTDIR)$(DOCDIR) 2>/dev/null || true
 
 lint:
 	cppcheck --quiet --enable=warning,performance,portability --std=c11 \
 	  --suppress=missingIncludeSystem --error-exitcode=1 engine labs saves tui cli
-	mandoc -Tlint -W warning man/benchtop.1 man/benchtop-session.5
+	mandoc -Tlint -W warning man/benchtop.1 man/benchtop-session.5 man/benchtop-class.7
 
 # The tree is close to .clang-format, not formatted by it: format what you
 # write, not everyone's files.   make format FILES="labs/gear.c labs/gear.h"

@@ -636,7 +636,7 @@ int class_init(const class_init_opts *o, strbuf *out, char **cause)
 
 			class_due_text(&tmp, due_text, sizeof due_text);
 		}
-		sb_printf(out, "%s class in %s%s\n", old ? "updated the" : "made a", real,
+		sb_printf(out, "%s class in %s%s\n", old ? "updated the" : "made a", o->dir,
 			  old ? " (its key, drop box and pins kept)" : "");
 		if (nroster)
 			sb_printf(out, "  roster: %zu logins\n", nroster);

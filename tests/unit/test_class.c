@@ -24,6 +24,7 @@
 #include "../saves/class.h"
 #include "../saves/session_file.h"
 #include "check.h"
+#include "read_file.h"
 
 static char tmp[256];
 
@@ -456,6 +457,67 @@ static void test_submit(void)
 	free(box);
 }
 
+/* A tolerance as benchtop-class(7) writes it: "3 %", "0.002 rad/s" or
+ * "2 % + 0.001 N/m". */
+static void tol_text(const lab_answer *a, char *buf, size_t n)
+{
+	if (a->tol > 0 && a->tol_abs > 0)
+		snprintf(buf, n, "%g %% + %g %s", 100 * a->tol, a->tol_abs, a->unit);
+	else if (a->tol > 0)
+		snprintf(buf, n, "%g %%", 100 * a->tol);
+	else
+		snprintf(buf, n, "%g %s", a->tol_abs, a->unit);
+}
+
+/* benchtop-class(7) gives, under "The LAB bench", a row for each of the
+ * bench's varying values with its spread and one for each answer with its
+ * tolerance: a bench that changes either without the page fails here. */
+static void test_man_tables(void)
+{
+	char *man = slurp("man/benchtop-class.7");
+
+	if (!check(man != NULL, "benchtop-class(7) is there to read"))
+		return;
+	for (size_t k = 0; k < lab_count; k++) {
+		const lab_ops *lab = lab_all[k];
+		char head[64], row[256];
+		const char *sec, *end;
+		int ok = 1;
+
+		if (!lab->ready || (!lab->nvary && !lab->nanswers))
+			continue;
+		snprintf(head, sizeof head, "\n.Ss The %s bench\n", lab->id);
+		sec = strstr(man, head);
+		if (!check(sec != NULL, "benchtop-class(7) has a subsection for the %s bench", lab->id))
+			continue;
+		end = strstr(sec + 1, "\n.S");
+		for (size_t j = 0; j < lab->nvary; j++) {
+			const char *hit;
+
+			snprintf(row, sizeof row, "\n.It Li %s Ta %g %% Ta ", lab->vary[j].name,
+				 100 * lab->vary[j].spread);
+			hit = strstr(sec, row);
+			ok = ok && hit && (!end || hit < end);
+			if (!hit || (end && hit > end))
+				printf("    (no row \"%s\")\n", row + 1);
+		}
+		for (size_t j = 0; j < lab->nanswers; j++) {
+			char tol[96];
+			const char *hit;
+
+			tol_text(&lab->answers[j], tol, sizeof tol);
+			snprintf(row, sizeof row, "\n.It Li %s Ta %s Ta ", lab->answers[j].name, tol);
+			hit = strstr(sec, row);
+			ok = ok && hit && (!end || hit < end);
+			if (!hit || (end && hit > end))
+				printf("    (no row \"%s\")\n", row + 1);
+		}
+		check(ok, "benchtop-class(7) gives the %s bench's %zu spreads and %zu tolerances", lab->id,
+		      lab->nvary, lab->nanswers);
+	}
+	free(man);
+}
+
 static void test_init(void)
 {
 	class_init_opts o = { 0 };
@@ -515,6 +577,7 @@ int main(void)
 		return 1;
 	umask(077); /* class init sets its modes itself */
 	test_contracts();
+	test_man_tables();
 	test_rigs();
 	test_pins();
 	test_model_follows();
