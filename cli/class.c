@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "../saves/class.h"
+#include "../saves/live.h"
 #include "../saves/session_file.h"
 #include "../tui/output.h"
 #include "cli.h"
@@ -102,6 +103,8 @@ int cli_class(int argc, char **argv)
 		return cli_usage_error(class_usage, "class needs init, status or watch");
 	if (!strcmp(argv[0], "init"))
 		return class_init_cmd(argc - 1, argv + 1);
+	if (!strcmp(argv[0], "status") || !strcmp(argv[0], "watch"))
+		return cli_class_status(argc - 1, argv + 1, !strcmp(argv[0], "watch"));
 	return cli_usage_error(class_usage, "class: no command '%s' (init, status, watch)",
 			       argv[0]);
 }
@@ -126,6 +129,7 @@ int cli_join(const char *given)
 		return 1;
 	}
 	class_join(c, login);
+	live_start();
 	return 0;
 }
 

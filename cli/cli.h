@@ -36,6 +36,9 @@ int cli_export(int argc, char **argv);
 int cli_script(int argc, char **argv);
 /* cli/class.c. benchtop class init|status|watch. */
 int cli_class(int argc, char **argv);
+/* cli/class_status.c. benchtop class status DIR [--json], and (watch)
+ * benchtop class watch DIR. */
+int cli_class_status(int argc, char **argv, int watch);
 /* Joins the class given (--class DIR, or NULL: $BENCHTOP_CLASS, then the
  * system's default) as this user: 0, also when there is no class; 1 after
  * saying why on standard error. */

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "../saves/class.h"
+#include "../saves/live.h"
 #include "../engine/bench.h"
 #include "../saves/session_file.h"
 #include "cli.h"
@@ -158,6 +159,8 @@ int cli_run(int argc, char **argv)
 		}
 	}
 	fflush(stdout);
+	/* A batch run is short: its state once, at its end ("left" follows at exit). */
+	live_update(b, live_clock());
 	if (outpath) {
 		if (session_save(b->sess, outpath, &cause)) {
 			out_error("benchtop: %s\n", cause);

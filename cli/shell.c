@@ -25,6 +25,7 @@
 #include "../saves/class.h"
 #include "../engine/bench.h"
 #include "../saves/autosave.h"
+#include "../saves/live.h"
 #include "../saves/session_file.h"
 #include "cli.h"
 #include "../tui/lineedit.h"
@@ -405,6 +406,7 @@ int cli_shell_start(const shell_start *st)
 		}
 		if (tty && b->sess->nlog + b->sess->nreadings != before)
 			autosave(b, &slot, why, 0);
+		live_update(b, live_clock()); /* the class's live view */
 		free(line);
 	}
 	if (tty) {

@@ -34,6 +34,7 @@
 #include "output.h"
 #include "../engine/thread.h"
 #include "../saves/autosave.h"
+#include "../saves/live.h"
 #include "bench_view.h"
 #include "chooser.h"
 #include "cmdline.h"
@@ -548,6 +549,7 @@ static int run_bench(session_ui *u, int fps, char **cause)
 			autosave(u, t);
 			next_save = t + period;
 		}
+		live_tick(u->t, u->snap.nlog, t); /* the class's live view: cheap unless due */
 	}
 	/* The last autosave decides the exit status. The screen is about to
 	 * go, so a failure is told on standard error (tui_main), not on the
