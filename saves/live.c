@@ -42,7 +42,8 @@ static struct {
 	int written;      /* a status is on disk */
 	double last;      /* the caller's clock at the last write */
 	size_t last_nlog; /* what live_tick last saw */
-	live_status cur;  /* as last written */
+	live_status disk; /* as last written */
+	live_status cur;  /* as last seen: what "left" says */
 	int left;
 } live;
 
@@ -141,14 +142,15 @@ void live_update(const eng_bench *b, double now)
 	if (!live.on || live.left || getpid() != live.pid)
 		return;
 	status_of(b, &st);
-	changed = !live.written || memcmp(&st, &live.cur, sizeof st) != 0;
+	changed = !live.written || memcmp(&st, &live.disk, sizeof st) != 0;
+	live.cur = st;
 	if (changed && live.written && now - live.last < LIVE_MIN_PERIOD)
 		return; /* kept for the next call */
 	if (!changed && now - live.last < LIVE_HEARTBEAT)
 		return;
 	if (changed)
 		live.active = (long long)time(NULL);
-	live.cur = st;
+	live.disk = st;
 	live.last = now;
 	live.written = 1;
 	write_status(&st, "running");
