@@ -25,8 +25,9 @@ static const struct {
 	int width; /* the last column takes what is left */
 	int right; /* numbers to the right */
 } cols[C_N] = {
-	{ "LOGIN", 14, 0 }, { "BENCH", 8, 0 },   { "STATE", 11, 0 },  { "READINGS", 8, 1 },
-	{ "ANSWERS", 7, 1 }, { "SUBMIT", 6, 0 }, { "ACTIVE", 8, 0 },  { "HOST", 0, 0 },
+	/* each wide enough for its title and the sort mark after it */
+	{ "LOGIN", 14, 0 }, { "BENCH", 8, 0 },   { "STATE", 11, 0 },  { "READINGS", 9, 1 },
+	{ "ANSWERS", 8, 1 }, { "SUBMIT", 7, 0 }, { "ACTIVE", 8, 0 },  { "HOST", 0, 0 },
 };
 
 static int sort_col = C_LOGIN, sort_down;
