@@ -327,3 +327,58 @@ srss=$(sed 's/.*peak_rss_kb=\([0-9]*\).*/\1/' "$tmp/servo-anim.txt" | median)
 echo "  scopes running, median bytes/s: $sbytes $(verdict "$sbytes" 2500)"
 echo "  scopes running, median CPU %: $scpu $(verdict "$scpu" 1)"
 echo "  scopes running, median peak memory kB: $srss $(verdict "$srss" 10000)"
+
+# ---- the instructor's live view with 300 students (issue 13) ----
+# 300 status files kept up as the students' benchtops would (saves/live.h:
+# a write on a change of state at most every 2 s, a heartbeat every 30 s;
+# here each student changes state every 10 s on average, so about 40
+# writes a second in all), and benchtop class watch on a pseudo-terminal
+# over 20 s: its CPU and the bytes it sends; then class status, timed.
+echo "== live view: 300 students, benchtop class watch at 80x24 over 20 s, class status"
+cls=$tmp/class300
+"$prog" class init "$cls" >/dev/null 2>&1
+python3 - "$cls/live" 300 30 <<'PY' &
+import os, random, sys, time
+d, n, secs = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
+now = int(time.time())
+st = [dict(login="s%03d" % i, readings=0, answers=0, sub=0, seen=0.0) for i in range(n)]
+def write(s):
+    t = int(time.time())
+    text = ("benchtop-live 1\nlogin %s\nbench free\npid 1\nhost elsewhere\nstarted %d\n"
+            "active %d\nseen %d\nreadings %d\nanswers %d\nsubmitted %d\nstate running\n"
+            % (s["login"], now, t, t, s["readings"], s["answers"], s["sub"]))
+    tmp = "%s/.%s.tmp" % (d, s["login"])
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.rename(tmp, "%s/%s.%016x.live" % (d, s["login"], 0))
+    s["seen"] = time.monotonic()
+for s in st:
+    write(s)
+end = time.monotonic() + secs
+while time.monotonic() < end:
+    t0 = time.monotonic()
+    for s in st:
+        if random.random() < 0.1 / 10:  # a change every 10 s, checked 10 times a second
+            s["readings"] += 1
+            write(s)
+        elif t0 - s["seen"] > 30:
+            write(s)
+    time.sleep(max(0, 0.1 - (time.monotonic() - t0)))
+PY
+writer=$!
+n=0
+while [ "$(ls "$cls/live" | wc -l)" -lt 300 ] && [ $n -lt 200 ]; do sleep 0.05; n=$((n + 1)); done
+python3 "$meter" --seconds 20 --after 2 -- "$prog" class watch "$cls" 2>/dev/null >"$tmp/watch.txt"
+wbytes=$(sed 's/.*bytes_per_s=\([0-9]*\).*/\1/' "$tmp/watch.txt")
+wcpu=$(sed 's/.*cpu_pct=\([0-9.]*\).*/\1/' "$tmp/watch.txt")
+echo "  class watch, CPU %: $wcpu $(verdict "$wcpu" 1)"
+echo "  class watch, bytes/s: $wbytes $(verdict "$wbytes" 2500)"
+for i in 1 2 3 4 5; do
+	s0=$(date +%s%N)
+	"$prog" class status "$cls" >/dev/null
+	echo $((($(date +%s%N) - s0) / 1000000))
+done >"$tmp/status-ms.txt"
+sms=$(median <"$tmp/status-ms.txt")
+echo "  class status of 300, median ms: $sms $(verdict "$sms" 100)"
+kill "$writer" 2>/dev/null
+wait "$writer" 2>/dev/null
