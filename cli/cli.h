@@ -42,6 +42,8 @@ int cli_class(int argc, char **argv);
 int cli_join(const char *given);
 /* benchtop submit FILE, in the class given or found. */
 int cli_submit(int argc, char **argv, const char *given);
+/* cli/grade.c. benchtop grade DIR [--csv FILE] [--json]. */
+int cli_grade(int argc, char **argv);
 /* Reads a whole file ("-" is standard input). NULL and *cause on error. */
 char *cli_slurp(const char *path, size_t *len, char **cause);
 

@@ -31,6 +31,7 @@ static const char usage_text[] =
 	"       benchtop commands [LAB]\n"
 	"       benchtop [--class DIR] submit FILE\n"
 	"       benchtop class init|status|watch DIR ...\n"
+	"       benchtop grade DIR [--csv FILE] [--json]\n"
 	"       benchtop list | --help | --version\n";
 
 static void help(void)
@@ -51,6 +52,7 @@ static void help(void)
 	      "  commands [LAB]   the command language's commands (and LAB's actions)\n"
 	      "  submit FILE      put a session into the class's drop box\n"
 	      "  class ...        make a class, see who is where (benchtop-class(7))\n"
+	      "  grade DIR        check and mark every submission of the class at DIR\n"
 	      "  --class DIR      work in the class at DIR (or BENCHTOP_CLASS=DIR)\n"
 	      "  --fps N          screen frames a second (1 to 60, default 20)\n"
 	      "  --seed N         seed the bench's random imperfections\n"
@@ -152,6 +154,8 @@ static int dispatch(int argc, char **argv)
 		}
 		if (!strcmp(cmd, "class"))
 			return cli_class(argc - 2, argv + 2);
+		if (!strcmp(cmd, "grade"))
+			return cli_grade(argc - 2, argv + 2);
 		if (!strcmp(cmd, "submit"))
 			return cli_submit(argc - 2, argv + 2, class_arg);
 		/* Every front end that makes a bench makes it on the student's
