@@ -858,7 +858,7 @@ void grade_text(const gradebook *g, strbuf *out)
 /* ------------------------------------------------------------ feedback */
 
 static void feedback_answer(const lab_answer *la, const grade_answer *r, int reveal,
-			    strbuf *out)
+			    int altered, strbuf *out)
 {
 	const char *unit = la->unit && *la->unit ? la->unit : "";
 	char tol[64];
@@ -876,6 +876,11 @@ static void feedback_answer(const lab_answer *la, const grade_answer *r, int rev
 	}
 	sb_add_double(out, r->value);
 	sb_printf(out, "%s%s: mark %d of 1", *unit ? " " : "", unit, r->mark);
+	if (altered) {
+		/* nothing of the truth for a file made up: it is no oracle */
+		sb_add(out, " (not graded)\n");
+		return;
+	}
 	if (!r->has_truth) {
 		sb_printf(out, " (no true value: %s)\n", r->truth_why);
 	} else {
@@ -934,11 +939,10 @@ void grade_feedback(const gradebook *g, const char *login, int reveal, strbuf *o
 		if (older)
 			sb_printf(&raw, "  (the latest of your %zu submissions counts)\n", older + 1);
 		if (s->altered)
-			sb_printf(&raw, "  NOT GRADED: its readings are not those its commands give "
-					"(%s)\n",
+			sb_printf(&raw, "  NOT GRADED: the file is not as benchtop wrote it (%s)\n",
 				  s->why);
 		for (size_t a = 0; a < s->nanswers; a++)
-			feedback_answer(&lab->answers[a], &s->answers[a], reveal, &raw);
+			feedback_answer(&lab->answers[a], &s->answers[a], reveal, s->altered, &raw);
 	}
 	sb_printf(&raw, "\nmarks: %zu of %zu\n", got, of);
 	/* what came from the files (labels, causes) cannot drive a terminal
