@@ -50,6 +50,29 @@ typedef struct servo_gear_data {
 } servo_gear_data;
 extern const servo_gear_data servo_gears[3];
 
+/* What varies from rig to rig in a class, in the order of servo_vary[]
+ * (labs/servo_class.c): the mesh stiffness Cr, the gear's damping cg, the
+ * play and the load's dry friction (Ms and Mc together), each a factor on
+ * the value the model uses, whichever gear is in. */
+enum servo_vary_index {
+	SERVO_VARY_CR,
+	SERVO_VARY_CG,
+	SERVO_VARY_PLAY,
+	SERVO_VARY_FRICTION,
+	SERVO_NVARY
+};
+extern const lab_vary servo_vary[SERVO_NVARY];
+/* What a student reports (labs/servo_class.c). */
+enum servo_answer_index { SERVO_ANS_WR, SERVO_NANSWERS };
+extern const lab_answer servo_answers[SERVO_NANSWERS];
+struct eng_session;
+/* The gear's resonance, rad/s: the peak of the spline through gyro/tacho's
+ * gain (labs/servo_analysis.c) of the session's first response on gear
+ * (SERVO_GEAR_*) with Cr, cg, J2 and F2 as cfg[] holds them (the gear's
+ * values, and the load the session started with). -1 and *cause when
+ * there is none. */
+int servo_resonance(const struct eng_session *s, const double *cfg, double *wr, char **cause);
+
 /* The rate command's profile (track). */
 enum servo_track { SERVO_TRACK_OFF, SERVO_TRACK_CONST, SERVO_TRACK_TRIANGLE, SERVO_TRACK_SINE };
 
@@ -79,6 +102,10 @@ typedef void servo_tick_fn(void *ctx, const servo_signals *s);
 /* params: SERVO_NPARAMS values, in range. NULL if the driver cannot start. */
 servo_model *servo_model_new(const double *params, unsigned long seed);
 void servo_model_free(servo_model *m);
+/* A class's rig: SERVO_NVARY factors on what the model uses (never on
+ * what get shows), kept through every set. Called at rest, before
+ * anything else. */
+void servo_model_rig(servo_model *m, const double *factor);
 /* A checked value for parameter i. A gear sets Cr, cg and backlash; set
  * after it, each overrides. Refused (-1, *cause) while the drive turns for
  * a gear change, or when the model cannot run from here so. */

@@ -839,6 +839,36 @@ static void sa_text(const sa_result *res, strbuf *out)
 	sa_text_discussion(res, out);
 }
 
+int servo_resonance(const struct eng_session *s, const double *cfg, double *wr, char **cause)
+{
+	static const size_t keys[] = { SERVO_GEAR, SERVO_CR, SERVO_CG, SERVO_J2, SERVO_F2 };
+	sa_result res = { 0 };
+	gsl_error_handler_t *old = gsl_set_error_handler_off();
+	int found = 0;
+
+	sa_build(s, &res);
+	for (size_t i = 0; i < res.nresp && !found; i++) {
+		const sa_response *u = &res.resp[i];
+		int same = u->curved;
+
+		for (size_t k = 0; k < sizeof keys / sizeof *keys && same; k++)
+			same = u->cfg[keys[k]] == cfg[keys[k]];
+		if (same) {
+			*wr = 2 * M_PI * u->gt.peak_hz;
+			found = 1;
+		}
+	}
+	sa_free(&res);
+	gsl_set_error_handler(old);
+	if (!found)
+		*cause = xasprintf("no frequency response on the %s gear (Cr %g, cg %g, J2 %g, F2 %g) "
+				   "with three points or more: the sheet's sweep (track const 60; "
+				   "wait 10; sweep 0.1 50 80 10) gives one",
+				   sa_choice(SERVO_GEAR, cfg[SERVO_GEAR]), cfg[SERVO_CR],
+				   cfg[SERVO_CG], cfg[SERVO_J2], cfg[SERVO_F2]);
+	return found ? 0 : -1;
+}
+
 int servo_analyze(const struct eng_session *s, int json, strbuf *out, char **cause)
 {
 	sa_result res = { 0 };

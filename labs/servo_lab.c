@@ -339,6 +339,12 @@ static int servo_record(lab_model *m, lab_reading *r, strbuf *out, char **cause)
 	return 0;
 }
 
+static void servo_rig(lab_model *m, const double *factor)
+{
+	servo_model_rig(m->sm, factor);
+	servo_model_signals(m->sm, &m->sig);
+}
+
 static double servo_energy(const lab_model *m)
 {
 	return servo_model_energy(m->sm);
@@ -369,4 +375,9 @@ const lab_ops lab_servo = {
 	.view = servo_view,
 	.energy = servo_energy,
 	.analyze = servo_analyze,
+	.vary = servo_vary,
+	.nvary = LAB_COUNT(servo_vary, LAB_MAX_VARY),
+	.rig = servo_rig,
+	.answers = servo_answers,
+	.nanswers = LAB_COUNT(servo_answers, LAB_MAX_ANSWERS),
 };

@@ -76,6 +76,9 @@ struct servo_model {
 	int ideal, noise;
 	/* derived */
 	double j1, j2, cr, cg, b, ms, mc, f2, cl, gdz, kp, ki, kgyro;
+	/* a class's rig (servo_vary): factors on Cr, cg, the play and the
+	 * friction; 1 outside one */
+	double rig[SERVO_NVARY];
 	double ripple, ecc; /* SERVO_MESH_RIPPLE and SERVO_ECCENTRIC, or 0 with ideal 1 */
 	int hydraulic, closed;
 	/* modes */
@@ -535,13 +538,13 @@ static void derive(servo_model *m)
 	m->noise = p[SERVO_NOISE] != 0 && !m->ideal;
 	m->j1 = p[SERVO_JM] * p[SERVO_I] * p[SERVO_I];
 	m->j2 = p[SERVO_J2];
-	m->cr = p[SERVO_CR];
-	m->cg = p[SERVO_CG];
-	m->b = p[SERVO_BACKLASH] * 1e-3 / 2;
+	m->cr = p[SERVO_CR] * m->rig[SERVO_VARY_CR];
+	m->cg = p[SERVO_CG] * m->rig[SERVO_VARY_CG];
+	m->b = p[SERVO_BACKLASH] * m->rig[SERVO_VARY_PLAY] * 1e-3 / 2;
 	m->ripple = m->ideal ? 0 : SERVO_MESH_RIPPLE;
 	m->ecc = m->ideal ? 0 : SERVO_ECCENTRIC;
-	m->ms = p[SERVO_MS];
-	m->mc = p[SERVO_MC];
+	m->ms = p[SERVO_MS] * m->rig[SERVO_VARY_FRICTION];
+	m->mc = p[SERVO_MC] * m->rig[SERVO_VARY_FRICTION];
 	m->f2 = p[SERVO_F2];
 	m->hydraulic = p[SERVO_DRIVE] == SERVO_DRIVE_HYDRAULIC;
 	m->cl = m->hydraulic ? SERVO_LEAK_HYD : 1 / (SERVO_W1_ELEC * SERVO_J_REF);
@@ -611,6 +614,8 @@ servo_model *servo_model_new(const double *params, unsigned long seed)
 	servo_model *m = xcalloc(1, sizeof *m);
 
 	memcpy(m->p, params, sizeof m->p);
+	for (size_t j = 0; j < SERVO_NVARY; j++)
+		m->rig[j] = 1;
 	derive(m);
 	m->md_end = -1;
 	m->rng = noise_new(seed, 1);
@@ -711,6 +716,21 @@ int servo_model_set(servo_model *m, size_t i, double v, char **cause)
 		return -1;
 	}
 	return 0;
+}
+
+/* At rest, before anything: the state stays, the gear and the friction
+ * become the rig's. A restart cannot fail here where the same gear with
+ * factor 1 started (the spreads keep every value inside its range). */
+void servo_model_rig(servo_model *m, const double *factor)
+{
+	double y[SERVO_NSTATE];
+	char *cause = NULL;
+
+	memcpy(m->rig, factor, sizeof m->rig);
+	derive(m);
+	if (cut(m, y, &cause) == 0)
+		restart(m, eng_ode_tick(m->ode), y);
+	free(cause);
 }
 
 double servo_model_get(const servo_model *m, size_t i)
