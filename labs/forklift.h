@@ -58,6 +58,12 @@ extern const lab_ops lab_forklift;
  * k1, k2, k3 (N/m), c1, c2, c3 (N*s/m), hidden from the student
  * (labs/forklift_params.c). */
 extern const double forklift_truck_default[6];
+/* What varies from rig to rig in a class (labs/forklift_class.c): the
+ * bench's own hidden truck, each of its six values a factor on
+ * forklift_truck_default's, in its order. A truck put in with `truck` is
+ * the one typed, factors or not. */
+#define FORKLIFT_NVARY 6
+extern const lab_vary forklift_vary[FORKLIFT_NVARY];
 extern const char forklift_sheet[];
 
 /* The mast the model takes (labs/forklift.md, "Model"): rigid, the 3-DOF

@@ -61,6 +61,16 @@ static lab_model *forklift_create(const double *params, unsigned long seed)
 	return m;
 }
 
+/* A class's rig: the bench's hidden truck as this student's is. Called
+ * once, before anything; `truck` replaces it with the values typed. */
+static void forklift_rig(lab_model *m, const double *factor)
+{
+	const double *h = forklift_truck_default;
+
+	m->hidden = (fkt_hidden){ h[0] * factor[0], h[1] * factor[1], h[2] * factor[2],
+				  h[3] * factor[3], h[4] * factor[4], h[5] * factor[5] };
+}
+
 static void forklift_destroy(lab_model *m)
 {
 	if (!m)
@@ -258,4 +268,7 @@ const lab_ops lab_forklift = {
 	.view = forklift_view,
 	.energy = forklift_energy,
 	.analyze = forklift_analyze,
+	.vary = forklift_vary,
+	.nvary = LAB_COUNT(forklift_vary, LAB_MAX_VARY),
+	.rig = forklift_rig,
 };
