@@ -61,7 +61,6 @@
 #define OIL_LEVEL 0.05        /* oil level: c_d within +-5 % */
 #define CRO_MIN_V 0.005       /* V: the CRO's most sensitive range, 1 mV a division */
 #define CRO_BAND 0.1          /* of the range: the trigger arms below -CRO_BAND of it */
-#define VISC_PER_DEG 0.045    /* viscosity falls exp(-0.045 dT) */
 
 static const double ranges[] = { 0.003, 0.01, 0.03, 0.1, 0.3, 1, 3, 10 };
 
@@ -75,6 +74,11 @@ struct lab_model {
 	double p[FORCED_NPARAMS];
 	int ideal, noise;
 	double I, C, ka2, p0; /* p0: undamped natural frequency, rad/s */
+	double ue;            /* the disc's true unbalance times dex, kg m^2 */
+	/* A class's rig (forced_vary): the spring, the disc's unbalance and
+	 * the two oils' viscosities against their labels; 1 outside one.
+	 * What get() and the readings show stays the label. */
+	double rig[FORCED_NVARY];
 	int custom;           /* c set by hand, not by the oil */
 	double oil_level;     /* this filling's factor on c_d */
 	double scale[4]; /* of the state, for the integrator's error test */
@@ -147,10 +151,9 @@ static int forced_rhs(double t, const double y[], double f[], void *params)
 
 	if (!m->ideal)
 		we = W * (1 + RIPPLE * sin(2 * M_PI * RIPPLE_HZ * t + m->ripple_phase));
-	torque = m->p[FORCED_MUE] * m->p[FORCED_DEX] * we * we * cos(y[2]);
+	torque = m->ue * we * we * cos(y[2]);
 	if (!m->ideal)
-		torque += MOTOR_UNBALANCE * m->p[FORCED_MUE] * m->p[FORCED_DEX] * 4 * W * W *
-			  cos(2 * y[2] + 1.0);
+		torque += MOTOR_UNBALANCE * m->ue * 4 * W * W * cos(2 * y[2] + 1.0);
 	f[0] = y[1];
 	f[1] = (torque - m->C * y[1] - m->ka2 * y[0]) / m->I;
 	f[2] = we;
@@ -163,7 +166,7 @@ static int forced_rhs(double t, const double y[], double f[], void *params)
 static int forced_jac(double t, const double y[], double *J, double dfdt[], void *params)
 {
 	const lab_model *m = params;
-	double W = y[3], k = 1, dk = 0, ue = m->p[FORCED_MUE] * m->p[FORCED_DEX];
+	double W = y[3], k = 1, dk = 0, ue = m->ue;
 	double we, cs = cos(y[2]), sn = sin(y[2]);
 
 	if (!m->ideal) {
@@ -199,7 +202,18 @@ static double viscosity(const lab_model *m)
 		      : m->p[FORCED_OIL] == FORCED_OIL_VITREA ? FORCED_MU_VITREA
 							      : 0;
 
-	return mu20 * exp(-VISC_PER_DEG * (m->p[FORCED_TEMP] - 20));
+	return mu20 * exp(-FORCED_VISC_PER_DEG * (m->p[FORCED_TEMP] - 20));
+}
+
+/* How far this rig's oil in the dashpot is from its label's viscosity:
+ * a typed c is a damper of its own, which no oil's factor moves. */
+static double oil_factor(const lab_model *m)
+{
+	if (m->custom)
+		return 1;
+	return m->p[FORCED_OIL] == FORCED_OIL_TELLUS   ? m->rig[FORCED_VARY_TELLUS]
+	       : m->p[FORCED_OIL] == FORCED_OIL_VITREA ? m->rig[FORCED_VARY_VITREA]
+						       : 1;
 }
 
 static void derive(lab_model *m)
@@ -208,12 +222,15 @@ static void derive(lab_model *m)
 
 	m->ideal = p[FORCED_IDEAL] != 0;
 	m->noise = p[FORCED_NOISE] != 0 && !m->ideal;
+	/* p[FORCED_C] is what the oil's label gives, which get() shows; the
+	 * bar feels the rig's own oil. */
 	if (!m->custom)
 		m->p[FORCED_C] = FORCED_DASHPOT_KAPPA * viscosity(m) * (m->noise ? m->oil_level : 1);
 	m->I = p[FORCED_MBAR] * p[FORCED_L] * p[FORCED_L] / 3 +
 	       p[FORCED_MEX] * p[FORCED_DEX] * p[FORCED_DEX];
-	m->C = FORCED_C_AIR + m->p[FORCED_C] * p[FORCED_DC] * p[FORCED_DC];
-	m->ka2 = p[FORCED_K] * p[FORCED_A] * p[FORCED_A];
+	m->C = FORCED_C_AIR * m->rig[FORCED_VARY_AIR] + m->p[FORCED_C] * oil_factor(m) * p[FORCED_DC] * p[FORCED_DC];
+	m->ka2 = p[FORCED_K] * m->rig[FORCED_VARY_K] * p[FORCED_A] * p[FORCED_A];
+	m->ue = p[FORCED_MUE] * m->rig[FORCED_VARY_MUE] * p[FORCED_DEX];
 	m->p0 = sqrt(m->ka2 / m->I);
 }
 
@@ -289,6 +306,8 @@ static lab_model *forced_create(const double *params, unsigned long seed)
 	m->rng_read = noise_new(seed, 2);
 	m->rng_oil = noise_new(seed, 3);
 	m->oil_level = 1;
+	for (size_t j = 0; j < FORCED_NVARY; j++)
+		m->rig[j] = 1;
 	/* The empty dashpot's c is 0; any other with no oil is a custom damper. */
 	m->custom = params[FORCED_OIL] == FORCED_OIL_NONE && params[FORCED_C] != 0;
 	derive(m);
@@ -351,6 +370,14 @@ static int check_place(const double *p, size_t i, const char *what, char **cause
 		return -1;
 	}
 	return 0;
+}
+
+/* Called once, at rest before anything happens: the rig's factors. */
+static void forced_rig(lab_model *m, const double *factor)
+{
+	memcpy(m->rig, factor, sizeof m->rig);
+	derive(m);
+	restart(m);
 }
 
 static int forced_set(lab_model *m, size_t i, double v, char **cause)
@@ -814,4 +841,9 @@ const lab_ops lab_forced = {
 	.view = forced_view,
 	.energy = forced_energy,
 	.analyze = forced_analyze,
+	.vary = forced_vary,
+	.nvary = LAB_COUNT(forced_vary, LAB_MAX_VARY),
+	.rig = forced_rig,
+	.answers = forced_answers,
+	.nanswers = LAB_COUNT(forced_answers, LAB_MAX_ANSWERS),
 };

@@ -40,6 +40,32 @@ enum forced_param {
 extern const lab_param forced_params[FORCED_NPARAMS];
 extern const char forced_sheet[];
 
+/* What varies from rig to rig in a class, in the order of forced_vary[]
+ * (labs/forced_class.c). */
+enum forced_vary_index {
+	FORCED_VARY_K,
+	FORCED_VARY_MUE,
+	FORCED_VARY_AIR,
+	FORCED_VARY_TELLUS,
+	FORCED_VARY_VITREA,
+	FORCED_NVARY
+};
+extern const lab_vary forced_vary[FORCED_NVARY];
+/* What a student reports (labs/forced_class.c). */
+enum forced_answer_index {
+	FORCED_ANS_WN,
+	FORCED_ANS_ZETA_NONE,
+	FORCED_ANS_ZETA_TELLUS,
+	FORCED_ANS_ZETA_VITREA,
+	FORCED_NANSWERS
+};
+extern const lab_answer forced_answers[FORCED_NANSWERS];
+/* The bar's natural frequency, rad/s, and a damper's damping ratio, as the
+ * analysis works them out from the curve of readings with that oil ("none",
+ * "tellus", "vitrea"; labs/forced_analysis.c): -1 and *cause without one. */
+int forced_own_wn(const struct eng_session *s, const char *oil, double *wn, char **cause);
+int forced_own_zeta(const struct eng_session *s, const char *oil, double *zeta, char **cause);
+
 /* Oils, in the order of the `oil` choice. */
 enum forced_oil { FORCED_OIL_NONE, FORCED_OIL_TELLUS, FORCED_OIL_VITREA };
 /* What the schematic shows for a damper whose c was set by hand. */
@@ -57,6 +83,7 @@ enum forced_mode { FORCED_MODE_VEL, FORCED_MODE_DISP };
 #define FORCED_C_AIR (4.75 * 0.50 * 0.50) /* N m s/rad */
 #define FORCED_MU_TELLUS 0.060         /* Pa s at 20 degC */
 #define FORCED_MU_VITREA 0.25          /* Pa s at 20 degC */
+#define FORCED_VISC_PER_DEG 0.045      /* viscosity falls exp(-0.045 dT) */
 
 /*
  * A reading keeps these fields (numbers unless marked word):

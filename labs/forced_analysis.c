@@ -434,3 +434,49 @@ int forced_analyze(const struct eng_session *s, int json, strbuf *out, char **ca
 	gsl_set_error_handler(old);
 	return 0;
 }
+
+/* The curve a student's answer for oil comes from: of the curves with that
+ * oil (a refill makes a new one), the one with the most points, the later
+ * of two alike. */
+static const fa_curve *curve_of(const fa_result *res, const char *oil)
+{
+	const fa_curve *best = NULL;
+
+	for (size_t i = 0; i < res->ncurves; i++)
+		if (strcmp(res->cv[i].oil, oil) == 0 && (!best || res->cv[i].n >= best->n))
+			best = &res->cv[i];
+	return best;
+}
+
+/* One number of the curve for oil, as the report gives it: what picks it
+ * out of the curve and what the reading needed is called. */
+static int own_value(const eng_session *s, const char *oil, int zeta, double *v, char **cause)
+{
+	gsl_error_handler_t *old = gsl_set_error_handler_off();
+	fa_result res = { 0 };
+	const fa_curve *c;
+	int rc = 0;
+
+	fa_build(s, &res);
+	c = curve_of(&res, oil);
+	*v = !c ? NAN : zeta ? c->zeta_peak : c->wn;
+	if (!isfinite(*v)) {
+		*cause = xasprintf("the analysis finds no %s with %s in the dashpot: it needs a "
+				   "sweep through the resonance with that oil (%zu readings with it)",
+				   zeta ? "damping ratio" : "natural frequency", oil, c ? c->n : 0);
+		rc = -1;
+	}
+	fa_result_free(&res);
+	gsl_set_error_handler(old);
+	return rc;
+}
+
+int forced_own_wn(const struct eng_session *s, const char *oil, double *wn, char **cause)
+{
+	return own_value(s, oil, 0, wn, cause);
+}
+
+int forced_own_zeta(const struct eng_session *s, const char *oil, double *zeta, char **cause)
+{
+	return own_value(s, oil, 1, zeta, cause);
+}
