@@ -5,9 +5,9 @@
  * The spring is wound to its label within a few per cent, the disc's
  * unbalance is drilled to within several, the pivot's bearing runs freer
  * or stiffer from bar to bar, and a drum of oil is within its grade's band
- * of viscosity, which is wide. The spreads and the
- * tolerances, and how they were measured: labs/forced.md, "Running a
- * class".
+ * of viscosity, which is wide. The spreads and the tolerances, and how
+ * they were measured:
+ * labs/forced.md, "Running a class".
  */
 #include <math.h>
 
