@@ -85,6 +85,9 @@ static const double state_scale[] = { 2 * M_PI / 600, 0.01, 1e-3 };
 static const char *const state_names[] = { "shaft_rad/s", "oil_degC", "shaft_rad" };
 
 struct lab_model {
+	/* A class's rig (gear_vary): the gears' churning and mesh losses
+	 * against the rig's book figures; 1 outside one. */
+	double rig[GEAR_NVARY];
 	double p[GEAR_NPARAMS];
 	int ideal, noise;
 	eng_system sys;
@@ -148,11 +151,19 @@ static double churn_factor(double temp)
 	return exp(-GEAR_VISC * (temp - GEAR_T_REF) / 2);
 }
 
+double gear_loss_rig(double N, double T, double temp, const double *factor)
+{
+	double n = N < 50 ? 50 : N, mesh = GEAR_MESH * factor[GEAR_VARY_MESH] * pow(n / 1000, -0.2);
+
+	return (GEAR_B0 + GEAR_B1 * N) * factor[GEAR_VARY_CHURN] * churn_factor(temp) +
+	       2 * mesh * T * N / RPM_PER_RADS;
+}
+
 double gear_loss_model(double N, double T, double temp)
 {
-	double n = N < 50 ? 50 : N, mesh = GEAR_MESH * pow(n / 1000, -0.2);
+	static const double one[GEAR_NVARY] = { 1, 1 };
 
-	return (GEAR_B0 + GEAR_B1 * N) * churn_factor(temp) + 2 * mesh * T * N / RPM_PER_RADS;
+	return gear_loss_rig(N, T, temp, one);
 }
 
 /* The no-load armature current at N: V_a I0 = L_M with V_a = k w + R I0. */
@@ -194,7 +205,7 @@ static double losses(const lab_model *m, double w, double temp)
 	double L = gear_motor_loss(N) - m->p[GEAR_RA] * I0 * I0;
 
 	if (m->coupled)
-		L += gear_loss_model(N, m->torque, m->ideal ? GEAR_T_REF : temp);
+		L += gear_loss_rig(N, m->torque, m->ideal ? GEAR_T_REF : temp, m->rig);
 	return L;
 }
 
@@ -231,7 +242,8 @@ static int gear_rhs(double t, const double y[], double f[], void *params)
 	} else {
 		/* The loop's losses heat the gear case; it settles some 25 degC
 		 * above the room at a few hundred watts. */
-		double gl = m->coupled ? gear_loss_model(fabs(w) * RPM_PER_RADS, m->torque, y[1]) : 0;
+		double gl = m->coupled ? gear_loss_rig(fabs(w) * RPM_PER_RADS, m->torque, y[1], m->rig)
+					 : 0;
 		double rise = 40 * gl / (gl + 40);
 
 		f[1] = (m->p[GEAR_AMBIENT] + rise - y[1]) / OIL_TAU;
@@ -283,6 +295,8 @@ static lab_model *gear_create(const double *params, unsigned long seed)
 	gsl_rng *rig = noise_new(seed, 0);
 
 	memcpy(m->p, params, sizeof m->p);
+	for (size_t j = 0; j < GEAR_NVARY; j++)
+		m->rig[j] = 1;
 	m->mains_phase[0] = 2 * M_PI * gsl_rng_uniform(rig);
 	m->mains_phase[1] = 2 * M_PI * gsl_rng_uniform(rig);
 	m->tach_cal = noise_uniform(rig, TACH_CAL);
@@ -351,6 +365,14 @@ static void derive(lab_model *m)
 {
 	m->ideal = m->p[GEAR_IDEAL] != 0;
 	m->noise = m->p[GEAR_NOISE] != 0 && !m->ideal;
+}
+
+/* Called once, at rest before anything happens: the rig's factors, which
+ * the losses read at every step. */
+static void gear_rig(lab_model *m, const double *factor)
+{
+	memcpy(m->rig, factor, sizeof m->rig);
+	restart(m);
 }
 
 static int gear_set(lab_model *m, size_t i, double v, char **cause)
@@ -887,4 +909,9 @@ const lab_ops lab_gear = {
 	.view = gear_view,
 	.energy = gear_energy,
 	.analyze = gear_analyze,
+	.vary = gear_vary,
+	.nvary = LAB_COUNT(gear_vary, LAB_MAX_VARY),
+	.rig = gear_rig,
+	.answers = gear_answers,
+	.nanswers = LAB_COUNT(gear_answers, LAB_MAX_ANSWERS),
 };

@@ -49,6 +49,21 @@ extern const char gear_sheet[];
  * the oil at temp degC: churning plus two meshes. The analysis of an ideal
  * run must match it (tests/unit/test_gear.c). */
 double gear_loss_model(double N, double T, double temp);
+/* What varies from rig to rig in a class, in the order of gear_vary[]
+ * (labs/gear_class.c): the churning (b0 + b1 N) and the meshes' loss. */
+enum gear_vary_index { GEAR_VARY_CHURN, GEAR_VARY_MESH, GEAR_NVARY };
+extern const lab_vary gear_vary[GEAR_NVARY];
+/* The same on a rig whose factors are factor[GEAR_NVARY]. */
+double gear_loss_rig(double N, double T, double temp, const double *factor);
+/* What a student reports (labs/gear_class.c). */
+enum gear_answer_index { GEAR_ANS_LG, GEAR_ANS_ETA, GEAR_NANSWERS };
+extern const lab_answer gear_answers[GEAR_NANSWERS];
+struct eng_session;
+/* The gear loss L_g = W2 - W1, W, and the efficiency, as the analysis
+ * works them out for the run with kg on the rod at N rev/min
+ * (labs/gear_analysis.c): -1 and *cause without that reading. */
+int gear_own_point(const struct eng_session *s, double kg, double N, double *Lg, double *eta,
+		   char **cause);
 /* The motor's own loss, W: what the wattmeter reads with the train uncoupled. */
 double gear_motor_loss(double N);
 

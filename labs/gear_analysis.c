@@ -507,3 +507,34 @@ int gear_analyze(const struct eng_session *s, int json, strbuf *out, char **caus
 	ga_free(&res);
 	return 0;
 }
+
+/* The reading an answer stands on: of the runs with kg on the rod, the point
+ * nearest N on the tachometer, within GA_ANSWER_RPM (a trim holds the
+ * tachometer on its target). */
+#define GA_ANSWER_RPM 30.0
+int gear_own_point(const struct eng_session *s, double kg, double N, double *Lg, double *eta,
+		   char **cause)
+{
+	ga_result res = { 0 };
+	const ga_point *best = NULL;
+
+	ga_build(s, &res);
+	for (size_t i = 0; i < res.nruns; i++)
+		for (size_t k = 0; res.run[i].mass == kg && k < res.run[i].n; k++) {
+			const ga_point *p = &res.run[i].pt[k];
+
+			if (!p->outside && isfinite(p->Lg) && fabs(p->N - N) <= GA_ANSWER_RPM &&
+			    (!best || fabs(p->N - N) < fabs(best->N - N)))
+				best = p;
+		}
+	if (best) {
+		*Lg = best->Lg;
+		*eta = best->eta;
+	} else {
+		*cause = xasprintf("the analysis needs a reading at %g rev/min with %g kg on the rod "
+				   "(C1 closed) and the motor alone near that speed",
+				   N, kg);
+	}
+	ga_free(&res);
+	return best ? 0 : -1;
+}
