@@ -461,12 +461,14 @@ static void test_submit(void)
  * "2 % + 0.001 N/m". */
 static void tol_text(const lab_answer *a, char *buf, size_t n)
 {
+	const char *sp = *a->unit ? " " : "";
+
 	if (a->tol > 0 && a->tol_abs > 0)
-		snprintf(buf, n, "%g %% + %g %s", 100 * a->tol, a->tol_abs, a->unit);
+		snprintf(buf, n, "%g %% + %g%s%s", 100 * a->tol, a->tol_abs, sp, a->unit);
 	else if (a->tol > 0)
 		snprintf(buf, n, "%g %%", 100 * a->tol);
 	else
-		snprintf(buf, n, "%g %s", a->tol_abs, a->unit);
+		snprintf(buf, n, "%g%s%s", a->tol_abs, sp, a->unit);
 }
 
 /* benchtop-class(7) gives, under "The LAB bench", a row for each of the
