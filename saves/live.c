@@ -385,6 +385,28 @@ static void add_roster(const char *class_dir, live_table *t, size_t *cap)
 	free(text);
 }
 
+/* The drop box says best who has submitted: a file LOGIN--LAB--... there.
+ * Only the instructor may list it; for anyone else this does nothing. */
+static void mark_drop_box(const char *class_dir, live_table *t)
+{
+	char *box = xasprintf("%s/" CLASS_DROP, class_dir);
+	DIR *d = opendir(box);
+	const struct dirent *e;
+
+	free(box);
+	if (!d)
+		return;
+	while ((e = readdir(d)))
+		for (size_t i = 0; i < t->n; i++) {
+			size_t n = strlen(t->rows[i].login);
+
+			if (strncmp(e->d_name, t->rows[i].login, n) == 0 &&
+			    strncmp(e->d_name + n, "--", 2) == 0)
+				t->rows[i].submitted = 1;
+		}
+	closedir(d);
+}
+
 int live_read(const char *class_dir, time_t now, live_table *t, char **cause)
 {
 	char *dir = xasprintf("%s/%s", class_dir, CLASS_LIVE), host[LIVE_HOST_MAX + 1] = "";
@@ -439,12 +461,13 @@ int live_read(const char *class_dir, time_t now, live_table *t, char **cause)
 	qsort(t->rows, t->n, sizeof *t->rows, by_login);
 	for (size_t i = 0; i < t->n;) {
 		size_t j = i, best = i;
-		int running = 0;
+		int running = 0, submitted = 0;
 
 		for (; j < t->n && !strcmp(t->rows[j].login, t->rows[i].login); j++) {
 			const live_row *a = &t->rows[j], *b = &t->rows[best];
 
 			running += a->sessions;
+			submitted |= a->submitted;
 			if ((a->state == LIVE_RUNNING) > (b->state == LIVE_RUNNING) ||
 			    ((a->state == LIVE_RUNNING) == (b->state == LIVE_RUNNING) &&
 			     a->seen > b->seen))
@@ -452,11 +475,15 @@ int live_read(const char *class_dir, time_t now, live_table *t, char **cause)
 		}
 		t->rows[n] = t->rows[best];
 		t->rows[n].sessions = running;
+		/* submitted from any of its benchtops, `benchtop submit FILE`
+		 * among them */
+		t->rows[n].submitted = submitted;
 		n++;
 		i = j;
 	}
 	t->n = n;
 	add_roster(class_dir, t, &cap);
+	mark_drop_box(class_dir, t);
 	qsort(t->rows, t->n, sizeof *t->rows, by_login);
 	return 0;
 }

@@ -37,9 +37,10 @@ n=0
 while [ "$(grep -l 'state running' "$L"/*.live 2>/dev/null | wc -l)" -lt 1 ] && [ $n -lt 200 ]; do
 	sleep 0.05; n=$((n + 1))
 done
+# (submitted: yes, for the drop box holds the run's submission)
 "$BENCHTOP" class status "$C" >st1.txt 2>&1
 ok "a running shell shows as running with its reading: $(grep "^$me " st1.txt)" \
-	sh -c "grep -Eq '^$me +free +running +1 +0 +no ' st1.txt"
+	sh -c "grep -Eq '^$me +free +running +1 +0 +yes ' st1.txt"
 kill -9 $sp
 wait $sp 2>/dev/null
 exec 3>&-
@@ -61,8 +62,10 @@ ln -s /etc/passwd "$L/link.ffff.live"
 "$BENCHTOP" class status "$C" >st.txt 2>err.txt
 rc=$?
 ok "class status exits 0 over malformed, huge and linked files ($(cat err.txt))" [ $rc -eq 0 ]
+# $me submitted in the first run, whose status file is gone from the live
+# area now: the drop box, which the instructor may list, still says so
 ok "the header names the class and counts: $(head -n 1 st.txt)" \
-	grep -Eq '^class Vib 101 at [0-9:]+: 5 students, 2 running, 0 submitted$' st.txt
+	grep -Eq '^class Vib 101 at [0-9:]+: 5 students, 2 running, 1 submitted$' st.txt
 ok "a roster login with no benchtop yet is not started" \
 	grep -Eq '^nobody1 +- +not started ' st.txt
 ok "the killed shell's benchtop is gone (its process is not there)" \
@@ -83,7 +86,7 @@ d=json.load(open('st.json'))
 s={x['login']:x for x in d['students']}
 assert d['class']=='Vib 101' and d['skipped']==3, d
 assert s['nobody1']=={'login':'nobody1','state':'not started'}, s['nobody1']
-r=s['$me']; assert r['state']=='gone' and r['bench']=='free' and r['readings']==1 and r['submitted'] is False, r
+r=s['$me']; assert r['state']=='gone' and r['bench']=='free' and r['readings']==1 and r['submitted'] is True, r
 assert s['stale1']['state']=='gone' and s['fresh1']['state']=='running', s
 assert s['fresh1']['owner']=='$me' and 'owner' not in r, s
 assert s['evil1']['host']=='h^[]0;pwned^G^[[2Jx', s['evil1']
