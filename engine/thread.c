@@ -35,6 +35,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <stddef.h>
 #include <pthread.h>
 #include <signal.h>
 #include <stdint.h>
@@ -334,6 +335,26 @@ static void advance(eng_thread *t, long n)
 	sb_free(&said);
 }
 
+/* A snapshot is mostly its scopes' bands (LAB_MAX_SCOPES of some 6 kB
+ * each), and most benches have one or two: a frame that copied and cleared
+ * all four moved some 100 kB, the biggest cost of a frame after the
+ * drawing. So only the scopes the lab has (lab_ops.nscopes) are cleared
+ * and copied; the others stay zero in every snapshot the engine makes. */
+static void view_clear(lab_view *v, size_t nscopes)
+{
+	memset(v->readouts, 0, sizeof v->readouts);
+	memset(v->scopes, 0, nscopes * sizeof *v->scopes);
+	memset(&v->art, 0, sizeof *v - offsetof(lab_view, art));
+}
+
+static void snap_copy(eng_snapshot *d, const eng_snapshot *s, size_t nscopes)
+{
+	memcpy(d, s, offsetof(eng_snapshot, view.scopes));
+	memcpy(d->view.scopes, s->view.scopes, nscopes * sizeof *s->view.scopes);
+	memcpy((char *)d + offsetof(eng_snapshot, view.art), (const char *)s + offsetof(eng_snapshot, view.art),
+	       sizeof *s - offsetof(eng_snapshot, view.art));
+}
+
 /* When the bench changed, fills a new snapshot outside the lock and swaps
  * it in; otherwise brings the clock's fields of the one published up to
  * date, which costs no view. Either way the serial grows only when what
@@ -358,7 +379,7 @@ static void publish(eng_thread *t, eng_snapshot *s)
 	t->changed = 0;
 	t->views++;
 	pthread_mutex_unlock(&t->mu);
-	memset(&s->view, 0, sizeof s->view);
+	view_clear(&s->view, b->lab->nscopes);
 	b->lab->view(b->model, &s->view);
 	s->tick = b->sess->tick;
 	memcpy(s->params, b->params, sizeof s->params);
@@ -375,7 +396,7 @@ static void publish(eng_thread *t, eng_snapshot *s)
 	s->pending = t->nq;
 	s->held_busy = s->held_busy && t->nq && !s->hold;
 	queued_text(t, s->queued, sizeof s->queued);
-	t->snap = *s;
+	snap_copy(&t->snap, s, b->lab->nscopes);
 }
 
 /* Caller holds mu: whatever it changed, the thread looks again. */
@@ -479,7 +500,7 @@ static void *engine_main(void *arg)
 {
 	eng_thread *t = arg;
 	void *altstack = eng_thread_altstack();
-	eng_snapshot *s = xmalloc(sizeof *s);
+	eng_snapshot *s = xcalloc(1, sizeof *s); /* the scopes past nscopes stay 0 */
 	int paused, was_paused;
 	double scale;
 
@@ -713,7 +734,7 @@ unsigned long eng_thread_snapshot(eng_thread *t, eng_snapshot *snap)
 	unsigned long serial;
 
 	pthread_mutex_lock(&t->mu);
-	*snap = t->snap;
+	snap_copy(snap, &t->snap, t->b->lab->nscopes);
 	serial = snap->serial;
 	pthread_mutex_unlock(&t->mu);
 	return serial;

@@ -79,7 +79,10 @@ void eng_thread_submit(eng_thread *t, const char *line);
  * Returns how many statements were dropped; *hold (may be NULL) the ticks
  * the wait still had to run. */
 size_t eng_thread_cancel(eng_thread *t, long *hold);
-/* Copies the newest snapshot; returns its serial. */
+/* Copies the newest snapshot; returns its serial. Of view.scopes only the
+ * lab's own (lab_ops.nscopes) are copied: the others are left as they were
+ * in *snap (zero in one that started zeroed), since copying all of them
+ * cost a frame more than most of its drawing. */
 unsigned long eng_thread_snapshot(eng_thread *t, eng_snapshot *snap);
 /* The newest snapshot's serial, without copying it: the screen draws
  * nothing new while it stays put. */

@@ -48,6 +48,12 @@ struct bench_view {
 	double meter_t;   /* simulated time the title shows */
 	lab_view meter;   /* readouts and status as last sampled */
 	int have_meter;
+	/* What the controls and hints were last drawn from: a frame that
+	 * finds them the same formats nothing (15 values a frame, each with
+	 * an allocation, were a good part of what an animating bench cost). */
+	double ctl_params[LAB_MAX_PARAMS];
+	int ctl_drawn;
+	enum bench_hints hints_drawn;
 
 	char msg[MSG_MAX];
 	int msg_error;
@@ -311,6 +317,7 @@ static void draw_hints(bench_view *v)
 		*cut = '\0';
 	}
 	show_marked(&v->hints, v->hint_y, COLS, h);
+	v->hints_drawn = v->hint_mode;
 }
 
 /* The message, wrapped onto its rows after a one-column margin. */
@@ -337,7 +344,7 @@ static void draw_message(bench_view *v)
 int bench_view_draw(bench_view *v, const eng_snapshot *s, double now)
 {
 	art_clock clk = { s->scale, s->paused || s->failed, v->fps };
-	int full = !v->valid || v->rows != LINES || v->cols != COLS;
+	int full = !v->valid || v->rows != LINES || v->cols != COLS, sampled = 0;
 
 	if (full) {
 		erase();
@@ -345,6 +352,7 @@ int bench_view_draw(bench_view *v, const eng_snapshot *s, double now)
 		draw_static(v);
 		v->title_right.valid = v->readouts.valid = v->status.valid = 0;
 		v->hints.valid = 0;
+		v->ctl_drawn = 0;
 		for (int r = 0; r < MSG_ROWS_MAX; r++)
 			v->message[r].valid = 0;
 		for (size_t i = 0; i < LAB_MAX_PARAMS; i++)
@@ -361,19 +369,27 @@ int bench_view_draw(bench_view *v, const eng_snapshot *s, double now)
 		if (v->next_meter < now)
 			v->next_meter = now + 1 / METER_HZ;
 		v->have_meter = 1;
+		sampled = 1;
 	}
 	draw_title_right(v, s);
-	draw_controls(v, s);
+	if (!v->ctl_drawn || memcmp(v->ctl_params, s->params, v->lab->nparams * sizeof *s->params)) {
+		draw_controls(v, s);
+		memcpy(v->ctl_params, s->params, v->lab->nparams * sizeof *s->params);
+		v->ctl_drawn = 1;
+	}
 	if (v->art_ops)
 		v->art_ops->draw(v->art, &s->view, &clk);
 	for (size_t i = 0; i < v->lab->nscopes; i++) {
 		scope_clock(&v->scope[i], clk.paused ? 0 : clk.scale / v->fps);
 		scope_draw(&v->scope[i], &s->view.scopes[i]);
 	}
-	draw_readouts(v);
+	/* The readouts change only with the meter's sample. */
+	if (sampled)
+		draw_readouts(v);
 	draw_status(v, s);
 	draw_message(v);
-	draw_hints(v);
+	if (!v->hints.valid || v->hints_drawn != v->hint_mode)
+		draw_hints(v);
 	return full;
 }
 

@@ -209,6 +209,12 @@ int screen_init(char **cause)
 	/* With the cursor hidden, leave it wherever the last change was:
 	 * moving it back each frame would cost bytes for nothing. */
 	leaveok(stdscr, TRUE);
+	/* No look for typed keys in the middle of an update: curses polls the
+	 * terminal (and writes out what it has so far) every few rows to
+	 * break off a long update on a slow line, two or three system calls
+	 * and writes a frame for one that takes a millisecond; a key waits
+	 * for the frame's end at most, as it does anyway. */
+	typeahead(-1);
 	set_colours();
 	return 0;
 }
