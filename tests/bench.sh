@@ -268,6 +268,16 @@ echo "  $(($(wc -c <"$tmp/big.bts") / 1000000)) MB session, 101 readings, 12 s w
 	"median longest wait for a key's echo, ms = $longest $(verdict "$longest" 50)"
 rm -f "$tmp/big.bts"
 
+echo "== a class on one server: N full-screen free benches at once, each in a pseudo-terminal"
+echo "   of its own at 80x24, the trace being written (:release 20, again every 5 s), 20 s"
+echo "   (targets: 0.3 % of a core each, real time kept by every one; SESSIONS=N sets N)"
+for n in 30 "${SESSIONS:-300}"; do
+	r=$(python3 "$(dirname "$0")/bench/sessions.py" --sessions "$n" --seconds 20 -- "$prog" --new free 2>/dev/null)
+	med=$(echo "$r" | sed 's/.*cpu_pct_median=\([0-9.]*\).*/\1/')
+	echo "  N=$n: $r"
+	echo "    median CPU % per session $med $(verdict "$med" 0.3)"
+done
+
 if [ ! -x "$meter" ] && [ ! -f "$meter" ]; then
 	echo "== screen: skipped ($meter not found; set TTYMETER)"
 	exit 0
