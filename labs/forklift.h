@@ -64,6 +64,10 @@ extern const double forklift_truck_default[6];
  * the one typed, factors or not. */
 #define FORKLIFT_NVARY 6
 extern const lab_vary forklift_vary[FORKLIFT_NVARY];
+/* What a student in a class reports (labs/forklift_class.c): the
+ * cylinder's k3, from the elastic fit. */
+enum forklift_answer_index { FORKLIFT_ANS_K3, FORKLIFT_NANSWERS };
+extern const lab_answer forklift_answers[FORKLIFT_NANSWERS];
 extern const char forklift_sheet[];
 
 /* The mast the model takes (labs/forklift.md, "Model"): rigid, the 3-DOF

@@ -557,3 +557,34 @@ int forklift_analyze(const struct eng_session *s, int json, strbuf *out, char **
 	free(sens.r);
 	return 0;
 }
+
+/* A class's answers (labs/forklift_class.c) are the bench's own truck's,
+ * so a fit counts only from a reading taken before any `truck` (truck_no
+ * 0): a later reading may hold a fit of a typed truck, and which truck a
+ * fit's record was of is not kept. The latest such elastic fit wins: a
+ * student who fits again means the new one. */
+int forklift_elastic_fit(const struct eng_session *s, int j, double *value, char **cause)
+{
+	int typed = 0;
+
+	for (size_t i = s->nreadings; i-- > 0;) {
+		const lab_reading *r = s->readings[i];
+		double v = six_of(r, "fit_", j);
+
+		if (!(reading_get(r, "fit_no", 0) > 0) || strcmp(word_or(r, "fit_model", ""), "fe"))
+			continue;
+		if (reading_get(r, "truck_no", 0) > 0) {
+			typed = 1;
+			continue;
+		}
+		if (!(v > 0)) /* a reading from a file, its field lost */
+			continue;
+		*value = v;
+		return 0;
+	}
+	*cause = xasprintf(typed ? "the elastic fits recorded are after a truck was put in with "
+				   "truck: fit the bench's own truck (the sheet's step 5)"
+				 : "no elastic fit recorded: the sheet's step 5 (set model fe; set "
+				   "elements 10; simulate; fit; record)");
+	return -1;
+}

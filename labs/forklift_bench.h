@@ -166,5 +166,8 @@ void forklift_view(const lab_model *m, lab_view *v);
 /* labs/forklift_analysis.c */
 struct eng_session;
 int forklift_analyze(const struct eng_session *s, int json, strbuf *out, char **cause);
+/* Value j of the six (FKF_ order) from the session's last recorded fit of
+ * the elastic model on the bench's own truck: 0, or -1 with *cause. */
+int forklift_elastic_fit(const struct eng_session *s, int j, double *value, char **cause);
 
 #endif

@@ -270,5 +270,7 @@ const lab_ops lab_forklift = {
 	.analyze = forklift_analyze,
 	.vary = forklift_vary,
 	.nvary = LAB_COUNT(forklift_vary, LAB_MAX_VARY),
+	.answers = forklift_answers,
+	.nanswers = LAB_COUNT(forklift_answers, LAB_MAX_ANSWERS),
 	.rig = forklift_rig,
 };
