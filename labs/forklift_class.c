@@ -12,14 +12,14 @@
  * reference truck itself, the real truck's softer nonlinear cylinder
  * taken up by the rigid model. The cylinder's damping c3 and the tyres'
  * four are not asked: at some corners of the spreads the same fit is as
- * far off them as one rig is from the next (the figures: labs/forklift.md,
- * "Running a class").
+ * far off them as one rig is from the next (the figures in
+ * labs/forklift.md, "Running a class").
  */
 #include "../engine/session.h"
 #include "forklift.h"
 #include "forklift_bench.h"
 
-/* k3 within 10 %: the sheet's elastic fit came within 8.0 % at every
+/* k3 within 10 %: the sheet's elastic fit came within 8.5 % at every
  * corner measured (the worst the stiff cylinder on soft front tyres),
  * within 3 % at the others; half the spread, so a neighbour's k3 is
  * mostly wrong. */

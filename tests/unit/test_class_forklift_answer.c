@@ -2,8 +2,8 @@
  * tests/unit/test_class_forklift_answer.c - the forklift bench's answer in
  * a class (labs/forklift_class.c): the cylinder's k3.
  *
- *  - truth() is the reference truck's k3, 8.8e6 N/m (labs/forklift.md,
- *    "Defaults"), times the rig's k3 factor, at the corners and in the
+ *  - truth() is the reference truck's k3, 8.8e6 N/m (as in
+ *    labs/forklift.md, "Defaults"), times the rig's k3 factor, at the corners and in the
  *    middle, the other factors whatever they are;
  *  - own() reads the session's readings as they were written here: the
  *    latest elastic fit recorded before any `truck`, never a rigid fit
