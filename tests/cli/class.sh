@@ -130,4 +130,4 @@ as "$s3" "$T/h3" "$B" --class "$T/cls" run free -e record >out3.out 2>&1
 rc=$?
 ok "a user outside the class's group cannot join it ($(cat out3.out))" \
 	[ $rc -eq 1 ] && grep -q 'Permission denied' out3.out
-exit $((failures > 0))
+finish

@@ -98,4 +98,4 @@ ok "a directory that is not a class: exit 1 and a message ($(cat err.txt))" \
 	sh -c "[ $? -eq 1 ] && grep -q '^benchtop: class status: ' err.txt"
 "$BENCHTOP" class status "$C" --bogus >out.txt 2>err.txt
 ok "an unknown option is a usage error (exit 2)" [ $? -eq 2 ]
-exit $((failures > 0))
+finish
