@@ -201,20 +201,55 @@ static double spring_rate(const lab_model *m)
 	return m->p[FREE_K] * m->rig[FREE_VARY_K];
 }
 
-static void derive(lab_model *m)
+/* The equation of motion's coefficients at parameters p, for a bar whose
+ * own inertia is i_factor times the uniform bar's and a class's factors:
+ * the model's (derive) and the class's truths' (free_terms_of) one source. */
+static void terms(const double *p, double i_factor, const double *rig, free_terms *t)
 {
-	m->ideal = m->p[FREE_IDEAL] != 0;
-	m->noise = m->p[FREE_NOISE] != 0 && !m->ideal;
+	int ideal = p[FREE_IDEAL] != 0;
+
 	/* The make-up factor is the bar's own non-uniformity: it scales the
 	 * bar's mbar L^2/3 and nothing else. The added mass, the stylus and the
 	 * spring are weighed and placed, not made up. */
-	m->I = free_inertia(m->p) +
-	       (m->ideal ? 0 : (m->i_factor - 1) * m->p[FREE_MBAR] * m->p[FREE_L] * m->p[FREE_L] / 3);
+	t->I = free_inertia(p) +
+	       (ideal ? 0 : (i_factor - 1) * p[FREE_MBAR] * p[FREE_L] * p[FREE_L] / 3);
+	t->ka2 = p[FREE_K] * rig[FREE_VARY_K] * p[FREE_A] * p[FREE_A];
+	t->c = p[FREE_C] * rig[FREE_VARY_C];
+	t->tf = p[FREE_TF] * rig[FREE_VARY_TF];
+	t->cq = ideal ? 0 : AIR_QUADRATIC;
+}
+
+/* The seed's first draw is the bar's non-uniformity, within +-1 %; the
+ * generator is handed back for the rig's other draws. */
+static gsl_rng *bar_draw(unsigned long seed, double *i_factor)
+{
+	gsl_rng *rig = noise_new(seed, 0);
+
+	*i_factor = 1 + noise_uniform(rig, 0.01);
+	return rig;
+}
+
+void free_terms_of(const double *p, unsigned long seed, const double *factor, free_terms *t)
+{
+	double i_factor;
+
+	noise_free(bar_draw(seed, &i_factor));
+	terms(p, i_factor, factor, t);
+}
+
+static void derive(lab_model *m)
+{
+	free_terms t;
+
+	m->ideal = m->p[FREE_IDEAL] != 0;
+	m->noise = m->p[FREE_NOISE] != 0 && !m->ideal;
+	terms(m->p, m->i_factor, m->rig, &t);
+	m->I = t.I;
 	m->inv_I = 1 / m->I;
-	m->ka2 = spring_rate(m) * m->p[FREE_A] * m->p[FREE_A];
-	m->c = m->p[FREE_C] * m->rig[FREE_VARY_C];
-	m->tf = m->p[FREE_TF] * m->rig[FREE_VARY_TF];
-	m->cq = m->ideal ? 0 : AIR_QUADRATIC;
+	m->ka2 = t.ka2;
+	m->c = t.c;
+	m->tf = t.tf;
+	m->cq = t.cq;
 	m->wn = sqrt(m->ka2 / m->I);
 }
 
@@ -274,13 +309,12 @@ static void free_destroy(lab_model *m);
 static lab_model *free_create(const double *params, unsigned long seed)
 {
 	lab_model *m = xcalloc(1, sizeof *m);
-	gsl_rng *rig = noise_new(seed, 0);
+	gsl_rng *rig = bar_draw(seed, &m->i_factor);
 	double y[2] = { 0, 0 };
 
 	memcpy(m->p, params, sizeof m->p);
 	for (size_t j = 0; j < FREE_NVARY; j++)
 		m->rig[j] = 1;
-	m->i_factor = 1 + noise_uniform(rig, 0.01);
 	m->drum_phase = 2 * M_PI * gsl_rng_uniform(rig);
 	noise_free(rig);
 	m->rng_release = noise_new(seed, 1);

@@ -34,12 +34,24 @@ extern const lab_param free_params[FREE_NPARAMS];
 enum free_vary_index { FREE_VARY_K, FREE_VARY_C, FREE_VARY_TF, FREE_NVARY };
 extern const lab_vary free_vary[FREE_NVARY];
 /* What a student reports (labs/free_class.c). */
-enum free_answer_index { FREE_ANS_K, FREE_NANSWERS };
+enum free_answer_index { FREE_ANS_K, FREE_ANS_WN, FREE_ANS_NU, FREE_NANSWERS };
 extern const lab_answer free_answers[FREE_NANSWERS];
 struct eng_session;
 /* The spring's stiffness, N/m, from the spring test's readings as the
  * analysis fits it (labs/free_analysis.c): -1 and *cause without two. */
 int free_spring_rate(const struct eng_session *s, double *K, char **cause);
+/* The measured natural frequency, rad/s, and the damping ratio nu of the
+ * last readable trace taken with added mass M, as the analysis works them
+ * out (labs/free_analysis.c): -1 and *cause without one. */
+int free_case_values(const struct eng_session *s, double M, double *wn, double *nu,
+		     char **cause);
+/* The coefficients of the bar's equation of motion (labs/free.md, "Model")
+ * at parameters p, for the bar seed draws and the class factors (1 outside
+ * one): I th'' + c th' + cq th' |th'| + tf s + ka2 th = 0. */
+typedef struct free_terms {
+	double I, ka2, c, tf, cq;
+} free_terms;
+void free_terms_of(const double *p, unsigned long seed, const double *factor, free_terms *t);
 extern const char free_sheet[];
 
 /* Actions: the index of each in free_actions[], which free_act switches on. */

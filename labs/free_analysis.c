@@ -332,6 +332,37 @@ int free_spring_rate(const eng_session *s, double *K, char **cause)
 	return 0;
 }
 
+int free_case_values(const eng_session *s, double M, double *wn, double *nu, char **cause)
+{
+	spring_fit sp = fit_spring(s);
+	free_case *cs;
+	size_t n = gather(s, &sp, &cs), hit = n, seen = n;
+
+	/* The last readable one: a student who took the case again means the
+	 * later trace. */
+	for (size_t i = 0; i < n; i++)
+		if (cs[i].M == M) {
+			seen = i;
+			if (!cs[i].why && isfinite(cs[i].wn) && isfinite(cs[i].zeta))
+				hit = i;
+		}
+	if (hit == n) {
+		if (seen < n)
+			*cause = xasprintf("no trace with M = %g kg could be read (%s)", M,
+					   cs[seen].why ? cs[seen].why : "no peaks");
+		else
+			*cause = xasprintf("no trace with M = %g kg: set M %g; release 15; wait 6; "
+					   "record",
+					   M, M);
+		free(cs);
+		return -1;
+	}
+	*wn = cs[hit].wn;
+	*nu = cs[hit].zeta;
+	free(cs);
+	return 0;
+}
+
 int free_analyze(const struct eng_session *s, int json, strbuf *out, char **cause)
 {
 	spring_fit sp = fit_spring(s);
