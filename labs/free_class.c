@@ -4,8 +4,8 @@
  *
  * The spring is wound to its label within a few per cent; the dashpot's
  * oil and the pivot's bearing differ far more from bar to bar. The
- * spreads, the tolerances and how they were measured: labs/free.md,
- * "Running a class".
+ * spreads, the tolerances and how they were measured:
+ * labs/free.md, "Running a class".
  */
 #include <math.h>
 #include <string.h>
