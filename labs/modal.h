@@ -42,6 +42,28 @@ enum modal_param {
 };
 extern const lab_param modal_params[MODAL_NPARAMS];
 
+/* What varies from rig to rig in a class, in the order of modal_vary[]
+ * (labs/modal_class.c; labs/modal.md, "Running a class"). */
+enum modal_vary_index {
+	MODAL_VARY_K12,
+	MODAL_VARY_K23,
+	MODAL_VARY_ZETA,
+	MODAL_VARY_KNL,
+	MODAL_NVARY
+};
+extern const lab_vary modal_vary[MODAL_NVARY];
+
+/* What a student reports, in the order of modal_answers[]. */
+enum modal_answer_index { MODAL_ANS_F2, MODAL_ANS_F3, MODAL_ANS_ZETA2, MODAL_NANSWERS };
+extern const lab_answer modal_answers[MODAL_NANSWERS];
+
+struct eng_session;
+/* The bench's own figures from a session's readings, on the set-up the
+ * session started with: mode's frequency [Hz] and damping ratio from the
+ * last low-level test on it. 0, or -1 with *cause (to free) saying what
+ * readings it needs. */
+int modal_own_mode(const struct eng_session *s, int mode, double *hz, double *zeta, char **cause);
+
 /* The structures (labs/modal.md, "Model"). */
 enum modal_case { MODAL_FREEFREE, MODAL_SUPPORTED, MODAL_GROUNDED, MODAL_HARMONIC };
 /* What the fit does with the rigid-body (or support) mode. */
@@ -138,6 +160,13 @@ void modal_model_free(modal_model *m);
  * *cause; nothing changed) out of range or if the model cannot run so. */
 int modal_model_set(modal_model *m, size_t i, double value, char **cause);
 double modal_model_get(const modal_model *m, size_t i);
+/* A class's rig: factor[MODAL_NVARY] (labs/modal_class.c) multiplies the
+ * labels the structure is built from from now on, and through every set
+ * after; params and get still show the labels. 0, or -1 with *cause and
+ * the rig as it was. */
+int modal_model_rig(modal_model *m, const double *factor, char **cause);
+/* out[MODAL_NPARAMS]: the values the rig's structure has for labels p. */
+void modal_rig_params(const double *p, const double *factor, double *out);
 const modal_struct *modal_model_structure(const modal_model *m);
 const modal_modes *modal_model_modes(const modal_model *m);
 

@@ -400,6 +400,18 @@ static int modal_record(lab_model *m, lab_reading *r, strbuf *out, char **cause)
 	return 0;
 }
 
+/* Called once, at rest before anything happens: the rig's factors, which
+ * the structure keeps through every set (labs/modal_model.c). Factors
+ * within modal_vary's spreads always give a structure. */
+static void modal_rig(lab_model *m, const double *factor)
+{
+	char *cause = NULL;
+
+	if (modal_model_rig(m->mm, factor, &cause))
+		modal_tell(m, "the rig's factors were refused: %s", cause);
+	free(cause);
+}
+
 static double modal_energy(const lab_model *m)
 {
 	return modal_model_energy(m->mm);
@@ -429,4 +441,9 @@ const lab_ops lab_modal = {
 	.view = modal_view,
 	.energy = modal_energy,
 	.analyze = modal_analyze,
+	.vary = modal_vary,
+	.nvary = LAB_COUNT(modal_vary, LAB_MAX_VARY),
+	.rig = modal_rig,
+	.answers = modal_answers,
+	.nanswers = LAB_COUNT(modal_answers, LAB_MAX_ANSWERS),
 };

@@ -45,7 +45,10 @@ typedef struct shaker {
 } shaker;
 
 struct modal_model {
-	double p[MODAL_NPARAMS];
+	double p[MODAL_NPARAMS]; /* the labels: what params and get show */
+	/* a class's rig (modal_vary): each factor multiplies the value of its
+	 * label the structure is built from, through every set */
+	double rig[MODAL_NVARY];
 	modal_struct s;
 	modal_modes md;
 	shaker sh[MODAL_NSHAKERS];
@@ -409,13 +412,27 @@ static int restart(modal_model *m, long tick, double y[])
 	return 0;
 }
 
-/* The structure and its modes for parameters p. */
+/* The values the rig's structure has for labels p: each label times its
+ * factor (1 outside a class). The harmonic pair's k1 and k2 are not
+ * varied: the pair is tuned to 3:1, which is what it is for. */
+void modal_rig_params(const double *p, const double *factor, double *out)
+{
+	memcpy(out, p, MODAL_NPARAMS * sizeof *out);
+	out[MODAL_K12] *= factor[MODAL_VARY_K12];
+	out[MODAL_K23] *= factor[MODAL_VARY_K23];
+	out[MODAL_ZETA] *= factor[MODAL_VARY_ZETA];
+	out[MODAL_KNL] *= factor[MODAL_VARY_KNL];
+}
+
+/* The structure and its modes for labels p on this rig. */
 static int derive(modal_model *m, const double *p, char **cause)
 {
 	modal_struct s;
 	modal_modes md;
+	double q[MODAL_NPARAMS];
 
-	if (modal_struct_build(p, &s, cause) || modal_modes_solve(&s, &md, cause))
+	modal_rig_params(p, m->rig, q);
+	if (modal_struct_build(q, &s, cause) || modal_modes_solve(&s, &md, cause))
 		return -1;
 	m->s = s;
 	m->md = md;
@@ -428,6 +445,8 @@ modal_model *modal_model_new(const double *params)
 	char *cause = NULL;
 
 	memcpy(m->p, params, sizeof m->p);
+	for (int j = 0; j < MODAL_NVARY; j++)
+		m->rig[j] = 1;
 	if (derive(m, m->p, &cause)) {
 		free(cause);
 		free(m);
@@ -535,6 +554,26 @@ int modal_model_set(modal_model *m, size_t i, double v, char **cause)
 	}
 	memcpy(m->p, p, sizeof p);
 	return 0;
+}
+
+int modal_model_rig(modal_model *m, const double *factor, char **cause)
+{
+	double y[NSTATE], old[MODAL_NVARY];
+	modal_struct old_s = m->s;
+	modal_modes old_md = m->md;
+
+	memcpy(old, m->rig, sizeof old);
+	memcpy(m->rig, factor, sizeof m->rig);
+	if (cut(m, y, cause))
+		goto undo;
+	if (derive(m, m->p, cause) == 0 && go_on(m, y, cause) == 0)
+		return 0;
+	m->s = old_s;
+	m->md = old_md;
+	restart(m, eng_ode_tick(m->ode), y);
+undo:
+	memcpy(m->rig, old, sizeof old);
+	return -1;
 }
 
 double modal_model_get(const modal_model *m, size_t i)
