@@ -8,7 +8,7 @@
  * varies most. Each factor multiplies the value the structure is built
  * from (labs/modal_model.c, modal_rig_params), so the labels, which params
  * and the readings show, stay nominal. The cubic is not asked for: on the
- * sheet's procedure mode 2's fit was made on half the corners only (the
+ * sheet's procedure mode 2's fit was made on 11 rigs of 17 only (the
  * 512 s test lost the support mode on the others) and its direct cubic
  * was up to 45 % out where it was. The spreads and the tolerances, and
  * how they were measured: labs/modal.md, "Running a class".
