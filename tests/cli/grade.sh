@@ -56,10 +56,11 @@ sed 's/^num load_kg 3$/num load_kg 3.5/; s/^end-of-session crc32 .*/end-of-sessi
 $B grade cls --csv book.csv >table.txt 2>err.txt
 rc=$?
 ok "grade --csv exits 0" [ $rc -eq 0 ]
-ok "the table says the latest is ALTERED" grep -q "^$me .*0/1 ALTERED" table.txt
+ok "the table says the latest is ALTERED" grep -q "^$me .*0/3 ALTERED" table.txt
 ok "and why: the reading and the field" grep -q 'load_kg is 3.5 in the file, 3 by the log' table.txt
-ok "the CSV: its header" grep -q '^login,free.file,free.K,free.K.mark,free.late,free.altered,marks,of' book.csv
-ok "the CSV: my row, altered, no mark" grep -q "^$me,$me--free--20990101T000000Z--0000000000000003.bts,2150,0,0,1,0,1" book.csv
+# (the free bench asks for K, wn and nu; these sessions answer K alone)
+ok "the CSV: its header" grep -q '^login,free.file,free.K,free.K.mark,free.wn,free.wn.mark,free.nu,free.nu.mark,free.late,free.altered,marks,of' book.csv
+ok "the CSV: my row, altered, no mark" grep -q "^$me,$me--free--20990101T000000Z--0000000000000003.bts,2150,0,,0,,0,0,1,0,3" book.csv
 ok "feedback written for me" grep -q "NOT GRADED" "cls/feedback/$me.txt"
 $B grade 2>err.txt
 ok "grade with no DIR is a usage error" [ $? -eq 2 ]
@@ -85,7 +86,7 @@ else
 	$B grade two --csv two.csv >two.txt 2>&1
 	ok "two logins, two rows" [ "$(grep -c -e "^$me," -e "^$u," two.csv)" -eq 2 ]
 	ok "neither altered (the file's owner is its login)" \
-		sh -c "! grep -q ALTERED two.txt && [ \$(tr -d '\\r' <two.csv | grep -c ',0,0,[01],1\$') -eq 2 ]"
+		sh -c "! grep -q ALTERED two.txt && [ \$(tr -d '\\r' <two.csv | grep -c ',0,0,[01],3\$') -eq 2 ]"
 	# the second account's file given my login: someone else put it there
 	uf=$(ls two/submit/"$u"--*)
 	sed "s/^login $u\$/login $me/; s/^end-of-session crc32 .*/end-of-session/" "$uf" >forged.bts

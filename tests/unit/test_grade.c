@@ -20,6 +20,7 @@
 #include <zlib.h>
 
 #include "../engine/bench.h"
+#include "../labs/free.h"
 #include "../labs/lab.h"
 #include "../saves/class.h"
 #include "../saves/grade.h"
@@ -198,8 +199,9 @@ static void test_honest_and_marks(const class_conf *c)
 	rc = grade_text_as(c, "ann", text, &g, &why);
 	check(rc == 0 && !g.altered && !g.why,
 	      "an honest session grades, not altered (%s)", why ? why : g.why ? g.why : "");
-	check(g.nanswers == 1 && strcmp(g.answers[0].name, "K") == 0 && g.answers[0].given,
-	      "its one answer, K, given");
+	check(g.nanswers == FREE_NANSWERS && strcmp(g.answers[0].name, "K") == 0 &&
+		      g.answers[0].given && !g.answers[1].given && !g.answers[2].given,
+	      "its answers, the bench's %d, K first and given, the others not", FREE_NANSWERS);
 	check_rel(g.answers[0].truth, truth, 1e-12, "K's truth is the nominal times the pin");
 	check_rel(g.answers[0].own, own, 1e-12, "own is g dm / dext of the file's two loads");
 	check(g.answers[0].mark == 1, "the true value gets the mark");
@@ -447,15 +449,21 @@ static void test_class(class_conf *c, const class_conf *other)
 
 	sb_init(&csv);
 	grade_csv(g, &csv);
-	check(strncmp(csv.s, "login,free.file,free.K,free.K.mark,free.late,free.altered,marks,of\r\n",
-		      68) == 0,
-	      "the CSV's header: login, the bench's file, answer, mark, late, altered, marks");
+	/* the free bench asks for K, wn and nu: each a column and its mark */
+	{
+		static const char head[] = "login,free.file,free.K,free.K.mark,free.wn,free.wn.mark,"
+					   "free.nu,free.nu.mark,free.late,free.altered,marks,of\r\n";
+
+		check(strncmp(csv.s, head, sizeof head - 1) == 0,
+		      "the CSV's header: login, the bench's file, each answer and its mark, late, "
+		      "altered, marks");
+	}
 	check(count_lines(csv.s, "ann,") == 1 && count_lines(csv.s, "bob,") == 1 &&
 		      count_lines(csv.s, "cid,") == 1 && count_lines(csv.s, "") == 4,
 	      "a CSV row a student: two logins who submitted, two rows, and cid's");
-	check(fields(strstr(csv.s, "bob,")) == 8 && fields(strstr(csv.s, "cid,")) == 8 &&
-		      strstr(csv.s, ",1,0,0,1,1\r\n") && strstr(csv.s, "cid,,,0,,,0,1\r\n"),
-	      "bob's row has his mark (1 of 1), cid's is empty with 0 of 1");
+	check(fields(strstr(csv.s, "bob,")) == 12 && fields(strstr(csv.s, "cid,")) == 12 &&
+		      strstr(csv.s, ",1,,0,,0,0,0,1,3\r\n") && strstr(csv.s, "cid,,,0,,0,,0,,,0,3\r\n"),
+	      "bob's row has his K's mark (1 of 3, wn and nu not given), cid's is empty with 0 of 3");
 
 	sb_init(&json);
 	grade_json(g, &json);
