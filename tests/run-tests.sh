@@ -58,6 +58,17 @@ for t in tests/cli/*.sh tests/tui/*.sh tests/expect/*.exp; do
 	printf '%s %s\n' "$(basename "$(dirname "$t")")-$(basename "${t%.*}")" "$t"
 done >>"$list"
 
+# THREADED_ONLY=1: only the tests that run a second thread, for the thread
+# sanitizer's run. benchtop starts threads only on the screen (the engine
+# thread, the autosave writer: tui/), so those are the screen's scripts,
+# the whole labs and the two units that start the threads themselves; a
+# run of one thread gives the thread sanitizer nothing to find.
+if [ "${THREADED_ONLY:-0}" = 1 ]; then
+	awk '$1 == "test_thread" || $1 == "test_autosave_writer" ||
+	     $2 ~ /^tests\/(tui|expect)\// { print }' "$list" >"$list.threaded"
+	mv "$list.threaded" "$list"
+fi
+
 # The workers: JOBS at a time. The long ones start first, so that the run
 # does not end on one of them alone: the whole labs and the screens, which
 # mostly wait on the bench's clock, each beside one of the programs that
