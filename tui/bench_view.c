@@ -16,7 +16,8 @@
 #define METER_HZ 4.0   /* readouts, clock and status: like a digital meter */
 #define LINE_MAX 512
 #define TITLE_RIGHT_W 26 /* the clock and run state, right of the title */
-#define MSG_ROWS_MAX 3   /* a long message wraps onto this many rows at most */
+#define MSG_ROWS_MAX 4   /* a long message wraps onto this many rows at most: the
+			  * most a bench offers Tab, help's topics on gear, is 4 */
 #define MSG_MAX 2048     /* bytes of a message kept for the message rows */
 
 /* Text the screen shows in one place, kept to skip redrawing it unchanged. */

@@ -37,5 +37,12 @@ check "with its footer on the last row" sh -c "tmux -L $SOCK capture-pane -p | s
 tmx resize-window -x 80 -y 24
 check "at 80x24 again the footer is on row 24" \
 	within 5 sh -c "tmux -L $SOCK capture-pane -p | sed -n 24p | grep -q 'q quit'"
-quit_gives_terminal_back
+tmx send-keys q
+check "q quits" wait_for "EXITED"
+check "with status 0" grep -qx 0 "$T/status"
+# (but for its size, which the test changed, and tmux may leave as the
+# last but one)
+check "the terminal modes are as they were" sh -c "sed 's/rows [0-9]*; columns [0-9]*;//' $T/stty-before.txt >$T/a &&
+	sed 's/rows [0-9]*; columns [0-9]*;//' $T/stty.txt >$T/b && diff -q $T/a $T/b >/dev/null"
+check "and the screen is the shell's again" wait_gone "q quit" 2
 finish
