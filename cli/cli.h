@@ -42,6 +42,11 @@ int cli_class(int argc, char **argv);
 int cli_join(const char *given);
 /* benchtop submit FILE, in the class given or found. */
 int cli_submit(int argc, char **argv, const char *given);
+/* cli/kiosk.c. 1 when this benchtop is a kiosk: --kiosk was given (taken
+ * out of argv) or the class found asks for it (class.conf: kiosk 1). */
+int cli_kiosk_wanted(int *argc, char **argv, const char *class_arg);
+/* benchtop --kiosk [--fps N] [LAB]: the screen only (tui/kiosk.h). */
+int cli_kiosk(int argc, char **argv, const char *class_arg);
 /* Reads a whole file ("-" is standard input). NULL and *cause on error. */
 char *cli_slurp(const char *path, size_t *len, char **cause);
 

@@ -22,6 +22,7 @@
 
 static const char usage_text[] =
 	"usage: benchtop [--class DIR] [--fps N] [--seed N] [--recover|--new] [LAB]\n"
+	"       benchtop --kiosk [--class DIR] [--fps N] [LAB]\n"
 	"       benchtop open FILE\n"
 	"       benchtop shell [--recover|--new] [--seed N] [LAB|FILE]\n"
 	"       benchtop run LAB [-e COMMANDS]... [-f SCRIPT]... [-o FILE] [--seed N]\n"
@@ -52,6 +53,8 @@ static void help(void)
 	      "  submit FILE      put a session into the class's drop box\n"
 	      "  class ...        make a class, see who is where (benchtop-class(7))\n"
 	      "  --class DIR      work in the class at DIR (or BENCHTOP_CLASS=DIR)\n"
+	      "  --kiosk          a shared lab account: a name first, then the benches\n"
+	      "                   only (no paths, no line mode; benchtop-class(7))\n"
 	      "  --fps N          screen frames a second (1 to 60, default 20)\n"
 	      "  --seed N         seed the bench's random imperfections\n"
 	      "  --recover/--new  take or set aside an autosaved session without asking\n"
@@ -110,6 +113,8 @@ static int dispatch(int argc, char **argv)
 
 	/* GSL's default handler aborts; every caller checks the status. */
 	gsl_set_error_handler_off();
+	if (cli_kiosk_wanted(&argc, argv, class_arg))
+		return cli_kiosk(argc, argv, class_arg);
 	if (argc > 1) {
 		const char *cmd = argv[1];
 

@@ -60,13 +60,24 @@ static int make_dirs(const char *path, mode_t parent_mode, mode_t mode, char **c
 	return rc;
 }
 
+/* data_dir_set's directory, or NULL: the XDG one. */
+static char *data_dir_override;
+
+void data_dir_set(const char *dir)
+{
+	free(data_dir_override);
+	data_dir_override = dir ? xstrdup(dir) : NULL;
+}
+
 char *data_dir(char **cause)
 {
 	const char *xdg = getenv("XDG_DATA_HOME"), *home = getenv("HOME");
 	char *dir;
 
 	/* The spec says a relative XDG_DATA_HOME is invalid and to be ignored. */
-	if (xdg && xdg[0] == '/')
+	if (data_dir_override)
+		dir = xstrdup(data_dir_override);
+	else if (xdg && xdg[0] == '/')
 		dir = xasprintf("%s/benchtop", xdg);
 	else if (home && home[0] == '/')
 		dir = xasprintf("%s/.local/share/benchtop", home);

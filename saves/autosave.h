@@ -8,6 +8,10 @@
 /* The directory, created if missing (with its parents). Caller frees.
  * NULL and *cause when it cannot be made. */
 char *data_dir(char **cause);
+/* From now on data_dir() is dir (absolute; made as needed), or the XDG
+ * one again when dir is NULL: the kiosk gives each name a directory of its
+ * own, for its autosaves and its history, inside the account's. */
+void data_dir_set(const char *dir);
 /* data_dir()/autosave-LAB.bts. Caller frees; NULL on error. */
 char *autosave_path(const char *lab_id, char **cause);
 /* Moves an autosave the user chose not to recover out of the way, to

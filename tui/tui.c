@@ -37,6 +37,7 @@
 #include "bench_view.h"
 #include "chooser.h"
 #include "cmdline.h"
+#include "kiosk.h"
 #include "paper.h"
 #include "messages.h"
 #include "queue.h"
@@ -630,6 +631,15 @@ int tui_main(const lab_ops *lab, const eng_session *resume, const char *resume_p
 		out_error("benchtop: %s\n", cause);
 		free(cause);
 		return 1;
+	}
+	/* The kiosk's name comes before anything else is shown. */
+	if (kiosk_on() && kiosk_login(&rc, &cause)) {
+		screen_end();
+		if (cause) {
+			out_error("benchtop: %s\n", cause);
+			free(cause);
+		}
+		return rc;
 	}
 	if (resume)
 		lab = resume->lab;
