@@ -220,9 +220,9 @@ int kiosk_save(const eng_session *s, const char *typed, char **cause)
 	if (n > 4 && strcmp(typed + n - 4, ".bts") == 0)
 		n -= 4;
 	if (strchr(typed, '/') || typed[0] == '.' || typed[0] == '~') {
-		*cause = xasprintf("in the kiosk, save takes a bare name such as 'mine', not a path "
-				   "('%.80s'): your sessions stay in your own directory",
-				   typed);
+		/* Short enough for one message line: the student sees what
+		 * was typed on the command line above it. */
+		*cause = xstrdup("in the kiosk, save takes a bare name such as mine, not a path");
 		return -1;
 	}
 	for (size_t i = 0; i < n; i++)
