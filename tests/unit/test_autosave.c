@@ -2,7 +2,8 @@
  * tests/unit/test_autosave.c - autosave slots: a second process on the same
  * bench and data directory gets autosave-LAB-2.bts and is told who holds
  * the first; a slot whose holder died is free again; a slot given up is
- * taken by the next; no data directory is a clear failure.
+ * taken by the next; no data directory is a clear failure; data_dir_set
+ * moves them all to a directory of its own.
  *
  * fcntl locks belong to a process, so the other benchtop is a child
  * process, stepped through pipes.
@@ -187,6 +188,38 @@ static void test_no_data_dir(void)
 	free(file);
 }
 
+/* data_dir_set (the kiosk's per-name directory): the data directory, the
+ * autosave slots and their locks move there, made with its parents, and
+ * NULL gives the XDG one back. */
+static void test_data_dir_set(void)
+{
+	char *own = xasprintf("%s/benchtop/kiosk/alice", dir), *got, *cause = NULL, *note = NULL;
+	char *want = xasprintf("%s/autosave-free.bts", own);
+	autosave_slot slot;
+	struct stat st;
+	int rc;
+
+	data_dir_set(own);
+	got = data_dir(&cause);
+	check(got && strcmp(got, own) == 0 && stat(own, &st) == 0 && S_ISDIR(st.st_mode),
+	      "data_dir_set: data_dir is %s, made (%s)", own, got ? got : cause);
+	free(got);
+	rc = autosave_claim("free", &slot, &note, &cause);
+	check(rc == 0 && slot.n == 1 && strcmp(slot.path, want) == 0,
+	      "the first slot is in the name's own directory: %s", slot.path ? slot.path : cause);
+	autosave_release(&slot);
+	free(note);
+	data_dir_set(NULL);
+	got = data_dir(&cause);
+	free(want);
+	want = xasprintf("%s/benchtop", dir);
+	check(got && strcmp(got, want) == 0, "data_dir_set(NULL): the XDG one again (%s)",
+	      got ? got : cause);
+	free(got);
+	free(want);
+	free(own);
+}
+
 int main(void)
 {
 	char *cmd;
@@ -199,6 +232,7 @@ int main(void)
 	test_slots();
 	test_set_aside_slot();
 	test_no_data_dir();
+	test_data_dir_set();
 	cmd = xasprintf("rm -rf '%s'", dir);
 	if (system(cmd) != 0)
 		fprintf(stderr, "could not remove %s\n", dir);
