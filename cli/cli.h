@@ -47,6 +47,11 @@ int cli_join(const char *given);
 int cli_submit(int argc, char **argv, const char *given);
 /* cli/grade.c. benchtop grade DIR [--csv FILE] [--json]. */
 int cli_grade(int argc, char **argv);
+/* cli/kiosk.c. 1 when this benchtop is a kiosk: --kiosk was given (taken
+ * out of argv) or the class found asks for it (class.conf: kiosk 1). */
+int cli_kiosk_wanted(int *argc, char **argv, const char *class_arg);
+/* benchtop --kiosk [--fps N] [LAB]: the screen only (tui/kiosk.h). */
+int cli_kiosk(int argc, char **argv, const char *class_arg);
 /* Reads a whole file ("-" is standard input). NULL and *cause on error. */
 char *cli_slurp(const char *path, size_t *len, char **cause);
 
