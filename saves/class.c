@@ -475,7 +475,8 @@ static int write_file(const char *path, const char *text, gid_t gid, char **caus
 }
 
 /* A roster: one login a line, '#' comments, anything after the login
- * (a full name) kept as it is. Every login is checked. */
+ * (a full name) left out. Every login is checked. The text of the logins,
+ * one a line, as class init writes DIR/roster. */
 static char *read_roster(const char *path, size_t *count, char **cause)
 {
 	char *text = read_small(path, cause), **lines;
@@ -844,4 +845,48 @@ eng_bench *class_bench_from_session(const eng_session *s, char **cause)
 	if (b)
 		class_adopt(b);
 	return b;
+}
+
+char **class_roster(const char *class_dir, size_t *n)
+{
+	char *path = join(class_dir, CLASS_ROSTER), *text, *cause = NULL, **out = NULL;
+	size_t count = 0, k = 0;
+
+	*n = 0;
+	text = access(path, F_OK) == 0 ? read_roster(path, &count, &cause) : NULL;
+	free(path);
+	free(cause);
+	if (!text)
+		return NULL;
+	out = xcalloc(count + 1, sizeof *out);
+	for (char *save = NULL, *w = strtok_r(text, "\n", &save); w && k < count;
+	     w = strtok_r(NULL, "\n", &save))
+		out[k++] = xstrdup(w);
+	free(text);
+	*n = k;
+	return out;
+}
+
+void class_roster_free(char **logins)
+{
+	if (!logins)
+		return;
+	for (char **p = logins; *p; p++)
+		free(*p);
+	free(logins);
+}
+
+int class_roster_has(const char *class_dir, const char *login)
+{
+	size_t n;
+	char **r = class_roster(class_dir, &n), *path = join(class_dir, CLASS_ROSTER);
+	/* none when there is no file; a roster there that cannot be read
+	 * takes no one, rather than everyone */
+	int found = r || access(path, F_OK) == 0 ? 0 : -1;
+
+	free(path);
+	for (size_t i = 0; i < n && found == 0; i++)
+		found = strcmp(r[i], login) == 0;
+	class_roster_free(r);
+	return found;
 }

@@ -88,6 +88,14 @@ int class_login_valid(const char *name);
 /* This user's login, from the password file (never the environment,
  * which a student sets). NULL and *cause when there is none. */
 char *class_login(char **cause);
+/* The logins of DIR/roster, in its order, NULL-terminated (*n of them);
+ * NULL when the class has no roster, or one that cannot be read or holds
+ * a word that is not a login. Free with class_roster_free. */
+char **class_roster(const char *class_dir, size_t *n);
+void class_roster_free(char **logins);
+/* 1 when login is on the class's roster, 0 when not (or the roster cannot
+ * be read), -1 when the class has none. */
+int class_roster_has(const char *class_dir, const char *login);
 /* 1 when the class has lab among its benches. */
 int class_has_lab(const class_conf *c, const char *lab_id);
 /* Gives s the rig of login in class c: the rig number, its factors and

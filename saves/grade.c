@@ -470,32 +470,15 @@ static void add_student(gradebook *g, size_t *cap, const char *login, int roster
 	g->students[g->nstudents++] = (grade_student){ xstrdup(login), roster };
 }
 
-/* The roster's logins, in its order: the first word of each line. */
+/* The roster's logins, in its order. */
 static void read_roster(gradebook *g, size_t *cap)
 {
-	char *path = xasprintf("%s/%s", g->cls->dir, CLASS_ROSTER), *text, *err = NULL;
-	size_t len, nl;
-	char **lines;
-	struct stat st;
+	size_t n;
+	char **r = class_roster(g->cls->dir, &n);
 
-	text = access(path, F_OK) == 0 ? read_sub(path, &len, &st, &err) : NULL;
-	free(err);
-	free(path);
-	if (!text)
-		return;
-	nl = cmd_split(text, &lines);
-	for (size_t i = 0; i < nl; i++) {
-		char **w;
-		int n = cmd_words(lines[i], &w);
-
-		if (n > 0 && class_login_valid(w[0]) == 0)
-			add_student(g, cap, w[0], 1);
-		if (n > 0)
-			cmd_free_words(n, w);
-		free(lines[i]);
-	}
-	free(lines);
-	free(text);
+	for (size_t i = 0; i < n; i++)
+		add_student(g, cap, r[i], 1);
+	class_roster_free(r);
 }
 
 gradebook *grade_class(const class_conf *c, grade_progress_fn progress, char **cause)

@@ -357,32 +357,21 @@ static void add_row(live_table *t, size_t *cap, const live_row *r)
 
 static void add_roster(const char *class_dir, live_table *t, size_t *cap)
 {
-	char *text, *line, *save = NULL;
-	struct stat st;
-	int dirfd = open(class_dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-	size_t have = t->n;
+	size_t have = t->n, n;
+	char **logins = class_roster(class_dir, &n);
 
-	if (dirfd < 0)
-		return;
-	text = read_status(dirfd, CLASS_ROSTER, &st);
-	close(dirfd);
-	if (!text)
-		return;
-	for (line = strtok_r(text, "\n", &save); line; line = strtok_r(NULL, "\n", &save)) {
-		live_row r;
-		live_row key;
+	for (size_t i = 0; i < n; i++) {
+		live_row r, key;
 
-		if (class_login_valid(line))
-			continue;
-		snprintf(key.login, sizeof key.login, "%s", line);
+		snprintf(key.login, sizeof key.login, "%s", logins[i]);
 		if (bsearch(&key, t->rows, have, sizeof *t->rows, by_login))
 			continue;
 		memset(&r, 0, sizeof r);
-		snprintf(r.login, sizeof r.login, "%s", line);
+		snprintf(r.login, sizeof r.login, "%s", logins[i]);
 		r.state = LIVE_NOT_STARTED;
 		add_row(t, cap, &r);
 	}
-	free(text);
+	class_roster_free(logins);
 }
 
 /* The drop box says best who has submitted: a file LOGIN--LAB--... there.

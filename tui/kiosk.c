@@ -24,7 +24,6 @@
 
 #define WAKE_MS 250
 /* A roster longer than this is not a class's list of names. */
-#define ROSTER_MAX (1L << 20)
 #define NAME_RULE "letters, digits, '.', '_' and '-', starting with a letter or a digit"
 
 static struct {
@@ -45,36 +44,10 @@ int kiosk_on(void)
 
 /* 1 when login is on the roster at path, 0 when not, -1 when there is no
  * roster (anyone may give a name). */
-static int on_roster(const char *path, const char *login, char **cause)
-{
-	FILE *f = fopen(path, "r");
-	char line[256];
-	long total = 0;
-	int found = 0;
-
-	if (!f) {
-		if (errno == ENOENT)
-			return -1;
-		*cause = xasprintf("cannot read the class's roster %s: %s", path, strerror(errno));
-		return 0;
-	}
-	while (!found && fgets(line, sizeof line, f) && (total += (long)strlen(line)) < ROSTER_MAX) {
-		char *p = line;
-		size_t n;
-
-		while (*p == ' ' || *p == '\t')
-			p++;
-		n = strcspn(p, " \t\r\n#");
-		found = n == strlen(login) && strncmp(p, login, n) == 0;
-	}
-	fclose(f);
-	return found;
-}
 
 /* Why name cannot be the kiosk's login, or NULL when it can. */
 static char *refuse_name(const char *name)
 {
-	char *cause = NULL, *path;
 	int r;
 
 	if (!*name)
@@ -83,11 +56,7 @@ static char *refuse_name(const char *name)
 		return xasprintf("'%s' is not a name: " NAME_RULE, name);
 	if (!kiosk.cls)
 		return NULL;
-	path = xasprintf("%s/%s", kiosk.cls->dir, CLASS_ROSTER);
-	r = on_roster(path, name, &cause);
-	free(path);
-	if (cause)
-		return cause;
+	r = class_roster_has(kiosk.cls->dir, name);
 	if (r == 0)
 		return xasprintf("'%s' is not on the class's roster: ask the instructor", name);
 	return NULL;

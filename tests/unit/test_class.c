@@ -572,6 +572,44 @@ static void test_init(void)
 	sb_free(&out);
 }
 
+/* The one reader of a roster, which the grade, the live view and the
+ * kiosk all use: class init writes it, one login a line. */
+static void test_roster(void)
+{
+	char *src = path_in("roster.txt"), *dir = path_in("rostered"), *cause = NULL;
+	FILE *f = fopen(src, "w");
+	class_init_opts o = { 0 };
+	strbuf out;
+	size_t n;
+	char **r;
+
+	fputs("# the lab group\nalice  Alice A.\n\nbob\n", f);
+	fclose(f);
+	o.dir = dir;
+	o.roster = src;
+	sb_init(&out);
+	check(class_init(&o, &out, &cause) == 0 && strstr(out.s, "roster: 2 logins"),
+	      "class init takes a roster: comments, blank lines and full names left out");
+	r = class_roster(dir, &n);
+	check(r && n == 2 && strcmp(r[0], "alice") == 0 && strcmp(r[1], "bob") == 0 && !r[2],
+	      "class_roster gives its logins in order");
+	check(class_roster_has(dir, "bob") == 1 && class_roster_has(dir, "eve") == 0 &&
+		  class_roster_has(tmp, "bob") == -1,
+	      "class_roster_has: on it, not on it, and a class with no roster");
+	class_roster_free(r);
+	f = fopen(src, "w");
+	fputs("alice\n../x\n", f);
+	fclose(f);
+	o.dir = path_in("badroster");
+	check(class_init(&o, &out, &cause) == -1 && strstr(cause, "'../x' is not a login"),
+	      "a roster with a word that is not a login is refused, naming it");
+	free(cause);
+	free((char *)o.dir);
+	sb_free(&out);
+	free(src);
+	free(dir);
+}
+
 int main(void)
 {
 	snprintf(tmp, sizeof tmp, "%s/benchtop-class.XXXXXX", getenv("TMPDIR") ? getenv("TMPDIR") : "/tmp");
@@ -587,6 +625,7 @@ int main(void)
 	test_answers();
 	test_submit();
 	test_init();
+	test_roster();
 	{
 		char cmd[300];
 
