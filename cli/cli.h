@@ -32,6 +32,8 @@ typedef struct shell_start {
 } shell_start;
 int cli_shell_start(const shell_start *st);
 int cli_analyze(int argc, char **argv);
+/* The class given with --class DIR (cli/main.c), NULL when none was. */
+extern const char *class_given;
 int cli_export(int argc, char **argv);
 int cli_script(int argc, char **argv);
 /* cli/class.c. benchtop class init|status|watch. */

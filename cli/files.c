@@ -5,10 +5,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "../engine/bench.h"
 #include "../engine/text.h"
+#include "../saves/class.h"
 #include "../saves/export.h"
 #include "../saves/session_file.h"
 #include "cli.h"
@@ -27,6 +29,33 @@ static eng_session *load(const char *typed)
 static const char analyze_usage[] = "usage: benchtop analyze FILE [--json]\n";
 static const char export_usage[] = "usage: benchtop export FILE [-d DIR]\n";
 static const char script_usage[] = "usage: benchtop script FILE\n";
+
+/* The class's analysis setting holds for a file too: a session of a class
+ * that keeps the analysis from its students until they submit is refused
+ * to anyone but the class's owner (its instructor). A shell account can
+ * get round it by leaving the class, as benchtop-class(7) says; this keeps
+ * the honest student on the sheet's path. */
+static int analysis_kept(const eng_session *s, const char *path)
+{
+	char *cause = NULL;
+	class_conf *c;
+	struct stat st;
+	int kept;
+
+	if (!s->rig.class_name || !(c = class_find(class_given, &cause))) {
+		free(cause);
+		return 0;
+	}
+	kept = c->hide_analysis && strcmp(c->name, s->rig.class_name) == 0 &&
+	       stat(c->dir, &st) == 0 && st.st_uid != getuid();
+	if (kept)
+		out_error("benchtop: %s: the class %s keeps the analysis until you have submitted: "
+			  "open the session on its bench, answer and submit, and the analysis "
+			  "opens there\n",
+			  path, c->name);
+	class_free(c);
+	return kept;
+}
 
 int cli_analyze(int argc, char **argv)
 {
@@ -52,6 +81,10 @@ int cli_analyze(int argc, char **argv)
 		return cli_usage_error(analyze_usage, "analyze needs a session FILE");
 	if (!(s = load(path)))
 		return 1;
+	if (analysis_kept(s, path)) {
+		session_free(s);
+		return 1;
+	}
 	sb_init(&out);
 	rc = bench_analyze(s, json, &out, &cause);
 	if (rc) {

@@ -86,6 +86,7 @@ static int screen_or_shell(const lab_ops *lab, const eng_session *resume, const 
 /* The class given with --class DIR, wherever it stands among the
  * arguments: taken out of argv, so that each front end sees its own. */
 static const char *class_arg;
+const char *class_given;
 
 static int take_class_arg(int *argc, char **argv)
 {
@@ -112,6 +113,7 @@ static int dispatch(int argc, char **argv)
 
 	if (class_rc)
 		return class_rc;
+	class_given = class_arg;
 
 	/* GSL's default handler aborts; every caller checks the status. */
 	gsl_set_error_handler_off();

@@ -130,4 +130,13 @@ as "$s3" "$T/h3" "$B" --class "$T/cls" run free -e record >out3.out 2>&1
 rc=$?
 ok "a user outside the class's group cannot join it ($(cat out3.out))" \
 	[ $rc -eq 1 ] && grep -q 'Permission denied' out3.out
+# The class keeps the analysis from its students until they submit: a
+# student's own file too, through benchtop analyze; not the instructor's.
+"$B" class init "$T/cls" --group "$g" --hide-analysis >/dev/null 2>&1
+as "$s1" "$T/h1" "$B" --class "$T/cls" analyze "$T/h1/mine.bts" >kept.out 2>&1
+rc=$?
+ok "with --hide-analysis a student's benchtop analyze FILE is refused (status $rc)" \
+	[ $rc -eq 1 ] && grep -q 'keeps the analysis until you have submitted' kept.out
+"$B" --class "$T/cls" analyze "$T/h1/mine.bts" >inst.out 2>&1
+ok "  and the instructor's is not" grep -q '^Spring test: K = ' inst.out
 finish
