@@ -1167,6 +1167,27 @@ int bench_run_text(eng_bench *b, const char *source, const char *text, size_t n,
 	return 0;
 }
 
+void bench_sheet(const lab_ops *lab, strbuf *out)
+{
+	if (!lab->sheet) {
+		sb_add(out, "no lab sheet\n");
+		return;
+	}
+	sb_add(out, lab->sheet);
+	if (!lab->nanswers)
+		return;
+	/* The same words for every bench: what a class asks of the sheet's
+	 * results, whichever bench they come from. */
+	sb_add(out, "\nIN A CLASS\n"
+		    "  In a class (benchtop --class DIR) the rig is your own: its hidden values\n"
+		    "  differ a little from the labels and from your neighbours' rigs, so your\n"
+		    "  results are your own too. Report each of these with answer NAME VALUE\n"
+		    "  (answer alone says what each is), then hand the session in with submit:\n");
+	for (size_t i = 0; i < lab->nanswers; i++)
+		sb_printf(out, "    %-12s %s\n", lab->answers[i].name,
+			  *lab->answers[i].unit ? lab->answers[i].unit : "(a number)");
+}
+
 void bench_help(const lab_ops *lab, const char *topic, strbuf *out)
 {
 	const bench_cmd *c;
@@ -1190,7 +1211,7 @@ void bench_help(const lab_ops *lab, const char *topic, strbuf *out)
 		return;
 	}
 	if (strcmp(topic, "sheet") == 0) {
-		sb_add(out, lab->sheet ? lab->sheet : "no lab sheet\n");
+		bench_sheet(lab, out);
 		return;
 	}
 	if ((c = bench_cmd_find(topic))) {

@@ -193,6 +193,9 @@ extern const bench_cmd bench_cmds[];
 extern const size_t bench_ncmds;
 /* The entry for a name or an alias, or NULL: a bench's action, or nothing. */
 const bench_cmd *bench_cmd_find(const char *name);
+/* The lab sheet as help sheet and the screen show it: the bench's own,
+ * and what a class asks of it when the bench has answers. */
+void bench_sheet(const lab_ops *lab, strbuf *out);
 /* help [TOPIC] for lab. */
 void bench_help(const lab_ops *lab, const char *topic, strbuf *out);
 /* The table as `benchtop commands` prints it: a line a command, its name,

@@ -113,6 +113,19 @@ static int run_analysis(eng_bench *b, void *ctx)
 	return j->rc;
 }
 
+/* The lab sheet, as help sheet gives it (bench_sheet). */
+static sheet *sheet_pane(const lab_ops *lab)
+{
+	strbuf text;
+	sheet *p;
+
+	sb_init(&text);
+	bench_sheet(lab, &text);
+	p = sheet_new("lab sheet", text.s);
+	sb_free(&text);
+	return p;
+}
+
 static sheet *analysis_pane(eng_thread *t)
 {
 	struct analysis_job j = { .cause = NULL };
@@ -270,7 +283,7 @@ static void bench_key(session_ui *u, int ch)
 		break;
 	case '?':
 	case KEY_F(1):
-		u->pane = sheet_new("lab sheet", u->lab->sheet ? u->lab->sheet : "No lab sheet.\n");
+		u->pane = sheet_pane(u->lab);
 		u->full = 1;
 		break;
 	case 'a':

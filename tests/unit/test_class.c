@@ -105,6 +105,25 @@ static void test_contracts(void)
 		check(ok, "%s: %zu answers, each with a truth, an own value, a tolerance, a help and "
 			  "a name of its own",
 		      lab->id, lab->nanswers);
+		if (lab->nanswers) {
+			strbuf sh;
+			const char *cls;
+
+			sb_init(&sh);
+			bench_help(lab, "sheet", &sh);
+			cls = strstr(sh.s, "\nIN A CLASS\n");
+			ok = cls && strncmp(sh.s, lab->sheet, strlen(lab->sheet)) == 0;
+			for (size_t j = 0; j < lab->nanswers && ok; j++) {
+				char row[64];
+
+				snprintf(row, sizeof row, "\n    %-12s ", lab->answers[j].name);
+				ok = strstr(cls, row) != NULL;
+			}
+			check(ok, "%s: help sheet is the sheet, then what a class asks of it: its %zu "
+				  "answers",
+			      lab->id, lab->nanswers);
+			sb_free(&sh);
+		}
 	}
 }
 
