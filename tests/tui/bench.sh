@@ -47,6 +47,8 @@ check "r records: the message says reading 1" wait_for 'reading 1 "M=0.4 kg"'
 tmx send-keys '?'
 check "? shows the lab sheet" wait_for "PROCEDURE"
 check "the sheet is a pane with its own keys" wait_for "q/Esc close"
+tmx send-keys G
+check "G: its end, what a class asks of it" wait_for "IN A CLASS"
 tmx send-keys q
 check "q closes the sheet" wait_gone "PROCEDURE"
 check "and the bench is back" wait_for "controls (:set NAME VALUE)"
