@@ -5,12 +5,17 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "../saves/class.h"
 #include "screen.h"
 
 #define WAKE_MS 250 /* to notice a signal while nobody types */
 #define LIST_Y 3
 
+/* The benches offered: every bench, or in a class the class's own. */
+#define MAX_OFFERED 64
 typedef struct chooser {
+	const lab_ops *list[MAX_OFFERED];
+	size_t n;
 	size_t sel;
 	char typed[32];
 	char msg[160];
@@ -22,11 +27,16 @@ static void draw(const chooser *c)
 	int y = LIST_Y;
 
 	erase();
-	screen_put(0, 0, COLS, " benchtop: choose a bench", EL_TITLE);
+	if (class_joined)
+		snprintf(line, sizeof line, " benchtop: choose a bench of the class %s",
+			 class_joined->cls->name);
+	else
+		snprintf(line, sizeof line, " benchtop: choose a bench");
+	screen_put(0, 0, COLS, line, EL_TITLE);
 	screen_put(1, 0, COLS, " A virtual laboratory for mechanics of machines and vibration.",
 		   EL_NORMAL);
-	for (size_t i = 0; i < lab_count; i++, y++) {
-		const lab_ops *lab = lab_all[i];
+	for (size_t i = 0; i < c->n; i++, y++) {
+		const lab_ops *lab = c->list[i];
 		enum screen_el el = i == c->sel ? EL_SELECT : lab->ready ? EL_NORMAL : EL_DIM;
 
 		/* "coming" before the title, where a long title cannot push it
@@ -49,8 +59,8 @@ static void match(chooser *c)
 {
 	size_t n = strlen(c->typed);
 
-	for (size_t i = 0; i < lab_count; i++)
-		if (strncmp(lab_all[i]->id, c->typed, n) == 0) {
+	for (size_t i = 0; i < c->n; i++)
+		if (strncmp(c->list[i]->id, c->typed, n) == 0) {
 			c->sel = i;
 			c->msg[0] = '\0';
 			return;
@@ -61,7 +71,7 @@ static void match(chooser *c)
 /* Returns the bench to open, or NULL to stay. */
 static const lab_ops *open_selected(chooser *c)
 {
-	const lab_ops *lab = lab_all[c->sel];
+	const lab_ops *lab = c->list[c->sel];
 
 	if (c->typed[0] && strcmp(c->typed, lab->id) != 0 && strncmp(lab->id, c->typed,
 								     strlen(c->typed)) != 0) {
@@ -81,9 +91,14 @@ const lab_ops *chooser_run(void)
 	chooser c = { 0 };
 	int dirty = 1;
 
+	for (size_t i = 0; i < lab_count && c.n < MAX_OFFERED; i++)
+		if (!class_joined || class_has_lab(class_joined->cls, lab_all[i]->id))
+			c.list[c.n++] = lab_all[i];
+	if (!c.n)
+		return NULL; /* a class of no bench benchtop has: class_open refuses one */
 	/* Start on the first bench that works. */
-	for (size_t i = 0; i < lab_count; i++)
-		if (lab_all[i]->ready) {
+	for (size_t i = 0; i < c.n; i++)
+		if (c.list[i]->ready) {
 			c.sel = i;
 			break;
 		}
@@ -106,10 +121,10 @@ const lab_ops *chooser_run(void)
 		if (ch == KEY_RESIZE)
 			continue;
 		if (ch == KEY_UP || (ch == 'k' && !n)) {
-			c.sel = c.sel ? c.sel - 1 : lab_count - 1;
+			c.sel = c.sel ? c.sel - 1 : c.n - 1;
 			c.typed[0] = c.msg[0] = '\0';
 		} else if (ch == KEY_DOWN || (ch == 'j' && !n)) {
-			c.sel = (c.sel + 1) % lab_count;
+			c.sel = (c.sel + 1) % c.n;
 			c.typed[0] = c.msg[0] = '\0';
 		} else if (ch == '\r' || ch == '\n' || ch == KEY_ENTER) {
 			const lab_ops *lab = open_selected(&c);

@@ -63,4 +63,13 @@ wait_for "choose a bench" >/dev/null
 tmx send-keys q
 check "q in the chooser quits" gone
 check "with status 0" exited 0
+# In a class, the chooser offers the class's benches only.
+"$BENCHTOP" class init "$T/cls" --name "two benches" --benches "free gear" >/dev/null 2>&1
+bench --class "$T/cls"
+check "in a class the chooser names the class" wait_for "choose a bench of the class two benches"
+check "  and offers its benches: free and gear" sh -c "tmux -L $SOCK capture-pane -p | grep -q '> free' &&
+	tmux -L $SOCK capture-pane -p | grep -q '  gear '"
+check "  and no other" sh -c "! tmux -L $SOCK capture-pane -p | grep -Eq ' (forced|servo|modal|forklift) '"
+tmx send-keys q
+check "q quits it" gone
 finish
