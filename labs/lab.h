@@ -29,6 +29,9 @@
  *   labs/NAME_params.c          its parameter table, defaults in one place
  *   labs/NAME_sheet.c           its lab sheet
  *   labs/NAME_analysis.c        its analysis of a session's readings
+ *   labs/NAME_class.c           what varies from rig to rig in a class
+ *                               (lab_vary) and what a student reports
+ *                               (lab_answer), its rows in benchtop-class(7)
  *   labs/NAME.md                its physics and procedure reference
  *   tui/NAME_art.c              its schematic, drawn from NAME_art, its
  *                               instruments placed with canvas_face, ending
