@@ -12,10 +12,12 @@
 #include "kiosk.h"
 
 #include <ctype.h>
+#include <dirent.h>
 #include <errno.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "../saves/autosave.h"
 #include "../saves/session_file.h"
@@ -29,6 +31,7 @@
 static struct {
 	int on;
 	class_conf *cls; /* until the name is known and it is joined */
+	char name[CLASS_LOGIN_MAX + 1]; /* the name given, once given */
 } kiosk;
 
 void kiosk_enable(class_conf *c)
@@ -173,6 +176,7 @@ int kiosk_login(int *status, char **cause)
 	if (!(dir = data_dir(cause)))
 		return stop(1, status);
 	free(dir);
+	snprintf(kiosk.name, sizeof kiosk.name, "%s", name);
 	if (kiosk.cls)
 		class_join(kiosk.cls, xstrdup(name));
 	kiosk.cls = NULL;
@@ -215,4 +219,153 @@ int kiosk_save(const eng_session *s, const char *typed, char **cause)
 	rc = session_save(s, path, cause);
 	free(path);
 	return rc;
+}
+
+/* The name kiosk_save gave path's file, or 0 when it is not one of
+ * kiosk_save's: the autosaves and their set-aside copies, hidden files,
+ * the save's temporary files. */
+static int saved_name(const char *file)
+{
+	size_t n = strlen(file);
+
+	if (n <= 4 || n - 4 > KIOSK_SAVE_MAX || strcmp(file + n - 4, ".bts") != 0 ||
+	    !isalnum((unsigned char)file[0]) || strncmp(file, "autosave", 8) == 0)
+		return 0;
+	for (size_t i = 0; i < n - 4; i++)
+		if (!isalnum((unsigned char)file[i]) && !strchr("._-", file[i]))
+			return 0;
+	return 1;
+}
+
+static int newest_first(const void *a, const void *b)
+{
+	const kiosk_saved *x = a, *y = b;
+
+	if (x->when != y->when)
+		return x->when < y->when ? 1 : -1;
+	return strcmp(x->name, y->name);
+}
+
+/* Why s cannot be resumed here, or NULL when it can. */
+static char *refuse_session(const eng_session *s)
+{
+	/* Nothing but kiosk_save writes this directory, under this name;
+	 * a session made under another login is still not this student's. */
+	if (s->rig.login && strcmp(s->rig.login, kiosk.name) != 0)
+		return xasprintf("saved under another name (%s), not yours", s->rig.login);
+	if (class_joined && !class_has_lab(class_joined->cls, s->lab->id))
+		return xasprintf("the class %s has no %s bench", class_joined->cls->name,
+				 s->lab->id);
+	return NULL;
+}
+
+/* A message of session_load's is "PATH:LINE: reason": the directory is
+ * the kiosk's, not the student's to read. */
+static char *without_dir(const char *dir, char *msg)
+{
+	size_t n = strlen(dir);
+	char *out;
+
+	if (strncmp(msg, dir, n) != 0 || msg[n] != '/')
+		return msg;
+	out = xstrdup(msg + n + 1);
+	free(msg);
+	return out;
+}
+
+size_t kiosk_saved_list(kiosk_saved *out, size_t max)
+{
+	char *dir, *cause = NULL;
+	DIR *d;
+	struct dirent *e;
+	kiosk_saved *all = NULL;
+	size_t n = 0, cap = 0;
+
+	if (!kiosk.on || !kiosk.name[0] || !max || !(dir = data_dir(&cause))) {
+		free(cause);
+		return 0;
+	}
+	if (!(d = opendir(dir))) {
+		free(dir);
+		return 0;
+	}
+	while ((e = readdir(d))) {
+		struct stat st;
+		char *path;
+
+		if (!saved_name(e->d_name))
+			continue;
+		path = xasprintf("%s/%s", dir, e->d_name);
+		if (lstat(path, &st) || !S_ISREG(st.st_mode)) {
+			free(path);
+			continue;
+		}
+		if (n == cap) {
+			cap = cap ? 2 * cap : 16;
+			all = xrealloc(all, cap * sizeof *all);
+		}
+		all[n++] = (kiosk_saved){ .name = xasprintf("%.*s", (int)(strlen(e->d_name) - 4),
+							    e->d_name),
+					  .path = path,
+					  .when = st.st_mtime };
+	}
+	closedir(d);
+	if (n)
+		qsort(all, n, sizeof *all, newest_first);
+	/* Only the ones shown are read. */
+	for (size_t i = 0; i < n; i++) {
+		eng_session *s;
+
+		if (i >= max) {
+			free(all[i].name);
+			free(all[i].path);
+			continue;
+		}
+		out[i] = all[i];
+		if (!(s = session_load(out[i].path, &cause))) {
+			out[i].why = without_dir(dir, cause);
+			cause = NULL;
+			continue;
+		}
+		if (!(out[i].why = refuse_session(s)))
+			out[i].lab = s->lab;
+		session_free(s);
+	}
+	free(all);
+	free(dir);
+	return n < max ? n : max;
+}
+
+void kiosk_saved_free(kiosk_saved *l, size_t n)
+{
+	for (size_t i = 0; i < n; i++) {
+		free(l[i].name);
+		free(l[i].path);
+		free(l[i].why);
+	}
+}
+
+eng_session *kiosk_saved_open(const kiosk_saved *k, char **cause)
+{
+	eng_session *s;
+	char *err = NULL;
+
+	if (!k->lab) {
+		*cause = xasprintf("%s cannot be opened: %s", k->name, k->why ? k->why : "?");
+		return NULL;
+	}
+	/* Read again: it may have changed since the list was made. */
+	if (!(s = session_load(k->path, &err))) {
+		*cause = xasprintf("%s cannot be opened: %s", k->name, err);
+		free(err);
+		return NULL;
+	}
+	if ((err = refuse_session(s))) {
+		*cause = xasprintf("%s cannot be opened: %s", k->name, err);
+		free(err);
+		session_free(s);
+		return NULL;
+	}
+	session_drop_readings(s);
+	return s;
 }

@@ -15,6 +15,8 @@
 #ifndef TUI_KIOSK_H
 #define TUI_KIOSK_H
 
+#include <time.h>
+
 #include "../engine/session.h"
 #include "../saves/class.h"
 
@@ -36,5 +38,26 @@ int kiosk_login(int *status, char **cause);
  * NAME.bts in the student's own directory; anything else is refused and
  * nothing is written. */
 int kiosk_save(const eng_session *s, const char *typed, char **cause);
+
+/* One of the student's own saved sessions, for the chooser. */
+typedef struct kiosk_saved {
+	char *name;         /* the name given to save, without ".bts" */
+	char *path;
+	time_t when;        /* when it was saved (the file's time) */
+	const lab_ops *lab; /* its bench, or NULL when it cannot be opened */
+	char *why;          /* then why not */
+} kiosk_saved;
+
+/* After kiosk_login: the student's saved sessions (NAME.bts in their own
+ * directory, not the autosaves), newest first, at most max of them, into
+ * out. Each is read once to learn its bench; one that does not load, is
+ * of another name or of a bench the class does not have is listed with
+ * why. Returns how many; 0 outside the kiosk. */
+size_t kiosk_saved_list(kiosk_saved *out, size_t max);
+void kiosk_saved_free(kiosk_saved *l, size_t n);
+/* Reads k again to resume it, its readings dropped (the screen rebuilds
+ * them by replaying the log), as `benchtop open FILE` does. NULL and
+ * *cause (caller frees) when it cannot be opened. */
+eng_session *kiosk_saved_open(const kiosk_saved *k, char **cause);
 
 #endif

@@ -638,7 +638,8 @@ static int bench_session(const lab_ops *lab, const eng_session *resume, const ch
 int tui_main(const lab_ops *lab, const eng_session *resume, const char *resume_path,
 	     const tui_options *opt)
 {
-	char *cause = NULL;
+	char *cause = NULL, *chosen_path = NULL;
+	eng_session *chosen = NULL;
 	int rc;
 
 	cmdline_setup();
@@ -658,13 +659,22 @@ int tui_main(const lab_ops *lab, const eng_session *resume, const char *resume_p
 	}
 	if (resume)
 		lab = resume->lab;
-	if (!lab)
-		lab = chooser_run();
+	if (!lab) {
+		/* In the kiosk the chooser also offers the student's saved
+		 * sessions: one chosen is resumed as a session given is. */
+		lab = chooser_run(&chosen, &chosen_path);
+		if (chosen) {
+			resume = chosen;
+			resume_path = chosen_path;
+		}
+	}
 	if (!lab) {
 		screen_end();
 		return screen_signal ? 128 + (int)screen_signal : 0;
 	}
 	rc = bench_session(lab, resume, resume_path, opt, &cause);
+	session_free(chosen);
+	free(chosen_path);
 	screen_end();
 	if (quit_note) {
 		out_puts(quit_note);
