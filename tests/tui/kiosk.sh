@@ -97,6 +97,8 @@ check "and nothing was made: not $T/x, ../x, ~/x" \
 check "nor /tmp/x (unless it was there before)" sh -c "[ -n '$TMPX_BEFORE' ] || [ ! -e /tmp/x ]"
 tmx send-keys ':hang 1' Enter
 check "a command runs" wait_for "hanger 1.00 kg"
+tmx send-keys ':record' Enter
+check "a reading is taken before the save" wait_for 'reading 1 "hang 1 kg"'
 tmx send-keys ':save mine' Enter
 check "save mine is taken" wait_for "saved mine"
 check "and lands in the name's own directory" wait_file "$KDIR/alice/mine.bts"
@@ -129,6 +131,39 @@ check "not the account's" [ ! -e "$XDG_DATA_HOME/benchtop/autosave-free.bts" ]
 check "the autosave holds the session" grep -q '^log .* hang 3$' "$KDIR/alice/autosave-free.bts"
 check "and the command line read no ~/.inputrc: Ctrl-T typed no macro" \
 	sh -c "! grep -q 'hang 0.7' '$KDIR/alice/autosave-free.bts'"
+
+# --- a saved session is opened again from the chooser, by its name only;
+# a damaged one is listed with why and opens nothing; the autosaves are
+# not listed; another name does not see them
+printf 'not a session\n' >"$KDIR/alice/broken.bts"
+bench_stty --kiosk
+wait_for "$PROMPT" >/dev/null
+tmx send-keys -l alice
+tmx send-keys Enter
+check "the chooser lists alice's saved session, its bench and when" \
+	on_screen "mine +free +saved [0-9-]+ [0-9:]+"
+check "the damaged one with why" on_screen "broken +cannot be opened: broken.bts:"
+check "but not the autosave" sh -c "! tmux -L $SOCK capture-pane -p | grep -q autosave"
+tmx send-keys -l broken
+tmx send-keys Enter
+check "choosing the damaged one says why and stays" \
+	wait_for "broken cannot be opened: broken.bts:"
+tmx send-keys Escape
+tmx send-keys -l mine
+tmx send-keys Enter
+check "choosing mine resumes it on its bench" wait_for "resumed mine.bts"
+tmx send-keys ':readings' Enter
+check "with its reading" on_screen "^ +1  t=[0-9.]+ s  hang 1 kg +tip_mm="
+check "and its state (hang 1)" on_screen "load 1.00 kg"
+quit_gives_terminal_back
+bench_stty --kiosk
+wait_for "$PROMPT" >/dev/null
+tmx send-keys -l dave
+tmx send-keys Enter
+check "another name gets the chooser" wait_for "choose a bench"
+check "without alice's sessions" sh -c "! tmux -L $SOCK capture-pane -p | grep -qE 'mine|broken|saved sessions'"
+tmx send-keys q
+check "and q leaves" wait_for "EXITED"
 
 # --- a class that asks for the kiosk, with a roster
 printf 'bob   Bob Smith\ncarol\n' >"$T/roster"
