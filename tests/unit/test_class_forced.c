@@ -21,29 +21,7 @@
 #include "../../engine/session.h"
 #include "../../labs/forced.h"
 #include "bench_check.h"
-
-static eng_bench *rig_bench(const double *factor, unsigned long seed)
-{
-	eng_rig rig;
-	char *cause = NULL;
-	eng_bench *b;
-
-	memset(&rig, 0, sizeof rig);
-	for (size_t j = 0; j < FORCED_NVARY; j++)
-		rig.factor[j] = factor[j];
-	b = bench_new_rig(&lab_forced, seed, &rig, &cause);
-	if (!b) {
-		printf("FAIL: bench_new_rig: %s\n", cause);
-		exit(1);
-	}
-	return b;
-}
-
-/* The grader's test of a value against the truth (engine/lab.h). */
-static int within(const lab_answer *a, double v, double truth)
-{
-	return fabs(v - truth) <= a->tol * fabs(truth) + a->tol_abs;
-}
+#include "class_check.h"
 
 /* The default rig's numbers, from labs/forced.md ("Defaults", "Constants"),
  * not from the code's tables. */
@@ -73,7 +51,7 @@ static double amplitude(const double *f, double mu, double fmu, double w)
 
 static void test_physics(const double *f, const char *what)
 {
-	eng_bench *b = rig_bench(f, 5);
+	eng_bench *b = rig_bench_of(&lab_forced, f, 5);
 	double p = sqrt(K0 * f[FORCED_VARY_K] * A0 * A0 / I0);
 	char *err = NULL, cmd[200];
 
@@ -101,29 +79,10 @@ static void test_physics(const double *f, const char *what)
 	bench_free(b);
 }
 
-/* The sheet's commands: its lines that start "  > ". */
-static char *sheet_commands(void)
-{
-	strbuf sb;
-
-	sb_init(&sb);
-	for (const char *p = forced_sheet; *p;) {
-		const char *e = strchr(p, '\n');
-		size_t n = e ? (size_t)(e - p) : strlen(p);
-
-		if (n > 4 && memcmp(p, "  > ", 4) == 0) {
-			sb_addn(&sb, p + 4, n - 4);
-			sb_addc(&sb, '\n');
-		}
-		p += n + (e != NULL);
-	}
-	return sb_take(&sb);
-}
-
 static void test_sheet(const double *f, unsigned long seed, const char *what)
 {
-	eng_bench *b = rig_bench(f, seed);
-	char *cmds = sheet_commands(), *err = NULL;
+	eng_bench *b = rig_bench_of(&lab_forced, f, seed);
+	char *cmds = sheet_commands_of(forced_sheet, NULL), *err = NULL;
 	size_t bad = 0;
 
 	check(run(b, cmds, &err) == 0, "%s: the sheet runs (%s)", what, err ? err : "");
@@ -185,7 +144,7 @@ static void test_truths(const double *lo, const double *hi)
 static void test_ones(void)
 {
 	const double one[FORCED_NVARY] = { 1, 1, 1, 1, 1 };
-	eng_bench *a = rig_bench(one, 9), *b = new_bench(&lab_forced, 9);
+	eng_bench *a = rig_bench_of(&lab_forced, one, 9), *b = new_bench(&lab_forced, 9);
 	const char *script = "set oil vitrea; set speed 700; set range 1; start; wait 8; record; "
 			     "set oil tellus; wait 8; record";
 	char *err = NULL;

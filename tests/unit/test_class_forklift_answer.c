@@ -28,6 +28,7 @@
 #include "../../engine/session.h"
 #include "../../labs/forklift.h"
 #include "bench_check.h"
+#include "class_check.h"
 
 #define K3_REF 8.8e6 /* labs/forklift.md, "Defaults" */
 
@@ -44,7 +45,7 @@ static const double rigs[][FORKLIFT_NVARY] = {
 
 static int judged(double v, double truth)
 {
-	return fabs(v - truth) <= k3->tol * fabs(truth) + k3->tol_abs;
+	return within(k3, v, truth);
 }
 
 /* A reading as record writes one after a fit: its number, the model, the

@@ -23,6 +23,7 @@
 #include "../../engine/session.h"
 #include "../../labs/free.h"
 #include "bench_check.h"
+#include "class_check.h"
 
 /* The default rig, from labs/free.md ("Defaults"), not the code's tables. */
 #define K0 2000.0
@@ -34,29 +35,6 @@
 #define CQ 0.01 /* AIR_QUADRATIC, labs/free.md "Constants" */
 #define DRUM0 50.0
 #define PULL 15.0
-
-static eng_bench *rig_bench(const double *factor, unsigned long seed)
-{
-	eng_rig rig;
-	char *cause = NULL;
-	eng_bench *b;
-
-	memset(&rig, 0, sizeof rig);
-	for (size_t j = 0; j < FREE_NVARY; j++)
-		rig.factor[j] = factor[j];
-	b = bench_new_rig(&lab_free, seed, &rig, &cause);
-	if (!b) {
-		printf("FAIL: bench_new_rig: %s\n", cause);
-		exit(1);
-	}
-	return b;
-}
-
-/* The grader's test of a value against the truth (engine/lab.h). */
-static int within(const lab_answer *a, double v, double truth)
-{
-	return fabs(v - truth) <= a->tol * fabs(truth) + a->tol_abs;
-}
 
 /* The swings' extremes, rad, of the linear bar with inertia I, viscous c
  * plus cq's equivalent 8 cq wn X / (3 pi) (air 1), friction tf, released
@@ -108,7 +86,7 @@ static size_t trace_peaks(const lab_trace *t, double *x, double *y, size_t max)
 
 static void test_physics(const double *f, const char *what)
 {
-	eng_bench *b = rig_bench(f, 3);
+	eng_bench *b = rig_bench_of(&lab_free, f, 3);
 	char *err = NULL;
 	const lab_trace *t;
 	double px[64], py[64], X[160], wd = NAN;
@@ -193,30 +171,10 @@ static void test_truths(const double *lo, const double *hi)
 
 /* The sheet's commands up to its first vibration case: the spring test,
  * the bar's measures and the trace with no added mass. */
-static char *sheet_commands(void)
-{
-	strbuf sb;
-
-	sb_init(&sb);
-	for (const char *p = free_sheet; *p;) {
-		const char *e = strchr(p, '\n');
-		size_t n = e ? (size_t)(e - p) : strlen(p);
-
-		if (n > 4 && memcmp(p, "  > ", 4) == 0) {
-			sb_addn(&sb, p + 4, n - 4);
-			sb_addc(&sb, '\n');
-			if (strstr(sb.s, "set M 0;"))
-				break;
-		}
-		p += n + (e != NULL);
-	}
-	return sb_take(&sb);
-}
-
 static void test_sheet(const double *f, unsigned long seed, const char *what)
 {
-	eng_bench *b = rig_bench(f, seed);
-	char *cmds = sheet_commands(), *err = NULL;
+	eng_bench *b = rig_bench_of(&lab_free, f, seed);
+	char *cmds = sheet_commands_of(free_sheet, "set M 0;"), *err = NULL;
 
 	check(strstr(cmds, "hang 5") && strstr(cmds, "set M 0; release 15"),
 	      "%s: the sheet's spring test and first case", what);
@@ -245,7 +203,7 @@ static void test_sheet(const double *f, unsigned long seed, const char *what)
 static void test_ones(void)
 {
 	const double one[FREE_NVARY] = { 1, 1, 1 };
-	eng_bench *a = rig_bench(one, 9), *b = new_bench(&lab_free, 9);
+	eng_bench *a = rig_bench_of(&lab_free, one, 9), *b = new_bench(&lab_free, 9);
 	const char *script = "hang 2; record; hang 0; release 15; wait 6; record";
 	char *err = NULL;
 	int same = 0;

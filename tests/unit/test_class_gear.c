@@ -15,28 +15,7 @@
 #include "../../engine/session.h"
 #include "../../labs/gear.h"
 #include "bench_check.h"
-
-static eng_bench *rig_bench(const double *factor, unsigned long seed)
-{
-	eng_rig rig;
-	char *cause = NULL;
-	eng_bench *b;
-
-	memset(&rig, 0, sizeof rig);
-	for (size_t j = 0; j < GEAR_NVARY; j++)
-		rig.factor[j] = factor[j];
-	b = bench_new_rig(&lab_gear, seed, &rig, &cause);
-	if (!b) {
-		printf("FAIL: bench_new_rig: %s\n", cause);
-		exit(1);
-	}
-	return b;
-}
-
-static int within(const lab_answer *a, double v, double truth)
-{
-	return fabs(v - truth) <= a->tol * fabs(truth) + a->tol_abs;
-}
+#include "class_check.h"
 
 static double loss(const double *f, double N, double T, double temp)
 {
@@ -49,7 +28,7 @@ static double loss(const double *f, double N, double T, double temp)
 /* The textbook rig (ideal 1): W2 - W1 at one speed is the rig's L_g. */
 static void test_physics(const double *f, const char *what)
 {
-	eng_bench *b = rig_bench(f, 3);
+	eng_bench *b = rig_bench_of(&lab_gear, f, 3);
 	char *err = NULL;
 	double W1, W2, N1, N2;
 
@@ -69,28 +48,10 @@ static void test_physics(const double *f, const char *what)
 	bench_free(b);
 }
 
-static char *sheet_commands(void)
-{
-	strbuf sb;
-
-	sb_init(&sb);
-	for (const char *p = gear_sheet; *p;) {
-		const char *e = strchr(p, '\n');
-		size_t n = e ? (size_t)(e - p) : strlen(p);
-
-		if (n > 4 && memcmp(p, "  > ", 4) == 0) {
-			sb_addn(&sb, p + 4, n - 4);
-			sb_addc(&sb, '\n');
-		}
-		p += n + (e != NULL);
-	}
-	return sb_take(&sb);
-}
-
 static void test_sheet(const double *f, unsigned long seed, const char *what)
 {
-	eng_bench *b = rig_bench(f, seed);
-	char *cmds = sheet_commands(), *err = NULL;
+	eng_bench *b = rig_bench_of(&lab_gear, f, seed);
+	char *cmds = sheet_commands_of(gear_sheet, NULL), *err = NULL;
 
 	check(run(b, cmds, &err) == 0, "%s: the sheet runs (%s)", what, err ? err : "");
 	for (size_t i = 0; i < GEAR_NANSWERS; i++) {
@@ -133,7 +94,7 @@ static void test_truths(const double *lo, const double *hi)
 static void test_ones(void)
 {
 	const double one[GEAR_NVARY] = { 1, 1 };
-	eng_bench *a = rig_bench(one, 9), *b = new_bench(&lab_gear, 9);
+	eng_bench *a = rig_bench_of(&lab_gear, one, 9), *b = new_bench(&lab_gear, 9);
 	const char *script = "couple; lock 2; start; trim 1000; record";
 	char *err = NULL;
 

@@ -22,6 +22,7 @@
 #include "../../labs/modal.h"
 #include "../../labs/modal_bench.h"
 #include "bench_check.h"
+#include "class_check.h"
 
 /* k12, k23, zeta, knl: the middle and opposite corners */
 static const double rigs[][MODAL_NVARY] = {
@@ -31,22 +32,6 @@ static const double rigs[][MODAL_NVARY] = {
 	{ 1.06, 1.06, 0.75, 0.75 },
 };
 #define NRIGS (sizeof rigs / sizeof rigs[0])
-
-static eng_bench *rig_bench(const double *factor, unsigned long seed)
-{
-	eng_rig rig = { 0 };
-	char *cause = NULL;
-	eng_bench *b;
-
-	for (size_t j = 0; j < MODAL_NVARY; j++)
-		rig.factor[j] = factor[j];
-	b = bench_new_rig(&lab_modal, seed, &rig, &cause);
-	if (!b) {
-		printf("FAIL: bench_new_rig: %s\n", cause);
-		exit(1);
-	}
-	return b;
-}
 
 /* Eigenvalues (rad/s, ascending) of the chain on 1 kg masses: springs
  * k12, k23, and ks at masses 1 and 3 to ground. */
@@ -78,7 +63,7 @@ static void chain_omega(double k12, double k23, double ks, double w[3])
  * and mass 3 on. */
 static void test_follows(const double *fa)
 {
-	eng_bench *b = rig_bench(fa, 3);
+	eng_bench *b = rig_bench_of(&lab_modal, fa, 3);
 	char *err = NULL, *cause = NULL;
 	double k12 = 1230 * fa[MODAL_VARY_K12], k23 = 1230 * fa[MODAL_VARY_K23];
 	double knl = 5e6 * fa[MODAL_VARY_KNL], zeta = 0.02 * fa[MODAL_VARY_ZETA], w[3], beta;
@@ -110,17 +95,12 @@ static void test_follows(const double *fa)
 	bench_free(b);
 }
 
-static int judged(const lab_answer *a, double v, double truth)
-{
-	return fabs(v - truth) <= a->tol * fabs(truth) + a->tol_abs;
-}
-
 /* The sheet's procedure 2 at a quarter of its length: 128 s with DC
  * accelerometers gives the frequencies within 0.09 % and mode 2's damping
  * within 6.4 % on every corner (512 s: 0.021 % and 0.55 %). */
 static void test_answers(const double *fa, unsigned long seed)
 {
-	eng_bench *b = rig_bench(fa, seed);
+	eng_bench *b = rig_bench_of(&lab_modal, fa, seed);
 	char *err = NULL;
 	double w[3], want[MODAL_NANSWERS];
 
@@ -144,7 +124,7 @@ static void test_answers(const double *fa, unsigned long seed)
 			check(rt == 0 && fabs(truth / want[k] - 1) < 1e-9,
 			      "rig %.2f %.2f: %s's truth %.7g Hz, the chain's eigenvalue %.7g", fa[0],
 			      fa[1], a->name, truth, want[k]);
-			check(ro == 0 && judged(a, own, truth),
+			check(ro == 0 && within(a, own, truth),
 			      "rig %.2f %.2f: %s from the test %.6g Hz, %+.3f %% off the truth "
 			      "(tolerance %.2f %%) (%s)",
 			      fa[0], fa[1], a->name, own, 100 * (own / truth - 1), 100 * a->tol,
@@ -155,7 +135,7 @@ static void test_answers(const double *fa, unsigned long seed)
 			      "%.5f (within 8 %%; the sheet's 512 s test within the tolerance %.0f %%)",
 			      fa[2], own, 100 * (own / truth - 1), truth, 100 * a->tol);
 			if (fa[MODAL_VARY_ZETA] != 1)
-				check(!judged(a, 0.0214, truth),
+				check(!within(a, 0.0214, truth),
 				      "rig zeta x %.2f: the label's 2.14 %% is judged wrong", fa[2]);
 		}
 		/* springs moved together (one against the other, f3 barely moves) */
@@ -164,7 +144,7 @@ static void test_answers(const double *fa, unsigned long seed)
 			double w0[3];
 
 			chain_omega(1230, 1230, 9.5, w0);
-			check(!judged(a, w0[k + 1] / (2 * M_PI), truth),
+			check(!within(a, w0[k + 1] / (2 * M_PI), truth),
 			      "rig %.2f %.2f: the labels' %s %.5g Hz is judged wrong against %.5g",
 			      fa[0], fa[1], a->name, w0[k + 1] / (2 * M_PI), truth);
 		}
@@ -177,7 +157,7 @@ static void test_answers(const double *fa, unsigned long seed)
  * structure does not count. */
 static void test_no_readings(void)
 {
-	eng_bench *b = rig_bench(rigs[1], 1);
+	eng_bench *b = rig_bench_of(&lab_modal, rigs[1], 1);
 	double v = NAN;
 	char *cause = NULL, *err = NULL;
 	int ro = modal_answers[MODAL_ANS_F2].own(b->sess, &v, &cause);
@@ -199,7 +179,7 @@ static void test_no_readings(void)
 static void test_outside(void)
 {
 	char *err = NULL;
-	eng_bench *a = bench_new(&lab_modal, 5, &err), *b = rig_bench(rigs[0], 5);
+	eng_bench *a = bench_new(&lab_modal, 5, &err), *b = rig_bench_of(&lab_modal, rigs[0], 5);
 	const char *script = "random 0.2 16; record\n";
 	double fa = NAN, fb = NAN, za = NAN, zb = NAN;
 

@@ -24,6 +24,7 @@
 #include "../../labs/servo.h"
 #include "../../labs/servo_bench.h"
 #include "bench_check.h"
+#include "class_check.h"
 
 /* The corners and the middle of servo_vary's spreads: Cr, cg, play,
  * friction. */
@@ -35,22 +36,6 @@ static const double rigs[][SERVO_NVARY] = {
 	{ 1.2, 0.75, 0.75, 1.25 },
 };
 #define NRIGS (sizeof rigs / sizeof rigs[0])
-
-static eng_bench *rig_bench(const double *factor, unsigned long seed)
-{
-	eng_rig rig = { 0 };
-	char *cause = NULL;
-	eng_bench *b;
-
-	for (size_t j = 0; j < SERVO_NVARY; j++)
-		rig.factor[j] = factor[j];
-	b = bench_new_rig(&lab_servo, seed, &rig, &cause);
-	if (!b) {
-		printf("FAIL: bench_new_rig: %s\n", cause);
-		exit(1);
-	}
-	return b;
-}
 
 static double complex gyro_tacho(double f, double i, double j2, double cr, double cg, double f2,
 				 double kt, double kg)
@@ -65,7 +50,7 @@ static double complex gyro_tacho(double f, double i, double j2, double cr, doubl
  * 0.1 dB and 1 deg of the closed form on the true values. */
 static void test_follows_gear(const double *fa)
 {
-	eng_bench *b = rig_bench(fa, 3);
+	eng_bench *b = rig_bench_of(&lab_servo, fa, 3);
 	char *err = NULL;
 	double cr = 2e7 * fa[SERVO_VARY_CR], cg = 6e4 * fa[SERVO_VARY_CG];
 	double worst = 0, worst_deg = 0, worst_label = 0;
@@ -110,7 +95,7 @@ static void test_follows_gear(const double *fa)
  * Mc)/Cr with the rig's play b, Coulomb friction and stiffness. */
 static void test_follows_play(const double *fa)
 {
-	eng_bench *b = rig_bench(fa, 5);
+	eng_bench *b = rig_bench_of(&lab_servo, fa, 5);
 	char *err = NULL;
 	double y[SERVO_NSTATE], d, want, b_half, mc, cr;
 
@@ -151,11 +136,6 @@ static double grid_peak(double cr, double cg, double j2, double f2)
 	return exp(lw);
 }
 
-static int judged(const lab_answer *a, double v, double truth)
-{
-	return fabs(v - truth) <= a->tol * fabs(truth) + a->tol_abs;
-}
-
 /* The sheet's step 5 with the sweep cut to the decade about the
  * resonance, the points as close as the sheet's (8 % apart): the sheet's
  * own sweeps, from 0.1 Hz, cost ten times the time and are what
@@ -165,7 +145,7 @@ static const char sheet_sweeps[] = "track const 60; wait 10\n"
 
 static void test_answers(const double *fa, unsigned long seed)
 {
-	eng_bench *b = rig_bench(fa, seed);
+	eng_bench *b = rig_bench_of(&lab_servo, fa, seed);
 	char *err = NULL;
 	static const enum servo_gear gears[SERVO_NANSWERS] = { SERVO_GEAR_NORMAL };
 
@@ -187,13 +167,13 @@ static void test_answers(const double *fa, unsigned long seed)
 		      "rig Cr x %.2f cg x %.2f: %s's truth %.6g rad/s, the closed form's peak "
 		      "%.6g",
 		      fa[0], fa[1], a->name, truth, want);
-		check(ro == 0 && judged(a, own, truth),
+		check(ro == 0 && within(a, own, truth),
 		      "rig Cr x %.2f cg x %.2f: %s from the readings %.5g rad/s, %+.2f %% off the "
 		      "truth %.5g (tolerance %.0f %%) (%s)",
 		      fa[0], fa[1], a->name, own, 100 * (own / truth - 1), truth, 100 * a->tol,
 		      cause ? cause : "ok");
-		check(!judged(a, truth * (1 + 1.01 * a->tol), truth) &&
-			      !judged(a, truth * (1 - 1.01 * a->tol), truth),
+		check(!within(a, truth * (1 + 1.01 * a->tol), truth) &&
+			      !within(a, truth * (1 - 1.01 * a->tol), truth),
 		      "rig Cr x %.2f: %s just outside the tolerance either way is wrong", fa[0],
 		      a->name);
 		free(cause);
@@ -205,7 +185,7 @@ static void test_answers(const double *fa, unsigned long seed)
  * a rig 20 % stiffer misses the truth. */
 static void test_no_readings(void)
 {
-	eng_bench *b = rig_bench(rigs[2], 1);
+	eng_bench *b = rig_bench_of(&lab_servo, rigs[2], 1);
 	double v = NAN, t = NAN;
 	char *cause = NULL;
 	int ro = servo_answers[SERVO_ANS_WR].own(b->sess, &v, &cause);
@@ -215,7 +195,7 @@ static void test_no_readings(void)
 	free(cause);
 	cause = NULL;
 	servo_answers[SERVO_ANS_WR].truth(rigs[2], b->sess, &t, &cause);
-	check(!judged(&servo_answers[SERVO_ANS_WR], grid_peak(5.2e7, 1.27e5, 2500, 500), t),
+	check(!within(&servo_answers[SERVO_ANS_WR], grid_peak(5.2e7, 1.27e5, 2500, 500), t),
 	      "rig Cr x 1.2: the labels' resonance is judged wrong against the truth %.5g", t);
 	free(cause);
 	bench_free(b);
