@@ -27,7 +27,6 @@
 #define CONF_VERSION 1
 /* The modes class init sets, whatever the umask: see class.h. */
 #define MODE_DIR 02750
-#define MODE_LIVE 03730
 #define MODE_DROP 03733
 #define MODE_FILE 0640
 /* The largest class.conf or pins file read: a few hundred bytes a line. */
@@ -606,13 +605,14 @@ int class_init(const class_init_opts *o, strbuf *out, char **cause)
 	rc = -1;
 	{
 		char *box = join(real, CLASS_DROP), *live = join(real, CLASS_LIVE);
-		/* The drop box is the instructor's group's, not the students':
-		 * a submission (0640) inherits it, so no student can read
-		 * another's. The students reach it through the class
-		 * directory, which only their group may enter, and add to it
-		 * through its bits for others. */
+		/* The drop box and the live area are the instructor's group's,
+		 * not the students': a file there (0640) inherits it, so no
+		 * student can read another's, even knowing its name. The
+		 * students reach them through the class directory, which only
+		 * their group may enter, and add to them through their bits for
+		 * others. */
 		int bad = make_dir(box, MODE_DROP, getegid(), cause) ||
-			  make_dir(live, MODE_LIVE, gid, cause);
+			  make_dir(live, MODE_DROP, getegid(), cause);
 
 		free(box);
 		free(live);

@@ -14,8 +14,9 @@
  *                   students (others to it) may add files, but not list,
  *                   read, replace or remove them; each file inherits the
  *                   instructor's group and is 0640
- *   DIR/live/       what each student's benchtop is doing, 3730 in the
- *                   students' group (nothing in it is secret)
+ *   DIR/live/       what each student's benchtop is doing: as the drop box
+ *                   (nothing in it is secret, but none of it is a
+ *                   neighbour's business either)
  *
  * A rig number is HMAC-SHA256 of the student's login under the class's key,
  * cut to RIG_ID_LEN hex digits (engine/session.h): it names one student's

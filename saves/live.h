@@ -3,7 +3,8 @@
  * instructor's live view (benchtop class status and class watch).
  *
  * A benchtop in a class keeps one small file in DIR/live (the class's live
- * area, 3730: the group may create files there but not list them):
+ * area, 3733 in the instructor's group: a student may create files there
+ * but not list them, and reads none of the others', 0640 in that group):
  *
  *   LOGIN.RAND.live     RAND: 16 hex digits drawn once per process, so a
  *                       neighbour can neither find the file nor take its

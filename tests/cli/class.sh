@@ -88,12 +88,12 @@ while [ "$dir" != / ]; do chmod o+x "$dir" 2>/dev/null; dir=$(dirname "$dir"); d
 as() { u=$1 h=$2; shift 2; runuser -u "$u" -- env HOME="$h" XDG_DATA_HOME="$h" "$@"; }
 
 "$B" class init "$T/cls" --group "$g" --name "Lab A" >cls.out 2>&1
-ok "class init --group gives the class and its live area the students' group" \
-	[ "$(stat -c %G "$T/cls")" = "$g" ] && [ "$(stat -c %G "$T/cls/live")" = "$g" ]
-ok "  and the drop box the instructor's own" [ "$(stat -c %G "$T/cls/submit")" = "$(id -gn)" ]
-ok "  with the modes set: the class 2750, the live area 3730, the drop box 3733" \
+ok "class init --group gives the class the students' group" [ "$(stat -c %G "$T/cls")" = "$g" ]
+ok "  and the drop box and the live area the instructor's own" \
+	[ "$(stat -c %G "$T/cls/submit")" = "$(id -gn)" ] && [ "$(stat -c %G "$T/cls/live")" = "$(id -gn)" ]
+ok "  with the modes set: the class 2750, the drop box and the live area 3733" \
 	[ "$(stat -c %a "$T/cls")" = 2750 ] && [ "$(stat -c %a "$T/cls/submit")" = 3733 ] &&
-	[ "$(stat -c %a "$T/cls/live")" = 3730 ]
+	[ "$(stat -c %a "$T/cls/live")" = 3733 ]
 for u in 1 2; do
 	eval "user=\$s$u"
 	(cd "$T/h$u" && as "$user" "$T/h$u" "$B" --class "$T/cls" run free -e "$script" -o "$T/h$u/mine.bts") \
@@ -112,6 +112,14 @@ f2=$(sed -n 's/^  file: //p' sub2.out)
 ok "both submissions land in the drop box" [ -n "$f1" ] && [ -f "$T/cls/submit/$f1" ] && [ -f "$T/cls/submit/$f2" ]
 ok "  owned by their students, readable by the instructor's group (0640)" \
 	[ "$(stat -c '%U %G %a' "$T/cls/submit/$f1")" = "$s1 $(id -gn) 640" ]
+# the students' status files in the live area: each can write its own,
+# no neighbour can list or read them
+lf=$(ls "$T/cls/live/$s1".*.live 2>/dev/null | head -n 1)
+ok "student 1's benchtop wrote its status to the live area ($(basename "$lf"))" [ -n "$lf" ]
+as "$s2" "$T/h2" cat "$lf" >lcat.out 2>&1
+as "$s2" "$T/h2" ls "$T/cls/live" >lls.out 2>&1
+ok "  which student 2 can neither read nor list" \
+	sh -c "! grep -q benchtop-live lcat.out && ! grep -q '$s1' lls.out"
 as "$s2" "$T/h2" ls "$T/cls/submit" >ls.out 2>&1
 ok "student 2 cannot list the drop box" sh -c "! grep -q '$s1' ls.out"
 as "$s2" "$T/h2" cat "$T/cls/submit/$f1" >cat.out 2>&1
