@@ -71,8 +71,12 @@ static int truck_of(const lab_reading *r, const char *prefix, int N, fk_truck *t
 	six[3] = &t->c1, six[4] = &t->c2, six[5] = &t->c3;
 	for (int j = 0; j < FKF_NP; j++)
 		*six[j] = six_of(r, prefix, j);
-	for (size_t i = 0; i < sizeof geo / sizeof geo[0]; i++)
-		*(double *)((char *)t + geo[i].off) = reading_get(r, geo[i].name, NAN);
+	for (size_t i = 0; i < sizeof geo / sizeof geo[0]; i++) {
+		double v = reading_get(r, geo[i].name, NAN);
+
+		/* a field of t by its offset: copied, not cast */
+		memcpy((char *)t + geo[i].off, &v, sizeof v);
+	}
 	t->alpha = reading_get(r, "alpha", NAN) * deg;
 	t->beta = reading_get(r, "beta", NAN) * deg;
 	t->N = N;

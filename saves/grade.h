@@ -2,6 +2,8 @@
  * saves/grade.h - grading a class: every file in its drop box checked,
  * replayed on its student's rig and judged, and the gradebook written as
  * a table, CSV, JSON and a feedback text per student (benchtop-class(7)).
+ * The grading is saves/grade.c; what it gives the instructor, the
+ * gradebook's forms and the feedback, saves/gradebook.c.
  *
  * A submission is checked before it is judged: its class and its rig
  * number must be its login's in this class, its rig (the pins) the one

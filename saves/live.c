@@ -361,7 +361,7 @@ static void add_roster(const char *class_dir, live_table *t, size_t *cap)
 	char **logins = class_roster(class_dir, &n);
 
 	for (size_t i = 0; i < n; i++) {
-		live_row r, key;
+		live_row r, key = { 0 };
 
 		snprintf(key.login, sizeof key.login, "%s", logins[i]);
 		if (bsearch(&key, t->rows, have, sizeof *t->rows, by_login))
