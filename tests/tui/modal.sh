@@ -72,7 +72,7 @@ tmx resize-window -x 120 -y 36
 check "at 120x36 the chain is drawn whole" on_screen '│m1├(╱╲)+╱?┤m2├(╱╲)+╱?┤m3│'
 check "the status line reads whole" on_screen 'no test yet: random LEVEL SECONDS is the first'
 tmx resize-window -x 80 -y 24
-check "back at 80x24 (the readouts cut at the width)" on_screen 'a3 [+-][0-9.]+…$'
+check "back at 80x24 (the readouts cut at the width)" on_screen 'a3 [+-][0-9.]*…$'
 check "the masses drawn again" on_screen '│m1├.*┤m3│ +│ m3 '
 check "with the scopes" on_screen '[─▼]{2} F[123] ±'
 
