@@ -10,6 +10,7 @@
 #include <time.h>
 
 #include "../engine/text.h"
+#include "../labs/report.h"
 #include "../saves/class.h"
 #include "../saves/live.h"
 #include "../tui/class_watch.h"
@@ -37,44 +38,42 @@ static void when(long long t, time_t now, char *buf, size_t n)
 		 &tm);
 }
 
-static void add_json_field(strbuf *o, const char *key, const char *v)
-{
-	sb_printf(o, "\"%s\":", key);
-	sb_add_json_string(o, v, strlen(v));
-}
-
 static void status_json(const class_conf *c, const live_table *t, time_t now, strbuf *o)
 {
-	sb_add(o, "{");
-	add_json_field(o, "class", c->name);
-	sb_printf(o, ",\"time\":%lld,\"skipped\":%zu,\"students\":[", (long long)now, t->skipped);
+	json_writer w;
+
+	jw_init(&w, o);
+	jw_obj(&w);
+	jw_kstr(&w, "class", c->name);
+	jw_kint(&w, "time", (long)now);
+	jw_kint(&w, "skipped", (long)t->skipped);
+	jw_key(&w, "students");
+	jw_arr(&w);
 	for (size_t i = 0; i < t->n; i++) {
 		const live_row *r = &t->rows[i];
 
-		sb_add(o, i ? ",{" : "{");
-		add_json_field(o, "login", r->login);
-		sb_add(o, ",");
-		add_json_field(o, "state", live_state_name(r->state));
-		if (r->state == LIVE_NOT_STARTED) {
-			sb_add(o, "}");
-			continue;
+		jw_obj(&w);
+		jw_kstr(&w, "login", r->login);
+		jw_kstr(&w, "state", live_state_name(r->state));
+		if (r->state != LIVE_NOT_STARTED) {
+			jw_kstr(&w, "bench", r->bench);
+			jw_kstr(&w, "host", r->host);
+			jw_kint(&w, "pid", r->pid);
+			jw_kint(&w, "sessions", r->sessions);
+			jw_kint(&w, "readings", r->readings);
+			jw_kint(&w, "answers", r->answers);
+			jw_kbool(&w, "submitted", r->submitted);
+			jw_kint(&w, "started", (long)r->started);
+			jw_kint(&w, "active", (long)r->active);
+			jw_kint(&w, "seen", (long)r->seen);
+			if (r->owner[0])
+				jw_kstr(&w, "owner", r->owner);
 		}
-		sb_add(o, ",");
-		add_json_field(o, "bench", r->bench);
-		sb_add(o, ",");
-		add_json_field(o, "host", r->host);
-		sb_printf(o,
-			  ",\"pid\":%ld,\"sessions\":%d,\"readings\":%ld,\"answers\":%ld,"
-			  "\"submitted\":%s,\"started\":%lld,\"active\":%lld,\"seen\":%lld",
-			  r->pid, r->sessions, r->readings, r->answers,
-			  r->submitted ? "true" : "false", r->started, r->active, r->seen);
-		if (r->owner[0]) {
-			sb_add(o, ",");
-			add_json_field(o, "owner", r->owner);
-		}
-		sb_add(o, "}");
+		jw_obj_end(&w);
 	}
-	sb_add(o, "]}\n");
+	jw_arr_end(&w);
+	jw_obj_end(&w);
+	sb_addc(o, '\n');
 }
 
 static void status_text(const class_conf *c, const live_table *t, time_t now, strbuf *o)

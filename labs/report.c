@@ -103,6 +103,27 @@ void jw_null(json_writer *w)
 	sb_add(w->out, "null");
 }
 
+void jw_bool(json_writer *w, int v)
+{
+	jw_sep(w);
+	sb_add(w->out, v ? "true" : "false");
+}
+
+void jw_exact(json_writer *w, double v)
+{
+	jw_sep(w);
+	if (isfinite(v))
+		sb_add_double(w->out, v);
+	else
+		sb_add(w->out, "null");
+}
+
+void jw_kbool(json_writer *w, const char *key, int v)
+{
+	jw_key(w, key);
+	jw_bool(w, v);
+}
+
 void jw_knum(json_writer *w, const char *key, double v)
 {
 	jw_key(w, key);

@@ -26,10 +26,15 @@ void jw_num(json_writer *w, double v); /* null when not finite */
 void jw_int(json_writer *w, long v);
 void jw_str(json_writer *w, const char *s);
 void jw_null(json_writer *w);
+void jw_bool(json_writer *w, int v); /* true or false */
+/* v in the fewest digits that read back as exactly v (sb_add_double), for
+ * a value a reader compares (a grade's truth), or null when not finite. */
+void jw_exact(json_writer *w, double v);
 /* key + value shorthands */
 void jw_knum(json_writer *w, const char *key, double v);
 void jw_kint(json_writer *w, const char *key, long v);
 void jw_kstr(json_writer *w, const char *key, const char *s);
+void jw_kbool(json_writer *w, const char *key, int v);
 
 /* "%.*f" of v, or "-" when not finite, right-aligned in width; never "-0". */
 void rp_cell(strbuf *out, double v, int width, int prec);

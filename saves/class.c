@@ -34,12 +34,6 @@
 
 class_member *class_joined;
 
-static int fail_errno(char **cause, const char *what, const char *path)
-{
-	*cause = xasprintf("%s %s: %s", what, path, strerror(errno));
-	return -1;
-}
-
 static char *join(const char *dir, const char *name)
 {
 	return xasprintf("%s/%s", dir, name);
@@ -61,7 +55,7 @@ static char *read_small(const char *path, char **cause)
 			continue;
 		if (n < 0 || b.len + (size_t)n > (size_t)MAX_CONF) {
 			if (n < 0)
-				fail_errno(cause, "cannot read", path);
+				save_fail_errno(cause, "cannot read", path);
 			else
 				*cause = xasprintf("%s is over %ld bytes: not a class's file", path,
 						   MAX_CONF);
@@ -277,7 +271,7 @@ class_conf *class_open(const char *dir, char **cause)
 	class_conf *c;
 
 	if (!realpath(dir, real)) {
-		fail_errno(cause, "cannot open the class", dir);
+		save_fail_errno(cause, "cannot open the class", dir);
 		return NULL;
 	}
 	path = join(real, CLASS_CONF);
@@ -453,12 +447,12 @@ static int dir_empty(const char *dir)
 static int make_dir(const char *path, mode_t mode, gid_t gid, char **cause)
 {
 	if (mkdir(path, 0700) != 0 && errno != EEXIST)
-		return fail_errno(cause, "cannot make", path);
+		return save_fail_errno(cause, "cannot make", path);
 	if (gid != (gid_t)-1 && chown(path, (uid_t)-1, gid) != 0)
-		return fail_errno(cause, "cannot give the group to", path);
+		return save_fail_errno(cause, "cannot give the group to", path);
 	/* after the chown, which may clear the set-group-ID bit */
 	if (chmod(path, mode) != 0)
-		return fail_errno(cause, "cannot set the modes of", path);
+		return save_fail_errno(cause, "cannot set the modes of", path);
 	return 0;
 }
 
@@ -467,9 +461,9 @@ static int write_file(const char *path, const char *text, gid_t gid, char **caus
 	if (save_atomic(path, text, strlen(text), cause))
 		return -1;
 	if (gid != (gid_t)-1 && chown(path, (uid_t)-1, gid) != 0)
-		return fail_errno(cause, "cannot give the group to", path);
+		return save_fail_errno(cause, "cannot give the group to", path);
 	if (chmod(path, MODE_FILE) != 0)
-		return fail_errno(cause, "cannot set the modes of", path);
+		return save_fail_errno(cause, "cannot set the modes of", path);
 	return 0;
 }
 
@@ -561,12 +555,12 @@ int class_init(const class_init_opts *o, strbuf *out, char **cause)
 	if (old) {
 		memcpy(key, old->key, sizeof key);
 	} else if (getrandom(key, sizeof key, 0) != (ssize_t)sizeof key) {
-		fail_errno(cause, "cannot draw a key for", o->dir);
+		save_fail_errno(cause, "cannot draw a key for", o->dir);
 		goto out;
 	}
 	if (make_dir(o->dir, MODE_DIR, gid, cause) || !realpath(o->dir, real)) {
 		if (!*cause)
-			fail_errno(cause, "cannot open", o->dir);
+			save_fail_errno(cause, "cannot open", o->dir);
 		goto out;
 	}
 	hex_of(key, sizeof key, hex);
@@ -672,21 +666,6 @@ out:
 
 /* ------------------------------------------------------------ submit */
 
-static int write_all(int fd, const char *p, size_t n)
-{
-	while (n) {
-		ssize_t w = write(fd, p, n);
-
-		if (w < 0 && errno == EINTR)
-			continue;
-		if (w < 0)
-			return -1;
-		p += w;
-		n -= (size_t)w;
-	}
-	return 0;
-}
-
 int class_submit(const class_conf *c, const eng_session *s, strbuf *out, char **cause)
 {
 	unsigned char rnd[8];
@@ -725,7 +704,7 @@ int class_submit(const class_conf *c, const eng_session *s, strbuf *out, char **
 		return -1;
 	}
 	if (getrandom(rnd, sizeof rnd, 0) != (ssize_t)sizeof rnd) {
-		fail_errno(cause, "cannot draw a name in", box);
+		save_fail_errno(cause, "cannot draw a name in", box);
 		free(box);
 		return -1;
 	}
@@ -741,11 +720,11 @@ int class_submit(const class_conf *c, const eng_session *s, strbuf *out, char **
 	 * everyone but the instructor from reading it or listing the rest. */
 	fd = open(tmp, O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, MODE_FILE);
 	if (fd < 0) {
-		fail_errno(cause, "cannot submit to", box);
+		save_fail_errno(cause, "cannot submit to", box);
 		goto out;
 	}
-	if (fchmod(fd, MODE_FILE) != 0 || write_all(fd, text.s, text.len) || fsync(fd) != 0) {
-		fail_errno(cause, "cannot submit to", box);
+	if (fchmod(fd, MODE_FILE) != 0 || save_write_all(fd, text.s, text.len) || fsync(fd) != 0) {
+		save_fail_errno(cause, "cannot submit to", box);
 		close(fd);
 		unlink(tmp);
 		goto out;
@@ -753,7 +732,7 @@ int class_submit(const class_conf *c, const eng_session *s, strbuf *out, char **
 	close(fd);
 	/* link, not rename: it fails rather than replace a file of that name */
 	if (link(tmp, path) != 0) {
-		fail_errno(cause, "cannot submit to", box);
+		save_fail_errno(cause, "cannot submit to", box);
 		unlink(tmp);
 		goto out;
 	}

@@ -16,6 +16,7 @@
 
 #include "../engine/text.h"
 #include "../labs/lab.h"
+#include "../labs/report.h"
 #include "session_file.h"
 
 static size_t marks_of(const gradebook *g, const char *login, size_t *of)
@@ -103,84 +104,77 @@ void grade_csv(const gradebook *g, strbuf *out)
 
 /* ------------------------------------------------------------ JSON */
 
-static void json_str(strbuf *out, const char *s)
+/* A value the grade has (has), or null. */
+static void json_value(json_writer *w, const char *key, int has, double v)
 {
-	sb_add_json_string(out, s, strlen(s));
-}
-
-static void json_num(strbuf *out, int has, double v)
-{
-	if (has && isfinite(v))
-		sb_add_double(out, v);
+	jw_key(w, key);
+	if (has)
+		jw_exact(w, v);
 	else
-		sb_add(out, "null");
+		jw_null(w);
 }
 
 void grade_json(const gradebook *g, strbuf *out)
 {
-	sb_add(out, "{\"class\":");
-	json_str(out, g->cls->name);
-	sb_add(out, ",\"submissions\":[");
+	json_writer w;
+
+	jw_init(&w, out);
+	jw_obj(&w);
+	jw_kstr(&w, "class", g->cls->name);
+	jw_key(&w, "submissions");
+	jw_arr(&w);
 	for (size_t i = 0; i < g->nsubs; i++) {
 		const grade_sub *s = &g->subs[i];
 
-		sb_add(out, i ? ",\n{" : "\n{");
-		sb_add(out, "\"login\":");
-		json_str(out, s->login);
-		sb_add(out, ",\"lab\":");
-		json_str(out, s->lab->id);
-		sb_add(out, ",\"file\":");
-		json_str(out, s->file);
-		sb_printf(out, ",\"altered\":%s,\"late\":%s,\"counts\":%s",
-			  s->altered ? "true" : "false", s->late ? "true" : "false",
-			  s->counts ? "true" : "false");
-		if (s->why) {
-			sb_add(out, ",\"why\":");
-			json_str(out, s->why);
-		}
-		sb_add(out, ",\"answers\":[");
+		jw_obj(&w);
+		jw_kstr(&w, "login", s->login);
+		jw_kstr(&w, "lab", s->lab->id);
+		jw_kstr(&w, "file", s->file);
+		jw_kbool(&w, "altered", s->altered);
+		jw_kbool(&w, "late", s->late);
+		jw_kbool(&w, "counts", s->counts);
+		if (s->why)
+			jw_kstr(&w, "why", s->why);
+		jw_key(&w, "answers");
+		jw_arr(&w);
 		for (size_t a = 0; a < s->nanswers; a++) {
 			const grade_answer *r = &s->answers[a];
 
-			sb_add(out, a ? ",{\"name\":" : "{\"name\":");
-			json_str(out, r->name);
-			sb_add(out, ",\"value\":");
-			json_num(out, r->given, r->value);
-			sb_add(out, ",\"truth\":");
-			json_num(out, r->has_truth, r->truth);
-			sb_add(out, ",\"own\":");
-			json_num(out, r->has_own, r->own);
-			sb_printf(out, ",\"mark\":%d,\"consistent\":%s}", r->mark,
-				  r->consistent ? "true" : "false");
+			jw_obj(&w);
+			jw_kstr(&w, "name", r->name);
+			json_value(&w, "value", r->given, r->value);
+			json_value(&w, "truth", r->has_truth, r->truth);
+			json_value(&w, "own", r->has_own, r->own);
+			jw_kint(&w, "mark", r->mark);
+			jw_kbool(&w, "consistent", r->consistent);
+			jw_obj_end(&w);
 		}
-		sb_add(out, "]}");
+		jw_arr_end(&w);
+		jw_obj_end(&w);
 	}
-	sb_add(out, "],\n\"rejected\":[");
+	jw_arr_end(&w);
+	jw_key(&w, "rejected");
+	jw_arr(&w);
 	for (size_t i = 0; i < g->nrejects; i++) {
-		sb_add(out, i ? ",\n{\"file\":" : "\n{\"file\":");
-		json_str(out, g->rejects[i].file);
-		sb_add(out, ",\"why\":");
-		json_str(out, g->rejects[i].why);
-		sb_addc(out, '}');
+		jw_obj(&w);
+		jw_kstr(&w, "file", g->rejects[i].file);
+		jw_kstr(&w, "why", g->rejects[i].why);
+		jw_obj_end(&w);
 	}
-	sb_add(out, "],\n\"missing\":[");
-	{
-		int first = 1;
+	jw_arr_end(&w);
+	jw_key(&w, "missing");
+	jw_arr(&w);
+	for (size_t i = 0; i < g->nstudents; i++) {
+		int any = 0;
 
-		for (size_t i = 0; i < g->nstudents; i++) {
-			int any = 0;
-
-			for (size_t k = 0; k < g->nbenches && !any; k++)
-				any = grade_counted(g, g->students[i].login, g->benches[k]) != NULL;
-			if (any)
-				continue;
-			if (!first)
-				sb_addc(out, ',');
-			json_str(out, g->students[i].login);
-			first = 0;
-		}
+		for (size_t k = 0; k < g->nbenches && !any; k++)
+			any = grade_counted(g, g->students[i].login, g->benches[k]) != NULL;
+		if (!any)
+			jw_str(&w, g->students[i].login);
 	}
-	sb_add(out, "]}\n");
+	jw_arr_end(&w);
+	jw_obj_end(&w);
+	sb_addc(out, '\n');
 }
 
 /* ------------------------------------------------------------ text */

@@ -185,14 +185,13 @@ typedef struct sink {
 	int failed;   /* a write to fd failed: errno says why */
 } sink;
 
-static int write_all(int fd, const char *data, size_t len);
 
 static void sink_flush(sink *k, int always)
 {
 	if (k->fd < 0 || k->failed || (!always && k->out->len < SINK_CHUNK))
 		return;
 	k->crc = (uint32_t)crc32_z(k->crc, (const Bytef *)k->out->s, k->out->len);
-	if (write_all(k->fd, k->out->s, k->out->len))
+	if (save_write_all(k->fd, k->out->s, k->out->len))
 		k->failed = 1;
 	sb_clear(k->out);
 }
@@ -296,7 +295,6 @@ typedef struct parser {
 } parser;
 
 static int fail(parser *ps, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
-static int fail_errno(char **cause, const char *what, const char *path);
 
 /* Records the first error as SOURCE:LINE: reason; returns -1 to pass up. */
 static int fail(parser *ps, const char *fmt, ...)
@@ -334,7 +332,7 @@ static int refill(parser *ps)
 		n = read(ps->fd, chunk, sizeof chunk);
 	while (n < 0 && errno == EINTR);
 	if (n < 0) {
-		fail_errno(&ps->cause, "cannot read", ps->source);
+		save_fail_errno(&ps->cause, "cannot read", ps->source);
 		return -1;
 	}
 	ps->total += (size_t)n;
@@ -1051,13 +1049,13 @@ eng_session *session_parse(const char *text, size_t len, const char *source, cha
 
 /* ---------------------------------------------------------------- files */
 
-static int fail_errno(char **cause, const char *what, const char *path)
+int save_fail_errno(char **cause, const char *what, const char *path)
 {
 	*cause = xasprintf("%s%s%s: %s", what, *what ? " " : "", path, strerror(errno));
 	return -1;
 }
 
-static int write_all(int fd, const char *data, size_t len)
+int save_write_all(int fd, const char *data, size_t len)
 {
 	while (len) {
 		ssize_t n = write(fd, data, len);
@@ -1083,7 +1081,7 @@ static int sync_dir(const char *path, char **cause)
 
 	if (fd >= 0) {
 		if (fsync(fd) && errno != EINVAL)
-			rc = fail_errno(cause, "cannot sync directory", dir);
+			rc = save_fail_errno(cause, "cannot sync directory", dir);
 		close(fd);
 	}
 	free(dir);
@@ -1116,7 +1114,7 @@ static int check_target(const char *path, struct stat *st, int *have, char **cau
 {
 	*have = 0;
 	if (lstat(path, st) != 0)
-		return errno == ENOENT ? 0 : fail_errno(cause, "cannot save", path);
+		return errno == ENOENT ? 0 : save_fail_errno(cause, "cannot save", path);
 	if (S_ISLNK(st->st_mode)) {
 		char to[PATH_MAX];
 		ssize_t n = readlink(path, to, sizeof to - 1);
@@ -1223,13 +1221,13 @@ static int save_with(const char *path, save_fn *fill, const void *ctx, char **ca
 	hold_signals(&old);
 	fd = open_temp(path, mode, &tmp);
 	if (fd < 0) {
-		fail_errno(cause, "cannot save", path);
+		save_fail_errno(cause, "cannot save", path);
 		goto out;
 	}
 	if (fill(fd, ctx) || fsync(fd)) {
 		int err = errno;
 
-		fail_errno(cause, "cannot save", path);
+		save_fail_errno(cause, "cannot save", path);
 		close(fd);
 		/* Past the file-size limit, write fails with EFBIG and also
 		 * raises SIGXFSZ, which would end the process as the mask is
@@ -1239,7 +1237,7 @@ static int save_with(const char *path, save_fn *fill, const void *ctx, char **ca
 		goto out;
 	}
 	if (close(fd) || rename(tmp, path)) {
-		fail_errno(cause, "cannot save", path);
+		save_fail_errno(cause, "cannot save", path);
 		goto out;
 	}
 	free(tmp);
@@ -1263,7 +1261,7 @@ static int fill_bytes(int fd, const void *ctx)
 {
 	const bytes *b = ctx;
 
-	return write_all(fd, b->data, b->len);
+	return save_write_all(fd, b->data, b->len);
 }
 
 int save_atomic(const char *path, const char *data, size_t len, char **cause)
@@ -1309,9 +1307,9 @@ int open_regular_file(const char *path, char **cause)
 	}
 	fd = open(path, O_RDONLY | O_NONBLOCK | O_CLOEXEC);
 	if (fd < 0)
-		return fail_errno(cause, "cannot open", path);
+		return save_fail_errno(cause, "cannot open", path);
 	if (fstat(fd, &st) != 0) {
-		fail_errno(cause, "cannot open", path);
+		save_fail_errno(cause, "cannot open", path);
 		close(fd);
 		return -1;
 	}

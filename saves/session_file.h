@@ -50,6 +50,11 @@ int session_save(const eng_session *s, const char *path, char **cause);
 /* Reads and parses a file; refuses files over 256 MiB and anything that
  * is not a regular file (a FIFO is refused, never waited on). */
 eng_session *session_load(const char *path, char **cause);
+/* All len bytes of data to fd, through short writes and signals: 0, or
+ * -1 with errno. */
+int save_write_all(int fd, const char *data, size_t len);
+/* *cause = "WHAT PATH: strerror(errno)" (no WHAT when empty); returns -1. */
+int save_fail_errno(char **cause, const char *what, const char *path);
 /* Opens a regular file for reading without ever blocking on a FIFO; a
  * descriptor, or -1 and *cause. */
 int open_regular_file(const char *path, char **cause);
