@@ -20,7 +20,7 @@ run_in() {
 	rm -f "$T/$name.status" "$T/$name.sh"
 	tmx kill-session -t "$name" >/dev/null 2>&1
 	tmux_new -s "$name" -x 80 -y 24 \
-		"sh -c 'echo \$\$ >$T/$name.sh; env $BT_ENV $BENCHTOP $*; echo \$? >$T/$name.status; sleep 60'"
+		"sh -c 'echo \$\$ >$T/$name.sh; env $BT_ENV $BENCHTOP $*; echo \$? >$T/$name.status.new; mv $T/$name.status.new $T/$name.status; sleep 60'"
 	case " ${names:-} " in *" $name "*) ;; *) names="${names:-} $name" ;; esac
 }
 pid() {

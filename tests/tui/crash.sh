@@ -14,7 +14,7 @@ have_tmux && have_test_build || {
 # says, in a shell that keeps the terminal's modes before and after.
 crash_at() {
 	rm -f "$T/status" "$T/stty.txt" "$T/stty-before.txt"
-	start "sh -c 'stty -a >$T/stty-before.txt; env $BT_ENV BENCHTOP_TEST_FAULT=$1 $TEST_BT --new free; echo \$? >$T/status; stty -a >$T/stty.txt; echo EXITED; sleep 30'"
+	start "sh -c 'stty -a >$T/stty-before.txt; env $BT_ENV BENCHTOP_TEST_FAULT=$1 $TEST_BT --new free; echo \$? >$T/status.new; mv $T/status.new $T/status; stty -a >$T/stty.txt; echo EXITED; sleep 30'"
 }
 
 # pane FORMAT: a tmux format of the pane, e.g. #{alternate_on}
@@ -42,7 +42,7 @@ check "benchtop itself does not know BENCHTOP_TEST_FAULT" \
 	sh -c "! grep -qa BENCHTOP_TEST_FAULT '$BENCHTOP'"
 check "while the test build does" grep -qa BENCHTOP_TEST_FAULT "$TEST_BT"
 rm -f "$T/status"
-start "sh -c 'env $BT_ENV BENCHTOP_TEST_FAULT=segv@0 $BENCHTOP --new free; echo \$? >$T/status; sleep 30'"
+start "sh -c 'env $BT_ENV BENCHTOP_TEST_FAULT=segv@0 $BENCHTOP --new free; echo \$? >$T/status.new; mv $T/status.new $T/status; sleep 30'"
 check "benchtop with BENCHTOP_TEST_FAULT set comes up" wait_for "controls (:set NAME VALUE)"
 check "and runs on past the time it names" on_screen ' t ([1-9]|[0-9]{2,})\.[0-9] s ' 10
 tmx send-keys q

@@ -48,7 +48,7 @@ printf '"\\C-t": "hang 0.7"\n' >"$HOME/.inputrc"
 # the shell, as under a login shell, so that a Ctrl-Z would stop it (a
 # group with no parent outside it is never stopped by the terminal).
 rm -f "$T/status" "$T/sh.pid"
-start "sh -c 'set -m; echo \$\$ >$T/sh.pid; stty -a >$T/stty-before.txt; env $BT_ENV $BENCHTOP --kiosk free; echo \$? >$T/status; stty -a >$T/stty.txt; echo EXITED; sleep 30'"
+start "sh -c 'set -m; echo \$\$ >$T/sh.pid; stty -a >$T/stty-before.txt; env $BT_ENV $BENCHTOP --kiosk free; echo \$? >$T/status.new; mv $T/status.new $T/status; stty -a >$T/stty.txt; echo EXITED; sleep 30'"
 check "the name is asked first" wait_for "$PROMPT"
 check "and no bench is shown before it" sh -c "! tmux -L $SOCK capture-pane -p | grep -qF 'controls (:set'"
 tmx send-keys Enter

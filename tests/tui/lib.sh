@@ -93,10 +93,12 @@ start() {
 # bench [ARGS]: benchtop ARGS on the screen, in the test's own data
 # directory. The shell around it writes its status to $T/status when it
 # ends (tmux itself is not relied on for that), so bench_pid and exited
-# work.
+# work: through a file of its own and a rename, so that a test which sees
+# $T/status never reads it empty, between the shell's creating it and its
+# writing the number.
 bench() {
 	rm -f "$T/status" "$T/sh.pid"
-	start "sh -c 'echo \$\$ >$T/sh.pid; env $BT_ENV $BENCHTOP $*; echo \$? >$T/status; sleep 60'"
+	start "sh -c 'echo \$\$ >$T/sh.pid; env $BT_ENV $BENCHTOP $*; echo \$? >$T/status.new; mv $T/status.new $T/status; sleep 60'"
 }
 
 # bench_stty [ARGS]: bench ARGS, in a shell that also keeps the terminal's
@@ -104,7 +106,7 @@ bench() {
 # EXITED at the end, for quit_gives_terminal_back.
 bench_stty() {
 	rm -f "$T/status" "$T/sh.pid"
-	start "sh -c 'echo \$\$ >$T/sh.pid; stty -a >$T/stty-before.txt; env $BT_ENV $BENCHTOP $*; echo \$? >$T/status; stty -a >$T/stty.txt; echo EXITED; sleep 30'"
+	start "sh -c 'echo \$\$ >$T/sh.pid; stty -a >$T/stty-before.txt; env $BT_ENV $BENCHTOP $*; echo \$? >$T/status.new; mv $T/status.new $T/status; stty -a >$T/stty.txt; echo EXITED; sleep 30'"
 }
 
 # bench_pid: the benchtop process bench started.
@@ -241,5 +243,5 @@ quit_gives_terminal_back() {
 # before ($T/stty-before.txt) and after ($T/stty.txt), and EXITED.
 bench_trap() {
 	rm -f "$T/status" "$T/sh.pid"
-	start "sh -c 'echo \$\$ >$T/sh.pid; trap : INT; stty -a >$T/stty-before.txt; env $BT_ENV $BENCHTOP $*; echo \$? >$T/status; stty -a >$T/stty.txt; echo EXITED; sleep 30'"
+	start "sh -c 'echo \$\$ >$T/sh.pid; trap : INT; stty -a >$T/stty-before.txt; env $BT_ENV $BENCHTOP $*; echo \$? >$T/status.new; mv $T/status.new $T/status; stty -a >$T/stty.txt; echo EXITED; sleep 30'"
 }

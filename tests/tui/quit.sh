@@ -8,7 +8,7 @@ run_and_report() {
 	rm -f "$T/status" "$T/stty.txt"
 	# trap: Ctrl-C goes to the whole foreground group; the shell must
 	# outlive it to report (a caught signal is default again in benchtop).
-	start "sh -c 'trap : INT; stty -a >$T/stty-before.txt; env $BT_ENV $BENCHTOP $*; echo \$? >$T/status; stty -a >$T/stty.txt; echo EXITED; sleep 30'"
+	start "sh -c 'trap : INT; stty -a >$T/stty-before.txt; env $BT_ENV $BENCHTOP $*; echo \$? >$T/status.new; mv $T/status.new $T/status; stty -a >$T/stty.txt; echo EXITED; sleep 30'"
 }
 
 run_and_report --new free
@@ -45,7 +45,7 @@ check "and the session autosaved first" grep -q '^log .* hang 1$' "$AUTOSAVE"
 
 # Ctrl-\ (SIGQUIT) the same way, not with a core dump and the terminal
 # left in curses mode
-start "sh -c 'trap : QUIT; stty -a >$T/stty-before.txt; env $BT_ENV $BENCHTOP --new free; echo \$? >$T/status; stty -a >$T/stty.txt; echo EXITED; sleep 30'"
+start "sh -c 'trap : QUIT; stty -a >$T/stty-before.txt; env $BT_ENV $BENCHTOP --new free; echo \$? >$T/status.new; mv $T/status.new $T/status; stty -a >$T/stty.txt; echo EXITED; sleep 30'"
 check "a bench for Ctrl-\\" wait_for "controls (:set NAME VALUE)"
 tmx send-keys ':hang 2' Enter
 wait_for "hanger 2.00 kg" >/dev/null

@@ -36,7 +36,7 @@ check "  as it was: the hanger holds 2 kg" wait_for "load 2.00 kg"
 
 # A second benchtop on the same bench, while this one holds the slot.
 start2() {
-	tmx new-window -d "sh -c 'env $BT_ENV $BENCHTOP --new free; echo \$? >$T/status2; sleep 60'"
+	tmx new-window -d "sh -c 'env $BT_ENV $BENCHTOP --new free; echo \$? >$T/status2.new; mv $T/status2.new $T/status2; sleep 60'"
 }
 start2
 n=100

@@ -12,7 +12,7 @@ have_tmux || {
 # to the whole foreground group) to report the status and terminal modes.
 bench_trap() {
 	rm -f "$T/status" "$T/sh.pid" "$T/stty.txt"
-	start "sh -c 'trap : INT; echo \$\$ >$T/sh.pid; stty -a >$T/stty-before.txt; env $BT_ENV $BENCHTOP $*; echo \$? >$T/status; stty -a >$T/stty.txt; echo EXITED; sleep 30'"
+	start "sh -c 'trap : INT; echo \$\$ >$T/sh.pid; stty -a >$T/stty-before.txt; env $BT_ENV $BENCHTOP $*; echo \$? >$T/status.new; mv $T/status.new $T/status; stty -a >$T/stty.txt; echo EXITED; sleep 30'"
 }
 
 printf 'benchtop-session 1.0\nlab free\nseed 1\ntime 2.000\nlog 0.000 set M 0.5\nlog 1.000 save %s\n' \

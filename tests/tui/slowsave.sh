@@ -37,7 +37,7 @@ written_whole() {
 }
 
 rm -f "$T/status"
-start "sh -c 'env $BT_ENV BENCHTOP_TEST_AUTOSAVE_S=0.5 BENCHTOP_TEST_SAVE_GATE=$T/gate $TEST_BT open $T/big.bts; echo \$? >$T/status; sleep 30'"
+start "sh -c 'env $BT_ENV BENCHTOP_TEST_AUTOSAVE_S=0.5 BENCHTOP_TEST_SAVE_GATE=$T/gate $TEST_BT open $T/big.bts; echo \$? >$T/status.new; mv $T/status.new $T/status; sleep 30'"
 check "the session opens on the screen" wait_for "controls (:set NAME VALUE)" 20
 tmx send-keys r
 check "a reading is taken" wait_for "reading 101"
@@ -62,7 +62,7 @@ check "and opens" sh -c "'$BENCHTOP' analyze '$AUTOSAVE' >/dev/null"
 # A hang-up while an autosave is held: benchtop does not leave before the
 # session is on disk whole, with what came after the held copy.
 rm -f "$AUTOSAVE" "$T/status"
-start "sh -c 'echo \$\$ >$T/sh.pid; env $BT_ENV BENCHTOP_TEST_AUTOSAVE_S=0.5 BENCHTOP_TEST_SAVE_GATE=$T/gate $TEST_BT --new free; echo \$? >$T/status; sleep 30'"
+start "sh -c 'echo \$\$ >$T/sh.pid; env $BT_ENV BENCHTOP_TEST_AUTOSAVE_S=0.5 BENCHTOP_TEST_SAVE_GATE=$T/gate $TEST_BT --new free; echo \$? >$T/status.new; mv $T/status.new $T/status; sleep 30'"
 check "a new bench" wait_for "controls (:set NAME VALUE)"
 tmx send-keys ':hang 2' Enter
 check "a command" wait_for "hanger 2.00 kg"
