@@ -182,7 +182,7 @@ static void draw_static(bench_view *v)
 		   COLS - v->ctl_x >= 27 ? "controls (:set NAME VALUE)" : "controls", EL_HEADING);
 	attrset(screen_attr(EL_FRAME));
 	for (int r = v->pane_y; r < v->pane_y + v->pane_h; r++)
-		mvaddstr(r, v->ctl_x - 2, screen_glyph(GL_VLINE));
+		screen_mvadd(r, v->ctl_x - 2, screen_glyph(GL_VLINE));
 	attrset(A_NORMAL);
 	if (!v->art_ops)
 		screen_put(v->pane_y + v->pane_h / 2, 2, v->art_w - 2, "(no schematic for this bench yet)",

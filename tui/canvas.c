@@ -87,9 +87,9 @@ void canvas_flush(canvas *cv)
 				attrset(screen_attr((enum screen_el)el));
 			}
 			getyx(stdscr, cy, cx);
-			/* off the screen it is not written, as mvaddstr would not */
+			/* off the screen it is not written, as screen_mvadd would not */
 			if ((cy == y && cx == x) || move(y, x) != ERR)
-				addstr(canvas_code_text(cv, k & 0xff, ch));
+				screen_add(canvas_code_text(cv, k & 0xff, ch));
 			cv->shown[r][c] = k;
 		}
 	attrset(A_NORMAL);

@@ -46,18 +46,18 @@ static void draw(const char *text)
 
 	erase();
 	attrset(screen_attr(EL_FRAME));
-	mvaddstr(y, x, screen_glyph(GL_TL));
-	mvaddstr(y + n + 1, x, screen_glyph(GL_BL));
+	screen_mvadd(y, x, screen_glyph(GL_TL));
+	screen_mvadd(y + n + 1, x, screen_glyph(GL_BL));
 	for (int i = 1; i < w - 1; i++) {
-		mvaddstr(y, x + i, screen_glyph(GL_HLINE));
-		mvaddstr(y + n + 1, x + i, screen_glyph(GL_HLINE));
+		screen_mvadd(y, x + i, screen_glyph(GL_HLINE));
+		screen_mvadd(y + n + 1, x + i, screen_glyph(GL_HLINE));
 	}
-	mvaddstr(y, x + w - 1, screen_glyph(GL_TR));
-	mvaddstr(y + n + 1, x + w - 1, screen_glyph(GL_BR));
+	screen_mvadd(y, x + w - 1, screen_glyph(GL_TR));
+	screen_mvadd(y + n + 1, x + w - 1, screen_glyph(GL_BR));
 	for (int r = 0; r < n; r++) {
 		attrset(screen_attr(EL_FRAME));
-		mvaddstr(y + 1 + r, x, screen_glyph(GL_VLINE));
-		mvaddstr(y + 1 + r, x + w - 1, screen_glyph(GL_VLINE));
+		screen_mvadd(y + 1 + r, x, screen_glyph(GL_VLINE));
+		screen_mvadd(y + 1 + r, x + w - 1, screen_glyph(GL_VLINE));
 		screen_put(y + 1 + r, x + 2, w - 4, lines[r], EL_NORMAL);
 	}
 	attrset(A_NORMAL);

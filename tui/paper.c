@@ -479,7 +479,7 @@ static void draw_plot(paper *p, const paper_src *src)
 			} else if (r == base)
 				g = screen_glyph(GL_AXIS);
 			attrset(screen_attr(el));
-			mvaddstr(1 + r, MARGIN_W + c, g);
+			screen_mvadd(1 + r, MARGIN_W + c, g);
 		}
 	}
 	attrset(A_NORMAL);
@@ -554,7 +554,7 @@ static void draw_rules(paper *p)
 	for (int r = 0; r < p->plot_h; r++) {
 		screen_put(1 + r, 0, MARGIN_W - 1, "", EL_NORMAL);
 		attrset(screen_attr(EL_FRAME));
-		mvaddstr(1 + r, MARGIN_W - 1, screen_glyph(GL_VLINE));
+		screen_mvadd(1 + r, MARGIN_W - 1, screen_glyph(GL_VLINE));
 	}
 	attrset(A_NORMAL);
 	paper_rule_for(s->y.step, YLABEL_GAP, &ry);

@@ -125,7 +125,7 @@ static void draw_column(const tui_scope *c, int col, short lo, short hi, short o
 
 			attr_get(&a0, &p0, NULL);
 			attrset(screen_attr(EL_PEN));
-			mvaddstr(c->y + 1 + r, c->x0 + col,
+			screen_mvadd(c->y + 1 + r, c->x0 + col,
 				 top || bot ? both_glyph() : over_glyph());
 			attr_set(a0, p0, NULL);
 			continue;
@@ -138,7 +138,7 @@ static void draw_column(const tui_scope *c, int col, short lo, short hi, short o
 			g = screen_glyph(GL_BAND_DOWN);
 		else if (r == axis)
 			g = screen_glyph(GL_AXIS);
-		mvaddstr(c->y + 1 + r, c->x0 + col, g);
+		screen_mvadd(c->y + 1 + r, c->x0 + col, g);
 	}
 }
 
@@ -218,7 +218,7 @@ static void draw_label(const tui_scope *c, const lab_scope *s)
 	move(c->y, c->x);
 	attrset(screen_attr(EL_FRAME));
 	for (int i = 0; i < c->w; i++)
-		addstr(screen_glyph(GL_HLINE));
+		screen_add(screen_glyph(GL_HLINE));
 	len = screen_width(label);
 	if (len > c->w - 4)
 		len = c->w - 4;
@@ -230,7 +230,7 @@ static void draw_label(const tui_scope *c, const lab_scope *s)
 	screen_put(c->y, lx, len, label, EL_HEADING);
 	if (pen >= 0 && screen_width(label) <= len) {
 		attrset(screen_attr(EL_PEN));
-		mvaddstr(c->y, lx + pen, over_glyph());
+		screen_mvadd(c->y, lx + pen, over_glyph());
 		attrset(A_NORMAL);
 	}
 	/* The marker moves a dozen times a second: a glyph of its own, but
@@ -238,7 +238,7 @@ static void draw_label(const tui_scope *c, const lab_scope *s)
 	 * a label with no clear end it is left out while it passes (the
 	 * trace shows where the pen is) rather than blotting out a letter. */
 	if (c->head >= 0 && !(len > half && c->x0 + c->head >= lx && c->x0 + c->head < lx + len))
-		mvaddstr(c->y, c->x0 + c->head, screen_glyph(GL_HEAD));
+		screen_mvadd(c->y, c->x0 + c->head, screen_glyph(GL_HEAD));
 }
 
 void scope_clock(tui_scope *c, double frame_s)

@@ -17,6 +17,7 @@
 #include <langinfo.h>
 #include <locale.h>
 #include <poll.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -329,6 +330,77 @@ static int visible_flags(void)
 	return screen.utf8 ? 0 : TEXT_ASCII;
 }
 
+/*
+ * The cells of characters drawn often, made once. waddnstr takes a string
+ * a byte at a time through the locale's decoder: callgrind counted some
+ * 1,800 instructions for one box-drawing glyph, so the dozen glyphs of a
+ * trace's new column cost a frame more than the rest of its drawing put
+ * together. A cell made by setcchar is written as it is, in the window's
+ * attribute, as the string would have been. The key is the character's own
+ * bytes (at most 4), never where they lie, so a string built on the stack
+ * finds its cell too.
+ */
+#define CELL_SLOTS 256 /* a power of 2; a bench draws a few dozen characters */
+
+typedef struct {
+	uint64_t key; /* the bytes, and their count above them; 0: empty */
+	cchar_t cc;
+} cell_slot;
+
+static cell_slot cells[CELL_SLOTS];
+
+/* The cell of the n-byte visible character at s, or NULL for one that has
+ * none (a byte that does not decode is written as the byte). */
+static const cchar_t *cell_of(const char *s, size_t n)
+{
+	uint64_t key = (uint64_t)n << 32;
+	cell_slot *c;
+	wchar_t wc[2] = { 0, 0 };
+	mbstate_t st;
+
+	if (n == 0 || n > 4)
+		return NULL;
+	for (size_t i = 0; i < n; i++)
+		key |= (uint64_t)(unsigned char)s[i] << (8 * i);
+	c = &cells[(key * 0x9E3779B97F4A7C15u) >> 56 & (CELL_SLOTS - 1)];
+	if (c->key == key)
+		return &c->cc;
+	memset(&st, 0, sizeof st);
+	if (mbrtowc(&wc[0], s, n, &st) != n || wcwidth(wc[0]) < 1 ||
+	    setcchar(&c->cc, wc, A_NORMAL, 0, NULL) != OK)
+		return NULL;
+	c->key = key;
+	return &c->cc;
+}
+
+/* Writes the n bytes at s, one visible character, at the cursor. */
+static void add_char(const char *s, size_t n)
+{
+	const cchar_t *cc = cell_of(s, n);
+
+	if (cc)
+		add_wch(cc);
+	else
+		addnstr(s, (int)n);
+}
+
+void screen_add(const char *s)
+{
+	while (*s) {
+		int c;
+		size_t n = next_char(s, &c);
+
+		add_char(s, n);
+		s += n;
+	}
+}
+
+void screen_mvadd(int y, int x, const char *s)
+{
+	if (move(y, x) != ERR)
+		screen_add(s);
+}
+
 /* Columns of text that is already visible (no controls, valid UTF-8 on a
  * UTF-8 terminal). */
 static int raw_width(const char *s)
@@ -362,7 +434,7 @@ static int put_cut(const char *s, int w)
 
 		if (used + c > w)
 			break;
-		addnstr(s, (int)n);
+		add_char(s, n);
 		used += c;
 		s += n;
 	}
@@ -390,7 +462,7 @@ void screen_put(int y, int x, int w, const char *s, enum screen_el el)
 			ell = 0;
 		used = put_cut(v, w - ell);
 		if (ell) {
-			addstr(screen_glyph(GL_ELLIPSIS));
+			screen_add(screen_glyph(GL_ELLIPSIS));
 			used += ell;
 		}
 	}
@@ -430,7 +502,7 @@ void screen_put_marked(int y, int x, int w, const char *s, enum screen_el el, en
 		n = next_char(p, &c);
 		if (used + c > w)
 			break;
-		addnstr(p, (int)n);
+		add_char(p, n);
 		used += c;
 		p += n;
 	}

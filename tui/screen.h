@@ -78,6 +78,11 @@ int screen_getch(int ms);
 attr_t screen_attr(enum screen_el el);
 const char *screen_glyph(enum screen_glyph g);
 
+/* Writes s, text already visible (a glyph, or what text_visible made), at
+ * the cursor or at (y, x), as addstr would but without decoding each of its
+ * characters again: see screen.c. Off the screen, mvadd writes nothing. */
+void screen_add(const char *s);
+void screen_mvadd(int y, int x, const char *s);
 /* Display columns of a string as screen_put shows it: UTF-8 (or, in other
  * locales, bytes), with controls and the like in their visible form. */
 int screen_width(const char *s);
