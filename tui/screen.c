@@ -217,6 +217,14 @@ int screen_init(char **cause)
 	 * for the frame's end at most, as it does anyway. */
 	typeahead(-1);
 	set_colours();
+	/* ncurses (6.4) writes out what it has after every cursor move until
+	 * its screen has once been left and taken up again, as its mvcur does
+	 * for a screen still in its first state: four to six writes a frame,
+	 * each a wake for sshd at the other end (strace of an animating
+	 * drum). Leaving and taking it up once, before anything is drawn,
+	 * makes that one write a frame; tests/tui/writes.sh holds it. */
+	endwin();
+	doupdate();
 	return 0;
 }
 
