@@ -270,7 +270,8 @@ rm -f "$tmp/big.bts"
 
 echo "== a class on one server: N full-screen free benches at once, each in a pseudo-terminal"
 echo "   of its own at 80x24, the trace being written (:release 20, again every 5 s), 20 s"
-echo "   (targets: 0.3 % of a core each, real time kept by every one; SESSIONS=N sets N)"
+echo "   (targets: 0.3 % of a core each, real time kept by every one; SESSIONS=N sets N;"
+echo "   engine_cpu_pct is the engine thread's share of cpu_pct, writes_per_s what wakes sshd)"
 for n in 30 "${SESSIONS:-300}"; do
 	r=$(python3 "$(dirname "$0")/bench/sessions.py" --sessions "$n" --seconds 20 -- "$prog" --new free 2>/dev/null)
 	med=$(echo "$r" | sed 's/.*cpu_pct_median=\([0-9.]*\).*/\1/')

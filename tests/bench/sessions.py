@@ -12,11 +12,13 @@ through the window, so that the trace is being written the whole time (one
 release fills the paper in 6 s; a bench whose paper is full only ticks its
 clock).  Then, over W seconds of wall time, it measures for each session:
 
-  cpu_pct     its CPU (utime + stime of all its threads, /proc/PID/stat)
-              as a share of one core;
+  cpu_pct     its CPU (the run time of all its threads, /proc/PID/task/*/
+              schedstat) as a share of one core, and engine_cpu_pct that of
+              the engine thread alone (the rest is the screen's);
   wakes_s     its threads' context switches per second (/proc/PID/task/*/
               status), and engine_wakes_s those of the engine thread alone;
-  bytes_s     what it sent to its terminal per second;
+  bytes_s     what it sent to its terminal per second, and writes_s in how
+              many write calls (/proc/PID/io): each one wakes sshd;
   realtime    the simulated time the bench shows on its title row ("t 12.3
               s") at the end of the window less the one at the start, over
               the wall time between them: 1.00 keeps real time.  The screens
@@ -41,18 +43,15 @@ def unescape(s):
     return s.encode().decode("unicode_escape").encode()
 
 
-def cpu_ticks(pid):
-    try:
-        with open(f"/proc/{pid}/stat") as f:
-            fields = f.read().rsplit(")", 1)[1].split()
-        return int(fields[11]) + int(fields[12])
-    except OSError:
-        return None
-
-
-def switches(pid):
-    """(all threads' context switches, the engine thread's)."""
-    total = engine = 0
+def threads(pid):
+    """(CPU seconds of all PID's threads, of its engine thread alone, their
+    context switches, the engine thread's), or None once it is gone.  The
+    CPU is the scheduler's own count in nanoseconds (/proc/PID/task/*/
+    schedstat): utime and stime come in ticks of 10 ms, and a session at
+    0.3 % of a core earns only 6 of them in 20 s, too coarse to tell 0.3
+    from 0.4.  benchtop's threads live as long as its screen, so no time is
+    lost with a thread that ended."""
+    cpu = engine_cpu = total = engine = 0
     try:
         tids = os.listdir(f"/proc/{pid}/task")
     except OSError:
@@ -61,17 +60,34 @@ def switches(pid):
         try:
             with open(f"/proc/{pid}/task/{tid}/comm") as f:
                 comm = f.read().strip()
+            with open(f"/proc/{pid}/task/{tid}/schedstat") as f:
+                ns = int(f.read().split()[0])
             cs = 0
             with open(f"/proc/{pid}/task/{tid}/status") as f:
                 for line in f:
                     if line.startswith(("voluntary_ctxt_switches", "nonvoluntary_ctxt_switches")):
                         cs += int(line.split()[1])
-        except OSError:
+        except (OSError, ValueError, IndexError):
             continue
+        cpu += ns / 1e9
         total += cs
         if comm == "bt-engine":
+            engine_cpu += ns / 1e9
             engine += cs
-    return total, engine
+    return cpu, engine_cpu, total, engine
+
+
+def writes(pid):
+    """The write system calls PID has made (/proc/PID/io syscw): what the
+    terminal, and sshd behind it, is woken for."""
+    try:
+        with open(f"/proc/{pid}/io") as f:
+            for line in f:
+                if line.startswith("syscw:"):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    return None
 
 
 class Screen:
@@ -346,7 +362,7 @@ def run(a, cmd):
         pump(a.warmup)
         at0 = []
         for s in sessions:
-            at0.append((len(s.out), cpu_ticks(s.pid), switches(s.pid)))
+            at0.append((len(s.out), threads(s.pid), writes(s.pid)))
         w0 = time.monotonic()
         me0 = os.times()
         end = w0 + a.seconds
@@ -361,7 +377,7 @@ def run(a, cmd):
             pump(min(0.05, end - now))
         at1 = []
         for s in sessions:
-            at1.append((len(s.out), cpu_ticks(s.pid), switches(s.pid)))
+            at1.append((len(s.out), threads(s.pid), writes(s.pid)))
         w1 = time.monotonic()
         me1 = os.times()
     finally:
@@ -395,17 +411,21 @@ def run(a, cmd):
 
     wall = w1 - w0
     rows = []
-    for s, (b0, c0, x0), (b1, c1, x1) in zip(sessions, at0, at1):
+    for s, (b0, t0_, y0), (b1, t1_, y1) in zip(sessions, at0, at1):
+        c0, e0, x0 = (t0_[0], t0_[1], t0_[2:]) if t0_ else (None, None, None)
+        c1, e1, x1 = (t1_[0], t1_[1], t1_[2:]) if t1_ else (None, None, None)
         scr = Screen()
         scr.feed(bytes(s.out[:b0]))
         t0 = sim_time(scr)
         scr.feed(bytes(s.out[b0:b1]))
         t1 = sim_time(scr)
         rt = (t1 - t0) / wall if t0 is not None and t1 is not None else None
-        cpu = (c1 - c0) / HZ / wall * 100 if c0 is not None and c1 is not None else None
+        cpu = (c1 - c0) / wall * 100 if c0 is not None and c1 is not None else None
+        ecpu = (e1 - e0) / wall * 100 if e0 is not None and e1 is not None else None
+        wr = (y1 - y0) / wall if y0 is not None and y1 is not None else None
         wk = (x1[0] - x0[0]) / wall if x0 and x1 else None
         ek = (x1[1] - x0[1]) / wall if x0 and x1 else None
-        rows.append(dict(cpu=cpu, wakes=wk, engine=ek, bytes=(b1 - b0) / wall, rt=rt,
+        rows.append(dict(cpu=cpu, ecpu=ecpu, writes=wr, wakes=wk, engine=ek, bytes=(b1 - b0) / wall, rt=rt,
                          anim="stylus writing" in scr.text(), screen=scr.text()))
     if a.show:
         print(rows[0]["screen"], file=sys.stderr)
@@ -415,9 +435,11 @@ def run(a, cmd):
     me = (me1.user + me1.system - me0.user - me0.system) / wall * 100
     print(f"sessions={len(rows)} window_s={wall:.1f} "
           f"cpu_pct_median={median(cpus):.2f} cpu_pct_total={sum(cpus):.1f} "
+          f"engine_cpu_pct_median={median(r['ecpu'] for r in rows if r['ecpu'] is not None):.2f} "
           f"wakes_per_s_median={median(r['wakes'] for r in rows):.1f} "
           f"engine_wakes_per_s_median={median(r['engine'] for r in rows):.1f} "
           f"bytes_per_s_median={median(r['bytes'] for r in rows):.0f} "
+          f"writes_per_s_median={median(r['writes'] for r in rows if r['writes'] is not None):.1f} "
           f"realtime_median={median(rts):.3f} realtime_worst={max(rts, key=lambda x: abs(x - 1)) if rts else float('nan'):.3f} "
           f"kept_realtime={kept}/{len(rows)} animating={sum(r['anim'] for r in rows)}/{len(rows)} "
           f"harness_cpu_pct={me:.1f}")
