@@ -126,7 +126,7 @@ static void draw_column(const tui_scope *c, int col, short lo, short hi, short o
 			attr_get(&a0, &p0, NULL);
 			attrset(screen_attr(EL_PEN));
 			screen_mvadd(c->y + 1 + r, c->x0 + col,
-				 top || bot ? both_glyph() : over_glyph());
+				     top || bot ? both_glyph() : over_glyph());
 			attr_set(a0, p0, NULL);
 			continue;
 		}
