@@ -341,9 +341,9 @@ static int visible_flags(void)
 /*
  * The cells of characters drawn often, made once. waddnstr takes a string
  * a byte at a time through the locale's decoder: callgrind counted some
- * 1,800 instructions for one box-drawing glyph, so the dozen glyphs of a
- * trace's new column cost a frame more than the rest of its drawing put
- * together. A cell made by setcchar is written as it is, in the window's
+ * 1,800 instructions for one box-drawing glyph, so the glyphs of a trace's
+ * new columns were a third of an animating frame's drawing. A cell made by
+ * setcchar is written as it is, in the window's
  * attribute, as the string would have been. The key is the character's own
  * bytes (at most 4), never where they lie, so a string built on the stack
  * finds its cell too.
