@@ -16,12 +16,22 @@
  * process, a swapped-out machine) is not caught up beyond CATCHUP_S, so the
  * bench does not spend seconds integrating while the screen freezes.
  *
- * Waking: only while time runs does the thread wake on a timer, every
- * WAKE_NS unless the front end sets its pace (eng_thread_pace): the screen
- * sets its frame period, since a view nobody draws is work for nothing and
- * each wake costs a remote class server more than the ticks it runs.
- * Statements held by a `wait` still run at their own tick, inside the
- * advance, whatever the pace.
+ * Waking: only while time runs does the thread wake on a timer. The front
+ * end sets the frame period (eng_thread_pace; WAKE_NS until it does): the
+ * screen gives its own, since a view nobody draws is work for nothing. A
+ * wake costs a class server more than the ticks it runs (some 50 us on a
+ * virtual machine, a thread that does nothing else costing 0.05 % of a
+ * core at 20 Hz), so while time runs freely a wake makes AHEAD frames, one
+ * frame period of ticks apart, and each is shown from its own time on
+ * (run_ahead): the engine wakes 5 times a second at 20 fps, the screen
+ * still finds a new view every frame, and an animating session went from
+ * about 0.37 % of a core to 0.30 % (tests/bench/sessions.py, side by side).
+ * The model is then up to AHEAD - 1 frames past the wall clock: a line
+ * typed runs there, and its effect shows when the wall clock gets there;
+ * a pause shows the newest frame at once, so the clock stops where the
+ * model did. With statements queued (a `wait` runs at its own tick, inside
+ * the advance) the thread makes one frame a wake, as it does until the
+ * wake after anything asked of it.
  * Paused, or stopped by a diverged model, it sleeps on its condition until
  * something is asked of it (a line, a call, a pause or speed change, a stop;
  * each bumps kicks, so that none is missed between a look and the wait),
@@ -47,7 +57,8 @@
 #include <sys/prctl.h>
 #endif
 
-#define WAKE_NS 10000000L  /* 10 ms between wakes, unless paced */
+#define WAKE_NS 10000000L  /* 10 ms between wakes (a frame), unless paced */
+#define AHEAD 4            /* frames made at a wake while time runs freely */
 #define CATCHUP_S 0.5      /* most wall time one wake makes up for */
 #define OUTPUT_KEEP 256    /* unread messages kept; older ones go */
 
@@ -58,7 +69,7 @@ struct outmsg {
 
 struct eng_thread {
 	pthread_t tid;
-	long wake_ns; /* between timed wakes while time runs */
+	long wake_ns; /* a frame: the period of the views made while time runs */
 	pthread_mutex_t mu;
 	pthread_cond_t wake; /* the engine: a line, a call, a stop */
 	pthread_cond_t done; /* a caller of eng_thread_call */
@@ -74,7 +85,12 @@ struct eng_thread {
 	int cancel; /* eng_thread_cancel asked: the engine ends the hold */
 	struct outmsg *out;
 	size_t nout, capout;
-	eng_snapshot snap;
+	eng_snapshot snap; /* the newest made */
+	/* The frames made ahead of the wall clock, oldest first, each to be
+	 * shown from its due time on; nring 0: snap is shown. */
+	eng_snapshot ring[AHEAD];
+	struct timespec due[AHEAD];
+	int nring;
 	int (*call_fn)(eng_bench *b, void *ctx);
 	void *call_ctx;
 	int call_rc;
@@ -85,6 +101,7 @@ struct eng_thread {
 
 	/* the engine thread's own */
 	struct timespec last;
+	double ahead;   /* wall seconds the model was made past last */
 	double frac;    /* ticks owed but not yet whole */
 	int failed;     /* the model diverged: the clock stays stopped */
 	int changed;    /* the bench changed since the last view was made */
@@ -399,6 +416,108 @@ static void publish(eng_thread *t, eng_snapshot *s)
 	snap_copy(&t->snap, s, b->lab->nscopes);
 }
 
+static void add_ns(struct timespec *ts, long ns)
+{
+	ts->tv_nsec += ns;
+	while (ts->tv_nsec >= 1000000000L) {
+		ts->tv_sec++;
+		ts->tv_nsec -= 1000000000L;
+	}
+}
+
+/* The snapshot to show now: of the frames made ahead, the newest whose
+ * time has come (the first is due from its making). mu is held. */
+static const eng_snapshot *shown(const eng_thread *t)
+{
+	struct timespec now;
+	int j = 0;
+
+	if (!t->nring)
+		return &t->snap;
+	clock_gettime(CLOCK_MONOTONIC, &now);
+	while (j + 1 < t->nring && elapsed_s(&t->due[j + 1], &now) >= 0)
+		j++;
+	return &t->ring[j];
+}
+
+/* What changed in snap without a view being made (a line queued, a cancel,
+ * a new speed, the queue run down) holds in the frames ahead too, so that
+ * a caller waiting for pending to reach 0 never sees an old count; their
+ * serials grow past snap's, in order. mu is held. */
+static void ring_follow(eng_thread *t)
+{
+	for (int j = 0; j < t->nring; j++) {
+		eng_snapshot *r = &t->ring[j];
+
+		r->scale = t->snap.scale;
+		r->pending = t->snap.pending;
+		r->hold = t->snap.hold;
+		r->held_busy = t->snap.held_busy;
+		memcpy(r->queued, t->snap.queued, sizeof r->queued);
+		r->serial = t->snap.serial + 1 + (unsigned long)j;
+	}
+	if (t->nring)
+		t->snap.serial = t->ring[t->nring - 1].serial;
+}
+
+/*
+ * Makes the frames ahead of the wall clock, once the wake has brought the
+ * model up to now (the first frame), or keeps those already made. Only
+ * while time runs freely: with nothing queued (a `wait` runs at its own
+ * tick, which the frames must not pass), no call and nothing asked since
+ * the wake began (seen: that is taken first, at once). Woken early with the
+ * model already ahead (a line typed), what the wake did is shown from the
+ * time of the last frame made, in its place: a command's effect appears
+ * when the wall clock reaches the tick it ran at, at most AHEAD - 1 frames
+ * later, and the frames before it still show the bench as it was. mu is
+ * held.
+ */
+static void run_ahead(eng_thread *t, eng_snapshot *s, const struct timespec *now, double scale,
+		      unsigned long seen)
+{
+	size_t nscopes = t->b->lab->nscopes;
+
+	if (t->paused || t->failed) {
+		/* shown at once: a pause stops the clock the screen shows */
+		t->nring = 0;
+		t->ahead = 0;
+		return;
+	}
+	if (t->ahead > 0) {
+		if (t->nring) {
+			snap_copy(&t->ring[t->nring - 1], &t->snap, nscopes);
+			ring_follow(t);
+		}
+		return;
+	}
+	t->nring = 0;
+	if (t->nq || t->stop || t->call_seq != t->call_done || t->kicks != seen)
+		return;
+	snap_copy(&t->ring[0], &t->snap, nscopes);
+	t->due[0] = *now;
+	t->nring = 1;
+	for (int j = 1; j < AHEAD; j++) {
+		double want = (double)t->wake_ns * 1e-9 * scale * LAB_TICKS_PER_S + t->frac;
+		long n = (long)floor(want);
+
+		t->frac = want - (double)n;
+		advance(t, n);
+		publish(t, s);
+		t->ahead += (double)t->wake_ns * 1e-9;
+		if (t->paused || t->failed) {
+			t->nring = 0;
+			t->ahead = 0;
+			return;
+		}
+		snap_copy(&t->ring[j], &t->snap, nscopes);
+		t->due[j] = *now;
+		add_ns(&t->due[j], (long)j * t->wake_ns);
+		t->nring = j + 1;
+		if (t->nq || t->stop || t->call_seq != t->call_done || t->kicks != seen)
+			return;
+	}
+}
+
 /* Caller holds mu: whatever it changed, the thread looks again. */
 static void kick(eng_thread *t)
 {
@@ -409,9 +528,8 @@ static void kick(eng_thread *t)
 /* Sleeps until the next wake is due: wake_ns after now while time runs,
  * else until kicked; in both, at once for a call or a stop, and for a
  * statement that may run. mu is held. */
-static void sleep_until_due(eng_thread *t, const struct timespec *now)
+static void sleep_until_due(eng_thread *t, const struct timespec *now, unsigned long seen)
 {
-	unsigned long seen = t->kicks;
 	struct timespec until = *now;
 
 	if (t->paused || t->failed) {
@@ -421,11 +539,8 @@ static void sleep_until_due(eng_thread *t, const struct timespec *now)
 		t->asleep = 0;
 		return;
 	}
-	until.tv_nsec += t->wake_ns;
-	if (until.tv_nsec >= 1000000000L) {
-		until.tv_sec++;
-		until.tv_nsec -= 1000000000L;
-	}
+	/* a frame past the last one made */
+	add_ns(&until, t->wake_ns + (long)(t->ahead * 1e9));
 	/* A line typed, a pause, a new speed or pace: now, not at the next
 	 * frame, so that a pause stops the clock where it was asked. */
 	while (!t->stop && t->call_seq == t->call_done && t->kicks == seen &&
@@ -513,10 +628,19 @@ static void *engine_main(void *arg)
 		double dt;
 		long n;
 
+		unsigned long seen = t->kicks;
+
 		t->wakes++;
 		clock_gettime(CLOCK_MONOTONIC, &now);
 		dt = elapsed_s(&t->last, &now);
 		t->last = now;
+		/* The frames made ahead at the last wake already ran this time. */
+		if (t->ahead > 0) {
+			double used = dt < t->ahead ? dt : t->ahead;
+
+			t->ahead -= used;
+			dt -= used;
+		}
 		if (dt > CATCHUP_S)
 			dt = CATCHUP_S;
 		/* The time since the last wake ran at the rate in force then. */
@@ -550,9 +674,10 @@ static void *engine_main(void *arg)
 		test_fault(t);
 #endif
 		publish(t, s);
+		run_ahead(t, s, &now, scale, seen);
 		if (t->stop || t->call_seq != t->call_done)
 			continue;
-		sleep_until_due(t, &now);
+		sleep_until_due(t, &now, seen);
 	}
 	pthread_mutex_unlock(&t->mu);
 	free(s);
@@ -703,6 +828,7 @@ void eng_thread_submit(eng_thread *t, const char *line)
 	t->snap.pending = t->nq;
 	queued_text(t, t->snap.queued, sizeof t->snap.queued);
 	t->snap.serial++;
+	ring_follow(t);
 	kick(t);
 	pthread_mutex_unlock(&t->mu);
 	free(st);
@@ -724,6 +850,7 @@ size_t eng_thread_cancel(eng_thread *t, long *hold)
 	t->snap.held_busy = 0;
 	t->snap.queued[0] = '\0';
 	t->snap.serial++;
+	ring_follow(t);
 	kick(t);
 	pthread_mutex_unlock(&t->mu);
 	return n;
@@ -734,7 +861,7 @@ unsigned long eng_thread_snapshot(eng_thread *t, eng_snapshot *snap)
 	unsigned long serial;
 
 	pthread_mutex_lock(&t->mu);
-	snap_copy(snap, &t->snap, t->b->lab->nscopes);
+	snap_copy(snap, shown(t), t->b->lab->nscopes);
 	serial = snap->serial;
 	pthread_mutex_unlock(&t->mu);
 	return serial;
@@ -745,7 +872,7 @@ unsigned long eng_thread_serial(eng_thread *t)
 	unsigned long serial;
 
 	pthread_mutex_lock(&t->mu);
-	serial = t->snap.serial;
+	serial = shown(t)->serial;
 	pthread_mutex_unlock(&t->mu);
 	return serial;
 }
@@ -799,6 +926,9 @@ void eng_thread_pause(eng_thread *t, int paused)
 	t->paused = paused != 0;
 	t->snap.paused = t->paused;
 	t->snap.serial++;
+	/* The newest made is shown at once, not the frames before it: the
+	 * clock the screen shows stops where the engine's did. */
+	t->nring = 0;
 	kick(t);
 	pthread_mutex_unlock(&t->mu);
 }
@@ -829,6 +959,7 @@ void eng_thread_set_scale(eng_thread *t, double scale)
 	t->scale = clamp_scale(scale);
 	t->snap.scale = t->scale;
 	t->snap.serial++;
+	ring_follow(t);
 	kick(t);
 	pthread_mutex_unlock(&t->mu);
 }

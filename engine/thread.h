@@ -2,11 +2,12 @@
  * engine/thread.h - the real-time engine thread behind the TUI.
  *
  * DESIGN
- * The thread owns the bench. While time runs it wakes every few
- * milliseconds, turns the wall time since its last wake into ticks (times
- * the time scale), advances the model, runs queued statements whose time
- * has come, and publishes a snapshot; paused, it sleeps until it is asked
- * something. The screen thread never integrates and never
+ * The thread owns the bench. While time runs it wakes every few frames,
+ * turns the wall time since its last wake into ticks (times the time
+ * scale), advances the model, runs queued statements whose time has come,
+ * and publishes a snapshot for each frame up to its next wake, each to be
+ * shown from its own time (engine/thread.c says why); paused, it sleeps
+ * until it is asked something. The screen thread never integrates and never
  * touches the bench: it copies the newest snapshot at its own frame rate and
  * submits lines. Commands therefore take effect on a tick boundary, and since
  * the model's results depend only on those ticks, the session's log replays
@@ -62,9 +63,11 @@ void eng_thread_name(const char *name);
 
 /* Starts the clock on b; the thread owns b until eng_thread_stop. */
 eng_thread *eng_thread_start(eng_bench *b, char **cause);
-/* While time runs, wake every `seconds` (1 ms to 1 s; 10 ms until set):
- * the screen gives its frame period, so that it is woken no more often
- * than it draws. Statements a `wait` holds run at their own tick anyway. */
+/* The frame period, `seconds` (1 ms to 1 s; 10 ms until set): the screen
+ * gives its own. While time runs freely the thread makes a snapshot for
+ * each frame and wakes every few frames (AHEAD in thread.c), so that it is
+ * woken less often than the screen draws; with statements queued, every
+ * frame. Statements a `wait` holds run at their own tick anyway. */
 void eng_thread_pace(eng_thread *t, double seconds);
 /* Stops the thread and hands the bench back. */
 eng_bench *eng_thread_stop(eng_thread *t);
@@ -79,13 +82,14 @@ void eng_thread_submit(eng_thread *t, const char *line);
  * Returns how many statements were dropped; *hold (may be NULL) the ticks
  * the wait still had to run. */
 size_t eng_thread_cancel(eng_thread *t, long *hold);
-/* Copies the newest snapshot; returns its serial. Of view.scopes only the
+/* Copies the snapshot of the frame now due (the newest made, but for those
+ * made ahead of the wall clock); returns its serial. Of view.scopes only the
  * lab's own (lab_ops.nscopes) are copied: the others are left as they were
  * in *snap (zero in one that started zeroed), since copying all of them
  * cost a frame more than most of its drawing. */
 unsigned long eng_thread_snapshot(eng_thread *t, eng_snapshot *snap);
-/* The newest snapshot's serial, without copying it: the screen draws
- * nothing new while it stays put. */
+/* That snapshot's serial, without copying it: the screen draws nothing new
+ * while it stays put. */
 unsigned long eng_thread_serial(eng_thread *t);
 /* The session's log and readings counts as of the newest snapshot. */
 void eng_thread_sizes(eng_thread *t, size_t *nlog, size_t *nreadings);

@@ -34,15 +34,16 @@ quiet() {
 	return 1
 }
 
-# busy PID: more than 20 wake-ups in some half second, within 5 s (on a
-# loaded machine the first half second after Space can fall short: the
-# engine's first ticks wait for a processor)
+# busy PID: more than 10 wake-ups in some half second, within 5 s: the
+# screen's 10 frames and the engine's two or three wakes, each making four
+# frames (engine/thread.c). On a loaded machine the first half second after
+# Space can fall short: the engine's first ticks wait for a processor.
 busy() {
 	n=10
 	while [ "$n" -gt 0 ]; do
 		a=$(switches "$1")
 		sleep 0.5
-		[ $(($(switches "$1") - a)) -gt 20 ] && return 0
+		[ $(($(switches "$1") - a)) -gt 10 ] && return 0
 		n=$((n - 1))
 	done
 	return 1

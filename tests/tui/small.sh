@@ -24,11 +24,12 @@ x=$(screen | tr '\n' ' ' | sed -n 's/.*paused at t \([0-9.]*\) s.*/\1/p')
 # Not a wait for something to happen but the span over which nothing may:
 # a clock that ran would be 3 s on at the end of it.
 sleep 3
-# The pause lands between two of the engine's steps: the step under way when
-# it came may still carry the time a tenth on, and no more.
+# The pause lands where the engine had got to: up to three frames ahead of
+# the one shown (engine/thread.c, AHEAD), and the step under way when it came
+# may carry it a frame more: 0.2 s at 20 frames a second, and no more.
 x2=$(screen | tr '\n' ' ' | sed -n 's/.*paused at t \([0-9.]*\) s.*/\1/p')
 check "  the clock stays at t $x s while the terminal is small (t ${x2:-?} s after 3 s)" \
-	awk -v a="$x" -v b="$x2" 'BEGIN { exit !(a != "" && b != "" && b >= a && b <= a + 0.1 + 1e-9) }'
+	awk -v a="$x" -v b="$x2" 'BEGIN { exit !(a != "" && b != "" && b >= a && b <= a + 0.2 + 1e-9) }'
 x=$x2
 tmx resize-window -x 80 -y 24
 check "back at 80x24 the bench is drawn again" wait_for "controls (:set NAME VALUE)"

@@ -182,6 +182,51 @@ int main(void)
 		eng_thread_pace(t, 0.01);
 	}
 
+	/* Paced to 20 frames a second it makes four frames a wake (AHEAD in
+	 * engine/thread.c), each shown from its own time: it wakes five times
+	 * a second, yet a look every frame finds a new view. Whatever wakes it
+	 * early, the frames already made count against the wall time, so the
+	 * clock never gains on the wall clock by more than the frames ahead
+	 * (0.15 s): 30 early wakes that each gained them would put it 4.5 s on.
+	 * A loaded machine can only make it lag. */
+	{
+		unsigned long wk0, wk1, v, last = 0;
+		int fresh = 0;
+		double pw0, pw1;
+
+		eng_thread_pace(t, 0.05);
+		sleep_s(0.25);
+		eng_thread_counts(t, &wk0, &v);
+		pw0 = now_s();
+		for (int i = 0; i < 20; i++) {
+			sleep_s(0.05);
+			if (eng_thread_snapshot(t, &s) != last)
+				fresh++;
+			last = s.serial;
+		}
+		eng_thread_counts(t, &wk1, &v);
+		pw1 = now_s();
+		check(wk1 - wk0 <= (unsigned long)((pw1 - pw0) / 0.2) + 2,
+		      "paced at 0.05 s, it woke %lu times in %.2f s (four frames a wake)", wk1 - wk0,
+		      pw1 - pw0);
+		check(fresh >= 10, "and %d of 20 looks a frame apart found a new view", fresh);
+
+		eng_thread_snapshot(t, &s);
+		t0 = s.tick;
+		pw0 = now_s();
+		for (int i = 0; i < 30; i++) {
+			eng_thread_set_scale(t, 1.0); /* wakes it, and logs nothing */
+			sleep_s(0.02);
+		}
+		eng_thread_snapshot(t, &s);
+		pw1 = now_s();
+		check(s.tick - t0 >= 0 &&
+			      (double)(s.tick - t0) <= (pw1 - pw0 + 0.15) * LAB_TICKS_PER_S + 1,
+		      "woken 30 times in %.2f s, the clock moved %ld ticks (at most %.0f)", pw1 - pw0,
+		      s.tick - t0, (pw1 - pw0 + 0.15) * LAB_TICKS_PER_S + 1);
+		eng_thread_pace(t, 0.01);
+	}
+
 	/* Pause holds the clock still. */
 	eng_thread_pause(t, 1);
 	check(eng_thread_paused(t) == 1, "eng_thread_paused says paused");
