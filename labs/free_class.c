@@ -141,7 +141,7 @@ static int own_nu(const eng_session *s, double *value, char **cause)
 }
 
 const lab_answer free_answers[FREE_NANSWERS] = {
-	[FREE_ANS_K] = { "K", "N/m", "the spring's stiffness, from the spring test", 0.03, 0,
+	[FREE_ANS_K] = { "K", "N/m", "the spring's stiffness, from the spring test", 0.06, 0,
 			 truth_K, own_K },
 	[FREE_ANS_WN] = { "wn", "rad/s",
 			  "the measured natural frequency wn = wd / sqrt(1 - nu^2) with no added "

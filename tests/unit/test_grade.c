@@ -32,7 +32,7 @@
 #define K_NOMINAL 2000.0
 #define PIN_ANN 1.05
 #define PIN_BOB 0.95
-#define TOL 0.03      /* the free bench's K tolerance, as it declares it */
+#define TOL 0.06      /* the free bench's K tolerance, as it declares it */
 
 static char root[] = "/tmp/benchtop-grade.XXXXXX";
 static const lab_ops *free_lab;
@@ -208,9 +208,9 @@ static void test_honest_and_marks(const class_conf *c)
 	grade_sub_clear(&g);
 	free(text);
 
-	/* the tolerance's corners, either side, and beyond: |v - t| <= 3 % t */
+	/* the tolerance's corners, either side, and beyond: |v - t| <= 6 % t */
 	{
-		static const double d[] = { 0.0299, -0.0299, 0.0301, -0.0301, 0.5, -0.5 };
+		static const double d[] = { 0.0599, -0.0599, 0.0601, -0.0601, 0.5, -0.5 };
 
 		for (size_t i = 0; i < sizeof d / sizeof d[0]; i++) {
 			int want = fabs(d[i]) <= TOL;
@@ -236,14 +236,14 @@ static void test_honest_and_marks(const class_conf *c)
 	text = answered(c, "bob", 0);
 	own = own_K(text);
 	free(text);
-	text = answered(c, "bob", own * 1.02);
+	text = answered(c, "bob", own * 1.05);
 	check(grade_text_as(c, "bob", text, &g, &why) == 0 && g.answers[0].consistent == 1,
-	      "2 %% off what bob's own readings give: consistent");
+	      "5 %% off what bob's own readings give: consistent");
 	grade_sub_clear(&g);
 	free(text);
-	text = answered(c, "bob", own * 1.04);
+	text = answered(c, "bob", own * 1.07);
 	check(grade_text_as(c, "bob", text, &g, &why) == 0 && g.answers[0].consistent == 0,
-	      "4 %% off what bob's own readings give: not consistent");
+	      "7 %% off what bob's own readings give: not consistent");
 	grade_sub_clear(&g);
 	free(text);
 
@@ -477,7 +477,7 @@ static void test_class(class_conf *c, const class_conf *other)
 	/* feedback: before the due date nothing of the truth, after it the truth */
 	sb_init(&fb);
 	grade_feedback(g, "ann", 0, &fb);
-	check(strstr(fb.s, "mark 0 of 1") && strstr(fb.s, "more than five times the tolerance") &&
+	check(strstr(fb.s, "mark 0 of 1") && strstr(fb.s, "two to five times the tolerance") &&
 		      !strstr(fb.s, "2100"),
 	      "ann's feedback before the due date: the mark, how far off, no truth");
 	sb_clear(&fb);
