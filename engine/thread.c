@@ -440,9 +440,9 @@ static const eng_snapshot *shown(const eng_thread *t)
 	return &t->ring[j];
 }
 
-/* What changed in snap without a view being made (a line queued, a cancel,
- * a new speed, the queue run down) holds in the frames ahead too, so that
- * a caller waiting for pending to reach 0 never sees an old count; their
+/* What the screen changed in snap at once (a line queued, a cancel, a new
+ * speed) holds in the frames ahead too, so that a caller waiting for
+ * pending to reach 0 never finds it there before the line ran; their
  * serials grow past snap's, in order. mu is held. */
 static void ring_follow(eng_thread *t)
 {
@@ -484,10 +484,10 @@ static void run_ahead(eng_thread *t, eng_snapshot *s, const struct timespec *now
 		return;
 	}
 	if (t->ahead > 0) {
-		if (t->nring) {
+		/* Only the last frame: the ones before it show the bench before
+		 * the line ran, its statements still pending, as they were. */
+		if (t->nring)
 			snap_copy(&t->ring[t->nring - 1], &t->snap, nscopes);
-			ring_follow(t);
-		}
 		return;
 	}
 	t->nring = 0;

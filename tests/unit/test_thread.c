@@ -347,5 +347,29 @@ int main(void)
 	check(wait_for(t, &s, idle, 2.0) && s.quit, "quit shows in the snapshot");
 	check(s.nreadings == 0, "nothing runs after quit");
 	bench_free(eng_thread_stop(t));
+
+	/* A line typed while frames are made ahead: the snapshot that first
+	 * says it has run (pending 0) shows what it did, never a frame from
+	 * before it with its count run down. */
+	b = bench_new(&lab_free, 3, &cause);
+	t = eng_thread_start(b, &cause);
+	eng_thread_pace(t, 0.05);
+	{
+		int shown = 0;
+
+		for (int i = 1; i <= 8; i++) {
+			char line[32];
+			double m = 0.1 * i;
+
+			sleep_s(0.03 * i); /* anywhere in the frames made ahead */
+			snprintf(line, sizeof line, "set M %g", m);
+			eng_thread_submit(t, line);
+			if (wait_for(t, &s, idle, 2.0) && fabs(s.params[FREE_M] - m) < 1e-12)
+				shown++;
+		}
+		check(shown == 8, "%d of 8 lines typed between wakes: the first snapshot done shows them",
+		      shown);
+	}
+	bench_free(eng_thread_stop(t));
 	return check_done();
 }
