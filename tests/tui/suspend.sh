@@ -38,6 +38,9 @@ tmx send-keys fg Enter
 check "fg brings it back" within 5 running "$pid"
 check "drawn whole again" wait_for "controls (:set NAME VALUE)"
 check "with what was set before" wait_for "M = 0.4 kg"
+# Ctrl-L first, as a student would on a garbled terminal: under the thread
+# sanitizer its report on curses' own stop handler lands on the screen.
+tmx send-keys C-l
 tmx send-keys ':set M 0.5' Enter
 check "and it answers again" wait_for "M = 0.5 kg"
 tmx send-keys q
