@@ -472,17 +472,21 @@ static void ring_follow(eng_thread *t)
  * later, and the frames before it still show the bench as it was. mu is
  * held.
  */
+/* 1 when something waits on the engine that the frames ahead must not pass:
+ * a statement queued, a call, a stop, or anything asked since the wake
+ * began (seen). mu is held. */
+static int held_up(const eng_thread *t, unsigned long seen)
+{
+	return t->nq || t->stop || t->call_seq != t->call_done || t->kicks != seen;
+}
+
 static void run_ahead(eng_thread *t, eng_snapshot *s, const struct timespec *now, double scale,
 		      unsigned long seen)
 {
 	size_t nscopes = t->b->lab->nscopes;
 
-	if (t->paused || t->failed) {
-		/* shown at once: a pause stops the clock the screen shows */
-		t->nring = 0;
-		t->ahead = 0;
-		return;
-	}
+	if (t->paused || t->failed)
+		goto drop; /* shown at once: a pause stops the clock the screen shows */
 	if (t->ahead > 0) {
 		/* Only the last frame: the ones before it show the bench before
 		 * the line ran, its statements still pending, as they were. */
@@ -491,7 +495,7 @@ static void run_ahead(eng_thread *t, eng_snapshot *s, const struct timespec *now
 		return;
 	}
 	t->nring = 0;
-	if (t->nq || t->stop || t->call_seq != t->call_done || t->kicks != seen)
+	if (held_up(t, seen))
 		return;
 	snap_copy(&t->ring[0], &t->snap, nscopes);
 	t->due[0] = *now;
@@ -504,18 +508,19 @@ static void run_ahead(eng_thread *t, eng_snapshot *s, const struct timespec *now
 		advance(t, n);
 		publish(t, s);
 		t->ahead += (double)t->wake_ns * 1e-9;
-		if (t->paused || t->failed) {
-			t->nring = 0;
-			t->ahead = 0;
-			return;
-		}
+		if (t->paused || t->failed)
+			goto drop;
 		snap_copy(&t->ring[j], &t->snap, nscopes);
 		t->due[j] = *now;
 		add_ns(&t->due[j], (long)j * t->wake_ns);
 		t->nring = j + 1;
-		if (t->nq || t->stop || t->call_seq != t->call_done || t->kicks != seen)
+		if (held_up(t, seen))
 			return;
 	}
+	return;
+drop:
+	t->nring = 0;
+	t->ahead = 0;
 }
 
 /* Caller holds mu: whatever it changed, the thread looks again. */
